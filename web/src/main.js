@@ -1,0 +1,34 @@
+// The dashboard's entry: a hash router over three views (jobs, new job, a job's page).
+// Hash routes (#/, #/new, #/jobs/7) need nothing from the daemon beyond serving index.html at /.
+import 'uplot/dist/uPlot.min.css';
+import './style.css';
+import { mountJobs } from './jobs-view.js';
+import { mountNewJob } from './new-job-view.js';
+import { mountJob } from './job-view.js';
+
+const app = document.getElementById('app');
+let cleanup = null;
+
+function route() {
+  const hash = location.hash.replace(/^#/, '') || '/';
+  if (cleanup) cleanup();
+  cleanup = null;
+  app.replaceChildren();
+  let nav = 'jobs';
+  let m;
+  if (hash === '/new' || hash.startsWith('/new?')) {
+    nav = 'new';
+    cleanup = mountNewJob(app, new URLSearchParams(hash.split('?')[1] || ''));
+  } else if ((m = hash.match(/^\/jobs\/(\d+)$/))) {
+    cleanup = mountJob(app, Number(m[1]));
+  } else {
+    cleanup = mountJobs(app);
+  }
+  for (const a of document.querySelectorAll('[data-nav]')) {
+    a.classList.toggle('active', a.dataset.nav === nav);
+  }
+  window.scrollTo(0, 0);
+}
+
+window.addEventListener('hashchange', route);
+route();

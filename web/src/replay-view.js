@@ -1,0 +1,156 @@
+// The replay: a life record animated on the job's world. The agent, home cells, energy cells
+// (full, or regrowing with the steps left), energy and maintenance bars, the action, the step;
+// play, pause, step forward and back, speed. Keys: space plays or pauses, arrows step.
+import { h, num } from './dom.js';
+import { buildFrames, CELL } from './replay-model.js';
+
+const ARROWS = { stay: '•', north: '↑', east: '→', south: '↓', west: '←' };
+const SPEEDS = [1, 2, 5, 10, 20, 50, 100];
+
+export class Replay {
+  constructor() {
+    this.model = null;
+    this.k = 0;
+    this.timer = null;
+    this.speed = 10;
+    this.grid = h('div', { class: 'grid replay-grid', id: 'replay-grid', 'aria-label': 'Replay world' });
+    this.stepEl = h('span', { id: 'replay-step', class: 'big mono' }, '0');
+    this.ageEl = h('span', { id: 'replay-age', class: 'mono' }, '0');
+    this.actionEl = h('span', { id: 'replay-action', class: 'action' }, '–');
+    this.noteEl = h('span', { class: 'muted small', id: 'replay-note' }, '');
+    this.energyBar = bar('energy');
+    this.maintBar = bar('maintenance');
+    this.playBtn = h('button', { type: 'button', id: 'replay-play', class: 'primary', onclick: () => this.toggle() }, '▶ Play');
+    this.slider = h('input', { type: 'range', id: 'replay-slider', min: 0, max: 0, value: 0, 'aria-label': 'Step', oninput: () => { this.pause(); this.show(Number(this.slider.value)); } });
+    const speedSel = h('select', { id: 'replay-speed', 'aria-label': 'Speed', onchange: () => { this.speed = Number(speedSel.value); if (this.timer) { this.pause(); this.play(); } } },
+      SPEEDS.map((s) => h('option', { value: s, selected: s === this.speed }, `${s} steps/s`)));
+    this.title = h('span', { id: 'replay-title' }, '');
+    this.causeEl = h('span', { id: 'replay-cause', class: 'muted small' }, '');
+    this.el = h('div', { class: 'replay', tabindex: 0, onkeydown: (ev) => this.key(ev) },
+      h('div', { class: 'replay-head' }, this.title, this.causeEl),
+      h('div', { class: 'replay-body' },
+        this.grid,
+        h('div', { class: 'replay-side' },
+          h('div', { class: 'stepline' }, 'Step ', this.stepEl, ' / ', this.ageEl),
+          h('div', { class: 'actionline' }, 'Action: ', this.actionEl, ' ', this.noteEl),
+          this.energyBar.el,
+          this.maintBar.el,
+          h('div', { class: 'legend' },
+            h('span', { class: 'cell home mini' }, 'H'), ' home ',
+            h('span', { class: 'cell energy mini' }, 'E'), ' full ',
+            h('span', { class: 'cell energy empty-now mini', style: '--fill:.4' }, '3'), ' regrowing (steps left)'))),
+      h('div', { class: 'controls' },
+        h('button', { type: 'button', id: 'replay-first', title: 'First step', 'aria-label': 'First step', onclick: () => { this.pause(); this.show(0); } }, '⏮'),
+        h('button', { type: 'button', id: 'replay-back', title: 'Step back', 'aria-label': 'Step back', onclick: () => { this.pause(); this.show(this.k - 1); } }, '◀'),
+        this.playBtn,
+        h('button', { type: 'button', id: 'replay-forward', title: 'Step forward', 'aria-label': 'Step forward', onclick: () => { this.pause(); this.show(this.k + 1); } }, '▶'),
+        h('button', { type: 'button', id: 'replay-last', title: 'Last step', 'aria-label': 'Last step', onclick: () => { this.pause(); this.show(this.last()); } }, '⏭'),
+        speedSel),
+      this.slider);
+  }
+
+  last() { return this.model ? this.model.frames.length - 1 : 0; }
+
+  /** Shows a life (SPEC section 11) in the world of `config`; `title` says whose life it is. */
+  load(life, config, title) {
+    this.pause();
+    this.model = buildFrames(life, config);
+    const { world } = this.model;
+    this.grid.style.setProperty('--cols', world.cols);
+    this.cells = [];
+    const cells = [];
+    for (let r = 0; r < world.rows; r++) {
+      for (let c = 0; c < world.cols; c++) {
+        const ch = world.layout[r][c];
+        const kind = ch === CELL.HOME ? 'home' : ch === CELL.ENERGY ? 'energy' : 'empty';
+        const el = h('div', { class: `cell ${kind}`, dataset: { row: r, col: c } }, kind === 'home' ? 'H' : kind === 'energy' ? 'E' : '');
+        cells.push(el);
+      }
+    }
+    this.cells = cells;
+    this.agent = h('div', { class: 'agent', id: 'replay-agent', 'aria-label': 'agent' });
+    this.grid.replaceChildren(...cells);
+    this.slider.max = String(this.last());
+    this.ageEl.textContent = String(this.model.age);
+    this.title.textContent = title || 'Replay';
+    this.causeEl.textContent = `lived ${this.model.age} steps · ended by ${this.model.cause}${this.model.cause === 'max_age' ? ' (survived)' : ''}`;
+    this.energyBar.setMax(world.maxEnergy);
+    this.maintBar.setMax(world.maxMaintenance);
+    this.show(0);
+  }
+
+  show(k) {
+    if (!this.model) return;
+    this.k = Math.max(0, Math.min(this.last(), k));
+    const f = this.model.frames[this.k];
+    const { world } = this.model;
+    for (let r = 0; r < world.rows; r++) {
+      for (let c = 0; c < world.cols; c++) {
+        const el = this.cells[r * world.cols + c];
+        if (world.layout[r][c] !== CELL.ENERGY) continue;
+        const left = f.empty.get(`${r},${c}`);
+        el.classList.toggle('empty-now', left !== undefined);
+        el.style.setProperty('--fill', left === undefined ? 1 : (1 - left / Math.max(1, world.delay)).toFixed(3));
+        el.textContent = left === undefined ? 'E' : String(left);
+        el.title = left === undefined ? 'energy: full' : `energy: regrowing, empty for ${left} more step${left > 1 ? 's' : ''}`;
+      }
+    }
+    const idx = f.row * world.cols + f.col;
+    if (this.cells[idx]) this.cells[idx].append(this.agent);
+    this.agent.dataset.action = f.action || 'start';
+    this.stepEl.textContent = String(f.t);
+    this.actionEl.textContent = f.action ? `${ARROWS[f.action] || ''} ${f.action}` : 'start';
+    const cell = world.layout[f.row] ? world.layout[f.row][f.col] : '';
+    this.noteEl.textContent = f.ate ? 'took energy' : (f.action === 'stay' && cell === CELL.HOME ? 'maintained at home' : '');
+    this.energyBar.set(f.energy);
+    this.maintBar.set(f.maintenance);
+    this.slider.value = String(this.k);
+    if (this.k >= this.last()) this.pause();
+  }
+
+  play() {
+    if (!this.model || this.timer) return;
+    if (this.k >= this.last()) this.show(0);
+    // One timer tick per frame up to 50 steps/s; faster speeds skip frames.
+    const interval = Math.max(20, 1000 / this.speed);
+    const stride = Math.max(1, Math.round(this.speed / 50));
+    this.timer = setInterval(() => this.show(this.k + stride), interval);
+    this.playBtn.textContent = '⏸ Pause';
+    this.playBtn.setAttribute('aria-pressed', 'true');
+  }
+
+  pause() {
+    if (this.timer) clearInterval(this.timer);
+    this.timer = null;
+    this.playBtn.textContent = '▶ Play';
+    this.playBtn.setAttribute('aria-pressed', 'false');
+  }
+
+  toggle() { if (this.timer) this.pause(); else this.play(); }
+
+  key(ev) {
+    if (ev.target.closest('select, input')) return;
+    if (ev.key === ' ') { ev.preventDefault(); this.toggle(); }
+    else if (ev.key === 'ArrowRight') { ev.preventDefault(); this.pause(); this.show(this.k + 1); }
+    else if (ev.key === 'ArrowLeft') { ev.preventDefault(); this.pause(); this.show(this.k - 1); }
+  }
+
+  destroy() { this.pause(); }
+}
+
+function bar(name) {
+  const fill = h('span', { class: 'fill' });
+  const value = h('span', { class: 'mono', id: `replay-${name}` }, '–');
+  let max = 1;
+  return {
+    el: h('div', { class: `meter ${name}` },
+      h('div', { class: 'meter-label' }, name, value),
+      h('div', { class: 'meter-track' }, fill)),
+    setMax(m) { max = m > 0 ? m : 1; },
+    set(v) {
+      value.textContent = num(v, 2);
+      fill.style.width = `${Math.max(0, Math.min(1, v / max)) * 100}%`;
+      fill.classList.toggle('low', v / max < 0.25);
+    },
+  };
+}
