@@ -27,7 +27,9 @@ function append(el, children) {
 export function toDate(v) {
   if (v === undefined || v === null || v === '') return null;
   if (typeof v === 'number') return new Date(v < 1e12 ? v * 1000 : v);
-  const d = new Date(v);
+  // SQLite-style "YYYY-MM-DD HH:MM:SS" without a zone is UTC.
+  const s = String(v);
+  const d = new Date(/^\d{4}-\d\d-\d\d[ T][\d:.]+$/.test(s) ? s.replace(' ', 'T') + 'Z' : s);
   return Number.isNaN(d.getTime()) ? null : d;
 }
 

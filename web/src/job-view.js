@@ -133,7 +133,7 @@ export function mountJob(root, id) {
       const gens = last ? last.generation : r.generation;
       const solved = r.solved === true || r.solved > 0 || (last && last.best >= maxAge());
       return h('tr', { dataset: { run: r.run } },
-        h('td', { 'data-label': 'Run' }, h('span', { class: 'swatch', style: `background:${runColor(r.run)}` }), String(r.run)),
+        h('td', { 'data-label': 'Run' }, h('span', {}, h('span', { class: 'swatch', style: `background:${runColor(r.run)}` }), String(r.run))),
         h('td', { 'data-label': 'Seed', class: 'num mono' }, r.seed ?? '–'),
         h('td', { 'data-label': 'Status' }, r.status ? statusBadge(r.status) : '–'),
         h('td', { 'data-label': 'Running time', class: 'num' }, ms ? duration(ms) : '–'),

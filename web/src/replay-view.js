@@ -7,6 +7,26 @@ import { buildFrames, CELL } from './replay-model.js';
 const ARROWS = { stay: '•', north: '↑', east: '→', south: '↓', west: '←' };
 const SPEEDS = [1, 2, 5, 10, 20, 50, 100];
 
+// Control icons as inline SVG: media-control glyphs are missing from many system fonts.
+const PATHS = {
+  first: 'M5 4h2v16H5zM20 4v16L9 12z',
+  back: 'M18 4v16L6 12z',
+  play: 'M7 4v16l13-8z',
+  pause: 'M6 4h4v16H6zM14 4h4v16h-4z',
+  forward: 'M6 4v16l12-8z',
+  last: 'M17 4h2v16h-2zM4 4v16l11-8z',
+};
+function icon(name) {
+  const svg = document.createElementNS('http://www.w3.org/2000/svg', 'svg');
+  svg.setAttribute('viewBox', '0 0 24 24');
+  svg.setAttribute('aria-hidden', 'true');
+  svg.setAttribute('class', 'icon');
+  const p = document.createElementNS('http://www.w3.org/2000/svg', 'path');
+  p.setAttribute('d', PATHS[name]);
+  svg.append(p);
+  return svg;
+}
+
 export class Replay {
   constructor() {
     this.model = null;
@@ -20,7 +40,7 @@ export class Replay {
     this.noteEl = h('span', { class: 'muted small', id: 'replay-note' }, '');
     this.energyBar = bar('energy');
     this.maintBar = bar('maintenance');
-    this.playBtn = h('button', { type: 'button', id: 'replay-play', class: 'primary', onclick: () => this.toggle() }, '▶ Play');
+    this.playBtn = h('button', { type: 'button', id: 'replay-play', class: 'primary', onclick: () => this.toggle() }, icon('play'), ' Play');
     this.slider = h('input', { type: 'range', id: 'replay-slider', min: 0, max: 0, value: 0, 'aria-label': 'Step', oninput: () => { this.pause(); this.show(Number(this.slider.value)); } });
     const speedSel = h('select', { id: 'replay-speed', 'aria-label': 'Speed', onchange: () => { this.speed = Number(speedSel.value); if (this.timer) { this.pause(); this.play(); } } },
       SPEEDS.map((s) => h('option', { value: s, selected: s === this.speed }, `${s} steps/s`)));
@@ -40,11 +60,11 @@ export class Replay {
             h('span', { class: 'cell energy mini' }, 'E'), ' full ',
             h('span', { class: 'cell energy empty-now mini', style: '--fill:.4' }, '3'), ' regrowing (steps left)'))),
       h('div', { class: 'controls' },
-        h('button', { type: 'button', id: 'replay-first', title: 'First step', 'aria-label': 'First step', onclick: () => { this.pause(); this.show(0); } }, '⏮'),
-        h('button', { type: 'button', id: 'replay-back', title: 'Step back', 'aria-label': 'Step back', onclick: () => { this.pause(); this.show(this.k - 1); } }, '◀'),
+        h('button', { type: 'button', id: 'replay-first', title: 'First step', 'aria-label': 'First step', onclick: () => { this.pause(); this.show(0); } }, icon('first')),
+        h('button', { type: 'button', id: 'replay-back', title: 'Step back', 'aria-label': 'Step back', onclick: () => { this.pause(); this.show(this.k - 1); } }, icon('back')),
         this.playBtn,
-        h('button', { type: 'button', id: 'replay-forward', title: 'Step forward', 'aria-label': 'Step forward', onclick: () => { this.pause(); this.show(this.k + 1); } }, '▶'),
-        h('button', { type: 'button', id: 'replay-last', title: 'Last step', 'aria-label': 'Last step', onclick: () => { this.pause(); this.show(this.last()); } }, '⏭'),
+        h('button', { type: 'button', id: 'replay-forward', title: 'Step forward', 'aria-label': 'Step forward', onclick: () => { this.pause(); this.show(this.k + 1); } }, icon('forward')),
+        h('button', { type: 'button', id: 'replay-last', title: 'Last step', 'aria-label': 'Last step', onclick: () => { this.pause(); this.show(this.last()); } }, icon('last')),
         speedSel),
       this.slider);
   }
@@ -115,14 +135,14 @@ export class Replay {
     const interval = Math.max(20, 1000 / this.speed);
     const stride = Math.max(1, Math.round(this.speed / 50));
     this.timer = setInterval(() => this.show(this.k + stride), interval);
-    this.playBtn.textContent = '⏸ Pause';
+    this.playBtn.replaceChildren(icon('pause'), ' Pause');
     this.playBtn.setAttribute('aria-pressed', 'true');
   }
 
   pause() {
     if (this.timer) clearInterval(this.timer);
     this.timer = null;
-    this.playBtn.textContent = '▶ Play';
+    this.playBtn.replaceChildren(icon('play'), ' Play');
     this.playBtn.setAttribute('aria-pressed', 'false');
   }
 
