@@ -249,6 +249,22 @@ async function main() {
     await page.click('#replay-last');
     assert(Number(await page.textContent('#replay-step')) === age, 'last step is not the age');
     assert(age === state.job.runs.reduce((m, r) => Math.max(m, r.best), 0), `replayed age ${age} is not the job's best`);
+    // A life longer than initial_energy / energy_cost steps ate at least once: some frame shows
+    // an energy cell regrowing.
+    const cfg = state.job.config;
+    if (age > Math.round(cfg.agent.initial_energy / cfg.agent.energy_cost) && cfg.world.energy_regrowth_delay > 0) {
+      await page.click('#replay-first');
+      await page.focus('.replay');
+      let seen = false;
+      for (let i = 0; i < Math.min(age, 200) && !seen; i++) {
+        await page.keyboard.press('ArrowRight');
+        seen = (await page.locator('#replay-grid .cell.energy.empty-now').count()) > 0;
+      }
+      assert(seen, 'no frame shows an energy cell regrowing');
+      const left = Number(await page.locator('#replay-grid .cell.energy.empty-now').first().innerText());
+      assert(left === cfg.world.energy_regrowth_delay, `a cell just taken shows ${left} steps left, not the delay`);
+      await page.locator('#replay-card').screenshot({ path: path.join(ART, '06-replay-regrowing.png') });
+    }
   }, page);
 
   await step('a pasted genome is evaluated and replayed in the job world', async () => {
@@ -261,7 +277,7 @@ async function main() {
     await page.click('#replay-play');
     await page.click('#replay-first');
     for (let i = 0; i < 9; i++) await page.click('#replay-forward');
-    await shot(page, '06-replay-genome');
+    await page.locator('#replay-card').screenshot({ path: path.join(ART, '07-replay-genome.png') });
   }, page);
 
   await step('the jobs list shows the finished job', async () => {
@@ -271,7 +287,7 @@ async function main() {
     assert((await row.getAttribute('data-status')) === 'completed', 'job not completed in the list');
     const text = await row.innerText();
     assert(text.includes('e2e-watch'), 'job name missing in the list');
-    await shot(page, '07-jobs-list');
+    await shot(page, '08-jobs-list');
   }, page);
 
   await step('an invalid field shows the API error beside it', async () => {
@@ -288,7 +304,7 @@ async function main() {
     assert((await page.locator('#form-error').innerText()).trim() === '', 'error shown at the form, not the field');
     assert(/#\/new/.test(page.url()), 'left the form on an invalid job');
     await page.locator('[data-field="ga.population"]').scrollIntoViewIfNeeded();
-    await page.screenshot({ path: path.join(ART, '08-invalid-field.png') });
+    await page.screenshot({ path: path.join(ART, '09-invalid-field.png') });
   }, page);
 
   await step('cancel stops a running job and delete removes it', async () => {
@@ -311,11 +327,11 @@ async function main() {
     await until('charts drawn', async () => Number(await page.getAttribute('#chart-best', 'data-points')) > 0);
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
     assert(overflow <= 1, `the page is ${overflow}px wider than a phone`);
-    await shot(page, '09-phone-job');
+    await shot(page, '10-phone-job');
     await page.goto(`${BASE}/#/new`);
     await page.locator('#layout-grid').waitFor();
     assert(await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth) <= 1, 'the form is wider than a phone');
-    await page.screenshot({ path: path.join(ART, '10-phone-form.png') });
+    await page.screenshot({ path: path.join(ART, '11-phone-form.png') });
     await page.emulateMedia({ colorScheme: 'dark' });
     await page.setViewportSize({ width: 1280, height: 900 });
     await page.goto(`${BASE}/#/jobs/${state.jobId}`);
@@ -326,7 +342,9 @@ async function main() {
     await page.click('#replay-best');
     await page.locator('#replay-grid .agent').waitFor();
     await page.click('#replay-play');
-    await shot(page, '11-dark-job');
+    await page.focus('.replay');
+    for (let i = 0; i < 12; i++) await page.keyboard.press('ArrowRight');
+    await shot(page, '12-dark-job');
     await page.emulateMedia({ colorScheme: 'light' });
   }, page);
 
@@ -348,7 +366,7 @@ async function main() {
       await tokenPage.locator('#job-status .badge', { hasText: 'completed' }).waitFor({ timeout: 30000 });
       await until('points from the stream', async () => Number(await tokenPage.getAttribute('#chart-best', 'data-points')) > 0, 10000);
       assert(await tokenPage.locator('#token-dialog[open]').count() === 0, 'asked for the token again');
-      await shot(tokenPage, '12-token-job');
+      await shot(tokenPage, '13-token-job');
     }, tokenPage);
   }
 

@@ -57,7 +57,7 @@ export function progressBars(job) {
 export function mountJobs(root) {
   const tbody = h('tbody');
   const status = h('p', { class: 'muted small', id: 'jobs-status' }, 'Loading…');
-  const filter = h('select', { id: 'jobs-filter', 'aria-label': 'Filter by status', onchange: () => refresh() },
+  const filter = h('select', { id: 'jobs-filter', 'aria-label': 'Filter by status', onchange: () => { pagesWanted = 1; refresh(); } },
     ['', 'queued', 'running', 'completed', 'cancelled', 'failed'].map((s) => h('option', { value: s }, s || 'all statuses')));
   root.append(
     h('section', { class: 'card' },
@@ -72,14 +72,30 @@ export function mountJobs(root) {
 
   let timer = null;
   let alive = true;
+  let pagesWanted = 1;
+  const more = h('button', { type: 'button', id: 'jobs-more', hidden: true, onclick: () => { pagesWanted++; refresh(); } }, 'Show older jobs');
+  root.querySelector('.card').append(more);
   async function refresh() {
     clearTimeout(timer);
     try {
-      const q = filter.value ? `?status=${encodeURIComponent(filter.value)}&limit=100` : '?limit=100';
-      const jobs = jobsOf(await api.jobs(q));
+      // Pages of 100, newest first, following next_before as far as the user asked.
+      const jobs = [];
+      let before = null;
+      let hasMore = false;
+      for (let p = 0; p < pagesWanted; p++) {
+        const q = new URLSearchParams({ limit: '100' });
+        if (filter.value) q.set('status', filter.value);
+        if (before) q.set('before', before);
+        const answer = await api.jobs('?' + q);
+        jobs.push(...jobsOf(answer));
+        before = answer && answer.next_before;
+        hasMore = Boolean(before);
+        if (!before) break;
+      }
       if (!alive) return;
+      more.hidden = !hasMore;
       tbody.replaceChildren(...jobs.map(row));
-      status.textContent = jobs.length ? `${jobs.length} job${jobs.length > 1 ? 's' : ''} · updated ${new Date().toLocaleTimeString()}` : 'No jobs yet: start one with “New job”.';
+      status.textContent = jobs.length ? `${jobs.length} job${jobs.length > 1 ? 's' : ''} · updated ${new Date().toLocaleTimeString()}` : (filter.value ? `No ${filter.value} jobs.` : 'No jobs yet: start one with “New job”.');
     } catch (e) {
       if (!alive) return;
       status.textContent = `Could not load jobs: ${e.message}`;
