@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+project(ala VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# The portable default runs on any x86-64; ALA_NATIVE builds for this machine's own instruction
+# set. Both give bit-identical lives: contraction of a*b+c into FMA is switched off everywhere,
+# so every build rounds the same way.
+option(ALA_NATIVE "Optimise for the build machine's instruction set (-march=native)" OFF)
+option(ALA_BUILD_TESTS "Build the tests" ON)
+option(ALA_BUILD_BENCH "Build the benchmarks" ON)
+option(ALA_BUILD_SERVER "Build the alad executable" ON)
+
+add_library(ala_warnings INTERFACE)
+target_compile_options(ala_warnings INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off)
+if(ALA_NATIVE)
+  target_compile_options(ala_warnings INTERFACE -march=native)
+endif()
+
+include(GNUInstallDirs)
+add_subdirectory(core)
+if(ALA_BUILD_SERVER)
+  add_subdirectory(server)
+endif()
+if(ALA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ALA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,89 @@
+// JobConfig is the whole description of a training job (SPEC sections 1-6 and 9): the world,
+// the agent, the Elman network, the genetic algorithm, and how many runs. parse_job_config() is
+// the one place where a job's JSON is checked: every field is optional and takes its default,
+// and any unknown field, wrong type or out-of-range value throws an InputError naming the field.
+// A JobConfig that came out of parse_job_config() is valid; the rest of the core relies on it.
+// Plain values: safe to share between threads once built.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace ala {
+
+enum class Topology { torus, bounded };
+enum class Activation { linear, tanh, sigmoid, relu };
+enum class CrossoverKind { one_point, two_point, uniform };
+enum class StopWhenSolved { run, job };
+
+struct WorldConfig {
+  std::vector<std::string> layout{"H000", "0000", "000E", "0E00"};
+  Topology topology = Topology::torus;
+  double energy_per_cell = 1.0;
+  double maintenance_per_home = 1.0;
+  int energy_regrowth_delay = 7;
+};
+
+struct AgentConfig {
+  int start_row = 0;
+  int start_col = 0;
+  double initial_energy = 1.0;
+  double initial_maintenance = 1.0;
+  double max_energy = 1.0;
+  double max_maintenance = 1.0;
+  double energy_cost = 0.1;
+  double maintenance_cost = 0.1;
+  int max_age = 500;
+};
+
+struct NetworkConfig {
+  int hidden = 20;
+  int context = 15;
+  Activation activation = Activation::linear;
+};
+
+struct GaConfig {
+  int population = 500;
+  int max_generations = 2000;
+  double crossover_rate = 0.5;
+  double mutation_rate = 0.4;
+  double reproduction_rate = 0.1;
+  int tournament_size = 5;
+  CrossoverKind crossover = CrossoverKind::one_point;
+  double gene_mutation_probability = 0.02;
+  int elitism = 0;
+};
+
+struct JobConfig {
+  std::string name = "table-1";
+  std::uint64_t seed = 1;
+  int runs = 10;
+  StopWhenSolved stop_when_solved = StopWhenSolved::run;
+  WorldConfig world;
+  AgentConfig agent;
+  NetworkConfig network;
+  GaConfig ga;
+};
+
+// Largest memory one job may need for its populations (current and next, all runs at once).
+inline constexpr std::uint64_t kMaxJobPopulationBytes = std::uint64_t{2} << 30;
+// Largest seed: 2^53 - 1, so that a seed survives a round trip through any JSON reader.
+inline constexpr std::uint64_t kMaxSeed = (std::uint64_t{1} << 53) - 1;
+
+// Throws InputError. `j` must be a JSON object.
+JobConfig parse_job_config(const nlohmann::json& j);
+// Every field, defaults filled in; parse_job_config(job_config_to_json(c)) == c.
+nlohmann::json job_config_to_json(const JobConfig& c);
+// The seed of run `run` of a job: the job's seed plus the run number (so a one-run job with
+// seed s + i repeats run i of a job with seed s).
+std::uint64_t run_seed(const JobConfig& c, int run);
+
+const char* to_string(Topology t);
+const char* to_string(Activation a);
+const char* to_string(CrossoverKind k);
+const char* to_string(StopWhenSolved s);
+
+}  // namespace ala

@@ -1,0 +1,31 @@
+// GenomeFile is the exchange format of one genome (SPEC section 10): its network, its genes in
+// the layout of SPEC section 4, and where it was found. Genes are written as JSON numbers that
+// read back as the same double. Reading checks everything and throws InputError naming the field.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "ala/network_shape.hpp"
+
+namespace ala {
+
+struct GenomeFile {
+  NetworkShape network;
+  std::vector<double> genes;
+  std::optional<int> fitness;
+  std::optional<std::int64_t> job;
+  std::optional<int> run;
+  std::optional<int> generation;
+};
+
+nlohmann::json to_json(const GenomeFile& g);
+// Throws InputError, e.g. a genes array whose length does not match the network.
+GenomeFile genome_file_from_json(const nlohmann::json& j);
+
+NetworkConfig network_config(const NetworkShape& s);
+
+}  // namespace ala

@@ -1,0 +1,50 @@
+// A Job is several independent runs of one configuration (SPEC section 6), advanced in lockstep:
+// every unfinished run completes generation g before any starts g + 1. Lockstep makes
+// stop_when_solved = "job" deterministic: when any run solves at generation g, every run ends
+// after generation g, whatever the number of threads. The job's best genome is the best over all
+// runs (ties to the lower run). Observers hear of generations in (generation, run) order.
+// Not thread-safe; one caller drives it.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "ala/run.hpp"
+
+namespace ala {
+
+class ThreadPool;
+
+class JobObserver {
+ public:
+  virtual ~JobObserver() = default;
+  virtual void on_generation(const GenerationStats&) {}
+  virtual void on_run_finished(const Run&) {}
+  // Asked between generations; true ends every run where it is.
+  virtual bool stop_requested() { return false; }
+};
+
+class Job {
+ public:
+  // Fresh runs. REQUIRES: `config` came from parse_job_config.
+  explicit Job(std::shared_ptr<const JobConfig> config);
+  // Resumed runs (from checkpoints), one per run of the configuration, in order.
+  Job(std::shared_ptr<const JobConfig> config, std::vector<Run> runs);
+
+  // Advances every unfinished run by one generation. Returns false once every run is finished.
+  bool step(ThreadPool& pool, JobObserver& observer, const Clock& clock = {});
+  void run_to_end(ThreadPool& pool, JobObserver& observer, const Clock& clock = {});
+
+  bool finished() const;
+  const JobConfig& config() const { return *config_; }
+  std::vector<Run>& runs() { return runs_; }
+  const std::vector<Run>& runs() const { return runs_; }
+  // The run holding the job's best genome so far, or -1 before the first generation.
+  int best_run() const;
+
+ private:
+  std::shared_ptr<const JobConfig> config_;
+  std::vector<Run> runs_;
+};
+
+}  // namespace ala

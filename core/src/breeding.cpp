@@ -1,0 +1,136 @@
+#include "ala/breeding.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+
+namespace ala {
+namespace {
+
+bool same_genes(const double* a, const double* b, std::size_t n) {
+  return std::memcmp(a, b, n * sizeof(double)) == 0;
+}
+
+// Writes the children of parents a and b into slots `first` and, if `second` is valid, `second`.
+void cross(const Population& cur, std::size_t a, std::size_t b, const GaConfig& ga, Random& rng,
+           Population& next, std::size_t first, bool keep_second) {
+  const std::size_t L = cur.length;
+  const double* pa = cur.genome(a).data();
+  const double* pb = cur.genome(b).data();
+  double* c1 = next.genome(first).data();
+  double* c2 = keep_second ? next.genome(first + 1).data() : nullptr;
+
+  // Child 1 takes a's genes outside the swapped part and b's inside it; child 2 the reverse.
+  auto from_parents = [&](std::size_t g, bool swapped) {
+    c1[g] = swapped ? pb[g] : pa[g];
+    if (c2) c2[g] = swapped ? pa[g] : pb[g];
+  };
+  switch (ga.crossover) {
+    case CrossoverKind::one_point: {
+      const std::size_t cut = 1 + rng.below(std::uint32_t(L - 1));
+      for (std::size_t g = 0; g < L; ++g) from_parents(g, g >= cut);
+      break;
+    }
+    case CrossoverKind::two_point: {
+      std::size_t lo = 1 + rng.below(std::uint32_t(L - 1));
+      std::size_t hi = 1 + rng.below(std::uint32_t(L - 1));
+      if (lo > hi) std::swap(lo, hi);
+      for (std::size_t g = 0; g < L; ++g) from_parents(g, g >= lo && g < hi);
+      break;
+    }
+    case CrossoverKind::uniform:
+      for (std::size_t g = 0; g < L; ++g) from_parents(g, rng.chance(0.5));
+      break;
+  }
+  // A child identical to a parent keeps that parent's known fitness.
+  auto inherit = [&](const double* child, std::size_t slot) {
+    if (same_genes(child, pa, L)) next.fitness[slot] = cur.fitness[a];
+    else if (same_genes(child, pb, L)) next.fitness[slot] = cur.fitness[b];
+    else next.fitness[slot] = kUnknownFitness;
+  };
+  inherit(c1, first);
+  if (c2) inherit(c2, first + 1);
+}
+
+// Each gene mutates independently with probability p, so the number of genes skipped before the
+// next mutation is geometric: floor(log(u) / log(1 - p)) for u uniform in (0, 1]. Drawing the
+// gaps costs one random number per mutated gene instead of one per gene.
+class MutationGaps {
+ public:
+  MutationGaps(double p, std::size_t length)
+      : length_(length), log_keep_(p < 1.0 ? std::log1p(-p) : 0.0), never_(p <= 0.0),
+        always_(p >= 1.0) {}
+
+  std::size_t skip(Random& rng) const {
+    if (never_) return length_;
+    if (always_) return 0;
+    const double gap = std::floor(std::log1p(-rng.uniform01()) / log_keep_);
+    return gap < double(length_) ? std::size_t(gap) : length_;
+  }
+
+ private:
+  std::size_t length_;
+  double log_keep_;
+  bool never_;
+  bool always_;
+};
+
+}  // namespace
+
+std::size_t tournament(const Population& p, int size, Random& rng) {
+  const auto n = std::uint32_t(p.size());
+  std::size_t winner = rng.below(n);
+  for (int k = 1; k < size; ++k) {
+    const std::size_t rival = rng.below(n);
+    if (p.fitness[rival] > p.fitness[winner]) winner = rival;
+  }
+  return winner;
+}
+
+void breed(const Population& cur, const GaConfig& ga, Random& rng, Population& next) {
+  const std::size_t P = cur.size(), L = cur.length;
+  const MutationGaps mutations(ga.gene_mutation_probability, L);
+  std::size_t slot = 0;
+
+  if (ga.elitism > 0) {
+    std::vector<std::size_t> order(P);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t x, std::size_t y) { return cur.fitness[x] > cur.fitness[y]; });
+    for (; slot < std::size_t(ga.elitism); ++slot) {
+      std::copy_n(cur.genome(order[slot]).data(), L, next.genome(slot).data());
+      next.fitness[slot] = cur.fitness[order[slot]];
+    }
+  }
+
+  while (slot < P) {
+    const double u = rng.uniform01();
+    if (u < ga.crossover_rate) {
+      const std::size_t a = tournament(cur, ga.tournament_size, rng);
+      const std::size_t b = tournament(cur, ga.tournament_size, rng);
+      const bool both = slot + 1 < P;
+      cross(cur, a, b, ga, rng, next, slot, both);
+      slot += both ? 2 : 1;
+    } else if (u < ga.crossover_rate + ga.mutation_rate) {
+      const std::size_t a = tournament(cur, ga.tournament_size, rng);
+      const double* parent = cur.genome(a).data();
+      double* child = next.genome(slot).data();
+      std::copy_n(parent, L, child);
+      bool changed = false;
+      for (std::size_t g = mutations.skip(rng); g < L; g += 1 + mutations.skip(rng)) {
+        child[g] = rng.gene();
+        changed = changed || child[g] != parent[g];
+      }
+      next.fitness[slot] = changed ? kUnknownFitness : cur.fitness[a];
+      ++slot;
+    } else {
+      const std::size_t a = tournament(cur, ga.tournament_size, rng);
+      std::copy_n(cur.genome(a).data(), L, next.genome(slot).data());
+      next.fitness[slot] = cur.fitness[a];
+      ++slot;
+    }
+  }
+}
+
+}  // namespace ala

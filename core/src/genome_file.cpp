@@ -1,0 +1,124 @@
+#include "ala/genome_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+
+#include <nlohmann/json.hpp>
+
+#include "ala/input_error.hpp"
+
+namespace ala {
+namespace {
+
+using nlohmann::json;
+
+const json& require(const json& j, const char* key, const char* field) {
+  auto it = j.find(key);
+  if (it == j.end()) throw InputError(field, "is missing");
+  return *it;
+}
+
+int integer(const json& v, const char* field, long long lo, long long hi) {
+  if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi ||
+      (v.is_number_unsigned() && v.get<unsigned long long>() > (unsigned long long)hi))
+    throw InputError(field, "must be an integer between " + std::to_string(lo) + " and " +
+                                std::to_string(hi) + " (got " + v.dump() + ")");
+  return int(v.get<long long>());
+}
+
+const char* const kLayout[] = {"w_in", "w_ctx", "b_hidden", "w_out", "b_out", "context_init"};
+
+}  // namespace
+
+NetworkConfig network_config(const NetworkShape& s) {
+  return NetworkConfig{s.hidden, s.context, s.activation};
+}
+
+json to_json(const GenomeFile& g) {
+  json j = {{"format", "ala-genome"},
+            {"version", 1},
+            {"network",
+             {{"inputs", g.network.inputs},
+              {"hidden", g.network.hidden},
+              {"context", g.network.context},
+              {"outputs", g.network.outputs},
+              {"activation", to_string(g.network.activation)}}},
+            {"layout", kLayout},
+            {"genes", g.genes}};
+  if (g.fitness) j["fitness"] = *g.fitness;
+  if (g.job) j["job"] = *g.job;
+  if (g.run) j["run"] = *g.run;
+  if (g.generation) j["generation"] = *g.generation;
+  return j;
+}
+
+GenomeFile genome_file_from_json(const json& j) {
+  if (!j.is_object()) throw InputError("genome", "must be a JSON object");
+  for (const auto& [key, value] : j.items()) {
+    static const char* const known[] = {"format", "version", "network", "layout", "genes",
+                                        "fitness", "job", "run", "generation"};
+    if (std::find(std::begin(known), std::end(known), key) == std::end(known))
+      throw InputError(key, "unknown field of a genome file");
+  }
+  if (require(j, "format", "format") != "ala-genome")
+    throw InputError("format", "must be \"ala-genome\" (got " + j["format"].dump() + ")");
+  if (require(j, "version", "version") != 1)
+    throw InputError("version", "must be 1 (got " + j["version"].dump() + ")");
+
+  GenomeFile g;
+  const json& n = require(j, "network", "network");
+  if (!n.is_object()) throw InputError("network", "must be an object");
+  for (const auto& [key, value] : n.items()) {
+    if (key != "inputs" && key != "hidden" && key != "context" && key != "outputs" &&
+        key != "activation")
+      throw InputError("network." + key, "unknown field");
+  }
+  integer(require(n, "inputs", "network.inputs"), "network.inputs", kInputs, kInputs);
+  integer(require(n, "outputs", "network.outputs"), "network.outputs", kOutputs, kOutputs);
+  g.network.hidden = integer(require(n, "hidden", "network.hidden"), "network.hidden", 1, 1000);
+  g.network.context =
+      integer(require(n, "context", "network.context"), "network.context", 0, g.network.hidden);
+  const json& act = require(n, "activation", "network.activation");
+  bool known = false;
+  for (Activation a : {Activation::linear, Activation::tanh, Activation::sigmoid, Activation::relu})
+    if (act.is_string() && act.get<std::string>() == to_string(a)) {
+      g.network.activation = a;
+      known = true;
+    }
+  if (!known)
+    throw InputError("network.activation",
+                     "must be one of \"linear\", \"tanh\", \"sigmoid\", \"relu\" (got " +
+                         act.dump() + ")");
+
+  if (auto it = j.find("layout"); it != j.end() && *it != json(kLayout))
+    throw InputError("layout", "must be " + json(kLayout).dump() + " (got " + it->dump() + ")");
+
+  const json& genes = require(j, "genes", "genes");
+  if (!genes.is_array()) throw InputError("genes", "must be an array of numbers");
+  const std::size_t want = g.network.genome_length();
+  if (genes.size() != want)
+    throw InputError("genes", "has " + std::to_string(genes.size()) + " genes, but a network of " +
+                                  std::to_string(g.network.hidden) + " hidden and " +
+                                  std::to_string(g.network.context) + " context nodes needs " +
+                                  std::to_string(want));
+  g.genes.reserve(want);
+  for (std::size_t i = 0; i < genes.size(); ++i) {
+    if (!genes[i].is_number() || !std::isfinite(genes[i].get<double>()))
+      throw InputError("genes[" + std::to_string(i) + "]",
+                       "must be a finite number (got " + genes[i].dump() + ")");
+    g.genes.push_back(genes[i].get<double>());
+  }
+  if (auto it = j.find("fitness"); it != j.end()) g.fitness = integer(*it, "fitness", 0, 100000);
+  if (auto it = j.find("run"); it != j.end()) g.run = integer(*it, "run", 0, 100000);
+  if (auto it = j.find("generation"); it != j.end())
+    g.generation = integer(*it, "generation", 0, 1000000000);
+  if (auto it = j.find("job"); it != j.end()) {
+    if (!it->is_number_integer() || it->get<long long>() < 0)
+      throw InputError("job", "must be a non-negative integer (got " + it->dump() + ")");
+    g.job = it->get<std::int64_t>();
+  }
+  return g;
+}
+
+}  // namespace ala

@@ -1,0 +1,123 @@
+// The reference evaluator: SPEC section 2, one step after the other, as plainly as it reads.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "ala/life.hpp"
+#include "ala/network_shape.hpp"
+#include "activation.hpp"
+
+namespace ala {
+namespace {
+
+template <bool kRecord>
+LifeRecord live_impl(const Environment& env, std::span<const double> g) {
+  const NetworkShape n = NetworkShape::from(env.network);
+  const AgentConfig& a = env.agent;
+  const World& world = env.world;
+  const WorldConfig& wc = env.world_config;
+
+  int row = a.start_row, col = a.start_col;
+  double energy = a.initial_energy, maintenance = a.initial_maintenance;
+  std::vector<double> context(g.begin() + n.context_init(), g.begin() + n.genome_length());
+  std::vector<int> empty_for(world.energy_cells(), 0);  // steps left until a cell is full
+  std::vector<double> x(n.inputs), h(n.hidden), o(n.outputs);
+
+  LifeRecord record;
+  int age = 0;
+  while (true) {
+    // 1. Sense.
+    const Cell here = world.cell(row, col);
+    const int e = world.energy_index(row, col);
+    x[0] = here == Cell::home ? 1.0 : 0.0;
+    x[1] = here == Cell::energy ? 1.0 : 0.0;
+    x[2] = here == Cell::energy && empty_for[e] == 0 ? 1.0 : 0.0;
+    x[3] = energy;
+    x[4] = maintenance;
+
+    // 2. Think: bias, then inputs, then context, in index order.
+    bool finite = true;
+    for (int i = 0; i < n.hidden; ++i) {
+      double s = g[n.b_hidden() + i];
+      for (int j = 0; j < n.inputs; ++j) s += g[n.w_in() + i * n.inputs + j] * x[j];
+      for (int k = 0; k < n.context; ++k) s += g[n.w_ctx() + i * n.context + k] * context[k];
+      h[i] = activate(n.activation, s);
+      finite = finite && std::isfinite(h[i]);
+    }
+    for (int k = 0; k < n.outputs; ++k) {
+      double s = g[n.b_out() + k];
+      for (int i = 0; i < n.hidden; ++i) s += g[n.w_out() + k * n.hidden + i] * h[i];
+      o[k] = activate(n.activation, s);
+      finite = finite && std::isfinite(o[k]);
+    }
+    if (!finite) {
+      record.life = {age, DeathCause::brain};
+      return record;
+    }
+
+    // 3. Act: the largest output, ties to the lowest index; the context is kept for next step.
+    int best = 0;
+    for (int k = 1; k < n.outputs; ++k)
+      if (o[k] > o[best]) best = k;
+    const auto action = Action(best);
+    for (int k = 0; k < n.context; ++k) context[k] = h[k];
+
+    // 4. Move.
+    world.move(action, row, col);
+
+    // 5. Pay.
+    energy -= a.energy_cost;
+    maintenance -= a.maintenance_cost;
+
+    // 6. Refill, on a stay only.
+    int emptied = -1;
+    if (action == Action::stay) {
+      if (here == Cell::home)
+        maintenance = std::min(a.max_maintenance, maintenance + wc.maintenance_per_home);
+      if (here == Cell::energy && empty_for[e] == 0) {
+        energy = std::min(a.max_energy, energy + wc.energy_per_cell);
+        empty_for[e] = wc.energy_regrowth_delay;
+        emptied = e;
+      }
+    }
+
+    // 7. Timers of the cells emptied before this step advance.
+    for (int c = 0; c < world.energy_cells(); ++c)
+      if (c != emptied && empty_for[c] > 0) --empty_for[c];
+
+    // 8. Age.
+    ++age;
+    if constexpr (kRecord) record.steps.push_back({age, action, row, col, energy, maintenance});
+
+    // 9. Death.
+    if (energy <= kEmptyLevel) {
+      record.life = {age, DeathCause::energy};
+      return record;
+    }
+    if (maintenance <= kEmptyLevel) {
+      record.life = {age, DeathCause::maintenance};
+      return record;
+    }
+    if (age == a.max_age) {
+      record.life = {age, DeathCause::max_age};
+      return record;
+    }
+  }
+}
+
+}  // namespace
+
+Life live(const Environment& env, std::span<const double> genes) {
+  return live_impl<false>(env, genes).life;
+}
+
+LifeRecord live_recorded(const Environment& env, std::span<const double> genes) {
+  return live_impl<true>(env, genes);
+}
+
+const char* to_string(DeathCause c) {
+  static constexpr const char* kNames[] = {"energy", "maintenance", "brain", "max_age"};
+  return kNames[int(c)];
+}
+
+}  // namespace ala

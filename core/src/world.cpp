@@ -1,0 +1,41 @@
+#include "ala/world.hpp"
+
+namespace ala {
+
+World::World(const WorldConfig& w)
+    : rows_(int(w.layout.size())), cols_(int(w.layout.front().size())), topology_(w.topology) {
+  cells_.reserve(std::size_t(rows_) * cols_);
+  energy_index_.reserve(cells_.capacity());
+  for (const auto& row : w.layout) {
+    for (char c : row) {
+      const Cell cell = c == 'H' ? Cell::home : c == 'E' ? Cell::energy : Cell::empty;
+      cells_.push_back(cell);
+      energy_index_.push_back(cell == Cell::energy ? energy_cells_++ : -1);
+    }
+  }
+}
+
+void World::move(Action a, int& row, int& col) const {
+  int r = row, c = col;
+  switch (a) {
+    case Action::stay: return;
+    case Action::north: --r; break;
+    case Action::east: ++c; break;
+    case Action::south: ++r; break;
+    case Action::west: --c; break;
+  }
+  if (topology_ == Topology::torus) {
+    row = (r + rows_) % rows_;
+    col = (c + cols_) % cols_;
+  } else if (r >= 0 && r < rows_ && c >= 0 && c < cols_) {
+    row = r;
+    col = c;
+  }
+}
+
+const char* to_string(Action a) {
+  static constexpr const char* kNames[] = {"stay", "north", "east", "south", "west"};
+  return kNames[int(a)];
+}
+
+}  // namespace ala

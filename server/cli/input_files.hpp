@@ -1,0 +1,20 @@
+// The command line's input files: a job configuration and a genome file, read and checked.
+// Every failure is a UsageError whose message starts with the file's name.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "ala/config.hpp"
+#include "ala/genome_file.hpp"
+
+namespace ala::cli {
+
+// Reads a whole file; "-" reads standard input.
+std::string read_file(const std::string& path);
+nlohmann::json read_json(const std::string& path);
+JobConfig read_job_config(const std::string& path);
+GenomeFile read_genome(const std::string& path);
+
+}  // namespace ala::cli
