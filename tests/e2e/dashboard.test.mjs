@@ -19,7 +19,7 @@ const TOKEN_BASE = (process.env.E2E_TOKEN_BASE_URL || '').replace(/\/$/, '');
 const TOKEN = process.env.E2E_TOKEN || '';
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 // The watched job: small enough to finish in seconds, large enough to watch it grow.
-const JOB = JSON.parse(process.env.E2E_JOB || '{"runs": 2, "population": 200, "max_generations": 120}');
+const JOB = JSON.parse(process.env.E2E_JOB || '{"runs": 2, "population": 200, "max_generations": 300}');
 
 if (!BASE) {
   console.error('E2E_BASE_URL is not set (scripts/test-e2e sets it)');

@@ -49,6 +49,19 @@ const LABELS = {
   'ga.elitism': ['Elitism', 'best genomes copied unchanged'],
 };
 
+// SPEC section 9's order; the daemon may answer with its keys sorted. Unknown keys go last.
+const ORDER = ['name', 'seed', 'runs', 'stop_when_solved', 'world', 'world.layout', 'world.topology',
+  'world.energy_per_cell', 'world.maintenance_per_home', 'world.energy_regrowth_delay', 'agent',
+  'agent.start', 'agent.initial_energy', 'agent.initial_maintenance', 'agent.max_energy',
+  'agent.max_maintenance', 'agent.energy_cost', 'agent.maintenance_cost', 'agent.max_age',
+  'network', 'network.hidden', 'network.context', 'network.activation', 'ga', 'ga.population',
+  'ga.max_generations', 'ga.crossover_rate', 'ga.mutation_rate', 'ga.reproduction_rate',
+  'ga.tournament_size', 'ga.crossover', 'ga.gene_mutation_probability', 'ga.elitism'];
+function ordered(obj, prefix) {
+  const rank = (k) => { const i = ORDER.indexOf(prefix ? `${prefix}.${k}` : k); return i < 0 ? ORDER.length : i; };
+  return Object.entries(obj).sort((a, b) => rank(a[0]) - rank(b[0]));
+}
+
 const idFor = (path) => 'f-' + path.replace(/[^a-zA-Z0-9_]/g, '-');
 const labelOf = (path) => (LABELS[path] || [path.split('.').pop().replace(/_/g, ' ')])[0];
 const hintOf = (path) => (LABELS[path] || [])[1];
@@ -170,7 +183,7 @@ function buildFields(defaults) {
 
   function section(prefix, obj) {
     const items = [];
-    for (const [key, value] of Object.entries(obj)) {
+    for (const [key, value] of ordered(obj, prefix)) {
       const path = prefix ? `${prefix}.${key}` : key;
       if (path === 'world.layout' && Array.isArray(value)) {
         layout = layoutEditor(value, getStart, setStart);
@@ -197,7 +210,7 @@ function buildFields(defaults) {
 
   const top = h('fieldset', { class: 'section', dataset: { section: 'job' } }, h('legend', {}, 'Job'), h('div', { class: 'fields' }, section('', defaults)));
   const parts = [top];
-  for (const [key, value] of Object.entries(defaults)) {
+  for (const [key, value] of ordered(defaults, '')) {
     if (value && typeof value === 'object' && !Array.isArray(value)) {
       parts.push(h('fieldset', { class: 'section', dataset: { section: key } },
         h('legend', {}, labelOf(key)),
