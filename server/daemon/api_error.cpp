@@ -1,0 +1,82 @@
+#include "daemon/api_error.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace ala::daemon {
+
+const char* to_string(ErrorCode c) {
+  switch (c) {
+    case ErrorCode::bad_request: return "bad_request";
+    case ErrorCode::invalid_json: return "invalid_json";
+    case ErrorCode::invalid_config: return "invalid_config";
+    case ErrorCode::invalid_genome: return "invalid_genome";
+    case ErrorCode::invalid_parameter: return "invalid_parameter";
+    case ErrorCode::invalid_id: return "invalid_id";
+    case ErrorCode::unauthorized: return "unauthorized";
+    case ErrorCode::not_found: return "not_found";
+    case ErrorCode::not_available: return "not_available";
+    case ErrorCode::method_not_allowed: return "method_not_allowed";
+    case ErrorCode::job_running: return "job_running";
+    case ErrorCode::job_finished: return "job_finished";
+    case ErrorCode::idempotency_conflict: return "idempotency_conflict";
+    case ErrorCode::body_too_large: return "body_too_large";
+    case ErrorCode::uri_too_long: return "uri_too_long";
+    case ErrorCode::unsupported_media_type: return "unsupported_media_type";
+    case ErrorCode::too_many_streams: return "too_many_streams";
+    case ErrorCode::not_ready: return "not_ready";
+    case ErrorCode::internal: return "internal";
+  }
+  return "internal";
+}
+
+int http_status(ErrorCode c) {
+  switch (c) {
+    case ErrorCode::bad_request:
+    case ErrorCode::invalid_json:
+    case ErrorCode::invalid_config:
+    case ErrorCode::invalid_genome:
+    case ErrorCode::invalid_parameter:
+    case ErrorCode::invalid_id: return 400;
+    case ErrorCode::unauthorized: return 401;
+    case ErrorCode::not_found:
+    case ErrorCode::not_available: return 404;
+    case ErrorCode::method_not_allowed: return 405;
+    case ErrorCode::job_running:
+    case ErrorCode::job_finished:
+    case ErrorCode::idempotency_conflict: return 409;
+    case ErrorCode::body_too_large: return 413;
+    case ErrorCode::uri_too_long: return 414;
+    case ErrorCode::unsupported_media_type: return 415;
+    case ErrorCode::too_many_streams:
+    case ErrorCode::not_ready: return 503;
+    case ErrorCode::internal: return 500;
+  }
+  return 500;
+}
+
+ErrorCode error_code_for_status(int status) {
+  switch (status) {
+    case 401: return ErrorCode::unauthorized;
+    case 404: return ErrorCode::not_found;
+    case 405: return ErrorCode::method_not_allowed;
+    case 413: return ErrorCode::body_too_large;
+    case 414: return ErrorCode::uri_too_long;
+    case 415: return ErrorCode::unsupported_media_type;
+    case 503: return ErrorCode::not_ready;
+    default: return status >= 500 ? ErrorCode::internal : ErrorCode::bad_request;
+  }
+}
+
+HttpResponse error_response(const ApiError& e) {
+  nlohmann::json error = {{"code", to_string(e.code)}, {"message", e.message}};
+  if (!e.field.empty()) error["field"] = e.field;
+  HttpResponse r;
+  r.status = http_status(e.code);
+  // Messages may quote what the client sent; replace invalid UTF-8 rather than throw.
+  r.body = nlohmann::json{{"error", error}}.dump(-1, ' ', false,
+                                                  nlohmann::json::error_handler_t::replace);
+  if (e.code == ErrorCode::unauthorized) r.headers.emplace_back("WWW-Authenticate", "Bearer");
+  return r;
+}
+
+}  // namespace ala::daemon

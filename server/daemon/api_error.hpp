@@ -1,0 +1,50 @@
+// ApiError is the one error shape of the HTTP API:
+//   {"error": {"code": "...", "message": "...", "field": "..."}}
+// with a stable machine code and the HTTP status that code always maps to (http_status(), the
+// single place where that mapping lives). `field` is present when one field is to blame.
+#pragma once
+
+#include <string>
+
+#include "daemon/http_message.hpp"
+
+namespace ala::daemon {
+
+enum class ErrorCode {
+  bad_request,             // 400: the HTTP request itself is malformed
+  invalid_json,            // 400: the body is not JSON, or not the JSON value expected
+  invalid_config,          // 400: a job configuration field breaks a rule
+  invalid_genome,          // 400: a genome file breaks a rule
+  invalid_parameter,       // 400: a query parameter or header is wrong
+  invalid_id,              // 400: an id in the path is not a positive integer
+  unauthorized,            // 401
+  not_found,               // 404: unknown route, job or run
+  not_available,           // 404: the resource exists but has nothing to show yet
+  method_not_allowed,      // 405
+  job_running,             // 409: cannot delete a running job
+  job_finished,            // 409: cannot cancel a finished job
+  idempotency_conflict,    // 409: an Idempotency-Key reused with another body
+  body_too_large,          // 413
+  uri_too_long,            // 414
+  unsupported_media_type,  // 415
+  too_many_streams,        // 503: the event-stream cap is reached
+  not_ready,               // 503: starting or stopping
+  internal,                // 500
+};
+
+const char* to_string(ErrorCode c);
+int http_status(ErrorCode c);
+
+struct ApiError {
+  ApiError(ErrorCode c, std::string m, std::string f = {})
+      : code(c), message(std::move(m)), field(std::move(f)) {}
+  ErrorCode code;
+  std::string message;
+  std::string field;  // empty: no single field
+};
+
+HttpResponse error_response(const ApiError& e);
+// The code a bare status stands for, for errors raised by the transport (e.g. 413).
+ErrorCode error_code_for_status(int status);
+
+}  // namespace ala::daemon

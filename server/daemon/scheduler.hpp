@@ -1,0 +1,86 @@
+// Scheduler is the daemon's worker pool. Each worker claims work from the store (oldest job
+// first), drives the core and writes what it computes back:
+//  - stop_when_solved "run": the unit is one run, stepped on a one-thread pool;
+//  - stop_when_solved "job": the unit is the whole job, whose runs advance in lockstep (the only
+//    way its result is deterministic), also on one worker.
+// Statistics are written in batches (one transaction at most every flush interval); every
+// `checkpoint_every` generations the batch also carries the run's checkpoint. On resume a run
+// restarts from its checkpoint and the store forgets whatever was written after it, so the
+// regenerated generations are stored exactly once.
+// Thread-safe: the API calls wake() and cancel() from its own threads.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "daemon/event_stream.hpp"
+#include "daemon/metrics.hpp"
+#include "daemon/store.hpp"
+
+namespace ala::daemon {
+
+struct SchedulerOptions {
+  int workers = 1;
+  int checkpoint_every = 5;                     // generations
+  std::chrono::milliseconds flush_interval{250};
+  std::chrono::milliseconds idle_poll{2000};    // how often an idle worker looks at the queue
+};
+
+class Scheduler {
+ public:
+  // REQUIRES: options.workers >= 0 (0: nothing runs, for tests of the API alone),
+  // options.checkpoint_every >= 1.
+  Scheduler(std::string db_path, EventHub& hub, Metrics& metrics, SchedulerOptions options);
+  ~Scheduler();
+  Scheduler(const Scheduler&) = delete;
+  Scheduler& operator=(const Scheduler&) = delete;
+
+  void start();
+  // There may be new work.
+  void wake();
+  // Asks the units of `job` to stop after their current generation and waits until they have
+  // let go of their runs, or `timeout` passed. Returns true if none is left.
+  bool cancel(std::int64_t job, std::chrono::milliseconds timeout);
+  // Stops claiming; running units checkpoint and give their runs back to the queue. Joins the
+  // workers. Idempotent.
+  void stop();
+
+  int runs_active() const { return runs_active_.load(); }
+
+ private:
+  enum class Outcome { finished, cancelled, stopping };
+
+  void work_loop(int worker);
+  void execute(Store& store, const WorkUnit& unit);
+  void execute_run(Store& store, const WorkUnit& unit);
+  void execute_lockstep(Store& store, const WorkUnit& unit);
+  // Why the unit must stop now, if it must.
+  std::optional<Outcome> interrupted(std::int64_t job);
+  void flush(Store& store, std::int64_t job, std::vector<RunProgress>& progress);
+
+  const std::string db_path_;
+  EventHub& hub_;
+  Metrics& metrics_;
+  const SchedulerOptions options_;
+
+  std::vector<std::thread> workers_;
+  std::atomic<bool> stopping_{false};
+  std::atomic<int> runs_active_{0};
+
+  std::mutex mutex_;
+  std::condition_variable work_available_;  // wake() and stop()
+  std::condition_variable unit_done_;       // a unit let go of its runs
+  std::uint64_t wakes_ = 0;                 // guarded by mutex_
+  std::multiset<std::int64_t> active_jobs_;  // guarded by mutex_: one entry per running unit
+  std::set<std::int64_t> cancelled_;         // guarded by mutex_
+};
+
+}  // namespace ala::daemon

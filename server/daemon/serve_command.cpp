@@ -1,0 +1,136 @@
+#include "daemon/serve_command.hpp"
+
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+
+#include <pthread.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "daemon/api.hpp"
+#include "daemon/database.hpp"
+#include "daemon/event_stream.hpp"
+#include "daemon/http_server.hpp"
+#include "daemon/metrics.hpp"
+#include "daemon/scheduler.hpp"
+#include "daemon/schema.hpp"
+#include "daemon/serve_options.hpp"
+#include "daemon/static_files.hpp"
+#include "daemon/store.hpp"
+
+namespace ala {
+namespace {
+
+using namespace ala::daemon;
+
+void set_up_logging(const std::string& level) {
+  auto logger = spdlog::get("alad");
+  if (!logger) logger = spdlog::stderr_color_mt("alad");
+  spdlog::set_default_logger(logger);
+  spdlog::set_level(spdlog::level::from_str(level));
+  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+}
+
+int serve(const ServeOptions& options) {
+  // Signals are taken by sigwait() below, never by a handler: block them before any thread
+  // starts so that every thread inherits the mask. A client that hangs up must not kill us.
+  std::signal(SIGPIPE, SIG_IGN);
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  try {
+    const PreparedDatabase db = prepare_database(options.db);
+    if (db.version_before != db.version)
+      spdlog::info("database {}: schema version {} -> {}", options.db, db.version_before,
+                   db.version);
+  } catch (const SchemaRefused& e) {
+    std::cerr << "alad serve: " << e.what() << "\n";
+    return 2;
+  } catch (const DatabaseError& e) {
+    std::cerr << "alad serve: database " << options.db << ": " << e.what() << "\n";
+    return 1;
+  }
+
+  StaticFiles web(options.web ? std::optional<std::filesystem::path>(*options.web)
+                              : default_web_dir());
+  if (options.web && !web.root()) {
+    std::cerr << "alad serve: --web " << *options.web << ": not a directory\n";
+    return 2;
+  }
+  EventHub hub;
+  Metrics metrics;
+  StorePool stores(options.db);
+  SchedulerOptions scheduling;
+  scheduling.workers = options.workers;
+  scheduling.checkpoint_every = options.checkpoint_every;
+  Scheduler scheduler(options.db, hub, metrics, scheduling);
+  ApiOptions api_options;
+  api_options.token = options.token;
+  api_options.max_streams = options.max_streams;
+  Api api(stores, scheduler, hub, metrics, web, api_options);
+  HttpServerOptions http_options;
+  http_options.bind = options.bind;
+  http_options.port = options.port;
+  http_options.threads = options.max_streams + 8;  // streams never take the last threads
+  HttpServer http(api, http_options);
+  try {
+    http.bind();
+  } catch (const std::exception& e) {
+    std::cerr << "alad serve: " << e.what() << "\n";
+    return 1;
+  }
+  http.start();
+  spdlog::info("listening on http://{}:{} (database {}, {} workers{}{})", options.bind,
+               http.port(), options.db, options.workers, options.token ? ", token required" : "",
+               web.root() ? ", dashboard " + web.root()->string() : "");
+
+  try {
+    if (int n = stores.lease()->requeue_interrupted(); n > 0)
+      spdlog::info("{} interrupted run{} back in the queue", n, n == 1 ? "" : "s");
+  } catch (const std::exception& e) {
+    spdlog::error("cannot recover interrupted runs: {}", e.what());
+    http.stop();
+    return 1;
+  }
+  scheduler.start();
+  api.set_readiness(Readiness::ready);
+
+  int signal = 0;
+  sigwait(&stop_signals, &signal);
+  spdlog::info("{}: stopping", signal == SIGTERM ? "SIGTERM" : "SIGINT");
+  api.set_readiness(Readiness::stopping);
+  scheduler.stop();  // running runs checkpoint and go back to the queue
+  hub.close();       // event streams end
+  http.stop();
+  spdlog::info("stopped");
+  return 0;
+}
+
+}  // namespace
+
+int serve_main(const std::vector<std::string>& args) {
+  ServeOptions options;
+  try {
+    options = parse_serve_options(args, [](const char* name) { return std::getenv(name); });
+  } catch (const UsageError& e) {
+    std::cerr << "alad serve: " << e.what() << "\n";
+    return 2;
+  }
+  if (options.help) {
+    std::cout << serve_usage();
+    return 0;
+  }
+  set_up_logging(options.log_level);
+  try {
+    return serve(options);
+  } catch (const std::exception& e) {
+    std::cerr << "alad serve: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace ala

@@ -1,0 +1,509 @@
+#include "daemon/store.hpp"
+
+#include <cstring>
+
+namespace ala::daemon {
+namespace {
+
+// Timestamps are written by SQLite: UTC, ISO-8601, milliseconds.
+#define ALA_NOW "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')"
+
+constexpr const char* kStatusNames[] = {"queued", "running", "completed", "cancelled", "failed"};
+
+std::vector<std::uint8_t> genes_to_blob(const std::vector<double>& genes) {
+  std::vector<std::uint8_t> bytes(genes.size() * sizeof(double));
+  if (!genes.empty()) std::memcpy(bytes.data(), genes.data(), bytes.size());
+  return bytes;
+}
+
+std::vector<double> genes_from_blob(const std::vector<std::uint8_t>& bytes) {
+  std::vector<double> genes(bytes.size() / sizeof(double));
+  if (!genes.empty()) std::memcpy(genes.data(), bytes.data(), genes.size() * sizeof(double));
+  return genes;
+}
+
+Status status_column(const Statement& s, int col) {
+  auto status = status_from_string(s.text(col));
+  if (!status) throw DatabaseError(0, "unknown status in the database: " + s.text(col));
+  return *status;
+}
+
+nlohmann::json run_status_event(std::int64_t job, int run, Status s, int generation) {
+  return {{"job", job}, {"run", run}, {"status", to_string(s)}, {"generation", generation}};
+}
+
+}  // namespace
+
+const char* to_string(Status s) { return kStatusNames[int(s)]; }
+
+std::optional<Status> status_from_string(std::string_view s) {
+  for (int i = 0; i < 5; ++i)
+    if (s == kStatusNames[i]) return Status(i);
+  return std::nullopt;
+}
+
+Store::Store(const std::string& path) : db_(path, Database::Mode::read_write_create) {
+  db_.configure_for_use();
+}
+
+// ---------------------------------------------------------------------------------------------
+// The API's side
+
+SubmitResult Store::submit(const JobConfig& config,
+                           const std::optional<std::string>& idempotency_key) {
+  const std::string canonical = job_config_to_json(config).dump();
+  Transaction tx(db_);
+  if (idempotency_key) {
+    Statement seen = db_.prepare("SELECT config, job_id FROM idempotency_keys WHERE key = ?");
+    seen.bind(1, *idempotency_key);
+    if (seen.step()) {
+      if (seen.text(0) != canonical)
+        throw IdempotencyConflict("Idempotency-Key was already used for a different job "
+                                  "configuration");
+      const std::int64_t id = seen.int64(1);
+      tx.commit();
+      return {*job(id), false};
+    }
+  }
+  db_.prepare("INSERT INTO jobs (name, status, config, stop_when_solved) VALUES (?, 'queued', ?, ?)")
+      .bind(1, config.name)
+      .bind(2, canonical)
+      .bind(3, to_string(config.stop_when_solved))
+      .run();
+  const std::int64_t id = db_.last_insert_rowid();
+  Statement insert_run =
+      db_.prepare("INSERT INTO runs (job_id, run, seed, status) VALUES (?, ?, ?, 'queued')");
+  for (int r = 0; r < config.runs; ++r) {
+    insert_run.bind(1, id).bind(2, r).bind(3, std::int64_t(run_seed(config, r))).run();
+  }
+  if (idempotency_key)
+    db_.prepare("INSERT INTO idempotency_keys (key, config, job_id) VALUES (?, ?, ?)")
+        .bind(1, *idempotency_key)
+        .bind(2, canonical)
+        .bind(3, id)
+        .run();
+  add_event(id, "status", std::nullopt, std::nullopt,
+            nlohmann::json{{"job", id}, {"status", "queued"}}.dump());
+  tx.commit();
+  return {*job(id), true};
+}
+
+JobSummary Store::load_job(Statement& row) {
+  JobSummary j;
+  j.id = row.int64(0);
+  j.name = row.text(1);
+  j.status = status_column(row, 2);
+  j.config_json = row.text(3);
+  j.created_at = row.text(4);
+  j.started_at = row.opt_text(5);
+  j.finished_at = row.opt_text(6);
+  j.error = row.opt_text(7);
+  j.runs = load_runs(j.id);
+  if (j.status == Status::queued) {
+    Statement ahead = db_.prepare(
+        "SELECT count(DISTINCT job_id) FROM runs WHERE status = 'queued' AND job_id < ?");
+    ahead.bind(1, j.id).step();
+    j.queue_position = ahead.int64(0) + 1;
+  }
+  for (const RunSummary& r : j.runs) {
+    if (r.best && (!j.best || *r.best > *j.best)) {
+      j.best = r.best;
+      j.best_run = r.run;
+    }
+  }
+  return j;
+}
+
+std::vector<RunSummary> Store::load_runs(std::int64_t job) {
+  Statement s = db_.prepare(
+      "SELECT run, seed, status, generation, best_fitness, last_mean, solved FROM runs "
+      "WHERE job_id = ? ORDER BY run");
+  s.bind(1, job);
+  std::vector<RunSummary> runs;
+  while (s.step()) {
+    RunSummary r;
+    r.run = int(s.int64(0));
+    r.seed = std::uint64_t(s.int64(1));
+    r.status = status_column(s, 2);
+    r.generation = int(s.int64(3));
+    if (auto b = s.opt_int64(4)) r.best = int(*b);
+    r.mean = s.opt_real(5);
+    r.solved = s.int64(6) != 0;
+    runs.push_back(r);
+  }
+  return runs;
+}
+
+#define ALA_JOB_COLUMNS "id, name, status, config, created_at, started_at, finished_at, error"
+
+std::optional<JobSummary> Store::job(std::int64_t id) {
+  Statement s = db_.prepare("SELECT " ALA_JOB_COLUMNS " FROM jobs WHERE id = ?");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return load_job(s);
+}
+
+bool Store::job_exists(std::int64_t id) {
+  Statement s = db_.prepare("SELECT 1 FROM jobs WHERE id = ?");
+  s.bind(1, id);
+  return s.step();
+}
+
+std::vector<JobSummary> Store::jobs(std::optional<Status> status, int limit,
+                                    std::optional<std::int64_t> before) {
+  Statement s = db_.prepare("SELECT " ALA_JOB_COLUMNS " FROM jobs "
+                            "WHERE (?1 IS NULL OR status = ?1) AND (?2 IS NULL OR id < ?2) "
+                            "ORDER BY id DESC LIMIT ?3");
+  if (status) s.bind(1, std::string_view(to_string(*status)));
+  s.bind(2, before).bind(3, limit);
+  std::vector<JobSummary> result;
+  while (s.step()) result.push_back(load_job(s));
+  return result;
+}
+
+std::optional<std::vector<GenerationStats>> Store::stats(std::int64_t job, std::optional<int> run,
+                                                         std::optional<int> after, int limit) {
+  if (!job_exists(job)) return std::nullopt;
+  Statement s = db_.prepare(
+      "SELECT run, generation, best, mean, min, median, std, solved, agent_steps, elapsed_ms "
+      "FROM stats WHERE job_id = ?1 AND (?2 IS NULL OR run = ?2) AND (?3 IS NULL OR generation > ?3) "
+      "ORDER BY run, generation LIMIT ?4");
+  s.bind(1, job).bind(2, run).bind(3, after).bind(4, limit);
+  std::vector<GenerationStats> result;
+  while (s.step()) {
+    GenerationStats g;
+    g.run = int(s.int64(0));
+    g.generation = int(s.int64(1));
+    g.best = int(s.int64(2));
+    g.mean = s.real(3);
+    g.min = int(s.int64(4));
+    g.median = s.real(5);
+    g.std = s.real(6);
+    g.solved = int(s.int64(7));
+    g.agent_steps = std::uint64_t(s.int64(8));
+    g.elapsed_ms = s.real(9);
+    result.push_back(g);
+  }
+  return result;
+}
+
+std::optional<StoredGenome> Store::best(std::int64_t job, std::optional<int> run) {
+  Statement s = db_.prepare(
+      "SELECT r.run, r.best_fitness, r.best_generation, r.best_genes, j.config "
+      "FROM runs r JOIN jobs j ON j.id = r.job_id "
+      "WHERE r.job_id = ?1 AND r.best_genes IS NOT NULL AND (?2 IS NULL OR r.run = ?2) "
+      "ORDER BY r.best_fitness DESC, r.run ASC LIMIT 1");
+  s.bind(1, job).bind(2, run);
+  if (!s.step()) return std::nullopt;
+  StoredGenome g;
+  g.run = int(s.int64(0));
+  g.fitness = int(s.int64(1));
+  g.generation = int(s.int64(2));
+  g.genes = genes_from_blob(s.blob(3));
+  g.config_json = s.text(4);
+  return g;
+}
+
+CancelResult Store::cancel(std::int64_t job) {
+  Transaction tx(db_);
+  Statement s = db_.prepare("SELECT status FROM jobs WHERE id = ?");
+  s.bind(1, job);
+  if (!s.step()) return CancelResult::not_found;
+  const Status status = status_column(s, 0);
+  if (status == Status::cancelled) return CancelResult::already_cancelled;
+  if (is_terminal(status)) return CancelResult::finished;
+  db_.prepare("UPDATE jobs SET status = 'cancelled' WHERE id = ?").bind(1, job).run();
+  Statement queued = db_.prepare(
+      "SELECT run, generation FROM runs WHERE job_id = ? AND status = 'queued' ORDER BY run");
+  queued.bind(1, job);
+  std::vector<std::pair<int, int>> runs;
+  while (queued.step()) runs.emplace_back(int(queued.int64(0)), int(queued.int64(1)));
+  for (auto [run, generation] : runs) {
+    set_run_status(job, run, Status::cancelled);
+    add_event(job, "status", run, std::nullopt,
+              run_status_event(job, run, Status::cancelled, generation).dump());
+  }
+  if (!finish_job_if_done(job))
+    add_event(job, "status", std::nullopt, std::nullopt,
+              nlohmann::json{{"job", job}, {"status", "cancelled"}}.dump());
+  tx.commit();
+  return CancelResult::cancelled;
+}
+
+DeleteResult Store::remove(std::int64_t job) {
+  Transaction tx(db_);
+  Statement s = db_.prepare(
+      "SELECT j.status, (SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status = "
+      "'running') FROM jobs j WHERE j.id = ?");
+  s.bind(1, job);
+  if (!s.step()) return DeleteResult::not_found;
+  if (status_column(s, 0) == Status::running || s.int64(1) > 0) return DeleteResult::running;
+  db_.prepare("DELETE FROM jobs WHERE id = ?").bind(1, job).run();
+  tx.commit();
+  return DeleteResult::deleted;
+}
+
+std::vector<Event> Store::events(std::int64_t job, std::int64_t after_id, int limit) {
+  Statement s = db_.prepare(
+      "SELECT id, kind, data FROM events WHERE job_id = ? AND id > ? ORDER BY id LIMIT ?");
+  s.bind(1, job).bind(2, after_id).bind(3, limit);
+  std::vector<Event> result;
+  while (s.step()) result.push_back({s.int64(0), s.text(1), s.text(2)});
+  return result;
+}
+
+StoreCounts Store::counts() {
+  StoreCounts c;
+  for (int i = 0; i < 5; ++i) c.jobs_by_status.emplace_back(Status(i), 0);
+  Statement jobs = db_.prepare("SELECT status, count(*) FROM jobs GROUP BY status");
+  while (jobs.step()) c.jobs_by_status[std::size_t(status_column(jobs, 0))].second = jobs.int64(1);
+  Statement runs = db_.prepare(
+      "SELECT status, count(*) FROM runs WHERE status IN ('queued', 'running') GROUP BY status");
+  while (runs.step())
+    (status_column(runs, 0) == Status::queued ? c.runs_queued : c.runs_running) = runs.int64(1);
+  return c;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The scheduler's side
+
+int Store::requeue_interrupted() {
+  Transaction tx(db_);
+  db_.prepare("UPDATE runs SET status = 'queued' WHERE status = 'running'").run();
+  const int n = db_.changes();
+  tx.commit();
+  return n;
+}
+
+std::optional<WorkUnit> Store::claim() {
+  Transaction tx(db_);
+  Statement next = db_.prepare(
+      "SELECT r.job_id, r.run, j.stop_when_solved, j.config, j.status "
+      "FROM runs r JOIN jobs j ON j.id = r.job_id "
+      "WHERE r.status = 'queued' AND j.status IN ('queued', 'running') "
+      "ORDER BY r.job_id, r.run LIMIT 1");
+  if (!next.step()) return std::nullopt;
+  WorkUnit unit;
+  unit.job_id = next.int64(0);
+  unit.config_json = next.text(3);
+  const bool lockstep = next.text(2) == "job";
+  const Status job_status = status_column(next, 4);
+  if (lockstep) {
+    Statement all =
+        db_.prepare("SELECT run FROM runs WHERE job_id = ? AND status = 'queued' ORDER BY run");
+    all.bind(1, unit.job_id);
+    while (all.step()) unit.runs.push_back(int(all.int64(0)));
+  } else {
+    unit.runs.push_back(int(next.int64(1)));
+  }
+  for (int run : unit.runs) {
+    db_.prepare("UPDATE runs SET status = 'running', started_at = coalesce(started_at, " ALA_NOW
+                ") WHERE job_id = ? AND run = ?")
+        .bind(1, unit.job_id)
+        .bind(2, run)
+        .run();
+    Statement g = db_.prepare("SELECT generation FROM runs WHERE job_id = ? AND run = ?");
+    g.bind(1, unit.job_id).bind(2, run).step();
+    add_event(unit.job_id, "status", run, std::nullopt,
+              run_status_event(unit.job_id, run, Status::running, int(g.int64(0))).dump());
+  }
+  if (job_status == Status::queued) {
+    db_.prepare("UPDATE jobs SET status = 'running', started_at = " ALA_NOW " WHERE id = ?")
+        .bind(1, unit.job_id)
+        .run();
+    add_event(unit.job_id, "status", std::nullopt, std::nullopt,
+              nlohmann::json{{"job", unit.job_id}, {"status", "running"}}.dump());
+  }
+  tx.commit();
+  return unit;
+}
+
+std::optional<Checkpoint> Store::checkpoint(std::int64_t job, int run) {
+  Statement s =
+      db_.prepare("SELECT generation, data FROM checkpoints WHERE job_id = ? AND run = ?");
+  s.bind(1, job).bind(2, run);
+  if (!s.step()) return std::nullopt;
+  return Checkpoint{int(s.int64(0)), s.blob(1)};
+}
+
+void Store::rewind(std::int64_t job, int run, int generation, const BestGenome& best) {
+  Transaction tx(db_);
+  db_.prepare("DELETE FROM stats WHERE job_id = ? AND run = ? AND generation > ?")
+      .bind(1, job)
+      .bind(2, run)
+      .bind(3, generation)
+      .run();
+  db_.prepare("DELETE FROM events WHERE job_id = ? AND run = ? AND generation > ? "
+              "AND kind = 'generation'")
+      .bind(1, job)
+      .bind(2, run)
+      .bind(3, generation)
+      .run();
+  Statement update = db_.prepare(
+      "UPDATE runs SET generation = ?1, solved = 0, best_fitness = ?2, best_generation = ?3, "
+      "best_genes = ?4, last_mean = (SELECT mean FROM stats WHERE job_id = ?5 AND run = ?6 AND "
+      "generation = ?1) WHERE job_id = ?5 AND run = ?6");
+  update.bind(1, generation);
+  if (best.fitness != kUnknownFitness && !best.genes.empty()) {
+    update.bind(2, best.fitness).bind(3, best.generation).bind_blob(4, genes_to_blob(best.genes));
+  } else {
+    update.bind_null(2).bind_null(3).bind_null(4);
+  }
+  update.bind(5, job).bind(6, run).run();
+  tx.commit();
+}
+
+bool Store::record(std::int64_t job, std::span<const RunProgress> progress) {
+  Transaction tx(db_);
+  Statement insert = db_.prepare(
+      "INSERT INTO stats (job_id, run, generation, best, mean, min, median, std, solved, "
+      "agent_steps, elapsed_ms) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  bool released_terminal = false;
+  for (const RunProgress& p : progress) {
+    for (const GenerationStats& g : p.stats) {
+      insert.bind(1, job).bind(2, p.run).bind(3, g.generation).bind(4, g.best).bind(5, g.mean);
+      insert.bind(6, g.min).bind(7, g.median).bind(8, g.std).bind(9, g.solved);
+      insert.bind(10, std::int64_t(g.agent_steps)).bind(11, g.elapsed_ms).run();
+      add_event(job, "generation", p.run, g.generation, to_json(g).dump());
+    }
+    if (!p.stats.empty())
+      db_.prepare("UPDATE runs SET generation = ?, last_mean = ? WHERE job_id = ? AND run = ?")
+          .bind(1, p.stats.back().generation)
+          .bind(2, p.stats.back().mean)
+          .bind(3, job)
+          .bind(4, p.run)
+          .run();
+    if (p.best)
+      db_.prepare("UPDATE runs SET best_fitness = ?, best_generation = ?, best_genes = ? "
+                  "WHERE job_id = ? AND run = ?")
+          .bind(1, p.best->fitness)
+          .bind(2, p.best->generation)
+          .bind_blob(3, genes_to_blob(p.best->genes))
+          .bind(4, job)
+          .bind(5, p.run)
+          .run();
+    db_.prepare("UPDATE runs SET solved = ? WHERE job_id = ? AND run = ?")
+        .bind(1, int(p.solved))
+        .bind(2, job)
+        .bind(3, p.run)
+        .run();
+    if (p.checkpoint)
+      db_.prepare("INSERT OR REPLACE INTO checkpoints (job_id, run, generation, data) "
+                  "SELECT job_id, run, generation, ? FROM runs WHERE job_id = ? AND run = ?")
+          .bind_blob(1, *p.checkpoint)
+          .bind(2, job)
+          .bind(3, p.run)
+          .run();
+    if (p.release_as) {
+      Status release = *p.release_as;
+      if (release == Status::queued) {
+        // A job cancelled while its run was being let go keeps no queued runs.
+        Statement js = db_.prepare("SELECT status FROM jobs WHERE id = ?");
+        js.bind(1, job).step();
+        if (status_column(js, 0) == Status::cancelled) release = Status::cancelled;
+      }
+      set_run_status(job, p.run, release);
+      Statement g = db_.prepare("SELECT generation FROM runs WHERE job_id = ? AND run = ?");
+      g.bind(1, job).bind(2, p.run).step();
+      add_event(job, "status", p.run, std::nullopt,
+                run_status_event(job, p.run, release, int(g.int64(0))).dump());
+      released_terminal = released_terminal || is_terminal(release);
+    }
+  }
+  const bool finished = released_terminal && finish_job_if_done(job);
+  tx.commit();
+  return finished;
+}
+
+void Store::fail(std::int64_t job, std::span<const int> runs, const std::string& message) {
+  Transaction tx(db_);
+  for (int run : runs) {
+    set_run_status(job, run, Status::failed);
+    add_event(job, "status", run, std::nullopt,
+              nlohmann::json{{"job", job}, {"run", run}, {"status", "failed"}, {"error", message}}
+                  .dump());
+  }
+  db_.prepare("UPDATE jobs SET error = coalesce(error, ?) WHERE id = ?")
+      .bind(1, message)
+      .bind(2, job)
+      .run();
+  finish_job_if_done(job);
+  tx.commit();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Helpers; each runs inside the caller's transaction.
+
+void Store::add_event(std::int64_t job, std::string_view kind, std::optional<int> run,
+                      std::optional<int> generation, const std::string& data) {
+  db_.prepare("INSERT INTO events (job_id, kind, run, generation, data) VALUES (?, ?, ?, ?, ?)")
+      .bind(1, job)
+      .bind(2, kind)
+      .bind(3, run)
+      .bind(4, generation)
+      .bind(5, data)
+      .run();
+}
+
+void Store::set_run_status(std::int64_t job, int run, Status s) {
+  db_.prepare("UPDATE runs SET status = ?1, finished_at = CASE WHEN ?2 THEN " ALA_NOW
+              " ELSE NULL END WHERE job_id = ?3 AND run = ?4")
+      .bind(1, std::string_view(to_string(s)))
+      .bind(2, int(is_terminal(s)))
+      .bind(3, job)
+      .bind(4, run)
+      .run();
+  // A finished run is never resumed: its checkpoint is dead weight.
+  if (is_terminal(s))
+    db_.prepare("DELETE FROM checkpoints WHERE job_id = ? AND run = ?").bind(1, job).bind(2, run).run();
+}
+
+bool Store::finish_job_if_done(std::int64_t job) {
+  Statement s = db_.prepare(
+      "SELECT j.status, j.finished_at IS NOT NULL, "
+      "(SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status IN ('queued', 'running')), "
+      "(SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status = 'cancelled'), "
+      "(SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status = 'failed'), "
+      "(SELECT max(best_fitness) FROM runs r WHERE r.job_id = j.id) "
+      "FROM jobs j WHERE j.id = ?");
+  s.bind(1, job);
+  if (!s.step() || s.int64(1) != 0 || s.int64(2) != 0) return false;
+  Status final = Status::completed;
+  if (status_column(s, 0) == Status::cancelled || s.int64(3) > 0)
+    final = Status::cancelled;
+  else if (s.int64(4) > 0)
+    final = Status::failed;
+  const std::optional<std::int64_t> best = s.opt_int64(5);
+  db_.prepare("UPDATE jobs SET status = ?, finished_at = " ALA_NOW " WHERE id = ?")
+      .bind(1, std::string_view(to_string(final)))
+      .bind(2, job)
+      .run();
+  add_event(job, "status", std::nullopt, std::nullopt,
+            nlohmann::json{{"job", job}, {"status", to_string(final)}}.dump());
+  nlohmann::json end = {{"job", job}, {"status", to_string(final)}, {"best", nullptr}};
+  if (best) end["best"] = *best;
+  add_event(job, "end", std::nullopt, std::nullopt, end.dump());
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+StorePool::Lease StorePool::lease() {
+  {
+    std::lock_guard lock(mutex_);
+    if (!idle_.empty()) {
+      auto s = std::move(idle_.back());
+      idle_.pop_back();
+      return Lease(*this, std::move(s));
+    }
+  }
+  return Lease(*this, std::make_unique<Store>(path_));
+}
+
+void StorePool::put_back(std::unique_ptr<Store> s) {
+  if (!s) return;
+  std::lock_guard lock(mutex_);
+  idle_.push_back(std::move(s));
+}
+
+}  // namespace ala::daemon
