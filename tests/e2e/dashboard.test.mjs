@@ -304,12 +304,24 @@ async function main() {
     assert((await page.locator('#form-error').innerText()).trim() === '', 'error shown at the form, not the field');
     assert(/#\/new/.test(page.url()), 'left the form on an invalid job');
     await page.locator('[data-field="ga.population"]').scrollIntoViewIfNeeded();
-    await page.screenshot({ path: path.join(ART, '09-invalid-field.png') });
+    await page.screenshot({ path: path.join(ART, '10-invalid-field.png') });
+  }, page);
+
+  await step('the jobs list follows a running job live', async () => {
+    const { status, body } = await api('POST', '/api/v1/jobs', { name: 'e2e-cancel', runs: 1, ga: { population: 300, max_generations: 100000 } });
+    assert(status === 201, `submit answered ${status}`);
+    state.cancelId = body.id;
+    await page.goto(`${BASE}/#/`);
+    const row = page.locator(`#jobs-table tr[data-job-id="${body.id}"]`);
+    await until('the new job running in the list', async () => (await row.getAttribute('data-status')) === 'running', 20000);
+    const gen = async () => Number((await row.locator('.runbars small').innerText()).split('/')[0]);
+    const g0 = await gen();
+    await until('its generation to move on without a reload', async () => (await gen()) > g0, 10000, 200);
+    await shot(page, '09-jobs-running');
   }, page);
 
   await step('cancel stops a running job and delete removes it', async () => {
-    const { status, body } = await api('POST', '/api/v1/jobs', { name: 'e2e-cancel', runs: 1, ga: { population: 300, max_generations: 100000 } });
-    assert(status === 201, `submit answered ${status}`);
+    const body = { id: state.cancelId };
     await page.goto(`${BASE}/#/jobs/${body.id}`);
     await page.locator('#job-status .badge', { hasText: 'running' }).waitFor({ timeout: 30000 });
     await page.click('#job-cancel');
@@ -327,11 +339,11 @@ async function main() {
     await until('charts drawn', async () => Number(await page.getAttribute('#chart-best', 'data-points')) > 0);
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
     assert(overflow <= 1, `the page is ${overflow}px wider than a phone`);
-    await shot(page, '10-phone-job');
+    await shot(page, '11-phone-job');
     await page.goto(`${BASE}/#/new`);
     await page.locator('#layout-grid').waitFor();
     assert(await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth) <= 1, 'the form is wider than a phone');
-    await page.screenshot({ path: path.join(ART, '11-phone-form.png') });
+    await page.screenshot({ path: path.join(ART, '12-phone-form.png') });
     await page.emulateMedia({ colorScheme: 'dark' });
     await page.setViewportSize({ width: 1280, height: 900 });
     await page.goto(`${BASE}/#/jobs/${state.jobId}`);
@@ -344,7 +356,7 @@ async function main() {
     await page.click('#replay-play');
     await page.focus('.replay');
     for (let i = 0; i < 12; i++) await page.keyboard.press('ArrowRight');
-    await shot(page, '12-dark-job');
+    await shot(page, '13-dark-job');
     await page.emulateMedia({ colorScheme: 'light' });
   }, page);
 
@@ -366,7 +378,7 @@ async function main() {
       await tokenPage.locator('#job-status .badge', { hasText: 'completed' }).waitFor({ timeout: 30000 });
       await until('points from the stream', async () => Number(await tokenPage.getAttribute('#chart-best', 'data-points')) > 0, 10000);
       assert(await tokenPage.locator('#token-dialog[open]').count() === 0, 'asked for the token again');
-      await shot(tokenPage, '13-token-job');
+      await shot(tokenPage, '14-token-job');
     }, tokenPage);
   }
 

@@ -117,6 +117,17 @@ export function mountJob(root, id) {
   function renderStats() {
     bestChart.update(stats.byRun, maxAge());
     meanChart.update(stats.byRun, maxAge());
+    // The stream is ahead of the last job poll: move the progress bars along with it.
+    if (job && Array.isArray(job.runs)) {
+      for (const r of job.runs) {
+        const last = stats.lastOf(r.run);
+        if (last && last.generation > (r.generation || 0)) {
+          r.generation = last.generation;
+          if (!Number.isFinite(r.best) || last.best > r.best) r.best = last.best;
+        }
+      }
+      progress.replaceChildren(progressBars(job));
+    }
     renderSummary();
   }
 
@@ -192,7 +203,11 @@ export function mountJob(root, id) {
     if (!alive || ended) return;
     source = new EventSource(eventsUrl(id));
     liveNote.textContent = 'connecting…';
-    source.addEventListener('open', () => { liveNote.textContent = job && ACTIVE.includes(job.status) ? '● live' : ''; });
+    source.addEventListener('open', () => {
+      const live = job && ACTIVE.includes(job.status);
+      liveNote.textContent = live ? '● live' : '';
+      liveNote.classList.toggle('live', Boolean(live));
+    });
     source.addEventListener('generation', (ev) => {
       try {
         if (stats.add(JSON.parse(ev.data))) scheduleRender();
@@ -203,6 +218,7 @@ export function mountJob(root, id) {
       ended = true;
       source.close();
       liveNote.textContent = '';
+      liveNote.classList.remove('live');
       await refreshJob();
       renderStats();
     });
@@ -210,6 +226,7 @@ export function mountJob(root, id) {
       // EventSource retries by itself (with Last-Event-ID) unless the answer was an HTTP error.
       if (source.readyState === EventSource.CLOSED && !ended && alive) {
         liveNote.textContent = 'stream lost, retrying…';
+        liveNote.classList.remove('live');
         setTimeout(() => { if (alive && !ended) { refreshJob(); openStream(); } }, 3000);
       } else if (!ended) {
         liveNote.textContent = 'reconnecting…';

@@ -58,7 +58,7 @@ export class Replay {
           h('div', { class: 'legend' },
             h('span', { class: 'cell home mini' }, 'H'), ' home ',
             h('span', { class: 'cell energy mini' }, 'E'), ' full ',
-            h('span', { class: 'cell energy empty-now mini', style: '--fill:.4' }, '3'), ' regrowing (steps left)'))),
+            h('span', { class: 'cell energy empty-now mini', style: '--fill:.4' }, h('span', { class: 'left' }, '3')), ' regrowing (steps left)'))),
       h('div', { class: 'controls' },
         h('button', { type: 'button', id: 'replay-first', title: 'First step', 'aria-label': 'First step', onclick: () => { this.pause(); this.show(0); } }, icon('first')),
         h('button', { type: 'button', id: 'replay-back', title: 'Step back', 'aria-label': 'Step back', onclick: () => { this.pause(); this.show(this.k - 1); } }, icon('back')),
@@ -83,7 +83,11 @@ export class Replay {
       for (let c = 0; c < world.cols; c++) {
         const ch = world.layout[r][c];
         const kind = ch === CELL.HOME ? 'home' : ch === CELL.ENERGY ? 'energy' : 'empty';
-        const el = h('div', { class: `cell ${kind}`, dataset: { row: r, col: c } }, kind === 'home' ? 'H' : kind === 'energy' ? 'E' : '');
+        // An energy cell holds its letter and, while regrowing, the steps left in a corner
+        // badge that stays readable under the agent.
+        const el = kind === 'energy'
+          ? h('div', { class: 'cell energy', dataset: { row: r, col: c } }, h('span', { class: 'letter' }, 'E'), h('span', { class: 'left' }))
+          : h('div', { class: `cell ${kind}`, dataset: { row: r, col: c } }, kind === 'home' ? 'H' : '');
         cells.push(el);
       }
     }
@@ -111,7 +115,8 @@ export class Replay {
         const left = f.empty.get(`${r},${c}`);
         el.classList.toggle('empty-now', left !== undefined);
         el.style.setProperty('--fill', left === undefined ? 1 : (1 - left / Math.max(1, world.delay)).toFixed(3));
-        el.textContent = left === undefined ? 'E' : String(left);
+        el.querySelector('.letter').textContent = left === undefined ? 'E' : '';
+        el.querySelector('.left').textContent = left === undefined ? '' : String(left);
         el.title = left === undefined ? 'energy: full' : `energy: regrowing, empty for ${left} more step${left > 1 ? 's' : ''}`;
       }
     }
