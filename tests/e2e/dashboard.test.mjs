@@ -11,6 +11,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { buildFrames } from '../../web/src/replay-model.js';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const BASE = (process.env.E2E_BASE_URL || '').replace(/\/$/, '');
@@ -265,6 +266,23 @@ async function main() {
       assert(left === cfg.world.energy_regrowth_delay, `a cell just taken shows ${left} steps left, not the delay`);
       await page.locator('#replay-card').screenshot({ path: path.join(ART, '06-replay-regrowing.png') });
     }
+  }, page);
+
+  await step('the replay\'s regrowth model agrees with the daemon\'s energy, step by step', async () => {
+    // The page infers when a cell is taken (a stay on a full energy cell) from the world's
+    // regrowth rule; the core's energy after each step must agree with every such inference.
+    const life = (await api('GET', `/api/v1/jobs/${state.jobId}/best/life`)).body;
+    const { agent, world } = state.job.config;
+    const { frames } = buildFrames(life, state.job.config);
+    let meals = 0;
+    for (let k = 1; k < frames.length; k++) {
+      const paid = frames[k - 1].energy - agent.energy_cost;
+      const expected = frames[k].ate ? Math.min(agent.max_energy, paid + world.energy_per_cell) : paid;
+      if (frames[k].ate) meals++;
+      assert(Math.abs(frames[k].energy - expected) < 1e-9,
+        `step ${k}: the daemon says energy ${frames[k].energy}, the replay model expects ${expected} (ate: ${frames[k].ate})`);
+    }
+    console.log(`  ${frames.length - 1} steps, ${meals} meals, all consistent`);
   }, page);
 
   await step('a pasted genome is evaluated and replayed in the job world', async () => {

@@ -86,7 +86,8 @@ export function mountJob(root, id) {
       h('div', { class: 'table-wrap' },
         h('table', { class: 'summary', id: 'summary-table' },
           h('thead', {}, h('tr', {}, ['Run', 'Seed', 'Status', 'Running time', 'Generations', 'Mean age', 'Best age', 'Solved'].map((c) =>
-            h('th', { class: ['Seed', 'Running time', 'Generations', 'Mean age', 'Best age'].includes(c) ? 'num' : '' }, c)))),
+            h('th', { class: ['Seed', 'Running time', 'Generations', 'Mean age', 'Best age'].includes(c) ? 'num' : '',
+              title: c === 'Running time' ? 'wall time of the run where the daemon reports it, else the sum of its generations’ elapsed_ms' : undefined }, c)))),
           summaryBody))),
     h('section', { class: 'card', id: 'replay-card' },
       h('div', { class: 'card-head' }, h('h2', {}, 'Replay'), h('div', { class: 'actions' }, replayBestBtn)),
@@ -138,8 +139,14 @@ export function mountJob(root, id) {
     const rows = [...runs.values()].sort((a, b) => a.run - b.run).map((r) => {
       const recs = stats.byRun.get(r.run) || [];
       const last = stats.lastOf(r.run);
+      // Running time: the run's wall time when the API gives it, else the sum of its
+      // generations' elapsed_ms (the time spent evolving, without the daemon's own work).
       let ms = 0;
       for (const x of recs) if (x && Number.isFinite(x.elapsed_ms)) ms += x.elapsed_ms;
+      const started = toDate(r.started_at);
+      const finished = toDate(r.finished_at);
+      if (Number.isFinite(r.wall_ms)) ms = r.wall_ms;
+      else if (started) ms = (finished || new Date()) - started;
       const best = recs.reduce((m, x) => (x && x.best > m ? x.best : m), Number.isFinite(r.best) ? r.best : -Infinity);
       const gens = last ? last.generation : r.generation;
       const solved = r.solved === true || r.solved > 0 || (last && last.best >= maxAge());
@@ -170,6 +177,7 @@ export function mountJob(root, id) {
     if (started) bits.push(`ran ${duration((finished || new Date()) - started)}`);
     bits.push(`${(job.config && job.config.runs) || (job.runs || []).length} runs · population ${job.config?.ga?.population ?? '?'} · up to ${maxGenerations(job)} generations`);
     meta.textContent = bits.join(' · ');
+    if (job.status === 'failed' && job.error) message.textContent = `The job failed: ${job.error}`;
     progress.replaceChildren(progressBars(job));
     const active = ACTIVE.includes(job.status);
     cancelBtn.hidden = !active;

@@ -107,7 +107,7 @@ export function mountJobs(root) {
     const open = () => { location.hash = `#/jobs/${job.id}`; };
     return h('tr', { class: 'clickable', dataset: { jobId: job.id, status: job.status }, onclick: open },
       h('td', { 'data-label': '#' }, String(job.id)),
-      h('td', { 'data-label': 'Name' }, h('a', { href: `#/jobs/${job.id}` }, job.name || (job.config && job.config.name) || `job ${job.id}`)),
+      h('td', { 'data-label': 'Name' }, h('a', { href: `#/jobs/${job.id}` }, job.name || (job.config && job.config.name) || `job ${job.id}`), h('span', { class: 'muted id-suffix' }, ` #${job.id}`)),
       h('td', { 'data-label': 'Status' }, statusBadge(job.status)),
       h('td', { 'data-label': 'Progress' }, progressBars(job)),
       h('td', { 'data-label': 'Best age', class: 'num' }, num(bestOf(job), 0)),
