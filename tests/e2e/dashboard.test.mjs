@@ -225,7 +225,8 @@ async function main() {
     assert(lines[0] === 'run,generation,best,mean,min,median,std,solved,agent_steps,elapsed_ms', `header ${lines[0]}`);
     assert(lines.length === gens + 1, `${lines.length - 1} records, expected ${gens}`);
     const [dl2] = await Promise.all([page.waitForEvent('download'), page.click('#dl-genome')]);
-    const genome = JSON.parse(fs.readFileSync(await dl2.path(), 'utf8'));
+    await dl2.saveAs(path.join(ART, 'best-genome.json'));
+    const genome = JSON.parse(fs.readFileSync(path.join(ART, 'best-genome.json'), 'utf8'));
     assert(genome.format === 'ala-genome' && Array.isArray(genome.genes), 'best genome download is not a genome file');
     state.genome = genome;
   }, page);
@@ -250,6 +251,16 @@ async function main() {
     await page.click('#replay-last');
     assert(Number(await page.textContent('#replay-step')) === age, 'last step is not the age');
     assert(age === state.job.runs.reduce((m, r) => Math.max(m, r.best), 0), `replayed age ${age} is not the job's best`);
+    // Each run's best agent replays from the summary, living that run's best age.
+    for (const r of state.job.runs) {
+      await page.locator(`#summary-table tbody tr[data-run="${r.run}"] button`, { hasText: 'replay' }).click();
+      await page.locator('#replay-title', { hasText: `run ${r.run}` }).waitFor();
+      const runAge = Number(await page.textContent('#replay-age'));
+      assert(runAge === r.best, `run ${r.run}'s best agent lived ${runAge}, its best is ${r.best}`);
+    }
+    await page.click('#replay-best');
+    await page.locator('#replay-title', { hasText: 'Best agent of the job' }).waitFor();
+    await page.click('#replay-play');
     // A life longer than initial_energy / energy_cost steps ate at least once: some frame shows
     // an energy cell regrowing.
     const cfg = state.job.config;
@@ -285,8 +296,17 @@ async function main() {
     console.log(`  ${frames.length - 1} steps, ${meals} meals, all consistent`);
   }, page);
 
-  await step('a pasted genome is evaluated and replayed in the job world', async () => {
+  await step('a genome (pasted, or uploaded) is evaluated and replayed in the job world', async () => {
     await page.click('details.genome-input summary');
+    // A broken genome: the API's error shows under the genome box.
+    allowed = [{ status: 400, url: '/api/v1/evaluate' }];
+    await page.fill('#genome-text', JSON.stringify({ ...state.genome, genes: state.genome.genes.slice(1) }));
+    await page.click('#genome-evaluate');
+    await until('the evaluate error', async () => (await page.innerText('#genome-error')).trim().length > 0, 10000);
+    // An uploaded file fills the box.
+    await page.fill('#genome-text', '');
+    await page.setInputFiles('#genome-file', path.join(ART, 'best-genome.json'));
+    await until('the file in the box', async () => (await page.inputValue('#genome-text')).includes('ala-genome'), 5000);
     await page.fill('#genome-text', JSON.stringify(state.genome));
     await page.click('#genome-evaluate');
     await page.locator('#replay-title', { hasText: 'Your genome' }).waitFor();
@@ -385,6 +405,7 @@ async function main() {
       allowed = [{ status: 401, url: '/api/v1/' }];
       await tokenPage.goto(TOKEN_BASE + '/');
       await tokenPage.locator('#token-dialog[open]').waitFor();
+      await tokenPage.screenshot({ path: path.join(ART, '15-token-dialog.png') });
       await tokenPage.fill('#token-input', TOKEN);
       await tokenPage.click('#token-form button[type=submit]');
       await tokenPage.locator('#jobs-status').filter({ hasNotText: 'Loading' }).filter({ hasNotText: 'Could not' }).waitFor();
@@ -396,7 +417,7 @@ async function main() {
       await tokenPage.locator('#job-status .badge', { hasText: 'completed' }).waitFor({ timeout: 30000 });
       await until('points from the stream', async () => Number(await tokenPage.getAttribute('#chart-best', 'data-points')) > 0, 10000);
       assert(await tokenPage.locator('#token-dialog[open]').count() === 0, 'asked for the token again');
-      await shot(tokenPage, '14-token-job');
+      await shot(tokenPage, '16-token-job');
     }, tokenPage);
   }
 

@@ -109,6 +109,7 @@ export const api = {
   remove: (id) => request('DELETE', `/jobs/${id}`),
   stats: (id, query = '') => request('GET', `/jobs/${id}/stats${query}`),
   best: (id) => request('GET', `/jobs/${id}/best`),
+  runBest: (id, run) => request('GET', `/jobs/${id}/runs/${run}/best`),
   bestLife: (id) => request('GET', `/jobs/${id}/best/life`),
   evaluate: (genome, config) => request('POST', '/evaluate', config ? { genome, config } : { genome }),
 };

@@ -85,7 +85,7 @@ export function mountJob(root, id) {
       h('h2', {}, 'Summary'),
       h('div', { class: 'table-wrap' },
         h('table', { class: 'summary', id: 'summary-table' },
-          h('thead', {}, h('tr', {}, ['Run', 'Seed', 'Status', 'Running time', 'Generations', 'Mean age', 'Best age', 'Solved'].map((c) =>
+          h('thead', {}, h('tr', {}, ['Run', 'Seed', 'Status', 'Running time', 'Generations', 'Mean age', 'Best age', 'Solved', 'Best genome'].map((c) =>
             h('th', { class: ['Seed', 'Running time', 'Generations', 'Mean age', 'Best age'].includes(c) ? 'num' : '',
               title: c === 'Running time' ? 'wall time of the run where the daemon reports it, else the sum of its generations’ elapsed_ms' : undefined }, c)))),
           summaryBody))),
@@ -158,7 +158,12 @@ export function mountJob(root, id) {
         h('td', { 'data-label': 'Generations', class: 'num' }, gens ?? '–'),
         h('td', { 'data-label': 'Mean age', class: 'num' }, num(last ? last.mean : r.mean, 1)),
         h('td', { 'data-label': 'Best age', class: 'num' }, Number.isFinite(best) ? String(best) : '–'),
-        h('td', { 'data-label': 'Solved' }, solved ? h('span', { class: 'badge s-completed' }, 'yes') : 'no'));
+        h('td', { 'data-label': 'Solved' }, solved ? h('span', { class: 'badge s-completed' }, 'yes') : 'no'),
+        h('td', { 'data-label': 'Best genome' }, Number.isFinite(best)
+          ? h('span', { class: 'row-actions' },
+            h('button', { type: 'button', class: 'small', title: `Replay run ${r.run}'s best agent`, onclick: () => replayRun(r.run) }, 'replay'),
+            h('button', { type: 'button', class: 'small', title: `Download run ${r.run}'s best genome`, onclick: () => downloadRunGenome(r.run) }, 'download'))
+          : '–'));
     });
     summaryBody.replaceChildren(...rows);
   }
@@ -318,6 +323,30 @@ export function mountJob(root, id) {
       replayMsg.textContent = `No best agent yet: ${e.message}`;
     } finally {
       replayBestBtn.disabled = false;
+    }
+  }
+
+  async function downloadRunGenome(run) {
+    try {
+      download(`job-${id}-run-${run}-best.json`, JSON.stringify(await api.runBest(id, run), null, 1));
+    } catch (e) {
+      message.textContent = `No best genome for run ${run} yet: ${e.message}`;
+    }
+  }
+
+  /** A run's best agent: its genome from the API, evaluated in the job's world. */
+  async function replayRun(run) {
+    replayMsg.textContent = `Loading run ${run}’s best agent…`;
+    try {
+      const genome = await api.runBest(id, run);
+      const life = await api.evaluate(genome, job && job.config);
+      replay.el.hidden = false;
+      replay.load(life, job && job.config, `Best agent of run ${run}`);
+      replayMsg.textContent = '';
+      replay.play();
+      document.getElementById('replay-card').scrollIntoView({ block: 'start', behavior: 'smooth' });
+    } catch (e) {
+      replayMsg.textContent = `Could not replay run ${run}: ${e.message}`;
     }
   }
 
