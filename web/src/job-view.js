@@ -47,6 +47,7 @@ export function mountJob(root, id) {
   let ended = false;
   let pollTimer = null;
   let renderQueued = false;
+  let statusTimer = null;
   const stats = new StatsStore();
 
   const title = h('h1', { id: 'job-title' }, `Job #${id}`);
@@ -226,7 +227,12 @@ export function mountJob(root, id) {
         if (stats.add(JSON.parse(ev.data))) scheduleRender();
       } catch { /* a malformed record is skipped */ }
     });
-    source.addEventListener('status', () => { refreshJob(); });
+    // Status events come in bursts (every run's, and all of them when a finished job replays):
+    // one refresh of the job per burst.
+    source.addEventListener('status', () => {
+      clearTimeout(statusTimer);
+      statusTimer = setTimeout(() => { if (alive) refreshJob(); }, 300);
+    });
     source.addEventListener('end', async () => {
       ended = true;
       source.close();
@@ -251,6 +257,7 @@ export function mountJob(root, id) {
     ended = true;
     if (source) source.close();
     clearTimeout(pollTimer);
+    clearTimeout(statusTimer);
   }
 
   async function cancel() {
