@@ -1,15 +1,10 @@
-// The fast evaluator: four agents per step, one per lane of a four-double vector.
-//
-// Genome weights are interleaved gene by gene (gene g of lane l at weights[4 g + l]), so the
-// reference's scalar sum for one neuron becomes the same sum over vectors: each lane sees exactly
-// the reference's operations in the reference's order. The world step (sensing, argmax, moving,
-// paying, refilling) stays scalar per lane. When a lane's agent dies the next unevaluated genome
-// is loaded into it, so the vectors stay full until the last few genomes.
+// The fast evaluator: buffers, and the choice of the widest instruction set this processor has.
+// The step loop itself is in lane_kernel.inc, compiled once per instruction set.
 #include "ala/population_evaluator.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <cstring>
+#include <cstdint>
+#include <new>
 #include <vector>
 
 #include "activation.hpp"
@@ -17,9 +12,6 @@
 
 namespace ala {
 namespace {
-
-constexpr int kLanes = 4;
-using Vec = double __attribute__((vector_size(kLanes * sizeof(double))));
 
 // Network sizes known at compile time (the defaults) or only at run time.
 struct DefaultDims {
@@ -31,206 +23,162 @@ struct RuntimeDims {
   int context;
 };
 
-struct Lane {
-  std::size_t genome = 0;
-  bool busy = false;
-  int row = 0, col = 0;
-  int age = 0;
-  double energy = 0, maintenance = 0;
+// Everything the step loop reads, as plain data.
+struct KernelArgs {
+  // The world.
+  int rows, cols;
+  bool torus;
+  const Cell* cells;
+  const int* energy_index;
+  int energy_cells;
+  double energy_per_cell, maintenance_per_home;
+  int regrowth_delay;
+  // The agent.
+  int start_row, start_col;
+  double initial_energy, initial_maintenance, max_energy, max_maintenance;
+  double energy_cost, maintenance_cost;
+  int max_age;
+  // The network and where its blocks sit in a genome.
+  int hidden, context;
+  Activation activation;
+  std::size_t length, w_in, w_ctx, b_hidden, w_out, b_out, context_init;
+  // The genomes to live, and where their lives go.
+  const double* const* genomes;
+  std::size_t count;
+  Life* lives;
+  std::vector<Action>* trace;
+  // Scratch, aligned for the widest vectors.
+  double* weights;
+  double* context_buffer;
+  double* hidden_buffer;
+  int* full_from;
 };
+
+namespace baseline {
+#define ALA_LANES 2
+#define ALA_TARGET
+#include "lane_kernel.inc"
+#undef ALA_TARGET
+#undef ALA_LANES
+}  // namespace baseline
+
+namespace avx2 {
+#define ALA_LANES 4
+#define ALA_TARGET __attribute__((target("avx2")))
+#include "lane_kernel.inc"
+#undef ALA_TARGET
+#undef ALA_LANES
+}  // namespace avx2
+
+namespace avx512 {
+#define ALA_LANES 8
+#define ALA_TARGET __attribute__((target("avx512f")))
+#include "lane_kernel.inc"
+#undef ALA_TARGET
+#undef ALA_LANES
+}  // namespace avx512
+
+constexpr int kMaxLanes = 8;
+constexpr std::size_t kAlignment = 64;
+
+struct AlignedFree {
+  void operator()(double* p) const { ::operator delete[](p, std::align_val_t(kAlignment)); }
+};
+using AlignedBuffer = std::unique_ptr<double[], AlignedFree>;
+
+AlignedBuffer aligned_doubles(std::size_t n) {
+  auto* p = static_cast<double*>(::operator new[](n * sizeof(double), std::align_val_t(kAlignment)));
+  std::fill_n(p, n, 0.0);
+  return AlignedBuffer(p);
+}
+
+PopulationEvaluator::InstructionSet detect() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return PopulationEvaluator::InstructionSet::avx512;
+  if (__builtin_cpu_supports("avx2")) return PopulationEvaluator::InstructionSet::avx2;
+  return PopulationEvaluator::InstructionSet::baseline;
+}
 
 }  // namespace
 
 struct PopulationEvaluator::Impl {
-  explicit Impl(const Environment& e)
+  Impl(const Environment& e, InstructionSet set)
       : env(e),
         shape(NetworkShape::from(e.network)),
-        weights(shape.genome_length()),
-        context(std::max(shape.context, 1)),
-        hidden(shape.hidden),
-        full_from(std::size_t(kLanes) * std::max(e.world.energy_cells(), 1)) {}
+        isa(set),
+        weights(aligned_doubles(shape.genome_length() * kMaxLanes)),
+        context(aligned_doubles(std::size_t(std::max(shape.context, 1)) * kMaxLanes)),
+        hidden(aligned_doubles(std::size_t(shape.hidden) * kMaxLanes)),
+        full_from(std::size_t(kMaxLanes) * std::max(e.world.energy_cells(), 1)) {}
 
-  const Environment& env;
-  NetworkShape shape;
-  std::vector<Vec> weights;  // one Vec per gene
-  std::vector<Vec> context;
-  std::vector<Vec> hidden;
-  // full_from[lane * cells + e]: the first step number at which energy cell e is full again.
-  std::vector<int> full_from;
-  Lane lanes[kLanes];
-
-  void load(int l, const double* genes, std::size_t genome) {
-    const std::size_t length = shape.genome_length();
-    for (std::size_t g = 0; g < length; ++g) weights[g][l] = genes[g];
-    for (int k = 0; k < shape.context; ++k) context[k][l] = genes[shape.context_init() + k];
-    const int cells = env.world.energy_cells();
-    std::fill_n(full_from.begin() + std::ptrdiff_t(l) * cells, cells, 0);
-    lanes[l] = Lane{genome, true, env.agent.start_row, env.agent.start_col, 0,
-                    env.agent.initial_energy, env.agent.initial_maintenance};
+  KernelArgs args(const double* const* genomes, std::size_t count, Life* lives,
+                  std::vector<Action>* trace) {
+    const World& w = env.world;
+    const AgentConfig& a = env.agent;
+    const WorldConfig& wc = env.world_config;
+    return KernelArgs{w.rows(), w.cols(), w.topology() == Topology::torus, w.cells(),
+                      w.energy_indices(), w.energy_cells(), wc.energy_per_cell,
+                      wc.maintenance_per_home, wc.energy_regrowth_delay, a.start_row, a.start_col,
+                      a.initial_energy, a.initial_maintenance, a.max_energy, a.max_maintenance,
+                      a.energy_cost, a.maintenance_cost, a.max_age, shape.hidden, shape.context,
+                      shape.activation, shape.genome_length(), shape.w_in(), shape.w_ctx(),
+                      shape.b_hidden(), shape.w_out(), shape.b_out(), shape.context_init(),
+                      genomes, count, lives, trace, weights.get(), context.get(), hidden.get(),
+                      full_from.data()};
   }
-
-  void clear(int l) {
-    for (auto& w : weights) w[l] = 0.0;
-    for (auto& c : context) c[l] = 0.0;
-    lanes[l].busy = false;
-  }
-
-  // Lives genomes[i] for each i, writing ages[i] and causes[i]. Returns the agent-steps.
-  template <class Dims, Activation F, bool kTrace>
-  std::uint64_t run(Dims dims, const double* const* genomes, std::size_t count, Life* lives,
-                    std::vector<Action>* trace);
 
   template <bool kTrace>
-  std::uint64_t dispatch(const double* const* genomes, std::size_t count, Life* lives,
-                         std::vector<Action>* trace) {
-    const bool fixed = shape.hidden == DefaultDims::hidden && shape.context == DefaultDims::context;
-    const RuntimeDims dyn{shape.hidden, shape.context};
-    auto with = [&]<Activation F>() {
-      return fixed ? run<DefaultDims, F, kTrace>({}, genomes, count, lives, trace)
-                   : run<RuntimeDims, F, kTrace>(dyn, genomes, count, lives, trace);
-    };
-    switch (shape.activation) {
-      case Activation::linear: return with.template operator()<Activation::linear>();
-      case Activation::tanh: return with.template operator()<Activation::tanh>();
-      case Activation::sigmoid: return with.template operator()<Activation::sigmoid>();
-      case Activation::relu: return with.template operator()<Activation::relu>();
+  std::uint64_t live(const double* const* genomes, std::size_t count, Life* lives,
+                     std::vector<Action>* trace) {
+    const KernelArgs a = args(genomes, count, lives, trace);
+    switch (isa) {
+      case InstructionSet::avx512: return avx512::live_all<kTrace>(a);
+      case InstructionSet::avx2: return avx2::live_all<kTrace>(a);
+      case InstructionSet::baseline: return baseline::live_all<kTrace>(a);
     }
     return 0;
   }
+
+  const Environment& env;
+  NetworkShape shape;
+  InstructionSet isa;
+  AlignedBuffer weights;
+  AlignedBuffer context;
+  AlignedBuffer hidden;
+  std::vector<int> full_from;
 };
 
-template <class Dims, Activation F, bool kTrace>
-std::uint64_t PopulationEvaluator::Impl::run(Dims dims, const double* const* genomes,
-                                             std::size_t count, Life* lives,
-                                             std::vector<Action>* trace) {
-  const int H = dims.hidden, C = dims.context;
-  constexpr int I = kInputs, O = kOutputs;
-  const World& world = env.world;
-  const AgentConfig& agent = env.agent;
-  const WorldConfig& wc = env.world_config;
-  const int cells = world.energy_cells();
-  const Vec* w_in = weights.data() + shape.w_in();
-  const Vec* w_ctx = weights.data() + shape.w_ctx();
-  const Vec* b_h = weights.data() + shape.b_hidden();
-  const Vec* w_out = weights.data() + shape.w_out();
-  const Vec* b_o = weights.data() + shape.b_out();
-  Vec* ctx = context.data();
-  Vec* h = hidden.data();
-
-  std::size_t next = 0;
-  int busy = 0;
-  for (int l = 0; l < kLanes; ++l) {
-    if (next < count) {
-      load(l, genomes[next], next);
-      ++next;
-      ++busy;
-    } else {
-      clear(l);
-    }
-  }
-
-  std::uint64_t steps = 0;
-  while (busy > 0) {
-    // 1. Sense, every lane.
-    Vec x[I];
-    bool on_full_energy[kLanes];
-    Cell here[kLanes];
-    for (int l = 0; l < kLanes; ++l) {
-      const Lane& a = lanes[l];
-      here[l] = world.cell(a.row, a.col);
-      const int e = world.energy_index(a.row, a.col);
-      on_full_energy[l] = e >= 0 && a.age + 1 >= full_from[std::size_t(l) * cells + e];
-      x[0][l] = here[l] == Cell::home ? 1.0 : 0.0;
-      x[1][l] = here[l] == Cell::energy ? 1.0 : 0.0;
-      x[2][l] = on_full_energy[l] ? 1.0 : 0.0;
-      x[3][l] = a.energy;
-      x[4][l] = a.maintenance;
-    }
-
-    // 2. Think: the same sums as the reference, lane by lane.
-    Vec bad{};
-    for (int i = 0; i < H; ++i) {
-      Vec s = b_h[i];
-      for (int j = 0; j < I; ++j) s += w_in[i * I + j] * x[j];
-      for (int k = 0; k < C; ++k) s += w_ctx[i * C + k] * ctx[k];
-      if constexpr (F != Activation::linear) {
-        for (int l = 0; l < kLanes; ++l) s[l] = activate<F>(s[l]);
-        bad += s - s;  // 0 where finite, NaN otherwise
-      }
-      h[i] = s;
-    }
-    Vec o[O];
-    for (int k = 0; k < O; ++k) {
-      Vec s = b_o[k];
-      for (int i = 0; i < H; ++i) s += w_out[k * H + i] * h[i];
-      if constexpr (F != Activation::linear)
-        for (int l = 0; l < kLanes; ++l) s[l] = activate<F>(s[l]);
-      // With the identity, a non-finite hidden value makes every output sum non-finite, so
-      // checking the outputs checks the hidden layer too.
-      bad += s - s;
-      o[k] = s;
-    }
-    for (int k = 0; k < C; ++k) ctx[k] = h[k];
-
-    // 3-9, lane by lane.
-    for (int l = 0; l < kLanes; ++l) {
-      Lane& a = lanes[l];
-      if (!a.busy) continue;
-      DeathCause cause;
-      bool dead = false;
-      if (bad[l] != 0.0) {  // NaN compares unequal too
-        cause = DeathCause::brain;
-        dead = true;
-      } else {
-        int best = 0;
-        for (int k = 1; k < O; ++k)
-          if (o[k][l] > o[best][l]) best = k;
-        const auto action = Action(best);
-        if constexpr (kTrace) trace[a.genome].push_back(action);
-        world.move(action, a.row, a.col);
-        a.energy -= agent.energy_cost;
-        a.maintenance -= agent.maintenance_cost;
-        ++a.age;  // a.age is now this step's number
-        if (action == Action::stay) {
-          if (here[l] == Cell::home)
-            a.maintenance = std::min(agent.max_maintenance, a.maintenance + wc.maintenance_per_home);
-          if (on_full_energy[l]) {
-            a.energy = std::min(agent.max_energy, a.energy + wc.energy_per_cell);
-            full_from[std::size_t(l) * cells + world.energy_index(a.row, a.col)] =
-                a.age + wc.energy_regrowth_delay + 1;
-          }
-        }
-        if (a.energy <= kEmptyLevel) {
-          cause = DeathCause::energy;
-          dead = true;
-        } else if (a.maintenance <= kEmptyLevel) {
-          cause = DeathCause::maintenance;
-          dead = true;
-        } else if (a.age == agent.max_age) {
-          cause = DeathCause::max_age;
-          dead = true;
-        }
-      }
-      if (!dead) continue;
-      lives[a.genome] = Life{a.age, cause};
-      steps += std::uint64_t(a.age);
-      if (next < count) {
-        load(l, genomes[next], next);
-        ++next;
-      } else {
-        clear(l);
-        --busy;
-      }
-    }
-  }
-  return steps;
+PopulationEvaluator::InstructionSet PopulationEvaluator::best_instruction_set() {
+  static const InstructionSet best = detect();
+  return best;
 }
 
-PopulationEvaluator::PopulationEvaluator(const Environment& env)
-    : impl_(std::make_unique<Impl>(env)) {}
+const char* to_string(PopulationEvaluator::InstructionSet s) {
+  switch (s) {
+    case PopulationEvaluator::InstructionSet::baseline: return "baseline (SSE2, 2 lanes)";
+    case PopulationEvaluator::InstructionSet::avx2: return "AVX2 (4 lanes)";
+    case PopulationEvaluator::InstructionSet::avx512: return "AVX-512 (8 lanes)";
+  }
+  return "?";
+}
+
+PopulationEvaluator::PopulationEvaluator(const Environment& env, Path path)
+    : PopulationEvaluator(env, path, best_instruction_set()) {}
+
+PopulationEvaluator::PopulationEvaluator(const Environment& env, Path path, InstructionSet set)
+    : impl_(std::make_unique<Impl>(env, std::min(set, best_instruction_set()))), path_(path) {}
+
 PopulationEvaluator::~PopulationEvaluator() = default;
 
 std::uint64_t PopulationEvaluator::evaluate(Population& p, std::size_t begin, std::size_t end) {
+  if (path_ == Path::reference) {
+    std::uint64_t steps = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      p.fitness[i] = ala::live(impl_->env, p.genome(i)).age;
+      steps += std::uint64_t(p.fitness[i]);
+    }
+    return steps;
+  }
   std::vector<const double*> genomes;
   std::vector<std::size_t> which;
   for (std::size_t i = begin; i < end; ++i) {
@@ -239,21 +187,25 @@ std::uint64_t PopulationEvaluator::evaluate(Population& p, std::size_t begin, st
     which.push_back(i);
   }
   std::vector<Life> lives(genomes.size());
-  const std::uint64_t steps =
-      impl_->dispatch<false>(genomes.data(), genomes.size(), lives.data(), nullptr);
+  const std::uint64_t steps = impl_->live<false>(genomes.data(), genomes.size(), lives.data(), nullptr);
   for (std::size_t k = 0; k < which.size(); ++k) p.fitness[which[k]] = lives[k].age;
   return steps;
 }
 
 void PopulationEvaluator::evaluate(std::span<const double* const> genomes, std::span<Life> lives) {
-  impl_->dispatch<false>(genomes.data(), genomes.size(), lives.data(), nullptr);
+  if (path_ == Path::reference) {
+    const std::size_t L = impl_->shape.genome_length();
+    for (std::size_t i = 0; i < genomes.size(); ++i) lives[i] = ala::live(impl_->env, {genomes[i], L});
+    return;
+  }
+  impl_->live<false>(genomes.data(), genomes.size(), lives.data(), nullptr);
 }
 
 void PopulationEvaluator::evaluate_traced(std::span<const double* const> genomes,
                                           std::span<Life> lives,
                                           std::span<std::vector<Action>> actions) {
   for (auto& a : actions) a.clear();
-  impl_->dispatch<true>(genomes.data(), genomes.size(), lives.data(), actions.data());
+  impl_->live<true>(genomes.data(), genomes.size(), lives.data(), actions.data());
 }
 
 }  // namespace ala

@@ -166,3 +166,36 @@ TEST(evaluator_population, skips_genomes_whose_fitness_is_known_and_counts_steps
 
 }  // namespace
 }  // namespace ala
+
+namespace ala {
+namespace {
+
+TEST(evaluator_instruction_sets, every_width_lives_the_same_lives) {
+  using Set = PopulationEvaluator::InstructionSet;
+  const JobConfig c;
+  const Environment env(c);
+  const Population stored = testing::evolved_population();
+  Random rng(77);
+  std::vector<std::vector<double>> random(300, std::vector<double>(stored.length));
+  for (auto& g : random)
+    for (double& x : g) x = rng.gene();
+  std::vector<const double*> pointers;
+  for (std::size_t i = 0; i < stored.size(); ++i) pointers.push_back(stored.genome(i).data());
+  for (const auto& g : random) pointers.push_back(g.data());
+
+  std::vector<Life> expected(pointers.size());
+  for (std::size_t i = 0; i < pointers.size(); ++i)
+    expected[i] = live(env, {pointers[i], stored.length});
+  for (Set set : {Set::baseline, Set::avx2, Set::avx512}) {
+    if (set > PopulationEvaluator::best_instruction_set()) {
+      std::printf("%s: not on this processor\n", to_string(set));
+      continue;
+    }
+    std::vector<Life> lives(pointers.size());
+    PopulationEvaluator(env, PopulationEvaluator::Path::fast, set).evaluate(pointers, lives);
+    EXPECT_EQ(lives, expected) << to_string(set);
+  }
+}
+
+}  // namespace
+}  // namespace ala

@@ -1,6 +1,6 @@
 // The stored evolved population (tests/data/evolved_population.bin, made by
 // make_evolved_population): 500 genomes of the default network from a run that reached
-// max_age, so most of them live long lives.
+// max_age 1000: under the defaults their mean age is 389.
 #pragma once
 
 #include <fstream>

@@ -1,8 +1,10 @@
-// PopulationEvaluator lives many genomes of one Environment fast. It steps four agents at once,
-// one per lane of a four-double vector: the weights of the four genomes are interleaved gene by
-// gene so that every multiply and add serves four agents, and a lane whose agent dies takes the
-// next genome at once, so lanes stay busy. Per lane the arithmetic is exactly the reference
-// evaluator's (life.hpp), in the same order, so lives agree bit for bit.
+// PopulationEvaluator lives many genomes of one Environment fast. It steps several agents at
+// once, one per lane of a vector register (2 with SSE2, 4 with AVX2, 8 with AVX-512, the widest
+// this processor has, chosen at run time so that one binary runs on any x86-64): the weights of
+// the genomes are interleaved gene by gene, so every multiply and add serves every lane, and a
+// lane whose agent dies takes the next genome at once. Per lane the arithmetic is exactly the
+// reference evaluator's (life.hpp), in the same order, so lives agree bit for bit whatever the
+// instruction set.
 //
 // An evaluator owns scratch buffers: one per thread. Not thread-safe.
 #pragma once
@@ -19,13 +21,22 @@ namespace ala {
 
 class PopulationEvaluator {
  public:
-  explicit PopulationEvaluator(const Environment& env);
+  // `reference` lives every genome with the plain reference evaluator instead, and lives it
+  // even when its fitness is known: the yardstick the benchmarks measure the fast path against.
+  enum class Path { fast, reference };
+  enum class InstructionSet { baseline, avx2, avx512 };  // in order of width
+  // The widest this processor supports.
+  static InstructionSet best_instruction_set();
+
+  explicit PopulationEvaluator(const Environment& env, Path path = Path::fast);
+  // At most `set` (narrower when the processor lacks it): for tests and benchmarks.
+  PopulationEvaluator(const Environment& env, Path path, InstructionSet set);
   ~PopulationEvaluator();
   PopulationEvaluator(const PopulationEvaluator&) = delete;
   PopulationEvaluator& operator=(const PopulationEvaluator&) = delete;
 
-  // Lives genomes [begin, end) of `p` whose fitness is unknown and stores their ages in
-  // p.fitness. Returns the number of agent-steps simulated.
+  // Lives genomes [begin, end) of `p` whose fitness is unknown (any genome, on the reference
+  // path) and stores their ages in p.fitness. Returns the number of agent-steps simulated.
   std::uint64_t evaluate(Population& p, std::size_t begin, std::size_t end);
 
   // Lives the given genomes (each of the environment's genome length) and writes their lives.
@@ -37,6 +48,9 @@ class PopulationEvaluator {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  Path path_;
 };
+
+const char* to_string(PopulationEvaluator::InstructionSet s);
 
 }  // namespace ala

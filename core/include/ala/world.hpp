@@ -27,6 +27,9 @@ class World {
   // Index of the energy cell at (row, col) among all energy cells, or -1.
   int energy_index(int row, int col) const { return energy_index_[index(row, col)]; }
   int energy_cells() const { return energy_cells_; }
+  // Row-major views of the grid, for the fast evaluator's step loop.
+  const Cell* cells() const { return cells_.data(); }
+  const int* energy_indices() const { return energy_index_.data(); }
 
   // Where a move from (row, col) lands under the topology. A stay returns the same cell; a move
   // into a bounded edge leaves the agent where it is.

@@ -1,0 +1,123 @@
+// Agent-steps per second of the fast evaluator against the plain reference, on the same
+// populations in the same run (scripts/bench turns the pairs into ratios):
+//   random      500 fresh random genomes (lives of about ten steps)
+//   evolved     the stored evolved population (tests/data), which lives long
+//   ga_300      the whole GA: 300 generations of the Table 1 job, run 2 of seed 1 (which does not
+//               reach age 500 in them, so all 300 are run)
+//   threads     the evolved population on a pool of 1 and of 2 threads (fast path, wall time)
+//   isa         the evolved population on each instruction set's kernel
+// Single-thread figures are per CPU second, so that other load on a shared machine disturbs
+// them less; the thread figures are per wall-clock second, which is what threads buy.
+#include <benchmark/benchmark.h>
+
+#include "ala/population_evaluator.hpp"
+#include "ala/run.hpp"
+#include "ala/thread_pool.hpp"
+#include "evolved_population.hpp"
+
+namespace ala {
+namespace {
+
+using Path = PopulationEvaluator::Path;
+
+Population random_population(std::size_t size) {
+  Population p(size, genome_length(NetworkConfig{}));
+  Random rng(12345);
+  for (double& g : p.genes) g = rng.gene();
+  return p;
+}
+
+// Lives every genome of `p` once per iteration on `threads` threads.
+void live_population(benchmark::State& state, const Population& source, Path path, int threads,
+                     PopulationEvaluator::InstructionSet set =
+                         PopulationEvaluator::best_instruction_set()) {
+  const JobConfig config;
+  const Environment env(config);
+  ThreadPool pool(threads);
+  state.SetLabel(path == Path::reference ? "reference" : to_string(set));
+  Population p = source;
+  const std::size_t chunks = (p.size() + kEvaluationChunk - 1) / kEvaluationChunk;
+  std::uint64_t steps = 0;
+  for (auto _ : state) {
+    std::fill(p.fitness.begin(), p.fitness.end(), kUnknownFitness);
+    std::atomic<std::uint64_t> round{0};
+    pool.parallel_for(chunks, [&](std::size_t c) {
+      PopulationEvaluator evaluator(env, path, set);
+      round += evaluator.evaluate(p, c * kEvaluationChunk,
+                                  std::min(p.size(), (c + 1) * kEvaluationChunk));
+    });
+    steps += round;
+    benchmark::DoNotOptimize(p.fitness.data());
+  }
+  state.counters["agent_steps_per_s"] =
+      benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
+  state.counters["steps_per_genome"] = double(steps) / double(state.iterations() * p.size());
+}
+
+void BM_random_fast(benchmark::State& s) { live_population(s, random_population(500), Path::fast, 1); }
+void BM_random_reference(benchmark::State& s) {
+  live_population(s, random_population(500), Path::reference, 1);
+}
+void BM_evolved_fast(benchmark::State& s) {
+  live_population(s, testing::evolved_population(), Path::fast, 1);
+}
+void BM_evolved_reference(benchmark::State& s) {
+  live_population(s, testing::evolved_population(), Path::reference, 1);
+}
+void BM_threads_1(benchmark::State& s) {
+  live_population(s, testing::evolved_population(), Path::fast, 1);
+}
+void BM_threads_2(benchmark::State& s) {
+  live_population(s, testing::evolved_population(), Path::fast, 2);
+}
+
+// 300 generations of the Table 1 job's run 2, breeding included, on one thread. The reference
+// path lives every genome again, copies included; the fast path skips unchanged copies.
+void ga_300(benchmark::State& state, Path path) {
+  auto config = std::make_shared<JobConfig>();
+  config->ga.max_generations = 300;
+  std::uint64_t steps = 0;
+  int best = 0;
+  for (auto _ : state) {
+    Run run(config, 2);
+    PopulationEvaluator evaluator(run.environment(), path);
+    while (!run.finished()) {
+      run.evaluate(evaluator, 0, run.population().size());
+      steps += run.complete_generation(0).agent_steps;
+    }
+    best = run.best().fitness;
+  }
+  state.counters["agent_steps_per_s"] =
+      benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
+  state.counters["best_age"] = best;
+}
+using Set = PopulationEvaluator::InstructionSet;
+void BM_isa_baseline(benchmark::State& s) {
+  live_population(s, testing::evolved_population(), Path::fast, 1, Set::baseline);
+}
+void BM_isa_avx2(benchmark::State& s) {
+  live_population(s, testing::evolved_population(), Path::fast, 1, Set::avx2);
+}
+void BM_isa_avx512(benchmark::State& s) {
+  live_population(s, testing::evolved_population(), Path::fast, 1, Set::avx512);
+}
+
+void BM_ga_300_fast(benchmark::State& s) { ga_300(s, Path::fast); }
+void BM_ga_300_reference(benchmark::State& s) { ga_300(s, Path::reference); }
+
+BENCHMARK(BM_random_fast)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_random_reference)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_evolved_fast)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_evolved_reference)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_isa_baseline)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_isa_avx2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_isa_avx512)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_threads_1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_threads_2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ga_300_fast)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ga_300_reference)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+}  // namespace ala
+
+BENCHMARK_MAIN();
