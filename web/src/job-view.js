@@ -48,6 +48,7 @@ export function mountJob(root, id) {
   let pollTimer = null;
   let renderQueued = false;
   let statusTimer = null;
+  let streamOpen = false;
   const stats = new StatsStore();
 
   const title = h('h1', { id: 'job-title' }, `Job #${id}`);
@@ -209,8 +210,28 @@ export function mountJob(root, id) {
     clearTimeout(pollTimer);
     pollTimer = setTimeout(async () => {
       await refreshJob();
-      if (alive && job && ACTIVE.includes(job.status)) poll();
+      if (alive && !streamOpen && !ended) await catchUp();
+      if (alive && job && (ACTIVE.includes(job.status) || (!streamOpen && !ended))) poll();
     }, POLL_MS);
+  }
+
+  /** Without the stream (refused past the daemon's cap, say): new stats from GET .../stats. */
+  async function catchUp() {
+    try {
+      for (const r of (job && job.runs) || []) {
+        const last = stats.lastOf(r.run);
+        if ((last ? last.generation : 0) >= (r.generation || 0)) continue;
+        const page = await api.stats(id, `?run=${r.run}&after=${last ? last.generation : 0}&limit=10000`);
+        for (const rec of (page && page.stats) || []) stats.add(rec);
+      }
+      scheduleRender();
+      const caughtUp = ((job && job.runs) || []).every((r) => (stats.lastOf(r.run)?.generation || 0) >= (r.generation || 0));
+      if (job && !ACTIVE.includes(job.status) && caughtUp) {
+        ended = true; // a finished job with every record: no stream needed
+        if (source) source.close();
+        liveNote.textContent = '';
+      }
+    } catch { /* the next poll tries again */ }
   }
 
   function openStream() {
@@ -218,6 +239,7 @@ export function mountJob(root, id) {
     source = new EventSource(eventsUrl(id));
     liveNote.textContent = 'connecting…';
     source.addEventListener('open', () => {
+      streamOpen = true;
       const live = job && ACTIVE.includes(job.status);
       liveNote.textContent = live ? '● live' : '';
       liveNote.classList.toggle('live', Boolean(live));
@@ -235,6 +257,7 @@ export function mountJob(root, id) {
     });
     source.addEventListener('end', async () => {
       ended = true;
+      streamOpen = false;
       source.close();
       liveNote.textContent = '';
       liveNote.classList.remove('live');
@@ -244,6 +267,9 @@ export function mountJob(root, id) {
     source.addEventListener('error', () => {
       // EventSource retries by itself (with Last-Event-ID) unless the answer was an HTTP error.
       if (source.readyState === EventSource.CLOSED && !ended && alive) {
+        streamOpen = false;
+        catchUp();
+        poll();
         liveNote.textContent = 'stream lost, retrying…';
         liveNote.classList.remove('live');
         setTimeout(() => { if (alive && !ended) { refreshJob(); openStream(); } }, 3000);
