@@ -43,7 +43,7 @@ FROM debian:bookworm AS build
 ARG DEBIAN_FRONTEND
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
-      cmake g++ ninja-build \
+      cmake g++ ninja-build pkg-config \
       libcpp-httplib-dev nlohmann-json3-dev libeigen3-dev libsqlite3-dev libspdlog-dev \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
@@ -56,6 +56,10 @@ RUN cmake -S . -B /build -G Ninja \
  && cmake --build /build \
  && cmake --install /build --prefix /opt/ala --strip \
  && test -x /opt/ala/bin/alad \
+ && if [ ! -f /opt/ala/share/ala/web/index.html ]; then \
+      echo "cmake --install did not install the dashboard: copying web/dist to share/ala/web"; \
+      mkdir -p /opt/ala/share/ala/web && cp -R web/dist/. /opt/ala/share/ala/web/; \
+    fi \
  && test -f /opt/ala/share/ala/web/index.html
 
 ############################################################################################
