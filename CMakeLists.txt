@@ -34,3 +34,8 @@ endif()
 if(ALA_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# The dashboard's built assets (scripts/bootstrap runs `npm ci && npm run build` in web/), where
+# `alad serve` looks for them beside its binary: PREFIX/share/ala/web.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/web/dist/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ala/web
+        OPTIONAL)
