@@ -346,7 +346,12 @@ async function main() {
   }, page);
 
   await step('the jobs list follows a running job live', async () => {
-    const { status, body } = await api('POST', '/api/v1/jobs', { name: 'e2e-cancel', runs: 1, ga: { population: 300, max_generations: 100000 } });
+    // No energy cell: no agent lives past initial_energy / energy_cost steps, so no run is ever
+    // solved and the job runs until it is cancelled.
+    const { status, body } = await api('POST', '/api/v1/jobs', {
+      name: 'e2e-cancel', runs: 1, world: { layout: ['H000', '0000', '0000', '0000'] },
+      ga: { population: 300, max_generations: 1000000 },
+    });
     assert(status === 201, `submit answered ${status}`);
     state.cancelId = body.id;
     await page.goto(`${BASE}/#/`);
