@@ -13,6 +13,7 @@ include(GoogleTest)
 
 add_subdirectory(core)
 if(ALA_BUILD_SERVER)
+  add_subdirectory(cli)
   add_subdirectory(server)
   add_subdirectory(blackbox)
 endif()

@@ -1,5 +1,6 @@
 #include "cli/progress.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -12,6 +13,7 @@ Progress::Progress(std::ostream& out, bool terminal, int runs, int max_generatio
 void Progress::update(const GenerationStats& s) {
   Line& line = lines_[std::size_t(s.run)];
   line.last = s;
+  line.best = std::max(line.best, s.best);
   line.started = true;
   if (terminal_) {
     const auto now = std::chrono::steady_clock::now();
@@ -40,7 +42,7 @@ void Progress::finish() {
 void Progress::print_plain(const Line& line, const char* note) {
   char text[160];
   std::snprintf(text, sizeof text, "run %d: generation %d/%d  best %d  mean %.1f%s", line.last.run,
-                line.last.generation, max_generations_, line.last.best, line.last.mean, note);
+                line.last.generation, max_generations_, line.best, line.last.mean, note);
   out_ << text << '\n' << std::flush;
 }
 
@@ -55,7 +57,7 @@ void Progress::redraw() {
     bar.resize(kBar, '.');
     char text[200];
     std::snprintf(text, sizeof text, "run %2zu [%s] gen %5d/%d  best %4d  mean %7.2f  %s", r,
-                  bar.c_str(), line.last.generation, max_generations_, line.last.best,
+                  bar.c_str(), line.last.generation, max_generations_, line.best,
                   line.last.mean,
                   line.solved ? "solved" : line.done ? "done" : line.started ? "" : "waiting");
     out_ << "\x1b[2K" << text << '\n';

@@ -1,5 +1,5 @@
 // Progress shows a training job as it runs, on standard error. On a terminal it redraws one live
-// line per run (generation, best and mean age, a bar towards max_generations); otherwise it
+// line per run (generation, best age so far, mean age, a bar towards max_generations); otherwise it
 // prints a plain line per run every `every` generations and when the run ends. Not thread-safe.
 #pragma once
 
@@ -23,6 +23,7 @@ class Progress {
  private:
   struct Line {
     GenerationStats last;
+    int best = 0;  // the run's best age so far
     bool started = false;
     bool done = false;
     bool solved = false;

@@ -1,0 +1,192 @@
+#!/usr/bin/env python3
+"""Black-box tests of `alad train` and `alad evaluate`: the real binary, real files.
+
+Usage: cli_test.py PATH_TO_ALAD
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ALAD = None
+SMALL = {"runs": 3, "seed": 4, "ga": {"population": 60, "max_generations": 25}}
+
+
+def alad(*args, stdin=None):
+    return subprocess.run([ALAD, *args], input=stdin, capture_output=True, text=True, timeout=300)
+
+
+class TrainTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.config = os.path.join(cls.tmp.name, "job.json")
+        with open(cls.config, "w") as f:
+            json.dump(SMALL, f)
+        cls.out = os.path.join(cls.tmp.name, "out")
+        cls.result = alad("train", "--config", cls.config, "--out", cls.out, "--threads", "2")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def read(self, *parts):
+        with open(os.path.join(self.out, *parts)) as f:
+            return f.read()
+
+    def test_exits_zero_and_prints_a_table_2_summary(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr)
+        out = self.result.stdout
+        self.assertIn("Run", out)
+        self.assertIn("Running time", out)
+        self.assertIn("Generations", out)
+        self.assertIn("Average age", out)
+        self.assertIn("Best age", out)
+        self.assertIn("agent-steps/s", out)
+        table = [l for l in out.splitlines() if l[:1].isdigit()]
+        self.assertEqual(len(table), 3)
+
+    def test_progress_without_a_terminal_is_plain_lines(self):
+        self.assertNotIn("\x1b[", self.result.stderr)
+        self.assertIn("run 0: generation 25/25", self.result.stderr)
+
+    def test_stats_hold_every_generation_of_every_run(self):
+        records = [json.loads(l) for l in self.read("stats.jsonl").splitlines()]
+        summary = json.loads(self.read("summary.json"))
+        for run in summary["runs"]:
+            mine = [r for r in records if r["run"] == run["run"]]
+            self.assertEqual([r["generation"] for r in mine], list(range(1, run["generations"] + 1)))
+            self.assertEqual(sum(r["agent_steps"] for r in mine), run["agent_steps"])
+            self.assertEqual(max(r["best"] for r in mine), run["best"])
+            self.assertEqual(mine[-1]["mean"], run["mean"])
+        keys = {"run", "generation", "best", "mean", "min", "median", "std", "solved",
+                "agent_steps", "elapsed_ms"}
+        self.assertEqual(set(records[0]), keys)
+
+    def test_summary_has_the_full_config_and_one_entry_per_run(self):
+        summary = json.loads(self.read("summary.json"))
+        self.assertEqual(summary["config"]["ga"]["population"], 60)
+        self.assertEqual(summary["config"]["ga"]["tournament_size"], 5)  # default filled in
+        self.assertEqual(summary["config"]["world"]["layout"], ["H000", "0000", "000E", "0E00"])
+        self.assertEqual([r["run"] for r in summary["runs"]], [0, 1, 2])
+        self.assertEqual([r["seed"] for r in summary["runs"]], [4, 5, 6])
+        for r in summary["runs"]:
+            self.assertEqual(set(r), {"run", "seed", "generations", "solved", "best", "mean",
+                                      "agent_steps", "wall_ms"})
+
+    def test_best_genomes_live_their_recorded_fitness(self):
+        summary = json.loads(self.read("summary.json"))
+        best = json.loads(self.read("best.json"))
+        self.assertEqual(best["format"], "ala-genome")
+        self.assertEqual(len(best["genes"]), 540)
+        self.assertEqual(best["fitness"], max(r["best"] for r in summary["runs"]))
+        for r in summary["runs"]:
+            path = os.path.join(self.out, "runs", str(r["run"]), "best.json")
+            life = alad("evaluate", "--genome", path)
+            self.assertEqual(life.returncode, 0, life.stderr)
+            record = json.loads(life.stdout)
+            self.assertEqual(record["age"], r["best"])
+            self.assertEqual(len(record["steps"]), record["age"])
+
+    def test_same_job_same_results_at_any_thread_count(self):
+        other = os.path.join(self.tmp.name, "one-thread")
+        res = alad("train", "--config", self.config, "--out", other, "--threads", "1")
+        self.assertEqual(res.returncode, 0, res.stderr)
+
+        def outcome(folder):
+            with open(os.path.join(folder, "stats.jsonl")) as f:
+                rows = [json.loads(l) for l in f]
+            for r in rows:
+                del r["elapsed_ms"]
+            with open(os.path.join(folder, "best.json")) as f:
+                return rows, json.load(f)
+
+        self.assertEqual(outcome(self.out), outcome(other))
+
+
+class EvaluateTest(unittest.TestCase):
+    def genome(self, **changes):
+        g = {"format": "ala-genome", "version": 1,
+             "network": {"inputs": 5, "hidden": 20, "context": 15, "outputs": 5,
+                         "activation": "linear"},
+             "genes": [0.0] * 540}
+        g["genes"][535 - 5] = 1.0  # b_out[stay] (b_out starts at 530): always stay
+        g.update(changes)
+        return json.dumps(g)
+
+    def test_always_staying_dies_of_energy_at_age_10_from_stdin(self):
+        res = alad("evaluate", "--genome", "-", stdin=self.genome())
+        self.assertEqual(res.returncode, 0, res.stderr)
+        record = json.loads(res.stdout)
+        self.assertEqual(record["age"], 10)
+        self.assertEqual(record["cause"], "energy")
+        self.assertEqual(record["steps"][0], {"t": 1, "action": "stay", "row": 0, "col": 0,
+                                              "energy": 0.9, "maintenance": 1.0})
+
+    def test_config_changes_the_world(self):
+        with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+            json.dump({"agent": {"max_age": 4}}, f)
+        try:
+            res = alad("evaluate", "--genome", "-", "--config", f.name, stdin=self.genome())
+            self.assertEqual(json.loads(res.stdout)["cause"], "max_age")
+            self.assertEqual(json.loads(res.stdout)["age"], 4)
+        finally:
+            os.unlink(f.name)
+
+    def test_bad_genomes_exit_2_with_one_line_naming_the_fault(self):
+        cases = {
+            "short genes": (self.genome(genes=[0.0] * 539), "genes"),
+            "not json": ("{", "not valid JSON"),
+            "wrong format": (self.genome(format="x"), "format"),
+        }
+        for name, (text, needle) in cases.items():
+            res = alad("evaluate", "--genome", "-", stdin=text)
+            self.assertEqual(res.returncode, 2, name)
+            self.assertEqual(len(res.stderr.strip().splitlines()), 1, res.stderr)
+            self.assertIn(needle, res.stderr, name)
+
+    def test_missing_genome_option(self):
+        res = alad("evaluate")
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("--genome", res.stderr)
+
+
+class CommandLineTest(unittest.TestCase):
+    def test_help_on_every_subcommand(self):
+        for args in (["--help"], ["train", "--help"], ["evaluate", "--help"], ["serve", "--help"]):
+            res = alad(*args)
+            self.assertEqual(res.returncode, 0, args)
+            self.assertIn("usage", res.stdout.lower(), args)
+
+    def test_bad_input_exits_2_naming_what_was_wrong(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            bad = os.path.join(tmp, "bad.json")
+            with open(bad, "w") as f:
+                json.dump({"ga": {"population": 1}}, f)
+            cases = [
+                (["train", "--config", bad, "--out", tmp], "ga.population: must be between 2"),
+                (["train", "--config", os.path.join(tmp, "missing.json")], "cannot be read"),
+                (["train", "--threads", "zero"], "--threads"),
+                (["train", "--colour", "red"], "--colour"),
+                (["frobnicate"], "frobnicate"),
+            ]
+            for args, needle in cases:
+                res = alad(*args)
+                self.assertEqual(res.returncode, 2, (args, res.stderr))
+                self.assertIn(needle, res.stderr, args)
+                self.assertEqual(len(res.stderr.strip().splitlines()), 1, res.stderr)
+
+    def test_unwritable_output_is_a_failure_not_a_crash(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            blocker = os.path.join(tmp, "file")
+            open(blocker, "w").close()
+            res = alad("train", "--out", os.path.join(blocker, "sub"))
+            self.assertEqual(res.returncode, 2, res.stderr)
+            self.assertIn("cannot create", res.stderr)
+
+
+if __name__ == "__main__":
+    ALAD = sys.argv.pop(1)
+    unittest.main(verbosity=2)
