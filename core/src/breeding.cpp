@@ -21,26 +21,36 @@ void cross(const Population& cur, std::size_t a, std::size_t b, const GaConfig& 
   double* c1 = next.genome(first).data();
   double* c2 = keep_second ? next.genome(first + 1).data() : nullptr;
 
-  // Child 1 takes a's genes outside the swapped part and b's inside it; child 2 the reverse.
-  auto from_parents = [&](std::size_t g, bool swapped) {
-    c1[g] = swapped ? pb[g] : pa[g];
-    if (c2) c2[g] = swapped ? pa[g] : pb[g];
+  // Child 1 takes a's genes outside the swapped part [lo, hi) and b's inside it; child 2 the
+  // reverse.
+  auto swap_range = [&](std::size_t lo, std::size_t hi) {
+    std::copy(pa, pa + lo, c1);
+    std::copy(pb + lo, pb + hi, c1 + lo);
+    std::copy(pa + hi, pa + L, c1 + hi);
+    if (!c2) return;
+    std::copy(pb, pb + lo, c2);
+    std::copy(pa + lo, pa + hi, c2 + lo);
+    std::copy(pb + hi, pb + L, c2 + hi);
   };
   switch (ga.crossover) {
     case CrossoverKind::one_point: {
       const std::size_t cut = 1 + rng.below(std::uint32_t(L - 1));
-      for (std::size_t g = 0; g < L; ++g) from_parents(g, g >= cut);
+      swap_range(cut, L);
       break;
     }
     case CrossoverKind::two_point: {
       std::size_t lo = 1 + rng.below(std::uint32_t(L - 1));
       std::size_t hi = 1 + rng.below(std::uint32_t(L - 1));
       if (lo > hi) std::swap(lo, hi);
-      for (std::size_t g = 0; g < L; ++g) from_parents(g, g >= lo && g < hi);
+      swap_range(lo, hi);
       break;
     }
     case CrossoverKind::uniform:
-      for (std::size_t g = 0; g < L; ++g) from_parents(g, rng.chance(0.5));
+      for (std::size_t g = 0; g < L; ++g) {
+        const bool swapped = rng.chance(0.5);
+        c1[g] = swapped ? pb[g] : pa[g];
+        if (c2) c2[g] = swapped ? pa[g] : pb[g];
+      }
       break;
   }
   // A child identical to a parent keeps that parent's known fitness.

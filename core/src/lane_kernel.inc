@@ -23,20 +23,25 @@ struct Lane {
   double energy = 0, maintenance = 0;
 };
 
-ALA_TARGET inline void load_lane(const KernelArgs& a, Vec* weights, Vec* ctx, Lane* lanes,
-                                 int* full_from, int l, std::size_t genome) {
+// Lane loads and clears write through plain double pointers: a store into one element of a
+// vector in memory would read and rewrite the whole vector.
+ALA_TARGET inline void load_lane(const KernelArgs& a, Lane* lanes, int l, std::size_t genome) {
   const double* genes = a.genomes[genome];
-  for (std::size_t g = 0; g < a.length; ++g) weights[g][l] = genes[g];
-  for (int k = 0; k < a.context; ++k) ctx[k][l] = genes[a.context_init + k];
-  for (int e = 0; e < a.energy_cells; ++e) full_from[l * a.energy_cells + e] = 0;
+  double* w = a.weights + l;
+  for (std::size_t g = 0; g < a.length; ++g) w[g * kLanes] = genes[g];
+  double* c = a.context_buffer + l;
+  for (int k = 0; k < a.context; ++k) c[k * kLanes] = genes[a.context_init + k];
+  int* full = a.full_from + l * a.energy_cells;
+  for (int e = 0; e < a.energy_cells; ++e) full[e] = 0;
   lanes[l] = Lane{genome, true, a.start_row, a.start_col, 0, a.initial_energy,
                   a.initial_maintenance};
 }
 
-ALA_TARGET inline void clear_lane(const KernelArgs& a, Vec* weights, Vec* ctx, Lane* lanes,
-                                  int l) {
-  for (std::size_t g = 0; g < a.length; ++g) weights[g][l] = 0.0;
-  for (int k = 0; k < a.context; ++k) ctx[k][l] = 0.0;
+ALA_TARGET inline void clear_lane(const KernelArgs& a, Lane* lanes, int l) {
+  double* w = a.weights + l;
+  for (std::size_t g = 0; g < a.length; ++g) w[g * kLanes] = 0.0;
+  double* c = a.context_buffer + l;
+  for (int k = 0; k < a.context; ++k) c[k * kLanes] = 0.0;
   lanes[l].busy = false;
 }
 
@@ -86,10 +91,10 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
   int busy = 0;
   for (int l = 0; l < kLanes; ++l) {
     if (next < a.count) {
-      load_lane(a, weights, ctx, lanes, full_from, l, next++);
+      load_lane(a, lanes, l, next++);
       ++busy;
     } else {
-      clear_lane(a, weights, ctx, lanes, l);
+      clear_lane(a, lanes, l);
     }
   }
 
@@ -186,9 +191,9 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
       a.lives[s.genome] = Life{s.age, cause};
       steps += std::uint64_t(s.age);
       if (next < a.count) {
-        load_lane(a, weights, ctx, lanes, full_from, l, next++);
+        load_lane(a, lanes, l, next++);
       } else {
-        clear_lane(a, weights, ctx, lanes, l);
+        clear_lane(a, lanes, l);
         --busy;
       }
     }

@@ -86,10 +86,10 @@ struct AlignedFree {
 };
 using AlignedBuffer = std::unique_ptr<double[], AlignedFree>;
 
+// Not initialised: the kernel loads or clears every lane before it reads one.
 AlignedBuffer aligned_doubles(std::size_t n) {
-  auto* p = static_cast<double*>(::operator new[](n * sizeof(double), std::align_val_t(kAlignment)));
-  std::fill_n(p, n, 0.0);
-  return AlignedBuffer(p);
+  return AlignedBuffer(
+      static_cast<double*>(::operator new[](n * sizeof(double), std::align_val_t(kAlignment))));
 }
 
 PopulationEvaluator::InstructionSet detect() {
