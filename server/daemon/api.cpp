@@ -456,11 +456,15 @@ HttpResponse Api::get_events(const HttpRequest& request, const Params& params) {
     raise(ErrorCode::too_many_streams,
           "too many event streams open (" + std::to_string(options_.max_streams) + ")");
   }
+  // Holds the stream's place under the cap for as long as the transport keeps the stream.
   struct Slot {
-    std::shared_ptr<std::atomic<int>> count;
+    explicit Slot(std::shared_ptr<std::atomic<int>> c) : count(std::move(c)) {}
+    Slot(const Slot&) = delete;
+    Slot& operator=(const Slot&) = delete;
     ~Slot() { count->fetch_sub(1); }
+    std::shared_ptr<std::atomic<int>> count;
   };
-  auto slot = std::make_shared<Slot>(Slot{streams_});
+  auto slot = std::make_shared<Slot>(streams_);
   HttpResponse r;
   r.content_type = "text/event-stream";
   r.headers.emplace_back("Cache-Control", "no-cache");

@@ -32,7 +32,9 @@ class Statement;
 
 class Database {
  public:
-  enum class Mode { read_only, read_write_create };
+  // inspect: read-only and immutable (SQLite's immutable=1 URI parameter): no locks, no -wal or
+  // -shm files, nothing written; for looking at a file before deciding to use it.
+  enum class Mode { inspect, read_write_create };
   // Opens the file; sets the busy timeout. Does not read or write it yet.
   Database(const std::string& path, Mode mode);
   ~Database();

@@ -53,13 +53,18 @@ bool check_header(const std::string& path, int latest) {
   return true;
 }
 
-// Reads the file through SQLite without writing: integrity, identity and version.
+// Reads the file through SQLite: integrity, identity and version. Without writing, unless the
+// file has a write-ahead log left by a process that died: then only SQLite's recovery of that
+// log gives the true contents (the file alone may be mid-checkpoint), and the header already
+// said that the file is an ALA database in WAL mode, so it is ours to recover.
 int check_contents(const std::string& path, int latest) {
+  std::error_code ec;
+  const bool unfinished_log = std::filesystem::file_size(path + "-wal", ec) > 0 && !ec;
   std::int64_t app = 0;
   std::int64_t version = 0;
   std::int64_t objects = 0;
   try {
-    Database db(path, Database::Mode::read_only);
+    Database db(path, unfinished_log ? Database::Mode::read_write_create : Database::Mode::inspect);
     Statement check = db.prepare("PRAGMA quick_check(1)");
     if (!check.step() || check.text(0) != "ok")
       throw SchemaRefused(path + " is damaged (SQLite quick_check failed)");

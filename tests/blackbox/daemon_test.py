@@ -1,0 +1,864 @@
+#!/usr/bin/env python3
+"""Black-box tests of `alad serve`: the real binary on a free port with a fresh database,
+spoken to over real HTTP. Python 3 standard library only.
+
+    python3 daemon_test.py --alad build/server/alad [-v] [TestName ...]
+"""
+
+import argparse
+import hashlib
+import http.client
+import json
+import os
+import signal
+import socket
+import sqlite3
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+ALAD = None  # set from the command line
+
+SMALL_JOB = {"name": "small", "runs": 2, "seed": 3, "ga": {"population": 50, "max_generations": 40}}
+# Long enough to be interrupted several times (a few seconds on two cores), and run 2 solves.
+CRASH_JOB = {"name": "crash", "runs": 3, "seed": 1, "ga": {"population": 300, "max_generations": 400}}
+# Lockstep: the first solved run stops the others.
+LOCKSTEP_JOB = {"name": "lockstep", "runs": 3, "seed": 4, "stop_when_solved": "job",
+                "ga": {"population": 300, "max_generations": 400}}
+# Runs until cancelled.
+LONG_JOB = {"name": "long", "runs": 2, "seed": 2, "ga": {"population": 400, "max_generations": 100000}}
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def sha256(path):
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+class Daemon:
+    """One `alad serve` process on a database that outlives it."""
+
+    def __init__(self, workdir, db, token=None, extra=(), env=None):
+        self.workdir = workdir
+        self.db = db
+        self.token = token
+        self.extra = list(extra)
+        self.env = env
+        self.proc = None
+        self.port = None
+        self.starts = 0
+
+    def start(self, wait=True):
+        self.port = free_port()
+        self.starts += 1
+        self.log_path = os.path.join(self.workdir, "alad-%d-%d.log" % (os.getpid(), self.starts))
+        args = [ALAD, "serve", "--db", self.db, "--port", str(self.port), "--workers", "2",
+                "--checkpoint-every", "7", "--log-level", "info"] + self.extra
+        env = dict(os.environ)
+        env.pop("ALA_TOKEN", None)
+        if self.env:
+            env.update(self.env)
+        self.log = open(self.log_path, "wb")
+        self.proc = subprocess.Popen(args, stdout=self.log, stderr=subprocess.STDOUT, env=env)
+        if wait:
+            self.wait_ready()
+        return self
+
+    def wait_ready(self, timeout=15):
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            if self.proc.poll() is not None:
+                raise AssertionError("alad exited with %d:\n%s" % (self.proc.returncode, self.output()))
+            try:
+                status, _, _ = self.request("GET", "/readyz")
+                if status == 200:
+                    return
+            except OSError:
+                pass
+            time.sleep(0.05)
+        raise AssertionError("alad not ready after %ds:\n%s" % (timeout, self.output()))
+
+    def output(self):
+        if not self.log.closed:
+            self.log.flush()
+        with open(self.log_path, "rb") as f:
+            return f.read().decode("utf-8", "replace")
+
+    def request(self, method, path, body=None, headers=None, auth=True, timeout=30):
+        headers = dict(headers or {})
+        if self.token and auth and "Authorization" not in headers:
+            headers["Authorization"] = "Bearer " + self.token
+        if isinstance(body, (dict, list)):
+            body = json.dumps(body).encode()
+            headers.setdefault("Content-Type", "application/json")
+        elif isinstance(body, str):
+            body = body.encode()
+        conn = http.client.HTTPConnection("127.0.0.1", self.port, timeout=timeout)
+        try:
+            conn.request(method, path, body=body, headers=headers)
+            resp = conn.getresponse()
+            data = resp.read()
+            ctype = resp.getheader("Content-Type", "")
+            value = data
+            if ctype.startswith("application/json") and data:
+                value = json.loads(data)
+            return resp.status, dict(resp.getheaders()), value
+        finally:
+            conn.close()
+
+    def get(self, path, **kw):
+        return self.request("GET", path, **kw)
+
+    def post(self, path, body=None, **kw):
+        return self.request("POST", path, body=body, **kw)
+
+    def submit(self, job, **kw):
+        status, _, body = self.post("/api/v1/jobs", job, **kw)
+        assert status == 201, (status, body)
+        return body["id"]
+
+    def job(self, job_id):
+        status, _, body = self.get("/api/v1/jobs/%d" % job_id)
+        assert status == 200, (status, body)
+        return body
+
+    def wait_job(self, job_id, statuses=("completed", "cancelled", "failed"), timeout=120):
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            j = self.job(job_id)
+            if j["status"] in statuses:
+                return j
+            time.sleep(0.05)
+        raise AssertionError("job %d still %s after %ds" % (job_id, j["status"], timeout))
+
+    def all_stats(self, job_id):
+        stats, after_run = [], None
+        status, _, body = self.get("/api/v1/jobs/%d/stats?limit=10000" % job_id)
+        assert status == 200, (status, body)
+        stats = body["stats"]
+        assert len(stats) < 10000
+        return stats
+
+    def kill9(self):
+        self.proc.send_signal(signal.SIGKILL)
+        self.proc.wait()
+        self.log.close()
+
+    def terminate(self, timeout=15):
+        t0 = time.time()
+        self.proc.send_signal(signal.SIGTERM)
+        code = self.proc.wait(timeout=timeout)
+        self.log.close()
+        return code, time.time() - t0
+
+    def stop(self):
+        if self.proc and self.proc.poll() is None:
+            self.terminate()
+
+
+def read_events(daemon, job_id, last_event_id=None, query="", timeout=60):
+    """Reads the SSE stream of a job to its end; returns [(id, event, data)]."""
+    headers = {"Accept": "text/event-stream"}
+    if daemon.token and "token=" not in query:
+        headers["Authorization"] = "Bearer " + daemon.token
+    if last_event_id is not None:
+        headers["Last-Event-ID"] = str(last_event_id)
+    conn = http.client.HTTPConnection("127.0.0.1", daemon.port, timeout=timeout)
+    conn.request("GET", "/api/v1/jobs/%d/events%s" % (job_id, query), headers=headers)
+    resp = conn.getresponse()
+    assert resp.status == 200, (resp.status, resp.read())
+    assert resp.getheader("Content-Type").startswith("text/event-stream")
+    events, current = [], {}
+    while True:
+        line = resp.readline()
+        if not line:
+            break
+        line = line.decode().rstrip("\n")
+        if line == "":
+            if "event" in current:
+                events.append((int(current["id"]), current["event"], json.loads(current["data"])))
+            current = {}
+            continue
+        if line.startswith(":"):
+            continue
+        key, _, value = line.partition(": ")
+        current[key] = value
+    conn.close()
+    return events
+
+
+def stream_status(daemon, job_id):
+    """Opens an event stream, returns its status and hangs up at once."""
+    conn = http.client.HTTPConnection("127.0.0.1", daemon.port, timeout=10)
+    try:
+        conn.request("GET", "/api/v1/jobs/%d/events" % job_id)
+        return conn.getresponse().status
+    finally:
+        conn.close()
+
+
+def outcome(stats):
+    """Statistics without the one wall-clock figure, in (run, generation) order."""
+    rows = [{k: v for k, v in s.items() if k != "elapsed_ms"} for s in stats]
+    return sorted(rows, key=lambda s: (s["run"], s["generation"]))
+
+
+def train(workdir, job):
+    """The same job through `alad train`: (stats, best genome, per-run best genomes)."""
+    out = tempfile.mkdtemp(dir=workdir)
+    config = os.path.join(out, "job.json")
+    with open(config, "w") as f:
+        json.dump(job, f)
+    result = subprocess.run([ALAD, "train", "--config", config, "--out", os.path.join(out, "r"),
+                             "--threads", "2"], capture_output=True)
+    assert result.returncode == 0, result.stderr.decode()
+    with open(os.path.join(out, "r", "stats.jsonl")) as f:
+        stats = [json.loads(line) for line in f if line.strip()]
+    with open(os.path.join(out, "r", "best.json")) as f:
+        best = json.load(f)
+    runs = []
+    for r in range(job["runs"]):
+        with open(os.path.join(out, "r", "runs", str(r), "best.json")) as f:
+            runs.append(json.load(f))
+    return stats, best, runs
+
+
+class DaemonTestCase(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory(prefix="ala-blackbox-")
+        self.workdir = self.tmp.name
+        self.daemons = []
+
+    def tearDown(self):
+        for d in self.daemons:
+            try:
+                if d.proc and d.proc.poll() is None:
+                    d.kill9()
+            except Exception:
+                pass
+        self.tmp.cleanup()
+
+    def daemon(self, name="ala.db", **kw):
+        d = Daemon(self.workdir, os.path.join(self.workdir, name), **kw)
+        self.daemons.append(d)
+        return d
+
+    def assertError(self, response, status, code, field=None):
+        got_status, _, body = response
+        self.assertEqual(got_status, status, body)
+        self.assertIsInstance(body, dict, body)
+        self.assertEqual(body["error"]["code"], code, body)
+        self.assertIsInstance(body["error"]["message"], str)
+        if field is not None:
+            self.assertEqual(body["error"].get("field"), field, body)
+
+    def assertSameResult(self, daemon, job_id, reference):
+        ref_stats, ref_best, ref_runs = reference
+        stats = daemon.all_stats(job_id)
+        keys = [(s["run"], s["generation"]) for s in stats]
+        self.assertEqual(len(keys), len(set(keys)), "a generation stored twice")
+        self.assertEqual(keys, sorted(keys), "stats not in (run, generation) order")
+        self.assertEqual(outcome(stats), outcome(ref_stats))
+        status, _, best = daemon.get("/api/v1/jobs/%d/best" % job_id)
+        self.assertEqual(status, 200)
+        for k in ("genes", "fitness", "run", "generation", "network"):
+            self.assertEqual(best[k], ref_best[k], k)
+        for r, ref in enumerate(ref_runs):
+            status, _, run_best = daemon.get("/api/v1/jobs/%d/runs/%d/best" % (job_id, r))
+            self.assertEqual(status, 200)
+            self.assertEqual(run_best["genes"], ref["genes"])
+            self.assertEqual(run_best["fitness"], ref["fitness"])
+        # The event log holds each generation exactly once too.
+        events = read_events(daemon, job_id)
+        generations = [(e[2]["run"], e[2]["generation"]) for e in events if e[1] == "generation"]
+        self.assertEqual(sorted(generations), keys)
+        self.assertEqual(events[-1][1], "end")
+
+
+class ApiTest(DaemonTestCase):
+    def test_submit_watch_stats_best_evaluate(self):
+        d = self.daemon().start()
+        status, headers, job = d.post("/api/v1/jobs", SMALL_JOB)
+        self.assertEqual(status, 201, job)
+        self.assertEqual(headers["Location"], "/api/v1/jobs/%d" % job["id"])
+        self.assertIn(job["status"], ("queued", "running"))
+        self.assertEqual(job["config"]["ga"]["population"], 50)
+        self.assertEqual(job["config"]["world"]["layout"], ["H000", "0000", "000E", "0E00"])
+        self.assertEqual(len(job["runs"]), 2)
+
+        events = read_events(d, job["id"])
+        kinds = [e[1] for e in events]
+        self.assertEqual(kinds[-1], "end")
+        self.assertEqual(events[-1][2]["status"], "completed")
+        ids = [e[0] for e in events]
+        self.assertEqual(ids, sorted(set(ids)), "event ids must increase")
+        generation_events = [e[2] for e in events if e[1] == "generation"]
+        self.assertIn("status", kinds)
+
+        done = d.job(job["id"])
+        self.assertEqual(done["status"], "completed")
+        self.assertIsNone(done["queue_position"])
+        self.assertIsNotNone(done["finished_at"])
+        for r in done["runs"]:
+            self.assertEqual(r["status"], "completed")
+            self.assertEqual(r["generation"], 40)
+            self.assertIsInstance(r["best"], int)
+            self.assertIsInstance(r["mean"], float)
+        stats = d.all_stats(job["id"])
+        self.assertEqual(len(stats), 80)
+        self.assertEqual(outcome(stats), outcome(generation_events))
+        self.assertEqual(set(stats[0]), {"run", "generation", "best", "mean", "min", "median",
+                                         "std", "solved", "agent_steps", "elapsed_ms"})
+        status, _, page = d.get("/api/v1/jobs/%d/stats?run=1&after=30&limit=5" % job["id"])
+        self.assertEqual([(s["run"], s["generation"]) for s in page["stats"]],
+                         [(1, g) for g in range(31, 36)])
+
+        status, _, best = d.get("/api/v1/jobs/%d/best" % job["id"])
+        self.assertEqual(status, 200)
+        self.assertEqual(best["format"], "ala-genome")
+        self.assertEqual(best["job"], job["id"])
+        self.assertEqual(best["fitness"], done["best"])
+        self.assertEqual(best["run"], done["best_run"])
+        self.assertEqual(len(best["genes"]), 540)
+
+        status, _, life = d.post("/api/v1/evaluate", {"genome": best, "config": SMALL_JOB})
+        self.assertEqual(status, 200, life)
+        self.assertEqual(life["age"], best["fitness"])
+        self.assertEqual(len(life["steps"]), life["age"])
+        status, _, life2 = d.post("/api/v1/evaluate", {"genome": best})
+        self.assertEqual(life2, life)
+        status, _, life3 = d.get("/api/v1/jobs/%d/best/life" % job["id"])
+        self.assertEqual(status, 200)
+        self.assertEqual(life3, life)
+
+        # A finished job replays its events, and Last-Event-ID resumes mid-way.
+        replay = read_events(d, job["id"])
+        self.assertEqual(replay, events)
+        middle = events[len(events) // 2][0]
+        rest = read_events(d, job["id"], last_event_id=middle)
+        self.assertEqual(rest, [e for e in events if e[0] > middle])
+        rest2 = read_events(d, job["id"], query="?last_event_id=%d" % middle)
+        self.assertEqual(rest2, rest)
+
+    def test_same_result_as_alad_train(self):
+        d = self.daemon().start()
+        job_id = d.submit(CRASH_JOB)
+        d.wait_job(job_id)
+        self.assertSameResult(d, job_id, train(self.workdir, CRASH_JOB))
+
+    def test_defaults_livez_readyz_metrics(self):
+        d = self.daemon().start()
+        status, _, defaults = d.get("/api/v1/defaults")
+        self.assertEqual(status, 200)
+        self.assertEqual(defaults["ga"]["population"], 500)
+        self.assertEqual(defaults["runs"], 10)
+        self.assertEqual(defaults["world"]["layout"], ["H000", "0000", "000E", "0E00"])
+        self.assertEqual(d.get("/livez")[0], 200)
+        self.assertEqual(d.get("/readyz")[0], 200)
+        job_id = d.submit(SMALL_JOB)
+        d.wait_job(job_id)
+        status, headers, text = d.get("/metrics")
+        self.assertEqual(status, 200)
+        text = text.decode()
+        self.assertIn('ala_jobs{status="completed"} 1', text)
+        self.assertIn("ala_queue_depth 0", text)
+        self.assertIn("ala_runs_running 0", text)
+        self.assertIn("ala_generations_total 80", text)
+        self.assertIn('ala_http_requests_total{method="POST",route="/api/v1/jobs",status="201"} 1',
+                      text)
+
+    def test_cancel_keeps_stats_and_best_then_delete(self):
+        d = self.daemon().start()
+        job_id = d.submit(LONG_JOB)
+        deadline = time.time() + 30
+        while min(r["generation"] for r in d.job(job_id)["runs"]) < 3:
+            self.assertLess(time.time(), deadline)
+            time.sleep(0.05)
+        status, _, cancelled = d.post("/api/v1/jobs/%d/cancel" % job_id)
+        self.assertEqual(status, 200, cancelled)
+        self.assertEqual(cancelled["status"], "cancelled")
+        self.assertTrue(all(r["status"] == "cancelled" for r in cancelled["runs"]), cancelled)
+        generations = [r["generation"] for r in cancelled["runs"]]
+        time.sleep(0.5)
+        self.assertEqual([r["generation"] for r in d.job(job_id)["runs"]], generations,
+                         "runs went on after cancel")
+        stats = d.all_stats(job_id)
+        self.assertEqual(len(stats), sum(generations))
+        self.assertEqual(d.get("/api/v1/jobs/%d/best" % job_id)[0], 200)
+        events = read_events(d, job_id)
+        self.assertEqual(events[-1][1], "end")
+        self.assertEqual(events[-1][2]["status"], "cancelled")
+        # Cancelling again is harmless; deleting removes everything.
+        self.assertEqual(d.post("/api/v1/jobs/%d/cancel" % job_id)[0], 200)
+        status, _, _ = d.request("DELETE", "/api/v1/jobs/%d" % job_id)
+        self.assertEqual(status, 204)
+        self.assertError(d.get("/api/v1/jobs/%d" % job_id), 404, "not_found")
+        self.assertError(d.get("/api/v1/jobs/%d/stats" % job_id), 404, "not_found")
+        self.assertError(d.request("DELETE", "/api/v1/jobs/%d" % job_id), 404, "not_found")
+        d.stop()
+        with sqlite3.connect(d.db) as db:
+            for table in ("runs", "stats", "checkpoints", "events"):
+                n = db.execute("SELECT count(*) FROM %s WHERE job_id = ?" % table, (job_id,)).fetchone()[0]
+                self.assertEqual(n, 0, table)
+
+    def test_delete_running_job_conflicts_and_queue_position(self):
+        d = self.daemon().start()
+        first = d.submit(LONG_JOB)  # takes both workers
+        d.wait_job(first, statuses=("running",))
+        second = d.submit(SMALL_JOB)
+        third = d.submit(SMALL_JOB)
+        self.assertEqual(d.job(second)["queue_position"], 1)
+        self.assertEqual(d.job(third)["queue_position"], 2)
+        self.assertError(d.request("DELETE", "/api/v1/jobs/%d" % first), 409, "job_running")
+        # A queued job can go; the queue moves up.
+        self.assertEqual(d.request("DELETE", "/api/v1/jobs/%d" % second)[0], 204)
+        self.assertEqual(d.job(third)["queue_position"], 1)
+        self.assertEqual(d.post("/api/v1/jobs/%d/cancel" % first)[0], 200)
+        self.assertEqual(d.wait_job(third)["status"], "completed")
+        self.assertError(d.post("/api/v1/jobs/%d/cancel" % third), 409, "job_finished")
+        self.assertEqual(d.request("DELETE", "/api/v1/jobs/%d" % first)[0], 204)
+
+    def test_idempotent_submit(self):
+        d = self.daemon().start()
+        key = {"Idempotency-Key": "dashboard-42"}
+        s1, _, j1 = d.post("/api/v1/jobs", SMALL_JOB, headers=key)
+        s2, h2, j2 = d.post("/api/v1/jobs", SMALL_JOB, headers=key)
+        self.assertEqual((s1, s2), (201, 200))
+        self.assertEqual(j1["id"], j2["id"])
+        self.assertEqual(h2.get("Idempotent-Replayed"), "true")
+        # The same configuration spelt differently is the same request.
+        spelt = dict(SMALL_JOB, stop_when_solved="run")
+        self.assertEqual(d.post("/api/v1/jobs", spelt, headers=key)[2]["id"], j1["id"])
+        self.assertError(d.post("/api/v1/jobs", dict(SMALL_JOB, seed=4), headers=key), 409,
+                         "idempotency_conflict")
+        status, _, listing = d.get("/api/v1/jobs")
+        self.assertEqual(len(listing["jobs"]), 1)
+        s3, _, j3 = d.post("/api/v1/jobs", SMALL_JOB, headers={"Idempotency-Key": "other"})
+        self.assertEqual(s3, 201)
+        self.assertNotEqual(j3["id"], j1["id"])
+
+    def test_pagination_and_status_filter(self):
+        d = self.daemon(extra=["--workers", "1"]).start()
+        tiny = {"runs": 1, "ga": {"population": 10, "max_generations": 2}}
+        ids = [d.submit(dict(tiny, name="job-%d" % i)) for i in range(7)]
+        for i in ids:
+            d.wait_job(i)
+        seen, before, pages = [], None, 0
+        while True:
+            path = "/api/v1/jobs?limit=3" + ("&before=%d" % before if before else "")
+            status, _, page = d.get(path)
+            self.assertEqual(status, 200)
+            seen += [j["id"] for j in page["jobs"]]
+            pages += 1
+            before = page["next_before"]
+            if before is None:
+                break
+        self.assertEqual(seen, sorted(ids, reverse=True))
+        self.assertEqual(pages, 3)
+        d.post("/api/v1/jobs/%d/cancel" % d.submit(LONG_JOB))
+        status, _, cancelled = d.get("/api/v1/jobs?status=cancelled")
+        self.assertEqual([j["status"] for j in cancelled["jobs"]], ["cancelled"])
+        status, _, completed = d.get("/api/v1/jobs?status=completed&limit=100")
+        self.assertEqual(len(completed["jobs"]), 7)
+        self.assertIsNone(completed["next_before"])
+
+    def test_event_stream_cap(self):
+        d = self.daemon(extra=["--max-streams", "2"]).start()
+        job_id = d.submit(LONG_JOB)
+        conns = []
+        for _ in range(2):
+            c = http.client.HTTPConnection("127.0.0.1", d.port, timeout=10)
+            c.request("GET", "/api/v1/jobs/%d/events" % job_id)
+            r = c.getresponse()
+            self.assertEqual(r.status, 200)
+            r.readline()
+            conns.append((c, r))
+        self.assertError(d.get("/api/v1/jobs/%d/events" % job_id), 503, "too_many_streams")
+        # The API is still served while the streams are open.
+        self.assertEqual(d.get("/api/v1/jobs/%d" % job_id)[0], 200)
+        # Closed streams give their places back.
+        for c, _ in conns:
+            c.close()
+        deadline = time.time() + 20
+        while stream_status(d, job_id) != 200:
+            self.assertLess(time.time(), deadline)
+            time.sleep(0.1)
+        d.post("/api/v1/jobs/%d/cancel" % job_id)
+
+    def test_static_dashboard(self):
+        web = os.path.join(self.workdir, "web")
+        os.makedirs(os.path.join(web, "assets"))
+        with open(os.path.join(web, "index.html"), "w") as f:
+            f.write("<!doctype html><title>ALA</title>")
+        with open(os.path.join(web, "assets", "app.js"), "w") as f:
+            f.write("console.log(1)")
+        with open(os.path.join(self.workdir, "secret.txt"), "w") as f:
+            f.write("secret")
+        d = self.daemon(token="s3cret-token", extra=["--web", web]).start()
+        status, headers, body = d.get("/", auth=False)
+        self.assertEqual(status, 200)
+        self.assertTrue(headers["Content-Type"].startswith("text/html"))
+        self.assertIn(b"<title>ALA</title>", body)
+        status, headers, body = d.get("/assets/app.js", auth=False)
+        self.assertEqual((status, body), (200, b"console.log(1)"))
+        self.assertTrue(headers["Content-Type"].startswith("text/javascript"))
+        self.assertEqual(d.get("/jobs/12", auth=False)[2], d.get("/", auth=False)[2])
+        self.assertError(d.get("/assets/missing.js", auth=False), 404, "not_found")
+        self.assertError(d.get("/../secret.txt", auth=False), 404, "not_found")
+        self.assertError(d.get("/%2e%2e/secret.txt", auth=False), 404, "not_found")
+
+
+class AuthTest(DaemonTestCase):
+    def test_token_required(self):
+        token_file = os.path.join(self.workdir, "token")
+        with open(token_file, "w") as f:
+            f.write("correct-horse-battery\n")
+        d = self.daemon(token="correct-horse-battery", extra=["--token-file", token_file]).start()
+        self.assertError(d.get("/api/v1/jobs", auth=False), 401, "unauthorized")
+        self.assertError(d.get("/api/v1/jobs", headers={"Authorization": "Bearer wrong"}), 401,
+                         "unauthorized")
+        self.assertError(d.get("/api/v1/jobs", headers={"Authorization": "correct-horse-battery"}),
+                         401, "unauthorized")
+        self.assertError(d.get("/api/v1/jobs",
+                               headers={"Authorization": "Bearer correct-horse-batter"}),
+                         401, "unauthorized")
+        self.assertError(d.get("/api/v1/nope", auth=False), 401, "unauthorized")
+        self.assertError(d.get("/metrics", auth=False), 401, "unauthorized")
+        self.assertEqual(d.get("/api/v1/jobs")[0], 200)
+        self.assertEqual(d.get("/metrics")[0], 200)
+        self.assertEqual(d.get("/livez", auth=False)[0], 200)
+        self.assertEqual(d.get("/readyz", auth=False)[0], 200)
+        job_id = d.submit(SMALL_JOB)
+        # EventSource cannot send headers: the events route alone takes ?token=.
+        self.assertError(d.get("/api/v1/jobs/%d?token=correct-horse-battery" % job_id, auth=False),
+                         401, "unauthorized")
+        self.assertError(d.get("/api/v1/jobs/%d/events?token=wrong" % job_id, auth=False), 401,
+                         "unauthorized")
+        d.token = None
+        events = read_events(d, job_id, query="?token=correct-horse-battery")
+        self.assertEqual(events[-1][1], "end")
+
+    def test_token_from_environment(self):
+        d = self.daemon(token="from-env", env={"ALA_TOKEN": "from-env"}).start()
+        self.assertError(d.get("/api/v1/jobs", auth=False), 401, "unauthorized")
+        self.assertEqual(d.get("/api/v1/jobs")[0], 200)
+
+    def test_refuses_public_bind_without_token(self):
+        db = os.path.join(self.workdir, "x.db")
+        r = subprocess.run([ALAD, "serve", "--db", db, "--bind", "0.0.0.0", "--port", "0"],
+                           capture_output=True, timeout=10)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn(b"token", r.stderr)
+        self.assertEqual(len(r.stderr.strip().splitlines()), 1)
+        self.assertFalse(os.path.exists(db))
+
+    def test_bad_flags(self):
+        for args, word in ((["--port", "99999"], b"--port"), (["--workers", "0"], b"--workers"),
+                           (["--frobnicate"], b"--frobnicate"),
+                           (["--token-file", "/nonexistent/token"], b"--token-file"),
+                           (["--log-level", "loud"], b"--log-level")):
+            r = subprocess.run([ALAD, "serve"] + args, capture_output=True, timeout=10,
+                               cwd=self.workdir)
+            self.assertEqual(r.returncode, 2, args)
+            self.assertIn(word, r.stderr)
+            self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
+        r = subprocess.run([ALAD, "serve", "--help"], capture_output=True, timeout=10)
+        self.assertEqual(r.returncode, 0)
+        self.assertIn(b"usage: alad serve", r.stdout)
+
+
+def raw_request(port, data, timeout=10):
+    """Sends bytes as they are; returns (status, parsed JSON body or raw bytes)."""
+    with socket.create_connection(("127.0.0.1", port), timeout=timeout) as s:
+        s.sendall(data)
+        chunks = []
+        try:
+            while True:
+                chunk = s.recv(65536)
+                if not chunk:
+                    break
+                chunks.append(chunk)
+                if b"\r\n\r\n" in b"".join(chunks):
+                    head, _, body = b"".join(chunks).partition(b"\r\n\r\n")
+                    length = [l for l in head.split(b"\r\n") if l.lower().startswith(b"content-length:")]
+                    if length and len(body) >= int(length[0].split(b":")[1]):
+                        break
+        except socket.timeout:
+            pass
+    response = b"".join(chunks)
+    head, _, body = response.partition(b"\r\n\r\n")
+    status = int(head.split(b" ")[1])
+    try:
+        body = json.loads(body)
+    except ValueError:
+        pass
+    return status, body
+
+
+class HostileRequestTest(DaemonTestCase):
+    def test_malformed_and_hostile_requests(self):
+        d = self.daemon().start()
+        job_id = d.submit(SMALL_JOB)
+        d.wait_job(job_id)
+        _, _, genome = d.get("/api/v1/jobs/%d/best" % job_id)
+        json_type = {"Content-Type": "application/json"}
+        deep = "[" * 5000 + "]" * 5000
+        big = '{"name": "' + "x" * (1024 * 1024 + 10) + '"}'
+        j = "/api/v1/jobs/%d" % job_id
+        # (method, path, body, headers, status, code, field)
+        cases = [
+            ("GET", "/api/v1/nope", None, {}, 404, "not_found", None),
+            ("GET", "/api/v2/jobs", None, {}, 404, "not_found", None),
+            ("GET", "/api/v1/jobs/abc", None, {}, 400, "invalid_id", "id"),
+            ("GET", "/api/v1/jobs/0", None, {}, 400, "invalid_id", "id"),
+            ("GET", "/api/v1/jobs/-1", None, {}, 400, "invalid_id", "id"),
+            ("GET", "/api/v1/jobs/007", None, {}, 400, "invalid_id", "id"),
+            ("GET", "/api/v1/jobs/1e3", None, {}, 400, "invalid_id", "id"),
+            ("GET", "/api/v1/jobs/99999999999999999999999999", None, {}, 400, "invalid_id", "id"),
+            ("GET", "/api/v1/jobs/%201", None, {}, 400, "invalid_id", "id"),
+            ("GET", "/api/v1/jobs/1%00", None, {}, 400, "invalid_id", "id"),
+            ("GET", "/api/v1/jobs/424242", None, {}, 404, "not_found", None),
+            ("PUT", "/api/v1/jobs", "{}", json_type, 405, "method_not_allowed", None),
+            ("PATCH", j, "{}", json_type, 405, "method_not_allowed", None),
+            ("DELETE", "/api/v1/defaults", None, {}, 405, "method_not_allowed", None),
+            ("POST", "/api/v1/jobs", "{}", {}, 415, "unsupported_media_type", None),
+            ("POST", "/api/v1/jobs", "{}", {"Content-Type": "text/plain"}, 415,
+             "unsupported_media_type", None),
+            ("POST", "/api/v1/jobs", "{}", {"Content-Type": "application/jsonx"}, 415,
+             "unsupported_media_type", None),
+            ("POST", "/api/v1/jobs", "", json_type, 400, "invalid_json", None),
+            ("POST", "/api/v1/jobs", "{", json_type, 400, "invalid_json", None),
+            ("POST", "/api/v1/jobs", "[]", json_type, 400, "invalid_json", None),
+            ("POST", "/api/v1/jobs", "null", json_type, 400, "invalid_json", None),
+            ("POST", "/api/v1/jobs", '{"runs": 1} trailing', json_type, 400, "invalid_json", None),
+            ("POST", "/api/v1/jobs", b'{"name": "\xff\xfe"}', json_type, 400, "invalid_json", None),
+            ("POST", "/api/v1/jobs", deep, json_type, 400, "invalid_json", None),
+            ("POST", "/api/v1/jobs", big, json_type, 413, "body_too_large", None),
+            ("POST", "/api/v1/jobs", '{"ga": {"population": 1}}', json_type, 400, "invalid_config",
+             "ga.population"),
+            ("POST", "/api/v1/jobs", '{"bogus": 1}', json_type, 400, "invalid_config", "bogus"),
+            ("POST", "/api/v1/jobs", '{"runs": "10"}', json_type, 400, "invalid_config", "runs"),
+            ("POST", "/api/v1/jobs", '{"runs": 2.5}', json_type, 400, "invalid_config", "runs"),
+            ("POST", "/api/v1/jobs", '{"seed": -1}', json_type, 400, "invalid_config", "seed"),
+            ("POST", "/api/v1/jobs", '{"ga": {"population": 100000}, "runs": 1000}', json_type,
+             400, "invalid_config", None),
+            ("POST", "/api/v1/jobs", '{"world": {"layout": ["H0", "X0"]}}', json_type, 400,
+             "invalid_config", None),
+            ("POST", "/api/v1/jobs", '{"ga": []}', json_type, 400, "invalid_config", "ga"),
+            ("POST", "/api/v1/jobs", "{}", dict(json_type, **{"Idempotency-Key": "k" * 300}), 400,
+             "invalid_parameter", "Idempotency-Key"),
+            ("GET", "/api/v1/jobs?limit=0", None, {}, 400, "invalid_parameter", "limit"),
+            ("GET", "/api/v1/jobs?limit=abc", None, {}, 400, "invalid_parameter", "limit"),
+            ("GET", "/api/v1/jobs?limit=101", None, {}, 400, "invalid_parameter", "limit"),
+            ("GET", "/api/v1/jobs?status=bogus", None, {}, 400, "invalid_parameter", "status"),
+            ("GET", "/api/v1/jobs?before=-5", None, {}, 400, "invalid_parameter", "before"),
+            ("GET", j + "/stats?run=x", None, {}, 400, "invalid_parameter", "run"),
+            ("GET", j + "/stats?after=1.5", None, {}, 400, "invalid_parameter", "after"),
+            ("GET", j + "/runs/99/best", None, {}, 404, "not_found", "run"),
+            ("GET", j + "/runs/x/best", None, {}, 400, "invalid_id", "run"),
+            ("GET", j + "/events", None, {"Last-Event-ID": "abc"}, 400, "invalid_parameter",
+             "Last-Event-ID"),
+            ("GET", "/api/v1/jobs/424242/events", None, {}, 404, "not_found", None),
+            ("GET", "/api/v1/jobs/424242/best", None, {}, 404, "not_found", None),
+            ("POST", "/api/v1/jobs/424242/cancel", None, {}, 404, "not_found", None),
+            ("DELETE", "/api/v1/jobs/424242", None, {}, 404, "not_found", None),
+            ("POST", "/api/v1/evaluate", "{}", json_type, 400, "invalid_genome", "genome"),
+            ("POST", "/api/v1/evaluate", '{"genome": 5}', json_type, 400, "invalid_genome", "genome"),
+            ("POST", "/api/v1/evaluate",
+             json.dumps({"genome": dict(genome, genes=[0.5, 1.5])}), json_type, 400,
+             "invalid_genome", None),
+            ("POST", "/api/v1/evaluate",
+             json.dumps({"genome": genome, "config": {"ga": {"population": 1}}}), json_type, 400,
+             "invalid_config", "config.ga.population"),
+            ("POST", "/api/v1/evaluate",
+             json.dumps({"genome": genome, "config": {"network": {"hidden": 30}}}), json_type, 400,
+             "invalid_genome", "genome.network"),
+            ("POST", "/api/v1/evaluate", json.dumps({"genome": genome, "extra": 1}), json_type, 400,
+             "invalid_json", "extra"),
+            ("GET", "/nothing-here.js", None, {}, 404, "not_found", None),
+            ("POST", "/livez", None, {}, 405, "method_not_allowed", None),
+        ]
+        self.assertGreaterEqual(len(cases), 25)
+        for method, path, body, headers, status, code, field in cases:
+            with self.subTest(method=method, path=path[:60], body=str(body)[:60]):
+                self.assertError(d.request(method, path, body=body, headers=headers), status, code,
+                                 field)
+
+        # Below HTTP's surface: malformed requests written to the socket as they are.
+        raw_cases = [
+            (b"HELLO\r\n\r\n", 400),
+            (b"GET /" + b"a" * 9000 + b" HTTP/1.1\r\nHost: x\r\n\r\n", 414),
+            (b"GET /api/v1/jobs HTTP/1.1\r\nHost: x\r\nX-Big: " + b"b" * 9000 + b"\r\n\r\n", 400),
+            (b"POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+             b"Content-Length: 99999999999\r\n\r\n{}", 413),
+            (b"GET /../../etc/passwd HTTP/1.1\r\nHost: x\r\n\r\n", 404),
+        ]
+        for data, status in raw_cases:
+            with self.subTest(raw=data[:50]):
+                got, body = raw_request(d.port, data)
+                self.assertEqual(got, status, body)
+                if isinstance(body, dict):
+                    self.assertIn("code", body["error"])
+
+        # Still serving, and still right.
+        self.assertEqual(d.get("/livez")[0], 200)
+        self.assertEqual(d.get("/readyz")[0], 200)
+        again = d.submit(SMALL_JOB)
+        self.assertEqual(d.wait_job(again)["status"], "completed")
+        self.assertEqual(outcome(d.all_stats(again)), outcome(d.all_stats(job_id)))
+        self.assertIsNone(d.proc.poll())
+
+
+class CrashTest(DaemonTestCase):
+    def interrupt_repeatedly(self, job, how, thresholds):
+        """Submits `job`, interrupts the daemon each time the furthest run passes a threshold,
+        restarts it on the same database, and returns (daemon, job id, interruptions that hit a
+        running job)."""
+        d = self.daemon().start()
+        job_id = d.submit(job)
+        hits = 0
+        for threshold in thresholds:
+            deadline = time.time() + 60
+            while True:
+                j = d.job(job_id)
+                if j["status"] in ("completed", "failed", "cancelled"):
+                    break
+                if max(r["generation"] for r in j["runs"]) >= threshold:
+                    break
+                self.assertLess(time.time(), deadline)
+                time.sleep(0.01)
+            if how == "kill":
+                d.kill9()
+            else:
+                code, seconds = d.terminate()
+                self.assertEqual(code, 0, d.output())
+                self.assertLess(seconds, 10)
+                self.assertIn("stopped", d.output())
+            with sqlite3.connect(d.db) as db:
+                status = db.execute("SELECT status FROM jobs WHERE id = ?", (job_id,)).fetchone()[0]
+                if how == "term":
+                    # A clean stop leaves every unfinished run queued with a checkpoint at the
+                    # last stored generation.
+                    rows = db.execute(
+                        "SELECT r.status, r.generation, c.generation FROM runs r LEFT JOIN "
+                        "checkpoints c USING (job_id, run) WHERE r.job_id = ?", (job_id,)).fetchall()
+                    for run_status, generation, checkpoint in rows:
+                        self.assertIn(run_status, ("queued", "completed"), rows)
+                        if run_status == "queued" and generation > 0:
+                            self.assertEqual(checkpoint, generation, rows)
+            if status == "running":
+                hits += 1
+            d.start()
+        d.wait_job(job_id, timeout=180)
+        return d, job_id, hits
+
+    def test_kill9_repeatedly_gives_the_uninterrupted_result(self):
+        reference = train(self.workdir, CRASH_JOB)
+        d, job_id, hits = self.interrupt_repeatedly(CRASH_JOB, "kill", [40, 90, 150, 220])
+        self.assertGreaterEqual(hits, 3, "the kills should land while the job runs")
+        self.assertIn("resumes after generation", d.output())
+        self.assertEqual(d.job(job_id)["status"], "completed")
+        self.assertSameResult(d, job_id, reference)
+        # An uninterrupted daemon agrees too.
+        clean = self.daemon("clean.db").start()
+        clean_id = clean.submit(CRASH_JOB)
+        clean.wait_job(clean_id)
+        self.assertSameResult(clean, clean_id, reference)
+
+    def test_kill9_lockstep_job(self):
+        reference = train(self.workdir, LOCKSTEP_JOB)
+        d, job_id, hits = self.interrupt_repeatedly(LOCKSTEP_JOB, "kill", [30, 80, 140])
+        self.assertGreaterEqual(hits, 2)
+        self.assertSameResult(d, job_id, reference)
+
+    def test_sigterm_checkpoints_and_resumes(self):
+        reference = train(self.workdir, CRASH_JOB)
+        d, job_id, hits = self.interrupt_repeatedly(CRASH_JOB, "term", [50, 130])
+        self.assertGreaterEqual(hits, 2)
+        self.assertSameResult(d, job_id, reference)
+
+
+class DatabaseTest(DaemonTestCase):
+    def refused(self, path, word):
+        before = sha256(path)
+        r = subprocess.run([ALAD, "serve", "--db", path, "--port", str(free_port())],
+                           capture_output=True, timeout=20)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn(word, r.stderr.decode())
+        self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
+        self.assertEqual(sha256(path), before, "the refused file was modified")
+        for suffix in ("-wal", "-shm", "-journal"):
+            self.assertFalse(os.path.exists(path + suffix), suffix)
+
+    def test_garbage_file_refused_untouched(self):
+        path = os.path.join(self.workdir, "garbage.db")
+        with open(path, "wb") as f:
+            f.write(os.urandom(8192))
+        self.refused(path, "not an ALA database")
+
+    def test_text_file_refused_untouched(self):
+        path = os.path.join(self.workdir, "notes.db")
+        with open(path, "w") as f:
+            f.write("these are my notes, not a database\n" * 50)
+        self.refused(path, "not an ALA database")
+
+    def test_other_sqlite_database_refused_untouched(self):
+        path = os.path.join(self.workdir, "other.db")
+        with sqlite3.connect(path) as db:
+            db.execute("CREATE TABLE accounts (id INTEGER PRIMARY KEY, owner TEXT)")
+            db.execute("INSERT INTO accounts (owner) VALUES ('alice')")
+        self.refused(path, "not an ALA database")
+
+    def test_damaged_ala_database_refused_untouched(self):
+        d = self.daemon("damaged.db").start()
+        d.wait_job(d.submit(SMALL_JOB))
+        d.stop()
+        with open(d.db, "r+b") as f:
+            f.seek(0, os.SEEK_END)
+            size = f.tell()
+            f.seek(4096 * 2)
+            f.write(os.urandom(min(16384, size - 8192)))
+        self.refused(d.db, "damaged")
+
+    def test_newer_schema_refused_untouched(self):
+        d = self.daemon("newer.db").start()
+        d.wait_job(d.submit(SMALL_JOB))
+        d.stop()
+        with sqlite3.connect(d.db) as db:
+            db.execute("PRAGMA user_version = 999")
+        db.close()
+        self.refused(d.db, "newer")
+
+    def test_existing_database_kept_across_restarts(self):
+        d = self.daemon().start()
+        job_id = d.submit(SMALL_JOB)
+        d.wait_job(job_id)
+        stats = d.all_stats(job_id)
+        d.stop()
+        d.start()
+        self.assertEqual(d.job(job_id)["status"], "completed")
+        self.assertEqual(d.all_stats(job_id), stats)
+        with sqlite3.connect(d.db) as db:
+            self.assertEqual(db.execute("PRAGMA journal_mode").fetchone()[0], "wal")
+            self.assertEqual(db.execute("PRAGMA user_version").fetchone()[0], 1)
+            self.assertEqual(db.execute("PRAGMA application_id").fetchone()[0], 0x414C4144)
+
+
+def main():
+    global ALAD
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--alad", required=True)
+    args, rest = parser.parse_known_args()
+    ALAD = os.path.abspath(args.alad)
+    unittest.main(argv=[sys.argv[0]] + rest)
+
+
+if __name__ == "__main__":
+    main()
