@@ -65,6 +65,17 @@ HttpServer::HttpServer(Api& api, HttpServerOptions options)
   s.Delete(any, handler);
   s.Options(any, handler);
 
+  // A POST without Content-Length (curl -X POST with no data) would make cpp-httplib read the
+  // body until the client closes the connection, which never happens: such a request has no
+  // body, so it is answered before the transport tries to read one.
+  s.set_pre_routing_handler([&api](const httplib::Request& req, httplib::Response& res) {
+    const bool wants_body = req.method == "POST" || req.method == "PUT" || req.method == "PATCH";
+    if (!wants_body || req.has_header("Content-Length") || req.has_header("Transfer-Encoding"))
+      return httplib::Server::HandlerResponse::Unhandled;
+    write_back(api.handle(convert(req)), res);
+    return httplib::Server::HandlerResponse::Handled;
+  });
+
   // Statuses raised by cpp-httplib itself (no body yet): give them the API's error shape.
   s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty() || res.is_chunked_content_provider_) return;

@@ -27,8 +27,9 @@ CRASH_JOB = {"name": "crash", "runs": 3, "seed": 1, "ga": {"population": 300, "m
 # Lockstep: the first solved run stops the others.
 LOCKSTEP_JOB = {"name": "lockstep", "runs": 3, "seed": 4, "stop_when_solved": "job",
                 "ga": {"population": 300, "max_generations": 400}}
-# Runs until cancelled.
-LONG_JOB = {"name": "long", "runs": 2, "seed": 2, "ga": {"population": 400, "max_generations": 100000}}
+# Runs until cancelled: a world without energy, where nothing can be solved.
+LONG_JOB = {"name": "long", "runs": 2, "seed": 2, "world": {"layout": ["H0", "00"]},
+            "ga": {"population": 400, "max_generations": 100000}}
 
 
 def free_port():
@@ -692,20 +693,28 @@ class HostileRequestTest(DaemonTestCase):
                                  field)
 
         # Below HTTP's surface: malformed requests written to the socket as they are.
+        # (bytes, status, seconds allowed). A Content-Length that lies is waited for until the
+        # transport's read timeout (5 s), which bounds what a slow client can hold.
         raw_cases = [
-            (b"HELLO\r\n\r\n", 400),
-            (b"GET /" + b"a" * 9000 + b" HTTP/1.1\r\nHost: x\r\n\r\n", 414),
-            (b"GET /api/v1/jobs HTTP/1.1\r\nHost: x\r\nX-Big: " + b"b" * 9000 + b"\r\n\r\n", 400),
+            (b"HELLO\r\n\r\n", 400, 3),
+            (b"GET /" + b"a" * 9000 + b" HTTP/1.1\r\nHost: x\r\n\r\n", 414, 3),
+            (b"GET /api/v1/jobs HTTP/1.1\r\nHost: x\r\nX-Big: " + b"b" * 9000 + b"\r\n\r\n", 400, 3),
             (b"POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
-             b"Content-Length: 99999999999\r\n\r\n{}", 413),
-            (b"GET /../../etc/passwd HTTP/1.1\r\nHost: x\r\n\r\n", 404),
+             b"Content-Length: 99999999999\r\n\r\n{}", 413, 8),
+            (b"GET /../../etc/passwd HTTP/1.1\r\nHost: x\r\n\r\n", 404, 3),
+            # No Content-Length: answered at once, not after waiting for a body.
+            (b"POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n\r\n",
+             400, 3),
+            (b"POST /api/v1/jobs/424242/cancel HTTP/1.1\r\nHost: x\r\n\r\n", 404, 3),
         ]
-        for data, status in raw_cases:
+        for data, status, seconds in raw_cases:
             with self.subTest(raw=data[:50]):
+                t0 = time.time()
                 got, body = raw_request(d.port, data)
+                self.assertLess(time.time() - t0, seconds)
                 self.assertEqual(got, status, body)
-                if isinstance(body, dict):
-                    self.assertIn("code", body["error"])
+                self.assertIsInstance(body, dict, body)
+                self.assertIn("code", body["error"])
 
         # Still serving, and still right.
         self.assertEqual(d.get("/livez")[0], 200)

@@ -1,1 +1,214 @@
+// The scheduler against the core itself: a job run by the daemon's workers, stopped and resumed,
+// or resumed after a simulated crash, ends with exactly what ala::Job computes uninterrupted.
+#include "daemon/scheduler.hpp"
+
+#include <thread>
+
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "ala/job.hpp"
+#include "ala/thread_pool.hpp"
+#include "daemon/database.hpp"
+#include "daemon/schema.hpp"
+#include "temp_dir.hpp"
+
+namespace ala::daemon {
+namespace {
+
+using nlohmann::json;
+using testing::TempDir;
+
+struct Reference {
+  std::vector<GenerationStats> stats;  // (run, generation) order
+  std::vector<BestGenome> best;        // per run
+};
+
+Reference uninterrupted(const JobConfig& config) {
+  struct Collect : JobObserver {
+    std::vector<GenerationStats> stats;
+    void on_generation(const GenerationStats& s) override { stats.push_back(s); }
+  } observer;
+  Job job(std::make_shared<const JobConfig>(config));
+  ThreadPool pool(2);
+  job.run_to_end(pool, observer);
+  std::sort(observer.stats.begin(), observer.stats.end(), [](const auto& a, const auto& b) {
+    return std::make_pair(a.run, a.generation) < std::make_pair(b.run, b.generation);
+  });
+  Reference r{observer.stats, {}};
+  for (const Run& run : job.runs()) r.best.push_back(run.best());
+  return r;
+}
+
+class SchedulerTest : public ::testing::Test {
+ protected:
+  SchedulerTest() : path_(dir_.file("scheduler.db")) { prepare_database(path_); }
+
+  SchedulerOptions options(int workers = 2) {
+    SchedulerOptions o;
+    o.workers = workers;
+    o.checkpoint_every = 4;
+    o.flush_interval = std::chrono::milliseconds(0);  // write every generation
+    o.idle_poll = std::chrono::milliseconds(20);
+    return o;
+  }
+
+  std::optional<JobSummary> wait_until(std::int64_t id, const std::function<bool(const JobSummary&)>& done) {
+    Store store(path_);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < deadline) {
+      auto j = store.job(id);
+      if (j && done(*j)) return j;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return std::nullopt;
+  }
+
+  void expect_reference(std::int64_t id, const Reference& ref) {
+    Store store(path_);
+    const auto stats = *store.stats(id, std::nullopt, std::nullopt, 100000);
+    ASSERT_EQ(stats.size(), ref.stats.size());
+    for (std::size_t i = 0; i < stats.size(); ++i)
+      EXPECT_TRUE(stats[i].same_outcome(ref.stats[i]))
+          << "run " << stats[i].run << " generation " << stats[i].generation;
+    for (std::size_t r = 0; r < ref.best.size(); ++r) {
+      const auto best = store.best(id, int(r));
+      ASSERT_TRUE(best);
+      EXPECT_EQ(best->genes, ref.best[r].genes);
+      EXPECT_EQ(best->fitness, ref.best[r].fitness);
+      EXPECT_EQ(best->generation, ref.best[r].generation);
+    }
+    int generation_events = 0;
+    for (const Event& e : store.events(id, 0, 1000000)) generation_events += e.kind == "generation";
+    EXPECT_EQ(std::size_t(generation_events), ref.stats.size());
+  }
+
+  TempDir dir_;
+  std::string path_;
+  EventHub hub_;
+  Metrics metrics_;
+};
+
+JobConfig config(const char* mode, int runs, int generations, int seed = 3) {
+  return parse_job_config(json{{"runs", runs},
+                               {"seed", seed},
+                               {"stop_when_solved", mode},
+                               {"ga", {{"population", 60}, {"max_generations", generations}}}});
+}
+
+using server_scheduler = SchedulerTest;
+
+TEST_F(server_scheduler, RunsAJobToTheSameEndAsTheCore) {
+  const JobConfig c = config("run", 3, 30);
+  const auto id = Store(path_).submit(c, std::nullopt).job.id;
+  Scheduler s(path_, hub_, metrics_, options());
+  s.start();
+  const auto done = wait_until(id, [](const JobSummary& j) { return j.finished_at.has_value(); });
+  ASSERT_TRUE(done);
+  EXPECT_EQ(done->status, Status::completed);
+  expect_reference(id, uninterrupted(c));
+}
+
+TEST_F(server_scheduler, LockstepJobMatchesTheCore) {
+  const JobConfig c = config("job", 3, 30);
+  const auto id = Store(path_).submit(c, std::nullopt).job.id;
+  Scheduler s(path_, hub_, metrics_, options());
+  s.start();
+  ASSERT_TRUE(wait_until(id, [](const JobSummary& j) { return j.finished_at.has_value(); }));
+  expect_reference(id, uninterrupted(c));
+}
+
+TEST_F(server_scheduler, StopCheckpointsAndARestartResumes) {
+  for (const char* mode : {"run", "job"}) {
+    SCOPED_TRACE(mode);
+    const JobConfig c = config(mode, 2, 80);
+    const auto id = Store(path_).submit(c, std::nullopt).job.id;
+    {
+      Scheduler s(path_, hub_, metrics_, options());
+      s.start();
+      ASSERT_TRUE(wait_until(id, [](const JobSummary& j) {
+        return j.runs[0].generation >= 10 || j.finished_at;
+      }));
+      s.stop();
+    }
+    Store store(path_);
+    const JobSummary stopped = *store.job(id);
+    ASSERT_FALSE(stopped.finished_at.has_value()) << "the job ended before the stop";
+    for (const RunSummary& r : stopped.runs) {
+      EXPECT_EQ(r.status, Status::queued);
+      auto cp = store.checkpoint(id, r.run);
+      ASSERT_TRUE(cp);
+      EXPECT_EQ(cp->generation, r.generation);
+    }
+    Scheduler again(path_, hub_, metrics_, options());
+    again.start();
+    ASSERT_TRUE(wait_until(id, [](const JobSummary& j) { return j.finished_at.has_value(); }));
+    expect_reference(id, uninterrupted(c));
+  }
+}
+
+TEST_F(server_scheduler, ResumeAfterACrashForgetsWhatFollowedTheCheckpoint) {
+  const JobConfig c = config("run", 2, 60);
+  const auto id = Store(path_).submit(c, std::nullopt).job.id;
+  {
+    Scheduler s(path_, hub_, metrics_, options());
+    s.start();
+    ASSERT_TRUE(wait_until(id, [](const JobSummary& j) { return j.runs[1].generation >= 9; }));
+    s.stop();
+  }
+  // What a crash leaves: runs still marked running, and statistics and a best genome written
+  // after the last checkpoint (made up here, so that a resume that kept them would show).
+  {
+    Database db(path_, Database::Mode::read_write_create);
+    db.configure_for_use();
+    db.exec("UPDATE runs SET status = 'running'");
+    db.exec("INSERT INTO stats SELECT job_id, run, generation + 1000, 999, 0, 0, 0, 0, 0, 0, 0 "
+            "FROM stats WHERE run = 0");
+    db.exec("UPDATE runs SET best_fitness = 999, generation = generation + 1000");
+  }
+  Store store(path_);
+  EXPECT_EQ(store.requeue_interrupted(), 2);
+  Scheduler again(path_, hub_, metrics_, options());
+  again.start();
+  ASSERT_TRUE(wait_until(id, [](const JobSummary& j) { return j.finished_at.has_value(); }));
+  expect_reference(id, uninterrupted(c));
+}
+
+TEST_F(server_scheduler, CancelStopsRunningRunsWithinAGeneration) {
+  const JobConfig c = config("run", 2, 100000);
+  const auto id = Store(path_).submit(c, std::nullopt).job.id;
+  Scheduler s(path_, hub_, metrics_, options());
+  s.start();
+  ASSERT_TRUE(wait_until(id, [](const JobSummary& j) { return j.runs[1].generation >= 2; }));
+  Store store(path_);
+  ASSERT_EQ(store.cancel(id), CancelResult::cancelled);
+  EXPECT_TRUE(s.cancel(id, std::chrono::seconds(10)));
+  const JobSummary j = *store.job(id);
+  EXPECT_EQ(j.status, Status::cancelled);
+  EXPECT_TRUE(j.finished_at.has_value());
+  for (const RunSummary& r : j.runs) {
+    EXPECT_EQ(r.status, Status::cancelled);
+    EXPECT_EQ(store.stats(id, r.run, std::nullopt, 100000)->size(), std::size_t(r.generation));
+    EXPECT_TRUE(store.best(id, r.run).has_value());
+  }
+  EXPECT_EQ(s.runs_active(), 0);
+}
+
+TEST_F(server_scheduler, AnUnreadableCheckpointFailsTheJob) {
+  const JobConfig c = config("run", 1, 10);
+  const auto id = Store(path_).submit(c, std::nullopt).job.id;
+  {
+    Database db(path_, Database::Mode::read_write_create);
+    db.configure_for_use();
+    db.exec("INSERT INTO checkpoints VALUES (" + std::to_string(id) + ", 0, 4, x'00010203')");
+  }
+  Scheduler s(path_, hub_, metrics_, options(1));
+  s.start();
+  const auto done = wait_until(id, [](const JobSummary& j) { return j.finished_at.has_value(); });
+  ASSERT_TRUE(done);
+  EXPECT_EQ(done->status, Status::failed);
+  EXPECT_TRUE(done->error.has_value());
+}
+
+}  // namespace
+}  // namespace ala::daemon

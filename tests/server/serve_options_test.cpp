@@ -1,1 +1,95 @@
+// parse_serve_options: defaults, environment, flags over environment, and refusals.
+#include "daemon/serve_options.hpp"
+
+#include <fstream>
+#include <map>
+
 #include <gtest/gtest.h>
+
+#include "temp_dir.hpp"
+
+namespace ala::daemon {
+namespace {
+
+ServeOptions parse(const std::vector<std::string>& args,
+                   const std::map<std::string, std::string>& env = {}) {
+  return parse_serve_options(args, [&](const char* name) -> const char* {
+    auto it = env.find(name);
+    return it == env.end() ? nullptr : it->second.c_str();
+  });
+}
+
+void expect_usage_error(const std::vector<std::string>& args, const std::string& names,
+                        const std::map<std::string, std::string>& env = {}) {
+  try {
+    parse(args, env);
+    FAIL() << "accepted";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find(names), std::string::npos) << e.what();
+  }
+}
+
+TEST(server_serve_options, Defaults) {
+  const ServeOptions o = parse({});
+  EXPECT_EQ(o.db, "./ala.db");
+  EXPECT_EQ(o.bind, "127.0.0.1");
+  EXPECT_EQ(o.port, 8080);
+  EXPECT_GE(o.workers, 1);
+  EXPECT_FALSE(o.token);
+  EXPECT_FALSE(o.help);
+}
+
+TEST(server_serve_options, EnvironmentThenFlags) {
+  const std::map<std::string, std::string> env = {{"ALA_DB", "/tmp/e.db"}, {"ALA_PORT", "9000"},
+                                                  {"ALA_WORKERS", "3"}, {"ALA_TOKEN", "t0k"}};
+  ServeOptions o = parse({}, env);
+  EXPECT_EQ(o.db, "/tmp/e.db");
+  EXPECT_EQ(o.port, 9000);
+  EXPECT_EQ(o.workers, 3);
+  EXPECT_EQ(o.token, "t0k");
+  o = parse({"--db", "/tmp/f.db", "--port=9001", "--workers", "4"}, env);
+  EXPECT_EQ(o.db, "/tmp/f.db");
+  EXPECT_EQ(o.port, 9001);
+  EXPECT_EQ(o.workers, 4);
+}
+
+TEST(server_serve_options, TokenFileIsTrimmedAndWinsOverTheEnvironment) {
+  testing::TempDir dir;
+  const std::string file = dir.file("token");
+  std::ofstream(file) << "from-file\n";
+  EXPECT_EQ(parse({"--token-file", file}, {{"ALA_TOKEN", "from-env"}}).token, "from-file");
+  std::ofstream(file) << "\n";
+  expect_usage_error({"--token-file", file}, "--token-file");
+  expect_usage_error({"--token-file", dir.file("missing")}, "--token-file");
+  expect_usage_error({}, "ALA_TOKEN", {{"ALA_TOKEN", "has space"}});
+}
+
+TEST(server_serve_options, PublicBindNeedsATokenOrInsecure) {
+  expect_usage_error({"--bind", "0.0.0.0"}, "--bind");
+  EXPECT_NO_THROW(parse({"--bind", "0.0.0.0", "--insecure"}));
+  EXPECT_NO_THROW(parse({"--bind", "0.0.0.0"}, {{"ALA_TOKEN", "x"}}));
+  EXPECT_NO_THROW(parse({"--bind", "127.0.0.2"}));
+  EXPECT_NO_THROW(parse({"--bind", "::1"}));
+  EXPECT_NO_THROW(parse({"--bind", "localhost"}));
+  expect_usage_error({}, "non-loopback", {{"ALA_BIND", "10.0.0.1"}});
+}
+
+TEST(server_serve_options, BadValuesNameTheFlag) {
+  expect_usage_error({"--port", "65536"}, "--port");
+  expect_usage_error({"--port", "80x"}, "--port");
+  expect_usage_error({"--port"}, "--port");
+  expect_usage_error({"--workers", "0"}, "--workers");
+  expect_usage_error({"--checkpoint-every", "0"}, "--checkpoint-every");
+  expect_usage_error({"--max-streams", "-1"}, "--max-streams");
+  expect_usage_error({"--log-level", "chatty"}, "--log-level");
+  expect_usage_error({"--what"}, "--what");
+  expect_usage_error({}, "ALA_PORT", {{"ALA_PORT", "http"}});
+}
+
+TEST(server_serve_options, Help) {
+  EXPECT_TRUE(parse({"--help"}).help);
+  EXPECT_NE(serve_usage().find("--token-file"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ala::daemon
