@@ -83,7 +83,7 @@ void ga_300(benchmark::State& state, Path path) {
     PopulationEvaluator evaluator(run.environment(), path);
     while (!run.finished()) {
       run.evaluate(evaluator, 0, run.population().size());
-      steps += run.complete_generation(0).agent_steps;
+      steps += run.complete_generation().agent_steps;
     }
     best = run.best().fitness;
   }

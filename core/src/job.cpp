@@ -38,13 +38,15 @@ bool Job::step(ThreadPool& pool, JobObserver& observer, const Clock& clock) {
     PopulationEvaluator evaluator(r.environment());
     r.evaluate(evaluator, c * kEvaluationChunk, std::min(n, (c + 1) * kEvaluationChunk));
   });
-  const double elapsed = clock ? clock() - start : 0.0;
 
   // Phase 2: statistics and breeding, run by run (each run draws from its own generator).
   std::vector<GenerationStats> stats(active.size());
   pool.parallel_for(active.size(), [&](std::size_t k) {
-    stats[k] = active[k]->complete_generation(elapsed);
+    stats[k] = active[k]->complete_generation();
   });
+  // The wall time of this lockstep generation, evaluation and breeding, shared by its runs.
+  const double elapsed = clock ? clock() - start : 0.0;
+  for (GenerationStats& s : stats) s.elapsed_ms = elapsed;
 
   bool any_solved = false;
   for (std::size_t k = 0; k < active.size(); ++k) {

@@ -44,14 +44,13 @@ void Run::evaluate(PopulationEvaluator& evaluator, std::size_t begin, std::size_
   pending_steps_ += evaluator.evaluate(population_, begin, end);
 }
 
-GenerationStats Run::complete_generation(double elapsed_ms) {
+GenerationStats Run::complete_generation() {
   ++generation_;
   const int max_age = config_->agent.max_age;
   GenerationStats s = summarise(population_.fitness, max_age);
   s.run = index_;
   s.generation = generation_;
   s.agent_steps = pending_steps_.exchange(0);
-  s.elapsed_ms = elapsed_ms;
 
   // The best of this generation is its first genome of the highest age; it replaces the run's
   // best only when strictly better, so the earliest find is kept.
@@ -81,7 +80,9 @@ GenerationStats Run::step(ThreadPool& pool, const Clock& clock) {
     PopulationEvaluator evaluator(*env_);
     evaluate(evaluator, c * kEvaluationChunk, std::min(n, (c + 1) * kEvaluationChunk));
   });
-  return complete_generation(clock ? clock() - start : 0.0);
+  GenerationStats s = complete_generation();
+  s.elapsed_ms = clock ? clock() - start : 0.0;  // evaluation and breeding
+  return s;
 }
 
 }  // namespace ala

@@ -66,7 +66,7 @@ class Run {
   // Phase 1. REQUIRES: !finished().
   void evaluate(PopulationEvaluator& evaluator, std::size_t begin, std::size_t end);
   // Phase 2. REQUIRES: every genome evaluated.
-  GenerationStats complete_generation(double elapsed_ms);
+  GenerationStats complete_generation();  // elapsed_ms is left 0 for the caller to set
   // Both phases on `pool`.
   GenerationStats step(ThreadPool& pool, const Clock& clock = {});
 
