@@ -113,9 +113,11 @@ void Scheduler::work_loop(int worker) {
       active_jobs_.insert(unit->job_id);
     }
     runs_active_ += int(unit->runs.size());
-    spdlog::info("job {}: worker {} took run{} {}{}", unit->job_id, worker,
-                 unit->runs.size() > 1 ? "s" : "", unit->runs.front(),
-                 unit->runs.size() > 1 ? "-" + std::to_string(unit->runs.back()) : "");
+    if (unit->runs.size() == 1)
+      spdlog::info("job {}: worker {} took run {}", unit->job_id, worker, unit->runs.front());
+    else
+      spdlog::info("job {}: worker {} took runs {} to {} (lockstep)", unit->job_id, worker,
+                   unit->runs.front(), unit->runs.back());
     execute(*store, *unit);
     runs_active_ -= int(unit->runs.size());
     {

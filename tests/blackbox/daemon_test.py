@@ -787,6 +787,30 @@ class CrashTest(DaemonTestCase):
         self.assertGreaterEqual(hits, 2)
         self.assertSameResult(d, job_id, reference)
 
+    def test_sigterm_with_open_streams_and_a_running_job(self):
+        d = self.daemon().start()
+        job_id = d.submit(LONG_JOB)
+        d.wait_job(job_id, statuses=("running",))
+        conns = []
+        for _ in range(3):
+            c = http.client.HTTPConnection("127.0.0.1", d.port, timeout=20)
+            c.request("GET", "/api/v1/jobs/%d/events" % job_id)
+            r = c.getresponse()
+            self.assertEqual(r.status, 200)
+            r.readline()
+            conns.append(c)
+        idle = http.client.HTTPConnection("127.0.0.1", d.port, timeout=20)  # a keep-alive client
+        idle.request("GET", "/livez")
+        idle.getresponse().read()
+        code, seconds = d.terminate()
+        self.assertEqual(code, 0, d.output())
+        self.assertLess(seconds, 10)
+        for c in conns + [idle]:
+            c.close()
+        d.start()
+        self.assertEqual(d.job(job_id)["status"], "running")
+        self.assertEqual(d.post("/api/v1/jobs/%d/cancel" % job_id)[0], 200)
+
     def test_sigterm_checkpoints_and_resumes(self):
         reference = train(self.workdir, CRASH_JOB)
         d, job_id, hits = self.interrupt_repeatedly(CRASH_JOB, "term", [50, 130])
