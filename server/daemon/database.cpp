@@ -147,7 +147,16 @@ std::optional<std::string> Statement::opt_text(int col) const {
   return text(col);
 }
 
-Transaction::Transaction(Database& db) : db_(db) { db_.exec("BEGIN IMMEDIATE"); }
+namespace {
+std::mutex& process_writer() {
+  static std::mutex m;
+  return m;
+}
+}  // namespace
+
+Transaction::Transaction(Database& db) : writer_(process_writer()), db_(db) {
+  db_.exec("BEGIN IMMEDIATE");
+}
 
 Transaction::~Transaction() {
   if (!done_) {
@@ -162,6 +171,7 @@ Transaction::~Transaction() {
 void Transaction::commit() {
   db_.exec("COMMIT");
   done_ = true;
+  writer_.unlock();
 }
 
 }  // namespace ala::daemon

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -96,6 +97,9 @@ class Statement {
   sqlite3_stmt* stmt_ = nullptr;
 };
 
+// Write transactions of this process also take one process-wide mutex first: SQLite's busy
+// handler waits by sleeping and polling, which lets a worker committing every few milliseconds
+// starve the others; the mutex queues them instead. Not reentrant: never nest transactions.
 class Transaction {
  public:
   explicit Transaction(Database& db);  // BEGIN IMMEDIATE
@@ -105,6 +109,7 @@ class Transaction {
   void commit();
 
  private:
+  std::unique_lock<std::mutex> writer_;
   Database& db_;
   bool done_ = false;
 };

@@ -4,7 +4,10 @@
 #include <cstdlib>
 #include <iostream>
 
+#include <fcntl.h>
 #include <pthread.h>
+#include <sys/file.h>
+#include <unistd.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -23,6 +26,30 @@ namespace ala {
 namespace {
 
 using namespace ala::daemon;
+
+// Holds an exclusive lock on DB.lock for the life of the process, so that two daemons never work
+// on one database (each would put the other's running runs back in the queue).
+class InstanceLock {
+ public:
+  explicit InstanceLock(const std::string& db) : path_(db + ".lock") {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error("cannot create " + path_);
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+      throw std::runtime_error("another alad serve is using " + db + " (" + path_ + " is locked)");
+    }
+  }
+  ~InstanceLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  InstanceLock(const InstanceLock&) = delete;
+  InstanceLock& operator=(const InstanceLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
 
 void set_up_logging(const std::string& level) {
   auto logger = spdlog::get("alad");
@@ -52,6 +79,14 @@ int serve(const ServeOptions& options) {
     return 2;
   } catch (const DatabaseError& e) {
     std::cerr << "alad serve: database " << options.db << ": " << e.what() << "\n";
+    return 1;
+  }
+
+  std::optional<InstanceLock> lock;
+  try {
+    lock.emplace(options.db);
+  } catch (const std::exception& e) {
+    std::cerr << "alad serve: " << e.what() << "\n";
     return 1;
   }
 

@@ -869,6 +869,14 @@ class DatabaseTest(DaemonTestCase):
         db.close()
         self.refused(d.db, "newer")
 
+    def test_one_daemon_per_database(self):
+        d = self.daemon().start()
+        r = subprocess.run([ALAD, "serve", "--db", d.db, "--port", str(free_port())],
+                           capture_output=True, timeout=20)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn(b"another alad serve", r.stderr)
+        self.assertEqual(d.get("/readyz")[0], 200)
+
     def test_existing_database_kept_across_restarts(self):
         d = self.daemon().start()
         job_id = d.submit(SMALL_JOB)

@@ -127,7 +127,7 @@ TEST_F(server_scheduler, StopCheckpointsAndARestartResumes) {
       Scheduler s(path_, hub_, metrics_, options());
       s.start();
       ASSERT_TRUE(wait_until(id, [](const JobSummary& j) {
-        return j.runs[0].generation >= 10 || j.finished_at;
+        return (j.runs[0].generation >= 10 && j.runs[1].generation >= 10) || j.finished_at;
       }));
       s.stop();
     }
@@ -179,7 +179,9 @@ TEST_F(server_scheduler, CancelStopsRunningRunsWithinAGeneration) {
   const auto id = Store(path_).submit(c, std::nullopt).job.id;
   Scheduler s(path_, hub_, metrics_, options());
   s.start();
-  ASSERT_TRUE(wait_until(id, [](const JobSummary& j) { return j.runs[1].generation >= 2; }));
+  ASSERT_TRUE(wait_until(id, [](const JobSummary& j) {
+    return j.runs[0].generation >= 2 && j.runs[1].generation >= 2;
+  }));
   Store store(path_);
   ASSERT_EQ(store.cancel(id), CancelResult::cancelled);
   EXPECT_TRUE(s.cancel(id, std::chrono::seconds(10)));
