@@ -1,5 +1,3 @@
-# syntax=docker/dockerfile:1
-#
 # ALA in a container: `alad serve` with the web dashboard, the database on the /data volume.
 #
 #   docker build -f docker/Dockerfile -t ala .          (from the repository root)
@@ -50,16 +48,14 @@ WORKDIR /src
 COPY . .
 COPY --from=web /src/web/dist/ web/dist/
 # ALA_NATIVE=OFF (the default, spelled out): code for any x86-64, not this build machine's.
+# cmake --install puts alad in bin/ and the dashboard (web/dist) in share/ala/web, where alad looks
+# for it beside its binary; the migrations are compiled into alad.
 RUN cmake -S . -B /build -G Ninja \
       -DCMAKE_BUILD_TYPE=Release -DALA_NATIVE=OFF \
       -DALA_BUILD_TESTS=OFF -DALA_BUILD_BENCH=OFF \
  && cmake --build /build \
  && cmake --install /build --prefix /opt/ala --strip \
  && test -x /opt/ala/bin/alad \
- && if [ ! -f /opt/ala/share/ala/web/index.html ]; then \
-      echo "cmake --install did not install the dashboard: copying web/dist to share/ala/web"; \
-      mkdir -p /opt/ala/share/ala/web && cp -R web/dist/. /opt/ala/share/ala/web/; \
-    fi \
  && test -f /opt/ala/share/ala/web/index.html
 
 ############################################################################################
