@@ -35,6 +35,27 @@ struct BestTracker {
   }
 };
 
+// Decides when a unit writes its next checkpoint.
+class CheckpointPolicy {
+ public:
+  CheckpointPolicy(const SchedulerOptions& o, int generation)
+      : every_(o.checkpoint_every), interval_(o.checkpoint_interval), last_generation_(generation),
+        last_time_(std::chrono::steady_clock::now()) {}
+  bool due(int generation) {
+    const auto now = std::chrono::steady_clock::now();
+    if (generation - last_generation_ < every_ || now - last_time_ < interval_) return false;
+    last_generation_ = generation;
+    last_time_ = now;
+    return true;
+  }
+
+ private:
+  int every_;
+  std::chrono::steady_clock::duration interval_;
+  int last_generation_;
+  std::chrono::steady_clock::time_point last_time_;
+};
+
 void clear(RunProgress& p) {
   p.stats.clear();
   p.best.reset();
@@ -177,6 +198,7 @@ void Scheduler::execute_run(Store& store, const WorkUnit& unit) {
   best.fitness = run->best().fitness;
   best.generation = run->best().generation;
   const Clock clock = steady_ms;
+  CheckpointPolicy checkpoints(options_, run->generation());
   auto last_flush = std::chrono::steady_clock::now();
   bool first = true;
   for (;;) {
@@ -204,7 +226,7 @@ void Scheduler::execute_run(Store& store, const WorkUnit& unit) {
     best.note(*run, p);
     p.solved = run->solved();
     if (run->finished()) continue;  // the final flush above
-    const bool checkpoint_due = run->generation() % options_.checkpoint_every == 0;
+    const bool checkpoint_due = checkpoints.due(run->generation());
     if (checkpoint_due) p.checkpoint = run->checkpoint();
     const auto now = std::chrono::steady_clock::now();
     if (checkpoint_due || first || now - last_flush >= options_.flush_interval) {
@@ -267,6 +289,7 @@ void Scheduler::execute_lockstep(Store& store, const WorkUnit& unit) {
 
   ThreadPool pool(1);
   CollectingObserver observer(progress);
+  CheckpointPolicy checkpoints(options_, job->runs().front().generation());
   const Clock clock = steady_ms;
   auto last_flush = std::chrono::steady_clock::now();
   bool first = true;
@@ -306,7 +329,7 @@ void Scheduler::execute_lockstep(Store& store, const WorkUnit& unit) {
       for (const GenerationStats& s : p.stats)
         if (s.generation == generation) metrics_.count_generation(s.agent_steps);
     if (job->finished()) continue;
-    const bool checkpoint_due = generation % options_.checkpoint_every == 0;
+    const bool checkpoint_due = checkpoints.due(generation);
     if (checkpoint_due)
       for (const Run& run : job->runs()) progress[std::size_t(run.index())].checkpoint = run.checkpoint();
     const auto now = std::chrono::steady_clock::now();

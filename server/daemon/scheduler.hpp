@@ -3,8 +3,8 @@
 //  - stop_when_solved "run": the unit is one run, stepped on a one-thread pool;
 //  - stop_when_solved "job": the unit is the whole job, whose runs advance in lockstep (the only
 //    way its result is deterministic), also on one worker.
-// Statistics are written in batches (one transaction at most every flush interval); every
-// `checkpoint_every` generations the batch also carries the run's checkpoint. On resume a run
+// Statistics are written in batches (one transaction at most every flush interval); every few
+// generations (see SchedulerOptions) the batch also carries the run's checkpoint. On resume a run
 // restarts from its checkpoint and the store forgets whatever was written after it, so the
 // regenerated generations are stored exactly once.
 // Thread-safe: the API calls wake() and cancel() from its own threads.
@@ -29,7 +29,11 @@ namespace ala::daemon {
 
 struct SchedulerOptions {
   int workers = 1;
+  // A run checkpoints when both hold: `checkpoint_every` generations and `checkpoint_interval`
+  // of time have passed since its last checkpoint. (A checkpoint of a 500-genome population is
+  // about 2 MB; written every few milliseconds it would cost more than the evolution.)
   int checkpoint_every = 5;                     // generations
+  std::chrono::milliseconds checkpoint_interval{2000};
   std::chrono::milliseconds flush_interval{250};
   std::chrono::milliseconds idle_poll{2000};    // how often an idle worker looks at the queue
 };

@@ -102,6 +102,7 @@ int serve(const ServeOptions& options) {
   SchedulerOptions scheduling;
   scheduling.workers = options.workers;
   scheduling.checkpoint_every = options.checkpoint_every;
+  scheduling.checkpoint_interval = std::chrono::seconds(options.checkpoint_seconds);
   Scheduler scheduler(options.db, hub, metrics, scheduling);
   ApiOptions api_options;
   api_options.token = options.token;

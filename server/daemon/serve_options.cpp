@@ -52,6 +52,7 @@ options (environment variables in brackets; flags win):
                          with a token every /api/ route needs "Authorization: Bearer TOKEN"
   --insecure             allow a non-loopback --bind without a token
   --checkpoint-every N   generations between checkpoints of a run (default 5)
+  --checkpoint-seconds S and at least S seconds between them (default 2; 0: generations only)
   --max-streams N        event streams open at once (default 32)
   --log-level LEVEL      trace, debug, info, warn, error, critical, off (default info)
   --help                 this text
@@ -114,6 +115,8 @@ ServeOptions parse_serve_options(const std::vector<std::string>& args, const Get
       o.insecure = true;
     } else if (flag == "--checkpoint-every") {
       o.checkpoint_every = parse_int("--checkpoint-every", value(), 1, 1000000);
+    } else if (flag == "--checkpoint-seconds") {
+      o.checkpoint_seconds = parse_int("--checkpoint-seconds", value(), 0, 86400);
     } else if (flag == "--max-streams") {
       o.max_streams = parse_int("--max-streams", value(), 1, 1000);
     } else if (flag == "--log-level") {

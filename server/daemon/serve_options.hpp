@@ -27,6 +27,7 @@ struct ServeOptions {
   bool insecure = false;
   std::string log_level = "info";
   int checkpoint_every = 5;
+  int checkpoint_seconds = 2;
   int max_streams = 32;
 };
 

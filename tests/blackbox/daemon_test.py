@@ -61,7 +61,7 @@ class Daemon:
         self.starts += 1
         self.log_path = os.path.join(self.workdir, "alad-%d-%d.log" % (os.getpid(), self.starts))
         args = [ALAD, "serve", "--db", self.db, "--port", str(self.port), "--workers", "2",
-                "--checkpoint-every", "7", "--log-level", "info"] + self.extra
+                "--checkpoint-every", "7", "--checkpoint-seconds", "0", "--log-level", "info"] + self.extra
         env = dict(os.environ)
         env.pop("ALA_TOKEN", None)
         if self.env:

@@ -48,6 +48,7 @@ class SchedulerTest : public ::testing::Test {
     SchedulerOptions o;
     o.workers = workers;
     o.checkpoint_every = 4;
+    o.checkpoint_interval = std::chrono::milliseconds(0);
     o.flush_interval = std::chrono::milliseconds(0);  // write every generation
     o.idle_poll = std::chrono::milliseconds(20);
     return o;
