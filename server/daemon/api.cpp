@@ -269,6 +269,9 @@ HttpResponse Api::handle(const HttpRequest& request) {
 }
 
 HttpResponse Api::dispatch(const HttpRequest& request) {
+  if (request.body.size() > options_.max_body)
+    raise(ErrorCode::body_too_large, "the request body is larger than " +
+                                         std::to_string(options_.max_body) + " bytes");
   const std::string& path = request.path;
   const bool get = request.method == "GET" || request.method == "HEAD";
   if (path == "/livez" || path == "/readyz" || path == "/metrics") {

@@ -19,6 +19,7 @@ const char* to_string(ErrorCode c) {
     case ErrorCode::job_running: return "job_running";
     case ErrorCode::job_finished: return "job_finished";
     case ErrorCode::idempotency_conflict: return "idempotency_conflict";
+    case ErrorCode::length_required: return "length_required";
     case ErrorCode::body_too_large: return "body_too_large";
     case ErrorCode::uri_too_long: return "uri_too_long";
     case ErrorCode::unsupported_media_type: return "unsupported_media_type";
@@ -44,6 +45,7 @@ int http_status(ErrorCode c) {
     case ErrorCode::job_running:
     case ErrorCode::job_finished:
     case ErrorCode::idempotency_conflict: return 409;
+    case ErrorCode::length_required: return 411;
     case ErrorCode::body_too_large: return 413;
     case ErrorCode::uri_too_long: return 414;
     case ErrorCode::unsupported_media_type: return 415;
@@ -59,6 +61,7 @@ ErrorCode error_code_for_status(int status) {
     case 401: return ErrorCode::unauthorized;
     case 404: return ErrorCode::not_found;
     case 405: return ErrorCode::method_not_allowed;
+    case 411: return ErrorCode::length_required;
     case 413: return ErrorCode::body_too_large;
     case 414: return ErrorCode::uri_too_long;
     case 415: return ErrorCode::unsupported_media_type;

@@ -24,6 +24,7 @@ enum class ErrorCode {
   job_running,             // 409: cannot delete a running job
   job_finished,            // 409: cannot cancel a finished job
   idempotency_conflict,    // 409: an Idempotency-Key reused with another body
+  length_required,         // 411: a body sent without Content-Length (chunked)
   body_too_large,          // 413
   uri_too_long,            // 414
   unsupported_media_type,  // 415

@@ -65,12 +65,22 @@ HttpServer::HttpServer(Api& api, HttpServerOptions options)
   s.Delete(any, handler);
   s.Options(any, handler);
 
-  // A POST without Content-Length (curl -X POST with no data) would make cpp-httplib read the
-  // body until the client closes the connection, which never happens: such a request has no
-  // body, so it is answered before the transport tries to read one.
+  // Decided before cpp-httplib reads a body:
+  // - a chunked body is refused: this cpp-httplib (0.11) does not hold chunked bodies to the
+  //   size limit, so one could fill the memory;
+  // - a POST without Content-Length (curl -X POST with no data) would be read until the client
+  //   closes the connection, which never happens: it has no body, so it is answered at once.
   s.set_pre_routing_handler([&api](const httplib::Request& req, httplib::Response& res) {
+    if (req.has_header("Transfer-Encoding")) {
+      const HttpResponse e = error_response(
+          {ErrorCode::length_required, "send the body with a Content-Length, not chunked"});
+      res.status = e.status;
+      res.set_header("Connection", "close");
+      res.set_content(e.body, e.content_type);
+      return httplib::Server::HandlerResponse::Handled;
+    }
     const bool wants_body = req.method == "POST" || req.method == "PUT" || req.method == "PATCH";
-    if (!wants_body || req.has_header("Content-Length") || req.has_header("Transfer-Encoding"))
+    if (!wants_body || req.has_header("Content-Length"))
       return httplib::Server::HandlerResponse::Unhandled;
     write_back(api.handle(convert(req)), res);
     return httplib::Server::HandlerResponse::Handled;

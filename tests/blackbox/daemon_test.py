@@ -706,6 +706,9 @@ class HostileRequestTest(DaemonTestCase):
             (b"POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n\r\n",
              400, 3),
             (b"POST /api/v1/jobs/424242/cancel HTTP/1.1\r\nHost: x\r\n\r\n", 404, 3),
+            # Chunked bodies escape the size limit in this HTTP library: refused.
+            (b"POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+             b"Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n", 411, 3),
         ]
         for data, status, seconds in raw_cases:
             with self.subTest(raw=data[:50]):

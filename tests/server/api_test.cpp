@@ -167,6 +167,11 @@ TEST_F(server_api, BodiesMustBeJsonObjects) {
                "unknown");
 }
 
+TEST_F(server_api, BodiesOverTheLimitAreRefused) {
+  expect_error(call("POST", "/api/v1/jobs", std::string((1 << 20) + 1, ' ')), 413,
+               "body_too_large");
+}
+
 TEST_F(server_api, JsonDepthSkipsStrings) {
   EXPECT_EQ(json_depth(R"({"a": "[[[[{{{{"})"), 1);
   EXPECT_EQ(json_depth(R"([[{"a": "\"[["}]])"), 3);
