@@ -171,17 +171,20 @@ bool secure_equals(std::string_view a, std::string_view b) {
 }
 
 json to_json(const JobSummary& job) {
+  auto opt = [](const auto& v) { return v ? json(*v) : json(nullptr); };
   json runs = json::array();
   for (const RunSummary& r : job.runs) {
     runs.push_back({{"run", r.run},
                     {"seed", r.seed},
                     {"status", to_string(r.status)},
                     {"generation", r.generation},
-                    {"best", r.best ? json(*r.best) : json(nullptr)},
-                    {"mean", r.mean ? json(*r.mean) : json(nullptr)},
-                    {"solved", r.solved}});
+                    {"best", opt(r.best)},
+                    {"mean", opt(r.mean)},
+                    {"solved", r.solved},
+                    {"started_at", opt(r.started_at)},
+                    {"finished_at", opt(r.finished_at)},
+                    {"wall_ms", opt(r.wall_ms)}});
   }
-  auto opt = [](const auto& v) { return v ? json(*v) : json(nullptr); };
   json j = {{"id", job.id},
             {"name", job.name},
             {"status", to_string(job.status)},

@@ -116,8 +116,9 @@ JobSummary Store::load_job(Statement& row) {
 
 std::vector<RunSummary> Store::load_runs(std::int64_t job) {
   Statement s = db_.prepare(
-      "SELECT run, seed, status, generation, best_fitness, last_mean, solved FROM runs "
-      "WHERE job_id = ? ORDER BY run");
+      "SELECT run, seed, status, generation, best_fitness, last_mean, solved, started_at, "
+      "finished_at, (julianday(coalesce(finished_at, 'now')) - julianday(started_at)) * 86400000 "
+      "FROM runs WHERE job_id = ? ORDER BY run");
   s.bind(1, job);
   std::vector<RunSummary> runs;
   while (s.step()) {
@@ -129,6 +130,9 @@ std::vector<RunSummary> Store::load_runs(std::int64_t job) {
     if (auto b = s.opt_int64(4)) r.best = int(*b);
     r.mean = s.opt_real(5);
     r.solved = s.int64(6) != 0;
+    r.started_at = s.opt_text(7);
+    r.finished_at = s.opt_text(8);
+    r.wall_ms = s.opt_real(9);
     runs.push_back(r);
   }
   return runs;

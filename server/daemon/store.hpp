@@ -42,6 +42,11 @@ struct RunSummary {
   std::optional<int> best;
   std::optional<double> mean;  // of the last stored generation
   bool solved = false;
+  std::optional<std::string> started_at;   // first claimed
+  std::optional<std::string> finished_at;  // completed, cancelled or failed
+  // Wall time from started_at to finished_at (or to now, while it runs), in milliseconds. It
+  // includes any time the daemon was down.
+  std::optional<double> wall_ms;
 };
 
 struct JobSummary {
