@@ -2,7 +2,7 @@
 // populations in the same run (scripts/bench turns the pairs into ratios):
 //   random      500 fresh random genomes (lives of about ten steps)
 //   evolved     the stored evolved population (tests/data), which lives long
-//   ga_300      the whole GA: 300 generations of the Table 1 job, run 2 of seed 1 (which does not
+//   ga_300      the whole GA (agent-steps of all lives, lived or known): 300 generations of the Table 1 job, run 2 of seed 1 (which does not
 //               reach age 500 in them, so all 300 are run)
 //   threads     the evolved population on a pool of 1 and of 2 threads (fast path, wall time)
 //   isa         the evolved population on each instruction set's kernel
@@ -76,19 +76,26 @@ void BM_threads_2(benchmark::State& s) {
 void ga_300(benchmark::State& state, Path path) {
   auto config = std::make_shared<JobConfig>();
   config->ga.max_generations = 300;
-  std::uint64_t steps = 0;
+  std::uint64_t simulated = 0, lived = 0;
   int best = 0;
   for (auto _ : state) {
     Run run(config, 2);
     PopulationEvaluator evaluator(run.environment(), path);
     while (!run.finished()) {
       run.evaluate(evaluator, 0, run.population().size());
-      steps += run.complete_generation().agent_steps;
+      const GenerationStats s = run.complete_generation();
+      simulated += s.agent_steps;
+      lived += std::uint64_t(s.mean * config->ga.population + 0.5);
     }
     best = run.best().fitness;
   }
+  // The same 300 generations either way; the fast path simulates fewer steps (it skips copies),
+  // so the figure to compare is generations per second.
+  state.counters["generations_per_s"] =
+      benchmark::Counter(300.0 * double(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["agent_steps_per_s"] =
-      benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
+      benchmark::Counter(double(lived), benchmark::Counter::kIsRate);
+  state.counters["simulated_share"] = double(simulated) / double(lived);
   state.counters["best_age"] = best;
 }
 using Set = PopulationEvaluator::InstructionSet;
