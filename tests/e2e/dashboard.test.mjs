@@ -20,7 +20,9 @@ const TOKEN_BASE = (process.env.E2E_TOKEN_BASE_URL || '').replace(/\/$/, '');
 const TOKEN = process.env.E2E_TOKEN || '';
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 // The watched job: small enough to finish in seconds, large enough to watch it grow.
-const JOB = JSON.parse(process.env.E2E_JOB || '{"runs": 2, "population": 200, "max_generations": 300}');
+// Long enough to watch on a fast machine: neither run of seed 3 reaches age 500, so both go all
+// 4000 generations (about 5 s here), short enough for a slow one.
+const JOB = JSON.parse(process.env.E2E_JOB || '{"runs": 2, "seed": 3, "population": 500, "max_generations": 4000}');
 
 if (!BASE) {
   console.error('E2E_BASE_URL is not set (scripts/test-e2e sets it)');
@@ -164,6 +166,7 @@ async function main() {
   await step('a small job submitted through the form lands on its page', async () => {
     await page.fill('[data-field="name"] input', 'e2e-watch');
     await page.fill('[data-field="runs"] input', String(JOB.runs));
+    if (JOB.seed !== undefined) await page.fill('[data-field="seed"] input', String(JOB.seed));
     await page.fill('[data-field="ga.population"] input', String(JOB.population));
     await page.fill('[data-field="ga.max_generations"] input', String(JOB.max_generations));
     await page.click('#submit-job');
