@@ -77,9 +77,9 @@ std::optional<HttpResponse> StaticFiles::serve(const std::string& path) const {
     start = end + 1;
   }
   if (relative.empty()) return read_file(*root_, *root_ / "index.html");
-  if (auto r = read_file(*root_, *root_ / relative)) return r;
-  if (!relative.filename().has_extension()) return read_file(*root_, *root_ / "index.html");
-  return std::nullopt;
+  // No fallback to index.html: the dashboard routes by URL fragment, so an unknown path gets the
+  // API's 404, never a page.
+  return read_file(*root_, *root_ / relative);
 }
 
 std::optional<fs::path> default_web_dir() {

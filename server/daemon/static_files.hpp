@@ -1,6 +1,6 @@
 // StaticFiles serves the web dashboard's built assets (web/dist) from one directory: "/" is
-// index.html, a path naming no file and no extension also gets index.html (the dashboard routes
-// on the client), and nothing outside the directory is ever read ("..", hidden names and
+// index.html, other paths name files (the dashboard routes by URL fragment, so there is no
+// fallback page), and nothing outside the directory is ever read ("..", hidden names and
 // symlinks out of it are refused). Immutable once built; thread-safe.
 #pragma once
 

@@ -515,7 +515,9 @@ class ApiTest(DaemonTestCase):
         status, headers, body = d.get("/assets/app.js", auth=False)
         self.assertEqual((status, body), (200, b"console.log(1)"))
         self.assertTrue(headers["Content-Type"].startswith("text/javascript"))
-        self.assertEqual(d.get("/jobs/12", auth=False)[2], d.get("/", auth=False)[2])
+        # The dashboard routes by URL fragment (#/jobs/12), so any other path is an unknown route.
+        self.assertError(d.get("/jobs/12", auth=False), 404, "not_found")
+        self.assertError(d.get("/nope", auth=False), 404, "not_found")
         self.assertError(d.get("/assets/missing.js", auth=False), 404, "not_found")
         self.assertError(d.get("/../secret.txt", auth=False), 404, "not_found")
         self.assertError(d.get("/%2e%2e/secret.txt", auth=False), 404, "not_found")
