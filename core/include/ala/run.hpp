@@ -74,8 +74,6 @@ class Run {
   void stop() { finished_ = true; }
 
  private:
-  Run() = default;
-
   std::shared_ptr<const JobConfig> config_;
   std::shared_ptr<const Environment> env_;
   int index_ = 0;
