@@ -18,6 +18,16 @@ Population numbered(std::size_t size, std::size_t length) {
   return p;
 }
 
+// A GA configuration that always takes one operation.
+GaConfig only(double crossover, double mutation, double reproduction, int population) {
+  GaConfig ga;
+  ga.population = population;
+  ga.crossover_rate = crossover;
+  ga.mutation_rate = mutation;
+  ga.reproduction_rate = reproduction;
+  return ga;
+}
+
 TEST(tournament_selection, the_fittest_drawn_wins_ties_to_the_first) {
   Population p(4, 1);
   p.fitness = {5, 9, 9, 1};
@@ -57,10 +67,7 @@ TEST(breeding, same_seed_same_population) {
 
 TEST(breeding, reproduction_copies_and_keeps_fitness) {
   const Population cur = numbered(20, 8);
-  GaConfig ga;
-  ga.crossover_rate = 0;
-  ga.mutation_rate = 0;
-  ga.reproduction_rate = 1;
+  const GaConfig ga = only(0, 0, 1, 20);
   Population next(20, 8);
   Random rng(3);
   breed(cur, ga, rng, next);
@@ -73,10 +80,7 @@ TEST(breeding, reproduction_copies_and_keeps_fitness) {
 
 TEST(breeding, one_point_children_swap_tails) {
   const Population cur = numbered(30, 10);
-  GaConfig ga;
-  ga.crossover_rate = 1;
-  ga.mutation_rate = 0;
-  ga.reproduction_rate = 0;
+  const GaConfig ga = only(1, 0, 0, 30);
   Population next(30, 10);
   Random rng(5);
   breed(cur, ga, rng, next);
@@ -100,11 +104,7 @@ TEST(breeding, one_point_children_swap_tails) {
 
 TEST(breeding, odd_population_keeps_only_the_first_child_of_the_last_crossover) {
   const Population cur = numbered(7, 6);
-  GaConfig ga;
-  ga.population = 7;
-  ga.crossover_rate = 1;
-  ga.mutation_rate = 0;
-  ga.reproduction_rate = 0;
+  GaConfig ga = only(1, 0, 0, 7);
   ga.tournament_size = 2;
   Population next(7, 6);
   Random rng(2);
@@ -115,12 +115,8 @@ TEST(breeding, odd_population_keeps_only_the_first_child_of_the_last_crossover) 
 TEST(breeding, two_point_and_uniform_take_every_gene_from_a_parent) {
   for (CrossoverKind kind : {CrossoverKind::two_point, CrossoverKind::uniform}) {
     const Population cur = numbered(40, 12);
-    GaConfig ga;
-    ga.population = 40;
+    GaConfig ga = only(1, 0, 0, 40);
     ga.crossover = kind;
-    ga.crossover_rate = 1;
-    ga.mutation_rate = 0;
-    ga.reproduction_rate = 0;
     Population next(40, 12);
     Random rng(8);
     breed(cur, ga, rng, next);
@@ -136,11 +132,7 @@ TEST(breeding, two_point_and_uniform_take_every_gene_from_a_parent) {
 
 TEST(breeding, mutation_changes_about_the_configured_share_of_genes) {
   const Population cur = numbered(200, 100);
-  GaConfig ga;
-  ga.population = 200;
-  ga.crossover_rate = 0;
-  ga.mutation_rate = 1;
-  ga.reproduction_rate = 0;
+  GaConfig ga = only(0, 1, 0, 200);
   ga.gene_mutation_probability = 0.1;
   Population next(200, 100);
   Random rng(4);

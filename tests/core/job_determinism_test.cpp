@@ -31,12 +31,18 @@ INSTANTIATE_TEST_SUITE_P(seeds_and_modes, job_determinism,
                                   to_string(std::get<1>(info.param));
                          });
 
-TEST(job_stop_when_solved, job_mode_ends_every_run_at_the_first_solving_generation) {
-  const auto config = small_job(5, StopWhenSolved::job);
+// Runs the job to its end on two threads, returning what it reported.
+testing::JobOutcome run_to_end(Job& job) {
   ThreadPool pool(2);
-  Job job(config);
   testing::JobOutcome out;
   job.run_to_end(pool, out);
+  return out;
+}
+
+TEST(job_stop_when_solved, job_mode_ends_every_run_at_the_first_solving_generation) {
+  const auto config = small_job(5, StopWhenSolved::job);
+  Job job(config);
+  const testing::JobOutcome out = run_to_end(job);
   int first_solved = 0;
   for (const auto& s : out.stats)
     if (s.best == config->agent.max_age && (first_solved == 0 || s.generation < first_solved))
@@ -47,10 +53,8 @@ TEST(job_stop_when_solved, job_mode_ends_every_run_at_the_first_solving_generati
 
 TEST(job_stop_when_solved, run_mode_lets_each_run_go_on_alone) {
   const auto config = small_job(2, StopWhenSolved::run);
-  ThreadPool pool(2);
   Job job(config);
-  testing::JobOutcome out;
-  job.run_to_end(pool, out);
+  run_to_end(job);
   for (const ala::Run& r : job.runs()) {
     EXPECT_TRUE(r.finished());
     EXPECT_TRUE(r.solved() || r.generation() == config->ga.max_generations);
@@ -70,11 +74,8 @@ TEST(job_stop_when_solved, a_stop_request_ends_every_run) {
 }
 
 TEST(job_best, is_the_best_over_runs) {
-  const auto config = small_job(3, StopWhenSolved::run);
-  ThreadPool pool(2);
-  Job job(config);
-  testing::JobOutcome out;
-  job.run_to_end(pool, out);
+  Job job(small_job(3, StopWhenSolved::run));
+  run_to_end(job);
   const int best = job.best_run();
   ASSERT_GE(best, 0);
   for (const ala::Run& r : job.runs()) EXPECT_LE(r.best().fitness, job.runs()[best].best().fitness);
