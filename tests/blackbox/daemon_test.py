@@ -164,6 +164,16 @@ class Daemon:
             self.terminate()
 
 
+def open_stream(d, job_id, timeout):
+    """Opens the job's event stream, checks it is accepted, and reads its first line."""
+    c = http.client.HTTPConnection("127.0.0.1", d.port, timeout=timeout)
+    c.request("GET", "/api/v1/jobs/%d/events" % job_id)
+    r = c.getresponse()
+    assert r.status == 200, "event stream refused with %d" % r.status
+    r.readline()
+    return c, r
+
+
 def read_events(daemon, job_id, last_event_id=None, query="", timeout=60):
     """Reads the SSE stream of a job to its end; returns [(id, event, data)]."""
     headers = {"Accept": "text/event-stream"}
@@ -480,12 +490,7 @@ class ApiTest(DaemonTestCase):
         job_id = d.submit(LONG_JOB)
         conns = []
         for _ in range(2):
-            c = http.client.HTTPConnection("127.0.0.1", d.port, timeout=10)
-            c.request("GET", "/api/v1/jobs/%d/events" % job_id)
-            r = c.getresponse()
-            self.assertEqual(r.status, 200)
-            r.readline()
-            conns.append((c, r))
+            conns.append(open_stream(d, job_id, timeout=10))
         self.assertError(d.get("/api/v1/jobs/%d/events" % job_id), 503, "too_many_streams")
         # The API is still served while the streams are open.
         self.assertEqual(d.get("/api/v1/jobs/%d" % job_id)[0], 200)
@@ -803,12 +808,7 @@ class CrashTest(DaemonTestCase):
         d.wait_job(job_id, statuses=("running",))
         conns = []
         for _ in range(3):
-            c = http.client.HTTPConnection("127.0.0.1", d.port, timeout=20)
-            c.request("GET", "/api/v1/jobs/%d/events" % job_id)
-            r = c.getresponse()
-            self.assertEqual(r.status, 200)
-            r.readline()
-            conns.append(c)
+            conns.append(open_stream(d, job_id, timeout=20)[0])
         idle = http.client.HTTPConnection("127.0.0.1", d.port, timeout=20)  # a keep-alive client
         idle.request("GET", "/livez")
         idle.getresponse().read()
