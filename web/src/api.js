@@ -4,6 +4,8 @@
 // however many requests failed at the same time), keeps it in sessionStorage and retries.
 // EventSource cannot send headers, so eventsUrl() passes the token as ?token=.
 
+import { markDown, markUp } from './connection.js';
+
 const BASE = '/api/v1';
 const TOKEN_KEY = 'ala.token';
 
@@ -81,11 +83,19 @@ export async function request(method, path, body, { raw = false, headers: extra 
     const t = currentToken();
     if (t) headers.Authorization = 'Bearer ' + t;
     if (body !== undefined) headers['Content-Type'] = 'application/json';
-    const res = await fetch(BASE + path, {
-      method,
-      headers,
-      body: body === undefined ? undefined : JSON.stringify(body),
-    });
+    let res;
+    try {
+      res = await fetch(BASE + path, {
+        method,
+        headers,
+        body: body === undefined ? undefined : JSON.stringify(body),
+      });
+    } catch {
+      // No answer at all (the daemon is down or restarting): the banner says so and retries.
+      markDown();
+      throw new ApiError(0, { error: { code: 'unreachable', message: 'the daemon does not answer' } });
+    }
+    markUp();
     if (res.status === 401) {
       // A stored token that the daemon refuses is dropped; ask (once) for a new one.
       if (t) setToken('');

@@ -1,97 +1,308 @@
-// Age-per-generation charts (the paper's Figures 3 and 4): one line per run, drawn by uPlot.
-// A chart follows its container's width and the page's light or dark theme.
+// Age-per-generation charts (the paper's Figures 3 and 4), drawn by uPlot, as one group: the
+// charts of a job (or of a comparison) share one cursor, one zoom and one legend (uPlot's
+// cursor.sync), one readout (the generation and every series' value, the last value for a
+// series that ended), log-x and log-y toggles, EMA smoothing, the band of the runs (median and
+// range) and a PNG and CSV download per chart. A chart follows its container's width and the
+// page's light or dark theme.
+//
+// CHARTS is the table of charts: one entry per stats field drawn. A new per-generation field
+// (a test world's age, say) is one more entry.
 import uPlot from 'uplot';
+import { h, download } from './dom.js';
+import { ema, band, columnsOf, lastIndex, positiveOnly, WHOLE_INCRS, logLabels, chartCsv } from './chart-data.js';
+
+export const CHARTS = [
+  // key: the field of the stats record; yTop: the top of the linear y axis, given the job's
+  // configuration (null: from the data).
+  { key: 'best', title: 'Best age', yTop: (config) => config?.agent?.max_age ?? null },
+  { key: 'mean', title: 'Mean age', yTop: () => null },
+];
 
 const PALETTE = ['#2f7ed8', '#e4572e', '#29a36a', '#a05cd6', '#f0a202', '#17a2b8', '#d6336c', '#6c757d', '#8d6e63', '#3f51b5'];
-export const runColor = (run) => PALETTE[run % PALETTE.length];
+export const runColor = (run) => PALETTE[((run % PALETTE.length) + PALETTE.length) % PALETTE.length];
 
 const css = (name, fallback) => getComputedStyle(document.documentElement).getPropertyValue(name).trim() || fallback;
+let groups = 0;
 
-export class AgeChart {
+/** Render times of chart groups, for the e2e test to report (never asserted on). */
+const renders = (window.__alaChartRenders = window.__alaChartRenders || []);
+
+export class ChartGroup {
   /**
-   * @param el      container element
-   * @param title   chart title
-   * @param key     the stats record field drawn ('best' or 'mean')
+   * @param opts.name     file name prefix of the downloads ("job-7")
+   * @param opts.config   the job configuration (axis tops), may be set later with setConfig
    */
-  constructor(el, title, key) {
-    this.el = el;
-    this.title = title;
-    this.key = key;
-    this.runs = [];
-    this.data = [[]];
-    this.plot = null;
-    this.yMax = null;
+  constructor(opts = {}) {
+    this.name = opts.name || 'chart';
+    this.config = opts.config || null;
+    this.defs = opts.charts || CHARTS;
+    this.syncKey = `ala-charts-${++groups}`;
+    this.series = []; // [{id, label, color, recs, ended}]
+    this.logX = false;
+    this.logY = false;
+    this.smooth = 0;
+    this.showBand = true;
+    this.plots = [];
+    this.seriesIds = '';
+    this.lastCursor = null;
+    this.cache = new Map(); // chart key -> {cols, smoothed, band} of the last draw, for the readout
+
+    const toggle = (id, label, title, onchange, checked = false) => h('label', { class: 'inline toggle', title },
+      h('input', { type: 'checkbox', id, checked, onchange }), label);
+    this.smoothOut = h('output', { id: 'chart-smooth-value', class: 'mono', for: 'chart-smooth' }, '0');
+    this.smoothIn = h('input', {
+      type: 'range', id: 'chart-smooth', min: 0, max: 0.99, step: 0.01, value: 0, 'aria-label': 'Smoothing',
+      oninput: () => { this.smooth = Number(this.smoothIn.value); this.smoothOut.textContent = this.smooth.toFixed(2); this.update(); },
+    });
+    this.toolbar = h('div', { class: 'chart-tools' },
+      toggle('chart-logx', 'log generations', 'logarithmic generation axis', (e) => { this.logX = e.target.checked; this.rebuild(); }),
+      toggle('chart-logy', 'log age', 'logarithmic age axis', (e) => { this.logY = e.target.checked; this.rebuild(); }),
+      toggle('chart-band', 'median and range of the runs', 'a dashed median line and the band between the lowest and highest run', (e) => { this.showBand = e.target.checked; this.applyBand(); }, true),
+      h('label', { class: 'inline smooth', title: 'exponential moving average, as TensorBoard smooths' }, 'smoothing ', this.smoothIn, this.smoothOut));
+    this.readout = h('div', { class: 'readout', id: 'chart-readout', 'aria-live': 'off' },
+      h('span', { class: 'muted small' }, 'Hover a chart: the generation and every run’s value.'));
+    this.empty = h('p', { class: 'muted chart-empty', id: 'chart-empty', hidden: true }, '');
+    this.boxes = this.defs.map((def) => {
+      const el = h('div', { class: 'chart', id: `chart-${def.key}`, dataset: { points: 0 } });
+      const png = h('button', { type: 'button', class: 'small', id: `chart-${def.key}-png`, title: `${def.title} as a PNG image`, onclick: () => this.downloadPng(def, el) }, 'PNG');
+      const csv = h('button', { type: 'button', class: 'small', id: `chart-${def.key}-csv`, title: `${def.title} per generation and run as CSV`, onclick: () => this.downloadCsv(def) }, 'CSV');
+      return { def, el, box: h('div', { class: 'chart-box' }, el, h('div', { class: 'chart-dl' }, png, csv)) };
+    });
+    this.el = h('div', { class: 'chart-group' }, this.toolbar, this.empty,
+      h('div', { class: 'charts' }, this.boxes.map((b) => b.box)), this.readout);
+
     this.observer = new ResizeObserver(() => this.resize());
-    this.observer.observe(el);
+    this.observer.observe(this.el);
     this.scheme = window.matchMedia('(prefers-color-scheme: dark)');
     this.onScheme = () => this.rebuild();
     this.scheme.addEventListener('change', this.onScheme);
   }
 
-  size() {
-    const w = Math.max(240, Math.floor(this.el.clientWidth || 600));
+  setConfig(config) { this.config = config; }
+
+  /** An empty-state line above the charts (null hides it). */
+  setEmpty(text) {
+    this.empty.hidden = !text;
+    this.empty.textContent = text || '';
+  }
+
+  /** series: [{id, label, color, recs (array by generation-1, holes allowed), ended}] */
+  setSeries(series) {
+    this.series = series;
+    this.update();
+  }
+
+  size(el) {
+    const w = Math.max(240, Math.floor(el.clientWidth || 600));
     return { width: w, height: w < 480 ? 200 : 260 };
   }
 
-  options() {
+  /** The drawn columns of one chart: series (smoothed), then median, min, max. */
+  columns(def) {
+    const { xs, cols } = columnsOf(this.series, def.key);
+    let drawn = cols.map((c) => ema(c, this.smooth));
+    const b = band(drawn, this.series.map((s) => Boolean(s.ended)), cols.map(lastIndex), xs.length);
+    this.cache.set(def.key, { cols, smoothed: drawn, band: b });
+    let extra = [b.med, b.lo, b.hi];
+    if (this.logY) { drawn = drawn.map(positiveOnly); extra = extra.map(positiveOnly); }
+    return { xs, raw: cols, drawn, extra };
+  }
+
+  options(def, el) {
     const fg = css('--fg', '#222');
     const grid = css('--grid', 'rgba(0,0,0,.08)');
+    const bandFill = css('--band', 'rgba(100,116,139,.16)');
     const axis = { stroke: fg, grid: { stroke: grid, width: 1 }, ticks: { stroke: grid, width: 1 } };
+    const n = this.series.length;
+    const top = def.yTop(this.config);
+    const self = this;
     return {
-      title: this.title,
-      ...this.size(),
-      scales: { x: { time: false }, y: { range: (u, min, max) => [0, Math.max(10, this.yMax || max) * 1.05] } },
-      axes: [{ ...axis, label: 'generation' }, { ...axis, label: 'age', size: 50 }],
-      legend: { live: true },
-      cursor: { drag: { x: true, y: false } },
-      series: [
-        { label: 'gen' },
-        ...this.runs.map((r) => ({ label: `run ${r}`, stroke: runColor(r), width: 1.5, spanGaps: false, points: { show: false } })),
+      title: def.title,
+      ...this.size(el),
+      scales: {
+        x: this.logX ? { time: false, distr: 3, log: 10 } : { time: false },
+        y: this.logY
+          ? { distr: 3, log: 10, range: (u, min, max) => [Math.max(0.5, (min || 1) * 0.8), Math.max(10, top || max || 10) * 1.3] }
+          : { range: (u, min, max) => [0, Math.max(10, top ?? (max || 0)) * 1.05] },
+      },
+      axes: [
+        { ...axis, label: 'generation', incrs: WHOLE_INCRS, ...(this.logX ? { values: (u, splits) => logLabels(splits) } : { values: (u, splits) => splits.map((v) => (Number.isInteger(v) ? String(v) : '')) }) },
+        { ...axis, label: 'age', size: 50, ...(this.logY ? { values: (u, splits) => logLabels(splits) } : {}) },
       ],
+      legend: { live: false },
+      cursor: { drag: { x: true, y: false, setScale: true }, sync: { key: this.syncKey, setSeries: true } },
+      series: [
+        { label: 'generation' },
+        ...this.series.map((s) => ({ label: s.label, stroke: s.color, width: 1.5, spanGaps: false, points: { show: false } })),
+        { label: 'median', stroke: fg, width: 1.5, dash: [6, 4], show: this.showBand && n > 1, points: { show: false } },
+        { label: 'lowest', stroke: 'transparent', width: 0, show: this.showBand && n > 1, points: { show: false } },
+        { label: 'highest', stroke: 'transparent', width: 0, show: this.showBand && n > 1, points: { show: false } },
+      ],
+      bands: [{ series: [n + 3, n + 2], fill: bandFill }],
+      hooks: {
+        setCursor: [(u) => self.onCursor(u)],
+        setScale: [(u, key) => { if (key === 'x') { el.dataset.xmin = String(u.scales.x.min); el.dataset.xmax = String(u.scales.x.max); } }],
+      },
     };
   }
 
+  /** Rebuilds every plot (series set changed, log scale toggled, theme changed). */
   rebuild() {
-    if (this.plot) this.plot.destroy();
-    this.plot = new uPlot(this.options(), this.data, this.el);
-    this.el.dataset.points = String(this.pointCount());
+    for (const p of this.plots) p.destroy();
+    this.plots = [];
+    this.seriesIds = this.series.map((s) => s.id).join('|');
+    const t0 = performance.now();
+    this.boxes.forEach((b) => {
+      const c = this.columns(b.def);
+      const plot = new uPlot(this.options(b.def, b.el), [c.xs, ...c.drawn, ...c.extra], b.el);
+      b.el.classList.toggle('log-x', this.logX);
+      b.el.classList.toggle('log-y', this.logY);
+      this.plots.push(plot);
+      this.mark(b, c);
+    });
+    this.timed(t0);
+  }
+
+  update() {
+    const ids = this.series.map((s) => s.id).join('|');
+    if (!this.plots.length || ids !== this.seriesIds) { this.rebuild(); return; }
+    const t0 = performance.now();
+    this.boxes.forEach((b, i) => {
+      const c = this.columns(b.def);
+      const plot = this.plots[i];
+      // Keep a zoom the user made while new generations arrive.
+      const zoomed = this.isZoomed(plot);
+      plot.setData([c.xs, ...c.drawn, ...c.extra], !zoomed);
+      this.mark(b, c);
+    });
+    this.timed(t0);
+    if (this.lastCursor !== null) this.renderReadout(this.lastCursor);
+  }
+
+  isZoomed(plot) {
+    const xs = plot.data[0];
+    if (!xs || !xs.length) return false;
+    const { min, max } = plot.scales.x;
+    return min > xs[0] + 1e-9 || max < xs[xs.length - 1] - 1e-9;
+  }
+
+  mark(b, c) {
+    let n = 0;
+    for (const col of c.raw) for (const v of col) if (v !== null) n++;
+    b.el.dataset.points = String(n);
+    b.el.dataset.series = String(this.series.length);
+  }
+
+  /** How long building and drawing took (uPlot draws in a microtask after setData). */
+  timed(t0) {
+    const points = this.boxes.reduce((s, b) => s + Number(b.el.dataset.points || 0), 0);
+    queueMicrotask(() => {
+      const ms = performance.now() - t0;
+      this.el.dataset.renderMs = ms.toFixed(1);
+      renders.push({ group: this.syncKey, points, ms, at: performance.now() });
+      if (renders.length > 500) renders.splice(0, renders.length - 500);
+    });
+  }
+
+  applyBand() {
+    const n = this.series.length;
+    for (const p of this.plots) for (let i = n + 1; i <= n + 3; i++) p.setSeries(i, { show: this.showBand && n > 1 }, false);
   }
 
   resize() {
-    if (this.plot) this.plot.setSize(this.size());
+    this.boxes.forEach((b, i) => { if (this.plots[i]) this.plots[i].setSize(this.size(b.el)); });
   }
 
-  pointCount() {
-    let n = 0;
-    for (let i = 1; i < this.data.length; i++) for (const v of this.data[i]) if (v !== null && v !== undefined) n++;
-    return n;
+  onCursor(u) {
+    const idx = u.cursor.idx;
+    const i = this.plots.indexOf(u);
+    if (i >= 0) this.boxes[i].el.dataset.cursorIdx = idx === null || idx === undefined ? '' : String(idx);
+    if (idx === null || idx === undefined) return;
+    if (idx === this.lastCursor) return;
+    this.lastCursor = idx;
+    this.renderReadout(idx);
   }
 
-  /**
-   * byRun: Map run -> array indexed by generation-1 of stats records (holes allowed).
-   * yMax: the top of the y axis (max_age), so the charts of a job share one scale.
-   */
-  update(byRun, yMax) {
-    this.yMax = yMax;
-    const runs = [...byRun.keys()].sort((a, b) => a - b);
-    let gens = 0;
-    for (const recs of byRun.values()) gens = Math.max(gens, recs.length);
-    const xs = Array.from({ length: gens }, (_, i) => i + 1);
-    const ys = runs.map((r) => {
-      const recs = byRun.get(r);
-      return xs.map((_, i) => (recs[i] ? recs[i][this.key] : null));
-    });
-    this.data = [xs, ...ys];
-    const sameRuns = runs.length === this.runs.length && runs.every((r, i) => r === this.runs[i]);
-    this.runs = runs;
-    if (!this.plot || !sameRuns) this.rebuild();
-    else this.plot.setData(this.data);
-    this.el.dataset.points = String(this.pointCount());
+  /** The readout at data index idx: generation idx+1, each series' value in each chart. */
+  renderReadout(idx) {
+    const gen = idx + 1;
+    const cached = this.boxes.map((b) => this.cache.get(b.def.key));
+    if (cached.some((c) => !c)) return;
+    const cols = cached.map((c) => c.cols);
+    const smoothed = this.smooth > 0 ? cached.map((c) => c.smoothed) : null;
+    const cell = (ci, si) => {
+      const col = cols[ci][si];
+      const v = col[idx];
+      if (v !== null && v !== undefined) {
+        const sm = smoothed ? smoothed[ci][si][idx] : null;
+        return h('td', { class: 'num' }, fmt(v), sm !== null && sm !== undefined ? h('span', { class: 'muted' }, ` (${fmt(sm)})`) : null);
+      }
+      const last = lastIndex(col);
+      if (last < 0) return h('td', { class: 'num muted' }, '–');
+      const s = this.series[si];
+      return h('td', { class: 'num', title: s.ended ? `this run ended at generation ${last + 1}` : `latest generation so far: ${last + 1}` },
+        fmt(col[last]), h('span', { class: 'muted' }, s.ended ? ` (ended at ${last + 1})` : ` (at ${last + 1} so far)`));
+    };
+    const rows = this.series.map((s, si) => h('tr', { dataset: { series: s.id } },
+      h('th', {}, h('span', { class: 'swatch', style: `background:${s.color}` }), s.label),
+      this.boxes.map((b, ci) => cell(ci, si))));
+    if (this.series.length > 1) {
+      const bands = cached.map((c) => c.band);
+      rows.push(h('tr', { class: 'band-row' }, h('th', {}, this.smooth > 0 ? 'median (range), smoothed' : 'median (range)'),
+        bands.map((b) => h('td', { class: 'num' }, b.med[idx] === null ? '–' : `${fmt(b.med[idx])} (${fmt(b.lo[idx])}–${fmt(b.hi[idx])})`))));
+    }
+    this.readout.replaceChildren(h('table', { class: 'readout-table' },
+      h('thead', {}, h('tr', {}, h('th', { id: 'readout-generation', dataset: { generation: gen } }, `generation ${gen}`),
+        this.boxes.map((b) => h('th', { class: 'num' }, b.def.title)))),
+      h('tbody', {}, rows)));
+  }
+
+  downloadCsv(def) {
+    download(`${this.name}-${def.key}.csv`, chartCsv(this.series, def.key), 'text/csv');
+  }
+
+  /** The chart as a PNG: its title, the plot (uPlot's canvas) and a legend line. */
+  downloadPng(def, el) {
+    const i = this.boxes.findIndex((b) => b.def === def);
+    const plot = this.plots[i];
+    if (!plot) return;
+    const src = plot.ctx.canvas;
+    const ratio = src.width / Math.max(1, plot.width);
+    const head = Math.round(28 * ratio);
+    const foot = Math.round(24 * ratio);
+    const out = document.createElement('canvas');
+    out.width = src.width;
+    out.height = src.height + head + foot;
+    const ctx = out.getContext('2d');
+    ctx.fillStyle = css('--card', '#fff');
+    ctx.fillRect(0, 0, out.width, out.height);
+    ctx.fillStyle = css('--fg', '#222');
+    ctx.font = `600 ${Math.round(15 * ratio)}px system-ui, sans-serif`;
+    ctx.textBaseline = 'middle';
+    ctx.fillText(def.title, 10 * ratio, head / 2);
+    ctx.drawImage(src, 0, head);
+    ctx.font = `${Math.round(12 * ratio)}px system-ui, sans-serif`;
+    let x = 10 * ratio;
+    const y = head + src.height + foot / 2;
+    for (const s of this.series) {
+      ctx.fillStyle = s.color;
+      ctx.fillRect(x, y - 5 * ratio, 10 * ratio, 10 * ratio);
+      ctx.fillStyle = css('--fg', '#222');
+      ctx.fillText(s.label, x + 14 * ratio, y);
+      x += (ctx.measureText(s.label).width + 28 * ratio);
+    }
+    out.toBlob((blob) => { if (blob) download(`${this.name}-${def.key}.png`, blob, 'image/png'); }, 'image/png');
   }
 
   destroy() {
     this.observer.disconnect();
     this.scheme.removeEventListener('change', this.onScheme);
-    if (this.plot) this.plot.destroy();
+    for (const p of this.plots) p.destroy();
+    this.plots = [];
   }
+}
+
+function fmt(v) {
+  if (v === null || v === undefined || !Number.isFinite(v)) return '–';
+  return Number.isInteger(v) ? String(v) : v.toFixed(1);
 }

@@ -2,6 +2,8 @@
 // refreshed every two seconds while the page is open.
 import { api } from './api.js';
 import { h, toDate, ago, num, statusBadge } from './dom.js';
+import { progressBars, progressOf, displayStatus, isSolved, maxGenerations } from './progress.js';
+import { SortableTable } from './table.js';
 
 const REFRESH_MS = 2000;
 
@@ -13,49 +15,18 @@ export function jobsOf(answer) {
   return [];
 }
 
-export function maxGenerations(job) {
-  return (job.config && job.config.ga && job.config.ga.max_generations) || 2000;
-}
-
-function runsCount(job) {
-  if (Array.isArray(job.runs)) return job.runs.length;
-  return (job.config && job.config.runs) || 0;
-}
-
-function solvedRuns(job) {
-  if (!Array.isArray(job.runs)) return null;
-  return job.runs.filter((r) => r.solved === true || r.solved > 0 || r.status === 'solved').length;
-}
-
-function bestOf(job) {
-  if (Number.isFinite(job.best)) return job.best;
-  if (job.best && Number.isFinite(job.best.fitness)) return job.best.fitness;
-  if (Number.isFinite(job.best_fitness)) return job.best_fitness;
-  if (Array.isArray(job.runs) && job.runs.length) {
-    const bests = job.runs.map((r) => r.best).filter(Number.isFinite);
-    if (bests.length) return Math.max(...bests);
-  }
-  return null;
-}
-
-/** One mini bar per run: its generation against max_generations (full when it stopped early). */
-export function progressBars(job) {
-  const max = maxGenerations(job);
-  const runs = Array.isArray(job.runs) ? job.runs : [];
-  if (!runs.length) return h('span', { class: 'muted' }, job.status === 'queued' && job.queue_position != null ? `queue #${job.queue_position}` : '–');
-  const done = (r) => ['completed', 'solved', 'cancelled', 'failed'].includes(r.status);
-  return h('div', { class: 'runbars', title: runs.map((r) => `run ${r.run}: ${r.generation || 0}/${max}`).join('\n') },
-    runs.map((r) => {
-      const frac = Math.min(1, (r.generation || 0) / max);
-      const solved = r.solved === true || r.solved > 0;
-      return h('span', { class: `runbar${solved ? ' solved' : ''}${done(r) ? ' done' : ''}` },
-        h('span', { style: `width:${(solved ? 1 : frac) * 100}%` }));
-    }),
-    h('small', {}, `${Math.max(...runs.map((r) => r.generation || 0))}/${max}`));
-}
-
 export function mountJobs(root) {
-  const tbody = h('tbody');
+  const created = (job) => toDate(job.created_at ?? job.submitted_at ?? job.created);
+  const table = new SortableTable([
+    { key: 'id', label: '#', num: true, value: (j) => j.id, cell: (j) => String(j.id) },
+    { key: 'name', label: 'Name', value: (j) => j.name || (j.config && j.config.name) || '',
+      cell: (j) => [h('a', { href: `#/jobs/${j.id}` }, j.name || (j.config && j.config.name) || `job ${j.id}`), h('span', { class: 'muted id-suffix' }, ` #${j.id}`)] },
+    { key: 'status', label: 'Status', value: (j) => displayStatus(j), cell: (j) => statusBadge(displayStatus(j)) },
+    { key: 'progress', label: 'Progress', title: 'sort by the share of runs finished', value: (j) => { const p = progressOf(j); return p.total ? p.finished / p.total : null; }, cell: (j) => progressBars(j) },
+    { key: 'best', label: 'Best age', num: true, value: (j) => bestOf(j), cell: (j) => num(bestOf(j), 0) },
+    { key: 'solved', label: 'Solved', num: true, value: (j) => solvedRuns(j), cell: (j) => { const s = solvedRuns(j); return s === null ? '–' : `${s}/${runsCount(j)}`; } },
+    { key: 'created', label: 'Created', value: (j) => { const d = created(j); return d ? d.getTime() : null; }, cell: (j) => ago(created(j)) },
+  ], { id: 'jobs-table', className: 'jobs', rowAttrs: (job) => ({ class: 'clickable', dataset: { jobId: job.id, status: job.status }, onclick: (ev) => { if (!ev.target.closest('a')) location.hash = `#/jobs/${job.id}`; } }) });
   const status = h('p', { class: 'muted small', id: 'jobs-status' }, 'Loading…');
   const filter = h('select', { id: 'jobs-filter', 'aria-label': 'Filter by status', onchange: () => { pagesWanted = 1; refresh(); } },
     ['', 'queued', 'running', 'completed', 'cancelled', 'failed'].map((s) => h('option', { value: s }, s || 'all statuses')));
@@ -64,10 +35,7 @@ export function mountJobs(root) {
       h('div', { class: 'card-head' },
         h('h1', {}, 'Jobs'),
         h('div', { class: 'actions' }, filter, h('a', { class: 'button primary', href: '#/new' }, '+ New job'))),
-      h('div', { class: 'table-wrap' },
-        h('table', { class: 'jobs', id: 'jobs-table' },
-          h('thead', {}, h('tr', {}, ['#', 'Name', 'Status', 'Progress', 'Best age', 'Solved', 'Created'].map((c) => h('th', { class: c === 'Best age' || c === 'Solved' ? 'num' : '' }, c)))),
-          tbody)),
+      h('div', { class: 'table-wrap' }, table.el),
       status));
 
   let timer = null;
@@ -94,7 +62,7 @@ export function mountJobs(root) {
       }
       if (!alive) return;
       more.hidden = !hasMore;
-      tbody.replaceChildren(...jobs.map(row));
+      table.set(jobs);
       status.textContent = jobs.length ? `${jobs.length} job${jobs.length > 1 ? 's' : ''} · updated ${new Date().toLocaleTimeString()}` : (filter.value ? `No ${filter.value} jobs.` : 'No jobs yet: start one with “New job”.');
     } catch (e) {
       if (!alive) return;
@@ -102,20 +70,8 @@ export function mountJobs(root) {
     }
     if (alive) timer = setTimeout(refresh, REFRESH_MS);
   }
-  function row(job) {
-    const solved = solvedRuns(job);
-    const open = () => { location.hash = `#/jobs/${job.id}`; };
-    return h('tr', { class: 'clickable', dataset: { jobId: job.id, status: job.status }, onclick: open },
-      h('td', { 'data-label': '#' }, String(job.id)),
-      h('td', { 'data-label': 'Name' }, h('a', { href: `#/jobs/${job.id}` }, job.name || (job.config && job.config.name) || `job ${job.id}`), h('span', { class: 'muted id-suffix' }, ` #${job.id}`)),
-      h('td', { 'data-label': 'Status' }, statusBadge(job.status)),
-      h('td', { 'data-label': 'Progress' }, progressBars(job)),
-      h('td', { 'data-label': 'Best age', class: 'num' }, num(bestOf(job), 0)),
-      h('td', { 'data-label': 'Solved', class: 'num' }, solved === null ? '–' : `${solved}/${runsCount(job)}`),
-      h('td', { 'data-label': 'Created' }, ago(toDate(job.created_at ?? job.submitted_at ?? job.created))));
-  }
   refresh();
   return () => { alive = false; clearTimeout(timer); };
 }
 
-export { bestOf, solvedRuns, runsCount };
+export { bestOf, solvedRuns, runsCount, maxGenerations, progressBars };

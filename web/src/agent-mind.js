@@ -1,0 +1,159 @@
+// The agent's mind in the browser: the Elman network of a genome (SPEC sections 3 and 4) and a
+// whole life in its world (sections 1 and 2), step by step, keeping the hidden and context
+// activations of every step. The life record the daemon serves carries no activations, so the
+// replay recomputes them here; the unit test (web/test/agent-mind.test.js) and the e2e test
+// check that this reproduces the daemon's lives action for action.
+//
+// The arithmetic follows the core's reference evaluator exactly (doubles; the hidden sum is
+// the bias, then the inputs, then the context, in index order; the output sum is the bias, then
+// the hidden values), so the same genome takes the same actions. Pure functions, no DOM.
+import { worldOf, cellKind, CELL } from './replay-model.js';
+
+export const ACTIONS = ['stay', 'north', 'east', 'south', 'west'];
+const INPUTS = 5;
+const OUTPUTS = 5;
+const EMPTY_LEVEL = 1e-9; // SPEC section 2, step 9
+
+const ACTIVATIONS = {
+  linear: (v) => v,
+  tanh: (v) => Math.tanh(v),
+  sigmoid: (v) => 1 / (1 + Math.exp(-v)),
+  relu: (v) => (v > 0 ? v : 0),
+};
+
+/** The network's sizes and gene offsets (section 4's order), from a genome file's `network`. */
+export function shapeOf(network) {
+  const H = network.hidden;
+  const C = network.context;
+  const I = network.inputs ?? INPUTS;
+  const O = network.outputs ?? OUTPUTS;
+  if (!Number.isInteger(H) || !Number.isInteger(C) || H < 1 || C < 0 || C > H) throw new Error(`unsupported network ${JSON.stringify(network)}`);
+  const f = ACTIVATIONS[network.activation || 'linear'];
+  if (!f) throw new Error(`unknown activation "${network.activation}"`);
+  const wIn = 0;
+  const wCtx = wIn + H * I;
+  const bH = wCtx + H * C;
+  const wOut = bH + H;
+  const bOut = wOut + O * H;
+  const c0 = bOut + O;
+  return { I, H, C, O, f, activation: network.activation || 'linear', wIn, wCtx, bH, wOut, bOut, c0, length: c0 + C };
+}
+
+/** One step of thought: hidden and output values for inputs x and context c. */
+export function think(n, g, x, c) {
+  const hidden = new Array(n.H);
+  for (let i = 0; i < n.H; i++) {
+    let s = g[n.bH + i];
+    for (let j = 0; j < n.I; j++) s += g[n.wIn + i * n.I + j] * x[j];
+    for (let k = 0; k < n.C; k++) s += g[n.wCtx + i * n.C + k] * c[k];
+    hidden[i] = n.f(s);
+  }
+  const out = new Array(n.O);
+  for (let k = 0; k < n.O; k++) {
+    let s = g[n.bOut + k];
+    for (let i = 0; i < n.H; i++) s += g[n.wOut + k * n.H + i] * hidden[i];
+    out[k] = n.f(s);
+  }
+  return { hidden, out };
+}
+
+/**
+ * Lives the genome (a genome file, SPEC section 10) in the world of `config` (section 9, with
+ * defaults): {age, cause, steps: [{t, action, row, col, energy, maintenance, inputs, context,
+ * hidden, outputs}]}, where `context` is the context the step's thought used (c0 at step 1)
+ * and `hidden` is that thought's hidden layer (the next step's context is its first C values).
+ */
+export function simulate(genome, config) {
+  const n = shapeOf(genome.network || {});
+  const g = genome.genes;
+  if (!Array.isArray(g) || g.length !== n.length) throw new Error(`the genome has ${g && g.length} genes, its network needs ${n.length}`);
+  const world = worldOf(config);
+  const w = (config && config.world) || {};
+  const a = (config && config.agent) || {};
+  const topology = w.topology || 'torus';
+  const energyGain = Number.isFinite(w.energy_per_cell) ? w.energy_per_cell : 1;
+  const homeGain = Number.isFinite(w.maintenance_per_home) ? w.maintenance_per_home : 1;
+  const energyCost = Number.isFinite(a.energy_cost) ? a.energy_cost : 0.1;
+  const maintCost = Number.isFinite(a.maintenance_cost) ? a.maintenance_cost : 0.1;
+  const maxAge = Number.isFinite(a.max_age) ? a.max_age : 500;
+
+  let [row, col] = world.start;
+  let energy = world.initialEnergy;
+  let maintenance = world.initialMaintenance;
+  let context = g.slice(n.c0, n.c0 + n.C);
+  const emptyFor = new Map(); // "r,c" -> steps left until full
+  const kindAt = (r, c) => cellKind(world.layout[r][c]);
+  const steps = [];
+  let age = 0;
+  for (;;) {
+    // 1. Sense.
+    const here = kindAt(row, col);
+    const key = `${row},${col}`;
+    const full = here === CELL.ENERGY && !(emptyFor.get(key) > 0);
+    const x = [here === CELL.HOME ? 1 : 0, here === CELL.ENERGY ? 1 : 0, full ? 1 : 0, energy, maintenance];
+    // 2. Think.
+    const used = context;
+    const { hidden, out } = think(n, g, x, context);
+    if (!hidden.every(Number.isFinite) || !out.every(Number.isFinite)) return { age, cause: 'brain', steps };
+    // 3. Act: the largest output, ties to the lowest index.
+    let best = 0;
+    for (let k = 1; k < n.O; k++) if (out[k] > out[best]) best = k;
+    const action = ACTIONS[best];
+    context = hidden.slice(0, n.C);
+    // 4. Move.
+    let r = row;
+    let c = col;
+    if (action === 'north') r--;
+    else if (action === 'south') r++;
+    else if (action === 'east') c++;
+    else if (action === 'west') c--;
+    if (topology === 'torus') {
+      r = (r + world.rows) % world.rows;
+      c = (c + world.cols) % world.cols;
+    } else if (r < 0 || r >= world.rows || c < 0 || c >= world.cols) {
+      r = row;
+      c = col;
+    }
+    row = r;
+    col = c;
+    // 5. Pay.
+    energy -= energyCost;
+    maintenance -= maintCost;
+    // 6. Refill on a stay (the cell is the one sensed: a stay does not move).
+    let emptied = null;
+    if (action === 'stay') {
+      if (here === CELL.HOME) maintenance = Math.min(world.maxMaintenance, maintenance + homeGain);
+      if (full) {
+        energy = Math.min(world.maxEnergy, energy + energyGain);
+        emptyFor.set(key, world.delay);
+        emptied = key;
+      }
+    }
+    // 7. Timers of the cells emptied before this step advance.
+    for (const [k2, left] of emptyFor) if (k2 !== emptied && left > 0) emptyFor.set(k2, left - 1);
+    // 8. Age.
+    age++;
+    steps.push({ t: age, action, row, col, energy, maintenance, inputs: x, context: used, hidden, outputs: out });
+    // 9. Death.
+    if (energy <= EMPTY_LEVEL) return { age, cause: 'energy', steps };
+    if (maintenance <= EMPTY_LEVEL) return { age, cause: 'maintenance', steps };
+    if (age === maxAge) return { age, cause: 'max_age', steps };
+  }
+}
+
+/**
+ * Compares a simulated life with the daemon's life record: {agree, steps, firstDifference}.
+ * They agree when the age, the cause and every step's action and position are the same.
+ */
+export function compareLives(mine, theirs) {
+  const a = mine.steps;
+  const b = (theirs && theirs.steps) || [];
+  const n = Math.min(a.length, b.length);
+  for (let k = 0; k < n; k++) {
+    if (a[k].action !== b[k].action || a[k].row !== b[k].row || a[k].col !== b[k].col) {
+      return { agree: false, steps: n, firstDifference: k + 1 };
+    }
+  }
+  const agree = mine.age === theirs.age && mine.cause === theirs.cause && a.length === b.length;
+  return { agree, steps: n, firstDifference: agree ? null : n + 1 };
+}

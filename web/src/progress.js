@@ -1,0 +1,54 @@
+// What a job's progress truthfully is: how many runs finished of how many, and the generation
+// of the slowest run still going (the furthest run's generation says nothing about when the
+// job ends). Shared by the jobs list and a job's page.
+import { h } from './dom.js';
+
+export const RUN_DONE = ['completed', 'solved', 'cancelled', 'failed'];
+export const isRunDone = (r) => RUN_DONE.includes(r.status);
+export const isSolved = (r) => r.solved === true || r.solved > 0;
+
+export function maxGenerations(job) {
+  return (job.config && job.config.ga && job.config.ga.max_generations) || 2000;
+}
+
+/**
+ * {finished, total, slowest (null when no run is left), max, text}.
+ * slowest: the smallest generation among the runs not finished (queued runs count, at 0).
+ */
+export function progressOf(job) {
+  const runs = Array.isArray(job.runs) ? job.runs : [];
+  const max = maxGenerations(job);
+  const finished = runs.filter(isRunDone).length;
+  const left = runs.filter((r) => !isRunDone(r));
+  const slowest = left.length ? Math.min(...left.map((r) => r.generation || 0)) : null;
+  let text = `${finished} of ${runs.length} run${runs.length === 1 ? '' : 's'} finished`;
+  if (slowest !== null && left.length) text += ` · slowest at generation ${slowest} of ${max}`;
+  return { finished, total: runs.length, slowest, max, text };
+}
+
+/**
+ * The display status of a job: the daemon's, except a running job none of whose runs is
+ * running (they went back to the queue: the daemon is restarting, or waits for a worker),
+ * which shows "waiting".
+ */
+export function displayStatus(job) {
+  const runs = Array.isArray(job.runs) ? job.runs : [];
+  if (job.status === 'running' && runs.length && !runs.some((r) => r.status === 'running') && runs.some((r) => r.status === 'queued')) return 'waiting';
+  return job.status;
+}
+
+/** One mini bar per run (its generation against max_generations, full when solved) and the text. */
+export function progressBars(job) {
+  const runs = Array.isArray(job.runs) ? job.runs : [];
+  if (!runs.length) return h('span', { class: 'muted' }, job.status === 'queued' && job.queue_position != null ? `queued, position ${job.queue_position}` : '–');
+  const p = progressOf(job);
+  return h('div', { class: 'progress', dataset: { finished: p.finished, total: p.total, slowest: p.slowest ?? '' } },
+    h('div', { class: 'runbars', title: runs.map((r) => `run ${r.run}: ${r.status || '?'}, generation ${r.generation || 0} of ${p.max}`).join('\n') },
+      runs.map((r) => {
+        const frac = Math.min(1, (r.generation || 0) / p.max);
+        const solved = isSolved(r);
+        return h('span', { class: `runbar${solved ? ' solved' : ''}${isRunDone(r) ? ' done' : ''}` },
+          h('span', { style: `width:${(solved || isRunDone(r) ? 1 : frac) * 100}%` }));
+      })),
+    h('small', { class: 'progress-text' }, p.text));
+}

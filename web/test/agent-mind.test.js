@@ -1,0 +1,77 @@
+// node --test: the browser's forward pass and world (web/src/agent-mind.js) live each fixture
+// genome exactly as the daemon did. The fixtures are genomes evolved by `alad train` and the
+// lives `alad evaluate` gave them (fixtures/make-lives.sh), one per activation.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { simulate, compareLives, shapeOf, think } from '../src/agent-mind.js';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const load = (act) => JSON.parse(fs.readFileSync(path.join(here, 'fixtures', `life-${act}.json`), 'utf8'));
+
+for (const act of ['linear', 'tanh', 'sigmoid', 'relu']) {
+  test(`${act}: the same life as the daemon, step by step`, () => {
+    const { config, genome, life } = load(act);
+    assert.equal(genome.network.activation, act);
+    const mine = simulate(genome, config);
+    assert.equal(mine.age, life.age);
+    assert.equal(mine.cause, life.cause);
+    assert.equal(mine.steps.length, life.steps.length);
+    for (let k = 0; k < life.steps.length; k++) {
+      const a = mine.steps[k];
+      const b = life.steps[k];
+      assert.deepEqual([a.t, a.action, a.row, a.col], [b.t, b.action, b.row, b.col], `step ${k + 1}`);
+      // Same operations in the same order on doubles: the levels agree to the last bit.
+      assert.equal(a.energy, b.energy, `energy at step ${k + 1}`);
+      assert.equal(a.maintenance, b.maintenance, `maintenance at step ${k + 1}`);
+    }
+    assert.deepEqual(compareLives(mine, life), { agree: true, steps: life.steps.length, firstDifference: null });
+  });
+}
+
+test('the evolved linear genome survives, and its mind is recorded at every step', () => {
+  const { genome, life } = load('linear');
+  assert.equal(life.cause, 'max_age');
+  const mine = simulate(genome, load('linear').config);
+  const n = shapeOf(genome.network);
+  assert.equal(n.length, genome.genes.length);
+  for (const s of mine.steps) {
+    assert.equal(s.hidden.length, n.H);
+    assert.equal(s.context.length, n.C);
+  }
+  // Step 1 thinks with the evolved initial context; step t+1 with step t's first C hidden values.
+  assert.deepEqual(mine.steps[0].context, genome.genes.slice(n.c0, n.c0 + n.C));
+  assert.deepEqual(mine.steps[1].context, mine.steps[0].hidden.slice(0, n.C));
+});
+
+test('a changed gene changes the life, and compareLives finds where', () => {
+  const { config, genome, life } = load('linear');
+  const genes = genome.genes.slice();
+  const n = shapeOf(genome.network);
+  // Make "stay" win every step: a huge bias on output 0.
+  genes[n.bOut] = 1e6;
+  const mine = simulate({ ...genome, genes }, config);
+  assert.ok(mine.steps.every((s) => s.action === 'stay'));
+  const cmp = compareLives(mine, life);
+  assert.equal(cmp.agree, false);
+  assert.ok(cmp.firstDifference >= 1);
+});
+
+test('think: a hand-computed 1-hidden, 1-context linear network', () => {
+  // H = 1, C = 1: genes W_in (1x5), W_ctx (1x1), b_h (1), W_out (5x1), b_out (5), c0 (1).
+  const n = shapeOf({ hidden: 1, context: 1, activation: 'linear' });
+  assert.equal(n.length, 5 + 1 + 1 + 5 + 5 + 1);
+  const g = [1, 0, 0, 2, 0, /* ctx */ 0.5, /* b_h */ 0.25, /* w_out */ 1, -1, 0, 2, 0, /* b_out */ 0, 0, 0, 0, 0.1, /* c0 */ 4];
+  const { hidden, out } = think(n, g, [1, 0, 0, 0.5, 1], [4]);
+  assert.equal(hidden[0], 0.25 + 1 + 2 * 0.5 + 0.5 * 4); // 4.25
+  assert.deepEqual(out, [4.25, -4.25, 0, 8.5, 0.1]);
+  const relu = shapeOf({ hidden: 1, context: 1, activation: 'relu' });
+  assert.deepEqual(think(relu, g, [1, 0, 0, 0.5, 1], [4]).out, [4.25, 0, 0, 8.5, 0.1]);
+});
+
+test('a genome of the wrong length is refused', () => {
+  const { config, genome } = load('tanh');
+  assert.throws(() => simulate({ ...genome, genes: genome.genes.slice(1) }, config), /genes/);
+});
