@@ -1,11 +1,19 @@
-// A job's page: status and actions, live charts of best and mean age per generation and run
-// (from the event stream), the Table-2-style summary, downloads, and the replay of the best
-// agent or of a pasted or uploaded genome in the job's world.
+// A job's page: status and actions, the charts of best and mean age per generation and run
+// (live from the event stream while the job is active, from GET .../stats once it is done),
+// the Table-2-style summary, downloads, and the replay of the best agent or of a pasted or
+// uploaded genome in the job's world, with the network's activations.
+//
+// States it shows as they are: queued (position, no "live" over an empty chart), running with
+// no generation yet, done, deleted (no actions, no downloads), and "daemon unreachable" (the
+// status is then unknown: the last known one is kept in the badge's title).
 import { api, eventsUrl } from './api.js';
 import { h, toDate, ago, duration, num, download, statusBadge } from './dom.js';
-import { AgeChart, runColor } from './charts.js';
+import { ChartGroup, runColor } from './charts.js';
 import { Replay } from './replay-view.js';
-import { progressBars, maxGenerations } from './jobs-view.js';
+import { progressBars, maxGenerations, displayStatus, isRunDone, isSolved } from './progress.js';
+import { SortableTable, solvedSummary } from './table.js';
+import { isDown, onConnection, check as checkConnection } from './connection.js';
+import { StatsStore } from './stats-store.js';
 
 const FIELDS = ['run', 'generation', 'best', 'mean', 'min', 'median', 'std', 'solved', 'agent_steps', 'elapsed_ms'];
 const ACTIVE = ['queued', 'running'];
@@ -17,32 +25,10 @@ export function toCsv(records) {
   return lines.join('\n') + '\n';
 }
 
-/** The stats records of a job, in (run, generation) order. */
-class StatsStore {
-  constructor() { this.byRun = new Map(); this.count = 0; }
-  add(rec) {
-    if (!rec || !Number.isInteger(rec.run) || !Number.isInteger(rec.generation)) return false;
-    let recs = this.byRun.get(rec.run);
-    if (!recs) { recs = []; this.byRun.set(rec.run, recs); }
-    if (!recs[rec.generation - 1]) this.count++;
-    recs[rec.generation - 1] = rec;
-    return true;
-  }
-  all() {
-    const out = [];
-    for (const run of [...this.byRun.keys()].sort((a, b) => a - b)) for (const r of this.byRun.get(run)) if (r) out.push(r);
-    return out;
-  }
-  lastOf(run) {
-    const recs = this.byRun.get(run) || [];
-    for (let i = recs.length - 1; i >= 0; i--) if (recs[i]) return recs[i];
-    return null;
-  }
-}
-
 export function mountJob(root, id) {
   let alive = true;
   let job = null;
+  let deleted = false;
   let source = null;
   let ended = false;
   let pollTimer = null;
@@ -56,16 +42,16 @@ export function mountJob(root, id) {
   const meta = h('p', { class: 'muted small', id: 'job-meta' });
   const progress = h('div', { id: 'job-progress' });
   const message = h('p', { class: 'form-error', id: 'job-message', role: 'alert' });
-  const cancelBtn = h('button', { type: 'button', id: 'job-cancel', class: 'danger', onclick: cancel }, 'Cancel');
-  const deleteBtn = h('button', { type: 'button', id: 'job-delete', class: 'danger', onclick: remove }, 'Delete');
+  const cancelBtn = h('button', { type: 'button', id: 'job-cancel', class: 'danger', onclick: cancel, hidden: true }, 'Cancel');
+  const deleteBtn = h('button', { type: 'button', id: 'job-delete', class: 'danger', onclick: remove, hidden: true }, 'Delete');
   const againLink = h('a', { class: 'button', href: `#/new?from=${id}`, id: 'job-again' }, 'Run again…');
+  const compareLink = h('a', { class: 'button', href: `#/compare?runs=${id}`, id: 'job-compare', title: 'overlay this job’s runs with runs of other jobs' }, 'Compare…');
   const dlGenome = h('button', { type: 'button', id: 'dl-genome', onclick: downloadGenome }, 'Best genome');
   const dlCsv = h('button', { type: 'button', id: 'dl-csv', onclick: () => downloadStats('csv') }, 'Stats CSV');
   const dlJson = h('button', { type: 'button', id: 'dl-json', onclick: () => downloadStats('json') }, 'Stats JSON');
-  const bestChartEl = h('div', { class: 'chart', id: 'chart-best', dataset: { points: 0 } });
-  const meanChartEl = h('div', { class: 'chart', id: 'chart-mean', dataset: { points: 0 } });
+  const downloads = h('div', { class: 'downloads', id: 'job-downloads' }, h('span', { class: 'muted small' }, 'Download: '), dlGenome, dlCsv, dlJson);
   const liveNote = h('span', { class: 'muted small', id: 'live-note' }, '');
-  const summaryBody = h('tbody');
+  const group = new ChartGroup({ name: `job-${id}` });
   const replay = new Replay();
   const replayMsg = h('p', { class: 'muted small', id: 'replay-msg' }, 'Load the best agent’s life, or paste a genome file.');
   const replayBestBtn = h('button', { type: 'button', class: 'primary', id: 'replay-best', onclick: replayBest }, 'Replay best agent');
@@ -73,24 +59,35 @@ export function mountJob(root, id) {
   const genomeFile = h('input', { type: 'file', id: 'genome-file', accept: '.json,application/json', onchange: loadFile });
   const genomeErr = h('p', { class: 'field-error', id: 'genome-error', role: 'alert' });
 
-  root.append(
-    h('section', { class: 'card' },
-      h('div', { class: 'card-head' },
-        h('div', { class: 'title-line' }, title, badge),
-        h('div', { class: 'actions' }, cancelBtn, deleteBtn, againLink)),
-      meta, progress, message,
-      h('div', { class: 'downloads' }, h('span', { class: 'muted small' }, 'Download: '), dlGenome, dlCsv, dlJson)),
-    h('section', { class: 'card' },
+  const runOf = (run) => ((job && job.runs) || []).find((r) => r.run === run) || { run };
+  const summary = new SortableTable([
+    { key: 'run', label: 'Run', num: false, value: (r) => r.run, cell: (r) => h('span', {}, h('span', { class: 'swatch', style: `background:${runColor(r.run)}` }), String(r.run)) },
+    { key: 'seed', label: 'Seed', num: true, value: (r) => r.seed, cell: (r) => h('span', { class: 'mono' }, r.seed ?? '–') },
+    { key: 'status', label: 'Status', value: (r) => r.status, cell: (r) => (r.status ? statusBadge(isDown() ? 'unknown' : r.status) : '–') },
+    { key: 'time', label: 'Running time', num: true, title: 'sort by running time: the run’s wall time where the daemon reports it, else the sum of its generations’ elapsed_ms', value: (r) => r.ms || null, cell: (r) => (r.ms ? duration(r.ms) : '–') },
+    { key: 'generations', label: 'Generations', num: true, value: (r) => r.generations, cell: (r) => r.generations ?? '–' },
+    { key: 'mean', label: 'Mean age', num: true, value: (r) => r.mean, cell: (r) => num(r.mean, 1) },
+    { key: 'best', label: 'Best age', num: true, value: (r) => (Number.isFinite(r.best) ? r.best : null), cell: (r) => (Number.isFinite(r.best) ? String(r.best) : '–') },
+    { key: 'solved', label: 'Solved', value: (r) => (r.solved ? 1 : 0), cell: (r) => (r.solved ? h('span', { class: 'badge s-completed' }, 'yes') : 'no') },
+    { key: 'genome', label: 'Best genome', cell: (r) => (Number.isFinite(r.best) && !deleted
+      ? h('span', { class: 'row-actions' },
+        h('button', { type: 'button', class: 'small', title: `Replay run ${r.run}'s best agent`, onclick: () => replayRun(r.run) }, 'replay'),
+        h('button', { type: 'button', class: 'small', title: `Download run ${r.run}'s best genome`, onclick: () => downloadRunGenome(r.run) }, 'download'))
+      : '–') },
+  ], { id: 'summary-table', className: 'summary', rowAttrs: (r) => ({ dataset: { run: r.run } }) });
+
+  const head = h('section', { class: 'card', id: 'job-head' },
+    h('div', { class: 'card-head' },
+      h('div', { class: 'title-line' }, title, badge),
+      h('div', { class: 'actions' }, cancelBtn, deleteBtn, compareLink, againLink)),
+    meta, progress, message, downloads);
+  const body = [
+    h('section', { class: 'card', id: 'charts-card' },
       h('div', { class: 'card-head' }, h('h2', {}, 'Age per generation'), liveNote),
-      h('div', { class: 'charts' }, bestChartEl, meanChartEl)),
+      group.el),
     h('section', { class: 'card' },
       h('h2', {}, 'Summary'),
-      h('div', { class: 'table-wrap' },
-        h('table', { class: 'summary', id: 'summary-table' },
-          h('thead', {}, h('tr', {}, ['Run', 'Seed', 'Status', 'Running time', 'Generations', 'Mean age', 'Best age', 'Solved', 'Best genome'].map((c) =>
-            h('th', { class: ['Seed', 'Running time', 'Generations', 'Mean age', 'Best age'].includes(c) ? 'num' : '',
-              title: c === 'Running time' ? 'wall time of the run where the daemon reports it, else the sum of its generations’ elapsed_ms' : undefined }, c)))),
-          summaryBody))),
+      h('div', { class: 'table-wrap' }, summary.el)),
     h('section', { class: 'card', id: 'replay-card' },
       h('div', { class: 'card-head' }, h('h2', {}, 'Replay'), h('div', { class: 'actions' }, replayBestBtn)),
       replayMsg,
@@ -103,13 +100,11 @@ export function mountJob(root, id) {
           h('div', { class: 'row' }, genomeFile, h('button', { type: 'button', id: 'genome-evaluate', class: 'primary', onclick: evaluateGenome }, 'Evaluate and replay')),
           genomeErr))),
     h('section', { class: 'card' },
-      h('details', {}, h('summary', {}, 'Configuration'), h('pre', { class: 'mono config', id: 'job-config' }, ''))));
+      h('details', {}, h('summary', {}, 'Configuration'), h('pre', { class: 'mono config', id: 'job-config' }, ''))),
+  ];
+  root.append(head, ...body);
   replay.el.hidden = true;
-
-  const bestChart = new AgeChart(bestChartEl, 'Best age', 'best');
-  const meanChart = new AgeChart(meanChartEl, 'Mean age', 'mean');
-
-  function maxAge() { return (job && job.config && job.config.agent && job.config.agent.max_age) || 500; }
+  const offConnection = onConnection(() => { if (alive) { renderJob(); renderLive(); } });
 
   function scheduleRender() {
     if (renderQueued) return;
@@ -117,9 +112,22 @@ export function mountJob(root, id) {
     setTimeout(() => { renderQueued = false; if (alive) renderStats(); }, 250);
   }
 
+  function runIds() {
+    const ids = new Set(((job && job.runs) || []).map((r) => r.run));
+    for (const run of stats.byRun.keys()) ids.add(run);
+    return [...ids].sort((a, b) => a - b);
+  }
+
   function renderStats() {
-    bestChart.update(stats.byRun, maxAge());
-    meanChart.update(stats.byRun, maxAge());
+    group.setConfig(job && job.config);
+    group.setSeries(runIds().map((run) => ({
+      id: `${id}.${run}`,
+      label: `run ${run}`,
+      color: runColor(run),
+      recs: stats.byRun.get(run) || [],
+      ended: isRunDone(runOf(run)),
+    })));
+    renderEmpty();
     // The stream is ahead of the last job poll: move the progress bars along with it.
     if (job && Array.isArray(job.runs)) {
       for (const r of job.runs) {
@@ -134,13 +142,18 @@ export function mountJob(root, id) {
     renderSummary();
   }
 
-  function renderSummary() {
-    const runs = new Map();
-    for (const r of (job && job.runs) || []) runs.set(r.run, r);
-    for (const run of stats.byRun.keys()) if (!runs.has(run)) runs.set(run, { run });
-    const rows = [...runs.values()].sort((a, b) => a.run - b.run).map((r) => {
-      const recs = stats.byRun.get(r.run) || [];
-      const last = stats.lastOf(r.run);
+  function renderEmpty() {
+    if (stats.count > 0 || !job) { group.setEmpty(null); return; }
+    if (job.status === 'queued') group.setEmpty(`Queued${job.queue_position != null ? ` (position ${job.queue_position})` : ''}: the charts start with the job’s first generation.`);
+    else if (ACTIVE.includes(job.status)) group.setEmpty('Running: waiting for the first generation…');
+    else group.setEmpty(`This job was ${job.status} before its first generation: there is nothing to chart.`);
+  }
+
+  function summaryRows() {
+    return runIds().map((run) => {
+      const r = runOf(run);
+      const recs = stats.byRun.get(run) || [];
+      const last = stats.lastOf(run);
       // Running time: the run's wall time when the API gives it, else the sum of its
       // generations' elapsed_ms (the time spent evolving, without the daemon's own work).
       let ms = 0;
@@ -149,33 +162,53 @@ export function mountJob(root, id) {
       const finished = toDate(r.finished_at);
       if (Number.isFinite(r.wall_ms)) ms = r.wall_ms;
       else if (started) ms = (finished || new Date()) - started;
-      const best = recs.reduce((m, x) => (x && x.best > m ? x.best : m), Number.isFinite(r.best) ? r.best : -Infinity);
-      const gens = last ? last.generation : r.generation;
-      const solved = r.solved === true || r.solved > 0 || (last && last.best >= maxAge());
-      return h('tr', { dataset: { run: r.run } },
-        h('td', { 'data-label': 'Run' }, h('span', {}, h('span', { class: 'swatch', style: `background:${runColor(r.run)}` }), String(r.run))),
-        h('td', { 'data-label': 'Seed', class: 'num mono' }, r.seed ?? '–'),
-        h('td', { 'data-label': 'Status' }, r.status ? statusBadge(r.status) : '–'),
-        h('td', { 'data-label': 'Running time', class: 'num' }, ms ? duration(ms) : '–'),
-        h('td', { 'data-label': 'Generations', class: 'num' }, gens ?? '–'),
-        h('td', { 'data-label': 'Mean age', class: 'num' }, num(last ? last.mean : r.mean, 1)),
-        h('td', { 'data-label': 'Best age', class: 'num' }, Number.isFinite(best) ? String(best) : '–'),
-        h('td', { 'data-label': 'Solved' }, solved ? h('span', { class: 'badge s-completed' }, 'yes') : 'no'),
-        h('td', { 'data-label': 'Best genome' }, Number.isFinite(best)
-          ? h('span', { class: 'row-actions' },
-            h('button', { type: 'button', class: 'small', title: `Replay run ${r.run}'s best agent`, onclick: () => replayRun(r.run) }, 'replay'),
-            h('button', { type: 'button', class: 'small', title: `Download run ${r.run}'s best genome`, onclick: () => downloadRunGenome(r.run) }, 'download'))
-          : '–'));
+      let best = Number.isFinite(r.best) ? r.best : -Infinity;
+      for (const x of recs) if (x && x.best > best) best = x.best;
+      const maxAge = job?.config?.agent?.max_age ?? 500;
+      return {
+        run, seed: r.seed, status: r.status, ms,
+        generations: last ? last.generation : r.generation,
+        mean: last ? last.mean : r.mean,
+        best: Number.isFinite(best) ? best : null,
+        solved: isSolved(r) || Boolean(last && last.best >= maxAge),
+      };
     });
-    summaryBody.replaceChildren(...rows);
+  }
+
+  function renderSummary() {
+    const rows = summaryRows();
+    const s = solvedSummary(rows);
+    summary.set(rows, rows.length ? h('tr', { class: 'summary-row', id: 'summary-footer', dataset: { solved: s.solved, total: s.total, median: s.median ?? '' } },
+      h('td', { colSpan: 9, 'data-label': 'All runs' }, s.text)) : null);
+  }
+
+  function renderLive() {
+    liveNote.classList.remove('live', 'neutral');
+    if (deleted || !job) { liveNote.textContent = ''; return; }
+    if (isDown()) { liveNote.textContent = 'daemon unreachable, retrying…'; liveNote.classList.add('neutral'); return; }
+    if (job.status === 'queued') { liveNote.textContent = 'queued: nothing to stream yet'; liveNote.classList.add('neutral'); return; }
+    if (job.status === 'running' && streamOpen) { liveNote.textContent = '● live'; liveNote.classList.add('live'); return; }
+    if (ACTIVE.includes(job.status) && !ended) { liveNote.textContent = 'connecting…'; liveNote.classList.add('neutral'); return; }
+    liveNote.textContent = '';
   }
 
   function renderJob() {
-    if (!job) return;
+    if (!job || deleted) return;
     const name = job.name || (job.config && job.config.name) || '';
     title.textContent = `Job #${job.id}${name ? ' · ' + name : ''}`;
     document.title = `${title.textContent} — ALA`;
-    badge.replaceChildren(statusBadge(job.status));
+    if (isDown()) {
+      const b = statusBadge('unknown');
+      b.textContent = 'status unknown';
+      b.title = `The daemon does not answer; last known status: ${displayStatus(job)}`;
+      badge.replaceChildren(b);
+    } else {
+      const shown = displayStatus(job);
+      const b = statusBadge(shown);
+      if (shown === 'waiting') b.title = 'The job is running, but none of its runs is: they wait in the queue for a worker (the daemon may be restarting).';
+      badge.replaceChildren(b);
+    }
+    head.classList.toggle('stale', isDown());
     const created = toDate(job.created_at ?? job.submitted_at);
     const started = toDate(job.started_at);
     const finished = toDate(job.finished_at ?? job.completed_at);
@@ -189,20 +222,43 @@ export function mountJob(root, id) {
     const active = ACTIVE.includes(job.status);
     cancelBtn.hidden = !active;
     deleteBtn.hidden = active;
+    // Nothing to download or replay before the first generation.
+    const anything = Number.isFinite(job.best) || stats.count > 0;
+    downloads.hidden = !anything;
+    replayBestBtn.disabled = !anything;
+    compareLink.href = `#/compare?runs=${((job.runs || []).map((r) => `${job.id}.${r.run}`).join(',')) || job.id}`;
     document.getElementById('job-config').textContent = JSON.stringify(job.config, null, 2);
     renderSummary();
+    renderEmpty();
+    renderLive();
+  }
+
+  /** The job is gone (deleted here or elsewhere): say so, offer nothing that needs it. */
+  function showDeleted() {
+    deleted = true;
+    stop();
+    replay.destroy();
+    group.destroy();
+    document.title = `Job #${id} — ALA`;
+    root.replaceChildren(h('section', { class: 'card', id: 'job-deleted' },
+      h('div', { class: 'card-head' }, h('div', { class: 'title-line' }, h('h1', { id: 'job-title' }, `Job #${id}`), h('span', { id: 'job-status' }, h('span', { class: 'badge s-deleted' }, 'deleted')))),
+      h('p', {}, job ? 'This job was deleted, with its statistics and genomes.' : 'There is no such job: it was deleted, or never existed.'),
+      h('div', { class: 'actions' }, job ? h('a', { class: 'button', href: `#/new?from=${id}`, id: 'job-again', hidden: true }, 'Run again…') : null,
+        h('a', { class: 'button primary', href: '#/' }, 'Back to the jobs'))));
   }
 
   async function refreshJob() {
     try {
-      job = await api.job(id);
-      if (!alive) return;
+      const next = await api.job(id);
+      if (!alive || deleted) return;
+      job = next;
       message.textContent = '';
       renderJob();
     } catch (e) {
-      if (!alive) return;
-      message.textContent = e.status === 404 ? `Job ${id} does not exist (any more).` : `Could not load the job: ${e.message}`;
-      if (e.status === 404) stop();
+      if (!alive || deleted) return;
+      if (e.status === 404) { showDeleted(); return; }
+      if (e.status !== 0) message.textContent = `Could not load the job: ${e.message}`;
+      renderJob();
     }
   }
 
@@ -210,39 +266,45 @@ export function mountJob(root, id) {
     clearTimeout(pollTimer);
     pollTimer = setTimeout(async () => {
       await refreshJob();
-      if (alive && !streamOpen && !ended) await catchUp();
-      if (alive && job && (ACTIVE.includes(job.status) || (!streamOpen && !ended))) poll();
+      if (alive && job && !started) { start(); return; }
+      if (alive && !deleted && !streamOpen && !ended) await catchUp();
+      if (alive && !deleted && (isDown() || (job && (ACTIVE.includes(job.status) || (!streamOpen && !ended))))) poll();
     }, POLL_MS);
   }
 
-  /** Without the stream (refused past the daemon's cap, say): new stats from GET .../stats. */
+  /** New stats from GET .../stats, run by run (a finished job, or no stream). */
   async function catchUp() {
     try {
       for (const r of (job && job.runs) || []) {
-        const last = stats.lastOf(r.run);
-        if ((last ? last.generation : 0) >= (r.generation || 0)) continue;
-        const page = await api.stats(id, `?run=${r.run}&after=${last ? last.generation : 0}&limit=10000`);
-        for (const rec of (page && page.stats) || []) stats.add(rec);
+        for (;;) {
+          const last = stats.lastOf(r.run);
+          const have = last ? last.generation : 0;
+          if (have >= (r.generation || 0)) break;
+          const page = await api.stats(id, `?run=${r.run}&after=${have}&limit=10000`);
+          const recs = (page && page.stats) || [];
+          for (const rec of recs) stats.add(rec);
+          if (recs.length < 10000) break;
+        }
       }
+      if (!alive) return;
       scheduleRender();
       const caughtUp = ((job && job.runs) || []).every((r) => (stats.lastOf(r.run)?.generation || 0) >= (r.generation || 0));
       if (job && !ACTIVE.includes(job.status) && caughtUp) {
         ended = true; // a finished job with every record: no stream needed
         if (source) source.close();
-        liveNote.textContent = '';
+        renderLive();
       }
     } catch { /* the next poll tries again */ }
   }
 
   function openStream() {
-    if (!alive || ended) return;
+    if (!alive || ended || deleted) return;
     source = new EventSource(eventsUrl(id));
-    liveNote.textContent = 'connecting…';
+    renderLive();
     source.addEventListener('open', () => {
       streamOpen = true;
-      const live = job && ACTIVE.includes(job.status);
-      liveNote.textContent = live ? '● live' : '';
-      liveNote.classList.toggle('live', Boolean(live));
+      refreshJob();
+      renderLive();
     });
     source.addEventListener('generation', (ev) => {
       try {
@@ -259,22 +321,21 @@ export function mountJob(root, id) {
       ended = true;
       streamOpen = false;
       source.close();
-      liveNote.textContent = '';
-      liveNote.classList.remove('live');
       await refreshJob();
       renderStats();
+      renderLive();
     });
     source.addEventListener('error', () => {
+      streamOpen = false;
+      renderLive();
+      // The daemon may have gone away: ask /livez, so the banner and the badge say so.
+      checkConnection();
       // EventSource retries by itself (with Last-Event-ID) unless the answer was an HTTP error.
       if (source.readyState === EventSource.CLOSED && !ended && alive) {
-        streamOpen = false;
-        catchUp();
         poll();
-        liveNote.textContent = 'stream lost, retrying…';
-        liveNote.classList.remove('live');
-        setTimeout(() => { if (alive && !ended) { refreshJob(); openStream(); } }, 3000);
+        setTimeout(async () => { if (alive && !ended && !deleted) { await refreshJob(); openStream(); } }, 3000);
       } else if (!ended) {
-        liveNote.textContent = 'reconnecting…';
+        poll();
       }
     });
   }
@@ -317,17 +378,17 @@ export function mountJob(root, id) {
     }
   }
 
-  /** All the stats from the API, page by page; falls back to the records the stream gave. */
+  /** All the stats from the API, page by page; falls back to the records the page holds. */
   async function fetchStats() {
     const out = [];
     try {
-      for (const run of [...new Set([...((job && job.runs) || []).map((r) => r.run), ...stats.byRun.keys()])].sort((a, b) => a - b)) {
+      for (const run of runIds()) {
         let after = 0;
         for (;;) {
-          const page = await api.stats(id, `?run=${run}&after=${after}&limit=1000`);
+          const page = await api.stats(id, `?run=${run}&after=${after}&limit=10000`);
           const recs = (page && page.stats) || [];
           out.push(...recs);
-          if (recs.length < 1000) break;
+          if (recs.length < 10000) break;
           after = recs[recs.length - 1].generation;
         }
       }
@@ -343,15 +404,19 @@ export function mountJob(root, id) {
     else download(`job-${id}-stats.json`, JSON.stringify({ stats: recs }, null, 1));
   }
 
+  function showReplay(life, genome, label) {
+    replay.el.hidden = false;
+    replay.load(life, job && job.config, label, genome);
+    replayMsg.textContent = '';
+    replay.play();
+  }
+
   async function replayBest() {
     replayBestBtn.disabled = true;
     replayMsg.textContent = 'Loading the best agent’s life…';
     try {
-      const life = await api.bestLife(id);
-      replay.el.hidden = false;
-      replay.load(life, job && job.config, 'Best agent of the job');
-      replayMsg.textContent = '';
-      replay.play();
+      const [life, genome] = await Promise.all([api.bestLife(id), api.best(id)]);
+      showReplay(life, genome, 'Best agent of the job');
     } catch (e) {
       replayMsg.textContent = `No best agent yet: ${e.message}`;
     } finally {
@@ -373,10 +438,7 @@ export function mountJob(root, id) {
     try {
       const genome = await api.runBest(id, run);
       const life = await api.evaluate(genome, job && job.config);
-      replay.el.hidden = false;
-      replay.load(life, job && job.config, `Best agent of run ${run}`);
-      replayMsg.textContent = '';
-      replay.play();
+      showReplay(life, genome, `Best agent of run ${run}`);
       document.getElementById('replay-card').scrollIntoView({ block: 'start', behavior: 'smooth' });
     } catch (e) {
       replayMsg.textContent = `Could not replay run ${run}: ${e.message}`;
@@ -399,28 +461,38 @@ export function mountJob(root, id) {
     }
     try {
       const life = await api.evaluate(genome, job && job.config);
-      replay.el.hidden = false;
-      replay.load(life, job && job.config, 'Your genome in this job’s world');
-      replayMsg.textContent = '';
-      replay.play();
+      showReplay(life, genome, 'Your genome in this job’s world');
       replay.el.scrollIntoView({ block: 'nearest', behavior: 'smooth' });
     } catch (e) {
-      genomeErr.textContent = e.message;
+      genomeErr.textContent = e.message.replace(/^genome(\.[\w[\]]+)?: /, '');
+    }
+  }
+
+  let started = false;
+  async function start() {
+    if (started || !job || deleted || !alive) return;
+    started = true;
+    if (ACTIVE.includes(job.status)) {
+      openStream();
+      poll();
+    } else {
+      // A finished job: its whole history from GET .../stats (pages of 10000), no stream.
+      await catchUp();
+      if (alive && !ended) openStream();
     }
   }
 
   (async () => {
     await refreshJob();
-    if (!alive || !job) return;
-    openStream();
-    if (ACTIVE.includes(job.status)) poll();
+    if (!alive || deleted) return;
+    if (job) start();
+    else poll(); // the daemon did not answer: poll until it does
   })();
 
   return () => {
     alive = false;
+    offConnection();
     stop();
-    replay.destroy();
-    bestChart.destroy();
-    meanChart.destroy();
+    if (!deleted) { replay.destroy(); group.destroy(); }
   };
 }

@@ -15,6 +15,27 @@ export function jobsOf(answer) {
   return [];
 }
 
+function runsCount(job) {
+  if (Array.isArray(job.runs)) return job.runs.length;
+  return (job.config && job.config.runs) || 0;
+}
+
+function solvedRuns(job) {
+  if (!Array.isArray(job.runs)) return null;
+  return job.runs.filter(isSolved).length;
+}
+
+function bestOf(job) {
+  if (Number.isFinite(job.best)) return job.best;
+  if (job.best && Number.isFinite(job.best.fitness)) return job.best.fitness;
+  if (Number.isFinite(job.best_fitness)) return job.best_fitness;
+  if (Array.isArray(job.runs) && job.runs.length) {
+    const bests = job.runs.map((r) => r.best).filter(Number.isFinite);
+    if (bests.length) return Math.max(...bests);
+  }
+  return null;
+}
+
 export function mountJobs(root) {
   const created = (job) => toDate(job.created_at ?? job.submitted_at ?? job.created);
   const table = new SortableTable([

@@ -1,10 +1,11 @@
-// The dashboard's entry: a hash router over three views (jobs, new job, a job's page).
+// The dashboard's entry: a hash router over four views (jobs, new job, a job's page, comparison).
 // Hash routes (#/, #/new, #/jobs/7) need nothing from the daemon beyond serving index.html at /.
 import 'uplot/dist/uPlot.min.css';
 import './style.css';
 import { mountJobs } from './jobs-view.js';
 import { mountNewJob } from './new-job-view.js';
 import { mountJob } from './job-view.js';
+import { mountCompare } from './compare-view.js';
 
 const app = document.getElementById('app');
 let cleanup = null;
@@ -19,6 +20,9 @@ function route() {
   if (hash === '/new' || hash.startsWith('/new?')) {
     nav = 'new';
     cleanup = mountNewJob(app, new URLSearchParams(hash.split('?')[1] || ''));
+  } else if (hash === '/compare' || hash.startsWith('/compare?')) {
+    nav = 'compare';
+    cleanup = mountCompare(app, new URLSearchParams(hash.split('?')[1] || ''));
   } else if ((m = hash.match(/^\/jobs\/(\d+)$/))) {
     cleanup = mountJob(app, Number(m[1]));
   } else {

@@ -1,80 +1,32 @@
-// The new-job form: built from GET /api/v1/defaults, so every field of the configuration
-// (SPEC section 9) is editable, including ones this page has never heard of. The world layout is
-// a clickable grid. Errors from the API ({"error": {"field": "ga.population", ...}}) appear
-// beside the field they name.
+// The new-job form, built from GET /api/v1/defaults and the field table (form-fields.js), so
+// every field of the configuration (SPEC section 9) is editable, including ones this page has
+// never heard of. Honest about defaults: a field starts empty with its default as the
+// placeholder ("500 (default)"), and only an empty field means "the default"; text that is not
+// a number is an error, never a silent default. Every error shows at once, beside its field, in
+// plain words; the three operator rates show their live sum; a world no agent can survive in
+// gets a warning. The world layout is a clickable grid.
 import { api, ApiError } from './api.js';
 import { h } from './dom.js';
 import { cellKind, CELL } from './replay-model.js';
+import { FIELDS, fieldOf, labelOf, rank, parseNumber, crossChecks, worldWarnings, plainMessage, slotFor, at, ratesSum } from './form-fields.js';
 
-const CHOICES = {
-  stop_when_solved: ['run', 'job'],
-  'world.topology': ['torus', 'bounded'],
-  'network.activation': ['linear', 'tanh', 'sigmoid', 'relu'],
-  'ga.crossover': ['one_point', 'two_point', 'uniform'],
-};
-
-const LABELS = {
-  name: ['Name'],
-  seed: ['Seed', 'run i is seeded from this and i'],
-  runs: ['Runs', 'independent runs'],
-  stop_when_solved: ['Stop when solved', '“run”: each run on its own; “job”: the first solved run stops all'],
-  world: ['World'],
-  'world.layout': ['Layout', 'click a cell: empty → home → energy'],
-  'world.topology': ['Topology', 'torus wraps around the edges'],
-  'world.energy_per_cell': ['Energy per cell'],
-  'world.maintenance_per_home': ['Maintenance per home stay'],
-  'world.energy_regrowth_delay': ['Energy regrowth delay', 'steps an energy cell stays empty'],
-  agent: ['Agent'],
-  'agent.start': ['Start (row, col)'],
-  'agent.initial_energy': ['Initial energy'],
-  'agent.initial_maintenance': ['Initial maintenance'],
-  'agent.max_energy': ['Max energy'],
-  'agent.max_maintenance': ['Max maintenance'],
-  'agent.energy_cost': ['Energy cost per step'],
-  'agent.maintenance_cost': ['Maintenance cost per step'],
-  'agent.max_age': ['Max age', 'a life this long is solved'],
-  network: ['Network (Elman)'],
-  'network.hidden': ['Hidden neurons'],
-  'network.context': ['Context neurons', 'at most the hidden count'],
-  'network.activation': ['Activation'],
-  ga: ['Genetic algorithm'],
-  'ga.population': ['Population'],
-  'ga.max_generations': ['Max generations'],
-  'ga.crossover_rate': ['Crossover rate'],
-  'ga.mutation_rate': ['Mutation rate'],
-  'ga.reproduction_rate': ['Reproduction rate', 'the three rates sum to 1'],
-  'ga.tournament_size': ['Tournament size'],
-  'ga.crossover': ['Crossover'],
-  'ga.gene_mutation_probability': ['Gene mutation probability'],
-  'ga.elitism': ['Elitism', 'best genomes copied unchanged'],
-};
-
-// SPEC section 9's order; the daemon may answer with its keys sorted. Unknown keys go last.
-const ORDER = ['name', 'seed', 'runs', 'stop_when_solved', 'world', 'world.layout', 'world.topology',
-  'world.energy_per_cell', 'world.maintenance_per_home', 'world.energy_regrowth_delay', 'agent',
-  'agent.start', 'agent.initial_energy', 'agent.initial_maintenance', 'agent.max_energy',
-  'agent.max_maintenance', 'agent.energy_cost', 'agent.maintenance_cost', 'agent.max_age',
-  'network', 'network.hidden', 'network.context', 'network.activation', 'ga', 'ga.population',
-  'ga.max_generations', 'ga.crossover_rate', 'ga.mutation_rate', 'ga.reproduction_rate',
-  'ga.tournament_size', 'ga.crossover', 'ga.gene_mutation_probability', 'ga.elitism'];
 function ordered(obj, prefix) {
-  const rank = (k) => { const i = ORDER.indexOf(prefix ? `${prefix}.${k}` : k); return i < 0 ? ORDER.length : i; };
-  return Object.entries(obj).sort((a, b) => rank(a[0]) - rank(b[0]));
+  const full = (k) => (prefix ? `${prefix}.${k}` : k);
+  return Object.entries(obj).sort((a, b) => rank(full(a[0])) - rank(full(b[0])));
 }
 
 const idFor = (path) => 'f-' + path.replace(/[^a-zA-Z0-9_]/g, '-');
-const labelOf = (path) => (LABELS[path] || [path.split('.').pop().replace(/_/g, ' ')])[0];
-const hintOf = (path) => (LABELS[path] || [])[1];
+const shown = (v) => (typeof v === 'string' ? v : JSON.stringify(v));
 
 /** The clickable layout editor; getLayout() returns the rows as strings of 0/H/E. */
-function layoutEditor(initial, getStart, setStart) {
+function layoutEditor(initial, getStart, setStart, onChange) {
   let rows = (initial && initial.length ? initial : ['H000', '0000', '000E', '0E00']).map((r) =>
     [...r].map(cellKind).join(''));
   let mode = 'cell';
   const grid = h('div', { class: 'grid editor', id: 'layout-grid', role: 'grid', 'aria-label': 'World layout' });
   const rowsIn = h('input', { type: 'number', id: 'layout-rows', min: 1, max: 64, value: rows.length, 'aria-label': 'Rows', onchange: resize });
   const colsIn = h('input', { type: 'number', id: 'layout-cols', min: 1, max: 64, value: rows[0].length, 'aria-label': 'Columns', onchange: resize });
-  const counts = h('span', { class: 'muted small' });
+  const counts = h('span', { class: 'muted small', id: 'layout-counts' });
   const modeSel = h('div', { class: 'seg', role: 'radiogroup', 'aria-label': 'A click sets' },
     ['cell', 'start'].map((m) => h('label', {},
       h('input', { type: 'radio', name: 'layout-mode', value: m, checked: m === mode, onchange: () => { mode = m; } }),
@@ -92,6 +44,7 @@ function layoutEditor(initial, getStart, setStart) {
     }
     rows = next;
     draw();
+    onChange();
   }
   function cycle(i, j) {
     const order = [CELL.EMPTY, CELL.HOME, CELL.ENERGY];
@@ -114,6 +67,7 @@ function layoutEditor(initial, getStart, setStart) {
           if (mode === 'start') setStart([i, j]);
           else cycle(i, j);
           draw();
+          onChange();
         },
       }, ch === CELL.HOME ? 'H' : ch === CELL.ENERGY ? 'E' : '');
     })));
@@ -135,104 +89,164 @@ function layoutEditor(initial, getStart, setStart) {
   return { el, getLayout: () => rows.slice(), redraw: draw };
 }
 
-/** Builds the form's fields from a defaults object; returns the element and a value reader. */
-function buildFields(defaults) {
-  const readers = [];
+/**
+ * Builds the form's fields from the defaults and, for "run again", a job's configuration
+ * (its values fill the fields). Returns the sections, read() -> {config, errors} and the
+ * effective configuration for the live checks.
+ */
+function buildFields(defaults, values, onChange) {
+  const readers = []; // [path, () => {value} | {error} | {}]
   let layout = null;
   let startInputs = null;
-  const getStart = () => startInputs ? startInputs.map((i) => Number(i.value)) : null;
+  const startDefault = at(defaults, 'agent.start') || [0, 0];
+  const getStart = () => {
+    if (!startInputs) return null;
+    return startInputs.map((inp, i) => (inp.value.trim() === '' ? startDefault[i] : Number(inp.value)));
+  };
   const setStart = (rc) => { if (startInputs) { startInputs[0].value = rc[0]; startInputs[1].value = rc[1]; } };
 
-  function field(path, control, wide) {
-    const hint = hintOf(path);
+  function field(path, control, { wide = false, extra = null } = {}) {
+    const spec = fieldOf(path);
+    const hint = spec && spec.hint;
     return h('div', { class: `field${wide ? ' wide' : ''}`, dataset: { field: path } },
       h('label', { for: control.id || undefined }, labelOf(path)),
       control,
+      extra,
       hint ? h('small', { class: 'hint' }, hint) : null,
       h('p', { class: 'field-error', id: 'error-' + path, role: 'alert' }));
   }
 
-  function scalar(path, value) {
+  function scalar(path, def, given) {
     const id = idFor(path);
-    if (CHOICES[path] || (typeof value === 'string' && CHOICES[path.split('.').pop()])) {
-      const opts = CHOICES[path] || CHOICES[path.split('.').pop()];
-      const sel = h('select', { id, name: path }, [...new Set([...opts, value])].map((o) => h('option', { value: o, selected: o === value }, o)));
-      readers.push([path, () => sel.value]);
+    const spec = fieldOf(path) || {};
+    const has = given !== undefined;
+    const choices = spec.kind === 'choice' ? spec.choices : null;
+    if (choices || typeof def === 'boolean') {
+      const opts = choices ? [...new Set([...choices, def])] : [true, false];
+      const sel = h('select', { id, name: path },
+        h('option', { value: '', selected: !has }, `${shown(def)} (default)`),
+        opts.map((o) => h('option', { value: shown(o), selected: has && o === given }, shown(o))));
+      readers.push([path, () => (sel.value === '' ? {} : { value: typeof def === 'boolean' ? sel.value === 'true' : sel.value })]);
       return field(path, sel);
     }
-    if (typeof value === 'boolean') {
-      const cb = h('input', { type: 'checkbox', id, name: path, checked: value });
-      readers.push([path, () => cb.checked]);
-      return field(path, cb);
-    }
-    if (typeof value === 'number') {
-      const inp = h('input', { type: 'number', id, name: path, step: 'any', value: String(value), inputmode: 'decimal' });
-      readers.push([path, () => (inp.value.trim() === '' ? undefined : Number(inp.value))]);
+    if (typeof def === 'number' || spec.kind === 'int' || spec.kind === 'number') {
+      const kind = spec.kind || (Number.isInteger(def) ? 'int' : 'number');
+      const inp = h('input', { type: 'text', id, name: path, value: has ? String(given) : '', placeholder: `${def} (default)`,
+        inputmode: kind === 'int' ? 'numeric' : 'decimal', autocomplete: 'off', spellcheck: false });
+      // A field without a table entry: a number, range checked by the daemon only.
+      const rule = spec.kind ? spec : { kind, min: -Infinity, max: Infinity };
+      readers.push([path, () => parseNumber(inp.value, rule)]);
       return field(path, inp);
     }
-    if (typeof value === 'string') {
-      const inp = h('input', { type: 'text', id, name: path, value });
-      readers.push([path, () => inp.value]);
+    if (typeof def === 'string') {
+      const inp = h('input', { type: 'text', id, name: path, value: has ? given : '', placeholder: `${def} (default)`, maxlength: spec.maxLength });
+      readers.push([path, () => {
+        if (inp.value === '') return {};
+        if (spec.maxLength && inp.value.length > spec.maxLength) return { error: `must be at most ${spec.maxLength} characters (got ${inp.value.length})` };
+        return { value: inp.value };
+      }]);
       return field(path, inp);
     }
     // Anything else (an array or null we don't know): edited as JSON.
-    const inp = h('input', { type: 'text', id, name: path, value: JSON.stringify(value), class: 'mono' });
-    readers.push([path, () => { try { return JSON.parse(inp.value); } catch { return inp.value; } }]);
-    return field(path, inp, true);
+    const inp = h('input', { type: 'text', id, name: path, value: has ? JSON.stringify(given) : '', placeholder: `${JSON.stringify(def)} (default)`, class: 'mono' });
+    readers.push([path, () => {
+      if (inp.value.trim() === '') return {};
+      try { return { value: JSON.parse(inp.value) }; } catch { return { error: 'is not valid JSON' }; }
+    }]);
+    return field(path, inp, { wide: true });
   }
 
-  function section(prefix, obj) {
+  const sumOut = h('output', { class: 'rates-sum', id: 'rates-sum' }, '');
+
+  function section(prefix, obj, given) {
     const items = [];
-    for (const [key, value] of ordered(obj, prefix)) {
+    const entries = ordered(obj, prefix);
+    // Virtual rows of the table (the rates' sum) sit after the last field they sum.
+    for (const [key, def] of entries) {
       const path = prefix ? `${prefix}.${key}` : key;
-      if (path === 'world.layout' && Array.isArray(value)) {
-        layout = layoutEditor(value, getStart, setStart);
-        readers.push([path, () => layout.getLayout()]);
+      const val = given ? given[key] : undefined;
+      if (path === 'world.layout' && Array.isArray(def)) {
+        layout = layoutEditor(val || def, getStart, setStart, onChange);
+        readers.push([path, () => ({ value: layout.getLayout() })]);
         items.push(h('div', { class: 'field wide', dataset: { field: path } },
-          h('label', {}, labelOf(path), h('small', { class: 'hint' }, ' — ' + hintOf(path))),
+          h('label', {}, labelOf(path), h('small', { class: 'hint' }, ' — ' + FIELDS[path].hint)),
           layout.el,
+          h('ul', { class: 'form-warnings', id: 'world-warnings', role: 'status' }),
           h('p', { class: 'field-error', id: 'error-' + path, role: 'alert' })));
-      } else if (path === 'agent.start' && Array.isArray(value) && value.length === 2) {
-        startInputs = value.map((v, i) => h('input', {
-          type: 'number', id: idFor(path) + (i ? '-col' : ''), name: `${path}[${i}]`, value: String(v), step: 1,
-          'aria-label': i ? 'start column' : 'start row', onchange: () => layout && layout.redraw(),
+      } else if (path === 'agent.start' && Array.isArray(def) && def.length === 2) {
+        startInputs = def.map((v, i) => h('input', {
+          type: 'text', inputmode: 'numeric', id: idFor(path) + (i ? '-col' : ''), name: `${path}[${i}]`, value: val ? String(val[i]) : '',
+          placeholder: `${v} (default)`, 'aria-label': i ? 'start column' : 'start row', oninput: () => layout && layout.redraw(),
         }));
-        readers.push([path, () => startInputs.map((x) => Number(x.value))]);
+        readers.push([path, () => {
+          const raw = startInputs.map((x) => x.value.trim());
+          if (raw.every((x) => x === '')) return {};
+          const parsed = raw.map((x, i) => (x === '' ? { value: def[i] } : parseNumber(x, { kind: 'int', min: 0, max: 63 })));
+          const bad = parsed.find((p) => p.error);
+          if (bad) return { error: `row and column must be whole numbers from 0 to 63 (${bad.error})` };
+          return { value: parsed.map((p) => p.value) };
+        }]);
         items.push(field(path, h('div', { class: 'pair', id: idFor(path) }, startInputs)));
-      } else if (value && typeof value === 'object' && !Array.isArray(value)) {
-        items.push(null); // sections are placed after the scalars
+      } else if (def && typeof def === 'object' && !Array.isArray(def)) {
+        // sections are placed after the scalars
       } else {
-        items.push(scalar(path, value));
+        items.push(scalar(path, def, val));
+      }
+      if (path === 'ga.reproduction_rate') {
+        items.push(h('div', { class: 'field wide', dataset: { field: 'ga.rates' } },
+          h('label', { for: 'rates-sum' }, labelOf('ga.rates')), sumOut,
+          h('small', { class: 'hint' }, FIELDS['ga.rates'].hint),
+          h('p', { class: 'field-error', id: 'error-ga.rates', role: 'alert' })));
       }
     }
-    return items.filter(Boolean);
+    return items;
   }
 
-  const top = h('fieldset', { class: 'section', dataset: { section: 'job' } }, h('legend', {}, 'Job'), h('div', { class: 'fields' }, section('', defaults)));
+  const top = h('fieldset', { class: 'section', dataset: { section: 'job' } }, h('legend', {}, 'Job'), h('div', { class: 'fields' }, section('', defaults, values)));
   const parts = [top];
-  for (const [key, value] of ordered(defaults, '')) {
-    if (value && typeof value === 'object' && !Array.isArray(value)) {
+  for (const [key, def] of ordered(defaults, '')) {
+    if (def && typeof def === 'object' && !Array.isArray(def)) {
       parts.push(h('fieldset', { class: 'section', dataset: { section: key } },
         h('legend', {}, labelOf(key)),
-        h('div', { class: 'fields' }, section(key, value))));
+        h('div', { class: 'fields' }, section(key, def, values ? values[key] : undefined))));
     }
   }
-  // The layout grid draws its start marker once the start inputs exist.
   if (layout) layout.redraw();
 
+  /** {config (only what the user set), effective (over the defaults), errors: [{field, message}]} */
   function read() {
-    const out = {};
+    const config = {};
+    const effective = structuredClone(defaults);
+    const errors = [];
     for (const [path, get] of readers) {
-      const v = get();
-      if (v === undefined) continue;
+      const r = get();
+      if (r.error) { errors.push({ field: path, message: r.error }); continue; }
+      if (r.value === undefined) continue;
       const keys = path.split('.');
-      let o = out;
-      for (const k of keys.slice(0, -1)) o = o[k] || (o[k] = {});
-      o[keys[keys.length - 1]] = v;
+      let o = config;
+      let e = effective;
+      for (const k of keys.slice(0, -1)) { o = o[k] || (o[k] = {}); e = e[k] || (e[k] = {}); }
+      o[keys[keys.length - 1]] = r.value;
+      e[keys[keys.length - 1]] = r.value;
     }
-    return out;
+    // Cross-field checks only where both fields read well (a bad field has its own error).
+    const bad = new Set(errors.map((x) => x.field));
+    for (const c of crossChecks(effective)) {
+      const parts = c.field === 'ga.rates' ? FIELDS['ga.rates'].parts : [c.field];
+      if (!parts.some((p) => bad.has(p))) errors.push(c);
+    }
+    return { config, effective, errors };
   }
-  return { parts, read };
+
+  /** The live parts: the rates' sum and the world warnings. */
+  function live() {
+    const { effective } = read();
+    const sum = ratesSum(effective);
+    sumOut.textContent = sum === null ? 'a rate is not a number' : `${Math.round(sum * 1e9) / 1e9}${Math.abs(sum - 1) <= 1e-9 ? ' ✓' : ' (must be 1)'}`;
+    sumOut.className = `rates-sum ${sum !== null && Math.abs(sum - 1) <= 1e-9 ? 'good' : 'bad'}`;
+    return { warnings: worldWarnings(effective) };
+  }
+  return { parts, read, live };
 }
 
 /** The element that shows an error for `field`: the field itself, or its nearest parent. */
@@ -249,62 +263,89 @@ export function errorSlot(form, field) {
 
 export function mountNewJob(root, params) {
   const formError = h('p', { class: 'form-error', id: 'form-error', role: 'alert' });
+  const errorsHead = h('p', { class: 'form-errors-head', id: 'form-errors-head', role: 'alert' });
   const submit = h('button', { type: 'submit', class: 'primary', id: 'submit-job' }, 'Start job');
   const form = h('form', { class: 'card job-form', id: 'new-job-form', novalidate: true },
     h('div', { class: 'card-head' }, h('h1', {}, 'New job'),
       h('div', { class: 'actions' }, h('button', { type: 'button', id: 'reset-defaults', onclick: () => load(null) }, 'Reset to defaults'))),
-    h('p', { class: 'muted' }, 'Every field starts at the daemon’s default. Change what you like; the daemon checks it.'),
+    h('p', { class: 'muted' }, 'An empty field takes the daemon’s default, shown in grey. Change what you like; every field is checked before the job starts.'),
     h('div', { class: 'form-body' }, h('p', { class: 'muted' }, 'Loading defaults…')),
     formError,
-    h('div', { class: 'row-end sticky-submit' }, submit));
+    h('div', { class: 'row-end sticky-submit' }, errorsHead, submit));
   root.append(form);
-  let reader = null;
+  let fields = null;
   let alive = true;
-  let idemKey = crypto.randomUUID ? crypto.randomUUID() : String(Math.random()).slice(2);
+  const newKey = () => (crypto.randomUUID ? crypto.randomUUID() : String(Math.random()).slice(2));
+  let idemKey = newKey();
+
+  function refreshLive() {
+    if (!fields) return;
+    const { warnings } = fields.live();
+    const list = form.querySelector('#world-warnings');
+    if (list) list.replaceChildren(...warnings.map((w) => h('li', { dataset: { warning: w.kind } }, w.message)));
+  }
 
   async function load(fromId) {
     try {
-      let cfg = await api.defaults();
+      const defaults = await api.defaults();
+      let values = null;
       if (fromId) {
         const job = await api.job(fromId);
-        if (job && job.config) cfg = job.config;
+        if (job && job.config) values = job.config;
       }
       if (!alive) return;
-      const { parts, read } = buildFields(cfg);
-      reader = read;
-      form.querySelector('.form-body').replaceChildren(...parts);
+      fields = buildFields(defaults, values, () => { idemKey = newKey(); refreshLive(); });
+      form.querySelector('.form-body').replaceChildren(...fields.parts);
       clearErrors();
+      refreshLive();
     } catch (e) {
       formError.textContent = `Could not load the defaults: ${e.message}`;
     }
   }
   function clearErrors() {
     formError.textContent = '';
+    errorsHead.textContent = '';
     for (const el of form.querySelectorAll('.field-error')) el.textContent = '';
     for (const el of form.querySelectorAll('.field.invalid')) el.classList.remove('invalid');
   }
-  form.addEventListener('input', () => { idemKey = crypto.randomUUID ? crypto.randomUUID() : String(Math.random()).slice(2); });
-  form.addEventListener('click', (ev) => { if (ev.target.closest('#layout-grid')) idemKey = crypto.randomUUID ? crypto.randomUUID() : String(Math.random()).slice(2); });
+  /** Shows every error beside its field; returns the first field's element. */
+  function showErrors(errors) {
+    let first = null;
+    for (const e of errors) {
+      const slot = errorSlot(form, e.field);
+      if (!slot) { formError.textContent = (formError.textContent ? formError.textContent + ' ' : '') + e.message; continue; }
+      slot.textContent = slot.textContent ? `${slot.textContent}; ${e.message}` : e.message;
+      const f = slot.closest('.field');
+      f.classList.add('invalid');
+      if (!first) first = f;
+    }
+    const n = errors.length;
+    errorsHead.textContent = n ? `${n} field${n > 1 ? 's need' : ' needs'} a change` : '';
+    if (first) {
+      first.scrollIntoView({ block: 'center', behavior: 'smooth' });
+      const input = first.querySelector('input, select');
+      if (input) input.focus({ preventScroll: true });
+    }
+  }
+  form.addEventListener('input', () => { idemKey = newKey(); refreshLive(); });
+  form.addEventListener('change', () => refreshLive());
   form.addEventListener('submit', async (ev) => {
     ev.preventDefault();
-    if (!reader) return;
+    if (!fields) return;
     clearErrors();
+    const { config, errors } = fields.read();
+    if (errors.length) { showErrors(errors); return; }
     submit.disabled = true;
     submit.textContent = 'Starting…';
     try {
-      const job = await api.createJob(reader(), idemKey);
+      const job = await api.createJob(config, idemKey);
       location.hash = `#/jobs/${job.id}`;
     } catch (e) {
-      const slot = e instanceof ApiError ? errorSlot(form, e.field) : null;
-      if (slot) {
-        slot.textContent = e.message;
-        const f = slot.closest('.field');
-        f.classList.add('invalid');
-        f.scrollIntoView({ block: 'center', behavior: 'smooth' });
-        const input = f.querySelector('input, select');
-        if (input) input.focus({ preventScroll: true });
+      if (e instanceof ApiError && e.status !== 0) {
+        const field = slotFor(e.field, e.message);
+        showErrors([{ field, message: plainMessage(e.message, e.field) }]);
       } else {
-        formError.textContent = e.message;
+        formError.textContent = `The job was not started: ${e.message}`;
       }
     } finally {
       submit.disabled = false;

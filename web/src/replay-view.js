@@ -3,6 +3,8 @@
 // play, pause, step forward and back, speed. Keys: space plays or pauses, arrows step.
 import { h, num } from './dom.js';
 import { buildFrames, CELL } from './replay-model.js';
+import { simulate, compareLives, shapeOf } from './agent-mind.js';
+import { MindStrip } from './mind-strip.js';
 
 const ARROWS = { stay: '•', north: '↑', east: '→', south: '↓', west: '←' };
 const SPEEDS = [1, 2, 5, 10, 20, 50, 100];
@@ -46,6 +48,7 @@ export class Replay {
       SPEEDS.map((s) => h('option', { value: s, selected: s === this.speed }, `${s} steps/s`)));
     this.title = h('span', { id: 'replay-title' }, '');
     this.causeEl = h('span', { id: 'replay-cause', class: 'muted small' }, '');
+    this.mind = new MindStrip((step) => { this.pause(); this.show(step); });
     this.el = h('div', { class: 'replay', tabindex: 0, onkeydown: (ev) => this.key(ev) },
       h('div', { class: 'replay-head' }, this.title, this.causeEl),
       h('div', { class: 'replay-body' },
@@ -66,15 +69,30 @@ export class Replay {
         h('button', { type: 'button', id: 'replay-forward', title: 'Step forward', 'aria-label': 'Step forward', onclick: () => { this.pause(); this.show(this.k + 1); } }, icon('forward')),
         h('button', { type: 'button', id: 'replay-last', title: 'Last step', 'aria-label': 'Last step', onclick: () => { this.pause(); this.show(this.last()); } }, icon('last')),
         speedSel),
-      this.slider);
+      this.slider,
+      this.mind.el);
   }
 
   last() { return this.model ? this.model.frames.length - 1 : 0; }
 
-  /** Shows a life (SPEC section 11) in the world of `config`; `title` says whose life it is. */
-  load(life, config, title) {
+  /**
+   * Shows a life (SPEC section 11) in the world of `config`; `title` says whose life it is.
+   * With the genome, the strip under the replay shows the network's activations, recomputed in
+   * the browser (the life record has none).
+   */
+  load(life, config, title, genome) {
     this.pause();
     this.model = buildFrames(life, config);
+    this.mind.hide();
+    if (genome && Array.isArray(genome.genes) && genome.network) {
+      try {
+        const trace = simulate(genome, config);
+        this.mind.load(trace, compareLives(trace, life), shapeOf(genome.network));
+      } catch (e) {
+        this.mind.el.hidden = false;
+        this.mind.status.textContent = `The network could not be recomputed here: ${e.message}`;
+      }
+    }
     const { world } = this.model;
     this.grid.style.setProperty('--cols', world.cols);
     this.cells = [];
@@ -130,6 +148,7 @@ export class Replay {
     this.energyBar.set(f.energy);
     this.maintBar.set(f.maintenance);
     this.slider.value = String(this.k);
+    this.mind.show(this.k);
     if (this.k >= this.last()) this.pause();
   }
 

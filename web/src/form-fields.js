@@ -1,0 +1,166 @@
+// The fields of the new-job form, as a table: one entry per configuration leaf (SPEC section
+// 9), in the order the form shows them, with the label, a hint, the kind of input and the
+// range the daemon accepts (core/src/config.cpp), so the page can say what is wrong with every
+// field at once, before the daemon says it about the first one. A new setting is one entry
+// here; a leaf of GET /api/v1/defaults that has no entry still gets an input (its kind guessed
+// from its default) and is checked by the daemon only.
+//
+// Pure: no DOM. Tested in web/test/form-fields.test.js.
+
+const LEVEL = 1e6; // kMaxLevel in core/src/config.cpp
+
+// kind: 'text' | 'int' | 'number' | 'choice' | 'layout' | 'start' | 'section' | 'rates'
+export const FIELDS = {
+  name: { label: 'Name', kind: 'text', maxLength: 200 },
+  seed: { label: 'Seed', kind: 'int', min: 0, max: 2 ** 53 - 1, hint: 'run i is seeded from this and i' },
+  runs: { label: 'Runs', kind: 'int', min: 1, max: 100, hint: 'independent runs' },
+  stop_when_solved: { label: 'Stop when solved', kind: 'choice', choices: ['run', 'job'], hint: '“run”: each run on its own; “job”: the first solved run stops all' },
+  world: { label: 'World', kind: 'section' },
+  'world.layout': { label: 'Layout', kind: 'layout', hint: 'click a cell: empty → home → energy' },
+  'world.topology': { label: 'Topology', kind: 'choice', choices: ['torus', 'bounded'], hint: 'torus wraps around the edges' },
+  'world.energy_per_cell': { label: 'Energy per cell', kind: 'number', min: 0, max: LEVEL },
+  'world.maintenance_per_home': { label: 'Maintenance per home stay', kind: 'number', min: 0, max: LEVEL },
+  'world.energy_regrowth_delay': { label: 'Energy regrowth delay', kind: 'int', min: 0, max: 1000000, hint: 'steps an energy cell stays empty' },
+  agent: { label: 'Agent', kind: 'section' },
+  'agent.start': { label: 'Start (row, col)', kind: 'start' },
+  'agent.initial_energy': { label: 'Initial energy', kind: 'number', min: 0, max: LEVEL },
+  'agent.initial_maintenance': { label: 'Initial maintenance', kind: 'number', min: 0, max: LEVEL },
+  'agent.max_energy': { label: 'Max energy', kind: 'number', min: 0, max: LEVEL, openLow: true },
+  'agent.max_maintenance': { label: 'Max maintenance', kind: 'number', min: 0, max: LEVEL, openLow: true },
+  'agent.energy_cost': { label: 'Energy cost per step', kind: 'number', min: 0, max: LEVEL },
+  'agent.maintenance_cost': { label: 'Maintenance cost per step', kind: 'number', min: 0, max: LEVEL },
+  'agent.max_age': { label: 'Max age', kind: 'int', min: 1, max: 100000, hint: 'a life this long is solved' },
+  network: { label: 'Network (Elman)', kind: 'section' },
+  'network.hidden': { label: 'Hidden neurons', kind: 'int', min: 1, max: 1000 },
+  'network.context': { label: 'Context neurons', kind: 'int', min: 0, max: 1000, hint: 'at most the hidden count' },
+  'network.activation': { label: 'Activation', kind: 'choice', choices: ['linear', 'tanh', 'sigmoid', 'relu'] },
+  ga: { label: 'Genetic algorithm', kind: 'section' },
+  'ga.population': { label: 'Population', kind: 'int', min: 2, max: 100000 },
+  'ga.max_generations': { label: 'Max generations', kind: 'int', min: 1, max: 1000000 },
+  'ga.crossover_rate': { label: 'Crossover rate', kind: 'number', min: 0, max: 1 },
+  'ga.mutation_rate': { label: 'Mutation rate', kind: 'number', min: 0, max: 1 },
+  'ga.reproduction_rate': { label: 'Reproduction rate', kind: 'number', min: 0, max: 1 },
+  'ga.rates': { label: 'Crossover + mutation + reproduction', kind: 'rates', parts: ['ga.crossover_rate', 'ga.mutation_rate', 'ga.reproduction_rate'], hint: 'the three rates must add up to 1' },
+  'ga.tournament_size': { label: 'Tournament size', kind: 'int', min: 1, max: 100000, hint: 'at most the population' },
+  'ga.crossover': { label: 'Crossover', kind: 'choice', choices: ['one_point', 'two_point', 'uniform'] },
+  'ga.gene_mutation_probability': { label: 'Gene mutation probability', kind: 'number', min: 0, max: 1 },
+  'ga.elitism': { label: 'Elitism', kind: 'int', min: 0, max: 100000, hint: 'best genomes copied unchanged; less than the population' },
+};
+
+export const fieldOf = (path) => FIELDS[path] || null;
+export const labelOf = (path) => (FIELDS[path] && FIELDS[path].label) || path.split('.').pop().replace(/_/g, ' ');
+
+/** The form's order: the table's, then anything else the defaults hold, as they come. */
+export function rank(path) {
+  const keys = Object.keys(FIELDS);
+  const i = keys.indexOf(path);
+  return i < 0 ? keys.length : i;
+}
+
+const NUMBER = /^[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?$/;
+
+/**
+ * Parses what the user typed in a numeric field: {value} or {error} in plain words, or {} for
+ * an empty field (the default applies, and the placeholder says which).
+ */
+export function parseNumber(text, spec) {
+  const s = String(text ?? '').trim();
+  if (s === '') return {};
+  if (!NUMBER.test(s)) return { error: `“${s}” is not a number` };
+  const v = Number(s);
+  if (!Number.isFinite(v)) return { error: `${s} is too large` };
+  if (spec.kind === 'int' && !Number.isInteger(v)) return { error: `must be a whole number (got ${s})` };
+  const lo = spec.min;
+  const hi = spec.max;
+  if (spec.openLow ? !(v > lo) || v > hi : v < lo || v > hi) {
+    return { error: spec.openLow ? `must be greater than ${lo} and at most ${fmt(hi)} (got ${s})` : `must be between ${fmt(lo)} and ${fmt(hi)} (got ${s})` };
+  }
+  return { value: v };
+}
+
+const fmt = (v) => String(v);
+
+/** A value at a dotted path of an object. */
+export function at(obj, path) {
+  let o = obj;
+  for (const k of path.split('.')) { if (o === null || o === undefined) return undefined; o = o[k]; }
+  return o;
+}
+
+/**
+ * The checks that involve several fields, on the configuration as it will run (what the user
+ * entered over the defaults): [{field, message}].
+ */
+export function crossChecks(cfg) {
+  const out = [];
+  const hidden = at(cfg, 'network.hidden');
+  const context = at(cfg, 'network.context');
+  if (Number.isFinite(hidden) && Number.isFinite(context) && context > hidden) out.push({ field: 'network.context', message: `must be at most the number of hidden neurons (${hidden}), got ${context}` });
+  const pop = at(cfg, 'ga.population');
+  const tour = at(cfg, 'ga.tournament_size');
+  const elit = at(cfg, 'ga.elitism');
+  if (Number.isFinite(pop) && Number.isFinite(tour) && tour > pop) out.push({ field: 'ga.tournament_size', message: `must be at most the population (${pop}), got ${tour}` });
+  if (Number.isFinite(pop) && Number.isFinite(elit) && elit >= pop) out.push({ field: 'ga.elitism', message: `must be less than the population (${pop}), got ${elit}` });
+  const sum = ratesSum(cfg);
+  if (sum !== null && Math.abs(sum - 1) > 1e-9) out.push({ field: 'ga.rates', message: `the three rates add up to ${round(sum)}; they must add up to 1` });
+  const layout = at(cfg, 'world.layout');
+  const start = at(cfg, 'agent.start');
+  if (Array.isArray(layout) && layout.length && Array.isArray(start)) {
+    const [r, c] = start;
+    if (!(r >= 0 && r < layout.length && c >= 0 && c < String(layout[0]).length)) {
+      out.push({ field: 'agent.start', message: `must be inside the ${layout.length}×${String(layout[0]).length} world (got row ${r}, column ${c})` });
+    }
+  }
+  return out;
+}
+
+const round = (v) => String(Math.round(v * 1e9) / 1e9);
+
+export function ratesSum(cfg) {
+  const parts = FIELDS['ga.rates'].parts.map((p) => at(cfg, p));
+  if (!parts.every(Number.isFinite)) return null;
+  return parts.reduce((a, b) => a + b, 0);
+}
+
+/**
+ * Worlds no agent can live long in: [{message}]. Without a home cell maintenance only falls,
+ * without an energy cell energy only falls; either way every life ends within a fixed number
+ * of steps, whatever the network does.
+ */
+export function worldWarnings(cfg) {
+  const out = [];
+  const layout = (at(cfg, 'world.layout') || []).join('');
+  const maxAge = at(cfg, 'agent.max_age');
+  const steps = (level, cost) => (cost > 0 ? Math.ceil(level / cost - 1e-9) : Infinity);
+  const check = (cell, what, level, cost, gain) => {
+    if (layout.toUpperCase().includes(cell) && gain > 0) return;
+    const n = steps(level, cost);
+    const why = layout.toUpperCase().includes(cell) ? `its ${what} cells give nothing` : `there is no ${what} cell`;
+    if (n === Infinity) return;
+    out.push({ kind: cell === 'H' ? 'no-home' : 'no-energy', message: `No agent can survive this world: ${why}, so ${cell === 'H' ? 'maintenance' : 'energy'} only falls and every life ends within ${n} step${n === 1 ? '' : 's'}${Number.isFinite(maxAge) && maxAge > n ? `; no run can reach the max age (${maxAge})` : ''}.` });
+  };
+  check('H', 'home', at(cfg, 'agent.initial_maintenance'), at(cfg, 'agent.maintenance_cost'), at(cfg, 'world.maintenance_per_home'));
+  check('E', 'energy', at(cfg, 'agent.initial_energy'), at(cfg, 'agent.energy_cost'), at(cfg, 'world.energy_per_cell'));
+  return out;
+}
+
+/**
+ * The daemon's error in plain words: without the field path it starts with (the form shows it
+ * beside that field), and with any other path it names replaced by the field's label.
+ */
+export function plainMessage(message, field) {
+  let m = String(message || '');
+  if (field && m.startsWith(field + ': ')) m = m.slice(field.length + 2);
+  else m = m.replace(/^(config\.|genome\.)?[a-z_]+(\.[a-z_]+)*(\[\d+\])?: /, '');
+  m = m.replace(/\b(?:config\.)?((?:world|agent|network|ga)\.[a-z_]+)\b/g, (all, p) => (FIELDS[p] ? `“${FIELDS[p].label}”` : all));
+  m = m.replace(/\bcrossover_rate \+ mutation_rate \+ reproduction_rate\b/, 'the three rates');
+  return m;
+}
+
+/** Where the daemon's error about `field` goes: the rates' sum has its own line. */
+export function slotFor(field, message) {
+  if (!field) return null;
+  const f = field.replace(/^config\./, '');
+  if (FIELDS['ga.rates'].parts.includes(f) && /rate \+|sum|add up/.test(String(message))) return 'ga.rates';
+  return f;
+}

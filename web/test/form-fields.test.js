@@ -1,0 +1,63 @@
+// node --test: the form's field table and checks (web/src/form-fields.js).
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { FIELDS, parseNumber, crossChecks, worldWarnings, plainMessage, slotFor } from '../src/form-fields.js';
+
+const defaults = {
+  name: 'table-1', seed: 1, runs: 10, stop_when_solved: 'run',
+  world: { layout: ['H000', '0000', '000E', '0E00'], topology: 'torus', energy_per_cell: 1, maintenance_per_home: 1, energy_regrowth_delay: 7 },
+  agent: { start: [0, 0], initial_energy: 1, initial_maintenance: 1, max_energy: 1, max_maintenance: 1, energy_cost: 0.1, maintenance_cost: 0.1, max_age: 500 },
+  network: { hidden: 20, context: 15, activation: 'linear' },
+  ga: { population: 500, max_generations: 2000, crossover_rate: 0.5, mutation_rate: 0.4, reproduction_rate: 0.1, tournament_size: 5, crossover: 'one_point', gene_mutation_probability: 0.02, elitism: 0 },
+};
+const withOver = (over) => {
+  const c = structuredClone(defaults);
+  for (const [p, v] of Object.entries(over)) { const k = p.split('.'); let o = c; for (const x of k.slice(0, -1)) o = o[x]; o[k[k.length - 1]] = v; }
+  return c;
+};
+
+test('every leaf of the SPEC defaults has an entry in the field table', () => {
+  const walk = (o, p) => Object.entries(o).flatMap(([k, v]) => (v && typeof v === 'object' && !Array.isArray(v) ? [p ? `${p}.${k}` : k, ...walk(v, p ? `${p}.${k}` : k)] : [p ? `${p}.${k}` : k]));
+  for (const path of walk(defaults, '')) assert.ok(FIELDS[path], `no entry for ${path}`);
+});
+
+test('numbers: empty is the default, text is an error, integers and ranges are checked', () => {
+  const pop = FIELDS['ga.population'];
+  assert.deepEqual(parseNumber('', pop), {});
+  assert.deepEqual(parseNumber('  ', pop), {});
+  assert.deepEqual(parseNumber('abc', pop), { error: '“abc” is not a number' });
+  assert.deepEqual(parseNumber('12abc', pop), { error: '“12abc” is not a number' });
+  assert.deepEqual(parseNumber('2.5', pop), { error: 'must be a whole number (got 2.5)' });
+  assert.deepEqual(parseNumber('1', pop), { error: 'must be between 2 and 100000 (got 1)' });
+  assert.deepEqual(parseNumber(' 300 ', pop), { value: 300 });
+  assert.deepEqual(parseNumber('1e3', pop), { value: 1000 });
+  assert.deepEqual(parseNumber('0', FIELDS['agent.max_energy']), { error: 'must be greater than 0 and at most 1000000 (got 0)' });
+  assert.deepEqual(parseNumber('.5', FIELDS['ga.mutation_rate']), { value: 0.5 });
+});
+
+test('cross-field checks: rates sum, context, tournament, elitism, start', () => {
+  assert.deepEqual(crossChecks(defaults), []);
+  const errs = crossChecks(withOver({ 'ga.crossover_rate': 0.4, 'network.context': 21, 'ga.population': 4, 'ga.elitism': 4, 'agent.start': [4, 0] }));
+  assert.deepEqual(errs.map((e) => e.field).sort(), ['agent.start', 'ga.elitism', 'ga.rates', 'ga.tournament_size', 'network.context']);
+  assert.equal(errs.find((e) => e.field === 'ga.rates').message, 'the three rates add up to 0.9; they must add up to 1');
+});
+
+test('worlds no agent can survive in are named', () => {
+  assert.deepEqual(worldWarnings(defaults), []);
+  const noHome = worldWarnings(withOver({ 'world.layout': ['0000', '000E'] }));
+  assert.deepEqual(noHome.map((w) => w.kind), ['no-home']);
+  assert.match(noHome[0].message, /no home cell.*within 10 steps.*max age \(500\)/);
+  const neither = worldWarnings(withOver({ 'world.layout': ['00'] }));
+  assert.deepEqual(neither.map((w) => w.kind), ['no-home', 'no-energy']);
+  assert.match(worldWarnings(withOver({ 'world.energy_per_cell': 0 }))[0].message, /energy cells give nothing/);
+});
+
+test("the daemon's messages lose their paths; the rates' sum has its own line", () => {
+  assert.equal(plainMessage('ga.population: must be between 2 and 100000 (got 1)', 'ga.population'), 'must be between 2 and 100000 (got 1)');
+  assert.equal(plainMessage('network.context: must be at most network.hidden (20), got 30', 'network.context'), 'must be at most “Hidden neurons” (20), got 30');
+  const sum = 'ga.reproduction_rate: crossover_rate + mutation_rate + reproduction_rate must be 1 (got 0.9)';
+  assert.equal(plainMessage(sum, 'ga.reproduction_rate'), 'the three rates must be 1 (got 0.9)');
+  assert.equal(slotFor('ga.reproduction_rate', sum), 'ga.rates');
+  assert.equal(slotFor('ga.reproduction_rate', 'ga.reproduction_rate: must be between 0 and 1 (got 2)'), 'ga.reproduction_rate');
+  assert.equal(slotFor('config.ga.population', 'x'), 'ga.population');
+});
