@@ -11,7 +11,10 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { spawn } from 'node:child_process';
+import net from 'node:net';
 import { buildFrames } from '../../web/src/replay-model.js';
+import { simulate, compareLives, shapeOf } from '../../web/src/agent-mind.js';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const BASE = (process.env.E2E_BASE_URL || '').replace(/\/$/, '');
@@ -32,6 +35,8 @@ fs.mkdirSync(ART, { recursive: true });
 
 const results = [];
 let allowed = []; // [{status, url}] HTTP errors the running step provokes on purpose
+let allowedText = []; // regexes of console errors a step provokes on purpose (the daemon stopped)
+const timings = []; // what the browser measured, reported (never asserted on)
 let stepErrors = [];
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
@@ -61,6 +66,7 @@ function watch(page, label) {
     const url = (msg.location() && msg.location().url) || '';
     const m = text.match(/status of (\d{3})/);
     if (m && allowed.some((a) => a.status === Number(m[1]) && url.includes(a.url))) return;
+    if (allowedText.some((re) => re.test(text))) return;
     stepErrors.push(`[${label}] console error: ${text}${url ? ` (${url})` : ''}`);
   });
 }
@@ -76,6 +82,7 @@ async function step(name, fn, page) {
     error = e;
   }
   allowed = [];
+  allowedText = [];
   if (!error && stepErrors.length) error = new Error(stepErrors.join('\n'));
   const ms = Date.now() - t0;
   results.push({ name, ok: !error, ms });
@@ -97,6 +104,13 @@ async function api(method, route, body, base = BASE, token = '') {
   const res = await fetch(base + route, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
   const text = await res.text();
   return { status: res.status, body: text ? JSON.parse(text) : null };
+}
+
+function freePort() {
+  return new Promise((resolve) => {
+    const srv = net.createServer();
+    srv.listen(0, '127.0.0.1', () => { const { port } = srv.address(); srv.close(() => resolve(port)); });
+  });
 }
 
 function launch() {
@@ -126,19 +140,26 @@ async function main() {
     await shot(page, '01-jobs-empty');
   }, page);
 
-  await step('the new-job form is prefilled with GET /api/v1/defaults', async () => {
+  await step('the new-job form shows every default as a placeholder, no field prefilled', async () => {
     const defaults = (await api('GET', '/api/v1/defaults')).body;
     state.defaults = defaults;
     await page.click('a[data-nav="new"]');
     await page.locator('#new-job-form [data-field="ga.population"] input').waitFor();
-    const val = (f) => page.locator(`[data-field="${f}"] input, [data-field="${f}"] select`).first().inputValue();
-    assert(Number(await val('ga.population')) === defaults.ga.population, 'ga.population not prefilled');
-    assert(Number(await val('ga.max_generations')) === defaults.ga.max_generations, 'ga.max_generations not prefilled');
-    assert(Number(await val('runs')) === defaults.runs, 'runs not prefilled');
-    assert((await val('world.topology')) === defaults.world.topology, 'world.topology not prefilled');
-    assert((await val('network.activation')) === defaults.network.activation, 'network.activation not prefilled');
+    const input = (f) => page.locator(`[data-field="${f}"] input, [data-field="${f}"] select`).first();
+    for (const f of ['ga.population', 'ga.max_generations', 'runs', 'seed', 'agent.max_age', 'ga.crossover_rate']) {
+      const [k1, k2] = f.includes('.') ? f.split('.') : [f];
+      const def = k2 ? defaults[k1][k2] : defaults[k1];
+      assert(await input(f).inputValue() === '', `${f} is prefilled`);
+      assert(await input(f).getAttribute('placeholder') === `${def} (default)`, `${f} placeholder "${await input(f).getAttribute('placeholder')}"`);
+    }
+    for (const f of ['world.topology', 'network.activation']) {
+      const def = defaults[f.split('.')[0]][f.split('.')[1]];
+      assert(await input(f).inputValue() === '', `${f} does not start at "default"`);
+      assert((await input(f).locator('option').first().innerText()) === `${def} (default)`, `${f} default option`);
+    }
     const cells = await page.locator('#layout-grid .cell').count();
     assert(cells === defaults.world.layout.length * defaults.world.layout[0].length, `layout grid has ${cells} cells`);
+    assert((await page.innerText('#rates-sum')).startsWith('1 ✓'), `rates sum shows ${await page.innerText('#rates-sum')}`);
     // Every leaf of the defaults has a field.
     const leaves = [];
     const walk = (o, p) => { for (const [k, v] of Object.entries(o)) { const q = p ? `${p}.${k}` : k; if (v && typeof v === 'object' && !Array.isArray(v)) walk(v, q); else leaves.push(q); } };
@@ -321,6 +342,64 @@ async function main() {
     await page.locator('#replay-card').screenshot({ path: path.join(ART, '07-replay-genome.png') });
   }, page);
 
+  await step('the replay shows the network: hidden and context activations, the same actions as the daemon', async () => {
+    await page.click('#replay-best');
+    await page.locator('#replay-title', { hasText: 'Best agent of the job' }).waitFor();
+    await page.locator('#mind[data-agree]').waitFor();
+    await page.click('#replay-play');
+    const mind = page.locator('#mind');
+    assert(await mind.getAttribute('data-agree') === 'true', `the mind disagrees: ${await page.innerText('#mind-status')}`);
+    const age = Number(await page.textContent('#replay-age'));
+    assert(Number(await mind.getAttribute('data-steps')) === age, 'the strip does not cover the life');
+    assert(Number(await mind.getAttribute('data-hidden')) === state.job.config.network.hidden, 'hidden rows');
+    assert(Number(await mind.getAttribute('data-context')) === state.job.config.network.context, 'context rows');
+    await page.click('#replay-first');
+    for (let i = 0; i < 5; i++) await page.click('#replay-forward');
+    assert(await mind.getAttribute('data-step') === '5', `the strip's marker is at ${await mind.getAttribute('data-step')}`);
+    // A click on the strip moves the replay there.
+    await page.locator('#mind-strip').scrollIntoViewIfNeeded();
+    const box = await page.locator('#mind-strip').boundingBox();
+    const cw = box.width / age;
+    await page.mouse.click(box.x + cw * 11.5, box.y + 3);
+    assert(Number(await page.textContent('#replay-step')) === 12, `a click on column 12 shows step ${await page.textContent('#replay-step')}`);
+    assert(/step 12 · hidden 0: /.test(await page.innerText('#mind-caption')), `caption "${await page.innerText('#mind-caption')}"`);
+    await page.locator('#replay-card').screenshot({ path: path.join(ART, '07b-replay-mind.png') });
+    // The same forward pass, run here in node, against the daemon's /best/life.
+    const life = (await api('GET', `/api/v1/jobs/${state.jobId}/best/life`)).body;
+    const genome = (await api('GET', `/api/v1/jobs/${state.jobId}/best`)).body;
+    const cmp = compareLives(simulate(genome, state.job.config), life);
+    assert(cmp.agree && cmp.steps === life.age, `node's forward pass and /best/life differ at step ${cmp.firstDifference}`);
+  }, page);
+
+  await step('the forward pass agrees with the daemon for every activation', async () => {
+    // Random genomes of each activation (and a world with a second home, bounded), lived by
+    // POST /api/v1/evaluate and by the browser's code: the same actions, positions and levels.
+    let rng = 12345;
+    const rand = () => { rng = (rng * 1103515245 + 12345) % 2147483648; return rng / 2147483648 * 2 - 1; };
+    let steps = 0;
+    for (const activation of ['linear', 'tanh', 'sigmoid', 'relu']) {
+      for (const [hidden, context] of [[20, 15], [3, 0], [6, 6]]) {
+        const network = { inputs: 5, hidden, context, outputs: 5, activation };
+        const n = shapeOf(network);
+        for (let trial = 0; trial < 5; trial++) {
+          const genome = { format: 'ala-genome', version: 1, network, layout: ['w_in', 'w_ctx', 'b_hidden', 'w_out', 'b_out', 'context_init'],
+            genes: Array.from({ length: n.length }, () => rand() * (trial + 1)) };
+          const config = { world: { layout: ['H00E', '0000', '00H0', 'E000'], topology: trial % 2 ? 'bounded' : 'torus' }, network: { hidden, context, activation } };
+          const res = await api('POST', '/api/v1/evaluate', { genome, config });
+          assert(res.status === 200, `evaluate answered ${res.status}: ${JSON.stringify(res.body)}`);
+          const mine = simulate(genome, config);
+          const cmp = compareLives(mine, res.body);
+          assert(cmp.agree, `${activation} ${hidden}/${context} trial ${trial}: differs at step ${cmp.firstDifference}`);
+          for (let k = 0; k < mine.steps.length; k++) {
+            assert(mine.steps[k].energy === res.body.steps[k].energy && mine.steps[k].maintenance === res.body.steps[k].maintenance, `${activation}: levels differ at step ${k + 1}`);
+          }
+          steps += mine.steps.length;
+        }
+      }
+    }
+    console.log(`  60 random genomes, ${steps} steps, all alike`);
+  }, page);
+
   await step('the jobs list shows the finished job', async () => {
     await page.click('a[data-nav="jobs"]');
     const row = page.locator(`#jobs-table tr[data-job-id="${state.jobId}"]`);
@@ -331,21 +410,80 @@ async function main() {
     await shot(page, '08-jobs-list');
   }, page);
 
-  await step('an invalid field shows the API error beside it', async () => {
-    allowed = [{ status: 400, url: '/api/v1/jobs' }];
+  await step('the form: every error at once beside its field, in plain words; nothing silently defaulted', async () => {
     await page.goto(BASE + '/#/new');
     await page.locator('[data-field="ga.population"] input').waitFor();
-    await page.fill('[data-field="ga.population"] input', '1');
+    let posted = 0;
+    const onReq = (req) => { if (req.method() === 'POST' && req.url().endsWith('/api/v1/jobs')) posted++; };
+    page.on('request', onReq);
+    await page.fill('[data-field="ga.population"] input', 'abc');
+    await page.fill('[data-field="runs"] input', '2.5');
+    await page.fill('[data-field="agent.max_age"] input', '0');
+    await page.fill('[data-field="ga.crossover_rate"] input', '0.4');
+    await until('the live sum of the rates', async () => (await page.innerText('#rates-sum')).startsWith('0.9'), 5000);
+    assert(await page.locator('#rates-sum.bad').count() === 1, 'a wrong sum is not marked');
     await page.click('#submit-job');
-    const err = page.locator('[data-field="ga.population"] .field-error');
-    await until('the error beside ga.population', async () => (await err.innerText()).trim().length > 0, 10000);
-    const text = await err.innerText();
-    assert(/population/i.test(text), `error text "${text}"`);
-    assert(await page.locator('[data-field="ga.population"].invalid').count() === 1, 'field not marked invalid');
-    assert((await page.locator('#form-error').innerText()).trim() === '', 'error shown at the form, not the field');
-    assert(/#\/new/.test(page.url()), 'left the form on an invalid job');
+    const err = (f) => page.locator(`[data-field="${f}"] .field-error`).innerText();
+    await until('the errors', async () => (await err('ga.population')).length > 0, 5000);
+    const want = {
+      'ga.population': '“abc” is not a number',
+      runs: 'must be a whole number (got 2.5)',
+      'agent.max_age': 'must be between 1 and 100000 (got 0)',
+      'ga.rates': 'the three rates add up to 0.9; they must add up to 1',
+    };
+    for (const [f, text] of Object.entries(want)) assert((await err(f)) === text, `${f}: "${await err(f)}", expected "${text}"`);
+    assert(await page.locator('.field.invalid').count() === 4, `${await page.locator('.field.invalid').count()} fields marked invalid`);
+    assert((await err('ga.reproduction_rate')) === '', 'the sum error sits under reproduction_rate');
+    assert(/4 fields need a change/.test(await page.innerText('#form-errors-head')), 'no count of the errors');
+    assert(posted === 0, 'a job was submitted with errors in the form');
+    assert(/#\/new/.test(page.url()), 'left the form with errors');
     await page.locator('[data-field="ga.population"]').scrollIntoViewIfNeeded();
-    await page.screenshot({ path: path.join(ART, '10-invalid-field.png') });
+    await page.screenshot({ path: path.join(ART, '10-form-errors.png') });
+
+    // A world without a home cell (and then without energy) gets a warning, in words.
+    await page.locator('#layout-grid .cell[data-row="0"][data-col="0"]').click(); // H -> E
+    await until('the no-home warning', async () => (await page.locator('#world-warnings li[data-warning="no-home"]').count()) === 1, 5000);
+    const warn = await page.innerText('#world-warnings');
+    assert(/no home cell.*within 10 steps.*max age \(500\)/.test(warn), `warning "${warn}"`);
+    for (const [r, c] of [[0, 0], [2, 3], [3, 1]]) { // every E -> empty
+      const cell = page.locator(`#layout-grid .cell[data-row="${r}"][data-col="${c}"]`);
+      await cell.click();
+      if ((await cell.getAttribute('data-kind')) === 'home') await cell.click();
+    }
+    await until('the no-energy warning', async () => (await page.locator('#world-warnings li[data-warning="no-energy"]').count()) === 1, 5000);
+    await page.locator('[data-field="world.layout"]').screenshot({ path: path.join(ART, '10b-form-world-warning.png') });
+    await page.click('#reset-defaults');
+    await until('the reset form', async () => (await page.locator('#world-warnings li').count()) === 0 && (await page.inputValue('[data-field="ga.population"] input')) === '', 5000);
+
+    // The daemon's own error (the job's memory cap) lands beside the field it names, without its path.
+    allowed = [{ status: 400, url: '/api/v1/jobs' }];
+    await page.fill('[data-field="runs"] input', '100');
+    await page.fill('[data-field="ga.population"] input', '100000');
+    await page.click('#submit-job');
+    await until('the daemon error', async () => (await err('ga.population')).length > 0, 10000);
+    const dtext = await err('ga.population');
+    assert(/MiB/.test(dtext) && !/ga\.population/.test(dtext), `daemon error "${dtext}"`);
+    assert(posted === 1, `${posted} requests`);
+
+    // A cleared field means the default, and the placeholder says so.
+    await page.fill('[data-field="runs"] input', '1');
+    await page.fill('[data-field="ga.population"] input', '');
+    await page.fill('[data-field="ga.max_generations"] input', '3');
+    await page.fill('[data-field="name"] input', 'e2e-defaults');
+    await page.click('#submit-job');
+    await page.waitForURL(/#\/jobs\/\d+$/);
+    const id = Number(page.url().match(/#\/jobs\/(\d+)$/)[1]);
+    const job = (await api('GET', `/api/v1/jobs/${id}`)).body;
+    assert(job.config.ga.population === state.defaults.ga.population && job.config.ga.max_generations === 3 && job.config.runs === 1,
+      `the job runs with population ${job.config.ga.population}, ${job.config.ga.max_generations} generations, ${job.config.runs} runs`);
+    page.off('request', onReq);
+    // A small job gets whole-number generation ticks.
+    await page.locator('#job-status .badge', { hasText: 'completed' }).waitFor({ timeout: 30000 });
+    await until('the chart', async () => Number(await page.getAttribute('#chart-best', 'data-points')) === 3, 10000);
+    const ticks = (await page.getAttribute('#chart-best', 'data-xticks')).split(',');
+    assert(ticks.length >= 2 && ticks.every((t) => /^\d+$/.test(t)), `x ticks ${ticks}`);
+    console.log(`  x ticks of a 3-generation job: ${ticks.join(', ')}`);
+    state.smallId = id;
   }, page);
 
   await step('the jobs list follows a running job live', async () => {
@@ -360,7 +498,9 @@ async function main() {
     await page.goto(`${BASE}/#/`);
     const row = page.locator(`#jobs-table tr[data-job-id="${body.id}"]`);
     await until('the new job running in the list', async () => (await row.getAttribute('data-status')) === 'running', 20000);
-    const gen = async () => Number((await row.locator('.runbars small').innerText()).split('/')[0]);
+    const gen = async () => Number(await row.locator('.progress').getAttribute('data-slowest'));
+    const text = await row.locator('.progress-text').innerText();
+    assert(/^0 of 1 run finished · slowest at generation \d+ of 1000000$/.test(text), `progress text "${text}"`);
     const g0 = await gen();
     await until('its generation to move on without a reload', async () => (await gen()) > g0, 10000, 200);
     await shot(page, '09-jobs-running');
@@ -378,6 +518,273 @@ async function main() {
     assert((await api('GET', `/api/v1/jobs/${body.id}`)).status === 404, 'the job still exists');
   }, page);
 
+  // --- the 4-run job where runs solve early beside a 20,000-generation run ----------------
+  // Seed 16, population 500: runs 0, 2 and 3 solve at generations 75, 156 and 43; run 1 never
+  // reaches age 500 and runs all 20,000 generations (about 15 s on two cores). A second job
+  // in a world without energy cells dies in 10 steps a life: 20,000 cheap generations, for a
+  // comparison of more than 40,000 points.
+  const LONG = { name: 'e2e-long', seed: 16, runs: 4, ga: { population: 500, max_generations: 20000 } };
+  const FLAT = { name: 'e2e-flat', seed: 1, runs: 1, world: { layout: ['H000', '0000', '0000', '0000'] }, ga: { population: 10, max_generations: 20000 } };
+
+  await step('a 4-run job: runs that solve early, one that runs 20,000 generations; progress is honest', async () => {
+    const a = await api('POST', '/api/v1/jobs', LONG);
+    const b = await api('POST', '/api/v1/jobs', FLAT);
+    assert(a.status === 201 && b.status === 201, `submit answered ${a.status}, ${b.status}`);
+    state.longId = a.body.id;
+    state.flatId = b.body.id;
+    await page.goto(`${BASE}/#/jobs/${state.longId}`);
+    // While it runs: "x of 4 runs finished · slowest at generation g of 20000", never the furthest run.
+    const seen = await until('three runs finished while the fourth runs', async () => {
+      const job = (await api('GET', `/api/v1/jobs/${state.longId}`)).body;
+      if (job.status !== 'running') throw new Error(`the job is ${job.status} already`);
+      const text = await page.locator('#job-progress .progress-text').innerText();
+      const done = job.runs.filter((r) => r.status === 'completed').length;
+      return done === 3 && /^3 of 4 runs finished · slowest at generation \d+ of 20000$/.test(text) ? text : null;
+    }, 120000, 200);
+    const slowest = Number(seen.match(/generation (\d+)/)[1]);
+    assert(slowest < 20000, 'the slowest run is not the one still running');
+    assert((await page.innerText('#live-note')) === '● live', `live note "${await page.innerText('#live-note')}"`);
+    await shot(page, '20-long-job-running');
+    await page.locator('#job-status .badge', { hasText: 'completed' }).waitFor({ timeout: 180000 });
+    const job = (await api('GET', `/api/v1/jobs/${state.longId}`)).body;
+    state.long = job;
+    const gens = job.runs.map((r) => r.generation);
+    console.log(`  generations per run: ${gens.join(', ')}; solved: ${job.runs.map((r) => r.solved).join(', ')}`);
+    assert(job.runs.filter((r) => r.solved).length === 3 && gens.includes(20000), `expected 3 early solvers and a 20,000-generation run, got ${gens}`);
+    await until('every point drawn', async () => Number(await page.getAttribute('#chart-best', 'data-points')) === gens.reduce((x, y) => x + y, 0), 30000);
+    assert((await page.locator('#job-progress .progress-text').innerText()) === '4 of 4 runs finished', 'final progress text');
+    // The summary row: solved 3 of 4, median generations to solution.
+    const solvedGens = job.runs.filter((r) => r.solved).map((r) => r.generation).sort((x, y) => x - y);
+    const foot = await page.innerText('#summary-footer');
+    assert(foot === `solved 3 of 4 · median generations to solution ${solvedGens[1]}`, `summary row "${foot}"`);
+    await shot(page, '21-long-job-done');
+  }, page);
+
+  await step('the summary and jobs tables sort by any column', async () => {
+    const order = async (sel) => page.locator(`${sel} tbody tr`).evaluateAll((rows) => rows.map((r) => r.dataset.run ?? r.dataset.jobId));
+    await page.click('#summary-table th[data-key="generations"] button');
+    const byGen = state.long.runs.slice().sort((x, y) => y.generation - x.generation).map((r) => String(r.run));
+    assert((await order('#summary-table')).join() === byGen.join(), `descending generations: ${await order('#summary-table')}`);
+    assert(await page.getAttribute('#summary-table th[data-key="generations"]', 'aria-sort') === 'descending', 'aria-sort');
+    await page.click('#summary-table th[data-key="generations"] button');
+    assert((await order('#summary-table')).join() === byGen.slice().reverse().join(), 'ascending generations');
+    await page.goto(`${BASE}/#/`);
+    await page.locator(`#jobs-table tr[data-job-id="${state.longId}"]`).waitFor();
+    await page.click('#jobs-table th[data-key="best"] button');
+    const bests = await page.locator('#jobs-table tbody tr td[data-label="Best age"]').evaluateAll((tds) => tds.map((td) => Number(td.textContent)));
+    assert(bests.every((v, i) => i === 0 || bests[i - 1] >= v || Number.isNaN(v)), `best ages not descending: ${bests}`);
+    await page.click('#jobs-table th[data-key="name"] button');
+    const names = await page.locator('#jobs-table tbody tr td[data-label="Name"] a').allInnerTexts();
+    assert(names.join() === names.slice().sort((x, y) => x.localeCompare(y, undefined, { numeric: true })).join(), `names not sorted: ${names}`);
+    await shot(page, '22-jobs-sorted');
+  }, page);
+
+  await step('the charts: fill time, linked cursor, readout with ended runs, zoom, legend', async () => {
+    const total = state.long.runs.reduce((x, r) => x + r.generation, 0);
+    await page.goto('about:blank');
+    await page.goto(`${BASE}/#/jobs/${state.longId}`);
+    await until('every point drawn', async () => Number(await page.getAttribute('#chart-best', 'data-points')) === total, 30000, 20);
+    const r = await page.evaluate((n) => (window.__alaChartRenders || []).find((x) => x.points === 2 * n), total);
+    timings.push(`job page, ${total} points per chart (${2 * total} in both): drawn ${r.ms.toFixed(1)} ms after the data; ${r.at.toFixed(0)} ms after navigation (fetch included)`);
+    console.log(`  ${timings[timings.length - 1]}`);
+    // The readout: the generation and each run's value; runs that ended show their last value.
+    const over = page.locator('#chart-best .u-over');
+    const ob = await over.boundingBox();
+    await page.mouse.move(ob.x + ob.width * 0.5, ob.y + ob.height * 0.5);
+    await until('the readout', async () => (await page.locator('#readout-generation').count()) === 1, 5000);
+    const gen = Number(await page.getAttribute('#readout-generation', 'data-generation'));
+    assert(gen > 1000, `generation ${gen} at mid-chart`);
+    const readout = await page.innerText('#chart-readout');
+    for (const run of state.long.runs.filter((x) => x.solved)) {
+      assert(readout.includes(`ended at ${run.generation}`), `the readout lacks run ${run.run}'s last value: ${readout}`);
+    }
+    const idxBest = await page.getAttribute('#chart-best', 'data-cursor-idx');
+    const idxMean = await page.getAttribute('#chart-mean', 'data-cursor-idx');
+    assert(idxBest === String(gen - 1) && idxMean === idxBest, `cursors not linked: best ${idxBest}, mean ${idxMean}`);
+    await page.locator('.chart-group').screenshot({ path: path.join(ART, '23-readout.png') });
+    // Zoom: a drag on one chart zooms both; a double-click resets both.
+    await page.mouse.move(ob.x + ob.width * 0.1, ob.y + ob.height * 0.5);
+    await page.mouse.down();
+    await page.mouse.move(ob.x + ob.width * 0.3, ob.y + ob.height * 0.5, { steps: 5 });
+    await page.mouse.up();
+    const scale = async (id) => [Number(await page.getAttribute(id, 'data-xmin')), Number(await page.getAttribute(id, 'data-xmax'))];
+    await until('both charts zoomed', async () => { const [a, b] = [await scale('#chart-best'), await scale('#chart-mean')]; return a[1] < 10000 && a[0] === b[0] && a[1] === b[1]; }, 5000);
+    console.log(`  zoomed both charts to generations ${(await scale('#chart-best')).map(Math.round).join('-')}`);
+    await page.mouse.dblclick(ob.x + ob.width * 0.5, ob.y + ob.height * 0.5);
+    await until('both charts reset', async () => (await scale('#chart-best'))[1] >= 20000 && (await scale('#chart-mean'))[1] >= 20000, 5000);
+    // Legend: hiding run 1 in one chart hides it in both.
+    await page.locator('#chart-best .u-legend .u-series', { hasText: 'run 1' }).click();
+    await until('run 1 hidden in both', async () => (await page.locator('#chart-best .u-legend .u-series.u-off', { hasText: 'run 1' }).count()) === 1
+      && (await page.locator('#chart-mean .u-legend .u-series.u-off', { hasText: 'run 1' }).count()) === 1, 5000);
+    await page.locator('#chart-mean .u-legend .u-series', { hasText: 'run 1' }).click();
+    await until('run 1 back in both', async () => (await page.locator('.u-legend .u-series.u-off').count()) === 0, 5000);
+  }, page);
+
+  await step('the charts: log axes, smoothing, the band of the runs, PNG and CSV per chart', async () => {
+    const series = state.long.runs.length;
+    await page.check('#chart-logx');
+    await until('a log generation axis', async () => (await page.locator('#chart-best.log-x').count()) === 1 && (await page.locator('#chart-mean.log-x').count()) === 1, 5000);
+    const xt = (await page.getAttribute('#chart-best', 'data-xticks')).split(',');
+    assert(xt.includes('1') && xt.includes('10') && xt.includes('10000') && xt.every((t) => /^[125]0*$/.test(t)), `log x ticks ${xt}`);
+    await page.check('#chart-logy');
+    await until('a log age axis', async () => (await page.locator('#chart-best.log-y').count()) === 1, 5000);
+    const yt = (await page.getAttribute('#chart-mean', 'data-yticks')).split(',');
+    assert(yt.length >= 2 && yt.every((t) => /^[125]0*$/.test(t)), `log y ticks ${yt}`);
+    await page.locator('#charts-card').screenshot({ path: path.join(ART, '24-log-axes.png') });
+    // The band: median, lowest and highest of the runs, an ended run counting with its last value.
+    const data = await page.evaluate(() => document.getElementById('chart-best').__uplot.data.map((c) => Array.from(c)));
+    const i = 999; // generation 1000: runs 0, 2, 3 ended long before, run 1 still going
+    const vals = state.long.runs.map((r) => (r.solved ? 500 : data[1 + r.run][i])).sort((x, y) => x - y);
+    assert(data[series + 1][i] === (vals[1] + vals[2]) / 2 && data[series + 2][i] === vals[0] && data[series + 3][i] === vals[3],
+      `band at generation 1000: ${data[series + 1][i]}, ${data[series + 2][i]}, ${data[series + 3][i]}; runs ${vals}`);
+    await page.uncheck('#chart-band');
+    await until('the band hidden', async () => (await page.locator('#chart-best .u-legend .u-series.u-off', { hasText: 'median' }).count()) === 1, 5000);
+    await page.check('#chart-band');
+    // Smoothing: the drawn mean line is the EMA of the raw one.
+    await page.uncheck('#chart-logx');
+    await page.uncheck('#chart-logy');
+    const raw = await page.evaluate(() => Array.from(document.getElementById('chart-mean').__uplot.data[2]));
+    await page.fill('#chart-smooth', '0.9');
+    await page.dispatchEvent('#chart-smooth', 'input');
+    await until('the smoothed line', async () => (await page.innerText('#chart-smooth-value')) === '0.90', 5000);
+    const sm = await page.evaluate(() => Array.from(document.getElementById('chart-mean').__uplot.data[2]));
+    let acc = 0;
+    let worst = 0;
+    for (let k = 0; k < 200; k++) { acc = acc * 0.9 + 0.1 * raw[k]; worst = Math.max(worst, Math.abs(sm[k] - acc / (1 - 0.9 ** (k + 1)))); }
+    assert(worst < 1e-9 && sm[0] === raw[0] && sm.some((v, k) => Math.abs(v - raw[k]) > 0.1), `smoothing is not the EMA (worst ${worst})`);
+    await page.locator('#charts-card').screenshot({ path: path.join(ART, '25-smoothed.png') });
+    await page.fill('#chart-smooth', '0');
+    await page.dispatchEvent('#chart-smooth', 'input');
+    // Per-chart downloads.
+    const [png] = await Promise.all([page.waitForEvent('download'), page.click('#chart-best-png')]);
+    const pngFile = path.join(ART, 'chart-best.png');
+    await png.saveAs(pngFile);
+    const bytes = fs.readFileSync(pngFile);
+    assert(bytes.subarray(1, 4).toString() === 'PNG' && bytes.length > 5000, `not a PNG chart (${bytes.length} bytes)`);
+    const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#chart-mean-csv')]);
+    const csvFile = path.join(ART, 'chart-mean.csv');
+    await csv.saveAs(csvFile);
+    const lines = fs.readFileSync(csvFile, 'utf8').trim().split('\n');
+    assert(lines[0] === 'generation,run 0,run 1,run 2,run 3,median,min,max', `CSV header ${lines[0]}`);
+    assert(lines.length === 20001, `${lines.length - 1} CSV rows`);
+    const stats = (await api('GET', `/api/v1/jobs/${state.longId}/stats?run=1&after=9999&limit=1`)).body.stats[0];
+    assert(Number(lines[10000].split(',')[2]) === stats.mean, `CSV generation 10000 run 1: ${lines[10000]}, API ${stats.mean}`);
+  }, page);
+
+  await step('comparison: runs of several jobs overlaid, more than 40,000 points, summary row', async () => {
+    await until('the flat job done', async () => (await api('GET', `/api/v1/jobs/${state.flatId}`)).body.status === 'completed', 120000, 500);
+    await page.goto(`${BASE}/#/jobs/${state.longId}`);
+    await page.click('#job-compare');
+    await page.waitForURL(/#\/compare\?runs=/);
+    await page.locator(`#compare-picker .picker-job[data-job-id="${state.flatId}"]`).waitFor();
+    // Add the flat job's run and run 0 of the first watched job.
+    await page.check(`#compare-picker input[data-key="${state.flatId}.0"]`);
+    await page.check(`#compare-picker input[data-key="${state.jobId}.0"]`);
+    const total = state.long.runs.reduce((x, r) => x + r.generation, 0) + 20000 + state.job.runs[0].generation;
+    await until('every picked point drawn', async () => Number(await page.getAttribute('#chart-best', 'data-points')) === total, 30000, 20);
+    assert(Number(await page.getAttribute('#chart-best', 'data-series')) === 6, 'not 6 series');
+    assert(/runs=/.test(page.url()) && page.url().includes(`${state.flatId}.0`), `the pick is not in the URL: ${page.url()}`);
+    const foot = await page.innerText('#compare-footer');
+    const solved = state.long.runs.filter((r) => r.solved).map((r) => r.generation).sort((x, y) => x - y);
+    assert(foot === `solved 3 of 6 · median generations to solution ${solved[1]}`, `summary row "${foot}"`);
+    // Fill time of a comparison of more than 40,000 points per chart, loaded fresh from its URL.
+    const url = page.url();
+    await page.goto('about:blank');
+    await page.goto(url);
+    await until('every picked point drawn', async () => Number(await page.getAttribute('#chart-best', 'data-points')) === total, 30000, 20);
+    const r = await page.evaluate((n) => (window.__alaChartRenders || []).find((x) => x.points === 2 * n), total);
+    timings.push(`comparison, ${total} points per chart (${2 * total} in both): drawn ${r.ms.toFixed(1)} ms after the data; ${r.at.toFixed(0)} ms after navigation (fetch included)`);
+    console.log(`  ${timings[timings.length - 1]}`);
+    await page.click('#compare-table th[data-key="generations"] button');
+    const gens = await page.locator('#compare-table tbody td[data-label="Generations"]').allInnerTexts();
+    assert(gens.map(Number).every((v, i, a) => i === 0 || a[i - 1] >= v), `comparison not sorted: ${gens}`);
+    await page.check('#chart-logx');
+    await shot(page, '26-compare');
+  }, page);
+
+  // --- a daemon of this test's own: queued and deleted states, stopped and restarted ------
+  if (process.env.E2E_ALAD && process.env.E2E_TMP) {
+    const own = { port: await freePort(), db: path.join(process.env.E2E_TMP, 'restart.db'), proc: null };
+    const OWN = `http://127.0.0.1:${own.port}`;
+    const startOwn = async () => {
+      const log = fs.openSync(path.join(process.env.E2E_TMP, 'restart.log'), 'a');
+      own.proc = spawn(process.env.E2E_ALAD, ['serve', '--db', own.db, '--bind', '127.0.0.1', '--port', String(own.port), '--workers', '1',
+        '--web', path.join(here, '..', '..', 'web', 'dist')], { stdio: ['ignore', log, log] });
+      await until('the own daemon ready', async () => (await fetch(`${OWN}/readyz`)).ok, 30000, 100);
+    };
+    const stopOwn = async () => {
+      const p = own.proc;
+      const exited = new Promise((r) => p.once('exit', r));
+      p.kill('SIGTERM');
+      await exited;
+    };
+    // Runs that never end (no energy cell), one worker: the second job waits in the queue.
+    const FOREVER = { runs: 1, world: { layout: ['H000', '0000', '0000', '0000'] }, ga: { population: 300, max_generations: 1000000 } };
+
+    await step('a queued job says so (no "live" over an empty chart); a job deleted elsewhere offers nothing', async () => {
+      await startOwn();
+      const a = (await api('POST', '/api/v1/jobs', { ...FOREVER, name: 'e2e-forever' }, OWN)).body;
+      await until('the first job running', async () => (await api('GET', `/api/v1/jobs/${a.id}`, undefined, OWN)).body.status === 'running', 20000);
+      const b = (await api('POST', '/api/v1/jobs', { ...FOREVER, name: 'e2e-queued' }, OWN)).body;
+      state.own = { a: a.id, b: b.id, OWN };
+      await page.goto(`${OWN}/#/jobs/${b.id}`);
+      await page.locator('#job-status .badge', { hasText: 'queued' }).waitFor();
+      await until('the queued state', async () => /^Queued \(position 1\)/.test(await page.innerText('#chart-empty')), 10000);
+      const note = await page.innerText('#live-note');
+      assert(!/live/.test(note), `a queued job shows "${note}"`);
+      assert(await page.locator('#job-downloads').isHidden(), 'downloads offered before the first generation');
+      assert(await page.locator('#job-cancel').isVisible(), 'no Cancel for a queued job');
+      await shot(page, '30-queued');
+      // Deleted while the page is open: cancel then delete it through the API.
+      allowed = [{ status: 404, url: `/api/v1/jobs/${b.id}` }];
+      await api('POST', `/api/v1/jobs/${b.id}/cancel`, undefined, OWN);
+      assert((await api('DELETE', `/api/v1/jobs/${b.id}`, undefined, OWN)).status === 204, 'delete failed');
+      await page.locator('#job-deleted').waitFor({ timeout: 15000 });
+      assert(await page.locator('#job-status .badge', { hasText: 'deleted' }).count() === 1, 'no deleted badge');
+      for (const sel of ['#job-cancel', '#job-delete', '#dl-genome', '#dl-csv', '#dl-json', '#replay-best', '#chart-best']) {
+        assert(await page.locator(sel).count() === 0, `a deleted job still offers ${sel}`);
+      }
+      await shot(page, '31-deleted');
+    }, page);
+
+    await step('the daemon stopped and restarted while the page is open: a neutral banner, then live again', async () => {
+      const { a } = state.own;
+      await page.goto(`${OWN}/#/jobs/${a}`);
+      await page.locator('#live-note', { hasText: 'live' }).waitFor({ timeout: 15000 });
+      await until('points', async () => Number(await page.getAttribute('#chart-best', 'data-points')) > 0, 15000);
+      allowedText = [/ERR_CONNECTION_REFUSED|ERR_EMPTY_RESPONSE|ERR_CONNECTION_RESET|Failed to load resource|EventSource/];
+      allowed = [{ status: 503, url: '/' }];
+      await stopOwn();
+      await page.locator('#daemon-banner').waitFor({ state: 'visible', timeout: 15000 });
+      assert((await page.innerText('#daemon-banner')) === 'Daemon unreachable, retrying…', 'banner text');
+      await until('the badge to drop "running"', async () => (await page.innerText('#job-status')) === 'status unknown', 10000);
+      const colors = await page.evaluate(() => {
+        const c = (el) => getComputedStyle(el).color;
+        const ok = getComputedStyle(document.documentElement).getPropertyValue('--ok').trim();
+        const probe = document.createElement('span');
+        probe.style.color = ok;
+        document.body.append(probe);
+        const okColor = getComputedStyle(probe).color;
+        probe.remove();
+        return { banner: c(document.getElementById('daemon-banner')), note: c(document.getElementById('live-note')), ok: okColor, noteText: document.getElementById('live-note').textContent };
+      });
+      assert(colors.banner !== colors.ok && colors.note !== colors.ok, `the banner or note is green: ${JSON.stringify(colors)}`);
+      assert(colors.noteText === 'daemon unreachable, retrying…', `live note "${colors.noteText}"`);
+      await shot(page, '32-daemon-down');
+      const before = Number(await page.getAttribute('#chart-best', 'data-points'));
+      await sleep(2500); // the page keeps retrying
+      await startOwn();
+      await page.locator('#daemon-banner').waitFor({ state: 'hidden', timeout: 20000 });
+      await page.locator('#job-status .badge', { hasText: 'running' }).waitFor({ timeout: 20000 });
+      await page.locator('#live-note', { hasText: 'live' }).waitFor({ timeout: 20000 });
+      await until('the chart growing again', async () => Number(await page.getAttribute('#chart-best', 'data-points')) > before + 5, 30000, 200);
+      await shot(page, '33-daemon-back');
+      await api('POST', `/api/v1/jobs/${a}/cancel`, undefined, OWN);
+      await page.locator('#job-status .badge', { hasText: 'cancelled' }).waitFor({ timeout: 15000 });
+      await stopOwn();
+    }, page);
+  }
+
   await step('phone width and dark theme stay readable', async () => {
     await page.setViewportSize({ width: 390, height: 844 });
     await page.goto(`${BASE}/#/jobs/${state.jobId}`);
@@ -386,6 +793,20 @@ async function main() {
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
     assert(overflow <= 1, `the page is ${overflow}px wider than a phone`);
     await shot(page, '11-phone-job');
+    const wide = () => page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+    if (state.longId) {
+      await page.goto(`${BASE}/#/jobs/${state.longId}`);
+      await until('the long job drawn', async () => Number(await page.getAttribute('#chart-best', 'data-points')) > 20000, 30000);
+      await page.click('#replay-best');
+      await page.locator('#mind[data-agree="true"]').waitFor();
+      assert(await wide() <= 1, `the long job's page is ${await wide()}px wider than a phone`);
+      assert(await page.locator('#chart-logx').isVisible() && await page.locator('#chart-best-png').isVisible(), 'chart tools hidden on a phone');
+      await shot(page, '11b-phone-long-job');
+      await page.goto(`${BASE}/#/compare?runs=${state.longId},${state.flatId}`);
+      await until('the comparison drawn', async () => Number(await page.getAttribute('#chart-best', 'data-series')) === 5, 30000);
+      assert(await wide() <= 1, `the comparison is ${await wide()}px wider than a phone`);
+      await shot(page, '11c-phone-compare');
+    }
     await page.goto(`${BASE}/#/new`);
     await page.locator('#layout-grid').waitFor();
     assert(await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth) <= 1, 'the form is wider than a phone');
@@ -439,6 +860,7 @@ try {
   results.push({ name: 'the test itself', ok: false });
   console.log(`not ok - the test itself: ${e.stack || e}`);
 }
+fs.writeFileSync(path.join(ART, 'timings.txt'), timings.join('\n') + (timings.length ? '\n' : ''));
 const passed = results.filter((r) => r.ok).length;
 const failed = results.length - passed;
 console.log(`screenshots in ${ART}`);

@@ -125,9 +125,18 @@ export class ChartGroup {
           ? { distr: 3, log: 10, range: (u, min, max) => [Math.max(0.5, (min || 1) * 0.8), Math.max(10, top || max || 10) * 1.3] }
           : { range: (u, min, max) => [0, Math.max(10, top ?? (max || 0)) * 1.05] },
       },
+      // The tick labels drawn are kept in data-xticks / data-yticks (the canvas holds no text).
       axes: [
-        { ...axis, label: 'generation', incrs: WHOLE_INCRS, ...(this.logX ? { values: (u, splits) => logLabels(splits) } : { values: (u, splits) => splits.map((v) => (Number.isInteger(v) ? String(v) : '')) }) },
-        { ...axis, label: 'age', size: 50, ...(this.logY ? { values: (u, splits) => logLabels(splits) } : {}) },
+        { ...axis, label: 'generation', incrs: WHOLE_INCRS, values: (u, splits) => {
+          const labels = this.logX ? logLabels(splits) : splits.map((v) => (Number.isInteger(v) ? String(v) : ''));
+          el.dataset.xticks = labels.filter(Boolean).join(',');
+          return labels;
+        } },
+        { ...axis, label: 'age', size: 50, values: (u, splits) => {
+          const labels = this.logY ? logLabels(splits) : splits.map((v) => (Number.isInteger(v) ? String(v) : v.toFixed(1)));
+          el.dataset.yticks = labels.filter(Boolean).join(',');
+          return labels;
+        } },
       ],
       legend: { live: false },
       cursor: { drag: { x: true, y: false, setScale: true }, sync: { key: this.syncKey, setSeries: true } },
@@ -158,6 +167,7 @@ export class ChartGroup {
       b.el.classList.toggle('log-x', this.logX);
       b.el.classList.toggle('log-y', this.logY);
       this.plots.push(plot);
+      b.el.__uplot = plot; // for the e2e test: the data and scales as drawn
       this.mark(b, c);
     });
     this.timed(t0);
