@@ -3,7 +3,7 @@
 // summary table and its "solved x of n" row. The pick lives in the URL
 // (#/compare?runs=7.0,7.1,9 : runs 0 and 1 of job 7, every run of job 9), so a comparison can
 // be bookmarked or shared. Jobs still running are followed every few seconds.
-import { api } from './api.js';
+import { api, eventsUrl } from './api.js';
 import { h, num, statusBadge } from './dom.js';
 import { ChartGroup } from './charts.js';
 import { SortableTable, solvedSummary } from './table.js';
@@ -95,21 +95,67 @@ export function mountCompare(root, params) {
     if (!list.length) picker.replaceChildren(h('p', { class: 'muted' }, 'No jobs yet.'));
   }
 
-  /** Loads the stats of every picked run the page does not have yet (or that grew). */
-  async function loadStats() {
-    for (const s of selection()) {
-      let store = stores.get(s.job.id);
-      if (!store) { store = new StatsStore(); stores.set(s.job.id, store); }
+  /**
+   * Loads the stats of every picked job: its event stream replays the history (and follows it
+   * while the job runs); GET .../stats, much slower when compressed, only if the stream fails.
+   * Resolves once every picked job's replay has ended or its records are all in.
+   */
+  const streams = new Map(); // job id -> {source, done: Promise}
+  function loadStats() {
+    const waits = [];
+    for (const jid of new Set(selection().map((s) => s.job.id))) {
+      if (!stores.has(jid)) stores.set(jid, new StatsStore());
+      if (!streams.has(jid)) streams.set(jid, openJobStream(jid));
+      waits.push(streams.get(jid).done);
+    }
+    return Promise.all(waits);
+  }
+
+  function openJobStream(jid) {
+    const store = stores.get(jid);
+    const entry = { source: null, done: null };
+    entry.done = new Promise((resolve) => {
+      const source = new EventSource(eventsUrl(jid));
+      entry.source = source;
+      let replayed = false;
+      source.addEventListener('generation', (ev) => {
+        try { if (store.add(JSON.parse(ev.data))) scheduleDraw(); } catch { /* skipped */ }
+        // A running job's stream never ends: consider it loaded once it has what the job said.
+        const job = jobs.get(jid);
+        if (!replayed && job && (job.runs || []).every((r) => (store.lastOf(r.run)?.generation || 0) >= (r.generation || 0))) { replayed = true; resolve(); }
+      });
+      source.addEventListener('end', () => { source.close(); resolve(); });
+      source.addEventListener('error', async () => {
+        if (source.readyState !== EventSource.CLOSED) return; // EventSource retries by itself
+        try { await restStats(jid); } catch { /* the next refresh tries again */ }
+        streams.delete(jid);
+        resolve();
+      });
+      const job = jobs.get(jid);
+      if (job && (job.runs || []).every((r) => !r.generation)) { replayed = true; resolve(); }
+    });
+    return entry;
+  }
+
+  async function restStats(jid) {
+    const store = stores.get(jid);
+    for (const r of jobs.get(jid)?.runs || []) {
       for (;;) {
-        const last = store.lastOf(s.run.run);
-        const have = last ? last.generation : 0;
-        if (have >= (s.run.generation || 0)) break;
-        const page = await api.stats(s.job.id, `?run=${s.run.run}&after=${have}&limit=10000`);
+        const have = store.lastOf(r.run)?.generation || 0;
+        if (have >= (r.generation || 0)) break;
+        const page = await api.stats(jid, `?run=${r.run}&after=${have}&limit=10000`);
         const recs = (page && page.stats) || [];
         for (const rec of recs) store.add(rec);
         if (recs.length < 10000) break;
       }
     }
+  }
+
+  let drawQueued = false;
+  function scheduleDraw() {
+    if (drawQueued) return;
+    drawQueued = true;
+    setTimeout(() => { drawQueued = false; if (alive) draw(); }, 250);
   }
 
   function draw() {
@@ -169,5 +215,10 @@ export function mountCompare(root, params) {
     if (alive && selection().some((s) => ACTIVE.includes(s.job.status))) timer = setTimeout(refresh, REFRESH_MS);
   }
   refresh();
-  return () => { alive = false; clearTimeout(timer); group.destroy(); };
+  return () => {
+    alive = false;
+    clearTimeout(timer);
+    for (const s of streams.values()) if (s.source) s.source.close();
+    group.destroy();
+  };
 }

@@ -1,5 +1,5 @@
 // A job's page: status and actions, the charts of best and mean age per generation and run
-// (live from the event stream while the job is active, from GET .../stats once it is done),
+// (from the event stream: its replay of the history, then live while the job is active),
 // the Table-2-style summary, downloads, and the replay of the best agent or of a pasted or
 // uploaded genome in the job's world, with the network's activations.
 //
@@ -378,8 +378,13 @@ export function mountJob(root, id) {
     }
   }
 
-  /** All the stats from the API, page by page; falls back to the records the page holds. */
+  /**
+   * All the stats: the records the page holds when it has every one the job reports (the
+   * stream gave them), else from the API page by page (slow when compressed: see the top).
+   */
   async function fetchStats() {
+    const want = ((job && job.runs) || []).reduce((n, r) => n + (r.generation || 0), 0);
+    if (job && !ACTIVE.includes(job.status) && want > 0 && stats.count >= want) return stats.all();
     const out = [];
     try {
       for (const run of runIds()) {
@@ -472,14 +477,12 @@ export function mountJob(root, id) {
   async function start() {
     if (started || !job || deleted || !alive) return;
     started = true;
-    if (ACTIVE.includes(job.status)) {
-      openStream();
-      poll();
-    } else {
-      // A finished job: its whole history from GET .../stats (pages of 10000), no stream.
-      await catchUp();
-      if (alive && !ended) openStream();
-    }
+    // The event stream replays the job's whole history, then follows it live (a finished job's
+    // stream ends after the replay). It is the fast way in: GET .../stats answers the same
+    // records gzip-compressed when the browser asks for it, which takes the daemon about a
+    // second per thousand records (docs/dashboard.md); the stats route is the fallback.
+    openStream();
+    if (ACTIVE.includes(job.status)) poll();
   }
 
   (async () => {
