@@ -585,7 +585,9 @@ async function main() {
     await page.goto(`${BASE}/#/jobs/${state.longId}`);
     await until('every point drawn', async () => Number(await page.getAttribute('#chart-best', 'data-points')) === total, 30000, 20);
     const r = await page.evaluate((n) => (window.__alaChartRenders || []).find((x) => x.points === 2 * n), total);
-    timings.push(`job page, ${total} points per chart (${2 * total} in both): drawn ${r.ms.toFixed(1)} ms after the data; ${r.at.toFixed(0)} ms after navigation (fetch included)`);
+    const l = await page.evaluate(() => window.__alaJobLoad);
+    timings.push(`job page, ${total} points per chart (${2 * total} in both): drawn in ${r.ms.toFixed(1)} ms once the data was in; `
+      + `stream opened ${l.job.toFixed(0)} ms after navigation, ${l.records} records replayed in ${(l.end - l.job).toFixed(0)} ms, all drawn ${r.at.toFixed(0)} ms after navigation`);
     console.log(`  ${timings[timings.length - 1]}`);
     // The readout: the generation and each run's value; runs that ended show their last value.
     const over = page.locator('#chart-best .u-over');

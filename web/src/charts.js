@@ -120,7 +120,8 @@ export class ChartGroup {
       title: def.title,
       ...this.size(el),
       scales: {
-        x: this.logX ? { time: false, distr: 3, log: 10 } : { time: false },
+        // A log axis ends at the data (uPlot would round it out to the next power of ten).
+        x: this.logX ? { time: false, distr: 3, log: 10, range: (u, min, max) => [Math.max(1, min ?? 1), Math.max(2, max ?? 2)] } : { time: false },
         y: this.logY
           ? { distr: 3, log: 10, range: (u, min, max) => [Math.max(0.5, (min || 1) * 0.8), Math.max(10, top || max || 10) * 1.3] }
           : { range: (u, min, max) => [0, Math.max(10, top ?? (max || 0)) * 1.05] },
@@ -143,13 +144,14 @@ export class ChartGroup {
       series: [
         { label: 'generation' },
         ...this.series.map((s) => ({ label: s.label, stroke: s.color, width: 1.5, spanGaps: false, points: { show: false } })),
-        { label: 'median', stroke: fg, width: 1.5, dash: [6, 4], show: this.showBand && n > 1, points: { show: false } },
+        { label: 'median (band: range)', stroke: fg, width: 1.5, dash: [6, 4], show: this.showBand && n > 1, points: { show: false } },
         { label: 'lowest', stroke: 'transparent', width: 0, show: this.showBand && n > 1, points: { show: false } },
         { label: 'highest', stroke: 'transparent', width: 0, show: this.showBand && n > 1, points: { show: false } },
       ],
       bands: [{ series: [n + 3, n + 2], fill: bandFill }],
       hooks: {
         setCursor: [(u) => self.onCursor(u)],
+        setSeries: [(u, i, opts) => { if (i === n + 1 && opts && opts.show !== undefined) self.syncBandEdges(u, opts.show); }],
         setScale: [(u, key) => { if (key === 'x') { el.dataset.xmin = String(u.scales.x.min); el.dataset.xmax = String(u.scales.x.max); } }],
       },
     };
@@ -168,6 +170,11 @@ export class ChartGroup {
       b.el.classList.toggle('log-y', this.logY);
       this.plots.push(plot);
       b.el.__uplot = plot; // for the e2e test: the data and scales as drawn
+      // The band's two edges need no legend entries of their own: "median" toggles all three.
+      const rows = plot.root.querySelectorAll('.u-legend .u-series');
+      const n = this.series.length;
+      rows.forEach((row, k) => { if (k >= rows.length - (n > 1 ? 2 : 3)) row.classList.add('band-edge'); });
+      if (rows.length >= n + 3) rows[rows.length - 3].title = 'the median of the runs; the band spans the lowest to the highest run';
       this.mark(b, c);
     });
     this.timed(t0);
@@ -212,6 +219,12 @@ export class ChartGroup {
       renders.push({ group: this.syncKey, points, ms, at: performance.now() });
       if (renders.length > 500) renders.splice(0, renders.length - 500);
     });
+  }
+
+  /** The median's legend entry shows or hides the band's edges with it. */
+  syncBandEdges(u, show) {
+    const n = this.series.length;
+    for (let i = n + 2; i <= n + 3; i++) if (u.series[i] && u.series[i].show !== show) u.setSeries(i, { show }, false);
   }
 
   applyBand() {

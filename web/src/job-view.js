@@ -300,6 +300,10 @@ export function mountJob(root, id) {
   function openStream() {
     if (!alive || ended || deleted) return;
     source = new EventSource(eventsUrl(id));
+    // A finished job's stream is only its history: draw once, at its end, not at every 250 ms
+    // of the replay (each intermediate draw of a long job costs as much as the last one).
+    const historyOnly = Boolean(job && !ACTIVE.includes(job.status));
+    const load = (window.__alaJobLoad = { job: performance.now(), first: null, end: null, records: 0 });
     renderLive();
     source.addEventListener('open', () => {
       streamOpen = true;
@@ -308,7 +312,9 @@ export function mountJob(root, id) {
     });
     source.addEventListener('generation', (ev) => {
       try {
-        if (stats.add(JSON.parse(ev.data))) scheduleRender();
+        if (load.first === null) load.first = performance.now();
+        load.records++;
+        if (stats.add(JSON.parse(ev.data)) && !historyOnly) scheduleRender();
       } catch { /* a malformed record is skipped */ }
     });
     // Status events come in bursts (every run's, and all of them when a finished job replays):
@@ -321,6 +327,8 @@ export function mountJob(root, id) {
       ended = true;
       streamOpen = false;
       source.close();
+      load.end = performance.now();
+      if (historyOnly) renderStats();
       await refreshJob();
       renderStats();
       renderLive();

@@ -1,9 +1,11 @@
 // The agent's mind as a heat strip under the replay: one column per step, one row per hidden
 // neuron, then one per context neuron (the context that step's thought used, i.e. what the
-// network carried over from the step before). Red is positive, blue negative, each block scaled
-// to the 95th percentile of its absolute values over the life (a linear network's values can be
-// large; clipping keeps the rest visible). A marker follows the replay's step; a click on the
-// strip moves the replay there.
+// network carried over from the step before). Red is positive, blue negative. Two scales: "per
+// step" (default) divides each column of a block by its largest absolute value, so the pattern
+// stays visible when a linear network's values grow by orders of magnitude over a life;
+// "whole life" scales each block to the 95th percentile of its absolute values over the life
+// (clipping the rest). A marker follows the replay's step; a click on the strip moves the
+// replay there; pointing at it gives the raw value.
 import { h } from './dom.js';
 
 const ROW_PX = 7;
@@ -24,12 +26,15 @@ export class MindStrip {
     this.marker = h('div', { class: 'mind-marker', id: 'mind-marker' });
     this.caption = h('p', { class: 'muted small', id: 'mind-caption' }, 'Point at the strip: a neuron’s value at a step.');
     this.status = h('p', { class: 'small', id: 'mind-status' }, '');
+    this.mode = 'step';
+    this.scaleSel = h('select', { id: 'mind-scale', 'aria-label': 'Colour scale', onchange: () => { this.mode = this.scaleSel.value; if (this.trace) this.draw(); } },
+      h('option', { value: 'step', selected: true }, 'scale per step'), h('option', { value: 'life' }, 'scale over the life'));
     this.labels = h('div', { class: 'mind-labels' });
     this.scroll = h('div', { class: 'mind-scroll' }, h('div', { class: 'mind-inner' }, this.canvas, this.marker));
     this.el = h('div', { class: 'mind', id: 'mind' },
       h('div', { class: 'mind-head' }, h('strong', {}, 'Inside the network'),
         h('span', { class: 'muted small' }, ' hidden and context activations at each step · ',
-          h('span', { class: 'mind-key neg' }), ' negative ', h('span', { class: 'mind-key pos' }), ' positive')),
+          h('span', { class: 'mind-key neg' }), ' negative ', h('span', { class: 'mind-key pos' }), ' positive '), this.scaleSel),
       this.status,
       h('div', { class: 'mind-body' }, this.labels, this.scroll),
       this.caption);
@@ -93,11 +98,14 @@ export class MindStrip {
       return `rgb(${Math.round(mid[0] + (to[0] - mid[0]) * a)},${Math.round(mid[1] + (to[1] - mid[1]) * a)},${Math.round(mid[2] + (to[2] - mid[2]) * a)})`;
     };
     ctx.clearRect(0, 0, width, height);
+    const colMax = (vals) => { let m = 0; for (const v of vals) m = Math.max(m, Math.abs(v)); return m || 1; };
     steps.forEach((s, k) => {
       const x = k * cw;
-      for (let i = 0; i < H; i++) { ctx.fillStyle = color(s.hidden[i], this.hScale); ctx.fillRect(x, i * ROW_PX, cw, ROW_PX); }
+      const hs = this.mode === 'step' ? colMax(s.hidden) : this.hScale;
+      const cs = this.mode === 'step' ? colMax(s.context) : this.cScale;
+      for (let i = 0; i < H; i++) { ctx.fillStyle = color(s.hidden[i], hs); ctx.fillRect(x, i * ROW_PX, cw, ROW_PX); }
       const y0 = H * ROW_PX + GAP_PX;
-      for (let i = 0; i < C; i++) { ctx.fillStyle = color(s.context[i], this.cScale); ctx.fillRect(x, y0 + i * ROW_PX, cw, ROW_PX); }
+      for (let i = 0; i < C; i++) { ctx.fillStyle = color(s.context[i], cs); ctx.fillRect(x, y0 + i * ROW_PX, cw, ROW_PX); }
     });
     this.marker.style.height = `${height}px`;
     this.marker.style.width = `${cw}px`;
