@@ -751,7 +751,9 @@ async function main() {
 
     await step('the daemon stopped and restarted while the page is open: a neutral banner, then live again', async () => {
       const { a } = state.own;
-      await page.goto(`${OWN}/#/jobs/${a}`);
+      await page.goto(`${OWN}/#/`);
+      await page.locator(`#jobs-table tr[data-job-id="${a}"][data-status="running"]`).waitFor({ timeout: 15000 });
+      await page.evaluate((id) => { location.hash = `#/jobs/${id}`; }, a);
       await page.locator('#live-note', { hasText: 'live' }).waitFor({ timeout: 15000 });
       await until('points', async () => Number(await page.getAttribute('#chart-best', 'data-points')) > 0, 15000);
       allowedText = [/ERR_CONNECTION_REFUSED|ERR_EMPTY_RESPONSE|ERR_CONNECTION_RESET|Failed to load resource|EventSource/];
@@ -773,6 +775,14 @@ async function main() {
       assert(colors.banner !== colors.ok && colors.note !== colors.ok, `the banner or note is green: ${JSON.stringify(colors)}`);
       assert(colors.noteText === 'daemon unreachable, retrying…', `live note "${colors.noteText}"`);
       await shot(page, '32-daemon-down');
+      // The jobs list (the page is already loaded: the router needs no daemon) says the same.
+      await page.evaluate(() => { location.hash = '#/'; });
+      await until('the list', async () => (await page.locator(`#jobs-table tr[data-job-id="${a}"]`).count()) === 1
+        && (await page.locator(`#jobs-table tr[data-job-id="${a}"] td[data-label="Status"]`).innerText()) === 'status unknown', 10000);
+      assert(await page.locator('#daemon-banner').isVisible(), 'no banner on the jobs list');
+      await page.locator('#jobs-table').screenshot({ path: path.join(ART, '32b-jobs-daemon-down.png') });
+      await page.evaluate((id) => { location.hash = `#/jobs/${id}`; }, a);
+      await until('the job page, unknown', async () => (await page.innerText('#job-status')) === 'status unknown', 10000);
       const before = Number(await page.getAttribute('#chart-best', 'data-points'));
       await sleep(2500); // the page keeps retrying
       await startOwn();

@@ -25,9 +25,13 @@ export function toCsv(records) {
   return lines.join('\n') + '\n';
 }
 
+// The last state the daemon gave of each job opened, for the page's life: a job opened while
+// the daemon does not answer shows it (as "status unknown") instead of nothing.
+const lastKnown = new Map();
+
 export function mountJob(root, id) {
   let alive = true;
-  let job = null;
+  let job = lastKnown.get(id) ? structuredClone(lastKnown.get(id)) : null;
   let deleted = false;
   let source = null;
   let ended = false;
@@ -252,12 +256,14 @@ export function mountJob(root, id) {
       const next = await api.job(id);
       if (!alive || deleted) return;
       job = next;
+      lastKnown.set(id, next);
       message.textContent = '';
       renderJob();
     } catch (e) {
       if (!alive || deleted) return;
       if (e.status === 404) { showDeleted(); return; }
       if (e.status !== 0) message.textContent = `Could not load the job: ${e.message}`;
+      else if (!job) meta.textContent = 'The daemon does not answer; the job shows when it does.';
       renderJob();
     }
   }
@@ -494,6 +500,7 @@ export function mountJob(root, id) {
   }
 
   (async () => {
+    if (job) renderJob();
     await refreshJob();
     if (!alive || deleted) return;
     if (job) start();

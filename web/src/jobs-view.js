@@ -4,6 +4,7 @@ import { api } from './api.js';
 import { h, toDate, ago, num, statusBadge } from './dom.js';
 import { progressBars, progressOf, displayStatus, isSolved, maxGenerations } from './progress.js';
 import { SortableTable } from './table.js';
+import { isDown, onConnection } from './connection.js';
 
 const REFRESH_MS = 2000;
 
@@ -36,13 +37,24 @@ function bestOf(job) {
   return null;
 }
 
+// The last list the daemon gave, kept for the page's life: while the daemon does not answer,
+// the list shows it, every status marked unknown.
+let lastList = null;
+
 export function mountJobs(root) {
   const created = (job) => toDate(job.created_at ?? job.submitted_at ?? job.created);
   const table = new SortableTable([
     { key: 'id', label: '#', num: true, value: (j) => j.id, cell: (j) => String(j.id) },
     { key: 'name', label: 'Name', value: (j) => j.name || (j.config && j.config.name) || '',
       cell: (j) => [h('a', { href: `#/jobs/${j.id}` }, j.name || (j.config && j.config.name) || `job ${j.id}`), h('span', { class: 'muted id-suffix' }, ` #${j.id}`)] },
-    { key: 'status', label: 'Status', value: (j) => displayStatus(j), cell: (j) => statusBadge(displayStatus(j)) },
+    { key: 'status', label: 'Status', value: (j) => displayStatus(j), cell: (j) => {
+      // While the daemon does not answer, a row's status is only the last one known.
+      if (!isDown()) return statusBadge(displayStatus(j));
+      const b = statusBadge('unknown');
+      b.textContent = 'status unknown';
+      b.title = `The daemon does not answer; last known status: ${displayStatus(j)}`;
+      return b;
+    } },
     { key: 'progress', label: 'Progress', title: 'sort by the share of runs finished', value: (j) => { const p = progressOf(j); return p.total ? p.finished / p.total : null; }, cell: (j) => progressBars(j) },
     { key: 'best', label: 'Best age', num: true, value: (j) => bestOf(j), cell: (j) => num(bestOf(j), 0) },
     { key: 'solved', label: 'Solved', num: true, value: (j) => solvedRuns(j), cell: (j) => { const s = solvedRuns(j); return s === null ? '–' : `${s}/${runsCount(j)}`; } },
@@ -84,6 +96,7 @@ export function mountJobs(root) {
       if (!alive) return;
       more.hidden = !hasMore;
       table.set(jobs);
+      if (!filter.value && pagesWanted === 1) lastList = jobs;
       status.textContent = jobs.length ? `${jobs.length} job${jobs.length > 1 ? 's' : ''} · updated ${new Date().toLocaleTimeString()}` : (filter.value ? `No ${filter.value} jobs.` : 'No jobs yet: start one with “New job”.');
     } catch (e) {
       if (!alive) return;
@@ -91,8 +104,11 @@ export function mountJobs(root) {
     }
     if (alive) timer = setTimeout(refresh, REFRESH_MS);
   }
+  const offConnection = onConnection(() => { table.el.classList.toggle('stale', isDown()); table.draw(); });
+  table.el.classList.toggle('stale', isDown());
+  if (lastList) table.set(lastList);
   refresh();
-  return () => { alive = false; clearTimeout(timer); };
+  return () => { alive = false; clearTimeout(timer); offConnection(); };
 }
 
 export { bestOf, solvedRuns, runsCount, maxGenerations, progressBars };
