@@ -123,7 +123,8 @@ export class ChartGroup {
         // A log axis ends at the data (uPlot would round it out to the next power of ten).
         x: this.logX ? { time: false, distr: 3, log: 10, range: (u, min, max) => [Math.max(1, min ?? 1), Math.max(2, max ?? 2)] } : { time: false },
         y: this.logY
-          ? { distr: 3, log: 10, range: (u, min, max) => [Math.max(0.5, (min || 1) * 0.8), Math.max(10, top || max || 10) * 1.3] }
+          // From the power of ten below the data to a little above the top.
+          ? { distr: 3, log: 10, range: (u, min, max) => [Math.pow(10, Math.floor(Math.log10(Math.max(1, (min || 1) * 0.9)))), Math.max(10, top || max || 10) * 1.3] }
           : { range: (u, min, max) => [0, Math.max(10, top ?? (max || 0)) * 1.05] },
       },
       // The tick labels drawn are kept in data-xticks / data-yticks (the canvas holds no text).

@@ -119,7 +119,8 @@ export function mountCompare(root, params) {
       entry.source = source;
       let replayed = false;
       source.addEventListener('generation', (ev) => {
-        try { if (store.add(JSON.parse(ev.data))) scheduleDraw(); } catch { /* skipped */ }
+        // While the history replays, draw nothing: the caller draws once it is all in.
+        try { if (store.add(JSON.parse(ev.data)) && replayed) scheduleDraw(); } catch { /* skipped */ }
         // A running job's stream never ends: consider it loaded once it has what the job said.
         const job = jobs.get(jid);
         if (!replayed && job && (job.runs || []).every((r) => (store.lastOf(r.run)?.generation || 0) >= (r.generation || 0))) { replayed = true; resolve(); }
