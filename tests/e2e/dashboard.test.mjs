@@ -587,7 +587,8 @@ async function main() {
     const r = await page.evaluate((n) => (window.__alaChartRenders || []).find((x) => x.points === 2 * n), total);
     const l = await page.evaluate(() => window.__alaJobLoad);
     timings.push(`job page, ${total} points per chart (${2 * total} in both): drawn in ${r.ms.toFixed(1)} ms once the data was in; `
-      + `stream opened ${l.job.toFixed(0)} ms after navigation, ${l.records} records replayed in ${(l.end - l.job).toFixed(0)} ms, all drawn ${r.at.toFixed(0)} ms after navigation`);
+      + `history asked for ${l.job.toFixed(0)} ms after navigation, ${l.records} records in (${l.via}) ${(l.end - l.job).toFixed(0)} ms later, all drawn ${r.at.toFixed(0)} ms after navigation`);
+    assert(l.via === 'fetch', `a finished job's history came by ${l.via}`);
     console.log(`  ${timings[timings.length - 1]}`);
     // The readout: the generation and each run's value; runs that ended show their last value.
     const over = page.locator('#chart-best .u-over');

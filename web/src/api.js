@@ -5,6 +5,7 @@
 // EventSource cannot send headers, so eventsUrl() passes the token as ?token=.
 
 import { markDown, markUp } from './connection.js';
+import { parseSse } from './sse.js';
 
 const BASE = '/api/v1';
 const TOKEN_KEY = 'ala.token';
@@ -123,6 +124,16 @@ export const api = {
   bestLife: (id) => request('GET', `/jobs/${id}/best/life`),
   evaluate: (genome, config) => request('POST', '/evaluate', config ? { genome, config } : { genome }),
 };
+
+/**
+ * A finished job's whole event stream in one answer: the daemon replays the history, sends
+ * `end` and closes. Resolves with [{id, event, data}]; rejects (ApiError) if it cannot. Only
+ * for finished jobs: a running job's stream never ends.
+ */
+export async function history(id) {
+  const res = await request('GET', `/jobs/${id}/events`, undefined, { raw: true, headers: { Accept: 'text/event-stream' } });
+  return parseSse(await res.text());
+}
 
 /** The events URL for EventSource, the token in the query (EventSource sends no headers). */
 export function eventsUrl(id) {

@@ -6,7 +6,7 @@
 // States it shows as they are: queued (position, no "live" over an empty chart), running with
 // no generation yet, done, deleted (no actions, no downloads), and "daemon unreachable" (the
 // status is then unknown: the last known one is kept in the badge's title).
-import { api, eventsUrl } from './api.js';
+import { api, eventsUrl, history } from './api.js';
 import { h, toDate, ago, duration, num, download, statusBadge } from './dom.js';
 import { ChartGroup, runColor } from './charts.js';
 import { Replay } from './replay-view.js';
@@ -309,7 +309,7 @@ export function mountJob(root, id) {
     // A finished job's stream is only its history: draw once, at its end, not at every 250 ms
     // of the replay (each intermediate draw of a long job costs as much as the last one).
     const historyOnly = Boolean(job && !ACTIVE.includes(job.status));
-    const load = (window.__alaJobLoad = { job: performance.now(), first: null, end: null, records: 0 });
+    const load = (window.__alaJobLoad = { job: performance.now(), first: null, end: null, records: 0, via: 'EventSource' });
     renderLive();
     source.addEventListener('open', () => {
       streamOpen = true;
@@ -491,12 +491,36 @@ export function mountJob(root, id) {
   async function start() {
     if (started || !job || deleted || !alive) return;
     started = true;
-    // The event stream replays the job's whole history, then follows it live (a finished job's
-    // stream ends after the replay). It is the fast way in: GET .../stats answers the same
-    // records gzip-compressed when the browser asks for it, which takes the daemon about a
-    // second per thousand records (docs/dashboard.md); the stats route is the fallback.
+    // The event stream replays the job's whole history, then follows it live; a finished job's
+    // stream ends after the replay, so one fetch reads it whole. It is the fast way in: GET
+    // .../stats answers the same records gzip-compressed when the browser asks for it, which
+    // takes the daemon about a second per thousand records (docs/dashboard.md); the stats
+    // route is the fallback.
+    if (!ACTIVE.includes(job.status) && (await loadHistory())) return;
     openStream();
     if (ACTIVE.includes(job.status)) poll();
+  }
+
+  /** A finished job's history in one fetch of its stream; false if that did not work. */
+  async function loadHistory() {
+    const load = (window.__alaJobLoad = { job: performance.now(), first: null, end: null, records: 0, via: 'fetch' });
+    try {
+      const events = await history(id);
+      if (!alive) return true;
+      load.first = performance.now();
+      for (const e of events) {
+        if (e.event !== 'generation') continue;
+        try { if (stats.add(JSON.parse(e.data))) load.records++; } catch { /* a malformed record is skipped */ }
+      }
+      load.end = performance.now();
+      if (!events.some((e) => e.event === 'end')) return false; // cut short: the stream takes over
+      ended = true;
+      renderStats();
+      renderLive();
+      return true;
+    } catch {
+      return false;
+    }
   }
 
   (async () => {
