@@ -84,6 +84,7 @@ async function step(name, fn, page) {
   allowed = [];
   allowedText = [];
   if (!error && stepErrors.length) error = new Error(stepErrors.join('\n'));
+  else if (error && stepErrors.length) error = new Error(`${error.message}\n${stepErrors.join('\n')}`);
   const ms = Date.now() - t0;
   results.push({ name, ok: !error, ms });
   if (error) {

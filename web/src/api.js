@@ -130,7 +130,7 @@ export const api = {
  * `end` and closes. Resolves with [{id, event, data}]; rejects (ApiError) if it cannot. Only
  * for finished jobs: a running job's stream never ends.
  */
-export async function history(id) {
+export async function jobHistory(id) {
   const res = await request('GET', `/jobs/${id}/events`, undefined, { raw: true, headers: { Accept: 'text/event-stream' } });
   return parseSse(await res.text());
 }

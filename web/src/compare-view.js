@@ -3,7 +3,7 @@
 // summary table and its "solved x of n" row. The pick lives in the URL
 // (#/compare?runs=7.0,7.1,9 : runs 0 and 1 of job 7, every run of job 9), so a comparison can
 // be bookmarked or shared. Jobs still running are followed every few seconds.
-import { api, eventsUrl, history } from './api.js';
+import { api, eventsUrl, jobHistory } from './api.js';
 import { h, num, statusBadge } from './dom.js';
 import { ChartGroup } from './charts.js';
 import { SortableTable, solvedSummary } from './table.js';
@@ -118,7 +118,7 @@ export function mountCompare(root, params) {
       // A finished job: its whole stream in one fetch (see job-view.js).
       if (!ACTIVE.includes(jobs.get(jid)?.status)) {
         try {
-          const events = await history(jid);
+          const events = await jobHistory(jid);
           for (const e of events) if (e.event === 'generation') { try { store.add(JSON.parse(e.data)); } catch { /* skipped */ } }
           if (events.some((e) => e.event === 'end')) { resolve(); return; }
         } catch { /* the EventSource below */ }

@@ -6,7 +6,7 @@
 // States it shows as they are: queued (position, no "live" over an empty chart), running with
 // no generation yet, done, deleted (no actions, no downloads), and "daemon unreachable" (the
 // status is then unknown: the last known one is kept in the badge's title).
-import { api, eventsUrl, history } from './api.js';
+import { api, eventsUrl, jobHistory } from './api.js';
 import { h, toDate, ago, duration, num, download, statusBadge } from './dom.js';
 import { ChartGroup, runColor } from './charts.js';
 import { Replay } from './replay-view.js';
@@ -505,7 +505,7 @@ export function mountJob(root, id) {
   async function loadHistory() {
     const load = (window.__alaJobLoad = { job: performance.now(), first: null, end: null, records: 0, via: 'fetch' });
     try {
-      const events = await history(id);
+      const events = await jobHistory(id);
       if (!alive) return true;
       load.first = performance.now();
       for (const e of events) {

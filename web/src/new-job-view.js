@@ -18,6 +18,13 @@ function ordered(obj, prefix) {
 const idFor = (path) => 'f-' + path.replace(/[^a-zA-Z0-9_]/g, '-');
 const shown = (v) => (typeof v === 'string' ? v : JSON.stringify(v));
 
+function kindFits(spec, def) {
+  if (!spec) return false;
+  if (spec.kind === 'int' || spec.kind === 'number') return typeof def === 'number';
+  if (spec.kind === 'choice' || spec.kind === 'text') return typeof def === 'string';
+  return true;
+}
+
 /** The clickable layout editor; getLayout() returns the rows as strings of 0/H/E. */
 function layoutEditor(initial, getStart, setStart, onChange) {
   let rows = (initial && initial.length ? initial : ['H000', '0000', '000E', '0E00']).map((r) =>
@@ -118,7 +125,9 @@ function buildFields(defaults, values, onChange) {
 
   function scalar(path, def, given) {
     const id = idFor(path);
-    const spec = fieldOf(path) || {};
+    // A table entry whose kind no longer fits the daemon's default (say `network.hidden`
+    // becomes a list of layer sizes) is ignored: the field is then built from the default.
+    const spec = kindFits(fieldOf(path), def) ? fieldOf(path) : {};
     const has = given !== undefined;
     const choices = spec.kind === 'choice' ? spec.choices : null;
     if (choices || typeof def === 'boolean') {
