@@ -514,6 +514,9 @@ async function main() {
     await page.click('#job-cancel');
     await page.locator('#job-status .badge', { hasText: 'cancelled' }).waitFor({ timeout: 30000 });
     await page.locator('#job-delete').waitFor();
+    // A request of the page in flight while the job goes (a refresh after its status events)
+    // may meet the 404 of the deleted job: Chromium logs it, and it is expected.
+    allowed = [{ status: 404, url: `/api/v1/jobs/${body.id}` }];
     await page.click('#job-delete'); // the confirm() is accepted
     await page.waitForURL(/#\/$/);
     assert((await api('GET', `/api/v1/jobs/${body.id}`)).status === 404, 'the job still exists');
