@@ -84,6 +84,8 @@ export class ChartGroup {
   setEmpty(text) {
     this.empty.hidden = !text;
     this.empty.textContent = text || '';
+    // Nothing to draw: no empty axes, tools or download buttons under the message.
+    this.el.classList.toggle('empty', Boolean(text));
   }
 
   /** series: [{id, label, color, recs (array by generation-1, holes allowed), ended}] */
