@@ -8,18 +8,29 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# The portable default runs on any x86-64; ALA_NATIVE builds for this machine's own instruction
-# set. Both give bit-identical lives: contraction of a*b+c into FMA is switched off everywhere,
-# so every build rounds the same way.
 option(ALA_NATIVE "Optimise for the build machine's instruction set (-march=native)" OFF)
 option(ALA_BUILD_TESTS "Build the tests" ON)
 option(ALA_BUILD_BENCH "Build the benchmarks" ON)
 option(ALA_BUILD_SERVER "Build the alad executable" ON)
+# CI (scripts/test) turns this on, so that a new warning fails the build.
+option(ALA_WERROR "Treat compiler warnings as errors" OFF)
 
+# ala_warnings: the warnings every target of ours is built with (zero of them, kept so by
+# ALA_WERROR). Linked privately: it says how our code is checked, not how it computes.
 add_library(ala_warnings INTERFACE)
-target_compile_options(ala_warnings INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off)
+target_compile_options(ala_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(ALA_WERROR)
+  target_compile_options(ala_warnings INTERFACE -Werror)
+endif()
+
+# ala_determinism: how every target that computes lives must round. The portable default runs on
+# any x86-64; ALA_NATIVE builds for this machine's own instruction set. Both give bit-identical
+# lives because contraction of a*b+c into FMA is switched off everywhere, so every build rounds
+# the same way. ala::core links it publicly, so everything that lives agents inherits it.
+add_library(ala_determinism INTERFACE)
+target_compile_options(ala_determinism INTERFACE -ffp-contract=off)
 if(ALA_NATIVE)
-  target_compile_options(ala_warnings INTERFACE -march=native)
+  target_compile_options(ala_determinism INTERFACE -march=native)
 endif()
 
 include(GNUInstallDirs)

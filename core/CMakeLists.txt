@@ -19,5 +19,8 @@ add_library(ala::core ALIAS ala_core)
 target_include_directories(ala_core PUBLIC include)
 # Public: the configuration, genome and statistics headers speak nlohmann::json.
 target_link_libraries(ala_core PUBLIC nlohmann_json::nlohmann_json PRIVATE ala_warnings)
+# Public: the core's headers hold inline arithmetic, and every target that lives agents (tests,
+# benchmarks, alad) must round exactly as the core does.
+target_link_libraries(ala_core PUBLIC ala_determinism)
 find_package(Threads REQUIRED)
 target_link_libraries(ala_core PUBLIC Threads::Threads)

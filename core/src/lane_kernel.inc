@@ -101,7 +101,9 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
   std::uint64_t steps = 0;
   while (busy > 0) {
     // 1. Sense, every lane.
-    Vec x[I];
+    // Zeroed, then filled lane by lane: GCC cannot see that the loop below writes every lane,
+    // and a partial write into an uninitialised vector is a read of it (-Wmaybe-uninitialized).
+    Vec x[I]{};
     bool on_full_energy[kLanes];
     Cell here[kLanes];
     for (int l = 0; l < kLanes; ++l) {

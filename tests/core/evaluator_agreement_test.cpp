@@ -105,9 +105,15 @@ TEST_P(evaluator_agreement, fast_path_lives_every_life_as_the_reference) {
   const bool paper = config->network.activation == Activation::linear &&
                      config->world.topology == Topology::torus && !crowded;
   EXPECT_GT(refilled, 50);
-  if (paper) EXPECT_GT(long_lives, 100);  // the stored population
-  if (crowded) EXPECT_GT(long_lives, 0);
-  if (config->network.activation == Activation::linear) EXPECT_GT(brain, 30);
+  if (paper) {
+    EXPECT_GT(long_lives, 100);  // the stored population
+  }
+  if (crowded) {
+    EXPECT_GT(long_lives, 0);
+  }
+  if (config->network.activation == Activation::linear) {
+    EXPECT_GT(brain, 30);
+  }
   std::printf("%s %s %s: %d of 1250 lives refilled, %d lived over 100 steps, %d brain deaths\n",
               to_string(config->network.activation), to_string(config->world.topology),
               crowded ? "crowded" : "table-1", refilled,

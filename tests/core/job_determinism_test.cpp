@@ -58,7 +58,9 @@ TEST(job_stop_when_solved, run_mode_lets_each_run_go_on_alone) {
   for (const ala::Run& r : job.runs()) {
     EXPECT_TRUE(r.finished());
     EXPECT_TRUE(r.solved() || r.generation() == config->ga.max_generations);
-    if (r.solved()) EXPECT_EQ(r.best().fitness, config->agent.max_age);
+    if (r.solved()) {
+      EXPECT_EQ(r.best().fitness, config->agent.max_age);
+    }
   }
 }
 
