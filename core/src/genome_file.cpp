@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ala/config.hpp"  // to_string(Activation), activation names
 #include "ala/input_error.hpp"
 
 namespace ala {

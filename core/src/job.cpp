@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "ala/population_evaluator.hpp"
 #include "ala/thread_pool.hpp"
 
 namespace ala {
@@ -30,14 +29,7 @@ bool Job::step(ThreadPool& pool, JobObserver& observer, const Clock& clock) {
 
   // Phase 1: every genome of every active run, in chunks over the pool.
   const double start = clock ? clock() : 0.0;
-  const std::size_t n = std::size_t(config_->ga.population);
-  const std::size_t chunks = (n + kEvaluationChunk - 1) / kEvaluationChunk;
-  pool.parallel_for(active.size() * chunks, [&](std::size_t task) {
-    Run& r = *active[task / chunks];
-    const std::size_t c = task % chunks;
-    PopulationEvaluator evaluator(r.environment());
-    r.evaluate(evaluator, c * kEvaluationChunk, std::min(n, (c + 1) * kEvaluationChunk));
-  });
+  evaluate_generation(pool, active);
 
   // Phase 2: statistics and breeding, run by run (each run draws from its own generator).
   std::vector<GenerationStats> stats(active.size());
@@ -67,12 +59,12 @@ void Job::run_to_end(ThreadPool& pool, JobObserver& observer, const Clock& clock
 }
 
 int Job::best_run() const {
-  int best = -1;
+  const Run* best = nullptr;
   for (const Run& r : runs_) {
     if (r.best().fitness == kUnknownFitness) continue;
-    if (best < 0 || r.best().fitness > runs_[std::size_t(best)].best().fitness) best = r.index();
+    if (!best || r.best().fitness > best->best().fitness) best = &r;
   }
-  return best;
+  return best ? best->index() : -1;
 }
 
 }  // namespace ala

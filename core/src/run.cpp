@@ -74,15 +74,23 @@ GenerationStats Run::complete_generation() {
 
 GenerationStats Run::step(ThreadPool& pool, const Clock& clock) {
   const double start = clock ? clock() : 0.0;
-  const std::size_t n = population_.size();
-  const std::size_t chunks = (n + kEvaluationChunk - 1) / kEvaluationChunk;
-  pool.parallel_for(chunks, [&](std::size_t c) {
-    PopulationEvaluator evaluator(*env_);
-    evaluate(evaluator, c * kEvaluationChunk, std::min(n, (c + 1) * kEvaluationChunk));
-  });
+  Run* self = this;
+  evaluate_generation(pool, std::span<Run* const>(&self, 1));
   GenerationStats s = complete_generation();
   s.elapsed_ms = clock ? clock() - start : 0.0;  // evaluation and breeding
   return s;
+}
+
+void evaluate_generation(ThreadPool& pool, std::span<Run* const> runs) {
+  if (runs.empty()) return;
+  const std::size_t n = runs.front()->population().size();
+  const std::size_t chunks = (n + kEvaluationChunk - 1) / kEvaluationChunk;
+  pool.parallel_for(runs.size() * chunks, [&](std::size_t task) {
+    Run& r = *runs[task / chunks];
+    const std::size_t c = task % chunks;
+    PopulationEvaluator evaluator(r.environment());
+    r.evaluate(evaluator, c * kEvaluationChunk, std::min(n, (c + 1) * kEvaluationChunk));
+  });
 }
 
 }  // namespace ala

@@ -12,10 +12,11 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "ala/network_shape.hpp"
+
 namespace ala {
 
 enum class Topology { torus, bounded };
-enum class Activation { linear, tanh, sigmoid, relu };
 enum class CrossoverKind { one_point, two_point, uniform };
 enum class StopWhenSolved { run, job };
 
@@ -37,12 +38,6 @@ struct AgentConfig {
   double energy_cost = 0.1;
   double maintenance_cost = 0.1;
   int max_age = 500;
-};
-
-struct NetworkConfig {
-  int hidden = 20;
-  int context = 15;
-  Activation activation = Activation::linear;
 };
 
 struct GaConfig {

@@ -3,6 +3,8 @@
 // stop_when_solved = "job" deterministic: when any run solves at generation g, every run ends
 // after generation g, whatever the number of threads. The job's best genome is the best over all
 // runs (ties to the lower run). Observers hear of generations in (generation, run) order.
+// A job may also hold only some of its configuration's runs (the daemon drives each run of a
+// stop_when_solved = "run" job as a job of that one run; results are the same either way).
 // Not thread-safe; one caller drives it.
 #pragma once
 
@@ -20,7 +22,7 @@ class JobObserver {
   virtual ~JobObserver() = default;
   virtual void on_generation(const GenerationStats&) {}
   virtual void on_run_finished(const Run&) {}
-  // Asked between generations; true ends every run where it is.
+  // Asked before each generation; true ends every run where it is.
   virtual bool stop_requested() { return false; }
 };
 
@@ -28,7 +30,8 @@ class Job {
  public:
   // Fresh runs. REQUIRES: `config` came from parse_job_config.
   explicit Job(std::shared_ptr<const JobConfig> config);
-  // Resumed runs (from checkpoints), one per run of the configuration, in order.
+  // Given runs (fresh, or resumed from checkpoints) of this configuration, in index order: all
+  // of them, or, when stop_when_solved is "run", any of them.
   Job(std::shared_ptr<const JobConfig> config, std::vector<Run> runs);
 
   // Advances every unfinished run by one generation. Returns false once every run is finished.

@@ -2,14 +2,21 @@
 // blocks sits in a genome (SPEC section 4). A genome is a flat vector of doubles, matrices
 // row-major with one row per receiving neuron:
 //   W_in (H x I) | W_ctx (H x C) | b_h (H) | W_out (O x H) | b_out (O) | c0 (C)
-// Plain value type.
+// NetworkConfig is the network section of a job's configuration (config.hpp holds the whole).
+// Plain value types. This header depends on no other of the core: config.hpp builds on it.
 #pragma once
 
 #include <cstddef>
 
-#include "ala/config.hpp"
-
 namespace ala {
+
+enum class Activation { linear, tanh, sigmoid, relu };
+
+struct NetworkConfig {
+  int hidden = 20;
+  int context = 15;
+  Activation activation = Activation::linear;
+};
 
 inline constexpr int kInputs = 5;   // home, energy cell, full energy cell, energy, maintenance
 inline constexpr int kOutputs = 5;  // stay, north, east, south, west

@@ -93,4 +93,9 @@ class Run {
 // Genome ranges of this size are the unit of parallel evaluation.
 inline constexpr std::size_t kEvaluationChunk = 25;
 
+// Phase 1 of several runs at once: every genome of every run in `runs`, in chunks of
+// kEvaluationChunk spread over `pool` (Run::step and Job::step both evaluate this way).
+// REQUIRES: no run in `runs` is finished; all have the same population size.
+void evaluate_generation(ThreadPool& pool, std::span<Run* const> runs);
+
 }  // namespace ala
