@@ -1,5 +1,8 @@
-# The daemon behind `alad serve`: the SQLite store, the scheduler that drives the core, the HTTP
-# API and the event stream. A static library so that tests/server can link it without main().
+# The daemon behind `alad serve`, in layers (docs/architecture.md): model/ (status, job events),
+# store/ (the JobStore interface; sqlite/ its SQLite implementation), jobs/ (the scheduler that
+# drives the core, the event hub and stream, metrics), http/ (transport, router, routes, views),
+# and serve_command, which wires them. A static library so that tests/server can link it without
+# main().
 find_package(nlohmann_json 3 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(SQLite3 REQUIRED)
@@ -12,30 +15,42 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 # List them here in order; the number in the file name is the schema version it produces.
 set(ALA_MIGRATIONS
   ${PROJECT_SOURCE_DIR}/migrations/0001_init.sql
+  ${PROJECT_SOURCE_DIR}/migrations/0002_generation_events_by_reference.sql
 )
 string(REPLACE ";" "|" ala_migrations_arg "${ALA_MIGRATIONS}")
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_migrations.cpp
   COMMAND ${CMAKE_COMMAND} "-DSOURCES=${ala_migrations_arg}"
           -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_migrations.cpp
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_migrations.cmake
-  DEPENDS ${ALA_MIGRATIONS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_migrations.cmake
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/store/sqlite/embed_migrations.cmake
+  DEPENDS ${ALA_MIGRATIONS} ${CMAKE_CURRENT_SOURCE_DIR}/store/sqlite/embed_migrations.cmake
   COMMENT "Embedding database migrations"
   VERBATIM)
 
 add_library(ala_daemon STATIC
-  api.cpp
-  api_error.cpp
-  database.cpp
-  event_stream.cpp
-  http_server.cpp
-  metrics.cpp
-  schema.cpp
-  scheduler.cpp
+  http/api.cpp
+  http/api_error.cpp
+  http/genome_routes.cpp
+  http/health_routes.cpp
+  http/http_server.cpp
+  http/job_routes.cpp
+  http/request_parsing.cpp
+  http/router.cpp
+  http/static_files.cpp
+  http/stats_routes.cpp
+  http/views.cpp
+  jobs/event_hub.cpp
+  jobs/event_stream.cpp
+  jobs/metrics.cpp
+  jobs/scheduler.cpp
+  model/job_event.cpp
+  model/status.cpp
   serve_command.cpp
   serve_options.cpp
-  static_files.cpp
-  store.cpp
+  store/config_cache.cpp
+  store/sqlite/database.cpp
+  store/sqlite/schema.cpp
+  store/sqlite/sqlite_store.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_migrations.cpp
 )
 # server/ is the include root ("daemon/serve_command.hpp"), for main.cpp and the tests.

@@ -11,16 +11,16 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include "daemon/api.hpp"
-#include "daemon/database.hpp"
-#include "daemon/event_stream.hpp"
-#include "daemon/http_server.hpp"
-#include "daemon/metrics.hpp"
-#include "daemon/scheduler.hpp"
-#include "daemon/schema.hpp"
+#include "daemon/http/api.hpp"
+#include "daemon/http/http_server.hpp"
+#include "daemon/http/static_files.hpp"
+#include "daemon/jobs/event_hub.hpp"
+#include "daemon/jobs/metrics.hpp"
+#include "daemon/jobs/scheduler.hpp"
 #include "daemon/serve_options.hpp"
-#include "daemon/static_files.hpp"
-#include "daemon/store.hpp"
+#include "daemon/store/sqlite/database.hpp"
+#include "daemon/store/sqlite/schema.hpp"
+#include "daemon/store/sqlite/sqlite_store.hpp"
 
 namespace ala {
 namespace {
@@ -98,16 +98,16 @@ int serve(const ServeOptions& options) {
   }
   EventHub hub;
   Metrics metrics;
-  StorePool stores(options.db);
+  SqliteStore store(options.db);
   SchedulerOptions scheduling;
   scheduling.workers = options.workers;
   scheduling.checkpoint_every = options.checkpoint_every;
   scheduling.checkpoint_interval = std::chrono::seconds(options.checkpoint_seconds);
-  Scheduler scheduler(options.db, hub, metrics, scheduling);
+  Scheduler scheduler(store, hub, metrics, scheduling);
   ApiOptions api_options;
   api_options.token = options.token;
   api_options.max_streams = options.max_streams;
-  Api api(stores, scheduler, hub, metrics, web, api_options);
+  Api api(store, scheduler, hub, metrics, web, api_options);
   HttpServerOptions http_options;
   http_options.bind = options.bind;
   http_options.port = options.port;
@@ -125,7 +125,7 @@ int serve(const ServeOptions& options) {
                web.root() ? ", dashboard " + web.root()->string() : "");
 
   try {
-    if (int n = stores.lease()->requeue_interrupted(); n > 0)
+    if (int n = store.requeue_interrupted(); n > 0)
       spdlog::info("{} interrupted run{} back in the queue", n, n == 1 ? "" : "s");
   } catch (const std::exception& e) {
     spdlog::error("cannot recover interrupted runs: {}", e.what());

@@ -10,6 +10,7 @@ import hashlib
 import http.client
 import json
 import os
+import pathlib
 import signal
 import socket
 import sqlite3
@@ -20,6 +21,7 @@ import time
 import unittest
 
 ALAD = None  # set from the command line
+ROOT = pathlib.Path(__file__).resolve().parents[2]  # the source tree
 
 SMALL_JOB = {"name": "small", "runs": 2, "seed": 3, "ga": {"population": 50, "max_generations": 40}}
 # Long enough to be interrupted several times (a few seconds on two cores), and run 2 solves.
@@ -898,7 +900,9 @@ class DatabaseTest(DaemonTestCase):
         self.assertEqual(d.all_stats(job_id), stats)
         with sqlite3.connect(d.db) as db:
             self.assertEqual(db.execute("PRAGMA journal_mode").fetchone()[0], "wal")
-            self.assertEqual(db.execute("PRAGMA user_version").fetchone()[0], 1)
+            # The schema version is the number of the newest migration file.
+            newest = max(int(f.name[:4]) for f in (ROOT / "migrations").glob("[0-9]*_*.sql"))
+            self.assertEqual(db.execute("PRAGMA user_version").fetchone()[0], newest)
             self.assertEqual(db.execute("PRAGMA application_id").fetchone()[0], 0x414C4144)
 
 

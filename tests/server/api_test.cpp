@@ -1,6 +1,6 @@
 // The HTTP API through plain request and response values: no socket, no worker (the scheduler
 // has none, so jobs stay queued unless a test drives the store itself).
-#include "daemon/api.hpp"
+#include "daemon/http/api.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -11,7 +11,10 @@
 #include "ala/network_shape.hpp"
 #include "ala/run.hpp"
 #include "ala/thread_pool.hpp"
-#include "daemon/schema.hpp"
+#include "daemon/http/request_parsing.hpp"
+#include "daemon/http/views.hpp"
+#include "daemon/store/sqlite/schema.hpp"
+#include "daemon/store/sqlite/sqlite_store.hpp"
 #include "temp_dir.hpp"
 
 namespace ala::daemon {
@@ -26,10 +29,10 @@ class ApiTest : public ::testing::Test {
  protected:
   explicit ApiTest(std::optional<std::string> token = std::nullopt, int max_streams = 4)
       : path_(dir_.file("api.db")),
-        stores_((prepare_database(path_), path_)),
-        scheduler_(path_, hub_, metrics_, SchedulerOptions{0}),
+        store_((prepare_database(path_), path_)),
+        scheduler_(store_, hub_, metrics_, SchedulerOptions{0}),
         web_(std::nullopt),
-        api_(stores_, scheduler_, hub_, metrics_, web_, options(token, max_streams)) {
+        api_(store_, scheduler_, hub_, metrics_, web_, options(token, max_streams)) {
     api_.set_readiness(Readiness::ready);
   }
 
@@ -90,7 +93,7 @@ class ApiTest : public ::testing::Test {
   std::string path_;
   EventHub hub_;
   Metrics metrics_;
-  StorePool stores_;
+  SqliteStore store_;
   Scheduler scheduler_;
   StaticFiles web_;
   Api api_;
@@ -246,7 +249,7 @@ TEST_F(server_api, BestGenomeAndItsLifeOnceStored) {
   p.run = 1;
   p.stats.push_back(run.step(pool));
   p.best = run.best();
-  stores_.lease()->record(id, std::vector<RunProgress>{p});
+  store_.record(WorkUnit{id, nullptr, {p.run}}, std::vector<RunProgress>{p});
 
   const std::string base = "/api/v1/jobs/" + std::to_string(id);
   const json best = body(call("GET", base + "/best"));
@@ -300,7 +303,7 @@ TEST_F(server_api, CancelThenDelete) {
 
 TEST_F(server_api, DeletingARunningJobConflicts) {
   const auto id = submit();
-  stores_.lease()->claim();
+  store_.claim();
   expect_error(call("DELETE", "/api/v1/jobs/" + std::to_string(id)), 409, "job_running");
 }
 
@@ -317,7 +320,7 @@ TEST_F(server_api, EventsReplayAFinishedJobThenEnd) {
   EXPECT_NE(text.find("event: end\ndata: "), std::string::npos);
   EXPECT_EQ(text.substr(text.size() - 2), "\n\n");
 
-  const auto events = stores_.lease()->events(id, 0, 100);
+  const auto events = store_.events(id, 0, 100);
   const HttpResponse resumed = call("GET", "/api/v1/jobs/" + std::to_string(id) + "/events", "",
                                     {{"Last-Event-ID", std::to_string(events[0].id)}});
   const std::string rest = drain(resumed);
@@ -330,7 +333,7 @@ TEST_F(server_api, EventsFollowLiveWritesUntilTheEnd) {
   const HttpResponse r = call("GET", "/api/v1/jobs/" + std::to_string(id) + "/events");
   std::string text;
   std::thread reader([&] { text = drain(r); });
-  stores_.lease()->claim();
+  store_.claim();
   for (int g = 1; g <= 3; ++g) {
     RunProgress p;
     p.run = 0;
@@ -339,7 +342,7 @@ TEST_F(server_api, EventsFollowLiveWritesUntilTheEnd) {
     s.best = 10;
     p.stats.push_back(s);
     if (g == 3) p.release_as = Status::completed;
-    stores_.lease()->record(id, std::vector<RunProgress>{p});
+    store_.record(WorkUnit{id, nullptr, {p.run}}, std::vector<RunProgress>{p});
     hub_.publish();
   }
   reader.join();
@@ -351,8 +354,8 @@ TEST_F(server_api, EventsEndWhenTheJobIsDeletedOrTheHubCloses) {
   const auto id = submit();
   const HttpResponse r = call("GET", "/api/v1/jobs/" + std::to_string(id) + "/events");
   std::thread reader([&] { drain(r); });
-  stores_.lease()->cancel(id);
-  stores_.lease()->remove(id);
+  store_.cancel(id);
+  store_.remove(id);
   hub_.publish();
   reader.join();
 

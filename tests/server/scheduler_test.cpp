@@ -1,6 +1,6 @@
 // The scheduler against the core itself: a job run by the daemon's workers, stopped and resumed,
 // or resumed after a simulated crash, ends with exactly what ala::Job computes uninterrupted.
-#include "daemon/scheduler.hpp"
+#include "daemon/jobs/scheduler.hpp"
 
 #include <thread>
 
@@ -9,8 +9,9 @@
 
 #include "ala/job.hpp"
 #include "ala/thread_pool.hpp"
-#include "daemon/database.hpp"
-#include "daemon/schema.hpp"
+#include "daemon/store/sqlite/database.hpp"
+#include "daemon/store/sqlite/schema.hpp"
+#include "daemon/store/sqlite/sqlite_store.hpp"
 #include "temp_dir.hpp"
 
 namespace ala::daemon {
@@ -42,7 +43,11 @@ Reference uninterrupted(const JobConfig& config) {
 
 class SchedulerTest : public ::testing::Test {
  protected:
-  SchedulerTest() : path_(dir_.file("scheduler.db")) { prepare_database(path_); }
+  SchedulerTest() : path_(dir_.file("scheduler.db")) {
+    prepare_database(path_);
+    store_.emplace(path_);
+  }
+  SqliteStore& shared_store() { return *store_; }
 
   SchedulerOptions options(int workers = 2) {
     SchedulerOptions o;
@@ -55,7 +60,7 @@ class SchedulerTest : public ::testing::Test {
   }
 
   std::optional<JobSummary> wait_until(std::int64_t id, const std::function<bool(const JobSummary&)>& done) {
-    Store store(path_);
+    SqliteStore& store = shared_store();
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (std::chrono::steady_clock::now() < deadline) {
       auto j = store.job(id);
@@ -66,7 +71,7 @@ class SchedulerTest : public ::testing::Test {
   }
 
   void expect_reference(std::int64_t id, const Reference& ref) {
-    Store store(path_);
+    SqliteStore& store = shared_store();
     const auto stats = *store.stats(id, std::nullopt, std::nullopt, 100000);
     ASSERT_EQ(stats.size(), ref.stats.size());
     for (std::size_t i = 0; i < stats.size(); ++i)
@@ -80,79 +85,82 @@ class SchedulerTest : public ::testing::Test {
       EXPECT_EQ(best->generation, ref.best[r].generation);
     }
     int generation_events = 0;
-    for (const Event& e : store.events(id, 0, 1000000)) generation_events += e.kind == "generation";
+    for (const JobEvent& e : store.events(id, 0, 1000000))
+      generation_events += e.kind == EventKind::generation;
     EXPECT_EQ(std::size_t(generation_events), ref.stats.size());
   }
 
   TempDir dir_;
   std::string path_;
+  std::optional<SqliteStore> store_;
   EventHub hub_;
   Metrics metrics_;
 };
 
-JobConfig config(const char* mode, int runs, int generations, int seed = 3) {
-  return parse_job_config(json{{"runs", runs},
-                               {"seed", seed},
-                               {"stop_when_solved", mode},
-                               {"ga", {{"population", 60}, {"max_generations", generations}}}});
+JobConfigPtr config(const char* mode, int runs, int generations, int seed = 3) {
+  return std::make_shared<const JobConfig>(
+      parse_job_config(json{{"runs", runs},
+                            {"seed", seed},
+                            {"stop_when_solved", mode},
+                            {"ga", {{"population", 60}, {"max_generations", generations}}}}));
 }
 
 using server_scheduler = SchedulerTest;
 
 TEST_F(server_scheduler, RunsAJobToTheSameEndAsTheCore) {
-  const JobConfig c = config("run", 3, 30);
-  const auto id = Store(path_).submit(c, std::nullopt).job.id;
-  Scheduler s(path_, hub_, metrics_, options());
+  const JobConfigPtr c = config("run", 3, 30);
+  const auto id = shared_store().submit(c, std::nullopt).job.id;
+  Scheduler s(shared_store(), hub_, metrics_, options());
   s.start();
   const auto done = wait_until(id, [](const JobSummary& j) { return j.finished_at.has_value(); });
   ASSERT_TRUE(done);
   EXPECT_EQ(done->status, Status::completed);
-  expect_reference(id, uninterrupted(c));
+  expect_reference(id, uninterrupted(*c));
 }
 
 TEST_F(server_scheduler, LockstepJobMatchesTheCore) {
-  const JobConfig c = config("job", 3, 30);
-  const auto id = Store(path_).submit(c, std::nullopt).job.id;
-  Scheduler s(path_, hub_, metrics_, options());
+  const JobConfigPtr c = config("job", 3, 30);
+  const auto id = shared_store().submit(c, std::nullopt).job.id;
+  Scheduler s(shared_store(), hub_, metrics_, options());
   s.start();
   ASSERT_TRUE(wait_until(id, [](const JobSummary& j) { return j.finished_at.has_value(); }));
-  expect_reference(id, uninterrupted(c));
+  expect_reference(id, uninterrupted(*c));
 }
 
 TEST_F(server_scheduler, StopCheckpointsAndARestartResumes) {
   for (const char* mode : {"run", "job"}) {
     SCOPED_TRACE(mode);
-    const JobConfig c = config(mode, 2, 80);
-    const auto id = Store(path_).submit(c, std::nullopt).job.id;
+    const JobConfigPtr c = config(mode, 2, 80);
+    const auto id = shared_store().submit(c, std::nullopt).job.id;
     {
-      Scheduler s(path_, hub_, metrics_, options());
+      Scheduler s(shared_store(), hub_, metrics_, options());
       s.start();
       ASSERT_TRUE(wait_until(id, [](const JobSummary& j) {
         return (j.runs[0].generation >= 10 && j.runs[1].generation >= 10) || j.finished_at;
       }));
       s.stop();
     }
-    Store store(path_);
+    SqliteStore& store = shared_store();
     const JobSummary stopped = *store.job(id);
     ASSERT_FALSE(stopped.finished_at.has_value()) << "the job ended before the stop";
     for (const RunSummary& r : stopped.runs) {
       EXPECT_EQ(r.status, Status::queued);
-      auto cp = store.checkpoint(id, r.run);
+      auto cp = store.checkpoint(WorkUnit{id, nullptr, {r.run}}, r.run);
       ASSERT_TRUE(cp);
       EXPECT_EQ(cp->generation, r.generation);
     }
-    Scheduler again(path_, hub_, metrics_, options());
+    Scheduler again(shared_store(), hub_, metrics_, options());
     again.start();
     ASSERT_TRUE(wait_until(id, [](const JobSummary& j) { return j.finished_at.has_value(); }));
-    expect_reference(id, uninterrupted(c));
+    expect_reference(id, uninterrupted(*c));
   }
 }
 
 TEST_F(server_scheduler, ResumeAfterACrashForgetsWhatFollowedTheCheckpoint) {
-  const JobConfig c = config("run", 2, 60);
-  const auto id = Store(path_).submit(c, std::nullopt).job.id;
+  const JobConfigPtr c = config("run", 2, 60);
+  const auto id = shared_store().submit(c, std::nullopt).job.id;
   {
-    Scheduler s(path_, hub_, metrics_, options());
+    Scheduler s(shared_store(), hub_, metrics_, options());
     s.start();
     ASSERT_TRUE(wait_until(id, [](const JobSummary& j) { return j.runs[1].generation >= 9; }));
     s.stop();
@@ -167,23 +175,23 @@ TEST_F(server_scheduler, ResumeAfterACrashForgetsWhatFollowedTheCheckpoint) {
             "FROM stats WHERE run = 0");
     db.exec("UPDATE runs SET best_fitness = 999, generation = generation + 1000");
   }
-  Store store(path_);
+  SqliteStore& store = shared_store();
   EXPECT_EQ(store.requeue_interrupted(), 2);
-  Scheduler again(path_, hub_, metrics_, options());
+  Scheduler again(shared_store(), hub_, metrics_, options());
   again.start();
   ASSERT_TRUE(wait_until(id, [](const JobSummary& j) { return j.finished_at.has_value(); }));
-  expect_reference(id, uninterrupted(c));
+  expect_reference(id, uninterrupted(*c));
 }
 
 TEST_F(server_scheduler, CancelStopsRunningRunsWithinAGeneration) {
-  const JobConfig c = config("run", 2, 100000);
-  const auto id = Store(path_).submit(c, std::nullopt).job.id;
-  Scheduler s(path_, hub_, metrics_, options());
+  const JobConfigPtr c = config("run", 2, 100000);
+  const auto id = shared_store().submit(c, std::nullopt).job.id;
+  Scheduler s(shared_store(), hub_, metrics_, options());
   s.start();
   ASSERT_TRUE(wait_until(id, [](const JobSummary& j) {
     return j.runs[0].generation >= 2 && j.runs[1].generation >= 2;
   }));
-  Store store(path_);
+  SqliteStore& store = shared_store();
   ASSERT_EQ(store.cancel(id), CancelResult::cancelled);
   EXPECT_TRUE(s.cancel(id, std::chrono::seconds(10)));
   const JobSummary j = *store.job(id);
@@ -198,14 +206,14 @@ TEST_F(server_scheduler, CancelStopsRunningRunsWithinAGeneration) {
 }
 
 TEST_F(server_scheduler, AnUnreadableCheckpointFailsTheJob) {
-  const JobConfig c = config("run", 1, 10);
-  const auto id = Store(path_).submit(c, std::nullopt).job.id;
+  const JobConfigPtr c = config("run", 1, 10);
+  const auto id = shared_store().submit(c, std::nullopt).job.id;
   {
     Database db(path_, Database::Mode::read_write_create);
     db.configure_for_use();
     db.exec("INSERT INTO checkpoints VALUES (" + std::to_string(id) + ", 0, 4, x'00010203')");
   }
-  Scheduler s(path_, hub_, metrics_, options(1));
+  Scheduler s(shared_store(), hub_, metrics_, options(1));
   s.start();
   const auto done = wait_until(id, [](const JobSummary& j) { return j.finished_at.has_value(); });
   ASSERT_TRUE(done);

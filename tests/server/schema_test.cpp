@@ -1,12 +1,12 @@
 // prepare_database: new databases, migrations in order, and files refused untouched.
-#include "daemon/schema.hpp"
+#include "daemon/store/sqlite/schema.hpp"
 
 #include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
-#include "daemon/database.hpp"
+#include "daemon/store/sqlite/database.hpp"
 #include "temp_dir.hpp"
 
 namespace ala::daemon {

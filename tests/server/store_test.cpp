@@ -1,10 +1,14 @@
 // Store: jobs and runs, claiming order, progress records, rewinds, cancel and delete, events.
-#include "daemon/store.hpp"
+#include "daemon/store/sqlite/sqlite_store.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "daemon/schema.hpp"
+#include <atomic>
+#include <thread>
+
+#include "daemon/store/sqlite/database.hpp"
+#include "daemon/store/sqlite/schema.hpp"
 #include "temp_dir.hpp"
 
 namespace ala::daemon {
@@ -12,13 +16,16 @@ namespace {
 
 using testing::TempDir;
 
-JobConfig small_config(int runs = 2, StopWhenSolved mode = StopWhenSolved::run) {
+JobConfigPtr small_config(int runs = 2, StopWhenSolved mode = StopWhenSolved::run) {
   nlohmann::json j = {{"runs", runs},
                       {"seed", 11},
                       {"stop_when_solved", mode == StopWhenSolved::run ? "run" : "job"},
                       {"ga", {{"population", 10}, {"max_generations", 5}}}};
-  return parse_job_config(j);
+  return std::make_shared<const JobConfig>(parse_job_config(j));
 }
+
+// The claim a worker would hold on runs of job `id` (the SQLite store needs only the job's id).
+WorkUnit unit(std::int64_t id, std::vector<int> runs = {0}) { return {id, nullptr, std::move(runs)}; }
 
 GenerationStats stats(int run, int generation) {
   GenerationStats s;
@@ -41,33 +48,41 @@ RunProgress generations(int run, int from, int to) {
   return p;
 }
 
+std::int64_t count_rows(const std::string& path, const std::string& sql) {
+  Database db(path, Database::Mode::read_write_create);
+  Statement s = db.prepare(sql);
+  s.step();
+  return s.int64(0);
+}
+
 class StoreTest : public ::testing::Test {
  protected:
   StoreTest() : path_(dir_.file("store.db")) {
     prepare_database(path_);
     store_.emplace(path_);
   }
-  Store& store() { return *store_; }
+  SqliteStore& store() { return *store_; }
 
   TempDir dir_;
   std::string path_;
-  std::optional<Store> store_;
+  std::optional<SqliteStore> store_;
 };
 
 using server_store = StoreTest;
 
 TEST_F(server_store, SubmitCreatesAQueuedJobWithSeededRuns) {
-  const JobConfig c = small_config(3);
+  const JobConfigPtr c = small_config(3);
   const SubmitResult r = store().submit(c, std::nullopt);
   EXPECT_TRUE(r.created);
   EXPECT_EQ(r.job.status, Status::queued);
   EXPECT_EQ(r.job.queue_position, 1);
   ASSERT_EQ(r.job.runs.size(), 3u);
   for (int i = 0; i < 3; ++i) {
-    EXPECT_EQ(r.job.runs[std::size_t(i)].seed, run_seed(c, i));
+    EXPECT_EQ(r.job.runs[std::size_t(i)].seed, run_seed(*c, i));
     EXPECT_EQ(r.job.runs[std::size_t(i)].status, Status::queued);
   }
-  EXPECT_EQ(nlohmann::json::parse(r.job.config_json), job_config_to_json(c));
+  EXPECT_EQ(r.job.config, c);  // the configuration parsed at submission, not parsed again
+  EXPECT_EQ(job_config_to_json(*store().job(r.job.id)->config), job_config_to_json(*c));
   EXPECT_FALSE(r.job.best.has_value());
 }
 
@@ -121,15 +136,15 @@ TEST_F(server_store, RecordWritesStatsBestAndFinishesTheJob) {
   store().claim();
   RunProgress p0 = generations(0, 1, 3);
   p0.best = BestGenome{{0.5, -0.25}, 13, 3};
-  EXPECT_FALSE(store().record(id, std::vector<RunProgress>{p0}));
+  EXPECT_FALSE(store().record(unit(id), std::vector<RunProgress>{p0}));
   RunProgress p1 = generations(1, 1, 5);
   p1.best = BestGenome{{0.125}, 15, 5};
   p1.solved = true;
   p1.release_as = Status::completed;
-  EXPECT_FALSE(store().record(id, std::vector<RunProgress>{p1}));
+  EXPECT_FALSE(store().record(unit(id), std::vector<RunProgress>{p1}));
   RunProgress last = generations(0, 4, 5);
   last.release_as = Status::completed;
-  EXPECT_TRUE(store().record(id, std::vector<RunProgress>{last}));
+  EXPECT_TRUE(store().record(unit(id), std::vector<RunProgress>{last}));
 
   const JobSummary j = *store().job(id);
   EXPECT_EQ(j.status, Status::completed);
@@ -160,10 +175,16 @@ TEST_F(server_store, RecordWritesStatsBestAndFinishesTheJob) {
 
   const auto events = store().events(id, 0, 1000);
   ASSERT_FALSE(events.empty());
-  EXPECT_EQ(events.back().kind, "end");
+  EXPECT_EQ(events.back().kind, EventKind::end);
   EXPECT_EQ(nlohmann::json::parse(events.back().data)["status"], "completed");
   int generation_events = 0;
-  for (const Event& e : events) generation_events += e.kind == "generation";
+  for (const JobEvent& e : events) {
+    if (e.kind != EventKind::generation) continue;
+    ++generation_events;
+    // Stored once, as the stats row: the event is rebuilt from it, byte for byte.
+    ASSERT_TRUE(e.run && e.generation);
+    EXPECT_EQ(e.data, to_json(stats(*e.run, *e.generation)).dump());
+  }
   EXPECT_EQ(generation_events, 10);
   EXPECT_EQ(store().events(id, events[3].id, 2).front().id, events[4].id);
 }
@@ -174,7 +195,7 @@ TEST_F(server_store, BestGenomeTiesGoToTheLowerRun) {
   p1.best = BestGenome{{1.0}, 20, 1};
   RunProgress p0 = generations(0, 1, 1);
   p0.best = BestGenome{{2.0}, 20, 1};
-  store().record(id, std::vector<RunProgress>{p1, p0});
+  store().record(unit(id), std::vector<RunProgress>{p1, p0});
   EXPECT_EQ(store().best(id, std::nullopt)->run, 0);
   EXPECT_EQ(store().job(id)->best_run, 0);
 }
@@ -185,16 +206,16 @@ TEST_F(server_store, CheckpointAndRewindForgetWhatCameAfter) {
   RunProgress p = generations(0, 1, 3);
   p.checkpoint = std::vector<std::uint8_t>{1, 2, 3};
   p.best = BestGenome{{0.75}, 13, 3};
-  store().record(id, std::vector<RunProgress>{p});
+  store().record(unit(id), std::vector<RunProgress>{p});
   RunProgress later = generations(0, 4, 6);
   later.best = BestGenome{{0.5}, 16, 6};
-  store().record(id, std::vector<RunProgress>{later});
+  store().record(unit(id), std::vector<RunProgress>{later});
 
-  const auto cp = *store().checkpoint(id, 0);
+  const auto cp = *store().checkpoint(unit(id), 0);
   EXPECT_EQ(cp.generation, 3);
   EXPECT_EQ(cp.data, (std::vector<std::uint8_t>{1, 2, 3}));
 
-  store().rewind(id, 0, 3, BestGenome{{0.75}, 13, 3});
+  store().rewind(unit(id), 0, 3, BestGenome{{0.75}, 13, 3});
   EXPECT_EQ(store().stats(id, std::nullopt, std::nullopt, 100)->size(), 3u);
   const JobSummary j = *store().job(id);
   EXPECT_EQ(j.runs[0].generation, 3);
@@ -202,13 +223,13 @@ TEST_F(server_store, CheckpointAndRewindForgetWhatCameAfter) {
   EXPECT_EQ(j.runs[0].mean, 13.5);
   EXPECT_EQ(store().best(id, 0)->genes, (std::vector<double>{0.75}));
   int generation_events = 0;
-  for (const Event& e : store().events(id, 0, 1000)) generation_events += e.kind == "generation";
+  for (const JobEvent& e : store().events(id, 0, 1000)) generation_events += e.kind == EventKind::generation;
   EXPECT_EQ(generation_events, 3);
   // The regenerated generations go in again, once.
-  store().record(id, std::vector<RunProgress>{generations(0, 4, 6)});
+  store().record(unit(id), std::vector<RunProgress>{generations(0, 4, 6)});
   EXPECT_EQ(store().stats(id, std::nullopt, std::nullopt, 100)->size(), 6u);
 
-  store().rewind(id, 0, 0, BestGenome{});
+  store().rewind(unit(id), 0, 0, BestGenome{});
   EXPECT_TRUE(store().stats(id, std::nullopt, std::nullopt, 100)->empty());
   EXPECT_FALSE(store().best(id, 0).has_value());
 }
@@ -236,12 +257,12 @@ TEST_F(server_store, CancelStopsQueuedRunsAndWaitsForRunningOnes) {
 
   RunProgress p = generations(0, 1, 2);
   p.release_as = Status::queued;  // a shutdown racing the cancel: the run is cancelled anyway
-  EXPECT_TRUE(store().record(id, std::vector<RunProgress>{p}));
+  EXPECT_TRUE(store().record(unit(id), std::vector<RunProgress>{p}));
   j = *store().job(id);
   EXPECT_EQ(j.runs[0].status, Status::cancelled);
   EXPECT_TRUE(j.finished_at.has_value());
   EXPECT_EQ(store().stats(id, std::nullopt, std::nullopt, 10)->size(), 2u);
-  EXPECT_EQ(store().events(id, 0, 1000).back().kind, "end");
+  EXPECT_EQ(store().events(id, 0, 1000).back().kind, EventKind::end);
   EXPECT_EQ(store().cancel(id), CancelResult::already_cancelled);
   EXPECT_EQ(store().remove(id), DeleteResult::deleted);
   EXPECT_FALSE(store().job(id).has_value());
@@ -253,7 +274,7 @@ TEST_F(server_store, CancellingAQueuedJobEndsItAtOnce) {
   const auto id = store().submit(small_config(2), std::nullopt).job.id;
   EXPECT_EQ(store().cancel(id), CancelResult::cancelled);
   EXPECT_TRUE(store().job(id)->finished_at.has_value());
-  EXPECT_EQ(store().events(id, 0, 100).back().kind, "end");
+  EXPECT_EQ(store().events(id, 0, 100).back().kind, EventKind::end);
   EXPECT_EQ(store().remove(id), DeleteResult::deleted);
 }
 
@@ -262,15 +283,15 @@ TEST_F(server_store, FinishedJobsCannotBeCancelled) {
   store().claim();
   RunProgress p = generations(0, 1, 5);
   p.release_as = Status::completed;
-  store().record(id, std::vector<RunProgress>{p});
+  store().record(unit(id), std::vector<RunProgress>{p});
   EXPECT_EQ(store().cancel(id), CancelResult::finished);
-  EXPECT_FALSE(store().checkpoint(id, 0).has_value());
+  EXPECT_FALSE(store().checkpoint(unit(id), 0).has_value());
 }
 
 TEST_F(server_store, FailedRunsFailTheJobWithTheReason) {
   const auto id = store().submit(small_config(1), std::nullopt).job.id;
   store().claim();
-  store().fail(id, std::vector<int>{0}, "checkpoint unreadable");
+  store().fail(unit(id), "checkpoint unreadable");
   const JobSummary j = *store().job(id);
   EXPECT_EQ(j.status, Status::failed);
   EXPECT_EQ(j.error, "checkpoint unreadable");
@@ -293,13 +314,69 @@ TEST_F(server_store, JobsListNewestFirstByPages) {
   EXPECT_EQ(c.runs_queued, 4);
 }
 
-TEST_F(server_store, TwoConnectionsSeeEachOthersWrites) {
-  Store other(path_);
+TEST_F(server_store, TwoStoresOnOneFileSeeEachOthersWrites) {
+  SqliteStore other(path_);
   const auto id = store().submit(small_config(1), std::nullopt).job.id;
   EXPECT_TRUE(other.job_exists(id));
-  StorePool pool(path_);
-  { EXPECT_TRUE(pool.lease()->job_exists(id)); }
-  { EXPECT_TRUE(pool.lease()->job_exists(id)); }
+  // A store that did not see the submission parses the stored configuration, once.
+  const JobConfigPtr read = other.job(id)->config;
+  ASSERT_TRUE(read);
+  EXPECT_EQ(job_config_to_json(*read), job_config_to_json(*small_config(1)));
+  EXPECT_EQ(other.job(id)->config, read);
+  EXPECT_EQ(other.claim()->config, read);
+}
+
+TEST_F(server_store, ConnectionsAreSharedBetweenThreads) {
+  const auto id = store().submit(small_config(1), std::nullopt).job.id;
+  std::vector<std::thread> threads;
+  std::atomic<int> seen{0};
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&] {
+      for (int i = 0; i < 20; ++i) seen += store().job_exists(id);
+    });
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(seen.load(), 80);
+}
+
+// Migration 2 stores a generation once: a version 1 database's events read back byte for byte,
+// with the same ids, after the upgrade drops their copies of the statistics.
+TEST(server_store_migration, GenerationEventsSurviveTheUpgradeUnchanged) {
+  TempDir dir;
+  const std::string path = dir.file("v1.db");
+  prepare_database(path, embedded_migrations().first(1));
+  const std::string status_data = R"({"job":1,"status":"queued"})";
+  const std::string generation_data = to_json(stats(0, 1)).dump();
+  {
+    Database db(path, Database::Mode::read_write_create);
+    db.configure_for_use();
+    db.prepare("INSERT INTO jobs (name, status, config, stop_when_solved) "
+               "VALUES ('v1', 'running', ?, 'run')")
+        .bind(1, job_config_to_json(*small_config(1)).dump())
+        .run();
+    db.exec("INSERT INTO runs (job_id, run, seed, status, generation) VALUES (1, 0, 11, 'running', 1)");
+    const GenerationStats g = stats(0, 1);
+    db.prepare("INSERT INTO stats VALUES (1, 0, 1, ?, ?, ?, ?, ?, 0, ?, ?)")
+        .bind(1, g.best).bind(2, g.mean).bind(3, g.min).bind(4, g.median).bind(5, g.std)
+        .bind(6, std::int64_t(g.agent_steps)).bind(7, g.elapsed_ms)
+        .run();
+    db.prepare("INSERT INTO events (job_id, kind, data) VALUES (1, 'status', ?)")
+        .bind(1, status_data)
+        .run();
+    db.prepare("INSERT INTO events (job_id, kind, run, generation, data) "
+               "VALUES (1, 'generation', 0, 1, ?)")
+        .bind(1, generation_data)
+        .run();
+  }
+  EXPECT_EQ(prepare_database(path).version, 2);
+  EXPECT_EQ(count_rows(path, "SELECT count(*) FROM events WHERE data IS NULL"), 1);
+  SqliteStore store(path);
+  const auto events = store.events(1, 0, 10);
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].id, 1);
+  EXPECT_EQ(events[0].data, status_data);
+  EXPECT_EQ(events[1].id, 2);
+  EXPECT_EQ(events[1].kind, EventKind::generation);
+  EXPECT_EQ(events[1].data, generation_data);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "daemon/api_error.hpp"
+#include "daemon/http/api_error.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -80,6 +80,18 @@ HttpResponse error_response(const ApiError& e) {
                                                   nlohmann::json::error_handler_t::replace);
   if (e.code == ErrorCode::unauthorized) r.headers.emplace_back("WWW-Authenticate", "Bearer");
   return r;
+}
+
+void raise(ErrorCode code, std::string message, std::string field) {
+  throw ApiError{code, std::move(message), std::move(field)};
+}
+
+void raise_no_such_job(std::int64_t id) {
+  raise(ErrorCode::not_found, "job " + std::to_string(id) + " does not exist");
+}
+
+void raise_no_generation_yet() {
+  raise(ErrorCode::not_available, "no generation has completed yet");
 }
 
 }  // namespace ala::daemon

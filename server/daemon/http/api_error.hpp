@@ -4,9 +4,10 @@
 // single place where that mapping lives). `field` is present when one field is to blame.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
-#include "daemon/http_message.hpp"
+#include "daemon/http/http_message.hpp"
 
 namespace ala::daemon {
 
@@ -45,6 +46,12 @@ struct ApiError {
 };
 
 HttpResponse error_response(const ApiError& e);
+
+// Throw the ApiError; the router's wrapper turns it into the response.
+[[noreturn]] void raise(ErrorCode code, std::string message, std::string field = {});
+// The errors several routes share, each built in one place.
+[[noreturn]] void raise_no_such_job(std::int64_t id);        // 404 "job N does not exist"
+[[noreturn]] void raise_no_generation_yet();                  // 404 not_available
 // The code a bare status stands for, for errors raised by the transport (e.g. 413).
 ErrorCode error_code_for_status(int status);
 

@@ -2,6 +2,10 @@
 // exercised without a socket; http_server.cpp converts them from and to cpp-httplib's types.
 // A response is either a body, or a stream (Server-Sent Events) that the transport drives on
 // its own thread until the stream function returns.
+//
+// The http/ layer (this folder) is the daemon's edge: transport, router, routes, views and the
+// error shape. It may use every layer below it (jobs/, store/, model/, the core); nothing below
+// uses it. Only http_server.cpp sees cpp-httplib. Plain values: thread-safe to share once built.
 #pragma once
 
 #include <algorithm>
@@ -13,9 +17,10 @@
 #include <utility>
 #include <vector>
 
-#include "daemon/event_stream.hpp"
-
 namespace ala::daemon {
+
+// Writes one chunk of a streamed body; false when the client is gone.
+using ChunkWriter = std::function<bool(std::string_view)>;
 
 inline bool iequals(std::string_view a, std::string_view b) {
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
@@ -49,7 +54,7 @@ struct HttpResponse {
   std::string body;
   std::vector<std::pair<std::string, std::string>> headers;
   // When set, the body is ignored and this writes the response, chunk by chunk.
-  std::function<void(const StreamWriter&)> stream;
+  std::function<void(const ChunkWriter&)> stream;
   // The route pattern that answered, for metrics and logs ("" when none matched).
   std::string route;
 };

@@ -1,11 +1,12 @@
-#include "daemon/http_server.hpp"
+#include "daemon/http/http_server.hpp"
 
 #include <stdexcept>
 
 #include <httplib.h>
 #include <spdlog/spdlog.h>
 
-#include "daemon/api.hpp"
+#include "daemon/http/api.hpp"
+#include "daemon/http/api_error.hpp"
 
 namespace ala::daemon {
 namespace {

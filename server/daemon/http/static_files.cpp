@@ -1,4 +1,4 @@
-#include "daemon/static_files.hpp"
+#include "daemon/http/static_files.hpp"
 
 #include <cstdlib>
 #include <fstream>

@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "daemon/http_message.hpp"
+#include "daemon/http/http_message.hpp"
 
 namespace ala::daemon {
 

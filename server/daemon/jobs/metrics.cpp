@@ -1,4 +1,4 @@
-#include "daemon/metrics.hpp"
+#include "daemon/jobs/metrics.hpp"
 
 #include <sstream>
 #include <tuple>

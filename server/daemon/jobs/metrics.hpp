@@ -11,7 +11,7 @@
 #include <tuple>
 #include <utility>
 
-#include "daemon/store.hpp"
+#include "daemon/store/job_store.hpp"
 
 namespace ala::daemon {
 

@@ -1,10 +1,10 @@
-#include "daemon/scheduler.hpp"
+#include "daemon/jobs/scheduler.hpp"
 
-#include <optional>
+#include <algorithm>
+#include <stdexcept>
 
 #include <spdlog/spdlog.h>
 
-#include "ala/input_error.hpp"
 #include "ala/job.hpp"
 #include "ala/run.hpp"
 #include "ala/thread_pool.hpp"
@@ -17,15 +17,12 @@ double steady_ms() {
   return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
 }
 
-std::shared_ptr<const JobConfig> load_config(const WorkUnit& unit) {
-  return std::make_shared<const JobConfig>(
-      parse_job_config(nlohmann::json::parse(unit.config_json)));
-}
-
 // Remembers the best genome last written for a run, to write it again only when it changes.
 struct BestTracker {
   int fitness = kUnknownFitness;
   int generation = 0;
+  explicit BestTracker(const Run& run)
+      : fitness(run.best().fitness), generation(run.best().generation) {}
   void note(const Run& run, RunProgress& progress) {
     const BestGenome& b = run.best();
     if (b.fitness == fitness && b.generation == generation) return;
@@ -63,16 +60,91 @@ void clear(RunProgress& p) {
   p.release_as.reset();
 }
 
+// The unit's runs, resumed from their checkpoints if every run has one of the same generation
+// (a lockstep job's runs are written together), otherwise fresh from the first generation.
+std::vector<Run> start_or_resume(JobStore& store, const WorkUnit& unit) {
+  std::vector<Checkpoint> saved;
+  for (int r : unit.runs) {
+    auto c = store.checkpoint(unit, r);
+    if (!c || (!saved.empty() && c->generation != saved.front().generation)) {
+      saved.clear();
+      break;
+    }
+    saved.push_back(std::move(*c));
+  }
+  std::vector<Run> runs;
+  runs.reserve(unit.runs.size());
+  for (std::size_t k = 0; k < unit.runs.size(); ++k) {
+    if (saved.empty())
+      runs.emplace_back(unit.config, unit.runs[k]);
+    else
+      runs.push_back(Run::restore(unit.config, unit.runs[k], saved[k].data));
+  }
+  if (!saved.empty()) {
+    if (runs.size() == 1)
+      spdlog::info("job {}: run {} resumes after generation {}", unit.job_id, unit.runs.front(),
+                   saved.front().generation);
+    else
+      spdlog::info("job {}: resumes after generation {}", unit.job_id, saved.front().generation);
+  }
+  return runs;
+}
+
 }  // namespace
 
-Scheduler::Scheduler(std::string db_path, EventHub& hub, Metrics& metrics,
-                     SchedulerOptions options)
-    : db_path_(std::move(db_path)), hub_(hub), metrics_(metrics), options_(options) {}
+// Collects each generation's statistics into the run's pending progress and answers
+// stop_requested() for the scheduler. When the daemon is stopping it checkpoints the runs before
+// saying yes: a stopped run is finished, and a checkpoint taken after the stop would resume as one.
+class Scheduler::UnitObserver : public JobObserver {
+ public:
+  UnitObserver(Scheduler& scheduler, const WorkUnit& unit, const Job& job,
+               std::vector<RunProgress>& progress)
+      : scheduler_(scheduler), unit_(unit), job_(job), progress_(progress) {}
+
+  void on_generation(const GenerationStats& s) override {
+    scheduler_.metrics_.count_generation(s.agent_steps);
+    progress_for(s.run).stats.push_back(s);
+  }
+
+  bool stop_requested() override {
+    why_ = scheduler_.interrupted(unit_.job_id);
+    if (!why_) return false;
+    for (const Run& run : job_.runs()) {
+      RunProgress& p = progress_for(run.index());
+      p.solved = run.solved();
+      if (*why_ == Interruption::stopping) {
+        p.checkpoint = run.checkpoint();
+        p.release_as = Status::queued;
+      } else {
+        p.release_as = Status::cancelled;
+      }
+    }
+    return true;
+  }
+
+  // Set once stop_requested() said yes.
+  const std::optional<Interruption>& interruption() const { return why_; }
+
+  RunProgress& progress_for(int run) {
+    const auto at = std::find(unit_.runs.begin(), unit_.runs.end(), run);
+    return progress_[std::size_t(at - unit_.runs.begin())];
+  }
+
+ private:
+  Scheduler& scheduler_;
+  const WorkUnit& unit_;
+  const Job& job_;
+  std::vector<RunProgress>& progress_;
+  std::optional<Interruption> why_;
+};
+
+Scheduler::Scheduler(JobStore& store, EventHub& hub, Metrics& metrics, SchedulerOptions options)
+    : store_(store), hub_(hub), metrics_(metrics), options_(options) {}
 
 Scheduler::~Scheduler() { stop(); }
 
 void Scheduler::start() {
-  for (int w = 0; w < options_.workers; ++w) workers_.emplace_back([this, w] { work_loop(w); });
+  for (int w = 0; w < options_.workers; ++w) workers_.emplace_back([this, w] { worker_loop(w); });
 }
 
 void Scheduler::wake() {
@@ -100,15 +172,14 @@ void Scheduler::stop() {
   workers_.clear();
 }
 
-std::optional<Scheduler::Outcome> Scheduler::interrupted(std::int64_t job) {
-  if (stopping_.load()) return Outcome::stopping;
+std::optional<Scheduler::Interruption> Scheduler::interrupted(std::int64_t job) {
+  if (stopping_.load()) return Interruption::stopping;
   std::lock_guard lock(mutex_);
-  if (cancelled_.count(job)) return Outcome::cancelled;
+  if (cancelled_.count(job)) return Interruption::cancelled;
   return std::nullopt;
 }
 
-void Scheduler::work_loop(int worker) {
-  std::optional<Store> store;
+void Scheduler::worker_loop(int worker) {
   while (!stopping_.load()) {
     std::optional<WorkUnit> unit;
     std::uint64_t wakes_seen;
@@ -117,8 +188,7 @@ void Scheduler::work_loop(int worker) {
       wakes_seen = wakes_;
     }
     try {
-      if (!store) store.emplace(db_path_);
-      unit = store->claim();
+      unit = store_.claim();
     } catch (const std::exception& e) {
       spdlog::error("worker {}: cannot claim work: {}", worker, e.what());
     }
@@ -139,7 +209,7 @@ void Scheduler::work_loop(int worker) {
     else
       spdlog::info("job {}: worker {} took runs {} to {} (lockstep)", unit->job_id, worker,
                    unit->runs.front(), unit->runs.back());
-    execute(*store, *unit);
+    execute(*unit);
     runs_active_ -= int(unit->runs.size());
     {
       std::lock_guard lock(mutex_);
@@ -149,16 +219,13 @@ void Scheduler::work_loop(int worker) {
   }
 }
 
-void Scheduler::execute(Store& store, const WorkUnit& unit) {
+void Scheduler::execute(const WorkUnit& unit) {
   try {
-    if (unit.runs.size() == 1 && load_config(unit)->stop_when_solved == StopWhenSolved::run)
-      execute_run(store, unit);
-    else
-      execute_lockstep(store, unit);
+    drive(unit);
   } catch (const std::exception& e) {
     spdlog::error("job {}: failed: {}", unit.job_id, e.what());
     try {
-      store.fail(unit.job_id, unit.runs, e.what());
+      store_.fail(unit, e.what());
       hub_.publish();
     } catch (const std::exception& e2) {
       // The runs stay `running` in the database; the next start puts them back in the queue.
@@ -167,174 +234,65 @@ void Scheduler::execute(Store& store, const WorkUnit& unit) {
   }
 }
 
-void Scheduler::flush(Store& store, std::int64_t job, std::vector<RunProgress>& progress) {
-  const bool finished = store.record(job, progress);
+void Scheduler::flush(const WorkUnit& unit, std::vector<RunProgress>& progress) {
+  const bool finished = store_.record(unit, progress);
   for (RunProgress& p : progress) clear(p);
   hub_.publish();
   if (finished) {
-    auto summary = store.job(job);
-    spdlog::info("job {}: {}", job, summary ? to_string(summary->status) : "gone");
+    auto summary = store_.job(unit.job_id);
+    spdlog::info("job {}: {}", unit.job_id, summary ? to_string(summary->status) : "gone");
   }
 }
 
-void Scheduler::execute_run(Store& store, const WorkUnit& unit) {
-  const auto config = load_config(unit);
-  const int index = unit.runs.front();
-  const std::optional<Checkpoint> saved = store.checkpoint(unit.job_id, index);
-  std::optional<Run> run;
-  if (saved)
-    run.emplace(Run::restore(config, index, saved->data));
-  else
-    run.emplace(config, index);
-  store.rewind(unit.job_id, index, run->generation(), run->best());
-  if (saved)
-    spdlog::info("job {}: run {} resumes after generation {}", unit.job_id, index,
-                 run->generation());
-
-  ThreadPool pool(1);
-  std::vector<RunProgress> progress(1);
-  progress[0].run = index;
-  BestTracker best;
-  best.fitness = run->best().fitness;
-  best.generation = run->best().generation;
-  const Clock clock = steady_ms;
-  CheckpointPolicy checkpoints(options_, run->generation());
-  auto last_flush = std::chrono::steady_clock::now();
-  bool first = true;
-  for (;;) {
-    RunProgress& p = progress[0];
-    if (run->finished()) {
-      p.solved = run->solved();
-      p.release_as = Status::completed;
-      flush(store, unit.job_id, progress);
-      return;
-    }
-    if (auto why = interrupted(unit.job_id)) {
-      p.solved = run->solved();
-      if (*why == Outcome::stopping) {
-        p.checkpoint = run->checkpoint();
-        p.release_as = Status::queued;
-      } else {
-        p.release_as = Status::cancelled;
-      }
-      flush(store, unit.job_id, progress);
-      return;
-    }
-    const GenerationStats s = run->step(pool, clock);
-    metrics_.count_generation(s.agent_steps);
-    p.stats.push_back(s);
-    best.note(*run, p);
-    p.solved = run->solved();
-    if (run->finished()) continue;  // the final flush above
-    const bool checkpoint_due = checkpoints.due(run->generation());
-    if (checkpoint_due) p.checkpoint = run->checkpoint();
-    const auto now = std::chrono::steady_clock::now();
-    if (checkpoint_due || first || now - last_flush >= options_.flush_interval) {
-      flush(store, unit.job_id, progress);
-      last_flush = now;
-      first = false;
-    }
-  }
-}
-
-namespace {
-
-class CollectingObserver : public JobObserver {
- public:
-  explicit CollectingObserver(std::vector<RunProgress>& progress) : progress_(progress) {}
-  void on_generation(const GenerationStats& s) override {
-    progress_[std::size_t(s.run)].stats.push_back(s);
-  }
-
- private:
-  std::vector<RunProgress>& progress_;
-};
-
-}  // namespace
-
-void Scheduler::execute_lockstep(Store& store, const WorkUnit& unit) {
-  const auto config = load_config(unit);
-  if (int(unit.runs.size()) != config->runs)
+// The one work loop, for a single run and a lockstep job alike: one generation of every run per
+// step, a flush of what was computed at most every flush interval (and after the first
+// generation, so that a new job shows progress at once), a checkpoint when the policy says so.
+void Scheduler::drive(const WorkUnit& unit) {
+  if (unit.config->stop_when_solved == StopWhenSolved::job &&
+      int(unit.runs.size()) != unit.config->runs)
     throw std::runtime_error("a lockstep job must be claimed whole");
+  Job job(unit.config, start_or_resume(store_, unit));
 
-  // Resume only if every run has a checkpoint of the same generation (they are written
-  // together); otherwise start again from the first generation.
-  std::vector<Checkpoint> saved;
-  for (int r = 0; r < config->runs; ++r) {
-    auto c = store.checkpoint(unit.job_id, r);
-    if (!c || (!saved.empty() && c->generation != saved.front().generation)) {
-      saved.clear();
-      break;
-    }
-    saved.push_back(std::move(*c));
-  }
-  std::optional<Job> job;
-  if (!saved.empty()) {
-    std::vector<Run> runs;
-    for (int r = 0; r < config->runs; ++r)
-      runs.push_back(Run::restore(config, r, saved[std::size_t(r)].data));
-    job.emplace(config, std::move(runs));
-    spdlog::info("job {}: resumes after generation {}", unit.job_id, saved.front().generation);
-  } else {
-    job.emplace(config);
-  }
-  std::vector<RunProgress> progress(std::size_t(config->runs));
-  std::vector<BestTracker> best(progress.size());
-  for (const Run& run : job->runs()) {
-    store.rewind(unit.job_id, run.index(), run.generation(), run.best());
-    progress[std::size_t(run.index())].run = run.index();
-    best[std::size_t(run.index())].fitness = run.best().fitness;
-    best[std::size_t(run.index())].generation = run.best().generation;
+  std::vector<RunProgress> progress(unit.runs.size());
+  std::vector<BestTracker> best;
+  for (std::size_t k = 0; k < unit.runs.size(); ++k) {
+    const Run& run = job.runs()[k];
+    store_.rewind(unit, run.index(), run.generation(), run.best());
+    progress[k].run = run.index();
+    best.emplace_back(run);
   }
 
   ThreadPool pool(1);
-  CollectingObserver observer(progress);
-  CheckpointPolicy checkpoints(options_, job->runs().front().generation());
+  UnitObserver observer(*this, unit, job, progress);
+  CheckpointPolicy checkpoints(options_, job.runs().front().generation());
   const Clock clock = steady_ms;
   auto last_flush = std::chrono::steady_clock::now();
   bool first = true;
   for (;;) {
-    if (job->finished()) {
-      for (const Run& run : job->runs()) {
-        RunProgress& p = progress[std::size_t(run.index())];
-        p.solved = run.solved();
-        p.release_as = Status::completed;
-      }
-      flush(store, unit.job_id, progress);
+    const bool more = job.step(pool, observer, clock);
+    if (observer.interruption()) {  // nothing was stepped; the observer set the releases
+      flush(unit, progress);
       return;
     }
-    if (auto why = interrupted(unit.job_id)) {
-      for (const Run& run : job->runs()) {
-        RunProgress& p = progress[std::size_t(run.index())];
-        p.solved = run.solved();
-        if (*why == Outcome::stopping) {
-          p.checkpoint = run.checkpoint();
-          p.release_as = Status::queued;
-        } else {
-          p.release_as = Status::cancelled;
-        }
-      }
-      flush(store, unit.job_id, progress);
-      return;
-    }
-    job->step(pool, observer, clock);
     int generation = 0;
-    for (const Run& run : job->runs()) {
-      RunProgress& p = progress[std::size_t(run.index())];
-      best[std::size_t(run.index())].note(run, p);
-      p.solved = run.solved();
+    for (std::size_t k = 0; k < unit.runs.size(); ++k) {
+      const Run& run = job.runs()[k];
+      best[k].note(run, progress[k]);
+      progress[k].solved = run.solved();
       generation = std::max(generation, run.generation());
     }
-    for (const RunProgress& p : progress)
-      for (const GenerationStats& s : p.stats)
-        if (s.generation == generation) metrics_.count_generation(s.agent_steps);
-    if (job->finished()) continue;
+    if (!more) {
+      for (RunProgress& p : progress) p.release_as = Status::completed;
+      flush(unit, progress);
+      return;
+    }
     const bool checkpoint_due = checkpoints.due(generation);
     if (checkpoint_due)
-      for (const Run& run : job->runs()) progress[std::size_t(run.index())].checkpoint = run.checkpoint();
+      for (std::size_t k = 0; k < unit.runs.size(); ++k)
+        progress[k].checkpoint = job.runs()[k].checkpoint();
     const auto now = std::chrono::steady_clock::now();
     if (checkpoint_due || first || now - last_flush >= options_.flush_interval) {
-      flush(store, unit.job_id, progress);
+      flush(unit, progress);
       last_flush = now;
       first = false;
     }

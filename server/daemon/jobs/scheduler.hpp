@@ -1,8 +1,10 @@
 // Scheduler is the daemon's worker pool. Each worker claims work from the store (oldest job
-// first), drives the core and writes what it computes back:
-//  - stop_when_solved "run": the unit is one run, stepped on a one-thread pool;
+// first), drives it as the core's Job on a one-thread pool and writes what it computes back:
+//  - stop_when_solved "run": the unit is one run, a job of that one run;
 //  - stop_when_solved "job": the unit is the whole job, whose runs advance in lockstep (the only
 //    way its result is deterministic), also on one worker.
+// Both go through one work loop; its JobObserver collects the statistics and answers
+// stop_requested() when the job is cancelled or the daemon stops.
 // Statistics are written in batches (one transaction at most every flush interval); every few
 // generations (see SchedulerOptions) the batch also carries the run's checkpoint. On resume a run
 // restarts from its checkpoint and the store forgets whatever was written after it, so the
@@ -14,16 +16,15 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
-#include <map>
 #include <mutex>
+#include <optional>
 #include <set>
-#include <string>
 #include <thread>
 #include <vector>
 
-#include "daemon/event_stream.hpp"
-#include "daemon/metrics.hpp"
-#include "daemon/store.hpp"
+#include "daemon/jobs/event_hub.hpp"
+#include "daemon/jobs/metrics.hpp"
+#include "daemon/store/job_store.hpp"
 
 namespace ala::daemon {
 
@@ -42,7 +43,7 @@ class Scheduler {
  public:
   // REQUIRES: options.workers >= 0 (0: nothing runs, for tests of the API alone),
   // options.checkpoint_every >= 1.
-  Scheduler(std::string db_path, EventHub& hub, Metrics& metrics, SchedulerOptions options);
+  Scheduler(JobStore& store, EventHub& hub, Metrics& metrics, SchedulerOptions options);
   ~Scheduler();
   Scheduler(const Scheduler&) = delete;
   Scheduler& operator=(const Scheduler&) = delete;
@@ -60,17 +61,18 @@ class Scheduler {
   int runs_active() const { return runs_active_.load(); }
 
  private:
-  enum class Outcome { finished, cancelled, stopping };
+  enum class Interruption { cancelled, stopping };
+  class UnitObserver;
 
-  void work_loop(int worker);
-  void execute(Store& store, const WorkUnit& unit);
-  void execute_run(Store& store, const WorkUnit& unit);
-  void execute_lockstep(Store& store, const WorkUnit& unit);
+  void worker_loop(int worker);
+  // Works on the unit until its runs finish or it is interrupted; records a failure.
+  void execute(const WorkUnit& unit);
+  void drive(const WorkUnit& unit);
   // Why the unit must stop now, if it must.
-  std::optional<Outcome> interrupted(std::int64_t job);
-  void flush(Store& store, std::int64_t job, std::vector<RunProgress>& progress);
+  std::optional<Interruption> interrupted(std::int64_t job);
+  void flush(const WorkUnit& unit, std::vector<RunProgress>& progress);
 
-  const std::string db_path_;
+  JobStore& store_;
   EventHub& hub_;
   Metrics& metrics_;
   const SchedulerOptions options_;

@@ -1,4 +1,4 @@
-#include "daemon/database.hpp"
+#include "daemon/store/sqlite/database.hpp"
 
 #include <sqlite3.h>
 

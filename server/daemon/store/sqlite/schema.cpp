@@ -1,11 +1,11 @@
-#include "daemon/schema.hpp"
+#include "daemon/store/sqlite/schema.hpp"
 
 #include <array>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 
-#include "daemon/database.hpp"
+#include "daemon/store/sqlite/database.hpp"
 
 namespace ala::daemon {
 namespace {
@@ -106,10 +106,15 @@ PreparedDatabase prepare_database(const std::string& path,
     if (m.version <= result.version) continue;
     Transaction tx(db);
     // Checked again under the write lock: another process may have migrated meanwhile.
-    Statement v = db.prepare("PRAGMA user_version");
-    v.step();
-    if (v.int64(0) >= m.version) {
-      result.version = int(v.int64(0));
+    const int current = [&] {
+      // Finished before the migration runs: a statement still open on the connection would lock
+      // the tables a migration drops.
+      Statement v = db.prepare("PRAGMA user_version");
+      v.step();
+      return int(v.int64(0));
+    }();
+    if (current >= m.version) {
+      result.version = current;
       continue;
     }
     db.exec(m.sql);

@@ -1,14 +1,22 @@
-#include "daemon/store.hpp"
+#include "daemon/store/sqlite/sqlite_store.hpp"
 
 #include <cstring>
+
+#include <nlohmann/json.hpp>
+
+#include "daemon/store/sqlite/database.hpp"
 
 namespace ala::daemon {
 namespace {
 
 // Timestamps are written by SQLite: UTC, ISO-8601, milliseconds.
 #define ALA_NOW "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')"
-
-constexpr const char* kStatusNames[] = {"queued", "running", "completed", "cancelled", "failed"};
+// The columns of a stats row, in stats_columns() order; _S with the table alias "s." (the first
+// column's alias comes from the query).
+#define ALA_STATS_COLUMNS "run, generation, best, mean, min, median, std, solved, agent_steps, elapsed_ms"
+#define ALA_STATS_COLUMNS_S                                                                     \
+  "run, s.generation, s.best, s.mean, s.min, s.median, s.std, s.solved, s.agent_steps, "     \
+  "s.elapsed_ms"
 
 std::vector<std::uint8_t> genes_to_blob(const std::vector<double>& genes) {
   std::vector<std::uint8_t> bytes(genes.size() * sizeof(double));
@@ -28,30 +36,70 @@ Status status_column(const Statement& s, int col) {
   return *status;
 }
 
-nlohmann::json run_status_event(std::int64_t job, int run, Status s, int generation) {
-  return {{"job", job}, {"run", run}, {"status", to_string(s)}, {"generation", generation}};
+// A stats row, its ten columns from `first` on.
+GenerationStats stats_columns(const Statement& s, int first) {
+  GenerationStats g;
+  g.run = int(s.int64(first));
+  g.generation = int(s.int64(first + 1));
+  g.best = int(s.int64(first + 2));
+  g.mean = s.real(first + 3);
+  g.min = int(s.int64(first + 4));
+  g.median = s.real(first + 5);
+  g.std = s.real(first + 6);
+  g.solved = int(s.int64(first + 7));
+  g.agent_steps = std::uint64_t(s.int64(first + 8));
+  g.elapsed_ms = s.real(first + 9);
+  return g;
 }
 
 }  // namespace
 
-const char* to_string(Status s) { return kStatusNames[int(s)]; }
+// One connection and the store's SQL. Not thread-safe: SqliteStore lends it to one call at a
+// time. Configurations come from (and go to) the store's shared cache.
+class SqliteStore::Connection {
+ public:
+  Connection(const std::string& path, ConfigCache& configs)
+      : db_(path, Database::Mode::read_write_create), configs_(configs) {
+    db_.configure_for_use();
+  }
 
-std::optional<Status> status_from_string(std::string_view s) {
-  for (int i = 0; i < 5; ++i)
-    if (s == kStatusNames[i]) return Status(i);
-  return std::nullopt;
-}
+  SubmitResult submit(const JobConfigPtr& config,
+                      const std::optional<std::string>& idempotency_key);
+  std::optional<JobSummary> job(std::int64_t id);
+  std::vector<JobSummary> jobs(std::optional<Status> status, int limit,
+                               std::optional<std::int64_t> before);
+  std::optional<std::vector<GenerationStats>> stats(std::int64_t job, std::optional<int> run,
+                                                    std::optional<int> after, int limit);
+  std::optional<StoredGenome> best(std::int64_t job, std::optional<int> run);
+  CancelResult cancel(std::int64_t job);
+  DeleteResult remove(std::int64_t job);
+  bool job_exists(std::int64_t job);
+  std::vector<JobEvent> events(std::int64_t job, std::int64_t after_id, int limit);
+  StoreCounts counts();
+  int requeue_interrupted();
+  std::optional<WorkUnit> claim();
+  std::optional<Checkpoint> checkpoint(std::int64_t job, int run);
+  void rewind(std::int64_t job, int run, int generation, const BestGenome& best);
+  bool record(std::int64_t job, std::span<const RunProgress> progress);
+  void fail(std::int64_t job, std::span<const int> runs, const std::string& message);
 
-Store::Store(const std::string& path) : db_(path, Database::Mode::read_write_create) {
-  db_.configure_for_use();
-}
+ private:
+  JobSummary load_job(Statement& row);
+  std::vector<RunSummary> load_runs(std::int64_t job);
+  void add_event(std::int64_t job, const JobEvent& e);
+  void set_run_status(std::int64_t job, int run, Status s);
+  bool finish_job_if_done(std::int64_t job);
+
+  Database db_;
+  ConfigCache& configs_;
+};
 
 // ---------------------------------------------------------------------------------------------
 // The API's side
 
-SubmitResult Store::submit(const JobConfig& config,
-                           const std::optional<std::string>& idempotency_key) {
-  const std::string canonical = job_config_to_json(config).dump();
+SubmitResult SqliteStore::Connection::submit(const JobConfigPtr& config,
+                                const std::optional<std::string>& idempotency_key) {
+  const std::string canonical = job_config_to_json(*config).dump();
   Transaction tx(db_);
   if (idempotency_key) {
     Statement seen = db_.prepare("SELECT config, job_id FROM idempotency_keys WHERE key = ?");
@@ -66,15 +114,15 @@ SubmitResult Store::submit(const JobConfig& config,
     }
   }
   db_.prepare("INSERT INTO jobs (name, status, config, stop_when_solved) VALUES (?, 'queued', ?, ?)")
-      .bind(1, config.name)
+      .bind(1, config->name)
       .bind(2, canonical)
-      .bind(3, to_string(config.stop_when_solved))
+      .bind(3, to_string(config->stop_when_solved))
       .run();
   const std::int64_t id = db_.last_insert_rowid();
   Statement insert_run =
       db_.prepare("INSERT INTO runs (job_id, run, seed, status) VALUES (?, ?, ?, 'queued')");
-  for (int r = 0; r < config.runs; ++r) {
-    insert_run.bind(1, id).bind(2, r).bind(3, std::int64_t(run_seed(config, r))).run();
+  for (int r = 0; r < config->runs; ++r) {
+    insert_run.bind(1, id).bind(2, r).bind(3, std::int64_t(run_seed(*config, r))).run();
   }
   if (idempotency_key)
     db_.prepare("INSERT INTO idempotency_keys (key, config, job_id) VALUES (?, ?, ?)")
@@ -82,18 +130,18 @@ SubmitResult Store::submit(const JobConfig& config,
         .bind(2, canonical)
         .bind(3, id)
         .run();
-  add_event(id, "status", std::nullopt, std::nullopt,
-            nlohmann::json{{"job", id}, {"status", "queued"}}.dump());
+  add_event(id, job_status_event(id, Status::queued));
   tx.commit();
+  configs_.put(id, config);
   return {*job(id), true};
 }
 
-JobSummary Store::load_job(Statement& row) {
+JobSummary SqliteStore::Connection::load_job(Statement& row) {
   JobSummary j;
   j.id = row.int64(0);
   j.name = row.text(1);
   j.status = status_column(row, 2);
-  j.config_json = row.text(3);
+  j.config = configs_.get(j.id, row.text(3));
   j.created_at = row.text(4);
   j.started_at = row.opt_text(5);
   j.finished_at = row.opt_text(6);
@@ -114,7 +162,7 @@ JobSummary Store::load_job(Statement& row) {
   return j;
 }
 
-std::vector<RunSummary> Store::load_runs(std::int64_t job) {
+std::vector<RunSummary> SqliteStore::Connection::load_runs(std::int64_t job) {
   Statement s = db_.prepare(
       "SELECT run, seed, status, generation, best_fitness, last_mean, solved, started_at, "
       "finished_at, (julianday(coalesce(finished_at, 'now')) - julianday(started_at)) * 86400000 "
@@ -140,20 +188,20 @@ std::vector<RunSummary> Store::load_runs(std::int64_t job) {
 
 #define ALA_JOB_COLUMNS "id, name, status, config, created_at, started_at, finished_at, error"
 
-std::optional<JobSummary> Store::job(std::int64_t id) {
+std::optional<JobSummary> SqliteStore::Connection::job(std::int64_t id) {
   Statement s = db_.prepare("SELECT " ALA_JOB_COLUMNS " FROM jobs WHERE id = ?");
   s.bind(1, id);
   if (!s.step()) return std::nullopt;
   return load_job(s);
 }
 
-bool Store::job_exists(std::int64_t id) {
+bool SqliteStore::Connection::job_exists(std::int64_t id) {
   Statement s = db_.prepare("SELECT 1 FROM jobs WHERE id = ?");
   s.bind(1, id);
   return s.step();
 }
 
-std::vector<JobSummary> Store::jobs(std::optional<Status> status, int limit,
+std::vector<JobSummary> SqliteStore::Connection::jobs(std::optional<Status> status, int limit,
                                     std::optional<std::int64_t> before) {
   Statement s = db_.prepare("SELECT " ALA_JOB_COLUMNS " FROM jobs "
                             "WHERE (?1 IS NULL OR status = ?1) AND (?2 IS NULL OR id < ?2) "
@@ -165,33 +213,20 @@ std::vector<JobSummary> Store::jobs(std::optional<Status> status, int limit,
   return result;
 }
 
-std::optional<std::vector<GenerationStats>> Store::stats(std::int64_t job, std::optional<int> run,
+std::optional<std::vector<GenerationStats>> SqliteStore::Connection::stats(std::int64_t job, std::optional<int> run,
                                                          std::optional<int> after, int limit) {
   if (!job_exists(job)) return std::nullopt;
   Statement s = db_.prepare(
-      "SELECT run, generation, best, mean, min, median, std, solved, agent_steps, elapsed_ms "
+      "SELECT " ALA_STATS_COLUMNS " "
       "FROM stats WHERE job_id = ?1 AND (?2 IS NULL OR run = ?2) AND (?3 IS NULL OR generation > ?3) "
       "ORDER BY run, generation LIMIT ?4");
   s.bind(1, job).bind(2, run).bind(3, after).bind(4, limit);
   std::vector<GenerationStats> result;
-  while (s.step()) {
-    GenerationStats g;
-    g.run = int(s.int64(0));
-    g.generation = int(s.int64(1));
-    g.best = int(s.int64(2));
-    g.mean = s.real(3);
-    g.min = int(s.int64(4));
-    g.median = s.real(5);
-    g.std = s.real(6);
-    g.solved = int(s.int64(7));
-    g.agent_steps = std::uint64_t(s.int64(8));
-    g.elapsed_ms = s.real(9);
-    result.push_back(g);
-  }
+  while (s.step()) result.push_back(stats_columns(s, 0));
   return result;
 }
 
-std::optional<StoredGenome> Store::best(std::int64_t job, std::optional<int> run) {
+std::optional<StoredGenome> SqliteStore::Connection::best(std::int64_t job, std::optional<int> run) {
   Statement s = db_.prepare(
       "SELECT r.run, r.best_fitness, r.best_generation, r.best_genes, j.config "
       "FROM runs r JOIN jobs j ON j.id = r.job_id "
@@ -204,11 +239,11 @@ std::optional<StoredGenome> Store::best(std::int64_t job, std::optional<int> run
   g.fitness = int(s.int64(1));
   g.generation = int(s.int64(2));
   g.genes = genes_from_blob(s.blob(3));
-  g.config_json = s.text(4);
+  g.config = configs_.get(job, s.text(4));
   return g;
 }
 
-CancelResult Store::cancel(std::int64_t job) {
+CancelResult SqliteStore::Connection::cancel(std::int64_t job) {
   Transaction tx(db_);
   Statement s = db_.prepare("SELECT status FROM jobs WHERE id = ?");
   s.bind(1, job);
@@ -224,17 +259,14 @@ CancelResult Store::cancel(std::int64_t job) {
   while (queued.step()) runs.emplace_back(int(queued.int64(0)), int(queued.int64(1)));
   for (auto [run, generation] : runs) {
     set_run_status(job, run, Status::cancelled);
-    add_event(job, "status", run, std::nullopt,
-              run_status_event(job, run, Status::cancelled, generation).dump());
+    add_event(job, run_status_event(job, run, Status::cancelled, generation));
   }
-  if (!finish_job_if_done(job))
-    add_event(job, "status", std::nullopt, std::nullopt,
-              nlohmann::json{{"job", job}, {"status", "cancelled"}}.dump());
+  if (!finish_job_if_done(job)) add_event(job, job_status_event(job, Status::cancelled));
   tx.commit();
   return CancelResult::cancelled;
 }
 
-DeleteResult Store::remove(std::int64_t job) {
+DeleteResult SqliteStore::Connection::remove(std::int64_t job) {
   Transaction tx(db_);
   Statement s = db_.prepare(
       "SELECT j.status, (SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status = "
@@ -244,19 +276,40 @@ DeleteResult Store::remove(std::int64_t job) {
   if (status_column(s, 0) == Status::running || s.int64(1) > 0) return DeleteResult::running;
   db_.prepare("DELETE FROM jobs WHERE id = ?").bind(1, job).run();
   tx.commit();
+  configs_.forget(job);
   return DeleteResult::deleted;
 }
 
-std::vector<Event> Store::events(std::int64_t job, std::int64_t after_id, int limit) {
+std::vector<JobEvent> SqliteStore::Connection::events(std::int64_t job, std::int64_t after_id, int limit) {
+  // A generation event's payload is its stats row (stored once); other events keep theirs.
   Statement s = db_.prepare(
-      "SELECT id, kind, data FROM events WHERE job_id = ? AND id > ? ORDER BY id LIMIT ?");
+      "SELECT e.id, e.kind, e.run, e.generation, e.data, s." ALA_STATS_COLUMNS_S " "
+      "FROM events e LEFT JOIN stats s ON e.data IS NULL AND s.job_id = e.job_id "
+      "AND s.run = e.run AND s.generation = e.generation "
+      "WHERE e.job_id = ? AND e.id > ? ORDER BY e.id LIMIT ?");
   s.bind(1, job).bind(2, after_id).bind(3, limit);
-  std::vector<Event> result;
-  while (s.step()) result.push_back({s.int64(0), s.text(1), s.text(2)});
+  std::vector<JobEvent> result;
+  while (s.step()) {
+    const auto kind = event_kind_from_string(s.text(1));
+    if (!kind) throw DatabaseError(0, "unknown event kind in the database: " + s.text(1));
+    JobEvent e;
+    if (const auto data = s.opt_text(4)) {
+      e.kind = *kind;
+      e.data = *data;
+    } else {
+      if (s.is_null(5)) throw DatabaseError(0, "event " + std::to_string(s.int64(0)) +
+                                                   " has neither a payload nor statistics");
+      e = generation_event(stats_columns(s, 5));
+    }
+    e.id = s.int64(0);
+    if (auto run = s.opt_int64(2)) e.run = int(*run);
+    if (auto generation = s.opt_int64(3)) e.generation = int(*generation);
+    result.push_back(std::move(e));
+  }
   return result;
 }
 
-StoreCounts Store::counts() {
+StoreCounts SqliteStore::Connection::counts() {
   StoreCounts c;
   for (int i = 0; i < 5; ++i) c.jobs_by_status.emplace_back(Status(i), 0);
   Statement jobs = db_.prepare("SELECT status, count(*) FROM jobs GROUP BY status");
@@ -271,7 +324,7 @@ StoreCounts Store::counts() {
 // ---------------------------------------------------------------------------------------------
 // The scheduler's side
 
-int Store::requeue_interrupted() {
+int SqliteStore::Connection::requeue_interrupted() {
   Transaction tx(db_);
   db_.prepare("UPDATE runs SET status = 'queued' WHERE status = 'running'").run();
   const int n = db_.changes();
@@ -279,19 +332,20 @@ int Store::requeue_interrupted() {
   return n;
 }
 
-std::optional<WorkUnit> Store::claim() {
+std::optional<WorkUnit> SqliteStore::Connection::claim() {
   Transaction tx(db_);
   Statement next = db_.prepare(
-      "SELECT r.job_id, r.run, j.stop_when_solved, j.config, j.status "
+      "SELECT r.job_id, r.run, j.config, j.status "
       "FROM runs r JOIN jobs j ON j.id = r.job_id "
       "WHERE r.status = 'queued' AND j.status IN ('queued', 'running') "
       "ORDER BY r.job_id, r.run LIMIT 1");
   if (!next.step()) return std::nullopt;
   WorkUnit unit;
   unit.job_id = next.int64(0);
-  unit.config_json = next.text(3);
-  const bool lockstep = next.text(2) == "job";
-  const Status job_status = status_column(next, 4);
+  unit.config = configs_.get(unit.job_id, next.text(2));
+  // The one place that decides how a job's runs are worked on.
+  const bool lockstep = unit.config->stop_when_solved == StopWhenSolved::job;
+  const Status job_status = status_column(next, 3);
   if (lockstep) {
     Statement all =
         db_.prepare("SELECT run FROM runs WHERE job_id = ? AND status = 'queued' ORDER BY run");
@@ -308,21 +362,19 @@ std::optional<WorkUnit> Store::claim() {
         .run();
     Statement g = db_.prepare("SELECT generation FROM runs WHERE job_id = ? AND run = ?");
     g.bind(1, unit.job_id).bind(2, run).step();
-    add_event(unit.job_id, "status", run, std::nullopt,
-              run_status_event(unit.job_id, run, Status::running, int(g.int64(0))).dump());
+    add_event(unit.job_id, run_status_event(unit.job_id, run, Status::running, int(g.int64(0))));
   }
   if (job_status == Status::queued) {
     db_.prepare("UPDATE jobs SET status = 'running', started_at = " ALA_NOW " WHERE id = ?")
         .bind(1, unit.job_id)
         .run();
-    add_event(unit.job_id, "status", std::nullopt, std::nullopt,
-              nlohmann::json{{"job", unit.job_id}, {"status", "running"}}.dump());
+    add_event(unit.job_id, job_status_event(unit.job_id, Status::running));
   }
   tx.commit();
   return unit;
 }
 
-std::optional<Checkpoint> Store::checkpoint(std::int64_t job, int run) {
+std::optional<Checkpoint> SqliteStore::Connection::checkpoint(std::int64_t job, int run) {
   Statement s =
       db_.prepare("SELECT generation, data FROM checkpoints WHERE job_id = ? AND run = ?");
   s.bind(1, job).bind(2, run);
@@ -330,7 +382,7 @@ std::optional<Checkpoint> Store::checkpoint(std::int64_t job, int run) {
   return Checkpoint{int(s.int64(0)), s.blob(1)};
 }
 
-void Store::rewind(std::int64_t job, int run, int generation, const BestGenome& best) {
+void SqliteStore::Connection::rewind(std::int64_t job, int run, int generation, const BestGenome& best) {
   Transaction tx(db_);
   db_.prepare("DELETE FROM stats WHERE job_id = ? AND run = ? AND generation > ?")
       .bind(1, job)
@@ -357,7 +409,7 @@ void Store::rewind(std::int64_t job, int run, int generation, const BestGenome& 
   tx.commit();
 }
 
-bool Store::record(std::int64_t job, std::span<const RunProgress> progress) {
+bool SqliteStore::Connection::record(std::int64_t job, std::span<const RunProgress> progress) {
   Transaction tx(db_);
   Statement insert = db_.prepare(
       "INSERT INTO stats (job_id, run, generation, best, mean, min, median, std, solved, "
@@ -368,7 +420,7 @@ bool Store::record(std::int64_t job, std::span<const RunProgress> progress) {
       insert.bind(1, job).bind(2, p.run).bind(3, g.generation).bind(4, g.best).bind(5, g.mean);
       insert.bind(6, g.min).bind(7, g.median).bind(8, g.std).bind(9, g.solved);
       insert.bind(10, std::int64_t(g.agent_steps)).bind(11, g.elapsed_ms).run();
-      add_event(job, "generation", p.run, g.generation, to_json(g).dump());
+      add_event(job, generation_event(g));
     }
     if (!p.stats.empty())
       db_.prepare("UPDATE runs SET generation = ?, last_mean = ? WHERE job_id = ? AND run = ?")
@@ -409,8 +461,7 @@ bool Store::record(std::int64_t job, std::span<const RunProgress> progress) {
       set_run_status(job, p.run, release);
       Statement g = db_.prepare("SELECT generation FROM runs WHERE job_id = ? AND run = ?");
       g.bind(1, job).bind(2, p.run).step();
-      add_event(job, "status", p.run, std::nullopt,
-                run_status_event(job, p.run, release, int(g.int64(0))).dump());
+      add_event(job, run_status_event(job, p.run, release, int(g.int64(0))));
       released_terminal = released_terminal || is_terminal(release);
     }
   }
@@ -419,13 +470,11 @@ bool Store::record(std::int64_t job, std::span<const RunProgress> progress) {
   return finished;
 }
 
-void Store::fail(std::int64_t job, std::span<const int> runs, const std::string& message) {
+void SqliteStore::Connection::fail(std::int64_t job, std::span<const int> runs, const std::string& message) {
   Transaction tx(db_);
   for (int run : runs) {
     set_run_status(job, run, Status::failed);
-    add_event(job, "status", run, std::nullopt,
-              nlohmann::json{{"job", job}, {"run", run}, {"status", "failed"}, {"error", message}}
-                  .dump());
+    add_event(job, run_failed_event(job, run, message));
   }
   db_.prepare("UPDATE jobs SET error = coalesce(error, ?) WHERE id = ?")
       .bind(1, message)
@@ -438,18 +487,22 @@ void Store::fail(std::int64_t job, std::span<const int> runs, const std::string&
 // ---------------------------------------------------------------------------------------------
 // Helpers; each runs inside the caller's transaction.
 
-void Store::add_event(std::int64_t job, std::string_view kind, std::optional<int> run,
-                      std::optional<int> generation, const std::string& data) {
-  db_.prepare("INSERT INTO events (job_id, kind, run, generation, data) VALUES (?, ?, ?, ?, ?)")
-      .bind(1, job)
-      .bind(2, kind)
-      .bind(3, run)
-      .bind(4, generation)
-      .bind(5, data)
-      .run();
+void SqliteStore::Connection::add_event(std::int64_t job, const JobEvent& e) {
+  // A generation event's payload is the stats row written beside it: not stored twice.
+  Statement s =
+      db_.prepare("INSERT INTO events (job_id, kind, run, generation, data) VALUES (?, ?, ?, ?, ?)");
+  s.bind(1, job)
+      .bind(2, std::string_view(to_string(e.kind)))
+      .bind(3, e.run)
+      .bind(4, e.generation);
+  if (e.kind == EventKind::generation)
+    s.bind_null(5);
+  else
+    s.bind(5, std::string_view(e.data));
+  s.run();
 }
 
-void Store::set_run_status(std::int64_t job, int run, Status s) {
+void SqliteStore::Connection::set_run_status(std::int64_t job, int run, Status s) {
   db_.prepare("UPDATE runs SET status = ?1, finished_at = CASE WHEN ?2 THEN " ALA_NOW
               " ELSE NULL END WHERE job_id = ?3 AND run = ?4")
       .bind(1, std::string_view(to_string(s)))
@@ -462,7 +515,7 @@ void Store::set_run_status(std::int64_t job, int run, Status s) {
     db_.prepare("DELETE FROM checkpoints WHERE job_id = ? AND run = ?").bind(1, job).bind(2, run).run();
 }
 
-bool Store::finish_job_if_done(std::int64_t job) {
+bool SqliteStore::Connection::finish_job_if_done(std::int64_t job) {
   Statement s = db_.prepare(
       "SELECT j.status, j.finished_at IS NOT NULL, "
       "(SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status IN ('queued', 'running')), "
@@ -482,32 +535,88 @@ bool Store::finish_job_if_done(std::int64_t job) {
       .bind(1, std::string_view(to_string(final)))
       .bind(2, job)
       .run();
-  add_event(job, "status", std::nullopt, std::nullopt,
-            nlohmann::json{{"job", job}, {"status", to_string(final)}}.dump());
-  nlohmann::json end = {{"job", job}, {"status", to_string(final)}, {"best", nullptr}};
-  if (best) end["best"] = *best;
-  add_event(job, "end", std::nullopt, std::nullopt, end.dump());
+  add_event(job, job_status_event(job, final));
+  add_event(job, end_event(job, final, best ? std::optional<int>(int(*best)) : std::nullopt));
   return true;
 }
 
 // ---------------------------------------------------------------------------------------------
 
-StorePool::Lease StorePool::lease() {
+class SqliteStore::Lease {
+ public:
+  Lease(SqliteStore& store, std::unique_ptr<Connection> c) : store_(store), c_(std::move(c)) {}
+  ~Lease() { store_.put_back(std::move(c_)); }
+  Lease(const Lease&) = delete;
+  Lease& operator=(const Lease&) = delete;
+  Connection* operator->() { return c_.get(); }
+
+ private:
+  SqliteStore& store_;
+  std::unique_ptr<Connection> c_;
+};
+
+SqliteStore::SqliteStore(std::string path) : path_(std::move(path)) {
+  put_back(std::make_unique<Connection>(path_, configs_));  // opens the file once, up front
+}
+
+SqliteStore::~SqliteStore() = default;
+
+SqliteStore::Lease SqliteStore::lease() {
   {
     std::lock_guard lock(mutex_);
     if (!idle_.empty()) {
-      auto s = std::move(idle_.back());
+      auto c = std::move(idle_.back());
       idle_.pop_back();
-      return Lease(*this, std::move(s));
+      return Lease(*this, std::move(c));
     }
   }
-  return Lease(*this, std::make_unique<Store>(path_));
+  return Lease(*this, std::make_unique<Connection>(path_, configs_));
 }
 
-void StorePool::put_back(std::unique_ptr<Store> s) {
-  if (!s) return;
+void SqliteStore::put_back(std::unique_ptr<Connection> c) {
+  if (!c) return;
   std::lock_guard lock(mutex_);
-  idle_.push_back(std::move(s));
+  idle_.push_back(std::move(c));
+}
+
+SubmitResult SqliteStore::submit(JobConfigPtr config,
+                                 const std::optional<std::string>& idempotency_key) {
+  return lease()->submit(config, idempotency_key);
+}
+std::optional<JobSummary> SqliteStore::job(std::int64_t id) { return lease()->job(id); }
+std::vector<JobSummary> SqliteStore::jobs(std::optional<Status> status, int limit,
+                                          std::optional<std::int64_t> before) {
+  return lease()->jobs(status, limit, before);
+}
+std::optional<std::vector<GenerationStats>> SqliteStore::stats(std::int64_t job,
+                                                               std::optional<int> run,
+                                                               std::optional<int> after,
+                                                               int limit) {
+  return lease()->stats(job, run, after, limit);
+}
+std::optional<StoredGenome> SqliteStore::best(std::int64_t job, std::optional<int> run) {
+  return lease()->best(job, run);
+}
+CancelResult SqliteStore::cancel(std::int64_t job) { return lease()->cancel(job); }
+DeleteResult SqliteStore::remove(std::int64_t job) { return lease()->remove(job); }
+bool SqliteStore::job_exists(std::int64_t job) { return lease()->job_exists(job); }
+std::vector<JobEvent> SqliteStore::events(std::int64_t job, std::int64_t after_id, int limit) {
+  return lease()->events(job, after_id, limit);
+}
+StoreCounts SqliteStore::counts() { return lease()->counts(); }
+int SqliteStore::requeue_interrupted() { return lease()->requeue_interrupted(); }
+std::optional<WorkUnit> SqliteStore::claim() { return lease()->claim(); }
+std::optional<Checkpoint> SqliteStore::checkpoint(const WorkUnit& unit, int run) {
+  return lease()->checkpoint(unit.job_id, run);
+}
+void SqliteStore::rewind(const WorkUnit& unit, int run, int generation, const BestGenome& best) {
+  lease()->rewind(unit.job_id, run, generation, best);
+}
+bool SqliteStore::record(const WorkUnit& unit, std::span<const RunProgress> progress) {
+  return lease()->record(unit.job_id, progress);
+}
+void SqliteStore::fail(const WorkUnit& unit, const std::string& message) {
+  lease()->fail(unit.job_id, unit.runs, message);
 }
 
 }  // namespace ala::daemon

@@ -1,0 +1,94 @@
+// Genomes and their lives: a job's (or a run's) best genome, the life it lives, and any genome
+// posted for evaluation.
+#include "ala/config.hpp"
+#include "ala/genome_file.hpp"
+#include "ala/input_error.hpp"
+#include "ala/life.hpp"
+#include "ala/life_record.hpp"
+#include "ala/network_shape.hpp"
+#include "daemon/http/request_parsing.hpp"
+#include "daemon/http/routes.hpp"
+#include "daemon/http/views.hpp"
+
+namespace ala::daemon {
+namespace {
+
+using nlohmann::json;
+
+HttpResponse best_genome(ApiContext& c, std::int64_t id, std::optional<int> run) {
+  auto job = c.store.job(id);
+  if (!job) raise_no_such_job(id);
+  if (run && *run >= int(job->runs.size()))
+    raise(ErrorCode::not_found, "job " + std::to_string(id) + " has no run " +
+                                    std::to_string(*run), "run");
+  auto best = c.store.best(id, run);
+  if (!best) raise_no_generation_yet();
+  return json_response(200, genome_view(*best, id));
+}
+
+HttpResponse get_run_best(ApiContext& c, const RouteParams& params) {
+  const std::int64_t id = job_id_param(params);
+  auto run = parse_integer(params.at(1), 0, 1'000'000);
+  if (!run)
+    raise(ErrorCode::invalid_id,
+          "run: must be a non-negative integer (got " + shown(params.at(1)) + ")", "run");
+  return best_genome(c, id, int(*run));
+}
+
+HttpResponse get_best_life(ApiContext& c, const RouteParams& params) {
+  const std::int64_t id = job_id_param(params);
+  if (!c.store.job_exists(id)) raise_no_such_job(id);
+  auto best = c.store.best(id, std::nullopt);
+  if (!best) raise_no_generation_yet();
+  const Environment env(*best->config);
+  return json_response(200, to_json(live_recorded(env, best->genes)));
+}
+
+HttpResponse post_evaluate(ApiContext& c, const HttpRequest& request) {
+  const json body = parse_body(request, c.options.max_json_depth);
+  for (const auto& [key, value] : body.items())
+    if (key != "genome" && key != "config")
+      raise(ErrorCode::invalid_json, key + ": unknown field (expected genome, config)", key);
+  if (!body.contains("genome")) raise(ErrorCode::invalid_genome, "genome: is required", "genome");
+  const GenomeFile genome = parse_with(ErrorCode::invalid_genome, "genome", [&] {
+    if (!body["genome"].is_object()) throw InputError("", "must be an object");
+    return genome_file_from_json(body["genome"]);
+  });
+  json config_json = json::object();
+  if (body.contains("config")) {
+    if (!body["config"].is_object())
+      raise(ErrorCode::invalid_config, "config: must be an object", "config");
+    config_json = body["config"];
+  }
+  // Without a network in the configuration, the genome's own network is the one that lives.
+  const bool own_network = !config_json.contains("network");
+  JobConfig config = parse_with(ErrorCode::invalid_config, "config",
+                                [&] { return parse_job_config(config_json); });
+  if (own_network) {
+    config.network = network_config(genome.network);
+  } else if (!(NetworkShape::from(config.network) == genome.network)) {
+    raise(ErrorCode::invalid_genome,
+          "genome.network: does not match config.network (hidden, context and activation must "
+          "agree)",
+          "genome.network");
+  }
+  const Environment env(config);
+  return json_response(200, to_json(live_recorded(env, genome.genes)));
+}
+
+}  // namespace
+
+void add_genome_routes(Router& router, ApiContext& c) {
+  router.add("GET", "/api/v1/jobs/{id}/best", Access::token,
+             [&c](const HttpRequest&, const RouteParams& p) {
+               return best_genome(c, job_id_param(p), std::nullopt);
+             });
+  router.add("GET", "/api/v1/jobs/{id}/best/life", Access::token,
+             [&c](const HttpRequest&, const RouteParams& p) { return get_best_life(c, p); });
+  router.add("GET", "/api/v1/jobs/{id}/runs/{run}/best", Access::token,
+             [&c](const HttpRequest&, const RouteParams& p) { return get_run_best(c, p); });
+  router.add("POST", "/api/v1/evaluate", Access::token,
+             [&c](const HttpRequest& r, const RouteParams&) { return post_evaluate(c, r); });
+}
+
+}  // namespace ala::daemon

@@ -1,0 +1,28 @@
+// Health and metrics, outside /api: /livez (the process answers), /readyz (it takes work) and
+// /metrics (Prometheus text; needs the token when one is set).
+#include "daemon/http/api_error.hpp"
+#include "daemon/http/routes.hpp"
+#include "daemon/http/views.hpp"
+
+namespace ala::daemon {
+
+void add_health_routes(Router& router, ApiContext& c) {
+  router.add("GET", "/livez", Access::open, [](const HttpRequest&, const RouteParams&) {
+    return json_response(200, {{"status", "alive"}});
+  });
+  router.add("GET", "/readyz", Access::open, [&c](const HttpRequest&, const RouteParams&) {
+    const Readiness state = c.readiness.load();
+    return state == Readiness::ready
+               ? json_response(200, {{"status", "ready"}})
+               : error_response({ErrorCode::not_ready,
+                                 state == Readiness::starting ? "starting" : "stopping"});
+  });
+  router.add("GET", "/metrics", Access::token, [&c](const HttpRequest&, const RouteParams&) {
+    HttpResponse r;
+    r.content_type = "text/plain; version=0.0.4";
+    r.body = c.metrics.render(c.store.counts(), c.scheduler.runs_active());
+    return r;
+  });
+}
+
+}  // namespace ala::daemon

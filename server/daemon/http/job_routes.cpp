@@ -1,0 +1,136 @@
+// Jobs: the default configuration, submitting, listing, reading, cancelling and deleting jobs.
+#include <algorithm>
+#include <memory>
+
+#include <spdlog/spdlog.h>
+
+#include "ala/config.hpp"
+#include "daemon/http/request_parsing.hpp"
+#include "daemon/http/routes.hpp"
+#include "daemon/http/views.hpp"
+
+namespace ala::daemon {
+namespace {
+
+using nlohmann::json;
+
+constexpr int kDefaultJobsLimit = 20;
+constexpr int kMaxJobsLimit = 100;
+constexpr std::size_t kMaxIdempotencyKey = 200;
+
+HttpResponse get_defaults(const HttpRequest&, const RouteParams&) {
+  return json_response(200, job_config_to_json(parse_job_config(json::object())));
+}
+
+std::optional<std::string> idempotency_key(const HttpRequest& request) {
+  std::optional<std::string> key = request.header("Idempotency-Key");
+  if (key) {
+    const bool printable = std::all_of(key->begin(), key->end(), [](char c) {
+      return c >= 0x21 && c <= 0x7e;
+    });
+    if (key->empty() || key->size() > kMaxIdempotencyKey || !printable)
+      raise(ErrorCode::invalid_parameter,
+            "Idempotency-Key: must be 1 to " + std::to_string(kMaxIdempotencyKey) +
+                " visible ASCII characters",
+            "Idempotency-Key");
+  }
+  return key;
+}
+
+HttpResponse post_job(ApiContext& c, const HttpRequest& request) {
+  const std::optional<std::string> key = idempotency_key(request);
+  const json body = parse_body(request, c.options.max_json_depth);
+  // The one parse and validation of this configuration: the store keeps the result.
+  const auto config = std::make_shared<const JobConfig>(
+      parse_with(ErrorCode::invalid_config, "", [&] { return parse_job_config(body); }));
+  SubmitResult result;
+  try {
+    result = c.store.submit(config, key);
+  } catch (const IdempotencyConflict& e) {
+    raise(ErrorCode::idempotency_conflict, e.what(), "Idempotency-Key");
+  }
+  if (result.created) {
+    spdlog::info("job {}: queued ({} runs, population {}, {} generations)", result.job.id,
+                 config->runs, config->ga.population, config->ga.max_generations);
+    c.hub.publish();
+    c.scheduler.wake();
+  }
+  HttpResponse r = json_response(result.created ? 201 : 200, to_json(result.job));
+  r.headers.emplace_back("Location", "/api/v1/jobs/" + std::to_string(result.job.id));
+  if (!result.created) r.headers.emplace_back("Idempotent-Replayed", "true");
+  return r;
+}
+
+HttpResponse list_jobs(ApiContext& c, const HttpRequest& request) {
+  std::optional<Status> status;
+  if (auto s = request.param("status")) {
+    status = status_from_string(*s);
+    if (!status)
+      raise(ErrorCode::invalid_parameter,
+            "status: must be one of queued, running, completed, cancelled, failed (got " +
+                shown(*s) + ")",
+            "status");
+  }
+  const int limit = int(int_param(request, "limit", 1, kMaxJobsLimit).value_or(kDefaultJobsLimit));
+  const auto before = int_param(request, "before", 1, kMaxId);
+  return json_response(200, job_list_view(c.store.jobs(status, limit, before), limit));
+}
+
+HttpResponse get_job(ApiContext& c, const RouteParams& params) {
+  const std::int64_t id = job_id_param(params);
+  auto job = c.store.job(id);
+  if (!job) raise_no_such_job(id);
+  return json_response(200, to_json(*job));
+}
+
+HttpResponse post_cancel(ApiContext& c, const RouteParams& params) {
+  const std::int64_t id = job_id_param(params);
+  switch (c.store.cancel(id)) {
+    case CancelResult::not_found: raise_no_such_job(id);
+    case CancelResult::finished:
+      raise(ErrorCode::job_finished, "job " + std::to_string(id) + " has already finished");
+    case CancelResult::cancelled:
+      spdlog::info("job {}: cancel requested", id);
+      c.hub.publish();
+      break;
+    case CancelResult::already_cancelled: break;
+  }
+  c.scheduler.cancel(id, c.options.cancel_wait);
+  auto job = c.store.job(id);
+  if (!job) raise_no_such_job(id);
+  return json_response(200, to_json(*job));
+}
+
+HttpResponse delete_job(ApiContext& c, const RouteParams& params) {
+  const std::int64_t id = job_id_param(params);
+  switch (c.store.remove(id)) {
+    case DeleteResult::not_found: raise_no_such_job(id);
+    case DeleteResult::running:
+      raise(ErrorCode::job_running, "job " + std::to_string(id) + " is running; cancel it first");
+    case DeleteResult::deleted: break;
+  }
+  spdlog::info("job {}: deleted", id);
+  c.hub.publish();  // streams of the job notice it is gone
+  HttpResponse r;
+  r.status = 204;
+  r.content_type.clear();
+  return r;
+}
+
+}  // namespace
+
+void add_job_routes(Router& router, ApiContext& c) {
+  router.add("GET", "/api/v1/defaults", Access::token, get_defaults);
+  router.add("GET", "/api/v1/jobs", Access::token,
+             [&c](const HttpRequest& r, const RouteParams&) { return list_jobs(c, r); });
+  router.add("POST", "/api/v1/jobs", Access::token,
+             [&c](const HttpRequest& r, const RouteParams&) { return post_job(c, r); });
+  router.add("GET", "/api/v1/jobs/{id}", Access::token,
+             [&c](const HttpRequest&, const RouteParams& p) { return get_job(c, p); });
+  router.add("DELETE", "/api/v1/jobs/{id}", Access::token,
+             [&c](const HttpRequest&, const RouteParams& p) { return delete_job(c, p); });
+  router.add("POST", "/api/v1/jobs/{id}/cancel", Access::token,
+             [&c](const HttpRequest&, const RouteParams& p) { return post_cancel(c, p); });
+}
+
+}  // namespace ala::daemon

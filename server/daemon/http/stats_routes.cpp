@@ -1,0 +1,82 @@
+// Statistics and events: a job's stored generations, and its event log as Server-Sent Events.
+#include <memory>
+
+#include "daemon/http/request_parsing.hpp"
+#include "daemon/http/routes.hpp"
+#include "daemon/http/views.hpp"
+
+namespace ala::daemon {
+namespace {
+
+constexpr int kDefaultStatsLimit = 1000;
+constexpr int kMaxStatsLimit = 10000;
+
+HttpResponse get_stats(ApiContext& c, const HttpRequest& request, const RouteParams& params) {
+  const std::int64_t id = job_id_param(params);
+  const auto run = int_param(request, "run", 0, 1'000'000);
+  const auto after = int_param(request, "after", 0, 1'000'000'000);
+  const int limit =
+      int(int_param(request, "limit", 1, kMaxStatsLimit).value_or(kDefaultStatsLimit));
+  auto stats = c.store.stats(id, run ? std::optional<int>(int(*run)) : std::nullopt,
+                             after ? std::optional<int>(int(*after)) : std::nullopt, limit);
+  if (!stats) raise_no_such_job(id);
+  return json_response(200, stats_view(*stats));
+}
+
+// Holds a stream's place under the cap for as long as the transport keeps the stream.
+class StreamSlot {
+ public:
+  explicit StreamSlot(std::shared_ptr<std::atomic<int>> count) : count_(std::move(count)) {}
+  StreamSlot(const StreamSlot&) = delete;
+  StreamSlot& operator=(const StreamSlot&) = delete;
+  ~StreamSlot() { count_->fetch_sub(1); }
+
+ private:
+  std::shared_ptr<std::atomic<int>> count_;
+};
+
+HttpResponse get_events(ApiContext& c, const HttpRequest& request, const RouteParams& params) {
+  const std::int64_t id = job_id_param(params);
+  std::int64_t last = 0;
+  const auto header = request.header("Last-Event-ID");
+  const auto param = request.param("last_event_id");
+  if (header || param) {
+    const std::string& text = header ? *header : *param;
+    auto n = parse_integer(text, 0, kMaxId);
+    if (!n)
+      raise(ErrorCode::invalid_parameter,
+            "Last-Event-ID: must be a non-negative integer (got " + shown(text) + ")",
+            "Last-Event-ID");
+    last = *n;
+  }
+  if (!c.store.job_exists(id)) raise_no_such_job(id);
+  // Each open stream holds one transport thread: past the cap, refuse rather than starve the API.
+  if (c.streams->fetch_add(1) >= c.options.max_streams) {
+    c.streams->fetch_sub(1);
+    raise(ErrorCode::too_many_streams,
+          "too many event streams open (" + std::to_string(c.options.max_streams) + ")");
+  }
+  auto slot = std::make_shared<StreamSlot>(c.streams);
+  HttpResponse r;
+  r.content_type = "text/event-stream";
+  r.headers.emplace_back("Cache-Control", "no-cache");
+  r.headers.emplace_back("X-Accel-Buffering", "no");
+  JobStore* store = &c.store;
+  EventHub* hub = &c.hub;
+  const EventStreamOptions options = c.options.events;
+  r.stream = [slot, store, hub, id, last, options](const ChunkWriter& write) {
+    stream_job_events(*store, *hub, id, last, write, options);
+  };
+  return r;
+}
+
+}  // namespace
+
+void add_stats_routes(Router& router, ApiContext& c) {
+  router.add("GET", "/api/v1/jobs/{id}/stats", Access::token,
+             [&c](const HttpRequest& r, const RouteParams& p) { return get_stats(c, r, p); });
+  router.add("GET", "/api/v1/jobs/{id}/events", Access::token_or_query,
+             [&c](const HttpRequest& r, const RouteParams& p) { return get_events(c, r, p); });
+}
+
+}  // namespace ala::daemon

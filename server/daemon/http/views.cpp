@@ -1,0 +1,72 @@
+#include "daemon/http/views.hpp"
+
+#include "ala/genome_file.hpp"
+#include "ala/network_shape.hpp"
+
+namespace ala::daemon {
+
+using nlohmann::json;
+
+HttpResponse json_response(int status, const json& body) {
+  HttpResponse r;
+  r.status = status;
+  r.body = body.dump(-1, ' ', false, json::error_handler_t::replace);
+  return r;
+}
+
+json to_json(const JobSummary& job) {
+  auto opt = [](const auto& v) { return v ? json(*v) : json(nullptr); };
+  json runs = json::array();
+  for (const RunSummary& r : job.runs) {
+    runs.push_back({{"run", r.run},
+                    {"seed", r.seed},
+                    {"status", to_string(r.status)},
+                    {"generation", r.generation},
+                    {"best", opt(r.best)},
+                    {"mean", opt(r.mean)},
+                    {"solved", r.solved},
+                    {"started_at", opt(r.started_at)},
+                    {"finished_at", opt(r.finished_at)},
+                    {"wall_ms", opt(r.wall_ms)}});
+  }
+  json j = {{"id", job.id},
+            {"name", job.name},
+            {"status", to_string(job.status)},
+            {"config", job_config_to_json(*job.config)},
+            {"created_at", job.created_at},
+            {"started_at", opt(job.started_at)},
+            {"finished_at", opt(job.finished_at)},
+            {"queue_position", opt(job.queue_position)},
+            {"runs", std::move(runs)},
+            {"best", opt(job.best)},
+            {"best_run", opt(job.best_run)}};
+  if (job.error) j["error"] = *job.error;
+  return j;
+}
+
+json job_list_view(const std::vector<JobSummary>& jobs, int limit) {
+  json list = json::array();
+  for (const JobSummary& j : jobs) list.push_back(to_json(j));
+  json next = nullptr;
+  if (int(jobs.size()) == limit && !jobs.empty()) next = jobs.back().id;
+  return {{"jobs", std::move(list)}, {"next_before", next}};
+}
+
+json stats_view(const std::vector<GenerationStats>& stats) {
+  json list = json::array();
+  for (const GenerationStats& s : stats) list.push_back(to_json(s));
+  return {{"stats", std::move(list)}};
+}
+
+json genome_view(const StoredGenome& g, std::int64_t job) {
+  GenomeFile file;
+  file.network = NetworkShape::from(g.config->network);
+  file.genes = g.genes;
+  file.fitness = g.fitness;
+  file.job = job;
+  file.run = g.run;
+  file.generation = g.generation;
+  return to_json(file);
+}
+
+}  // namespace ala::daemon
