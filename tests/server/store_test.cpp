@@ -25,7 +25,9 @@ JobConfigPtr small_config(int runs = 2, StopWhenSolved mode = StopWhenSolved::ru
 }
 
 // The claim a worker would hold on runs of job `id` (the SQLite store needs only the job's id).
-WorkUnit unit(std::int64_t id, std::vector<int> runs = {0}) { return {id, nullptr, std::move(runs)}; }
+WorkUnit unit(std::int64_t id, std::vector<int> runs = {0}) {
+  return {id, nullptr, std::move(runs)};
+}
 
 GenerationStats stats(int run, int generation) {
   GenerationStats s;
@@ -223,7 +225,8 @@ TEST_F(server_store, CheckpointAndRewindForgetWhatCameAfter) {
   EXPECT_EQ(j.runs[0].mean, 13.5);
   EXPECT_EQ(store().best(id, 0)->genes, (std::vector<double>{0.75}));
   int generation_events = 0;
-  for (const JobEvent& e : store().events(id, 0, 1000)) generation_events += e.kind == EventKind::generation;
+  for (const JobEvent& e : store().events(id, 0, 1000))
+    generation_events += e.kind == EventKind::generation;
   EXPECT_EQ(generation_events, 3);
   // The regenerated generations go in again, once.
   store().record(unit(id), std::vector<RunProgress>{generations(0, 4, 6)});
@@ -353,7 +356,8 @@ TEST(server_store_migration, GenerationEventsSurviveTheUpgradeUnchanged) {
                "VALUES ('v1', 'running', ?, 'run')")
         .bind(1, job_config_to_json(*small_config(1)).dump())
         .run();
-    db.exec("INSERT INTO runs (job_id, run, seed, status, generation) VALUES (1, 0, 11, 'running', 1)");
+    db.exec("INSERT INTO runs (job_id, run, seed, status, generation) "
+            "VALUES (1, 0, 11, 'running', 1)");
     const GenerationStats g = stats(0, 1);
     db.prepare("INSERT INTO stats VALUES (1, 0, 1, ?, ?, ?, ?, ?, 0, ?, ?)")
         .bind(1, g.best).bind(2, g.mean).bind(3, g.min).bind(4, g.median).bind(5, g.std)

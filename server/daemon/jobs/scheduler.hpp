@@ -9,6 +9,9 @@
 // generations (see SchedulerOptions) the batch also carries the run's checkpoint. On resume a run
 // restarts from its checkpoint and the store forgets whatever was written after it, so the
 // regenerated generations are stored exactly once.
+// The jobs/ layer (this folder: the scheduler, the event hub and stream, metrics) does the work
+// and tells the world about it. It may use store/ (through the JobStore interface only), model/
+// and the core; it knows nothing of HTTP.
 // Thread-safe: the API calls wake() and cancel() from its own threads.
 #pragma once
 

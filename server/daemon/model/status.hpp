@@ -1,5 +1,7 @@
 // Status is the life cycle shared by jobs and runs: queued -> running -> completed, cancelled or
 // failed (a running run may also go back to queued when the daemon stops). Plain values.
+// The model/ layer (this folder) is the daemon's vocabulary, shared by every layer above it; it
+// may use only the core and the standard library.
 #pragma once
 
 #include <optional>

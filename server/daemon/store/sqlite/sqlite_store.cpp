@@ -13,7 +13,8 @@ namespace {
 #define ALA_NOW "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')"
 // The columns of a stats row, in stats_columns() order; _S with the table alias "s." (the first
 // column's alias comes from the query).
-#define ALA_STATS_COLUMNS "run, generation, best, mean, min, median, std, solved, agent_steps, elapsed_ms"
+#define ALA_STATS_COLUMNS \
+  "run, generation, best, mean, min, median, std, solved, agent_steps, elapsed_ms"
 #define ALA_STATS_COLUMNS_S                                                                     \
   "run, s.generation, s.best, s.mean, s.min, s.median, s.std, s.solved, s.agent_steps, "     \
   "s.elapsed_ms"
@@ -213,7 +214,8 @@ std::vector<JobSummary> SqliteStore::Connection::jobs(std::optional<Status> stat
   return result;
 }
 
-std::optional<std::vector<GenerationStats>> SqliteStore::Connection::stats(std::int64_t job, std::optional<int> run,
+std::optional<std::vector<GenerationStats>> SqliteStore::Connection::stats(
+    std::int64_t job, std::optional<int> run,
                                                          std::optional<int> after, int limit) {
   if (!job_exists(job)) return std::nullopt;
   Statement s = db_.prepare(
@@ -226,7 +228,8 @@ std::optional<std::vector<GenerationStats>> SqliteStore::Connection::stats(std::
   return result;
 }
 
-std::optional<StoredGenome> SqliteStore::Connection::best(std::int64_t job, std::optional<int> run) {
+std::optional<StoredGenome> SqliteStore::Connection::best(std::int64_t job,
+                                                          std::optional<int> run) {
   Statement s = db_.prepare(
       "SELECT r.run, r.best_fitness, r.best_generation, r.best_genes, j.config "
       "FROM runs r JOIN jobs j ON j.id = r.job_id "
@@ -280,7 +283,8 @@ DeleteResult SqliteStore::Connection::remove(std::int64_t job) {
   return DeleteResult::deleted;
 }
 
-std::vector<JobEvent> SqliteStore::Connection::events(std::int64_t job, std::int64_t after_id, int limit) {
+std::vector<JobEvent> SqliteStore::Connection::events(std::int64_t job, std::int64_t after_id,
+                                                      int limit) {
   // A generation event's payload is its stats row (stored once); other events keep theirs.
   Statement s = db_.prepare(
       "SELECT e.id, e.kind, e.run, e.generation, e.data, s." ALA_STATS_COLUMNS_S " "
@@ -382,7 +386,8 @@ std::optional<Checkpoint> SqliteStore::Connection::checkpoint(std::int64_t job, 
   return Checkpoint{int(s.int64(0)), s.blob(1)};
 }
 
-void SqliteStore::Connection::rewind(std::int64_t job, int run, int generation, const BestGenome& best) {
+void SqliteStore::Connection::rewind(std::int64_t job, int run, int generation,
+                                     const BestGenome& best) {
   Transaction tx(db_);
   db_.prepare("DELETE FROM stats WHERE job_id = ? AND run = ? AND generation > ?")
       .bind(1, job)
@@ -470,7 +475,8 @@ bool SqliteStore::Connection::record(std::int64_t job, std::span<const RunProgre
   return finished;
 }
 
-void SqliteStore::Connection::fail(std::int64_t job, std::span<const int> runs, const std::string& message) {
+void SqliteStore::Connection::fail(std::int64_t job, std::span<const int> runs,
+                                   const std::string& message) {
   Transaction tx(db_);
   for (int run : runs) {
     set_run_status(job, run, Status::failed);
@@ -489,8 +495,8 @@ void SqliteStore::Connection::fail(std::int64_t job, std::span<const int> runs, 
 
 void SqliteStore::Connection::add_event(std::int64_t job, const JobEvent& e) {
   // A generation event's payload is the stats row written beside it: not stored twice.
-  Statement s =
-      db_.prepare("INSERT INTO events (job_id, kind, run, generation, data) VALUES (?, ?, ?, ?, ?)");
+  Statement s = db_.prepare(
+      "INSERT INTO events (job_id, kind, run, generation, data) VALUES (?, ?, ?, ?, ?)");
   s.bind(1, job)
       .bind(2, std::string_view(to_string(e.kind)))
       .bind(3, e.run)

@@ -3,6 +3,7 @@
 // stays its worker's until released and needs no lease. A generation's statistics are stored
 // once, as a stats row; its event in the log is a row pointing at them, its payload rebuilt on
 // reading (model/job_event.hpp).
+// store/sqlite/ is the only place that includes SQLite or holds SQL.
 // Thread-safe: each call borrows one of the store's connections (SQLite's WAL lets them read
 // while one writes; writers queue on a process-wide mutex, see database.hpp).
 #pragma once
