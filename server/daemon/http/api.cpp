@@ -6,6 +6,16 @@
 #include "daemon/http/request_parsing.hpp"
 
 namespace ala::daemon {
+namespace {
+
+// 401, named after the route when one matched (so that metrics count it there).
+HttpResponse unauthorized(const Route* route) {
+  HttpResponse r = error_response({ErrorCode::unauthorized, "a valid bearer token is required"});
+  if (route) r.route = route->pattern;
+  return r;
+}
+
+}  // namespace
 
 Api::Api(JobStore& store, Scheduler& scheduler, EventHub& hub, Metrics& metrics,
          const StaticFiles& web, ApiOptions options)
@@ -53,11 +63,8 @@ HttpResponse Api::dispatch(const HttpRequest& request) {
   HttpResponse r;
   if (api) {
     const bool query_token = m.route && m.route->access == Access::token_or_query;
-    if (!authorised(request, query_token ? Access::token_or_query : Access::token)) {
-      r = error_response({ErrorCode::unauthorized, "a valid bearer token is required"});
-      if (m.route) r.route = m.route->pattern;
-      return r;
-    }
+    if (!authorised(request, query_token ? Access::token_or_query : Access::token))
+      return unauthorized(m.route);
     if (!m.route && m.path_known()) {
       r = error_response(
           {ErrorCode::method_not_allowed, request.method + " is not allowed on this route"});
@@ -73,11 +80,7 @@ HttpResponse Api::dispatch(const HttpRequest& request) {
       r.route = m.same_path->pattern;
       return r;
     }
-    if (!authorised(request, m.route->access)) {
-      r = error_response({ErrorCode::unauthorized, "a valid bearer token is required"});
-      r.route = m.route->pattern;
-      return r;
-    }
+    if (!authorised(request, m.route->access)) return unauthorized(m.route);
   } else {
     if (request.method == "GET" || request.method == "HEAD")
       if (auto file = web_.serve(path)) return *file;
