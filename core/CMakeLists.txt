@@ -13,7 +13,10 @@ add_library(ala_core
   src/reference_life.cpp
   src/run.cpp
   src/thread_pool.cpp
+  src/environment.cpp
+  src/trial.cpp
   src/world.cpp
+  src/world_generator.cpp
 )
 add_library(ala::core ALIAS ala_core)
 target_include_directories(ala_core PUBLIC include)

@@ -128,7 +128,9 @@ std::vector<std::uint8_t> Run::checkpoint() const { return CheckpointCodec::enco
 
 Run Run::restore(std::shared_ptr<const JobConfig> config, int index,
                  std::span<const std::uint8_t> checkpoint) {
-  return CheckpointCodec::decode(std::move(config), index, checkpoint);
+  Run r = CheckpointCodec::decode(std::move(config), index, checkpoint);
+  r.restored();
+  return r;
 }
 
 }  // namespace ala

@@ -1,7 +1,9 @@
 // Parsing and validation of the job configuration: every rule of SPEC section 9 in one place.
 #include "ala/config.hpp"
 
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <set>
 #include <sstream>
 
@@ -9,6 +11,7 @@
 
 #include "ala/input_error.hpp"
 #include "ala/network_shape.hpp"
+#include "ala/world_generator.hpp"
 
 namespace ala {
 namespace {
@@ -112,6 +115,8 @@ constexpr std::pair<const char*, CrossoverKind> kCrossovers[] = {
     {"uniform", CrossoverKind::uniform}};
 constexpr std::pair<const char*, StopWhenSolved> kStops[] = {{"run", StopWhenSolved::run},
                                                              {"job", StopWhenSolved::job}};
+constexpr std::pair<const char*, Aggregate> kAggregates[] = {{"mean", Aggregate::mean},
+                                                             {"min", Aggregate::min}};
 
 template <class E, std::size_t N>
 const char* name_of(E value, const std::pair<const char*, E> (&options)[N]) {
@@ -122,6 +127,8 @@ const char* name_of(E value, const std::pair<const char*, E> (&options)[N]) {
 
 constexpr int kMaxGridSide = 64;
 constexpr double kMaxLevel = 1e6;
+constexpr int kMaxWorlds = 1000;  // per list, generators expanded
+constexpr int kMaxEpisodes = 1000;
 
 void parse_layout(ObjectReader& r, std::vector<std::string>& layout) {
   const json* v = r.member("layout");
@@ -153,30 +160,162 @@ void parse_layout(ObjectReader& r, std::vector<std::string>& layout) {
   layout = std::move(rows);
 }
 
-void parse_world(const json& j, WorldConfig& w) {
-  ObjectReader r(j, "world");
-  parse_layout(r, w.layout);
+// The world fields besides the layout, shared by a world object and a generator entry.
+void parse_world_rules(ObjectReader& r, WorldConfig& w) {
   r.choice("topology", w.topology, kTopologies);
   r.number("energy_per_cell", w.energy_per_cell, 0, kMaxLevel);
   r.number("maintenance_per_home", w.maintenance_per_home, 0, kMaxLevel);
   r.integer("energy_regrowth_delay", w.energy_regrowth_delay, 0, 1000000);
+}
+
+void parse_world(const json& j, WorldConfig& w) {
+  ObjectReader r(j, "world");
+  parse_layout(r, w.layout);
+  parse_world_rules(r, w);
   r.finish();
 }
 
-void parse_agent(const json& j, AgentConfig& a, const WorldConfig& w) {
+bool parse_cell(const json& v, int& row, int& col) {
+  const bool pair = v.is_array() && v.size() == 2 && v[0].is_number_integer() &&
+                    v[1].is_number_integer();
+  if (!pair) return false;
+  const auto r = v[0].get<long long>(), c = v[1].get<long long>();
+  if (r < 0 || r > kMaxGridSide || c < 0 || c > kMaxGridSide) return false;
+  row = int(r);
+  col = int(c);
+  return true;
+}
+
+void check_inside(const std::string& field, int row, int col, const WorldConfig& w,
+                  const std::string& world_field) {
+  const auto rows = int(w.layout.size()), cols = int(w.layout.front().size());
+  if (row < 0 || row >= rows || col < 0 || col >= cols)
+    throw InputError(field, "must be inside the " + std::to_string(rows) + "x" +
+                                std::to_string(cols) + " world " + world_field + " (got [" +
+                                std::to_string(row) + ", " + std::to_string(col) + "])");
+}
+
+// One list of worlds (`worlds` or `test_worlds`): world objects, each with an optional "start",
+// and generator entries {"generate": {...}, <world fields but layout>}, expanded in order.
+// Generated worlds are marked by `generated` (their start is resolved later).
+void parse_world_list(const json& v, const std::string& field, std::vector<WorldConfig>& out,
+                      std::vector<bool>& generated) {
+  if (!v.is_array() || v.empty())
+    throw InputError(field, "must be a non-empty array of worlds (got " + shown(v) + ")");
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string entry = field + "[" + std::to_string(i) + "]";
+    ObjectReader r(v[i], entry);
+    WorldConfig w;
+    if (const json* g = r.member("generate")) {
+      if (r.member("layout")) r.fail(entry + ".layout", "cannot be given with generate");
+      if (r.member("start"))
+        r.fail(entry + ".start", "cannot be given with generate (use agent.start)");
+      ObjectReader gr(*g, entry + ".generate");
+      WorldGenerator gen;
+      gr.integer("rows", gen.rows, 1, kMaxGridSide);
+      gr.integer("cols", gen.cols, 1, kMaxGridSide);
+      gr.integer("homes", gen.homes, 1, kMaxGridSide * kMaxGridSide);
+      gr.integer("energy", gen.energy, 1, kMaxGridSide * kMaxGridSide);
+      gr.integer("count", gen.count, 1, kMaxWorlds);
+      std::int64_t seed = std::int64_t(gen.seed);
+      gr.integer64("seed", seed, 0, std::int64_t(kMaxSeed));
+      gen.seed = std::uint64_t(seed);
+      gr.finish();
+      if (gen.homes + gen.energy > gen.rows * gen.cols)
+        gr.fail(entry + ".generate.energy",
+                "homes + energy (" + std::to_string(gen.homes + gen.energy) +
+                    ") must be at most rows x cols (" + std::to_string(gen.rows * gen.cols) + ")");
+      parse_world_rules(r, w);
+      r.finish();
+      if (out.size() + std::size_t(gen.count) > std::size_t(kMaxWorlds))
+        gr.fail(entry + ".generate.count",
+                "makes more than " + std::to_string(kMaxWorlds) + " worlds in " + field);
+      for (int k = 0; k < gen.count; ++k) {
+        w.layout = generate_layout(gen, k);
+        out.push_back(w);
+        generated.push_back(true);
+      }
+      continue;
+    }
+    if (!r.member("layout")) r.fail(entry + ".layout", "is missing (or give generate)");
+    parse_layout(r, w.layout);
+    parse_world_rules(r, w);
+    if (const json* s = r.member("start")) {
+      int row = 0, col = 0;
+      if (!parse_cell(*s, row, col))
+        r.fail(entry + ".start", "must be [row, col], two integers (got " + shown(*s) + ")");
+      check_inside(entry + ".start", row, col, w, "");
+      w.start = std::pair{row, col};
+    }
+    r.finish();
+    if (out.size() >= std::size_t(kMaxWorlds))
+      r.fail(field, "has more than " + std::to_string(kMaxWorlds) + " worlds");
+    out.push_back(w);
+    generated.push_back(false);
+  }
+}
+
+// Every world of a list gets its start: its own, else agent.start when given, else the first
+// home cell of a generated world, else [0, 0].
+void resolve_starts(std::vector<WorldConfig>& worlds, const std::vector<bool>& generated,
+                    const std::string& field, const AgentConfig& a, bool start_given) {
+  for (std::size_t i = 0; i < worlds.size(); ++i) {
+    WorldConfig& w = worlds[i];
+    const std::string name = field + "[" + std::to_string(i) + "]";
+    if (a.random_start) {
+      bool empty = false;
+      for (const auto& row : w.layout)
+        for (char c : row) empty = empty || c == '0' || c == '.';
+      if (!empty)
+        throw InputError("agent.start", "\"random\" needs an empty cell in every world, and " +
+                                            name + " has none");
+    }
+    if (w.start) continue;
+    if (start_given) {
+      check_inside("agent.start", a.start_row, a.start_col, w, name);
+      w.start = std::pair{a.start_row, a.start_col};
+      continue;
+    }
+    w.start = std::pair{0, 0};
+    if (!generated[i]) continue;
+    bool found = false;
+    for (std::size_t r = 0; r < w.layout.size() && !found; ++r)
+      for (std::size_t c = 0; c < w.layout[r].size() && !found; ++c)
+        if (w.layout[r][c] == 'H') {
+          w.start = std::pair{int(r), int(c)};
+          found = true;
+        }
+  }
+}
+
+// `single` is the one world when no list is given: agent.start must lie inside it.
+void parse_agent(const json& j, AgentConfig& a, const WorldConfig* single, bool& start_given) {
   ObjectReader r(j, "agent");
   if (const json* v = r.member("start")) {
-    const auto rows = int(w.layout.size()), cols = int(w.layout.front().size());
-    const bool pair = v->is_array() && v->size() == 2 && (*v)[0].is_number_integer() &&
-                      (*v)[1].is_number_integer();
-    if (!pair) r.fail("agent.start", "must be [row, col], two integers (got " + shown(*v) + ")");
-    const auto row = (*v)[0].get<long long>(), col = (*v)[1].get<long long>();
-    if (row < 0 || row >= rows || col < 0 || col >= cols)
-      r.fail("agent.start", "must be inside the " + std::to_string(rows) + "x" +
-                                std::to_string(cols) + " world (got " + shown(*v) + ")");
-    a.start_row = int(row);
-    a.start_col = int(col);
+    start_given = true;
+    if (v->is_string() && v->get<std::string>() == "random") {
+      a.random_start = true;
+    } else {
+      const bool pair = v->is_array() && v->size() == 2 && (*v)[0].is_number_integer() &&
+                        (*v)[1].is_number_integer();
+      if (!pair)
+        r.fail("agent.start",
+               "must be [row, col], two integers, or \"random\" (got " + shown(*v) + ")");
+      const auto row = (*v)[0].get<long long>(), col = (*v)[1].get<long long>();
+      const bool inside = single ? row >= 0 && row < int(single->layout.size()) && col >= 0 &&
+                                       col < int(single->layout.front().size())
+                                 : row >= 0 && row < kMaxGridSide && col >= 0 && col < kMaxGridSide;
+      if (!inside) {
+        const auto rows = single ? int(single->layout.size()) : kMaxGridSide;
+        const auto cols = single ? int(single->layout.front().size()) : kMaxGridSide;
+        r.fail("agent.start", "must be inside the " + std::to_string(rows) + "x" +
+                                  std::to_string(cols) + " world (got " + shown(*v) + ")");
+      }
+      a.start_row = int(row);
+      a.start_col = int(col);
+    }
   }
+  r.number("slip_probability", a.slip_probability, 0, 1);
   r.number("initial_energy", a.initial_energy, 0, kMaxLevel);
   r.number("initial_maintenance", a.initial_maintenance, 0, kMaxLevel);
   r.number("max_energy", a.max_energy, 0, kMaxLevel, true);
@@ -242,11 +381,42 @@ JobConfig parse_job_config(const json& j) {
   c.seed = std::uint64_t(seed);
   r.integer("runs", c.runs, 1, 100);
   r.choice("stop_when_solved", c.stop_when_solved, kStops);
-  if (const json* v = r.member("world")) parse_world(*v, c.world);
-  if (const json* v = r.member("agent")) parse_agent(*v, c.agent, c.world);
+  const json* world = r.member("world");
+  if (world) parse_world(*world, c.world);
+  std::vector<bool> generated, test_generated;
+  if (const json* v = r.member("worlds")) {
+    if (world) r.fail("worlds", "cannot be given with world (put that world in the list)");
+    parse_world_list(*v, "worlds", c.worlds, generated);
+    c.world = c.worlds.front();
+  }
+  if (const json* v = r.member("test_worlds"))
+    parse_world_list(*v, "test_worlds", c.test_worlds, test_generated);
+  if (const json* v = r.member("fitness")) {
+    ObjectReader f(*v, "fitness");
+    f.choice("aggregate", c.aggregate, kAggregates);
+    f.finish();
+  }
+  r.integer("episodes", c.episodes, 1, kMaxEpisodes);
+  bool start_given = false;
+  if (const json* v = r.member("agent"))
+    parse_agent(*v, c.agent, c.worlds.empty() ? &c.world : nullptr, start_given);
+  if (c.worlds.empty() && c.agent.random_start) {
+    std::vector<WorldConfig> one{c.world};
+    resolve_starts(one, {false}, "world", c.agent, false);
+  }
+  resolve_starts(c.worlds, generated, "worlds", c.agent, start_given);
+  resolve_starts(c.test_worlds, test_generated, "test_worlds", c.agent, start_given);
+  if (!c.worlds.empty()) c.world = c.worlds.front();
   if (const json* v = r.member("network")) parse_network(*v, c.network);
   if (const json* v = r.member("ga")) parse_ga(*v, c.ga);
   r.finish();
+
+  // The score (a sum of ages) must fit an int.
+  const std::uint64_t lives = std::uint64_t(lives_per_genome(c));
+  if (lives * std::uint64_t(c.agent.max_age) > std::uint64_t(INT32_MAX))
+    r.fail("episodes", "worlds x episodes x agent.max_age (" + std::to_string(lives) + " x " +
+                           std::to_string(c.agent.max_age) + ") must be at most " +
+                           std::to_string(INT32_MAX));
 
   const std::uint64_t bytes = std::uint64_t(c.runs) * std::uint64_t(c.ga.population) *
                               genome_length(c.network) * sizeof(double) * 2;
@@ -258,20 +428,40 @@ JobConfig parse_job_config(const json& j) {
   return c;
 }
 
+namespace {
+
+json world_to_json(const WorldConfig& w, bool with_start) {
+  json j = {{"layout", w.layout},
+            {"topology", to_string(w.topology)},
+            {"energy_per_cell", w.energy_per_cell},
+            {"maintenance_per_home", w.maintenance_per_home},
+            {"energy_regrowth_delay", w.energy_regrowth_delay}};
+  if (with_start && w.start) j["start"] = {w.start->first, w.start->second};
+  return j;
+}
+
+json world_list_to_json(const std::vector<WorldConfig>& worlds, bool with_start) {
+  json list = json::array();
+  for (const WorldConfig& w : worlds) list.push_back(world_to_json(w, with_start));
+  return list;
+}
+
+}  // namespace
+
 json job_config_to_json(const JobConfig& c) {
-  return json{
+  // A job that uses none of the settings beyond the paper's keeps exactly its old canonical form.
+  const bool extended = !c.worlds.empty() || !c.test_worlds.empty() ||
+                        c.aggregate != Aggregate::mean || c.episodes != 1 ||
+                        is_stochastic(c.agent);
+  // With a random start, per-world starts mean nothing and are left out.
+  const bool starts = !c.agent.random_start;
+  json j = json{
       {"name", c.name},
       {"seed", c.seed},
       {"runs", c.runs},
       {"stop_when_solved", to_string(c.stop_when_solved)},
-      {"world",
-       {{"layout", c.world.layout},
-        {"topology", to_string(c.world.topology)},
-        {"energy_per_cell", c.world.energy_per_cell},
-        {"maintenance_per_home", c.world.maintenance_per_home},
-        {"energy_regrowth_delay", c.world.energy_regrowth_delay}}},
       {"agent",
-       {{"start", {c.agent.start_row, c.agent.start_col}},
+       {{"start", c.agent.random_start ? json("random") : json{c.agent.start_row, c.agent.start_col}},
         {"initial_energy", c.agent.initial_energy},
         {"initial_maintenance", c.agent.initial_maintenance},
         {"max_energy", c.agent.max_energy},
@@ -294,7 +484,30 @@ json job_config_to_json(const JobConfig& c) {
         {"gene_mutation_probability", c.ga.gene_mutation_probability},
         {"elitism", c.ga.elitism}}},
   };
+  if (c.worlds.empty()) j["world"] = world_to_json(c.world, false);
+  else j["worlds"] = world_list_to_json(c.worlds, starts);
+  if (extended) {
+    j["agent"]["slip_probability"] = c.agent.slip_probability;
+    j["fitness"] = {{"aggregate", to_string(c.aggregate)}};
+    j["episodes"] = c.episodes;
+  }
+  if (!c.test_worlds.empty()) j["test_worlds"] = world_list_to_json(c.test_worlds, starts);
+  return j;
 }
+
+std::vector<WorldConfig> training_worlds(const JobConfig& c) {
+  return c.worlds.empty() ? std::vector<WorldConfig>{c.world} : c.worlds;
+}
+
+int lives_per_genome(const JobConfig& c) {
+  return int(c.worlds.empty() ? 1 : c.worlds.size()) * c.episodes;
+}
+
+int fitness_scale(const JobConfig& c) {
+  return c.aggregate == Aggregate::mean ? lives_per_genome(c) : 1;
+}
+
+int solved_score(const JobConfig& c) { return c.agent.max_age * fitness_scale(c); }
 
 std::uint64_t run_seed(const JobConfig& c, int run) { return c.seed + std::uint64_t(run); }
 
@@ -302,5 +515,6 @@ const char* to_string(Topology t) { return name_of(t, kTopologies); }
 const char* to_string(Activation a) { return name_of(a, kActivations); }
 const char* to_string(CrossoverKind k) { return name_of(k, kCrossovers); }
 const char* to_string(StopWhenSolved s) { return name_of(s, kStops); }
+const char* to_string(Aggregate a) { return name_of(a, kAggregates); }
 
 }  // namespace ala

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ala/generation_stats.hpp"
 #include "ala/input_error.hpp"
 
 namespace ala {
@@ -27,6 +28,13 @@ int integer(const json& v, const char* field, long long lo, long long hi) {
   return int(v.get<long long>());
 }
 
+double number(const json& v, const char* field, double lo, double hi) {
+  if (!v.is_number() || !(v.get<double>() >= lo && v.get<double>() <= hi))
+    throw InputError(field, "must be a number between " + json(lo).dump() + " and " +
+                                json(hi).dump() + " (got " + v.dump() + ")");
+  return v.get<double>();
+}
+
 const char* const kLayout[] = {"w_in", "w_ctx", "b_hidden", "w_out", "b_out", "context_init"};
 
 }  // namespace
@@ -46,7 +54,9 @@ json to_json(const GenomeFile& g) {
               {"activation", to_string(g.network.activation)}}},
             {"layout", kLayout},
             {"genes", g.genes}};
-  if (g.fitness) j["fitness"] = *g.fitness;
+  if (g.fitness) j["fitness"] = age_to_json(*g.fitness);
+  if (g.test_mean) j["test_mean"] = *g.test_mean;
+  if (g.test_survived) j["test_survived"] = *g.test_survived;
   if (g.job) j["job"] = *g.job;
   if (g.run) j["run"] = *g.run;
   if (g.generation) j["generation"] = *g.generation;
@@ -57,7 +67,8 @@ GenomeFile genome_file_from_json(const json& j) {
   if (!j.is_object()) throw InputError("genome", "must be a JSON object");
   for (const auto& [key, value] : j.items()) {
     static const char* const known[] = {"format", "version", "network", "layout", "genes",
-                                        "fitness", "job", "run", "generation"};
+                                        "fitness", "job", "run", "generation",
+                                        "test_mean", "test_survived"};
     if (std::find(std::begin(known), std::end(known), key) == std::end(known))
       throw InputError(key, "unknown field of a genome file");
   }
@@ -109,7 +120,11 @@ GenomeFile genome_file_from_json(const json& j) {
                        "must be a finite number (got " + genes[i].dump() + ")");
     g.genes.push_back(genes[i].get<double>());
   }
-  if (auto it = j.find("fitness"); it != j.end()) g.fitness = integer(*it, "fitness", 0, 100000);
+  if (auto it = j.find("fitness"); it != j.end()) g.fitness = number(*it, "fitness", 0, 100000);
+  if (auto it = j.find("test_mean"); it != j.end())
+    g.test_mean = number(*it, "test_mean", 0, 100000);
+  if (auto it = j.find("test_survived"); it != j.end())
+    g.test_survived = number(*it, "test_survived", 0, 1);
   if (auto it = j.find("run"); it != j.end()) g.run = integer(*it, "run", 0, 100000);
   if (auto it = j.find("generation"); it != j.end())
     g.generation = integer(*it, "generation", 0, 1000000000);

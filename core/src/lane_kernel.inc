@@ -8,15 +8,19 @@
 // Genome weights are interleaved gene by gene (gene g of lane l at weights[g * kLanes + l]), so
 // the reference's scalar sum for one neuron becomes the same sum over vectors: each lane sees
 // exactly the reference's operations in the reference's order, and rounds the same way. The
-// world step (sensing, argmax, moving, paying, refilling) stays scalar per lane. When a lane's
-// agent dies, the next genome is loaded into it, so the vectors stay full until the last few.
+// world step (sensing, argmax, slipping, moving, paying, refilling) stays scalar per lane, each
+// lane in the world of its own trial. When a lane's agent dies, the next life (a genome and a
+// trial) is loaded into it, so the vectors stay full until the last few.
 
 constexpr int kLanes = ALA_LANES;
 using Vec = double __attribute__((vector_size(kLanes * sizeof(double))));
 constexpr int kBlock = 5;  // neurons whose sums grow side by side, in registers
 
 struct Lane {
-  std::size_t genome = 0;
+  std::size_t life = 0;
+  std::size_t genome = SIZE_MAX;  // whose weights the lane holds
+  const KernelWorld* w = nullptr;
+  std::uint64_t slip_key = 0;
   bool busy = false;
   int row = 0, col = 0;
   int age = 0;
@@ -25,24 +29,32 @@ struct Lane {
 
 // Lane loads and clears write through plain double pointers: a store into one element of a
 // vector in memory would read and rewrite the whole vector.
-ALA_TARGET inline void load_lane(const KernelArgs& a, Lane* lanes, int l, std::size_t genome) {
+// Life j is genome j / trial_count in trial j % trial_count; a lane that already holds the
+// genome's weights (its previous life was the same genome's) keeps them.
+ALA_TARGET inline void load_lane(const KernelArgs& a, Lane* lanes, int l, std::size_t life) {
+  const std::size_t genome = life / a.trial_count;
+  const Trial& trial = a.trials[life % a.trial_count];
   const double* genes = a.genomes[genome];
-  double* w = a.weights + l;
-  for (std::size_t g = 0; g < a.length; ++g) w[g * kLanes] = genes[g];
+  if (lanes[l].genome != genome) {
+    double* w = a.weights + l;
+    for (std::size_t g = 0; g < a.length; ++g) w[g * kLanes] = genes[g];
+  }
   double* c = a.context_buffer + l;
   for (int k = 0; k < a.context; ++k) c[k * kLanes] = genes[a.context_init + k];
   int* full = a.full_from + l * a.energy_cells;
   for (int e = 0; e < a.energy_cells; ++e) full[e] = 0;
-  lanes[l] = Lane{genome, true, a.start_row, a.start_col, 0, a.initial_energy,
-                  a.initial_maintenance};
+  lanes[l] = Lane{life, genome, a.worlds + trial.world, trial.slip_key, true, trial.start_row,
+                  trial.start_col, 0, a.initial_energy, a.initial_maintenance};
 }
 
+// An idle lane senses a valid cell of the first world with zero weights; its values are unused.
 ALA_TARGET inline void clear_lane(const KernelArgs& a, Lane* lanes, int l) {
   double* w = a.weights + l;
   for (std::size_t g = 0; g < a.length; ++g) w[g * kLanes] = 0.0;
   double* c = a.context_buffer + l;
   for (int k = 0; k < a.context; ++k) c[k * kLanes] = 0.0;
-  lanes[l].busy = false;
+  lanes[l] = Lane{};
+  lanes[l].w = a.worlds;
 }
 
 // Sums of N hidden neurons from i0: bias, inputs, context, in index order.
@@ -84,7 +96,7 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
   const Vec* w_out = weights + a.w_out;
   const Vec* b_o = weights + a.b_out;
   int* full_from = a.full_from;  // [lane * cells + e]: first step number the cell is full again
-  const int cells = a.energy_cells;
+  const int cells = a.energy_cells;  // the most energy cells of any world
   Lane lanes[kLanes];
 
   std::size_t next = 0;
@@ -106,9 +118,10 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
     Cell here[kLanes];
     for (int l = 0; l < kLanes; ++l) {
       const Lane& s = lanes[l];
-      const int cell = s.row * a.cols + s.col;
-      here[l] = a.cells[cell];
-      const int e = a.energy_index[cell];
+      const KernelWorld& w = *s.w;
+      const int cell = s.row * w.cols + s.col;
+      here[l] = w.cells[cell];
+      const int e = w.energy_index[cell];
       on_full_energy[l] = e >= 0 && s.age + 1 >= full_from[l * cells + e];
       x[0][l] = here[l] == Cell::home ? 1.0 : 0.0;
       x[1][l] = here[l] == Cell::energy ? 1.0 : 0.0;
@@ -143,22 +156,27 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
     for (int l = 0; l < kLanes; ++l) {
       Lane& s = lanes[l];
       if (!s.busy) continue;
+      const KernelWorld& w = *s.w;
       DeathCause cause = DeathCause::brain;
       bool dead = bad[l] != 0.0;  // NaN compares unequal too
       if (!dead) {
         int best = 0;
         for (int k = 1; k < O; ++k)
           if (o[k][l] > o[best][l]) best = k;
-        if constexpr (kTrace) a.trace[s.genome].push_back(Action(best));
+        if (a.slip_probability > 0.0) {
+          const int forced = slip_action(s.slip_key, s.age + 1, a.slip_probability);
+          if (forced >= 0) best = forced;
+        }
+        if constexpr (kTrace) a.trace[s.life].push_back(Action(best));
         switch (Action(best)) {
           case Action::stay: break;
-          case Action::north: s.row = s.row > 0 ? s.row - 1 : a.torus ? a.rows - 1 : 0; break;
+          case Action::north: s.row = s.row > 0 ? s.row - 1 : w.torus ? w.rows - 1 : 0; break;
           case Action::south:
-            s.row = s.row + 1 < a.rows ? s.row + 1 : a.torus ? 0 : a.rows - 1;
+            s.row = s.row + 1 < w.rows ? s.row + 1 : w.torus ? 0 : w.rows - 1;
             break;
-          case Action::west: s.col = s.col > 0 ? s.col - 1 : a.torus ? a.cols - 1 : 0; break;
+          case Action::west: s.col = s.col > 0 ? s.col - 1 : w.torus ? w.cols - 1 : 0; break;
           case Action::east:
-            s.col = s.col + 1 < a.cols ? s.col + 1 : a.torus ? 0 : a.cols - 1;
+            s.col = s.col + 1 < w.cols ? s.col + 1 : w.torus ? 0 : w.cols - 1;
             break;
         }
         s.energy -= a.energy_cost;
@@ -166,14 +184,14 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
         ++s.age;  // now this step's number
         if (best == int(Action::stay)) {
           if (here[l] == Cell::home) {
-            const double m = s.maintenance + a.maintenance_per_home;
+            const double m = s.maintenance + w.maintenance_per_home;
             s.maintenance = m < a.max_maintenance ? m : a.max_maintenance;
           }
           if (on_full_energy[l]) {
-            const double e = s.energy + a.energy_per_cell;
+            const double e = s.energy + w.energy_per_cell;
             s.energy = e < a.max_energy ? e : a.max_energy;
-            full_from[l * cells + a.energy_index[s.row * a.cols + s.col]] =
-                s.age + a.regrowth_delay + 1;
+            full_from[l * cells + w.energy_index[s.row * w.cols + s.col]] =
+                s.age + w.regrowth_delay + 1;
           }
         }
         if (s.energy <= kEmptyLevel) {
@@ -188,7 +206,7 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
         }
       }
       if (!dead) continue;
-      a.lives[s.genome] = Life{s.age, cause};
+      a.lives[s.life] = Life{s.age, cause};
       steps += std::uint64_t(s.age);
       if (next < a.count) {
         load_lane(a, lanes, l, next++);

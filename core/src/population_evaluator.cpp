@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <new>
+#include <tuple>
 #include <vector>
 
 #include "activation.hpp"
@@ -23,27 +24,34 @@ struct RuntimeDims {
   int context;
 };
 
-// Everything the step loop reads, as plain data.
-struct KernelArgs {
-  // The world.
+// One world, as plain data.
+struct KernelWorld {
   int rows, cols;
   bool torus;
   const Cell* cells;
   const int* energy_index;
-  int energy_cells;
   double energy_per_cell, maintenance_per_home;
   int regrowth_delay;
+};
+
+// Everything the step loop reads, as plain data.
+struct KernelArgs {
+  // The worlds, and the most energy cells any of them has.
+  const KernelWorld* worlds;
+  int energy_cells;
   // The agent.
-  int start_row, start_col;
   double initial_energy, initial_maintenance, max_energy, max_maintenance;
   double energy_cost, maintenance_cost;
   int max_age;
+  double slip_probability;
   // The network and where its blocks sit in a genome.
   int hidden, context;
   Activation activation;
   std::size_t length, w_in, w_ctx, b_hidden, w_out, b_out, context_init;
-  // The genomes to live, and where their lives go.
+  // The lives: life j is genome j / trial_count in trials[j % trial_count]; it goes to lives[j].
   const double* const* genomes;
+  const Trial* trials;
+  std::size_t trial_count;
   std::size_t count;
   Life* lives;
   std::vector<Action>* trace;
@@ -108,29 +116,41 @@ struct PopulationEvaluator::Impl {
         isa(set),
         weights(aligned_doubles(shape.genome_length() * kMaxLanes)),
         context(aligned_doubles(std::size_t(std::max(shape.context, 1)) * kMaxLanes)),
-        hidden(aligned_doubles(std::size_t(shape.hidden) * kMaxLanes)),
-        full_from(std::size_t(kMaxLanes) * std::max(e.world.energy_cells(), 1)) {}
-
-  KernelArgs args(const double* const* genomes, std::size_t count, Life* lives,
-                  std::vector<Action>* trace) {
-    const World& w = env.world;
-    const AgentConfig& a = env.agent;
-    const WorldConfig& wc = env.world_config;
-    return KernelArgs{w.rows(), w.cols(), w.topology() == Topology::torus, w.cells(),
-                      w.energy_indices(), w.energy_cells(), wc.energy_per_cell,
-                      wc.maintenance_per_home, wc.energy_regrowth_delay, a.start_row, a.start_col,
-                      a.initial_energy, a.initial_maintenance, a.max_energy, a.max_maintenance,
-                      a.energy_cost, a.maintenance_cost, a.max_age, shape.hidden, shape.context,
-                      shape.activation, shape.genome_length(), shape.w_in(), shape.w_ctx(),
-                      shape.b_hidden(), shape.w_out(), shape.b_out(), shape.context_init(),
-                      genomes, count, lives, trace, weights.get(), context.get(), hidden.get(),
-                      full_from.data()};
+        hidden(aligned_doubles(std::size_t(shape.hidden) * kMaxLanes)) {
+    int cells = 1;
+    for (std::size_t i = 0; i < e.worlds.size(); ++i) {
+      const World& w = e.worlds[i];
+      const WorldConfig& wc = e.world_configs[i];
+      worlds.push_back(KernelWorld{w.rows(), w.cols(), w.topology() == Topology::torus,
+                                   w.cells(), w.energy_indices(), wc.energy_per_cell,
+                                   wc.maintenance_per_home, wc.energy_regrowth_delay});
+      cells = std::max(cells, w.energy_cells());
+    }
+    energy_cells = cells;
+    full_from.resize(std::size_t(kMaxLanes) * std::size_t(cells));
+    first.world = 0;
+    std::tie(first.start_row, first.start_col) = e.start(0);
   }
 
+  KernelArgs args(const double* const* genomes, std::span<const Trial> trials, std::size_t count,
+                  Life* lives, std::vector<Action>* trace) {
+    const AgentConfig& a = env.agent;
+    return KernelArgs{worlds.data(), energy_cells, a.initial_energy, a.initial_maintenance,
+                      a.max_energy, a.max_maintenance, a.energy_cost, a.maintenance_cost,
+                      a.max_age, a.slip_probability, shape.hidden, shape.context,
+                      shape.activation, shape.genome_length(), shape.w_in(), shape.w_ctx(),
+                      shape.b_hidden(), shape.w_out(), shape.b_out(), shape.context_init(),
+                      genomes, trials.data(), trials.size(), count, lives, trace,
+                      weights.get(), context.get(), hidden.get(), full_from.data()};
+  }
+
+  // Lives every genome in every trial: lives[g * trials.size() + t].
   template <bool kTrace>
-  std::uint64_t live(const double* const* genomes, std::size_t count, Life* lives,
-                     std::vector<Action>* trace) {
-    const KernelArgs a = args(genomes, count, lives, trace);
+  std::uint64_t live(const double* const* genomes, std::size_t genome_count,
+                     std::span<const Trial> trials, Life* lives, std::vector<Action>* trace) {
+    if (genome_count == 0 || trials.empty()) return 0;
+    const KernelArgs a =
+        args(genomes, trials, genome_count * trials.size(), lives, trace);
     switch (isa) {
       case InstructionSet::avx512: return avx512::live_all<kTrace>(a);
       case InstructionSet::avx2: return avx2::live_all<kTrace>(a);
@@ -145,7 +165,10 @@ struct PopulationEvaluator::Impl {
   AlignedBuffer weights;
   AlignedBuffer context;
   AlignedBuffer hidden;
+  std::vector<KernelWorld> worlds;
+  int energy_cells = 1;
   std::vector<int> full_from;
+  Trial first;  // the first world from its fixed start, slip key 0
 };
 
 PopulationEvaluator::InstructionSet PopulationEvaluator::best_instruction_set() {
@@ -171,11 +194,30 @@ PopulationEvaluator::PopulationEvaluator(const Environment& env, Path path, Inst
 PopulationEvaluator::~PopulationEvaluator() = default;
 
 std::uint64_t PopulationEvaluator::evaluate(Population& p, std::size_t begin, std::size_t end) {
+  const std::vector<Trial> trials = draw_trials(impl_->env, 0, 0, TrialStream::training);
+  return evaluate(p, begin, end, trials);
+}
+
+std::uint64_t PopulationEvaluator::evaluate(Population& p, std::size_t begin, std::size_t end,
+                                            std::span<const Trial> trials) {
+  const std::size_t T = trials.size();
+  const bool mean = impl_->env.aggregate == Aggregate::mean;
+  // The score: the sum of the ages ("mean") or the lowest age ("min").
+  auto score = [&](const Life* lives) {
+    int s = mean ? 0 : lives[0].age;
+    for (std::size_t t = 0; t < T; ++t) s = mean ? s + lives[t].age : std::min(s, lives[t].age);
+    return s;
+  };
+  std::uint64_t steps = 0;
+  std::vector<Life> lives;
   if (path_ == Path::reference) {
-    std::uint64_t steps = 0;
+    lives.resize(T);
     for (std::size_t i = begin; i < end; ++i) {
-      p.fitness[i] = ala::live(impl_->env, p.genome(i)).age;
-      steps += std::uint64_t(p.fitness[i]);
+      for (std::size_t t = 0; t < T; ++t) {
+        lives[t] = ala::live(impl_->env, p.genome(i), trials[t]);
+        steps += std::uint64_t(lives[t].age);
+      }
+      p.fitness[i] = score(lives.data());
     }
     return steps;
   }
@@ -186,26 +228,39 @@ std::uint64_t PopulationEvaluator::evaluate(Population& p, std::size_t begin, st
     genomes.push_back(p.genome(i).data());
     which.push_back(i);
   }
-  std::vector<Life> lives(genomes.size());
-  const std::uint64_t steps = impl_->live<false>(genomes.data(), genomes.size(), lives.data(), nullptr);
-  for (std::size_t k = 0; k < which.size(); ++k) p.fitness[which[k]] = lives[k].age;
+  lives.resize(genomes.size() * T);
+  steps = impl_->live<false>(genomes.data(), genomes.size(), trials, lives.data(), nullptr);
+  for (std::size_t k = 0; k < which.size(); ++k) p.fitness[which[k]] = score(&lives[k * T]);
   return steps;
 }
 
 void PopulationEvaluator::evaluate(std::span<const double* const> genomes, std::span<Life> lives) {
+  evaluate(genomes, std::span<const Trial>(&impl_->first, 1), lives);
+}
+
+void PopulationEvaluator::evaluate(std::span<const double* const> genomes,
+                                   std::span<const Trial> trials, std::span<Life> lives) {
   if (path_ == Path::reference) {
     const std::size_t L = impl_->shape.genome_length();
-    for (std::size_t i = 0; i < genomes.size(); ++i) lives[i] = ala::live(impl_->env, {genomes[i], L});
+    for (std::size_t i = 0; i < genomes.size(); ++i)
+      for (std::size_t t = 0; t < trials.size(); ++t)
+        lives[i * trials.size() + t] = ala::live(impl_->env, {genomes[i], L}, trials[t]);
     return;
   }
-  impl_->live<false>(genomes.data(), genomes.size(), lives.data(), nullptr);
+  impl_->live<false>(genomes.data(), genomes.size(), trials, lives.data(), nullptr);
 }
 
 void PopulationEvaluator::evaluate_traced(std::span<const double* const> genomes,
                                           std::span<Life> lives,
                                           std::span<std::vector<Action>> actions) {
+  evaluate_traced(genomes, std::span<const Trial>(&impl_->first, 1), lives, actions);
+}
+
+void PopulationEvaluator::evaluate_traced(std::span<const double* const> genomes,
+                                          std::span<const Trial> trials, std::span<Life> lives,
+                                          std::span<std::vector<Action>> actions) {
   for (auto& a : actions) a.clear();
-  impl_->live<true>(genomes.data(), genomes.size(), lives.data(), actions.data());
+  impl_->live<true>(genomes.data(), genomes.size(), trials, lives.data(), actions.data());
 }
 
 }  // namespace ala

@@ -1,6 +1,7 @@
 // The reference evaluator: SPEC section 2, one step after the other, as plainly as it reads.
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include "ala/life.hpp"
@@ -11,13 +12,13 @@ namespace ala {
 namespace {
 
 template <bool kRecord>
-LifeRecord live_impl(const Environment& env, std::span<const double> g) {
+LifeRecord live_impl(const Environment& env, std::span<const double> g, const Trial& trial) {
   const NetworkShape n = NetworkShape::from(env.network);
   const AgentConfig& a = env.agent;
-  const World& world = env.world;
-  const WorldConfig& wc = env.world_config;
+  const World& world = env.worlds[std::size_t(trial.world)];
+  const WorldConfig& wc = env.world_configs[std::size_t(trial.world)];
 
-  int row = a.start_row, col = a.start_col;
+  int row = trial.start_row, col = trial.start_col;
   double energy = a.initial_energy, maintenance = a.initial_maintenance;
   std::vector<double> context(g.begin() + n.context_init(), g.begin() + n.genome_length());
   std::vector<int> empty_for(world.energy_cells(), 0);  // steps left until a cell is full
@@ -56,9 +57,14 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g) {
     }
 
     // 3. Act: the largest output, ties to the lowest index; the context is kept for next step.
+    // A slip replaces the chosen action by a random one (drawn whether or not it is needed).
     int best = 0;
     for (int k = 1; k < n.outputs; ++k)
       if (o[k] > o[best]) best = k;
+    if (a.slip_probability > 0.0) {
+      const int forced = slip_action(trial.slip_key, age + 1, a.slip_probability);
+      if (forced >= 0) best = forced;
+    }
     const auto action = Action(best);
     for (int k = 0; k < n.context; ++k) context[k] = h[k];
 
@@ -105,14 +111,29 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g) {
   }
 }
 
+Trial fixed_trial(const Environment& env) {
+  Trial t;
+  std::tie(t.start_row, t.start_col) = env.start(0);
+  return t;
+}
+
 }  // namespace
 
+Life live(const Environment& env, std::span<const double> genes, const Trial& trial) {
+  return live_impl<false>(env, genes, trial).life;
+}
+
+LifeRecord live_recorded(const Environment& env, std::span<const double> genes,
+                         const Trial& trial) {
+  return live_impl<true>(env, genes, trial);
+}
+
 Life live(const Environment& env, std::span<const double> genes) {
-  return live_impl<false>(env, genes).life;
+  return live(env, genes, fixed_trial(env));
 }
 
 LifeRecord live_recorded(const Environment& env, std::span<const double> genes) {
-  return live_impl<true>(env, genes);
+  return live_recorded(env, genes, fixed_trial(env));
 }
 
 const char* to_string(DeathCause c) {

@@ -41,7 +41,7 @@ void Progress::finish() {
 
 void Progress::print_plain(const Line& line, const char* note) {
   char text[160];
-  std::snprintf(text, sizeof text, "run %d: generation %d/%d  best %d  mean %.1f%s", line.last.run,
+  std::snprintf(text, sizeof text, "run %d: generation %d/%d  best %g  mean %.1f%s", line.last.run,
                 line.last.generation, max_generations_, line.best, line.last.mean, note);
   out_ << text << '\n' << std::flush;
 }
@@ -56,7 +56,7 @@ void Progress::redraw() {
     std::string bar(std::size_t(filled), '#');
     bar.resize(kBar, '.');
     char text[200];
-    std::snprintf(text, sizeof text, "run %2zu [%s] gen %5d/%d  best %4d  mean %7.2f  %s", r,
+    std::snprintf(text, sizeof text, "run %2zu [%s] gen %5d/%d  best %4g  mean %7.2f  %s", r,
                   bar.c_str(), line.last.generation, max_generations_, line.best,
                   line.last.mean,
                   line.solved ? "solved" : line.done ? "done" : line.started ? "" : "waiting");

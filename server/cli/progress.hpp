@@ -23,7 +23,7 @@ class Progress {
  private:
   struct Line {
     GenerationStats last;
-    int best = 0;  // the run's best age so far
+    double best = 0;  // the run's best age so far
     bool started = false;
     bool done = false;
     bool solved = false;

@@ -81,7 +81,7 @@ TEST(run_stopping, stops_when_solved_and_keeps_the_first_best) {
     const GenerationStats s = run.step(pool);
     EXPECT_GE(run.best().fitness, best_so_far);  // never worse
     best_so_far = run.best().fitness;
-    EXPECT_EQ(run.best().fitness, std::max(best_so_far, s.best));
+    EXPECT_EQ(run.best().fitness, std::max(best_so_far, int(s.best)));
   }
   ASSERT_TRUE(run.solved());
   EXPECT_EQ(run.best().fitness, 30);

@@ -1,5 +1,6 @@
-// JobConfig is the whole description of a training job (SPEC sections 1-6 and 9): the world,
-// the agent, the Elman network, the genetic algorithm, and how many runs. parse_job_config() is
+// JobConfig is the whole description of a training job (SPEC sections 1-6 and 9): the world (or
+// several training worlds, and held-out test worlds), the agent, the Elman network, the genetic
+// algorithm, and how many runs. parse_job_config() is
 // the one place where a job's JSON is checked: every field is optional and takes its default,
 // and any unknown field, wrong type or out-of-range value throws an InputError naming the field.
 // A JobConfig that came out of parse_job_config() is valid; the rest of the core relies on it.
@@ -7,7 +8,9 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
@@ -18,6 +21,8 @@ enum class Topology { torus, bounded };
 enum class Activation { linear, tanh, sigmoid, relu };
 enum class CrossoverKind { one_point, two_point, uniform };
 enum class StopWhenSolved { run, job };
+// How a genome's lives (worlds x episodes) make its fitness: their mean age, or the lowest.
+enum class Aggregate { mean, min };
 
 struct WorldConfig {
   std::vector<std::string> layout{"H000", "0000", "000E", "0E00"};
@@ -25,6 +30,10 @@ struct WorldConfig {
   double energy_per_cell = 1.0;
   double maintenance_per_home = 1.0;
   int energy_regrowth_delay = 7;
+  // Where the agent starts in this world. Set for every world of a list (`worlds`,
+  // `test_worlds`): its own "start", else agent.start when given, else the first home cell of a
+  // generated world, else [0, 0]. Unset for the single `world`: agent.start applies.
+  std::optional<std::pair<int, int>> start;
 };
 
 struct AgentConfig {
@@ -37,7 +46,16 @@ struct AgentConfig {
   double energy_cost = 0.1;
   double maintenance_cost = 0.1;
   int max_age = 500;
+  // agent.start = "random": every life starts on a uniformly drawn empty cell.
+  bool random_start = false;
+  // With this probability the chosen action is replaced by a uniformly random one (of 5).
+  double slip_probability = 0.0;
 };
+
+// A life is stochastic when it draws random numbers (slips or a random start).
+inline bool is_stochastic(const AgentConfig& a) {
+  return a.random_start || a.slip_probability > 0.0;
+}
 
 struct NetworkConfig {
   int hidden = 20;
@@ -62,7 +80,11 @@ struct JobConfig {
   std::uint64_t seed = 1;
   int runs = 10;
   StopWhenSolved stop_when_solved = StopWhenSolved::run;
-  WorldConfig world;
+  WorldConfig world;  // the training world when `worlds` is empty; else worlds[0]
+  std::vector<WorldConfig> worlds;       // several training worlds (generators expanded)
+  std::vector<WorldConfig> test_worlds;  // held-out worlds, never used for fitness
+  Aggregate aggregate = Aggregate::mean;  // fitness.aggregate
+  int episodes = 1;                       // lives per world per genome
   AgentConfig agent;
   NetworkConfig network;
   GaConfig ga;
@@ -81,9 +103,20 @@ nlohmann::json job_config_to_json(const JobConfig& c);
 // seed s + i repeats run i of a job with seed s).
 std::uint64_t run_seed(const JobConfig& c, int run);
 
+// The training worlds: `worlds`, or the one `world`.
+std::vector<WorldConfig> training_worlds(const JobConfig& c);
+// Lives per genome per generation: training worlds x episodes.
+int lives_per_genome(const JobConfig& c);
+// Population::fitness is an integer score: the sum of the ages of a genome's lives ("mean") or
+// the lowest age ("min"). The fitness as an age is score / fitness_scale: lives, or 1.
+int fitness_scale(const JobConfig& c);
+// The score of a genome whose every life reached max_age.
+int solved_score(const JobConfig& c);
+
 const char* to_string(Topology t);
 const char* to_string(Activation a);
 const char* to_string(CrossoverKind k);
 const char* to_string(StopWhenSolved s);
+const char* to_string(Aggregate a);
 
 }  // namespace ala

@@ -1,5 +1,7 @@
 // GenomeFile is the exchange format of one genome (SPEC section 10): its network, its genes in
-// the layout of SPEC section 4, and where it was found. Genes are written as JSON numbers that
+// the layout of SPEC section 4, and where it was found: its fitness as an age (the mean age over
+// its training lives, a whole number with one life) and, for a job with test worlds, its
+// test_mean and test_survived. Genes are written as JSON numbers that
 // read back as the same double. Reading checks everything and throws InputError naming the field.
 #pragma once
 
@@ -16,7 +18,9 @@ namespace ala {
 struct GenomeFile {
   NetworkShape network;
   std::vector<double> genes;
-  std::optional<int> fitness;
+  std::optional<double> fitness;
+  std::optional<double> test_mean;
+  std::optional<double> test_survived;
   std::optional<std::int64_t> job;
   std::optional<int> run;
   std::optional<int> generation;

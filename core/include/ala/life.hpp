@@ -1,5 +1,6 @@
 // A life is one genome living once in a world (SPEC section 2): its age (the fitness) and why it
-// ended. The LifeRecord adds the state after every counted step (SPEC section 11).
+// ended. The LifeRecord adds the state after every counted step (SPEC section 11). Which world,
+// where the agent starts and which steps slip is the life's Trial (trial.hpp).
 //
 // Two evaluators compute lives and must agree exactly (same age, cause and actions):
 // - live(): the plain reference, one genome, scalar loops written as the SPEC reads; it can
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "ala/config.hpp"
+#include "ala/trial.hpp"
 #include "ala/world.hpp"
 
 namespace ala {
@@ -43,17 +45,32 @@ struct LifeRecord {
   std::vector<LifeStep> steps;  // steps[k] is the state after step k+1
 };
 
-// Everything a life depends on besides the genome. Built once per job; thread-safe to share.
+// Everything a life depends on besides the genome and its trial: the worlds a genome lives in
+// (a job's training worlds, or its test worlds), the agent and the network. Built once per job;
+// thread-safe to share.
 struct Environment {
-  explicit Environment(const JobConfig& c) : world(c.world), agent(c.agent), network(c.network),
-      world_config(c.world) {}
-  World world;
+  // The job's training worlds.
+  explicit Environment(const JobConfig& c) : Environment(c, training_worlds(c)) {}
+  // The given worlds (e.g. c.test_worlds) with the job's agent, network and episodes.
+  // REQUIRES: !worlds.empty(), each world valid for c.agent.
+  Environment(const JobConfig& c, std::vector<WorldConfig> worlds);
+
+  // Where the agent starts in world w when the start is not random.
+  std::pair<int, int> start(int w) const;
+
+  std::vector<World> worlds;
+  std::vector<WorldConfig> world_configs;
   AgentConfig agent;
   NetworkConfig network;
-  WorldConfig world_config;
+  Aggregate aggregate = Aggregate::mean;
+  int episodes = 1;
 };
 
-// The reference evaluator. REQUIRES: genes.size() == genome_length(env.network).
+// The reference evaluator. REQUIRES: genes.size() == genome_length(env.network), a trial of env.
+Life live(const Environment& env, std::span<const double> genes, const Trial& trial);
+LifeRecord live_recorded(const Environment& env, std::span<const double> genes,
+                         const Trial& trial);
+// The life in the first world from its fixed start (with slips, those of slip key 0).
 Life live(const Environment& env, std::span<const double> genes);
 LifeRecord live_recorded(const Environment& env, std::span<const double> genes);
 

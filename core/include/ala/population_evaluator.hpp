@@ -36,12 +36,23 @@ class PopulationEvaluator {
   PopulationEvaluator& operator=(const PopulationEvaluator&) = delete;
 
   // Lives genomes [begin, end) of `p` whose fitness is unknown (any genome, on the reference
-  // path) and stores their ages in p.fitness. Returns the number of agent-steps simulated.
+  // path) in every trial and stores their scores in p.fitness: the sum of the ages, or the
+  // lowest age (env.aggregate). Returns the number of agent-steps simulated.
+  std::uint64_t evaluate(Population& p, std::size_t begin, std::size_t end,
+                         std::span<const Trial> trials);
+  // The same in the trials of seed 0, generation 0 (without slips or a random start: every
+  // world of the environment, from its start).
   std::uint64_t evaluate(Population& p, std::size_t begin, std::size_t end);
 
-  // Lives the given genomes (each of the environment's genome length) and writes their lives.
+  // Lives the given genomes (each of the environment's genome length) in every trial and writes
+  // their lives: lives[g * trials.size() + t].
+  void evaluate(std::span<const double* const> genomes, std::span<const Trial> trials,
+                std::span<Life> lives);
+  // One life each, in the first world from its fixed start.
   void evaluate(std::span<const double* const> genomes, std::span<Life> lives);
-  // The same, also recording every genome's actions (for checking against the reference).
+  // The same, also recording every life's actions (for checking against the reference).
+  void evaluate_traced(std::span<const double* const> genomes, std::span<const Trial> trials,
+                       std::span<Life> lives, std::span<std::vector<Action>> actions);
   void evaluate_traced(std::span<const double* const> genomes, std::span<Life> lives,
                        std::span<std::vector<Action>> actions);
 

@@ -45,6 +45,14 @@ class Random {
   }
   bool chance(double p) { return uniform01() < p; }
 
+  // A well-mixed 64-bit function of two words, for deriving independent seeds (world layouts,
+  // the draws of one life) without touching any generator's sequence.
+  static std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
+    std::uint64_t x = a;
+    x = splitmix64(x) ^ b;
+    return splitmix64(x);
+  }
+
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   static std::uint64_t splitmix64(std::uint64_t& x) {

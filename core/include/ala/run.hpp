@@ -7,6 +7,13 @@
 // step() does both on a ThreadPool. After complete_generation() the run's whole state can be
 // saved with checkpoint() and restored with Run::restore(); a restored run continues exactly as
 // the original would have.
+//
+// A genome's fitness is its score over the generation's trials (trial.hpp): every training world,
+// `episodes` times. Without slips or a random start the trials never change, and a child that is
+// an exact copy of its parent keeps the parent's fitness. With them, every generation draws new
+// trials (the same for all its genomes), so every genome lives again; copies of one genome
+// within a generation share one set of lives. With test worlds, the run's best genome also lives
+// in every test world each generation (GenerationStats::test_mean, best_test()).
 // Not thread-safe beyond the evaluate() rule above.
 #pragma once
 
@@ -14,6 +21,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -36,6 +44,13 @@ struct BestGenome {
   std::vector<double> genes;
   int fitness = kUnknownFitness;
   int generation = 0;  // the generation it was found in (1-based)
+};
+
+// The best genome's lives in the test worlds.
+struct TestResult {
+  double mean = 0;      // mean age
+  double survived = 0;  // fraction that reached max_age
+  bool operator==(const TestResult&) const = default;
 };
 
 class Run {
@@ -62,6 +77,12 @@ class Run {
   const BestGenome& best() const { return best_; }
   const Population& population() const { return population_; }
   const Environment& environment() const { return *env_; }
+  // The trials of the generation to evaluate next.
+  const std::vector<Trial>& trials() const { return trials_; }
+  // The best genome's test result of the last completed generation; empty without test worlds.
+  const std::optional<TestResult>& best_test() const { return best_test_; }
+  // The best genome's fitness as an age: its score / fitness_scale.
+  double best_age() const;
 
   // Phase 1. REQUIRES: !finished().
   void evaluate(PopulationEvaluator& evaluator, std::size_t begin, std::size_t end);
@@ -74,8 +95,20 @@ class Run {
   void stop() { finished_ = true; }
 
  private:
+  // Marks every genome that repeats an earlier one of the population (copy_of_), so that it
+  // takes that genome's fitness instead of living again. Stochastic lives only.
+  void mark_copies();
+  TestResult test(int generation) const;
+  // What a checkpoint does not hold, derived again after restoring one.
+  void restored();
+
   std::shared_ptr<const JobConfig> config_;
   std::shared_ptr<const Environment> env_;
+  std::shared_ptr<const Environment> test_env_;  // null without test worlds
+  bool stochastic_ = false;
+  std::vector<Trial> trials_;
+  std::vector<std::int32_t> copy_of_;  // -1, or the earlier genome this one repeats
+  std::optional<TestResult> best_test_;
   int index_ = 0;
   std::uint64_t seed_ = 0;
   int generation_ = 0;
