@@ -31,10 +31,12 @@ constexpr const char* kUsage = R"(usage: alad train [--config JOB.json] [--out D
 
 Runs a training job (SPEC.md section 9; every field optional) on this machine and writes
   DIR/stats.jsonl        every generation of every run, one JSON record a line
-  DIR/summary.json       the configuration with defaults filled in, and one entry per run
+  DIR/summary.json       the configuration with defaults filled in (generated worlds as the
+                         layouts used), and one entry per run
   DIR/best.json          the job's best genome
   DIR/runs/R/best.json   each run's best genome
-then prints a summary like the paper's Table 2.
+then prints a summary like the paper's Table 2 (with test worlds: the best genome's mean test
+age and the fraction of test lives that reached max_age).
 
   --config JOB.json  the job configuration (default: Table 1 of the paper)
   --out DIR          where the results go (default: ala-out)
@@ -94,7 +96,11 @@ GenomeFile genome_file(const JobConfig& c, const Run& r) {
   GenomeFile g;
   g.network = NetworkShape::from(c.network);
   g.genes = r.best().genes;
-  g.fitness = r.best().fitness;
+  g.fitness = r.best_age();
+  if (r.best_test()) {
+    g.test_mean = r.best_test()->mean;
+    g.test_survived = r.best_test()->survived;
+  }
   g.run = r.index();
   g.generation = r.best().generation;
   return g;
@@ -108,14 +114,18 @@ void write_json(const fs::path& path, const json& j) {
 
 void print_table(const Job& job, const std::vector<TrainObserver::RunFigures>& figures,
                  double wall_ms) {
-  std::printf("\n%-5s %-16s %11s %12s %9s\n", "Run", "Running time", "Generations",
-              "Average age", "Best age");
+  const bool tests = !job.config().test_worlds.empty();
+  std::printf("\n%-5s %-16s %11s %12s %9s%s\n", "Run", "Running time", "Generations",
+              "Average age", "Best age", tests ? "  Test age  Test survived" : "");
   std::uint64_t steps = 0;
   int solved = 0;
   for (const Run& r : job.runs()) {
     const auto& f = figures[std::size_t(r.index())];
-    std::printf("%-5d %-16s %11d %12.3f %9d\n", r.index(), clock_time(f.wall_ms).c_str(),
-                r.generation(), f.last.mean, r.best().fitness);
+    std::printf("%-5d %-16s %11d %12.3f %9g", r.index(), clock_time(f.wall_ms).c_str(),
+                r.generation(), f.last.mean, r.best_age());
+    if (tests && r.best_test())
+      std::printf("  %8.3f  %12.1f%%", r.best_test()->mean, 100.0 * r.best_test()->survived);
+    std::printf("\n");
     steps += f.agent_steps;
     solved += r.solved() ? 1 : 0;
   }
@@ -164,14 +174,19 @@ int train_main(const std::vector<std::string>& args) {
   json runs = json::array();
   for (const Run& r : job.runs()) {
     const auto& f = observer.figures()[std::size_t(r.index())];
-    runs.push_back({{"run", r.index()},
-                    {"seed", r.seed()},
-                    {"generations", r.generation()},
-                    {"solved", r.solved()},
-                    {"best", r.best().fitness},
-                    {"mean", f.last.mean},
-                    {"agent_steps", f.agent_steps},
-                    {"wall_ms", f.wall_ms}});
+    json entry = {{"run", r.index()},
+                  {"seed", r.seed()},
+                  {"generations", r.generation()},
+                  {"solved", r.solved()},
+                  {"best", age_to_json(r.best_age())},
+                  {"mean", f.last.mean},
+                  {"agent_steps", f.agent_steps},
+                  {"wall_ms", f.wall_ms}};
+    if (r.best_test()) {
+      entry["test_mean"] = r.best_test()->mean;
+      entry["test_survived"] = r.best_test()->survived;
+    }
+    runs.push_back(std::move(entry));
     fs::create_directories(out / "runs" / std::to_string(r.index()));
     write_json(out / "runs" / std::to_string(r.index()) / "best.json",
                to_json(genome_file(*config, r)));

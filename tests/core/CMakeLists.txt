@@ -17,3 +17,6 @@ ala_test(thread_pool_test thread_pool_test.cpp LIBS ala::core)
 # Not a test: regenerates tests/data/evolved_population.bin (see the file's header).
 add_executable(make_evolved_population make_evolved_population.cpp)
 target_link_libraries(make_evolved_population PRIVATE ala::core ala_warnings)
+ala_test(worlds_config_test worlds_config_test.cpp LIBS ala::core)
+ala_test(stochastic_life_test stochastic_life_test.cpp LIBS ala::core ala_test_support)
+ala_test(table1_pinned_test table1_pinned_test.cpp LIBS ala::core)
