@@ -4,26 +4,40 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ala/input_error.hpp"
 #include "ala/life.hpp"
 #include "ala/life_record.hpp"
+#include "ala/trial.hpp"
 #include "cli/arguments.hpp"
 #include "cli/input_files.hpp"
 
 namespace ala::cli {
 namespace {
 
-constexpr const char* kUsage = R"(usage: alad evaluate --genome G.json [--config JOB.json]
+using nlohmann::json;
 
-Lives the genome once in the configured world (default: Table 1 of the paper) and prints its life
+constexpr const char* kUsage = R"(usage: alad evaluate --genome G.json [--config JOB.json] [--world W.json | --test]
+
+Lives the genome in the configured world (default: Table 1 of the paper) and prints its life
 record (SPEC.md section 11) as JSON on standard output. `--genome -` reads standard input.
 The genome's own network (hidden, context, activation) is used; a configuration whose network
 section says otherwise is refused.
+
+  --world W.json  live in this world instead: a world object (like a job's "world") or a list of
+                  worlds and generators (like a job's "worlds")
+  --test          live in the job's test worlds (--config with "test_worlds")
+
+With more than one life (several worlds, or "episodes" above 1) it prints
+{"lives": [record + "world", "episode", "start"], "mean_age", "survived"} instead, survived being
+the fraction of lives that reached max_age. Slips and random starts draw from the job's seed
+(generation 0), so the output is repeatable.
 )";
 
 }  // namespace
 
 int evaluate_main(const std::vector<std::string>& args) {
-  const auto opts = Arguments::parse(args, {{"genome"}, {"config"}, {"help", false}});
+  const auto opts = Arguments::parse(
+      args, {{"genome"}, {"config"}, {"world"}, {"test", false}, {"help", false}});
   if (opts.has("help")) {
     std::cout << kUsage;
     return 0;
@@ -31,24 +45,78 @@ int evaluate_main(const std::vector<std::string>& args) {
   const auto genome_path = opts.value("genome");
   if (!genome_path) throw UsageError("--genome is required (a genome file, or - for stdin)");
   const GenomeFile genome = read_genome(*genome_path);
+  if (opts.has("test") && opts.value("world"))
+    throw UsageError("--test and --world cannot be given together");
 
-  JobConfig config;
-  if (const auto path = opts.value("config")) {
-    config = read_job_config(*path);
-    const NetworkConfig& n = config.network;
-    if (n.hidden != genome.network.hidden || n.context != genome.network.context ||
-        n.activation != genome.network.activation)
-      throw UsageError(*path + ": network: the configuration's network (" +
-                       std::to_string(n.hidden) + " hidden, " + std::to_string(n.context) +
-                       " context, " + to_string(n.activation) + ") is not the genome's (" +
-                       std::to_string(genome.network.hidden) + " hidden, " +
-                       std::to_string(genome.network.context) + " context, " +
-                       to_string(genome.network.activation) + ")");
-  } else {
-    config.network = network_config(genome.network);
+  // The job's own JSON, so that a replaced world list is read with the job's other settings.
+  json raw = json::object();
+  const auto config_path = opts.value("config");
+  if (config_path) {
+    read_job_config(*config_path);  // checks it, naming the file
+    raw = read_json(*config_path);
   }
+  std::string source = config_path ? *config_path : "configuration";
+  if (const auto world_path = opts.value("world")) {
+    const json w = read_json(*world_path);
+    raw.erase("world");
+    raw.erase("worlds");
+    raw.erase("test_worlds");
+    raw[w.is_array() ? "worlds" : "world"] = w;
+    source = *world_path;
+  }
+  if (opts.has("test")) {
+    if (!raw.contains("test_worlds"))
+      throw UsageError("--test needs --config with test_worlds");
+    raw.erase("world");
+    raw["worlds"] = raw["test_worlds"];
+    raw.erase("test_worlds");
+  }
+  if (!config_path) raw["network"] = job_config_to_json(JobConfig{})["network"];
+  JobConfig config;
+  try {
+    if (!config_path) {
+      raw["network"]["hidden"] = genome.network.hidden;
+      raw["network"]["context"] = genome.network.context;
+      raw["network"]["activation"] = to_string(genome.network.activation);
+    }
+    config = parse_job_config(raw);
+  } catch (const InputError& e) {
+    throw UsageError(source + ": " + e.what());
+  }
+  const NetworkConfig& n = config.network;
+  if (n.hidden != genome.network.hidden || n.context != genome.network.context ||
+      n.activation != genome.network.activation)
+    throw UsageError(*config_path + ": network: the configuration's network (" +
+                     std::to_string(n.hidden) + " hidden, " + std::to_string(n.context) +
+                     " context, " + to_string(n.activation) + ") is not the genome's (" +
+                     std::to_string(genome.network.hidden) + " hidden, " +
+                     std::to_string(genome.network.context) + " context, " +
+                     to_string(genome.network.activation) + ")");
+
   const Environment env(config);
-  std::cout << to_json(live_recorded(env, genome.genes)).dump() << '\n';
+  const std::vector<Trial> trials = draw_trials(env, config.seed, 0, TrialStream::evaluation);
+  if (trials.size() == 1) {
+    std::cout << to_json(live_recorded(env, genome.genes, trials[0])).dump() << '\n';
+    return 0;
+  }
+  json lives = json::array();
+  double sum = 0;
+  int survived = 0;
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    const LifeRecord r = live_recorded(env, genome.genes, trials[i]);
+    json j = to_json(r);
+    j["world"] = trials[i].world;
+    j["episode"] = int(i) % config.episodes;
+    j["start"] = {trials[i].start_row, trials[i].start_col};
+    lives.push_back(std::move(j));
+    sum += r.life.age;
+    survived += r.life.cause == DeathCause::max_age;
+  }
+  std::cout << json{{"lives", std::move(lives)},
+                    {"mean_age", sum / double(trials.size())},
+                    {"survived", double(survived) / double(trials.size())}}
+                   .dump()
+            << '\n';
   return 0;
 }
 
