@@ -17,4 +17,25 @@ nlohmann::json to_json(const LifeRecord& r) {
   return {{"age", r.life.age}, {"cause", to_string(r.life.cause)}, {"steps", std::move(steps)}};
 }
 
+nlohmann::json evaluation_to_json(const Environment& env, std::span<const double> genes,
+                                  std::span<const Trial> trials) {
+  if (trials.size() == 1) return to_json(live_recorded(env, genes, trials[0]));
+  nlohmann::json lives = nlohmann::json::array();
+  double sum = 0;
+  int survived = 0;
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    const LifeRecord r = live_recorded(env, genes, trials[i]);
+    nlohmann::json j = to_json(r);
+    j["world"] = trials[i].world;
+    j["episode"] = int(i) % env.episodes;
+    j["start"] = {trials[i].start_row, trials[i].start_col};
+    lives.push_back(std::move(j));
+    sum += r.life.age;
+    survived += r.life.cause == DeathCause::max_age;
+  }
+  return {{"lives", std::move(lives)},
+          {"mean_age", sum / double(trials.size())},
+          {"survived", double(survived) / double(trials.size())}};
+}
+
 }  // namespace ala

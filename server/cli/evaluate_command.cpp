@@ -95,28 +95,7 @@ int evaluate_main(const std::vector<std::string>& args) {
 
   const Environment env(config);
   const std::vector<Trial> trials = draw_trials(env, config.seed, 0, TrialStream::evaluation);
-  if (trials.size() == 1) {
-    std::cout << to_json(live_recorded(env, genome.genes, trials[0])).dump() << '\n';
-    return 0;
-  }
-  json lives = json::array();
-  double sum = 0;
-  int survived = 0;
-  for (std::size_t i = 0; i < trials.size(); ++i) {
-    const LifeRecord r = live_recorded(env, genome.genes, trials[i]);
-    json j = to_json(r);
-    j["world"] = trials[i].world;
-    j["episode"] = int(i) % config.episodes;
-    j["start"] = {trials[i].start_row, trials[i].start_col};
-    lives.push_back(std::move(j));
-    sum += r.life.age;
-    survived += r.life.cause == DeathCause::max_age;
-  }
-  std::cout << json{{"lives", std::move(lives)},
-                    {"mean_age", sum / double(trials.size())},
-                    {"survived", double(survived) / double(trials.size())}}
-                   .dump()
-            << '\n';
+  std::cout << evaluation_to_json(env, genome.genes, trials).dump() << '\n';
   return 0;
 }
 

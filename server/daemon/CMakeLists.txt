@@ -12,6 +12,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 # List them here in order; the number in the file name is the schema version it produces.
 set(ALA_MIGRATIONS
   ${PROJECT_SOURCE_DIR}/migrations/0001_init.sql
+  ${PROJECT_SOURCE_DIR}/migrations/0002_test_stats.sql
 )
 string(REPLACE ";" "|" ala_migrations_arg "${ALA_MIGRATIONS}")
 add_custom_command(

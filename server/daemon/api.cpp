@@ -5,11 +5,13 @@
 #include <spdlog/spdlog.h>
 
 #include "ala/config.hpp"
+#include "ala/generation_stats.hpp"
 #include "ala/genome_file.hpp"
 #include "ala/input_error.hpp"
 #include "ala/life.hpp"
 #include "ala/life_record.hpp"
 #include "ala/network_shape.hpp"
+#include "ala/trial.hpp"
 
 namespace ala::daemon {
 namespace {
@@ -113,7 +115,7 @@ json genome_json(const StoredGenome& g, std::int64_t job) {
   GenomeFile file;
   file.network = NetworkShape::from(config.network);
   file.genes = g.genes;
-  file.fitness = g.fitness;
+  file.fitness = double(g.fitness) / fitness_scale(config);  // the score as a mean age
   file.job = job;
   file.run = g.run;
   file.generation = g.generation;
@@ -172,13 +174,18 @@ bool secure_equals(std::string_view a, std::string_view b) {
 
 json to_json(const JobSummary& job) {
   auto opt = [](const auto& v) { return v ? json(*v) : json(nullptr); };
+  // Stored best fitness is a score (a sum of ages over a genome's lives): shown as a mean age.
+  const int scale = fitness_scale(parse_job_config(json::parse(job.config_json)));
+  auto age = [&](const std::optional<int>& v) {
+    return v ? age_to_json(double(*v) / scale) : json(nullptr);
+  };
   json runs = json::array();
   for (const RunSummary& r : job.runs) {
     runs.push_back({{"run", r.run},
                     {"seed", r.seed},
                     {"status", to_string(r.status)},
                     {"generation", r.generation},
-                    {"best", opt(r.best)},
+                    {"best", age(r.best)},
                     {"mean", opt(r.mean)},
                     {"solved", r.solved},
                     {"started_at", opt(r.started_at)},
@@ -194,7 +201,7 @@ json to_json(const JobSummary& job) {
             {"finished_at", opt(job.finished_at)},
             {"queue_position", opt(job.queue_position)},
             {"runs", std::move(runs)},
-            {"best", opt(job.best)},
+            {"best", age(job.best)},
             {"best_run", opt(job.best_run)}};
   if (job.error) j["error"] = *job.error;
   return j;
@@ -510,7 +517,7 @@ HttpResponse Api::get_run_best(const HttpRequest&, const Params& params) {
   return best_genome(id, int(*run));
 }
 
-HttpResponse Api::get_best_life(const HttpRequest&, const Params& params) {
+HttpResponse Api::get_best_life(const HttpRequest& request, const Params& params) {
   const std::int64_t id = job_id(params);
   auto best = [&] {
     auto store = stores_.lease();
@@ -521,8 +528,24 @@ HttpResponse Api::get_best_life(const HttpRequest&, const Params& params) {
     return *b;
   }();
   const JobConfig config = parse_job_config(json::parse(best.config_json));
-  const Environment env(config);
-  return json_response(200, to_json(live_recorded(env, best.genes)));
+  // ?world=W picks one training world (default 0), or with ?test=1 one test world.
+  const bool test = request.param("test").value_or("0") == "1";
+  if (test && config.test_worlds.empty())
+    raise(ErrorCode::invalid_parameter, "test: the job has no test worlds", "test");
+  const Environment env(config, test ? config.test_worlds : training_worlds(config));
+  int world = 0;
+  if (const auto w = request.param("world")) {
+    const auto v = parse_integer(*w, 0, std::int64_t(env.worlds.size()) - 1);
+    if (!v)
+      raise(ErrorCode::invalid_parameter,
+            "world: must be an integer from 0 to " + std::to_string(env.worlds.size() - 1) +
+                " (got " + shown(*w) + ")",
+            "world");
+    world = int(*v);
+  }
+  const std::vector<Trial> trials = draw_trials(env, config.seed, 0, TrialStream::evaluation);
+  return json_response(200, to_json(live_recorded(env, best.genes,
+                                                  trials[std::size_t(world * env.episodes)])));
 }
 
 HttpResponse Api::post_cancel(const HttpRequest&, const Params& params) {
@@ -566,8 +589,9 @@ HttpResponse Api::delete_job(const HttpRequest&, const Params& params) {
 HttpResponse Api::post_evaluate(const HttpRequest& request, const Params&) {
   const json body = parse_body(request, options_.max_json_depth);
   for (const auto& [key, value] : body.items())
-    if (key != "genome" && key != "config")
-      raise(ErrorCode::invalid_json, key + ": unknown field (expected genome, config)", key);
+    if (key != "genome" && key != "config" && key != "worlds")
+      raise(ErrorCode::invalid_json, key + ": unknown field (expected genome, config, worlds)",
+            key);
   if (!body.contains("genome"))
     raise(ErrorCode::invalid_genome, "genome: is required", "genome");
   const GenomeFile genome = parse_with(ErrorCode::invalid_genome, "genome", [&] {
@@ -579,6 +603,12 @@ HttpResponse Api::post_evaluate(const HttpRequest& request, const Params&) {
     if (!body["config"].is_object())
       raise(ErrorCode::invalid_config, "config: must be an object", "config");
     config_json = body["config"];
+  }
+  // "worlds": a world list (worlds and generators) to live in instead of the config's worlds.
+  if (body.contains("worlds")) {
+    config_json.erase("world");
+    config_json.erase("test_worlds");
+    config_json["worlds"] = body["worlds"];
   }
   // Without a network in the configuration, the genome's own network is the one that lives.
   const bool own_network = !config_json.contains("network");
@@ -593,7 +623,8 @@ HttpResponse Api::post_evaluate(const HttpRequest& request, const Params&) {
           "genome.network");
   }
   const Environment env(config);
-  return json_response(200, to_json(live_recorded(env, genome.genes)));
+  const std::vector<Trial> trials = draw_trials(env, config.seed, 0, TrialStream::evaluation);
+  return json_response(200, evaluation_to_json(env, genome.genes, trials));
 }
 
 }  // namespace ala::daemon

@@ -169,7 +169,8 @@ std::optional<std::vector<GenerationStats>> Store::stats(std::int64_t job, std::
                                                          std::optional<int> after, int limit) {
   if (!job_exists(job)) return std::nullopt;
   Statement s = db_.prepare(
-      "SELECT run, generation, best, mean, min, median, std, solved, agent_steps, elapsed_ms "
+      "SELECT run, generation, best, mean, min, median, std, solved, agent_steps, elapsed_ms, "
+      "test_mean, test_survived "
       "FROM stats WHERE job_id = ?1 AND (?2 IS NULL OR run = ?2) AND (?3 IS NULL OR generation > ?3) "
       "ORDER BY run, generation LIMIT ?4");
   s.bind(1, job).bind(2, run).bind(3, after).bind(4, limit);
@@ -178,14 +179,16 @@ std::optional<std::vector<GenerationStats>> Store::stats(std::int64_t job, std::
     GenerationStats g;
     g.run = int(s.int64(0));
     g.generation = int(s.int64(1));
-    g.best = int(s.int64(2));
+    g.best = s.real(2);
     g.mean = s.real(3);
-    g.min = int(s.int64(4));
+    g.min = s.real(4);
     g.median = s.real(5);
     g.std = s.real(6);
     g.solved = int(s.int64(7));
     g.agent_steps = std::uint64_t(s.int64(8));
     g.elapsed_ms = s.real(9);
+    g.test_mean = s.opt_real(10);
+    g.test_survived = s.opt_real(11);
     result.push_back(g);
   }
   return result;
@@ -361,13 +364,17 @@ bool Store::record(std::int64_t job, std::span<const RunProgress> progress) {
   Transaction tx(db_);
   Statement insert = db_.prepare(
       "INSERT INTO stats (job_id, run, generation, best, mean, min, median, std, solved, "
-      "agent_steps, elapsed_ms) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "agent_steps, elapsed_ms, test_mean, test_survived) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   bool released_terminal = false;
   for (const RunProgress& p : progress) {
     for (const GenerationStats& g : p.stats) {
       insert.bind(1, job).bind(2, p.run).bind(3, g.generation).bind(4, g.best).bind(5, g.mean);
       insert.bind(6, g.min).bind(7, g.median).bind(8, g.std).bind(9, g.solved);
-      insert.bind(10, std::int64_t(g.agent_steps)).bind(11, g.elapsed_ms).run();
+      insert.bind(10, std::int64_t(g.agent_steps)).bind(11, g.elapsed_ms);
+      if (g.test_mean) insert.bind(12, *g.test_mean).bind(13, *g.test_survived);
+      else insert.bind_null(12).bind_null(13);
+      insert.run();
       add_event(job, "generation", p.run, g.generation, to_json(g).dump());
     }
     if (!p.stats.empty())
