@@ -6,9 +6,16 @@
 //               reach age 500 in them, so all 300 are run)
 //   threads     the evolved population on a pool of 1 and of 2 threads (fast path, wall time)
 //   isa         the evolved population on each instruction set's kernel
+//   worlds16    the evolved population in 16 generated 10x10 torus worlds (1 home, 2 energy
+//               cells), 16 lives a genome; worlds16_stochastic adds slips (0.05) and random
+//               starts: against evolved_fast (the Table 1 world), the cost of several worlds.
+//               The Table 1 population lives about 10 steps there; worlds16_trained is a
+//               population evolved 100 generations on those 16 worlds (longer lives, as in training)
 // Single-thread figures are per CPU second, so that other load on a shared machine disturbs
 // them less; the thread figures are per wall-clock second, which is what threads buy.
 #include <benchmark/benchmark.h>
+
+#include <nlohmann/json.hpp>
 
 #include "ala/population_evaluator.hpp"
 #include "ala/run.hpp"
@@ -27,12 +34,14 @@ Population random_population(std::size_t size) {
   return p;
 }
 
-// Lives every genome of `p` once per iteration on `threads` threads.
+// Lives every genome of `p` once per iteration (in every trial of generation 1) on `threads`
+// threads.
 void live_population(benchmark::State& state, const Population& source, Path path, int threads,
                      PopulationEvaluator::InstructionSet set =
-                         PopulationEvaluator::best_instruction_set()) {
-  const JobConfig config;
+                         PopulationEvaluator::best_instruction_set(),
+                     const JobConfig& config = JobConfig{}) {
   const Environment env(config);
+  const std::vector<Trial> trials = draw_trials(env, config.seed, 1, TrialStream::training);
   ThreadPool pool(threads);
   state.SetLabel(path == Path::reference ? "reference" : to_string(set));
   Population p = source;
@@ -44,7 +53,7 @@ void live_population(benchmark::State& state, const Population& source, Path pat
     pool.parallel_for(chunks, [&](std::size_t c) {
       PopulationEvaluator evaluator(env, path, set);
       round += evaluator.evaluate(p, c * kEvaluationChunk,
-                                  std::min(p.size(), (c + 1) * kEvaluationChunk));
+                                  std::min(p.size(), (c + 1) * kEvaluationChunk), trials);
     });
     steps += round;
     benchmark::DoNotOptimize(p.fitness.data());
@@ -52,6 +61,52 @@ void live_population(benchmark::State& state, const Population& source, Path pat
   state.counters["agent_steps_per_s"] =
       benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
   state.counters["steps_per_genome"] = double(steps) / double(state.iterations() * p.size());
+}
+
+JobConfig sixteen_worlds(bool stochastic) {
+  nlohmann::json j = {{"worlds", {{{"generate", {{"rows", 10}, {"cols", 10}, {"homes", 1},
+                                                  {"energy", 2}, {"count", 16}, {"seed", 7}}}}}}};
+  if (stochastic) j["agent"] = {{"slip_probability", 0.05}, {"start", "random"}};
+  return parse_job_config(j);
+}
+
+// The population of generation 101 of a run on the 16 worlds (seed 1), built once.
+const Population& trained_on_16_worlds() {
+  static const Population p = [] {
+    auto c = std::make_shared<JobConfig>(sixteen_worlds(false));
+    c->ga.max_generations = 101;
+    Run run(c, 0);
+    ThreadPool pool(2);
+    for (int g = 0; g < 100; ++g) run.step(pool);
+    return run.population();
+  }();
+  return p;
+}
+
+void BM_worlds16_trained_fast(benchmark::State& s) {
+  live_population(s, trained_on_16_worlds(), Path::fast, 1,
+                  PopulationEvaluator::best_instruction_set(), sixteen_worlds(false));
+}
+void BM_worlds16_trained_reference(benchmark::State& s) {
+  live_population(s, trained_on_16_worlds(), Path::reference, 1,
+                  PopulationEvaluator::best_instruction_set(), sixteen_worlds(false));
+}
+
+void BM_worlds16_fast(benchmark::State& s) {
+  live_population(s, testing::evolved_population(), Path::fast, 1,
+                  PopulationEvaluator::best_instruction_set(), sixteen_worlds(false));
+}
+void BM_worlds16_reference(benchmark::State& s) {
+  live_population(s, testing::evolved_population(), Path::reference, 1,
+                  PopulationEvaluator::best_instruction_set(), sixteen_worlds(false));
+}
+void BM_worlds16_stochastic_fast(benchmark::State& s) {
+  live_population(s, testing::evolved_population(), Path::fast, 1,
+                  PopulationEvaluator::best_instruction_set(), sixteen_worlds(true));
+}
+void BM_worlds16_stochastic_reference(benchmark::State& s) {
+  live_population(s, testing::evolved_population(), Path::reference, 1,
+                  PopulationEvaluator::best_instruction_set(), sixteen_worlds(true));
 }
 
 void BM_random_fast(benchmark::State& s) { live_population(s, random_population(500), Path::fast, 1); }
@@ -119,6 +174,12 @@ BENCHMARK(BM_evolved_reference)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_isa_baseline)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_isa_avx2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_isa_avx512)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_worlds16_fast)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_worlds16_trained_fast)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_worlds16_trained_reference)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_worlds16_reference)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_worlds16_stochastic_fast)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_worlds16_stochastic_reference)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_threads_1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_threads_2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ga_300_fast)->Unit(benchmark::kMillisecond)->Iterations(1);

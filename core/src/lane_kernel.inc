@@ -57,6 +57,21 @@ ALA_TARGET inline void clear_lane(const KernelArgs& a, Lane* lanes, int l) {
   lanes[l].w = a.worlds;
 }
 
+// Gives lane l its next life, or returns false when none is left. With many genomes of several
+// lives each, a lane lives all of one genome's lives in turn, loading its weights once; with few
+// genomes (a test of one genome), lives are dealt in order so that every lane stays busy.
+ALA_TARGET inline bool take_next(const KernelArgs& a, Lane* lanes, int l, std::size_t& next,
+                                 bool by_genome) {
+  if (by_genome && lanes[l].busy && (lanes[l].life + 1) % a.trial_count != 0) {
+    load_lane(a, lanes, l, lanes[l].life + 1);
+    return true;
+  }
+  if (next >= a.count) return false;
+  load_lane(a, lanes, l, next);
+  next += by_genome ? a.trial_count : 1;
+  return true;
+}
+
 // Sums of N hidden neurons from i0: bias, inputs, context, in index order.
 template <int N, class Dims, Activation F>
 ALA_TARGET inline void think_block(Dims dims, const Vec* w_in, const Vec* w_ctx, const Vec* b_h,
@@ -99,11 +114,12 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
   const int cells = a.energy_cells;  // the most energy cells of any world
   Lane lanes[kLanes];
 
+  const bool by_genome =
+      a.trial_count > 1 && a.count / a.trial_count >= std::size_t(kLanes);
   std::size_t next = 0;
   int busy = 0;
   for (int l = 0; l < kLanes; ++l) {
-    if (next < a.count) {
-      load_lane(a, lanes, l, next++);
+    if (take_next(a, lanes, l, next, by_genome)) {
       ++busy;
     } else {
       clear_lane(a, lanes, l);
@@ -208,9 +224,7 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
       if (!dead) continue;
       a.lives[s.life] = Life{s.age, cause};
       steps += std::uint64_t(s.age);
-      if (next < a.count) {
-        load_lane(a, lanes, l, next++);
-      } else {
+      if (!take_next(a, lanes, l, next, by_genome)) {
         clear_lane(a, lanes, l);
         --busy;
       }
