@@ -24,6 +24,14 @@ ALAD = None  # set from the command line
 SMALL_JOB = {"name": "small", "runs": 2, "seed": 3, "ga": {"population": 50, "max_generations": 40}}
 # Long enough to be interrupted several times (a few seconds on two cores), and run 2 solves.
 CRASH_JOB = {"name": "crash", "runs": 3, "seed": 1, "ga": {"population": 300, "max_generations": 400}}
+# Issue 13: several generated worlds, held-out test worlds, slips and random starts.
+WORLDS_JOB = {"name": "worlds", "runs": 2, "seed": 5,
+              "worlds": [{"generate": {"rows": 6, "cols": 6, "homes": 4, "energy": 8, "count": 4,
+                                       "seed": 1}}],
+              "test_worlds": [{"generate": {"rows": 10, "cols": 10, "homes": 10, "energy": 20,
+                                            "count": 6, "seed": 2}, "topology": "bounded"}],
+              "agent": {"slip_probability": 0.05, "start": "random", "max_age": 200},
+              "ga": {"population": 150, "max_generations": 250}}
 # Lockstep: the first solved run stops the others.
 LOCKSTEP_JOB = {"name": "lockstep", "runs": 3, "seed": 4, "stop_when_solved": "job",
                 "ga": {"population": 300, "max_generations": 400}}
@@ -828,6 +836,36 @@ class CrashTest(DaemonTestCase):
         self.assertSameResult(d, job_id, reference)
 
 
+class WorldsTest(DaemonTestCase):
+    interrupt_repeatedly = CrashTest.interrupt_repeatedly
+
+    def test_test_worlds_and_slips_survive_kill9_and_match_alad_train(self):
+        reference = train(self.workdir, WORLDS_JOB)
+        d, job_id, hits = self.interrupt_repeatedly(WORLDS_JOB, "kill", [20, 60])
+        self.assertGreaterEqual(hits, 1)
+        self.assertSameResult(d, job_id, reference)
+        stats = d.all_stats(job_id)
+        self.assertTrue(all(0 <= s["test_survived"] <= 1 and s["test_mean"] >= 1 for s in stats))
+        job = d.job(job_id)
+        self.assertEqual(len(job["config"]["worlds"]), 4)  # the generated layouts, shown
+        self.assertEqual(len(job["config"]["test_worlds"]), 6)
+        self.assertEqual(job["config"]["agent"]["start"], "random")
+        status, _, life = d.get("/api/v1/jobs/%d/best/life?test=1&world=5" % job_id)
+        self.assertEqual(status, 200, life)
+        self.assertEqual(len(life["steps"]), life["age"])
+        self.assertError(d.get("/api/v1/jobs/%d/best/life?world=4" % job_id), 400,
+                         "invalid_parameter", "world")
+        status, _, best = d.get("/api/v1/jobs/%d/best" % job_id)
+        genome = {k: v for k, v in best.items() if k not in ("job", "run", "generation")}
+        status, _, lives = d.post("/api/v1/evaluate", {
+            "genome": genome, "worlds": [{"layout": ["H0E"]}, {"generate": {"count": 2}}]})
+        self.assertEqual(status, 200, lives)
+        self.assertEqual([l["world"] for l in lives["lives"]], [0, 1, 2])
+        self.assertError(d.post("/api/v1/evaluate", {
+            "genome": genome, "worlds": [{"generate": {"homes": 0}}]}), 400, "invalid_config",
+            "config.worlds[0].generate.homes")
+
+
 class DatabaseTest(DaemonTestCase):
     def refused(self, path, word):
         before = sha256(path)
@@ -898,7 +936,7 @@ class DatabaseTest(DaemonTestCase):
         self.assertEqual(d.all_stats(job_id), stats)
         with sqlite3.connect(d.db) as db:
             self.assertEqual(db.execute("PRAGMA journal_mode").fetchone()[0], "wal")
-            self.assertEqual(db.execute("PRAGMA user_version").fetchone()[0], 1)
+            self.assertEqual(db.execute("PRAGMA user_version").fetchone()[0], 2)  # 0002_test_stats
             self.assertEqual(db.execute("PRAGMA application_id").fetchone()[0], 0x414C4144)
 
 

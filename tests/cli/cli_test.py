@@ -153,6 +153,103 @@ class EvaluateTest(unittest.TestCase):
         self.assertIn("--genome", res.stderr)
 
 
+WORLDS = {"runs": 2, "seed": 3, "ga": {"population": 60, "max_generations": 12},
+          "worlds": [{"generate": {"rows": 6, "cols": 6, "homes": 4, "energy": 8, "count": 3,
+                                   "seed": 5}}],
+          "test_worlds": [{"generate": {"rows": 10, "cols": 10, "homes": 10, "energy": 20,
+                                        "count": 4, "seed": 6}, "topology": "bounded"}],
+          "agent": {"slip_probability": 0.05}, "episodes": 2}
+
+
+class WorldsTest(unittest.TestCase):
+    """Issue 13 on the command line: several worlds, test worlds, slips."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.config = os.path.join(cls.tmp.name, "job.json")
+        with open(cls.config, "w") as f:
+            json.dump(WORLDS, f)
+        cls.out = os.path.join(cls.tmp.name, "out")
+        cls.result = alad("train", "--config", cls.config, "--out", cls.out, "--threads", "2")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def load(self, *parts):
+        with open(os.path.join(self.out, *parts)) as f:
+            return json.load(f)
+
+    def test_table_adds_test_columns(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr)
+        self.assertIn("Test age", self.result.stdout)
+        self.assertIn("Test survived", self.result.stdout)
+
+    def test_summary_shows_the_generated_layouts_and_repeats_the_job(self):
+        summary = self.load("summary.json")
+        config = summary["config"]
+        self.assertEqual(len(config["worlds"]), 3)
+        self.assertEqual(len(config["test_worlds"]), 4)
+        for w in config["worlds"]:
+            self.assertEqual(len(w["layout"]), 6)
+            self.assertEqual(sum(row.count("H") for row in w["layout"]), 4)
+            self.assertEqual(w["layout"][w["start"][0]][w["start"][1]], "H")
+        # The canonical configuration, trained again, gives the same statistics.
+        again = os.path.join(self.tmp.name, "again.json")
+        with open(again, "w") as f:
+            json.dump(config, f)
+        out2 = os.path.join(self.tmp.name, "out2")
+        r = alad("train", "--config", again, "--out", out2, "--threads", "1")
+        self.assertEqual(r.returncode, 0, r.stderr)
+
+        def records(folder):
+            with open(os.path.join(folder, "stats.jsonl")) as f:
+                return [{k: v for k, v in json.loads(line).items() if k != "elapsed_ms"}
+                        for line in f]
+        first = records(self.out)
+        self.assertEqual(first, records(out2))
+        self.assertTrue(all("test_mean" in s and 0 <= s["test_survived"] <= 1 for s in first))
+
+    def test_best_genome_records_its_test_results_and_evaluate_repeats_them(self):
+        best = self.load("best.json")
+        self.assertIn("test_mean", best)
+        self.assertIn("test_survived", best)
+        path = os.path.join(self.out, "best.json")
+        r = alad("evaluate", "--genome", path, "--config", self.config, "--test")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        lives = json.loads(r.stdout)
+        self.assertEqual(len(lives["lives"]), 4 * 2)  # 4 test worlds, 2 episodes
+        self.assertEqual({l["world"] for l in lives["lives"]}, {0, 1, 2, 3})
+        ages = [l["age"] for l in lives["lives"]]
+        self.assertAlmostEqual(lives["mean_age"], sum(ages) / len(ages))
+        for l in lives["lives"]:
+            self.assertEqual(len(l["steps"]), l["age"])
+
+    def test_evaluate_in_any_world_list(self):
+        path = os.path.join(self.out, "best.json")
+        worlds = os.path.join(self.tmp.name, "worlds.json")
+        with open(worlds, "w") as f:
+            json.dump([{"layout": ["H0E"]}, {"generate": {"rows": 16, "cols": 16, "count": 2}}], f)
+        r = alad("evaluate", "--genome", path, "--world", worlds)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(len(json.loads(r.stdout)["lives"]), 3)
+        one = os.path.join(self.tmp.name, "one.json")
+        with open(one, "w") as f:
+            json.dump({"layout": ["H0E"]}, f)
+        r = alad("evaluate", "--genome", path, "--world", one)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("steps", json.loads(r.stdout))  # one life: a plain life record
+        with open(worlds, "w") as f:
+            json.dump([{"generate": {"rows": 2, "cols": 2, "homes": 2, "energy": 3}}], f)
+        r = alad("evaluate", "--genome", path, "--world", worlds)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("worlds[0].generate.energy", r.stderr)
+        r = alad("evaluate", "--genome", path, "--test")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("test_worlds", r.stderr)
+
+
 class CommandLineTest(unittest.TestCase):
     def test_help_on_every_subcommand(self):
         for args in (["--help"], ["train", "--help"], ["evaluate", "--help"], ["serve", "--help"]):

@@ -56,14 +56,18 @@ TEST(world_generator, places_exactly_the_cells_asked_for) {
 }
 
 TEST(world_generator, pinned_layouts) {
-  // The generator is part of a job's record: changing it changes what a stored job means.
-  EXPECT_EQ(generate_layout({6, 6, 1, 2, 1, 7}, 0), generate_layout({6, 6, 1, 2, 1, 7}, 0));
-  const auto a = generate_layout({4, 4, 1, 2, 1, 7}, 0);
+  // The generator is part of a job's record: a change would change what a stored job means.
+  using Layout = std::vector<std::string>;
+  EXPECT_EQ(generate_layout({4, 4, 1, 2, 2, 7}, 0), (Layout{"E000", "0H00", "0000", "0E00"}));
+  EXPECT_EQ(generate_layout({4, 4, 1, 2, 2, 7}, 1), (Layout{"00E0", "0000", "0000", "E00H"}));
+  EXPECT_EQ(generate_layout({6, 6, 1, 2, 1, 7}, 0),
+            (Layout{"000000", "0000H0", "000000", "000000", "00EE00", "000000"}));
   const JobConfig c = parse(R"({"worlds": [{"generate": {"rows": 4, "cols": 4, "homes": 1,
                                 "energy": 2, "count": 2, "seed": 7}}]})");
   ASSERT_EQ(c.worlds.size(), 2u);
-  EXPECT_EQ(c.worlds[0].layout, a);
+  EXPECT_EQ(c.worlds[0].layout, generate_layout({4, 4, 1, 2, 1, 7}, 0));
   EXPECT_EQ(c.worlds[1].layout, generate_layout({4, 4, 1, 2, 1, 7}, 1));
+  EXPECT_EQ(c.worlds[1].start, (std::pair{3, 3}));  // its first home cell
 }
 
 TEST(worlds_config, a_list_of_worlds_and_generators_expands_in_order) {
