@@ -2,6 +2,9 @@
 
 #include <cstring>
 
+#include "ala/config.hpp"
+#include "ala/generation_stats.hpp"
+
 namespace ala::daemon {
 namespace {
 
@@ -475,7 +478,7 @@ bool Store::finish_job_if_done(std::int64_t job) {
       "(SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status IN ('queued', 'running')), "
       "(SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status = 'cancelled'), "
       "(SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status = 'failed'), "
-      "(SELECT max(best_fitness) FROM runs r WHERE r.job_id = j.id) "
+      "(SELECT max(best_fitness) FROM runs r WHERE r.job_id = j.id), j.config "
       "FROM jobs j WHERE j.id = ?");
   s.bind(1, job);
   if (!s.step() || s.int64(1) != 0 || s.int64(2) != 0) return false;
@@ -485,6 +488,7 @@ bool Store::finish_job_if_done(std::int64_t job) {
   else if (s.int64(4) > 0)
     final = Status::failed;
   const std::optional<std::int64_t> best = s.opt_int64(5);
+  const std::string config_text = s.text(6);
   db_.prepare("UPDATE jobs SET status = ?, finished_at = " ALA_NOW " WHERE id = ?")
       .bind(1, std::string_view(to_string(final)))
       .bind(2, job)
@@ -492,7 +496,10 @@ bool Store::finish_job_if_done(std::int64_t job) {
   add_event(job, "status", std::nullopt, std::nullopt,
             nlohmann::json{{"job", job}, {"status", to_string(final)}}.dump());
   nlohmann::json end = {{"job", job}, {"status", to_string(final)}, {"best", nullptr}};
-  if (best) end["best"] = *best;
+  // The stored best is a score (a sum of ages over a genome's lives): shown as a mean age.
+  if (best)
+    end["best"] = age_to_json(double(*best) /
+                              fitness_scale(parse_job_config(nlohmann::json::parse(config_text))));
   add_event(job, "end", std::nullopt, std::nullopt, end.dump());
   return true;
 }

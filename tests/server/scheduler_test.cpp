@@ -163,8 +163,8 @@ TEST_F(server_scheduler, ResumeAfterACrashForgetsWhatFollowedTheCheckpoint) {
     Database db(path_, Database::Mode::read_write_create);
     db.configure_for_use();
     db.exec("UPDATE runs SET status = 'running'");
-    db.exec("INSERT INTO stats SELECT job_id, run, generation + 1000, 999, 0, 0, 0, 0, 0, 0, 0 "
-            "FROM stats WHERE run = 0");
+    db.exec("INSERT INTO stats SELECT job_id, run, generation + 1000, 999, 0, 0, 0, 0, 0, 0, 0, "
+            "NULL, NULL FROM stats WHERE run = 0");
     db.exec("UPDATE runs SET best_fitness = 999, generation = generation + 1000");
   }
   Store store(path_);
