@@ -6,6 +6,7 @@
 #include "ala/life.hpp"
 #include "ala/life_record.hpp"
 #include "ala/network_shape.hpp"
+#include "ala/trial.hpp"
 #include "daemon/http/request_parsing.hpp"
 #include "daemon/http/routes.hpp"
 #include "daemon/http/views.hpp"
@@ -35,20 +36,39 @@ HttpResponse get_run_best(ApiContext& c, const RouteParams& params) {
   return best_genome(c, id, int(*run));
 }
 
-HttpResponse get_best_life(ApiContext& c, const RouteParams& params) {
+HttpResponse get_best_life(ApiContext& c, const HttpRequest& request,
+                           const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
   if (!c.store.job_exists(id)) raise_no_such_job(id);
   auto best = c.store.best(id, std::nullopt);
   if (!best) raise_no_generation_yet();
-  const Environment env(*best->config);
-  return json_response(200, to_json(live_recorded(env, best->genes)));
+  const JobConfig& config = *best->config;
+  // ?world=W picks one training world (default 0), or with ?test=1 one test world.
+  const bool test = request.param("test").value_or("0") == "1";
+  if (test && config.test_worlds.empty())
+    raise(ErrorCode::invalid_parameter, "test: the job has no test worlds", "test");
+  const Environment env(config, test ? config.test_worlds : training_worlds(config));
+  int world = 0;
+  if (const auto w = request.param("world")) {
+    const auto v = parse_integer(*w, 0, std::int64_t(env.worlds.size()) - 1);
+    if (!v)
+      raise(ErrorCode::invalid_parameter,
+            "world: must be an integer from 0 to " + std::to_string(env.worlds.size() - 1) +
+                " (got " + shown(*w) + ")",
+            "world");
+    world = int(*v);
+  }
+  const std::vector<Trial> trials = draw_trials(env, config.seed, 0, TrialStream::evaluation);
+  return json_response(200, to_json(live_recorded(env, best->genes,
+                                                  trials[std::size_t(world * env.episodes)])));
 }
 
 HttpResponse post_evaluate(ApiContext& c, const HttpRequest& request) {
   const json body = parse_body(request, c.options.max_json_depth);
   for (const auto& [key, value] : body.items())
-    if (key != "genome" && key != "config")
-      raise(ErrorCode::invalid_json, key + ": unknown field (expected genome, config)", key);
+    if (key != "genome" && key != "config" && key != "worlds")
+      raise(ErrorCode::invalid_json, key + ": unknown field (expected genome, config, worlds)",
+            key);
   if (!body.contains("genome")) raise(ErrorCode::invalid_genome, "genome: is required", "genome");
   const GenomeFile genome = parse_with(ErrorCode::invalid_genome, "genome", [&] {
     if (!body["genome"].is_object()) throw InputError("", "must be an object");
@@ -59,6 +79,12 @@ HttpResponse post_evaluate(ApiContext& c, const HttpRequest& request) {
     if (!body["config"].is_object())
       raise(ErrorCode::invalid_config, "config: must be an object", "config");
     config_json = body["config"];
+  }
+  // "worlds": a world list (worlds and generators) to live in instead of the config's worlds.
+  if (body.contains("worlds")) {
+    config_json.erase("world");
+    config_json.erase("test_worlds");
+    config_json["worlds"] = body["worlds"];
   }
   // Without a network in the configuration, the genome's own network is the one that lives.
   const bool own_network = !config_json.contains("network");
@@ -73,7 +99,8 @@ HttpResponse post_evaluate(ApiContext& c, const HttpRequest& request) {
           "genome.network");
   }
   const Environment env(config);
-  return json_response(200, to_json(live_recorded(env, genome.genes)));
+  const std::vector<Trial> trials = draw_trials(env, config.seed, 0, TrialStream::evaluation);
+  return json_response(200, evaluation_to_json(env, genome.genes, trials));
 }
 
 }  // namespace
@@ -84,7 +111,7 @@ void add_genome_routes(Router& router, ApiContext& c) {
                return best_genome(c, job_id_param(p), std::nullopt);
              });
   router.add("GET", "/api/v1/jobs/{id}/best/life", Access::token,
-             [&c](const HttpRequest&, const RouteParams& p) { return get_best_life(c, p); });
+             [&c](const HttpRequest& r, const RouteParams& p) { return get_best_life(c, r, p); });
   router.add("GET", "/api/v1/jobs/{id}/runs/{run}/best", Access::token,
              [&c](const HttpRequest&, const RouteParams& p) { return get_run_best(c, p); });
   router.add("POST", "/api/v1/evaluate", Access::token,

@@ -1,5 +1,7 @@
 #include "daemon/http/views.hpp"
 
+#include "ala/config.hpp"
+#include "ala/generation_stats.hpp"
 #include "ala/genome_file.hpp"
 #include "ala/network_shape.hpp"
 
@@ -16,13 +18,18 @@ HttpResponse json_response(int status, const json& body) {
 
 json to_json(const JobSummary& job) {
   auto opt = [](const auto& v) { return v ? json(*v) : json(nullptr); };
+  // Stored best fitness is a score (a sum of ages over a genome's lives): shown as a mean age.
+  const int scale = fitness_scale(*job.config);
+  auto age = [&](const std::optional<int>& v) {
+    return v ? age_to_json(double(*v) / scale) : json(nullptr);
+  };
   json runs = json::array();
   for (const RunSummary& r : job.runs) {
     runs.push_back({{"run", r.run},
                     {"seed", r.seed},
                     {"status", to_string(r.status)},
                     {"generation", r.generation},
-                    {"best", opt(r.best)},
+                    {"best", age(r.best)},
                     {"mean", opt(r.mean)},
                     {"solved", r.solved},
                     {"started_at", opt(r.started_at)},
@@ -38,7 +45,7 @@ json to_json(const JobSummary& job) {
             {"finished_at", opt(job.finished_at)},
             {"queue_position", opt(job.queue_position)},
             {"runs", std::move(runs)},
-            {"best", opt(job.best)},
+            {"best", age(job.best)},
             {"best_run", opt(job.best_run)}};
   if (job.error) j["error"] = *job.error;
   return j;
@@ -62,7 +69,7 @@ json genome_view(const StoredGenome& g, std::int64_t job) {
   GenomeFile file;
   file.network = NetworkShape::from(g.config->network);
   file.genes = g.genes;
-  file.fitness = g.fitness;
+  file.fitness = double(g.fitness) / fitness_scale(*g.config);  // the score as a mean age
   file.job = job;
   file.run = g.run;
   file.generation = g.generation;

@@ -44,9 +44,9 @@ JobEvent generation_event(const GenerationStats& s) {
   return make(EventKind::generation, s.run, s.generation, to_json(s));
 }
 
-JobEvent end_event(std::int64_t job, Status s, std::optional<int> best) {
+JobEvent end_event(std::int64_t job, Status s, std::optional<double> best) {
   nlohmann::json payload = {{"job", job}, {"status", to_string(s)}, {"best", nullptr}};
-  if (best) payload["best"] = *best;
+  if (best) payload["best"] = age_to_json(*best);
   return make(EventKind::end, std::nullopt, std::nullopt, payload);
 }
 

@@ -39,8 +39,9 @@ JobEvent run_status_event(std::int64_t job, int run, Status s, int generation);
 JobEvent run_failed_event(std::int64_t job, int run, const std::string& error);
 // The generation's statistics (GenerationStats' JSON).
 JobEvent generation_event(const GenerationStats& s);
-// {"best", "job", "status"}: the job ended; the last event of its log.
-JobEvent end_event(std::int64_t job, Status s, std::optional<int> best);
+// {"best", "job", "status"}: the job ended; the last event of its log. `best` is the job's best
+// fitness as an age (a mean age over a genome's lives; a whole number prints as an integer).
+JobEvent end_event(std::int64_t job, Status s, std::optional<double> best);
 
 // One SSE frame: "id: ...\nevent: ...\ndata: ...\n\n".
 std::string format_sse(const JobEvent& e);

@@ -4,6 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ala/config.hpp"
+#include "ala/generation_stats.hpp"
 #include "daemon/store/sqlite/database.hpp"
 
 namespace ala::daemon {
@@ -14,10 +16,11 @@ namespace {
 // The columns of a stats row, in stats_columns() order; _S with the table alias "s." (the first
 // column's alias comes from the query).
 #define ALA_STATS_COLUMNS \
-  "run, generation, best, mean, min, median, std, solved, agent_steps, elapsed_ms"
+  "run, generation, best, mean, min, median, std, solved, agent_steps, elapsed_ms, test_mean, " \
+  "test_survived"
 #define ALA_STATS_COLUMNS_S                                                                     \
   "run, s.generation, s.best, s.mean, s.min, s.median, s.std, s.solved, s.agent_steps, "     \
-  "s.elapsed_ms"
+  "s.elapsed_ms, s.test_mean, s.test_survived"
 
 std::vector<std::uint8_t> genes_to_blob(const std::vector<double>& genes) {
   std::vector<std::uint8_t> bytes(genes.size() * sizeof(double));
@@ -37,19 +40,21 @@ Status status_column(const Statement& s, int col) {
   return *status;
 }
 
-// A stats row, its ten columns from `first` on.
+// A stats row, its twelve columns from `first` on.
 GenerationStats stats_columns(const Statement& s, int first) {
   GenerationStats g;
   g.run = int(s.int64(first));
   g.generation = int(s.int64(first + 1));
-  g.best = int(s.int64(first + 2));
+  g.best = s.real(first + 2);
   g.mean = s.real(first + 3);
-  g.min = int(s.int64(first + 4));
+  g.min = s.real(first + 4);
   g.median = s.real(first + 5);
   g.std = s.real(first + 6);
   g.solved = int(s.int64(first + 7));
   g.agent_steps = std::uint64_t(s.int64(first + 8));
   g.elapsed_ms = s.real(first + 9);
+  g.test_mean = s.opt_real(first + 10);
+  g.test_survived = s.opt_real(first + 11);
   return g;
 }
 
@@ -418,13 +423,17 @@ bool SqliteStore::Connection::record(std::int64_t job, std::span<const RunProgre
   Transaction tx(db_);
   Statement insert = db_.prepare(
       "INSERT INTO stats (job_id, run, generation, best, mean, min, median, std, solved, "
-      "agent_steps, elapsed_ms) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "agent_steps, elapsed_ms, test_mean, test_survived) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   bool released_terminal = false;
   for (const RunProgress& p : progress) {
     for (const GenerationStats& g : p.stats) {
       insert.bind(1, job).bind(2, p.run).bind(3, g.generation).bind(4, g.best).bind(5, g.mean);
       insert.bind(6, g.min).bind(7, g.median).bind(8, g.std).bind(9, g.solved);
-      insert.bind(10, std::int64_t(g.agent_steps)).bind(11, g.elapsed_ms).run();
+      insert.bind(10, std::int64_t(g.agent_steps)).bind(11, g.elapsed_ms);
+      if (g.test_mean) insert.bind(12, *g.test_mean).bind(13, *g.test_survived);
+      else insert.bind_null(12).bind_null(13);
+      insert.run();
       add_event(job, generation_event(g));
     }
     if (!p.stats.empty())
@@ -527,7 +536,7 @@ bool SqliteStore::Connection::finish_job_if_done(std::int64_t job) {
       "(SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status IN ('queued', 'running')), "
       "(SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status = 'cancelled'), "
       "(SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status = 'failed'), "
-      "(SELECT max(best_fitness) FROM runs r WHERE r.job_id = j.id) "
+      "(SELECT max(best_fitness) FROM runs r WHERE r.job_id = j.id), j.config "
       "FROM jobs j WHERE j.id = ?");
   s.bind(1, job);
   if (!s.step() || s.int64(1) != 0 || s.int64(2) != 0) return false;
@@ -537,12 +546,16 @@ bool SqliteStore::Connection::finish_job_if_done(std::int64_t job) {
   else if (s.int64(4) > 0)
     final = Status::failed;
   const std::optional<std::int64_t> best = s.opt_int64(5);
+  const std::string config_text = s.text(6);
   db_.prepare("UPDATE jobs SET status = ?, finished_at = " ALA_NOW " WHERE id = ?")
       .bind(1, std::string_view(to_string(final)))
       .bind(2, job)
       .run();
   add_event(job, job_status_event(job, final));
-  add_event(job, end_event(job, final, best ? std::optional<int>(int(*best)) : std::nullopt));
+  // The stored best is a score (a sum of ages over a genome's lives): shown as a mean age.
+  std::optional<double> best_age;
+  if (best) best_age = double(*best) / fitness_scale(*configs_.get(job, config_text));
+  add_event(job, end_event(job, final, best_age));
   return true;
 }
 
