@@ -328,7 +328,27 @@ void parse_agent(const json& j, AgentConfig& a, const WorldConfig* single, bool&
 
 void parse_network(const json& j, NetworkConfig& n) {
   ObjectReader r(j, "network");
-  r.integer("hidden", n.hidden, 1, 1000);
+  // An integer (one layer), or a list of layer sizes (the first holds the context nodes).
+  if (const json* v = r.member("hidden"); v && v->is_array()) {
+    if (v->empty() || v->size() > std::size_t(kMaxHiddenLayers))
+      r.fail("network.hidden", "must be an integer or a list of 1 to " +
+                                   std::to_string(kMaxHiddenLayers) +
+                                   " layer sizes (got " + shown(*v) + ")");
+    n.further.clear();
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      const json& e = (*v)[i];
+      const bool ok = e.is_number_integer() && e.get<long long>() >= 1 &&
+                      e.get<long long>() <= 1000 &&
+                      !(e.is_number_unsigned() && e.get<unsigned long long>() > 1000);
+      if (!ok)
+        r.fail("network.hidden[" + std::to_string(i) + "]",
+               "must be an integer between 1 and 1000 (got " + shown(e) + ")");
+      if (i == 0) n.hidden = e.get<int>();
+      else n.further.push_back(e.get<int>());
+    }
+  } else {
+    r.integer("hidden", n.hidden, 1, 1000);
+  }
   r.integer("context", n.context, 0, 1000);
   r.choice("activation", n.activation, kActivations);
   r.finish();
@@ -440,6 +460,14 @@ json world_to_json(const WorldConfig& w, bool with_start) {
   return j;
 }
 
+// One layer stays an integer, as in the paper's canonical form; several are a list.
+json hidden_to_json(const NetworkConfig& n) {
+  if (n.further.empty()) return n.hidden;
+  json list = json::array({n.hidden});
+  for (int s : n.further) list.push_back(s);
+  return list;
+}
+
 json world_list_to_json(const std::vector<WorldConfig>& worlds, bool with_start) {
   json list = json::array();
   for (const WorldConfig& w : worlds) list.push_back(world_to_json(w, with_start));
@@ -470,7 +498,7 @@ json job_config_to_json(const JobConfig& c) {
         {"maintenance_cost", c.agent.maintenance_cost},
         {"max_age", c.agent.max_age}}},
       {"network",
-       {{"hidden", c.network.hidden},
+       {{"hidden", hidden_to_json(c.network)},
         {"context", c.network.context},
         {"activation", to_string(c.network.activation)}}},
       {"ga",

@@ -35,12 +35,31 @@ double number(const json& v, const char* field, double lo, double hi) {
   return v.get<double>();
 }
 
-const char* const kLayout[] = {"w_in", "w_ctx", "b_hidden", "w_out", "b_out", "context_init"};
+// The names of the genome's blocks in order (SPEC section 4): with one hidden layer the
+// paper's six; hidden layers k = 2..n add w_k and b_k after b_hidden.
+json layout_of(const NetworkShape& s) {
+  json l = {"w_in", "w_ctx", "b_hidden"};
+  for (int k = 2; k <= s.layers(); ++k) {
+    l.push_back("w_" + std::to_string(k));
+    l.push_back("b_" + std::to_string(k));
+  }
+  for (const char* b : {"w_out", "b_out", "context_init"}) l.push_back(b);
+  return l;
+}
+
+json hidden_of(const NetworkShape& s) {
+  if (s.further.empty()) return s.hidden;
+  json list = json::array({s.hidden});
+  for (int h : s.further) list.push_back(h);
+  return list;
+}
+
+std::string sizes_of(const NetworkShape& s) { return hidden_of(s).dump(); }
 
 }  // namespace
 
 NetworkConfig network_config(const NetworkShape& s) {
-  return NetworkConfig{s.hidden, s.context, s.activation};
+  return NetworkConfig{s.hidden, s.context, s.activation, s.further};
 }
 
 json to_json(const GenomeFile& g) {
@@ -48,11 +67,11 @@ json to_json(const GenomeFile& g) {
             {"version", 1},
             {"network",
              {{"inputs", g.network.inputs},
-              {"hidden", g.network.hidden},
+              {"hidden", hidden_of(g.network)},
               {"context", g.network.context},
               {"outputs", g.network.outputs},
               {"activation", to_string(g.network.activation)}}},
-            {"layout", kLayout},
+            {"layout", layout_of(g.network)},
             {"genes", g.genes}};
   if (g.fitness) j["fitness"] = age_to_json(*g.fitness);
   if (g.test_mean) j["test_mean"] = *g.test_mean;
@@ -87,7 +106,21 @@ GenomeFile genome_file_from_json(const json& j) {
   }
   integer(require(n, "inputs", "network.inputs"), "network.inputs", kInputs, kInputs);
   integer(require(n, "outputs", "network.outputs"), "network.outputs", kOutputs, kOutputs);
-  g.network.hidden = integer(require(n, "hidden", "network.hidden"), "network.hidden", 1, 1000);
+  // An integer (one hidden layer), or the list of the layers' sizes.
+  if (const json& h = require(n, "hidden", "network.hidden"); h.is_array()) {
+    if (h.empty() || h.size() > std::size_t(kMaxHiddenLayers))
+      throw InputError("network.hidden", "must be an integer or a list of 1 to " +
+                                             std::to_string(kMaxHiddenLayers) +
+                                             " layer sizes (got " + h.dump() + ")");
+    for (std::size_t i = 0; i < h.size(); ++i) {
+      const std::string field = "network.hidden[" + std::to_string(i) + "]";
+      const int size = integer(h[i], field.c_str(), 1, 1000);
+      if (i == 0) g.network.hidden = size;
+      else g.network.further.push_back(size);
+    }
+  } else {
+    g.network.hidden = integer(h, "network.hidden", 1, 1000);
+  }
   g.network.context =
       integer(require(n, "context", "network.context"), "network.context", 0, g.network.hidden);
   const json& act = require(n, "activation", "network.activation");
@@ -102,15 +135,16 @@ GenomeFile genome_file_from_json(const json& j) {
                      "must be one of \"linear\", \"tanh\", \"sigmoid\", \"relu\" (got " +
                          act.dump() + ")");
 
-  if (auto it = j.find("layout"); it != j.end() && *it != json(kLayout))
-    throw InputError("layout", "must be " + json(kLayout).dump() + " (got " + it->dump() + ")");
+  if (auto it = j.find("layout"); it != j.end() && *it != layout_of(g.network))
+    throw InputError("layout", "must be " + layout_of(g.network).dump() + " for network.hidden " +
+                                   sizes_of(g.network) + " (got " + it->dump() + ")");
 
   const json& genes = require(j, "genes", "genes");
   if (!genes.is_array()) throw InputError("genes", "must be an array of numbers");
   const std::size_t want = g.network.genome_length();
   if (genes.size() != want)
     throw InputError("genes", "has " + std::to_string(genes.size()) + " genes, but a network of " +
-                                  std::to_string(g.network.hidden) + " hidden and " +
+                                  sizes_of(g.network) + " hidden and " +
                                   std::to_string(g.network.context) + " context nodes needs " +
                                   std::to_string(want));
   g.genes.reserve(want);

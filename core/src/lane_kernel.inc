@@ -83,6 +83,27 @@ ALA_TARGET inline void think_block(Dims dims, const Vec* w_in, const Vec* w_ctx,
   }
 }
 
+// Sums of N neurons from i0 of a further hidden layer, which reads `from` values of the layer
+// before: bias, then those values, in index order.
+template <int N, Activation F>
+ALA_TARGET inline void feed_block(const Vec* w, const Vec* b, const Vec* in, int from, Vec* out,
+                                  Vec& bad, int i0) {
+  Vec s[N];
+#pragma GCC unroll 16
+  for (int q = 0; q < N; ++q) s[q] = b[i0 + q];
+  for (int j = 0; j < from; ++j)
+#pragma GCC unroll 16
+    for (int q = 0; q < N; ++q) s[q] += w[(i0 + q) * from + j] * in[j];
+#pragma GCC unroll 16
+  for (int q = 0; q < N; ++q) {
+    if constexpr (F != Activation::linear) {
+      for (int l = 0; l < kLanes; ++l) s[q][l] = activate<F>(s[q][l]);
+      bad += s[q] - s[q];
+    }
+    out[i0 + q] = s[q];
+  }
+}
+
 template <class Dims, Activation F, bool kTrace>
 ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
   const int H = dims.hidden, C = dims.context;
@@ -136,18 +157,39 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
     for (; i0 + kBlock <= H; i0 += kBlock)
       think_block<kBlock, Dims, F>(dims, w_in, w_ctx, b_h, x, ctx, h, bad, i0);
     for (; i0 < H; ++i0) think_block<1, Dims, F>(dims, w_in, w_ctx, b_h, x, ctx, h, bad, i0);
+    // Further hidden layers (none in the default network, where this is compiled out), each
+    // stored after the one before in the hidden buffer.
+    const Vec* last = h;
+    int HL = H;
+    if (dims.layers > 1) {
+      Vec* in = h;
+      int from = H;
+      for (int k = 1; k < dims.layers; ++k) {
+        Vec* out = in + from;
+        const int size = a.layer_size[k];
+        const Vec* w = weights + a.layer_w[k];
+        const Vec* b = weights + a.layer_b[k];
+        int n0 = 0;
+        for (; n0 + kBlock <= size; n0 += kBlock) feed_block<kBlock, F>(w, b, in, from, out, bad, n0);
+        for (; n0 < size; ++n0) feed_block<1, F>(w, b, in, from, out, bad, n0);
+        in = out;
+        from = size;
+      }
+      last = in;
+      HL = from;
+    }
     Vec o[O];
 #pragma GCC unroll 8
     for (int k = 0; k < O; ++k) o[k] = b_o[k];
-    for (int i = 0; i < H; ++i)
+    for (int i = 0; i < HL; ++i)
 #pragma GCC unroll 8
-      for (int k = 0; k < O; ++k) o[k] += w_out[k * H + i] * h[i];
+      for (int k = 0; k < O; ++k) o[k] += w_out[k * HL + i] * last[i];
 #pragma GCC unroll 8
     for (int k = 0; k < O; ++k) {
       if constexpr (F != Activation::linear)
         for (int l = 0; l < kLanes; ++l) o[k][l] = activate<F>(o[k][l]);
-      // With the identity, a non-finite hidden value makes every output sum non-finite, so
-      // checking the outputs checks the hidden layer too.
+      // With the identity, a non-finite hidden value makes every later sum non-finite (a zero
+      // weight times infinity is NaN), so checking the outputs checks every hidden layer too.
       bad += o[k] - o[k];
     }
     for (int k = 0; k < C; ++k) ctx[k] = h[k];
@@ -222,8 +264,9 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
 // Picks the instantiation for the network's sizes and activation.
 template <bool kTrace>
 ALA_TARGET std::uint64_t live_all(const KernelArgs& a) {
-  const bool fixed = a.hidden == DefaultDims::hidden && a.context == DefaultDims::context;
-  const RuntimeDims dyn{a.hidden, a.context};
+  const bool fixed = a.hidden == DefaultDims::hidden && a.context == DefaultDims::context &&
+                     a.layers == DefaultDims::layers;
+  const RuntimeDims dyn{a.hidden, a.context, a.layers};
   switch (a.activation) {
 #define ALA_CASE(F)                                                            \
   case F:                                                                      \

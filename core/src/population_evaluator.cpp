@@ -18,10 +18,12 @@ namespace {
 struct DefaultDims {
   static constexpr int hidden = 20;
   static constexpr int context = 15;
+  static constexpr int layers = 1;
 };
 struct RuntimeDims {
   int hidden;
   int context;
+  int layers;
 };
 
 // One world, as plain data.
@@ -48,6 +50,11 @@ struct KernelArgs {
   int hidden, context;
   Activation activation;
   std::size_t length, w_in, w_ctx, b_hidden, w_out, b_out, context_init;
+  // Hidden layers; for layer k >= 1 its size and where its W_k and b_k start.
+  int layers;
+  const int* layer_size;
+  const std::size_t* layer_w;
+  const std::size_t* layer_b;
   // The lives: life j is genome j / trial_count in trials[j % trial_count]; it goes to lives[j].
   const double* const* genomes;
   const Trial* trials;
@@ -116,7 +123,12 @@ struct PopulationEvaluator::Impl {
         isa(set),
         weights(aligned_doubles(shape.genome_length() * kMaxLanes)),
         context(aligned_doubles(std::size_t(std::max(shape.context, 1)) * kMaxLanes)),
-        hidden(aligned_doubles(std::size_t(shape.hidden) * kMaxLanes)) {
+        hidden(aligned_doubles(std::size_t(shape.hidden_total()) * kMaxLanes)) {
+    for (int k = 0; k < shape.layers(); ++k) {
+      layer_size.push_back(shape.layer_size(k));
+      layer_w.push_back(k == 0 ? shape.w_in() : shape.w_layer(k));
+      layer_b.push_back(k == 0 ? shape.b_hidden() : shape.b_layer(k));
+    }
     int cells = 1;
     for (std::size_t i = 0; i < e.worlds.size(); ++i) {
       const World& w = e.worlds[i];
@@ -140,6 +152,7 @@ struct PopulationEvaluator::Impl {
                       a.max_age, a.slip_probability, shape.hidden, shape.context,
                       shape.activation, shape.genome_length(), shape.w_in(), shape.w_ctx(),
                       shape.b_hidden(), shape.w_out(), shape.b_out(), shape.context_init(),
+                      shape.layers(), layer_size.data(), layer_w.data(), layer_b.data(),
                       genomes, trials.data(), trials.size(), count, lives, trace,
                       weights.get(), context.get(), hidden.get(), full_from.data()};
   }
@@ -165,6 +178,8 @@ struct PopulationEvaluator::Impl {
   AlignedBuffer weights;
   AlignedBuffer context;
   AlignedBuffer hidden;
+  std::vector<int> layer_size;
+  std::vector<std::size_t> layer_w, layer_b;
   std::vector<KernelWorld> worlds;
   int energy_cells = 1;
   std::vector<int> full_from;

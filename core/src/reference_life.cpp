@@ -22,7 +22,10 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
   double energy = a.initial_energy, maintenance = a.initial_maintenance;
   std::vector<double> context(g.begin() + n.context_init(), g.begin() + n.genome_length());
   std::vector<int> empty_for(world.energy_cells(), 0);  // steps left until a cell is full
-  std::vector<double> x(n.inputs), h(n.hidden), o(n.outputs);
+  std::vector<double> x(n.inputs), o(n.outputs);
+  // h[k]: the values of hidden layer k; layer 0 holds the context nodes.
+  std::vector<std::vector<double>> h(std::size_t(n.layers()));
+  for (int k = 0; k < n.layers(); ++k) h[std::size_t(k)].resize(std::size_t(n.layer_size(k)));
 
   LifeRecord record;
   int age = 0;
@@ -38,16 +41,31 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
 
     // 2. Think: bias, then inputs, then context, in index order.
     bool finite = true;
+    std::vector<double>& h1 = h[0];
     for (int i = 0; i < n.hidden; ++i) {
       double s = g[n.b_hidden() + i];
       for (int j = 0; j < n.inputs; ++j) s += g[n.w_in() + i * n.inputs + j] * x[j];
       for (int k = 0; k < n.context; ++k) s += g[n.w_ctx() + i * n.context + k] * context[k];
-      h[i] = activate(n.activation, s);
-      finite = finite && std::isfinite(h[i]);
+      h1[i] = activate(n.activation, s);
+      finite = finite && std::isfinite(h1[i]);
     }
+    // Further hidden layers: bias, then the layer before, in index order.
+    for (int layer = 1; layer < n.layers(); ++layer) {
+      const std::vector<double>& in = h[std::size_t(layer - 1)];
+      std::vector<double>& out = h[std::size_t(layer)];
+      const int from = int(in.size());
+      for (int i = 0; i < int(out.size()); ++i) {
+        double s = g[n.b_layer(layer) + i];
+        for (int j = 0; j < from; ++j) s += g[n.w_layer(layer) + i * from + j] * in[j];
+        out[i] = activate(n.activation, s);
+        finite = finite && std::isfinite(out[i]);
+      }
+    }
+    const std::vector<double>& last = h.back();
+    const int H = n.last_hidden();
     for (int k = 0; k < n.outputs; ++k) {
       double s = g[n.b_out() + k];
-      for (int i = 0; i < n.hidden; ++i) s += g[n.w_out() + k * n.hidden + i] * h[i];
+      for (int i = 0; i < H; ++i) s += g[n.w_out() + k * H + i] * last[i];
       o[k] = activate(n.activation, s);
       finite = finite && std::isfinite(o[k]);
     }
@@ -66,7 +84,7 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
       if (forced >= 0) best = forced;
     }
     const auto action = Action(best);
-    for (int k = 0; k < n.context; ++k) context[k] = h[k];
+    for (int k = 0; k < n.context; ++k) context[k] = h1[k];
 
     // 4. Move.
     world.move(action, row, col);

@@ -1,6 +1,8 @@
 #include "cli/evaluate_command.hpp"
 
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -36,12 +38,19 @@ int evaluate_main(const std::vector<std::string>& args) {
   if (const auto path = opts.value("config")) {
     config = read_job_config(*path);
     const NetworkConfig& n = config.network;
-    if (n.hidden != genome.network.hidden || n.context != genome.network.context ||
-        n.activation != genome.network.activation)
+    // One layer reads as its size, several as the list of sizes.
+    auto sizes = [](int first, const std::vector<int>& further) {
+      if (further.empty()) return std::to_string(first);
+      std::string s = "[" + std::to_string(first);
+      for (int h : further) s += ", " + std::to_string(h);
+      return s + "]";
+    };
+    if (n.hidden != genome.network.hidden || n.further != genome.network.further ||
+        n.context != genome.network.context || n.activation != genome.network.activation)
       throw UsageError(*path + ": network: the configuration's network (" +
-                       std::to_string(n.hidden) + " hidden, " + std::to_string(n.context) +
+                       sizes(n.hidden, n.further) + " hidden, " + std::to_string(n.context) +
                        " context, " + to_string(n.activation) + ") is not the genome's (" +
-                       std::to_string(genome.network.hidden) + " hidden, " +
+                       sizes(genome.network.hidden, genome.network.further) + " hidden, " +
                        std::to_string(genome.network.context) + " context, " +
                        to_string(genome.network.activation) + ")");
   } else {

@@ -588,8 +588,8 @@ HttpResponse Api::post_evaluate(const HttpRequest& request, const Params&) {
     config.network = network_config(genome.network);
   } else if (!(NetworkShape::from(config.network) == genome.network)) {
     raise(ErrorCode::invalid_genome,
-          "genome.network: does not match config.network (hidden, context and activation must "
-          "agree)",
+          "genome.network: does not match config.network (hidden layer sizes, context and "
+          "activation must agree)",
           "genome.network");
   }
   const Environment env(config);

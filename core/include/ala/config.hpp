@@ -57,10 +57,13 @@ inline bool is_stochastic(const AgentConfig& a) {
   return a.random_start || a.slip_probability > 0.0;
 }
 
+// network.hidden is an integer (one hidden layer, the paper's) or a list of layer sizes: the
+// first is `hidden`, the rest go to `further` (fed forward, one after the other).
 struct NetworkConfig {
   int hidden = 20;
   int context = 15;
   Activation activation = Activation::linear;
+  std::vector<int> further;  // hidden layers after the first; empty for the paper's network
 };
 
 struct GaConfig {
@@ -90,6 +93,8 @@ struct JobConfig {
   GaConfig ga;
 };
 
+// Most hidden layers a network may have.
+inline constexpr int kMaxHiddenLayers = 8;
 // Largest memory one job may need for its populations (current and next, all runs at once).
 inline constexpr std::uint64_t kMaxJobPopulationBytes = std::uint64_t{2} << 30;
 // Largest seed: 2^53 - 1, so that a seed survives a round trip through any JSON reader.
