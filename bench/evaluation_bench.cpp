@@ -11,8 +11,13 @@
 //               starts: against evolved_fast (the Table 1 world), the cost of several worlds.
 //               The Table 1 population lives about 10 steps there; worlds16_trained is a
 //               population evolved 100 generations on those 16 worlds (longer lives, as in training)
+//   hidden_1/H  500 random genomes with one hidden layer of H neurons (3H/4 context nodes, the
+//               paper's ratio), H = 5 to 200, on the Table 1 world: how cost grows with size
+//   hidden_2/H  the same with a second hidden layer of H/2 neurons ([H, H/2])
 // Single-thread figures are per CPU second, so that other load on a shared machine disturbs
 // them less; the thread figures are per wall-clock second, which is what threads buy.
+#include <algorithm>
+
 #include <benchmark/benchmark.h>
 
 #include <nlohmann/json.hpp>
@@ -164,6 +169,20 @@ void BM_isa_avx512(benchmark::State& s) {
   live_population(s, testing::evolved_population(), Path::fast, 1, Set::avx512);
 }
 
+// Random genomes of a network of the given layer sizes, on one thread.
+void live_network(benchmark::State& state, int layers) {
+  const int h = int(state.range(0));
+  JobConfig c;
+  c.network.hidden = h;
+  c.network.context = h * 3 / 4;
+  if (layers == 2) c.network.further = {std::max(1, h / 2)};
+  Population p(500, genome_length(c.network));
+  Random rng(12345);
+  for (double& g : p.genes) g = rng.gene();
+  live_population(state, p, Path::fast, 1, PopulationEvaluator::best_instruction_set(), c);
+}
+void BM_hidden_1(benchmark::State& state) { live_network(state, 1); }
+void BM_hidden_2(benchmark::State& state) { live_network(state, 2); }
 void BM_ga_300_fast(benchmark::State& s) { ga_300(s, Path::fast); }
 void BM_ga_300_reference(benchmark::State& s) { ga_300(s, Path::reference); }
 
@@ -184,6 +203,10 @@ BENCHMARK(BM_threads_1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_threads_2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ga_300_fast)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_ga_300_reference)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_hidden_1)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_hidden_2)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace ala
