@@ -106,6 +106,58 @@ class TrainTest(unittest.TestCase):
         self.assertEqual(outcome(self.out), outcome(other))
 
 
+class TwoLayerTest(unittest.TestCase):
+    """network.hidden as a list: train, the genome file's shape, evaluate and its refusals."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.config = os.path.join(cls.tmp.name, "job.json")
+        with open(cls.config, "w") as f:
+            json.dump({**SMALL, "runs": 2, "network": {"hidden": [6, 4], "context": 3}}, f)
+        cls.out = os.path.join(cls.tmp.name, "out")
+        cls.result = alad("train", "--config", cls.config, "--out", cls.out, "--threads", "2")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_train_writes_the_layer_sizes_and_the_best_lives_its_fitness(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr)
+        with open(os.path.join(self.out, "summary.json")) as f:
+            summary = json.load(f)
+        self.assertEqual(summary["config"]["network"]["hidden"], [6, 4])
+        best_path = os.path.join(self.out, "best.json")
+        with open(best_path) as f:
+            best = json.load(f)
+        self.assertEqual(best["network"]["hidden"], [6, 4])
+        self.assertEqual(best["layout"], ["w_in", "w_ctx", "b_hidden", "w_2", "b_2", "w_out",
+                                          "b_out", "context_init"])
+        # 6*5 + 6*3 + 6 + 4*6 + 4 + 5*4 + 5 + 3
+        self.assertEqual(len(best["genes"]), 110)
+        for args in (["--genome", best_path], ["--genome", best_path, "--config", self.config]):
+            life = alad("evaluate", *args)
+            self.assertEqual(life.returncode, 0, life.stderr)
+            self.assertEqual(json.loads(life.stdout)["age"], best["fitness"])
+
+    def test_evaluate_refuses_a_config_of_another_shape(self):
+        other = os.path.join(self.tmp.name, "other.json")
+        with open(other, "w") as f:
+            json.dump({"network": {"hidden": [6, 5], "context": 3}}, f)
+        res = alad("evaluate", "--genome", os.path.join(self.out, "best.json"), "--config", other)
+        self.assertEqual(res.returncode, 2, res.stderr)
+        self.assertIn("network", res.stderr)
+        self.assertIn("[6, 5] hidden", res.stderr)
+
+    def test_train_refuses_a_bad_layer_naming_it(self):
+        bad = os.path.join(self.tmp.name, "bad.json")
+        with open(bad, "w") as f:
+            json.dump({"network": {"hidden": [20, 0]}}, f)
+        res = alad("train", "--config", bad, "--out", os.path.join(self.tmp.name, "x"))
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("network.hidden[1]", res.stderr)
+
+
 class EvaluateTest(unittest.TestCase):
     def genome(self, **changes):
         g = {"format": "ala-genome", "version": 1,
