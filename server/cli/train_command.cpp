@@ -132,6 +132,12 @@ void print_table(const Job& job, const std::vector<TrainObserver::RunFigures>& f
   std::printf("\nsolved %d of %zu runs; wall time %.2f s; %llu agent-steps, %.3g agent-steps/s\n",
               solved, job.runs().size(), wall_ms / 1000.0, (unsigned long long)steps,
               wall_ms > 0 ? double(steps) / (wall_ms / 1000.0) : 0.0);
+  // A network other than the paper's one hidden layer says what it was (the paper's stays quiet).
+  const NetworkConfig& n = job.config().network;
+  if (!n.further.empty())
+    std::printf("network: hidden %s, context %d, %s; %zu genes\n",
+                job_config_to_json(job.config())["network"]["hidden"].dump().c_str(), n.context,
+                to_string(n.activation), genome_length(n));
 }
 
 }  // namespace

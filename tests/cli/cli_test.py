@@ -124,6 +124,7 @@ class TwoLayerTest(unittest.TestCase):
 
     def test_train_writes_the_layer_sizes_and_the_best_lives_its_fitness(self):
         self.assertEqual(self.result.returncode, 0, self.result.stderr)
+        self.assertIn("network: hidden [6,4], context 3, linear; 110 genes", self.result.stdout)
         with open(os.path.join(self.out, "summary.json")) as f:
             summary = json.load(f)
         self.assertEqual(summary["config"]["network"]["hidden"], [6, 4])
