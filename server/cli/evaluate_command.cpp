@@ -1,9 +1,12 @@
 #include "cli/evaluate_command.hpp"
 
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "ala/genome_file.hpp"
 #include "ala/input_error.hpp"
 #include "ala/life.hpp"
 #include "ala/life_record.hpp"
@@ -75,7 +78,7 @@ int evaluate_main(const std::vector<std::string>& args) {
   JobConfig config;
   try {
     if (!config_path) {
-      raw["network"]["hidden"] = genome.network.hidden;
+      raw["network"]["hidden"] = to_json(genome)["network"]["hidden"];  // an integer or a list
       raw["network"]["context"] = genome.network.context;
       raw["network"]["activation"] = to_string(genome.network.activation);
     }
@@ -84,12 +87,19 @@ int evaluate_main(const std::vector<std::string>& args) {
     throw UsageError(source + ": " + e.what());
   }
   const NetworkConfig& n = config.network;
-  if (n.hidden != genome.network.hidden || n.context != genome.network.context ||
-      n.activation != genome.network.activation)
+  // One layer reads as its size, several as the list of sizes.
+  auto sizes = [](int first, const std::vector<int>& further) {
+    if (further.empty()) return std::to_string(first);
+    std::string s = "[" + std::to_string(first);
+    for (int h : further) s += ", " + std::to_string(h);
+    return s + "]";
+  };
+  if (n.hidden != genome.network.hidden || n.further != genome.network.further ||
+      n.context != genome.network.context || n.activation != genome.network.activation)
     throw UsageError(*config_path + ": network: the configuration's network (" +
-                     std::to_string(n.hidden) + " hidden, " + std::to_string(n.context) +
+                     sizes(n.hidden, n.further) + " hidden, " + std::to_string(n.context) +
                      " context, " + to_string(n.activation) + ") is not the genome's (" +
-                     std::to_string(genome.network.hidden) + " hidden, " +
+                     sizes(genome.network.hidden, genome.network.further) + " hidden, " +
                      std::to_string(genome.network.context) + " context, " +
                      to_string(genome.network.activation) + ")");
 

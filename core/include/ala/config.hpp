@@ -85,6 +85,8 @@ struct JobConfig {
   GaConfig ga;
 };
 
+// Most hidden layers a network may have.
+inline constexpr int kMaxHiddenLayers = 8;
 // Largest memory one job may need for its populations (current and next, all runs at once).
 inline constexpr std::uint64_t kMaxJobPopulationBytes = std::uint64_t{2} << 30;
 // Largest seed: 2^53 - 1, so that a seed survives a round trip through any JSON reader.
