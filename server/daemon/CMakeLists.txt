@@ -26,16 +26,20 @@ add_custom_command(
 add_library(ala_daemon STATIC
   api.cpp
   api_error.cpp
+  connection_gate.cpp
   database.cpp
   event_stream.cpp
   http_server.cpp
+  listener.cpp
   metrics.cpp
+  request_head.cpp
   schema.cpp
   scheduler.cpp
   serve_command.cpp
   serve_options.cpp
   static_files.cpp
   store.cpp
+  task_pool.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_migrations.cpp
 )
 # server/ is the include root ("daemon/serve_command.hpp"), for main.cpp and the tests.

@@ -265,8 +265,8 @@ HttpResponse Api::handle(const HttpRequest& request) {
   metrics_.count_request(request.method, response.route, response.status);
   if (response.status >= 500)
     spdlog::error("{} {} -> {}", request.method, request.path, response.status);
-  else if (response.status >= 400)
-    spdlog::info("{} {} -> {} {}", request.method, request.path, response.status,
+  else if (response.status >= 400)  // debug: a client must not be able to flood the log
+    spdlog::debug("{} {} -> {} {}", request.method, request.path, response.status,
                  response.body.substr(0, 200));
   return response;
 }

@@ -16,6 +16,7 @@ const char* to_string(ErrorCode c) {
     case ErrorCode::not_found: return "not_found";
     case ErrorCode::not_available: return "not_available";
     case ErrorCode::method_not_allowed: return "method_not_allowed";
+    case ErrorCode::request_timeout: return "request_timeout";
     case ErrorCode::job_running: return "job_running";
     case ErrorCode::job_finished: return "job_finished";
     case ErrorCode::idempotency_conflict: return "idempotency_conflict";
@@ -23,6 +24,7 @@ const char* to_string(ErrorCode c) {
     case ErrorCode::body_too_large: return "body_too_large";
     case ErrorCode::uri_too_long: return "uri_too_long";
     case ErrorCode::unsupported_media_type: return "unsupported_media_type";
+    case ErrorCode::headers_too_large: return "headers_too_large";
     case ErrorCode::too_many_streams: return "too_many_streams";
     case ErrorCode::not_ready: return "not_ready";
     case ErrorCode::internal: return "internal";
@@ -42,6 +44,7 @@ int http_status(ErrorCode c) {
     case ErrorCode::not_found:
     case ErrorCode::not_available: return 404;
     case ErrorCode::method_not_allowed: return 405;
+    case ErrorCode::request_timeout: return 408;
     case ErrorCode::job_running:
     case ErrorCode::job_finished:
     case ErrorCode::idempotency_conflict: return 409;
@@ -49,6 +52,7 @@ int http_status(ErrorCode c) {
     case ErrorCode::body_too_large: return 413;
     case ErrorCode::uri_too_long: return 414;
     case ErrorCode::unsupported_media_type: return 415;
+    case ErrorCode::headers_too_large: return 431;
     case ErrorCode::too_many_streams:
     case ErrorCode::not_ready: return 503;
     case ErrorCode::internal: return 500;
@@ -61,10 +65,12 @@ ErrorCode error_code_for_status(int status) {
     case 401: return ErrorCode::unauthorized;
     case 404: return ErrorCode::not_found;
     case 405: return ErrorCode::method_not_allowed;
+    case 408: return ErrorCode::request_timeout;
     case 411: return ErrorCode::length_required;
     case 413: return ErrorCode::body_too_large;
     case 414: return ErrorCode::uri_too_long;
     case 415: return ErrorCode::unsupported_media_type;
+    case 431: return ErrorCode::headers_too_large;
     case 503: return ErrorCode::not_ready;
     default: return status >= 500 ? ErrorCode::internal : ErrorCode::bad_request;
   }

@@ -21,6 +21,7 @@ enum class ErrorCode {
   not_found,               // 404: unknown route, job or run
   not_available,           // 404: the resource exists but has nothing to show yet
   method_not_allowed,      // 405
+  request_timeout,         // 408: the request did not arrive whole in time
   job_running,             // 409: cannot delete a running job
   job_finished,            // 409: cannot cancel a finished job
   idempotency_conflict,    // 409: an Idempotency-Key reused with another body
@@ -28,6 +29,7 @@ enum class ErrorCode {
   body_too_large,          // 413
   uri_too_long,            // 414
   unsupported_media_type,  // 415
+  headers_too_large,       // 431: the request head is larger than the limit
   too_many_streams,        // 503: the event-stream cap is reached
   not_ready,               // 503: starting or stopping
   internal,                // 500

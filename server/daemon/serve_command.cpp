@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <pthread.h>
 #include <sys/file.h>
+#include <sys/resource.h>
 #include <unistd.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -50,6 +51,20 @@ class InstanceLock {
   std::string path_;
   int fd_ = -1;
 };
+
+// Every connection is a descriptor, and slow clients are cheap to open: take the whole hard
+// limit, and keep 128 descriptors for the database, the log and the workers.
+std::size_t connection_limit() {
+  rlimit files{};
+  if (::getrlimit(RLIMIT_NOFILE, &files) != 0) return 512;
+  if (files.rlim_cur < files.rlim_max) {
+    files.rlim_cur = files.rlim_max;
+    ::setrlimit(RLIMIT_NOFILE, &files);
+    ::getrlimit(RLIMIT_NOFILE, &files);
+  }
+  const rlim_t usable = files.rlim_cur > 256 ? files.rlim_cur - 128 : files.rlim_cur / 2;
+  return std::size_t(std::min<rlim_t>(usable, 16384));
+}
 
 void set_up_logging(const std::string& level) {
   auto logger = spdlog::get("alad");
@@ -111,7 +126,9 @@ int serve(const ServeOptions& options) {
   HttpServerOptions http_options;
   http_options.bind = options.bind;
   http_options.port = options.port;
-  http_options.threads = options.max_streams + 8;  // streams never take the last threads
+  http_options.stream_threads = options.max_streams + 2;  // two to answer 503 past the cap
+  http_options.request_timeout = std::chrono::seconds(options.request_timeout);
+  http_options.max_connections = connection_limit();
   HttpServer http(api, http_options);
   try {
     http.bind();
@@ -120,6 +137,10 @@ int serve(const ServeOptions& options) {
     return 1;
   }
   http.start();
+  if (!is_loopback(options.bind) && !options.token)
+    spdlog::warn("--insecure: serving {} without a token; anyone who can reach it can submit, "
+                 "cancel and delete jobs",
+                 options.bind);
   spdlog::info("listening on http://{}:{} (database {}, {} workers{}{})", options.bind,
                http.port(), options.db, options.workers, options.token ? ", token required" : "",
                web.root() ? ", dashboard " + web.root()->string() : "");

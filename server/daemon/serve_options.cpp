@@ -6,6 +6,9 @@
 #include <sstream>
 #include <thread>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+
 namespace ala::daemon {
 namespace {
 
@@ -33,7 +36,14 @@ const std::vector<std::string> kLogLevels = {"trace", "debug", "info", "warn",
 }  // namespace
 
 bool is_loopback(const std::string& address) {
-  return address == "localhost" || address == "::1" || address.starts_with("127.");
+  if (address == "localhost") return true;
+  in_addr v4{};
+  if (::inet_pton(AF_INET, address.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
+  in6_addr v6{};
+  std::string bare = address;
+  if (bare.size() > 2 && bare.front() == '[' && bare.back() == ']')
+    bare = bare.substr(1, bare.size() - 2);
+  return ::inet_pton(AF_INET6, bare.c_str(), &v6) == 1 && IN6_IS_ADDR_LOOPBACK(&v6);
 }
 
 std::string serve_usage() {
@@ -54,6 +64,8 @@ options (environment variables in brackets; flags win):
   --checkpoint-every N   generations between checkpoints of a run (default 5)
   --checkpoint-seconds S and at least S seconds between them (default 2; 0: generations only)
   --max-streams N        event streams open at once (default 32)
+  --request-timeout S    seconds a request may take to arrive whole, head and body, from its
+                         first byte (default 10; a slower one gets 408 and is closed)
   --log-level LEVEL      trace, debug, info, warn, error, critical, off (default info)
   --help                 this text
 
@@ -119,6 +131,8 @@ ServeOptions parse_serve_options(const std::vector<std::string>& args, const Get
       o.checkpoint_seconds = parse_int("--checkpoint-seconds", value(), 0, 86400);
     } else if (flag == "--max-streams") {
       o.max_streams = parse_int("--max-streams", value(), 1, 1000);
+    } else if (flag == "--request-timeout") {
+      o.request_timeout = parse_int("--request-timeout", value(), 1, 3600);
     } else if (flag == "--log-level") {
       o.log_level = value();
       if (std::find(kLogLevels.begin(), kLogLevels.end(), o.log_level) == kLogLevels.end())

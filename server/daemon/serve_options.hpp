@@ -29,6 +29,7 @@ struct ServeOptions {
   int checkpoint_every = 5;
   int checkpoint_seconds = 2;
   int max_streams = 32;
+  int request_timeout = 10;  // seconds for a whole request, from its first byte
 };
 
 using Getenv = std::function<const char*(const char*)>;
@@ -37,6 +38,8 @@ using Getenv = std::function<const char*(const char*)>;
 // error too.
 ServeOptions parse_serve_options(const std::vector<std::string>& args, const Getenv& getenv);
 std::string serve_usage();
+// True for "localhost", an IPv4 address in 127.0.0.0/8 and the IPv6 loopback address ::1,
+// written in any of their numeric forms; false for any other name ("127.example.com").
 bool is_loopback(const std::string& address);
 
 }  // namespace ala::daemon

@@ -5,3 +5,8 @@ add_test(NAME blackbox_daemon
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/daemon_test.py
           --alad $<TARGET_FILE:alad> -v)
 set_tests_properties(blackbox_daemon PROPERTIES TIMEOUT 600 LABELS blackbox)
+# Availability under pressure: slow clients, streams, a taken port, bursts, a bad disk.
+add_test(NAME blackbox_pressure
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/pressure_test.py
+          --alad $<TARGET_FILE:alad> -v)
+set_tests_properties(blackbox_pressure PROPERTIES TIMEOUT 300 LABELS blackbox)

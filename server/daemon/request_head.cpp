@@ -1,0 +1,165 @@
+#include "daemon/request_head.hpp"
+
+#include <algorithm>
+#include <cctype>
+
+namespace ala::daemon {
+namespace {
+
+bool iequal(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) ==
+                  std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+int hex(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+// The path as the router will see it: the lane must be chosen on the same bytes, or
+// "/api/v1/jobs/1/event%73" would be a stream served from the API's threads.
+std::string decoded_path(std::string_view target) {
+  target = target.substr(0, target.find('?'));
+  std::string out;
+  out.reserve(target.size());
+  for (std::size_t i = 0; i < target.size(); ++i) {
+    if (target[i] == '%' && i + 2 < target.size() && hex(target[i + 1]) >= 0 &&
+        hex(target[i + 2]) >= 0) {
+      out += char(hex(target[i + 1]) * 16 + hex(target[i + 2]));
+      i += 2;
+    } else {
+      out += target[i];
+    }
+  }
+  return out;
+}
+
+HeadScan refused(int status, std::string message) {
+  HeadScan s;
+  s.state = HeadScan::State::refused;
+  s.status = status;
+  s.message = std::move(message);
+  return s;
+}
+
+// One line of the head: [begin, end) without its line break; `next` is where the next starts.
+struct Line {
+  std::size_t begin = 0;
+  std::size_t end = 0;
+  std::size_t next = 0;
+};
+
+bool next_line(std::string_view buffer, std::size_t from, Line& line) {
+  const std::size_t lf = buffer.find('\n', from);
+  if (lf == std::string_view::npos) return false;
+  line.begin = from;
+  line.end = lf > from && buffer[lf - 1] == '\r' ? lf - 1 : lf;
+  line.next = lf + 1;
+  return true;
+}
+
+}  // namespace
+
+HeadScan scan_request_head(std::string_view buffer, const HeadLimits& limits) {
+  Line line;
+  if (!next_line(buffer, 0, line)) {
+    if (buffer.size() > limits.max_request_line)
+      return refused(414, "the request line is longer than " +
+                              std::to_string(limits.max_request_line) + " bytes");
+    return {};
+  }
+  if (line.end - line.begin > limits.max_request_line)
+    return refused(414, "the request line is longer than " +
+                            std::to_string(limits.max_request_line) + " bytes");
+  const std::string_view request_line = buffer.substr(line.begin, line.end - line.begin);
+  const std::size_t sp1 = request_line.find(' ');
+  const std::size_t sp2 = sp1 == std::string_view::npos ? sp1 : request_line.find(' ', sp1 + 1);
+  if (sp1 == 0 || sp2 == std::string_view::npos || sp2 == sp1 + 1 ||
+      request_line.find(' ', sp2 + 1) != std::string_view::npos ||
+      !request_line.substr(sp2 + 1).starts_with("HTTP/"))
+    return refused(400, "the request line is malformed (expected METHOD TARGET HTTP/1.1)");
+
+  HeadScan scan;
+  RequestHead& head = scan.head;
+  head.method = std::string(request_line.substr(0, sp1));
+  head.path = decoded_path(request_line.substr(sp1 + 1, sp2 - sp1 - 1));
+  bool has_length = false;
+  std::size_t from = line.next;
+  for (;;) {
+    if (!next_line(buffer, from, line)) {
+      if (buffer.size() > limits.max_head)
+        return refused(431, "the request head is larger than " +
+                                std::to_string(limits.max_head) + " bytes");
+      return {};
+    }
+    if (line.next > limits.max_head)
+      return refused(431, "the request head is larger than " + std::to_string(limits.max_head) +
+                              " bytes");
+    if (line.begin == line.end) break;
+    const std::string_view text = buffer.substr(line.begin, line.end - line.begin);
+    const std::size_t colon = text.find(':');
+    if (colon != std::string_view::npos) {
+      const std::string_view name = text.substr(0, colon);
+      const std::string_view value = trim(text.substr(colon + 1));
+      if (value.empty() && head.empty_headers.size() < 16) head.empty_headers.emplace_back(name);
+      if (iequal(name, "Content-Length")) {
+        const bool digits = !value.empty() && value.size() <= 18 &&
+                            std::all_of(value.begin(), value.end(),
+                                        [](char c) { return c >= '0' && c <= '9'; });
+        if (!digits)
+          return refused(400, "Content-Length: must be a non-negative integer (got \"" +
+                                  std::string(value.substr(0, 40)) + "\")");
+        const std::size_t length = std::stoull(std::string(value));
+        if (has_length && length != head.body_bytes)
+          return refused(400, "Content-Length: given twice with different values");
+        if (length > limits.max_body)
+          return refused(413, "the request body is larger than the limit (" +
+                                  std::to_string(limits.max_body) + " bytes)");
+        head.body_bytes = length;
+        has_length = true;
+      } else if (iequal(name, "Transfer-Encoding")) {
+        // cpp-httplib 0.11 does not hold chunked bodies to the size limit.
+        return refused(411, "send the body with a Content-Length, not chunked");
+      } else if (iequal(name, "Expect") && iequal(value, "100-continue")) {
+        head.expects_continue = true;
+        head.expect_begin = line.begin;
+        head.expect_end = line.next;
+      }
+    }
+    from = line.next;
+  }
+  head.head_bytes = line.next;
+  scan.state = HeadScan::State::complete;
+  return scan;
+}
+
+}  // namespace ala::daemon
+
+namespace ala::daemon {
+
+Lane lane_of(const RequestHead& head) {
+  // The routes of api.cpp: /api/v1/jobs/{id}/events, /stats, /best/life; /api/v1/evaluate.
+  constexpr std::string_view kJobs = "/api/v1/jobs/";
+  const std::string_view path = head.path;
+  if (head.method == "POST" && path == "/api/v1/evaluate") return Lane::heavy;
+  if (head.method != "GET" || !path.starts_with(kJobs)) return Lane::api;
+  const std::string_view rest = path.substr(kJobs.size());
+  const std::size_t slash = rest.find('/');
+  if (slash == std::string_view::npos) return Lane::api;
+  const std::string_view tail = rest.substr(slash);
+  if (tail == "/events") return Lane::stream;
+  if (tail == "/stats" || tail == "/best/life") return Lane::heavy;
+  return Lane::api;
+}
+
+}  // namespace ala::daemon
