@@ -137,10 +137,7 @@ int serve(const ServeOptions& options) {
     return 1;
   }
   http.start();
-  if (!is_loopback(options.bind) && !options.token)
-    spdlog::warn("--insecure: serving {} without a token; anyone who can reach it can submit, "
-                 "cancel and delete jobs",
-                 options.bind);
+  if (auto warning = exposure_warning(options)) spdlog::warn("{}", *warning);
   spdlog::info("listening on http://{}:{} (database {}, {} workers{}{})", options.bind,
                http.port(), options.db, options.workers, options.token ? ", token required" : "",
                web.root() ? ", dashboard " + web.root()->string() : "");

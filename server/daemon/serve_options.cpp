@@ -46,6 +46,12 @@ bool is_loopback(const std::string& address) {
   return ::inet_pton(AF_INET6, bare.c_str(), &v6) == 1 && IN6_IS_ADDR_LOOPBACK(&v6);
 }
 
+std::optional<std::string> exposure_warning(const ServeOptions& o) {
+  if (is_loopback(o.bind) || o.token) return std::nullopt;
+  return "--insecure: serving " + o.bind +
+         " without a token; anyone who can reach it can submit, cancel and delete jobs";
+}
+
 std::string serve_usage() {
   return R"(usage: alad serve [options]
 

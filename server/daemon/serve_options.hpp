@@ -38,6 +38,9 @@ using Getenv = std::function<const char*(const char*)>;
 // error too.
 ServeOptions parse_serve_options(const std::vector<std::string>& args, const Getenv& getenv);
 std::string serve_usage();
+// The warning to log at start-up for options that expose the API (a non-loopback address with
+// no token, allowed by --insecure), or nothing.
+std::optional<std::string> exposure_warning(const ServeOptions& options);
 // True for "localhost", an IPv4 address in 127.0.0.0/8 and the IPv6 loopback address ::1,
 // written in any of their numeric forms; false for any other name ("127.example.com").
 bool is_loopback(const std::string& address);

@@ -74,6 +74,32 @@ TEST(server_serve_options, PublicBindNeedsATokenOrInsecure) {
   expect_usage_error({}, "non-loopback", {{"ALA_BIND", "10.0.0.1"}});
 }
 
+TEST(server_serve_options, LoopbackIsExactly127Slash8AndOneAndLocalhost) {
+  for (const char* yes : {"127.0.0.1", "127.0.0.2", "127.255.255.254", "127.1.2.3", "::1",
+                          "[::1]", "0:0:0:0:0:0:0:1", "localhost"})
+    EXPECT_TRUE(is_loopback(yes)) << yes;
+  for (const char* no : {"127.example.com", "127.0.0.1.nip.io", "127.", "1127.0.0.1",
+                         "128.0.0.1", "0.0.0.0", "::", "::2", "10.0.0.1", "localhost.evil",
+                         "127.0.0.256", ""})
+    EXPECT_FALSE(is_loopback(no)) << no;
+  expect_usage_error({"--bind", "127.example.com"}, "non-loopback");
+}
+
+TEST(server_serve_options, InsecurePublicBindWarns) {
+  const auto warning = exposure_warning(parse({"--bind", "0.0.0.0", "--insecure"}));
+  ASSERT_TRUE(warning.has_value());
+  EXPECT_NE(warning->find("0.0.0.0"), std::string::npos) << *warning;
+  EXPECT_NE(warning->find("without a token"), std::string::npos) << *warning;
+  EXPECT_FALSE(exposure_warning(parse({})).has_value());
+  EXPECT_FALSE(exposure_warning(parse({"--bind", "0.0.0.0"}, {{"ALA_TOKEN", "x"}})).has_value());
+}
+
+TEST(server_serve_options, RequestTimeout) {
+  EXPECT_EQ(parse({}).request_timeout, 10);
+  EXPECT_EQ(parse({"--request-timeout", "3"}).request_timeout, 3);
+  expect_usage_error({"--request-timeout", "0"}, "--request-timeout");
+}
+
 TEST(server_serve_options, BadValuesNameTheFlag) {
   expect_usage_error({"--port", "65536"}, "--port");
   expect_usage_error({"--port", "80x"}, "--port");
