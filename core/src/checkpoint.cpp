@@ -126,6 +126,17 @@ struct CheckpointCodec {
 
 std::vector<std::uint8_t> Run::checkpoint() const { return CheckpointCodec::encode(*this); }
 
+std::uint64_t Run::checkpoint_size(const JobConfig& config) {
+  // The layout at the top of this file, field by field.
+  constexpr std::uint64_t kHeader = sizeof kMagic + sizeof(std::uint32_t) +
+                                    sizeof(std::uint64_t) + 2 * sizeof(std::int32_t) + 2 +
+                                    sizeof(Random::State) + 2 * sizeof(std::uint64_t);
+  const std::uint64_t p = std::uint64_t(config.ga.population);
+  const std::uint64_t l = genome_length(config.network);
+  return kHeader + p * l * sizeof(double) + p * sizeof(int) + 2 * sizeof(std::int32_t) +
+         l * sizeof(double) + sizeof(std::uint64_t);
+}
+
 Run Run::restore(std::shared_ptr<const JobConfig> config, int index,
                  std::span<const std::uint8_t> checkpoint) {
   return CheckpointCodec::decode(std::move(config), index, checkpoint);

@@ -10,6 +10,7 @@
 #include "ala/life.hpp"
 #include "ala/life_record.hpp"
 #include "ala/network_shape.hpp"
+#include "ala/run.hpp"
 
 namespace ala::daemon {
 namespace {
@@ -381,8 +382,22 @@ HttpResponse Api::post_job(const HttpRequest& request, const Params&) {
   const JobConfig config =
       parse_with(ErrorCode::invalid_config, "", [&] { return parse_job_config(body); });
   SubmitResult result;
+  auto store = stores_.lease();
+  // Admission: a run whose checkpoint the database cannot hold would grow to its size and fail
+  // only when it first checkpoints. (A few kilobytes are left for the rest of the row.)
+  const std::uint64_t checkpoint = Run::checkpoint_size(config);
+  const std::int64_t limit = store->max_value_bytes() - 4096;
+  if (std::int64_t(std::min<std::uint64_t>(checkpoint, INT64_MAX)) > limit)
+    raise(ErrorCode::invalid_config,
+          "ga.population: a run's checkpoint (" + std::to_string(config.ga.population) +
+              " genomes of " + std::to_string(genome_length(config.network)) +
+              " genes) would take " + std::to_string(checkpoint >> 20) + " MiB, more than the " +
+              std::to_string(limit >> 20) +
+              " MiB the database stores in one value; lower ga.population, network.hidden or "
+              "network.context",
+          "ga.population");
   try {
-    result = stores_.lease()->submit(config, key);
+    result = store->submit(config, key);
   } catch (const IdempotencyConflict& e) {
     raise(ErrorCode::idempotency_conflict, e.what(), "Idempotency-Key");
   }

@@ -73,6 +73,7 @@ void Database::exec(const std::string& sql) {
 Statement Database::prepare(std::string_view sql) { return Statement(db_, sql); }
 std::int64_t Database::last_insert_rowid() const { return sqlite3_last_insert_rowid(db_); }
 int Database::changes() const { return sqlite3_changes(db_); }
+std::int64_t Database::max_value_bytes() { return sqlite3_limit(db_, SQLITE_LIMIT_LENGTH, -1); }
 
 Statement::Statement(sqlite3* db, std::string_view sql) : db_(db) {
   const int rc = sqlite3_prepare_v2(db, sql.data(), int(sql.size()), &stmt_, nullptr);

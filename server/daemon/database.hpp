@@ -50,6 +50,8 @@ class Database {
   Statement prepare(std::string_view sql);
   std::int64_t last_insert_rowid() const;
   int changes() const;
+  // The largest string or blob this connection can store (SQLITE_LIMIT_LENGTH).
+  std::int64_t max_value_bytes();
   sqlite3* handle() { return db_; }
 
  private:

@@ -146,6 +146,8 @@ class Store {
   bool job_exists(std::int64_t job);
   std::vector<Event> events(std::int64_t job, std::int64_t after_id, int limit);
   StoreCounts counts();
+  // The largest value (a checkpoint among them) a row can hold.
+  std::int64_t max_value_bytes() { return db_.max_value_bytes(); }
 
   // --- The scheduler's side ---
   // Runs left `running` by a process that died go back to the queue. Returns how many.

@@ -348,6 +348,22 @@ class TransportTest(DaemonTestCase):
         self.assertEqual(body["error"]["field"], "Idempotency-Key")
         self.assertEqual(d.get("/api/v1/jobs")[2]["jobs"], [])
 
+    def test_job_whose_checkpoint_cannot_be_stored_is_refused(self):
+        d = self.daemon().start()
+        # The job: it passes the memory check, but one run's checkpoint would be about
+        # 1.9 GB, past SQLite's largest value.
+        job = {"runs": 1, "network": {"hidden": 100, "context": 100},
+               "ga": {"population": 11500, "max_generations": 20}}
+        t0 = time.time()
+        self.assertError(d.post("/api/v1/jobs", job), 400, "invalid_config", "ga.population")
+        self.assertLess(time.time() - t0, 2)
+        self.assertIn("checkpoint", d.post("/api/v1/jobs", job)[2]["error"]["message"])
+        self.assertEqual(d.get("/api/v1/jobs")[2]["jobs"], [])
+        # A smaller population of the same network fits.
+        job["ga"]["population"] = 2000
+        job["ga"]["max_generations"] = 1
+        self.assertEqual(d.post("/api/v1/jobs", job)[0], 201)
+
     def test_client_errors_do_not_reach_the_info_log(self):
         d = self.daemon().start()
         before = d.output().count("\n")

@@ -68,6 +68,20 @@ TEST(checkpoint_resume_single_run, restored_run_has_the_same_state) {
   EXPECT_EQ(back.checkpoint(), bytes);
 }
 
+TEST(checkpoint_size, is_known_before_the_run_exists) {
+  // A fresh run (no best genome yet) and one with a best: the size is the same, and the one
+  // checkpoint_size() gives for the configuration.
+  for (int hidden : {3, 20}) {
+    auto c = std::make_shared<ala::JobConfig>(*small_job(6, StopWhenSolved::run));
+    c->network.hidden = hidden;
+    ThreadPool pool(1);
+    ala::Run run(c, 0);
+    EXPECT_EQ(run.checkpoint().size(), ala::Run::checkpoint_size(*c));
+    run.step(pool);
+    EXPECT_EQ(run.checkpoint().size(), ala::Run::checkpoint_size(*c));
+  }
+}
+
 TEST(checkpoint_refusal, corrupt_truncated_or_foreign_bytes) {
   const auto config = small_job(6, StopWhenSolved::run);
   ThreadPool pool(1);

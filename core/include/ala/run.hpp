@@ -48,6 +48,10 @@ class Run {
   static Run restore(std::shared_ptr<const JobConfig> config, int index,
                      std::span<const std::uint8_t> checkpoint);
   std::vector<std::uint8_t> checkpoint() const;
+  // The exact size in bytes of checkpoint() for any run of `config`, known before the run
+  // exists, so that a store can refuse a job whose checkpoints it could not hold.
+  // REQUIRES: `config` came from parse_job_config.
+  static std::uint64_t checkpoint_size(const JobConfig& config);
 
   Run(Run&&) noexcept;
   Run& operator=(Run&&) noexcept;
