@@ -38,6 +38,7 @@ add_library(ala_daemon STATIC
   serve_command.cpp
   serve_options.cpp
   static_files.cpp
+  storage_health.cpp
   store.cpp
   task_pool.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_migrations.cpp

@@ -258,14 +258,26 @@ HttpResponse Api::handle(const HttpRequest& request) {
     response = dispatch(request);
   } catch (const ApiError& e) {
     response = error_response(e);
+  } catch (const DatabaseError& e) {
+    if (options_.health && options_.health->note_failure(e.code(), e.what())) {
+      // Logged once by StorageHealth, not once per request.
+      response = error_response({ErrorCode::storage_unavailable,
+                                 options_.health->problem().value_or(e.what())});
+    } else {
+      spdlog::error("{} {}: {}", request.method, request.path, e.what());
+      response = error_response({ErrorCode::internal, "internal error"});
+    }
   } catch (const std::exception& e) {
     spdlog::error("{} {}: {}", request.method, request.path, e.what());
     response = error_response({ErrorCode::internal, "internal error"});
   }
   if (response.route.empty()) response.route = "unmatched";
   metrics_.count_request(request.method, response.route, response.status);
-  if (response.status >= 500)
+  if (response.status == 500)
     spdlog::error("{} {} -> {}", request.method, request.path, response.status);
+  else if (response.status >= 500)  // 503: the reason is logged where it arises, once
+    spdlog::debug("{} {} -> {} {}", request.method, request.path, response.status,
+                  response.body.substr(0, 200));
   else if (response.status >= 400)  // debug: a client must not be able to flood the log
     spdlog::debug("{} {} -> {} {}", request.method, request.path, response.status,
                  response.body.substr(0, 200));
@@ -287,11 +299,14 @@ HttpResponse Api::dispatch(const HttpRequest& request) {
       r = json_response(200, {{"status", "alive"}});
     } else if (path == "/readyz") {
       const Readiness state = readiness_.load();
-      r = state == Readiness::ready
-              ? json_response(200, {{"status", "ready"}})
-              : error_response({ErrorCode::not_ready, state == Readiness::starting
-                                                          ? "starting"
-                                                          : "stopping"});
+      const auto problem = options_.health ? options_.health->problem() : std::nullopt;
+      if (state != Readiness::ready)
+        r = error_response(
+            {ErrorCode::not_ready, state == Readiness::starting ? "starting" : "stopping"});
+      else if (problem)
+        r = error_response({ErrorCode::not_ready, *problem});
+      else
+        r = json_response(200, {{"status", "ready"}});
     } else if (!authorised(request, false)) {
       r = error_response({ErrorCode::unauthorized, "a valid bearer token is required"});
     } else {
@@ -320,6 +335,12 @@ bool Api::authorised(const HttpRequest& request, bool allow_query_token) const {
   if (allow_query_token)
     if (auto token = request.param("token")) return secure_equals(*token, *options_.token);
   return false;
+}
+
+void Api::require_writable() const {
+  if (!options_.health) return;
+  if (auto problem = options_.health->problem())
+    raise(ErrorCode::storage_unavailable, *problem + "; try again later");
 }
 
 HttpResponse Api::route_api(const HttpRequest& request) {
@@ -381,6 +402,7 @@ HttpResponse Api::post_job(const HttpRequest& request, const Params&) {
   const json body = parse_body(request, options_.max_json_depth);
   const JobConfig config =
       parse_with(ErrorCode::invalid_config, "", [&] { return parse_job_config(body); });
+  require_writable();
   SubmitResult result;
   auto store = stores_.lease();
   // Admission: a run whose checkpoint the database cannot hold would grow to its size and fail
@@ -542,6 +564,7 @@ HttpResponse Api::get_best_life(const HttpRequest&, const Params& params) {
 
 HttpResponse Api::post_cancel(const HttpRequest&, const Params& params) {
   const std::int64_t id = job_id(params);
+  require_writable();
   const CancelResult result = stores_.lease()->cancel(id);
   switch (result) {
     case CancelResult::not_found:
@@ -562,6 +585,7 @@ HttpResponse Api::post_cancel(const HttpRequest&, const Params& params) {
 
 HttpResponse Api::delete_job(const HttpRequest&, const Params& params) {
   const std::int64_t id = job_id(params);
+  require_writable();
   switch (stores_.lease()->remove(id)) {
     case DeleteResult::not_found:
       raise(ErrorCode::not_found, "job " + std::to_string(id) + " does not exist");

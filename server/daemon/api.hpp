@@ -17,6 +17,7 @@
 #include "daemon/metrics.hpp"
 #include "daemon/scheduler.hpp"
 #include "daemon/static_files.hpp"
+#include "daemon/storage_health.hpp"
 #include "daemon/store.hpp"
 
 namespace ala::daemon {
@@ -30,6 +31,8 @@ struct ApiOptions {
   int max_json_depth = 32;
   std::chrono::milliseconds cancel_wait{5000};  // how long cancel waits for running runs
   EventStreamOptions events;
+  // When set, /readyz and the writes answer 503 while it reports a problem.
+  StorageHealth* health = nullptr;
 };
 
 class Api {
@@ -53,6 +56,8 @@ class Api {
   HttpResponse dispatch(const HttpRequest& request);
   HttpResponse route_api(const HttpRequest& request);
   bool authorised(const HttpRequest& request, bool allow_query_token) const;
+  // Throws the 503 of a write while the database cannot be written.
+  void require_writable() const;
 
   HttpResponse get_defaults(const HttpRequest&, const Params&);
   HttpResponse post_job(const HttpRequest&, const Params&);

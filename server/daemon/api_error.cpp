@@ -27,6 +27,7 @@ const char* to_string(ErrorCode c) {
     case ErrorCode::headers_too_large: return "headers_too_large";
     case ErrorCode::too_many_streams: return "too_many_streams";
     case ErrorCode::not_ready: return "not_ready";
+    case ErrorCode::storage_unavailable: return "storage_unavailable";
     case ErrorCode::internal: return "internal";
   }
   return "internal";
@@ -54,7 +55,8 @@ int http_status(ErrorCode c) {
     case ErrorCode::unsupported_media_type: return 415;
     case ErrorCode::headers_too_large: return 431;
     case ErrorCode::too_many_streams:
-    case ErrorCode::not_ready: return 503;
+    case ErrorCode::not_ready:
+    case ErrorCode::storage_unavailable: return 503;
     case ErrorCode::internal: return 500;
   }
   return 500;

@@ -31,7 +31,8 @@ enum class ErrorCode {
   unsupported_media_type,  // 415
   headers_too_large,       // 431: the request head is larger than the limit
   too_many_streams,        // 503: the event-stream cap is reached
-  not_ready,               // 503: starting or stopping
+  not_ready,               // 503: starting or stopping, or the database cannot be written
+  storage_unavailable,     // 503: a write refused while the database cannot be written
   internal,                // 500
 };
 

@@ -35,6 +35,8 @@ Database::Database(const std::string& path, Mode mode) {
   if (mode == Mode::inspect) {
     flags |= SQLITE_OPEN_READONLY | SQLITE_OPEN_URI;
     name = "file:" + uri_escape(path) + "?immutable=1";
+  } else if (mode == Mode::read_write) {
+    flags |= SQLITE_OPEN_READWRITE;
   } else {
     flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
   }

@@ -35,7 +35,9 @@ class Database {
  public:
   // inspect: read-only and immutable (SQLite's immutable=1 URI parameter): no locks, no -wal or
   // -shm files, nothing written; for looking at a file before deciding to use it.
-  enum class Mode { inspect, read_write_create };
+  // read_write: an existing file only (a file deleted under the daemon must not come back
+  // empty).
+  enum class Mode { inspect, read_write, read_write_create };
   // Opens the file; sets the busy timeout. Does not read or write it yet.
   Database(const std::string& path, Mode mode);
   ~Database();

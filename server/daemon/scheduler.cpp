@@ -56,6 +56,11 @@ class CheckpointPolicy {
   std::chrono::steady_clock::time_point last_time_;
 };
 
+// A unit's results could not be written before the daemon stopped.
+struct StorageLost : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 void clear(RunProgress& p) {
   p.stats.clear();
   p.best.reset();
@@ -117,8 +122,14 @@ void Scheduler::work_loop(int worker) {
       wakes_seen = wakes_;
     }
     try {
-      if (!store) store.emplace(db_path_);
-      unit = store->claim();
+      if (!options_.health || !options_.health->problem()) {
+        if (!store) store.emplace(db_path_);
+        unit = store->claim();
+      }
+    } catch (const DatabaseError& e) {
+      if (!options_.health || !options_.health->note_failure(e.code(), e.what()))
+        spdlog::error("worker {}: cannot claim work: {}", worker, e.what());
+      store.reset();  // a connection opened while the file was read-only stays read-only
     } catch (const std::exception& e) {
       spdlog::error("worker {}: cannot claim work: {}", worker, e.what());
     }
@@ -155,6 +166,24 @@ void Scheduler::execute(Store& store, const WorkUnit& unit) {
       execute_run(store, unit);
     else
       execute_lockstep(store, unit);
+  } catch (const StorageLost& e) {
+    // Not the job's fault: nothing is recorded, and the runs resume at the next start.
+    spdlog::warn("job {}: {}; its runs resume from their last checkpoint at the next start",
+                 unit.job_id, e.what());
+  } catch (const DatabaseError& e) {
+    if (options_.health && options_.health->note_failure(e.code(), e.what())) {
+      // The storage failed, not the job: leave its runs to resume at the next start.
+      spdlog::warn("job {}: stopped: {}; its runs resume from their last checkpoint at the "
+                   "next start", unit.job_id, e.what());
+      return;
+    }
+    spdlog::error("job {}: failed: {}", unit.job_id, e.what());
+    try {
+      store.fail(unit.job_id, unit.runs, e.what());
+      hub_.publish();
+    } catch (const std::exception& e2) {
+      spdlog::error("job {}: cannot record the failure: {}", unit.job_id, e2.what());
+    }
   } catch (const std::exception& e) {
     spdlog::error("job {}: failed: {}", unit.job_id, e.what());
     try {
@@ -168,7 +197,20 @@ void Scheduler::execute(Store& store, const WorkUnit& unit) {
 }
 
 void Scheduler::flush(Store& store, std::int64_t job, std::vector<RunProgress>& progress) {
-  const bool finished = store.record(job, progress);
+  bool finished = false;
+  for (;;) {
+    // record() is one transaction: after a failure nothing of it is stored, and the same
+    // progress can be written again once the database is back.
+    if (options_.health &&
+        !options_.health->wait_writable([this] { return stopping_.load(); }))
+      throw StorageLost("the database could not be written before the daemon stopped");
+    try {
+      finished = store.record(job, progress);
+      break;
+    } catch (const DatabaseError& e) {
+      if (!options_.health || !options_.health->note_failure(e.code(), e.what())) throw;
+    }
+  }
   for (RunProgress& p : progress) clear(p);
   hub_.publish();
   if (finished) {

@@ -23,6 +23,7 @@
 
 #include "daemon/event_stream.hpp"
 #include "daemon/metrics.hpp"
+#include "daemon/storage_health.hpp"
 #include "daemon/store.hpp"
 
 namespace ala::daemon {
@@ -36,6 +37,10 @@ struct SchedulerOptions {
   std::chrono::milliseconds checkpoint_interval{2000};
   std::chrono::milliseconds flush_interval{250};
   std::chrono::milliseconds idle_poll{2000};    // how often an idle worker looks at the queue
+  // When set, workers claim nothing while it reports a problem, and a unit holds its results
+  // (computing no further) until the database can be written again; stopped meanwhile, its
+  // runs stay `running` and the next start resumes them from their last checkpoint.
+  StorageHealth* health = nullptr;
 };
 
 class Scheduler {

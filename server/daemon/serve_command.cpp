@@ -21,6 +21,7 @@
 #include "daemon/schema.hpp"
 #include "daemon/serve_options.hpp"
 #include "daemon/static_files.hpp"
+#include "daemon/storage_health.hpp"
 #include "daemon/store.hpp"
 
 namespace ala {
@@ -114,14 +115,19 @@ int serve(const ServeOptions& options) {
   EventHub hub;
   Metrics metrics;
   StorePool stores(options.db);
+  StorageHealth health(options.db);
+  health.on_recovery([&stores] { stores.renew(); });
+  health.start_monitor(std::chrono::milliseconds(500));
   SchedulerOptions scheduling;
   scheduling.workers = options.workers;
   scheduling.checkpoint_every = options.checkpoint_every;
   scheduling.checkpoint_interval = std::chrono::seconds(options.checkpoint_seconds);
+  scheduling.health = &health;
   Scheduler scheduler(options.db, hub, metrics, scheduling);
   ApiOptions api_options;
   api_options.token = options.token;
   api_options.max_streams = options.max_streams;
+  api_options.health = &health;
   Api api(stores, scheduler, hub, metrics, web, api_options);
   HttpServerOptions http_options;
   http_options.bind = options.bind;

@@ -42,7 +42,7 @@ std::optional<Status> status_from_string(std::string_view s) {
   return std::nullopt;
 }
 
-Store::Store(const std::string& path) : db_(path, Database::Mode::read_write_create) {
+Store::Store(const std::string& path) : db_(path, Database::Mode::read_write) {
   db_.configure_for_use();
 }
 
@@ -493,21 +493,32 @@ bool Store::finish_job_if_done(std::int64_t job) {
 // ---------------------------------------------------------------------------------------------
 
 StorePool::Lease StorePool::lease() {
+  std::uint64_t generation;
   {
     std::lock_guard lock(mutex_);
+    generation = generation_;
     if (!idle_.empty()) {
       auto s = std::move(idle_.back());
       idle_.pop_back();
-      return Lease(*this, std::move(s));
+      return Lease(*this, std::move(s), generation);
     }
   }
-  return Lease(*this, std::make_unique<Store>(path_));
+  return Lease(*this, std::make_unique<Store>(path_), generation);
 }
 
-void StorePool::put_back(std::unique_ptr<Store> s) {
+void StorePool::put_back(std::unique_ptr<Store> s, std::uint64_t generation) {
   if (!s) return;
   std::lock_guard lock(mutex_);
-  idle_.push_back(std::move(s));
+  if (generation == generation_) idle_.push_back(std::move(s));
+}
+
+void StorePool::renew() {
+  std::vector<std::unique_ptr<Store>> old;
+  {
+    std::lock_guard lock(mutex_);
+    ++generation_;
+    old.swap(idle_);
+  }
 }
 
 }  // namespace ala::daemon

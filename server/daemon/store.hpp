@@ -183,8 +183,9 @@ class StorePool {
 
   class Lease {
    public:
-    Lease(StorePool& pool, std::unique_ptr<Store> s) : pool_(pool), store_(std::move(s)) {}
-    ~Lease() { pool_.put_back(std::move(store_)); }
+    Lease(StorePool& pool, std::unique_ptr<Store> s, std::uint64_t generation)
+        : pool_(pool), store_(std::move(s)), generation_(generation) {}
+    ~Lease() { pool_.put_back(std::move(store_), generation_); }
     Lease(const Lease&) = delete;
     Lease& operator=(const Lease&) = delete;
     Store* operator->() { return store_.get(); }
@@ -193,17 +194,23 @@ class StorePool {
    private:
     StorePool& pool_;
     std::unique_ptr<Store> store_;
+    std::uint64_t generation_;
   };
 
+  // Throws DatabaseError if a new connection cannot be opened (the file is gone, say).
   Lease lease();
+  // Connections opened so far are closed rather than lent again: after the file was read-only
+  // SQLite had opened them read-only, and they would stay so.
+  void renew();
   const std::string& path() const { return path_; }
 
  private:
-  void put_back(std::unique_ptr<Store> s);
+  void put_back(std::unique_ptr<Store> s, std::uint64_t generation);
 
   std::string path_;
   std::mutex mutex_;
   std::vector<std::unique_ptr<Store>> idle_;  // guarded by mutex_
+  std::uint64_t generation_ = 0;              // guarded by mutex_
 };
 
 }  // namespace ala::daemon

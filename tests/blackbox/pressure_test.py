@@ -374,6 +374,85 @@ class TransportTest(DaemonTestCase):
         self.assertEqual(d.output().count("\n"), before, d.output())
 
 
+def wait_for(predicate, timeout, what):
+    deadline = time.time() + timeout
+    while not predicate():
+        if time.time() > deadline:
+            raise AssertionError("not within %ds: %s" % (timeout, what))
+        time.sleep(0.1)
+
+
+class StorageTest(DaemonTestCase):
+    def set_read_only(self, paths, read_only):
+        """chmod for an ordinary user; root ignores file modes, so chattr's immutable flag."""
+        for p in paths:
+            if os.geteuid() == 0:
+                r = subprocess.run(["chattr", "+i" if read_only else "-i", p], capture_output=True)
+                if r.returncode != 0:
+                    self.skipTest("chattr does not work here: %s" % r.stderr.decode())
+            else:
+                os.chmod(p, 0o444 if read_only else 0o644)
+
+    def readyz(self, d):
+        status, _, body = d.get("/readyz")
+        return status, (body.get("error", {}).get("message", "") if isinstance(body, dict) else "")
+
+    def test_read_only_database(self):
+        d = self.daemon().start()
+        d.wait_job(d.submit(TINY_JOB))
+        running = d.submit(LONG_JOB)
+        d.wait_job(running, statuses=("running",))
+        paths = [p for p in (d.db, d.db + "-wal") if os.path.exists(p)]
+        self.set_read_only(paths, True)
+        try:
+            wait_for(lambda: self.readyz(d)[0] == 503, 5, "/readyz 503")
+            self.assertIn("read-only", self.readyz(d)[1])
+            for _ in range(20):
+                self.assertError(d.post("/api/v1/jobs", TINY_JOB), 503, "storage_unavailable")
+            self.assertError(d.request("DELETE", "/api/v1/jobs/1"), 503, "storage_unavailable")
+            self.assertEqual(d.get("/api/v1/jobs")[0], 200)  # reads go on
+            time.sleep(1)
+            held = max(r["generation"] for r in d.job(running)["runs"])
+        finally:
+            self.set_read_only(paths, False)
+        wait_for(lambda: self.readyz(d)[0] == 200, 5, "/readyz 200 again")
+        self.assertEqual(d.post("/api/v1/jobs", TINY_JOB)[0], 201)
+        # Training went on from where it was held, and nothing failed.
+        wait_for(lambda: max(r["generation"] for r in d.job(running)["runs"]) > held + 5, 20,
+                 "training resumed")
+        self.assertEqual(d.job(running)["status"], "running")
+        self.assertEqual(d.post("/api/v1/jobs/%d/cancel" % running)[0], 200)
+        log = d.output()
+        self.assertEqual(log.count("is read-only: /readyz and writes answer 503"), 1, log)
+        self.assertIn("can be written again", log)
+        self.assertNotIn(" -> 500", log)
+
+    def test_vanished_database_file(self):
+        d = self.daemon().start()
+        d.wait_job(d.submit(TINY_JOB))
+        away = d.db + ".away"
+        os.rename(d.db, away)
+        wait_for(lambda: self.readyz(d)[0] == 503, 5, "/readyz 503")
+        self.assertIn("is gone", self.readyz(d)[1])
+        for _ in range(5):
+            self.assertError(d.post("/api/v1/jobs", TINY_JOB), 503, "storage_unavailable")
+        self.assertFalse(os.path.exists(d.db), "an empty database was created in its place")
+        # Moved back (the same file): the daemon recovers by itself.
+        os.rename(away, d.db)
+        wait_for(lambda: self.readyz(d)[0] == 200, 5, "/readyz 200 again")
+        self.assertEqual(d.post("/api/v1/jobs", TINY_JOB)[0], 201)
+        # Deleted: noticed, logged once, and no empty file takes its place.
+        os.unlink(d.db)
+        wait_for(lambda: self.readyz(d)[0] == 503, 5, "/readyz 503 after deletion")
+        time.sleep(1.5)
+        self.assertEqual(self.readyz(d)[0], 503)
+        self.assertError(d.post("/api/v1/jobs", TINY_JOB), 503, "storage_unavailable")
+        self.assertFalse(os.path.exists(d.db))
+        self.assertEqual(d.output().count("is gone (deleted or moved away): /readyz"), 2,
+                         d.output())
+        self.assertNotIn(" -> 500", d.output())
+
+
 def main():
     import argparse
     parser = argparse.ArgumentParser()

@@ -1,0 +1,134 @@
+#include "daemon/storage_health.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+#include <spdlog/spdlog.h>
+
+namespace ala::daemon {
+namespace {
+const std::string kFailurePrefix = "the database cannot be written: ";
+}  // namespace
+
+bool is_storage_failure(int code) {
+  switch (code & 0xff) {
+    case 3:   // SQLITE_PERM
+    case 8:   // SQLITE_READONLY
+    case 10:  // SQLITE_IOERR
+    case 13:  // SQLITE_FULL
+    case 14:  // SQLITE_CANTOPEN
+    case 26:  // SQLITE_NOTADB
+      return true;
+    default: return false;
+  }
+}
+
+StorageHealth::StorageHealth(std::string path) : path_(std::move(path)) {
+  struct stat st {};
+  if (::stat(path_.c_str(), &st) == 0) {
+    device_ = st.st_dev;
+    inode_ = st.st_ino;
+  }
+}
+
+StorageHealth::~StorageHealth() { stop_monitor(); }
+
+std::optional<std::string> StorageHealth::check() {
+  std::optional<std::string> found;
+  struct stat st {};
+  if (::stat(path_.c_str(), &st) != 0) {
+    found = "the database file " + path_ + " is gone (deleted or moved away)";
+  } else if (st.st_dev != device_ || st.st_ino != inode_) {
+    found = "the database file " + path_ + " was replaced by another file";
+  } else if (::access(path_.c_str(), W_OK) != 0) {
+    found = "the database file " + path_ + " is read-only";
+  } else if (const std::string wal = path_ + "-wal";
+             ::access(wal.c_str(), F_OK) == 0 && ::access(wal.c_str(), W_OK) != 0) {
+    found = "the database's write-ahead log " + wal + " is read-only";
+  }
+  {
+    std::lock_guard lock(mutex_);
+    // A failed write is believed until the file has looked fine for one whole check after it:
+    // the file may look writable while the disk is full.
+    if (!found && from_failure_) {
+      from_failure_ = false;
+      return problem_;
+    }
+  }
+  set_problem(found);
+  return found;
+}
+
+std::optional<std::string> StorageHealth::problem() const {
+  if (!has_problem_.load()) return std::nullopt;
+  std::lock_guard lock(mutex_);
+  return problem_;
+}
+
+bool StorageHealth::note_failure(int code, const std::string& message) {
+  if (!is_storage_failure(code)) return false;
+  std::optional<std::string> seen = check();
+  if (!seen) {
+    {
+      std::lock_guard lock(mutex_);
+      from_failure_ = true;
+    }
+    set_problem(kFailurePrefix + message);
+  }
+  return true;
+}
+
+void StorageHealth::set_problem(std::optional<std::string> p) {
+  bool log = false;
+  {
+    std::lock_guard lock(mutex_);
+    if (problem_ == p) return;
+    problem_ = p;
+    has_problem_ = p.has_value();
+    if (p && *p != last_logged_) {
+      last_logged_ = *p;
+      log = true;
+    }
+    // A problem seen on the file is logged again if it comes back after a recovery; one seen
+    // only by failing writes (a full disk) comes and goes with each retry, and is logged once.
+    if (!p && !last_logged_.starts_with(kFailurePrefix)) last_logged_.clear();
+  }
+  if (p) {
+    if (log) spdlog::error("{}: /readyz and writes answer 503 until it is back", *p);
+  } else {
+    spdlog::info("the database can be written again");
+    if (on_recovery_) on_recovery_();
+  }
+  wake_.notify_all();
+}
+
+bool StorageHealth::wait_writable(const std::function<bool()>& give_up) {
+  while (problem()) {
+    if (give_up()) return false;
+    std::unique_lock lock(mutex_);
+    wake_.wait_for(lock, std::chrono::milliseconds(200));
+  }
+  return true;
+}
+
+void StorageHealth::start_monitor(std::chrono::milliseconds period) {
+  monitor_ = std::thread([this, period] {
+    std::unique_lock lock(mutex_);
+    while (!stopping_) {
+      lock.unlock();
+      check();
+      lock.lock();
+      wake_.wait_for(lock, period, [&] { return stopping_; });
+    }
+  });
+}
+
+void StorageHealth::stop_monitor() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (monitor_.joinable()) monitor_.join();
+}
+
+}  // namespace ala::daemon
