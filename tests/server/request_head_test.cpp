@@ -1,5 +1,5 @@
 // scan_request_head and lane_of: what the transport decides before a request gets a thread.
-#include "daemon/request_head.hpp"
+#include "daemon/http/request_head.hpp"
 
 #include <gtest/gtest.h>
 
