@@ -32,19 +32,21 @@ StorageHealth::StorageHealth(std::string path) : path_(std::move(path)) {
 
 StorageHealth::~StorageHealth() { stop_monitor(); }
 
-std::optional<std::string> StorageHealth::check() {
-  std::optional<std::string> found;
+std::optional<std::string> StorageHealth::inspect_file() const {
   struct stat st {};
-  if (::stat(path_.c_str(), &st) != 0) {
-    found = "the database file " + path_ + " is gone (deleted or moved away)";
-  } else if (st.st_dev != device_ || st.st_ino != inode_) {
-    found = "the database file " + path_ + " was replaced by another file";
-  } else if (::access(path_.c_str(), W_OK) != 0) {
-    found = "the database file " + path_ + " is read-only";
-  } else if (const std::string wal = path_ + "-wal";
-             ::access(wal.c_str(), F_OK) == 0 && ::access(wal.c_str(), W_OK) != 0) {
-    found = "the database's write-ahead log " + wal + " is read-only";
-  }
+  if (::stat(path_.c_str(), &st) != 0)
+    return "the database file " + path_ + " is gone (deleted or moved away)";
+  if (st.st_dev != device_ || st.st_ino != inode_)
+    return "the database file " + path_ + " was replaced by another file";
+  if (::access(path_.c_str(), W_OK) != 0) return "the database file " + path_ + " is read-only";
+  const std::string wal = path_ + "-wal";
+  if (::access(wal.c_str(), F_OK) == 0 && ::access(wal.c_str(), W_OK) != 0)
+    return "the database's write-ahead log " + wal + " is read-only";
+  return std::nullopt;
+}
+
+std::optional<std::string> StorageHealth::check() {
+  const std::optional<std::string> found = inspect_file();
   {
     std::lock_guard lock(mutex_);
     // A failed write is believed until the file has looked fine for one whole check after it:
@@ -66,14 +68,15 @@ std::optional<std::string> StorageHealth::problem() const {
 
 bool StorageHealth::note_failure(int code, const std::string& message) {
   if (!is_storage_failure(code)) return false;
-  std::optional<std::string> seen = check();
-  if (!seen) {
-    {
-      std::lock_guard lock(mutex_);
-      from_failure_ = true;
-    }
-    set_problem(kFailurePrefix + message);
+  if (std::optional<std::string> seen = inspect_file()) {
+    set_problem(seen);
+    return true;
   }
+  {
+    std::lock_guard lock(mutex_);
+    from_failure_ = true;
+  }
+  set_problem(kFailurePrefix + message);
   return true;
 }
 

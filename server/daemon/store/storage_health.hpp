@@ -48,6 +48,8 @@ class StorageHealth {
 
  private:
   void set_problem(std::optional<std::string> p);
+  // What stat() and access() say of the file and its log, without recording it.
+  std::optional<std::string> inspect_file() const;
 
   const std::string path_;
   dev_t device_ = 0;
