@@ -13,6 +13,7 @@ import http.client
 import json
 import os
 import resource
+import select
 import selectors
 import socket
 import sqlite3
@@ -258,6 +259,52 @@ class TransportTest(DaemonTestCase):
         # Every request still reaches the first daemon.
         for _ in range(20):
             self.assertEqual(d.get("/readyz")[0], 200)
+
+    def test_idle_keep_alive_connections_make_room(self):
+        # With 200 file descriptors the daemon allows 100 connections (half, below 256).
+        port = free_port()
+        log = open(os.path.join(self.workdir, "limited.log"), "wb")
+        limit = lambda: resource.setrlimit(resource.RLIMIT_NOFILE, (200, 200))  # noqa: E731
+        proc = subprocess.Popen([base.ALAD, "serve", "--db", os.path.join(self.workdir, "l.db"),
+                                 "--port", str(port), "--workers", "1"],
+                                stdout=log, stderr=subprocess.STDOUT, preexec_fn=limit)
+        try:
+            wait_for(lambda: self.probe(port), 15, "the daemon starts")
+            idle = []
+            for _ in range(100):
+                c = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
+                c.request("GET", "/livez")
+                c.getresponse().read()
+                idle.append(c)
+            # 50 new keep-alive clients are served too: for each, the oldest idle connection
+            # is closed to make room.
+            fresh = []
+            for _ in range(50):
+                c = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
+                c.request("GET", "/livez")
+                self.assertEqual(c.getresponse().status, 200)
+                fresh.append(c)
+            time.sleep(0.5)
+            readable = set(select.select([c.sock for c in idle], [], [], 0)[0])
+            closed = [c.sock in readable and c.sock.recv(1) == b"" for c in idle]
+            sys.stderr.write("\n  idle connections closed for room: %d of 100\n" % sum(closed))
+            self.assertGreaterEqual(sum(closed), 45)
+            # The oldest first: no open connection is older than a closed one.
+            self.assertEqual(closed, sorted(closed, reverse=True), closed)
+            for c in fresh:
+                c.close()
+            for c in idle:
+                c.close()
+        finally:
+            proc.terminate()
+            proc.wait(15)
+            log.close()
+
+    def probe(self, port):
+        try:
+            return timed(port, "GET", "/readyz")[1] == 200
+        except OSError:
+            return False
 
     def test_pipelined_requests_answered_in_order(self):
         d = self.daemon().start()
