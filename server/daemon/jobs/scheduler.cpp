@@ -227,24 +227,34 @@ void Scheduler::worker_loop(int worker) {
 }
 
 void Scheduler::execute(const WorkUnit& unit) {
-  try {
-    drive(unit);
-  } catch (const StorageLost& e) {
-    // The storage failed, not the job: nothing is recorded, and its runs, still `running` in
-    // the database, resume from their last checkpoint at the next start.
-    spdlog::warn("job {}: {}; its runs resume from their last checkpoint at the next start",
-                 unit.job_id, e.what());
-  } catch (const StorageUnavailable& e) {
-    spdlog::warn("job {}: stopped: {}; its runs resume from their last checkpoint at the next "
-                 "start", unit.job_id, e.what());
-  } catch (const std::exception& e) {
-    spdlog::error("job {}: failed: {}", unit.job_id, e.what());
+  for (;;) {
     try {
-      store_.fail(unit, e.what());
-      hub_.publish();
-    } catch (const std::exception& e2) {
-      // The runs stay `running` in the database; the next start puts them back in the queue.
-      spdlog::error("job {}: cannot record the failure: {}", unit.job_id, e2.what());
+      drive(unit);
+      return;
+    } catch (const StorageLost& e) {
+      // The storage failed, not the job: nothing is recorded, and its runs, still `running` in
+      // the database, resume from their last checkpoint at the next start.
+      spdlog::warn("job {}: {}; its runs resume from their last checkpoint at the next start",
+                   unit.job_id, e.what());
+      return;
+    } catch (const StorageUnavailable& e) {
+      // Reading the checkpoint or rewinding failed: once the database is back, the unit starts
+      // again from its last checkpoint, as after a crash (which is how it was made safe to).
+      if (options_.health && options_.health->wait_writable([this] { return stopping_.load(); }))
+        continue;
+      spdlog::warn("job {}: stopped: {}; its runs resume from their last checkpoint at the "
+                   "next start", unit.job_id, e.what());
+      return;
+    } catch (const std::exception& e) {
+      spdlog::error("job {}: failed: {}", unit.job_id, e.what());
+      try {
+        store_.fail(unit, e.what());
+        hub_.publish();
+      } catch (const std::exception& e2) {
+        // The runs stay `running` in the database; the next start puts them back in the queue.
+        spdlog::error("job {}: cannot record the failure: {}", unit.job_id, e2.what());
+      }
+      return;
     }
   }
 }
