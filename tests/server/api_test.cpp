@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <thread>
 
 #include "ala/genome_file.hpp"
@@ -15,6 +16,7 @@
 #include "daemon/http/views.hpp"
 #include "daemon/store/sqlite/schema.hpp"
 #include "daemon/store/sqlite/sqlite_store.hpp"
+#include "daemon/store/storage_health.hpp"
 #include "temp_dir.hpp"
 
 namespace ala::daemon {
@@ -430,6 +432,64 @@ TEST_F(server_api_token, EventStreamTakesTheQueryTokenAndIsCapped) {
   open = HttpResponse{};  // the transport let go of the stream
   EXPECT_EQ(api_.streams_open(), 0);
   EXPECT_EQ(call("GET", events, "", {}, {{"token", "sekrit"}}).status, 200);
+}
+
+TEST_F(ApiTest, AJobWhoseCheckpointCannotBeStoredIsRefused) {
+  // 11500 genomes of a 100-hidden, 100-context network: a checkpoint of about 1.9 GB, past
+  // SQLite's largest value (1e9 bytes).
+  const json job = {{"runs", 1},
+                    {"network", {{"hidden", 100}, {"context", 100}}},
+                    {"ga", {{"population", 11500}, {"max_generations", 20}}}};
+  expect_error(call("POST", "/api/v1/jobs", job.dump()), 400, "invalid_config", "ga.population");
+  EXPECT_EQ(body(call("GET", "/api/v1/jobs"))["jobs"].size(), 0u);
+}
+
+TEST(server_api_storage, AnUnwritableDatabaseTurnsReadyzAndWritesTo503) {
+  TempDir dir;
+  const std::string path = dir.file("api.db");
+  prepare_database(path);
+  StorageHealth health(path);
+  SqliteStore store(path, &health);
+  EventHub hub;
+  Metrics metrics;
+  Scheduler scheduler(store, hub, metrics, SchedulerOptions{0});
+  const StaticFiles web(std::nullopt);
+  ApiOptions options;
+  options.health = &health;
+  Api api(store, scheduler, hub, metrics, web, options);
+  api.set_readiness(Readiness::ready);
+  auto call = [&](const std::string& method, const std::string& target) {
+    HttpRequest r;
+    r.method = method;
+    r.path = target;
+    if (method == "POST") {
+      r.body = kSmallJob.dump();
+      r.headers.emplace_back("Content-Type", "application/json");
+    }
+    return api.handle(r);
+  };
+  EXPECT_EQ(call("GET", "/readyz").status, 200);
+  EXPECT_EQ(call("POST", "/api/v1/jobs").status, 201);
+
+  std::filesystem::rename(path, path + ".away");
+  health.check();
+  const HttpResponse ready = call("GET", "/readyz");
+  EXPECT_EQ(ready.status, 503);
+  EXPECT_NE(ready.body.find("is gone"), std::string::npos) << ready.body;
+  for (const auto& [method, target] :
+       std::vector<std::pair<std::string, std::string>>{{"POST", "/api/v1/jobs"},
+                                                        {"POST", "/api/v1/jobs/1/cancel"},
+                                                        {"DELETE", "/api/v1/jobs/1"}}) {
+    const HttpResponse r = call(method, target);
+    EXPECT_EQ(r.status, 503) << method << " " << target;
+    EXPECT_NE(r.body.find("storage_unavailable"), std::string::npos) << r.body;
+  }
+  EXPECT_EQ(call("GET", "/api/v1/jobs/1").status, 200);  // reads go on
+
+  std::filesystem::rename(path + ".away", path);
+  health.check();
+  EXPECT_EQ(call("GET", "/readyz").status, 200);
+  EXPECT_EQ(call("POST", "/api/v1/jobs").status, 201);
 }
 
 }  // namespace
