@@ -328,6 +328,16 @@ class TransportTest(DaemonTestCase):
         self.assertIn(b"Connection: close", data)
         self.assertNotIn(b"alive", data)
 
+    def test_request_then_half_close_is_answered(self):
+        d = self.daemon().start()
+        with socket.create_connection(("127.0.0.1", d.port), timeout=10) as s:
+            s.sendall(b"GET /livez HTTP/1.1\r\nHost: x\r\n\r\n")
+            s.shutdown(socket.SHUT_WR)
+            data, closed = read_response(s, 5)
+        self.assertTrue(data.startswith(b"HTTP/1.1 200"), data)
+        self.assertIn(b"alive", data)
+        self.assertTrue(closed)
+
     def test_keep_alive_without_nagle_delay(self):
         d = self.daemon().start()
         c = http.client.HTTPConnection("127.0.0.1", d.port, timeout=10)

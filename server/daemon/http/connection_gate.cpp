@@ -222,6 +222,16 @@ void ConnectionGate::on_readable(Held& h) {
       if (c.in.size() >= limit) break;
       continue;
     }
+    if (n == 0 && h.phase != Held::Phase::draining && !c.in.empty()) {
+      // The client sent its request and closed its side (shutdown(SHUT_WR)): answer what is
+      // whole, then close.
+      const int fd = c.fd;
+      const Connection* before = &c;
+      examine(h);  // may dispatch it, and h is gone then
+      Held* still = std::size_t(fd) < by_fd_.size() ? by_fd_[std::size_t(fd)].get() : nullptr;
+      if (still && still->conn.get() == before) forget(fd);
+      return;
+    }
     if (n == 0 || (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) {
       forget(c.fd);  // the client hung up (or the connection broke)
       return;
