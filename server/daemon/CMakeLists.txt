@@ -31,14 +31,18 @@ add_custom_command(
 add_library(ala_daemon STATIC
   http/api.cpp
   http/api_error.cpp
+  http/connection_gate.cpp
   http/genome_routes.cpp
   http/health_routes.cpp
   http/http_server.cpp
   http/job_routes.cpp
+  http/listener.cpp
+  http/request_head.cpp
   http/request_parsing.cpp
   http/router.cpp
   http/static_files.cpp
   http/stats_routes.cpp
+  http/task_pool.cpp
   http/views.cpp
   jobs/event_hub.cpp
   jobs/event_stream.cpp
@@ -52,6 +56,7 @@ add_library(ala_daemon STATIC
   store/sqlite/database.cpp
   store/sqlite/schema.cpp
   store/sqlite/sqlite_store.cpp
+  store/storage_health.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_migrations.cpp
 )
 # server/ is the include root ("daemon/serve_command.hpp"), for main.cpp and the tests.

@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <pthread.h>
 #include <sys/file.h>
+#include <sys/resource.h>
 #include <unistd.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -21,6 +22,7 @@
 #include "daemon/store/sqlite/database.hpp"
 #include "daemon/store/sqlite/schema.hpp"
 #include "daemon/store/sqlite/sqlite_store.hpp"
+#include "daemon/store/storage_health.hpp"
 
 namespace ala {
 namespace {
@@ -50,6 +52,20 @@ class InstanceLock {
   std::string path_;
   int fd_ = -1;
 };
+
+// Every connection is a descriptor, and slow clients are cheap to open: take the whole hard
+// limit, and keep 128 descriptors for the database, the log and the workers.
+std::size_t connection_limit() {
+  rlimit files{};
+  if (::getrlimit(RLIMIT_NOFILE, &files) != 0) return 512;
+  if (files.rlim_cur < files.rlim_max) {
+    files.rlim_cur = files.rlim_max;
+    ::setrlimit(RLIMIT_NOFILE, &files);
+    ::getrlimit(RLIMIT_NOFILE, &files);
+  }
+  const rlim_t usable = files.rlim_cur > 256 ? files.rlim_cur - 128 : files.rlim_cur / 2;
+  return std::size_t(std::min<rlim_t>(usable, 16384));
+}
 
 void set_up_logging(const std::string& level) {
   auto logger = spdlog::get("alad");
@@ -98,20 +114,27 @@ int serve(const ServeOptions& options) {
   }
   EventHub hub;
   Metrics metrics;
-  SqliteStore store(options.db);
+  StorageHealth health(options.db);
+  SqliteStore store(options.db, &health);
+  health.on_recovery([&store] { store.renew(); });
+  health.start_monitor(std::chrono::milliseconds(500));
   SchedulerOptions scheduling;
   scheduling.workers = options.workers;
   scheduling.checkpoint_every = options.checkpoint_every;
   scheduling.checkpoint_interval = std::chrono::seconds(options.checkpoint_seconds);
+  scheduling.health = &health;
   Scheduler scheduler(store, hub, metrics, scheduling);
   ApiOptions api_options;
   api_options.token = options.token;
   api_options.max_streams = options.max_streams;
+  api_options.health = &health;
   Api api(store, scheduler, hub, metrics, web, api_options);
   HttpServerOptions http_options;
   http_options.bind = options.bind;
   http_options.port = options.port;
-  http_options.threads = options.max_streams + 8;  // streams never take the last threads
+  http_options.stream_threads = options.max_streams + 2;  // two to answer 503 past the cap
+  http_options.request_timeout = std::chrono::seconds(options.request_timeout);
+  http_options.max_connections = connection_limit();
   HttpServer http(api, http_options);
   try {
     http.bind();
@@ -120,6 +143,7 @@ int serve(const ServeOptions& options) {
     return 1;
   }
   http.start();
+  if (auto warning = exposure_warning(options)) spdlog::warn("{}", *warning);
   spdlog::info("listening on http://{}:{} (database {}, {} workers{}{})", options.bind,
                http.port(), options.db, options.workers, options.token ? ", token required" : "",
                web.root() ? ", dashboard " + web.root()->string() : "");

@@ -35,16 +35,22 @@ HttpResponse Api::handle(const HttpRequest& request) {
     response = dispatch(request);
   } catch (const ApiError& e) {
     response = error_response(e);
+  } catch (const StorageUnavailable& e) {
+    // Logged once where it was noticed (StorageHealth), not once per request.
+    response = error_response({ErrorCode::storage_unavailable, e.what()});
   } catch (const std::exception& e) {
     spdlog::error("{} {}: {}", request.method, request.path, e.what());
     response = error_response({ErrorCode::internal, "internal error"});
   }
   if (response.route.empty()) response.route = "unmatched";
   metrics_.count_request(request.method, response.route, response.status);
-  if (response.status >= 500)
+  if (response.status == 500)
     spdlog::error("{} {} -> {}", request.method, request.path, response.status);
-  else if (response.status >= 400)
-    spdlog::info("{} {} -> {} {}", request.method, request.path, response.status,
+  else if (response.status >= 500)  // 503: its reason is logged where it arises, once
+    spdlog::debug("{} {} -> {} {}", request.method, request.path, response.status,
+                  response.body.substr(0, 200));
+  else if (response.status >= 400)  // debug: a client must not be able to flood the log
+    spdlog::debug("{} {} -> {} {}", request.method, request.path, response.status,
                  response.body.substr(0, 200));
   return response;
 }

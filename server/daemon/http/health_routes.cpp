@@ -1,4 +1,5 @@
-// Health and metrics, outside /api: /livez (the process answers), /readyz (it takes work) and
+// Health and metrics, outside /api: /livez (the process answers), /readyz (it takes work: not
+// while starting, stopping, or while the database cannot be written) and
 // /metrics (Prometheus text; needs the token when one is set).
 #include "daemon/http/api_error.hpp"
 #include "daemon/http/routes.hpp"
@@ -12,10 +13,13 @@ void add_health_routes(Router& router, ApiContext& c) {
   });
   router.add("GET", "/readyz", Access::open, [&c](const HttpRequest&, const RouteParams&) {
     const Readiness state = c.readiness.load();
-    return state == Readiness::ready
-               ? json_response(200, {{"status", "ready"}})
-               : error_response({ErrorCode::not_ready,
-                                 state == Readiness::starting ? "starting" : "stopping"});
+    if (state != Readiness::ready)
+      return error_response(
+          {ErrorCode::not_ready, state == Readiness::starting ? "starting" : "stopping"});
+    if (c.options.health)
+      if (auto problem = c.options.health->problem())
+        return error_response({ErrorCode::not_ready, *problem});
+    return json_response(200, {{"status", "ready"}});
   });
   router.add("GET", "/metrics", Access::token, [&c](const HttpRequest&, const RouteParams&) {
     HttpResponse r;

@@ -1,10 +1,13 @@
 // Jobs: the default configuration, submitting, listing, reading, cancelling and deleting jobs.
 #include <algorithm>
+#include <cstdint>
 #include <memory>
 
 #include <spdlog/spdlog.h>
 
 #include "ala/config.hpp"
+#include "ala/network_shape.hpp"
+#include "ala/run.hpp"
 #include "daemon/http/request_parsing.hpp"
 #include "daemon/http/routes.hpp"
 #include "daemon/http/views.hpp"
@@ -37,12 +40,37 @@ std::optional<std::string> idempotency_key(const HttpRequest& request) {
   return key;
 }
 
+// A write while the database cannot be written is refused before it is tried.
+void require_writable(const ApiContext& c) {
+  if (!c.options.health) return;
+  if (auto problem = c.options.health->problem())
+    raise(ErrorCode::storage_unavailable, *problem + "; try again later");
+}
+
+// Admission: a run whose checkpoint the store cannot hold would grow to that size and fail
+// only when it first checkpoints. (A few kilobytes are left for the rest of the row.)
+void require_storable_checkpoint(ApiContext& c, const JobConfig& config) {
+  const std::uint64_t checkpoint = Run::checkpoint_size(config);
+  const std::int64_t limit = c.store.max_value_bytes() - 4096;
+  if (std::int64_t(std::min<std::uint64_t>(checkpoint, INT64_MAX)) <= limit) return;
+  raise(ErrorCode::invalid_config,
+        "ga.population: a run's checkpoint (" + std::to_string(config.ga.population) +
+            " genomes of " + std::to_string(genome_length(config.network)) +
+            " genes) would take " + std::to_string(checkpoint >> 20) + " MiB, more than the " +
+            std::to_string(limit >> 20) +
+            " MiB the database stores in one value; lower ga.population, network.hidden or "
+            "network.context",
+        "ga.population");
+}
+
 HttpResponse post_job(ApiContext& c, const HttpRequest& request) {
   const std::optional<std::string> key = idempotency_key(request);
   const json body = parse_body(request, c.options.max_json_depth);
   // The one parse and validation of this configuration: the store keeps the result.
   const auto config = std::make_shared<const JobConfig>(
       parse_with(ErrorCode::invalid_config, "", [&] { return parse_job_config(body); }));
+  require_storable_checkpoint(c, *config);
+  require_writable(c);
   SubmitResult result;
   try {
     result = c.store.submit(config, key);
@@ -85,6 +113,7 @@ HttpResponse get_job(ApiContext& c, const RouteParams& params) {
 
 HttpResponse post_cancel(ApiContext& c, const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
+  require_writable(c);
   switch (c.store.cancel(id)) {
     case CancelResult::not_found: raise_no_such_job(id);
     case CancelResult::finished:
@@ -103,6 +132,7 @@ HttpResponse post_cancel(ApiContext& c, const RouteParams& params) {
 
 HttpResponse delete_job(ApiContext& c, const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
+  require_writable(c);
   switch (c.store.remove(id)) {
     case DeleteResult::not_found: raise_no_such_job(id);
     case DeleteResult::running:

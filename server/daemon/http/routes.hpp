@@ -18,6 +18,7 @@
 #include "daemon/jobs/metrics.hpp"
 #include "daemon/jobs/scheduler.hpp"
 #include "daemon/store/job_store.hpp"
+#include "daemon/store/storage_health.hpp"
 
 namespace ala::daemon {
 
@@ -30,6 +31,8 @@ struct ApiOptions {
   int max_json_depth = 32;
   std::chrono::milliseconds cancel_wait{5000};  // how long cancel waits for running runs
   EventStreamOptions events;
+  // When set, /readyz and the writes answer 503 while it reports a problem.
+  StorageHealth* health = nullptr;
 };
 
 // What the handlers work with. Thread-safe: every member is.

@@ -17,6 +17,11 @@ double steady_ms() {
   return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
 }
 
+// A unit's results could not be written before the daemon stopped.
+struct StorageLost : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // Remembers the best genome last written for a run, to write it again only when it changes.
 struct BestTracker {
   int fitness = kUnknownFitness;
@@ -188,7 +193,9 @@ void Scheduler::worker_loop(int worker) {
       wakes_seen = wakes_;
     }
     try {
-      unit = store_.claim();
+      if (!options_.health || !options_.health->problem()) unit = store_.claim();
+    } catch (const StorageUnavailable&) {
+      // Logged once by StorageHealth; claimed again once the database can be written.
     } catch (const std::exception& e) {
       spdlog::error("worker {}: cannot claim work: {}", worker, e.what());
     }
@@ -220,22 +227,53 @@ void Scheduler::worker_loop(int worker) {
 }
 
 void Scheduler::execute(const WorkUnit& unit) {
-  try {
-    drive(unit);
-  } catch (const std::exception& e) {
-    spdlog::error("job {}: failed: {}", unit.job_id, e.what());
+  for (;;) {
     try {
-      store_.fail(unit, e.what());
-      hub_.publish();
-    } catch (const std::exception& e2) {
-      // The runs stay `running` in the database; the next start puts them back in the queue.
-      spdlog::error("job {}: cannot record the failure: {}", unit.job_id, e2.what());
+      drive(unit);
+      return;
+    } catch (const StorageLost& e) {
+      // The storage failed, not the job: nothing is recorded, and its runs, still `running` in
+      // the database, resume from their last checkpoint at the next start.
+      spdlog::warn("job {}: {}; its runs resume from their last checkpoint at the next start",
+                   unit.job_id, e.what());
+      return;
+    } catch (const StorageUnavailable& e) {
+      // Reading the checkpoint or rewinding failed: once the database is back, the unit starts
+      // again from its last checkpoint, as after a crash (which is how it was made safe to).
+      if (options_.health && options_.health->wait_writable([this] { return stopping_.load(); }))
+        continue;
+      spdlog::warn("job {}: stopped: {}; its runs resume from their last checkpoint at the "
+                   "next start", unit.job_id, e.what());
+      return;
+    } catch (const std::exception& e) {
+      spdlog::error("job {}: failed: {}", unit.job_id, e.what());
+      try {
+        store_.fail(unit, e.what());
+        hub_.publish();
+      } catch (const std::exception& e2) {
+        // The runs stay `running` in the database; the next start puts them back in the queue.
+        spdlog::error("job {}: cannot record the failure: {}", unit.job_id, e2.what());
+      }
+      return;
     }
   }
 }
 
 void Scheduler::flush(const WorkUnit& unit, std::vector<RunProgress>& progress) {
-  const bool finished = store_.record(unit, progress);
+  bool finished = false;
+  for (;;) {
+    // record() is atomic: after a failure nothing of it is stored, and the same progress can
+    // be written again once the database is back. The unit computes nothing meanwhile.
+    if (options_.health &&
+        !options_.health->wait_writable([this] { return stopping_.load(); }))
+      throw StorageLost("the database could not be written before the daemon stopped");
+    try {
+      finished = store_.record(unit, progress);
+      break;
+    } catch (const StorageUnavailable&) {
+      if (!options_.health) throw;
+    }
+  }
   for (RunProgress& p : progress) clear(p);
   hub_.publish();
   if (finished) {

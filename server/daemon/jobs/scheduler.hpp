@@ -28,6 +28,7 @@
 #include "daemon/jobs/event_hub.hpp"
 #include "daemon/jobs/metrics.hpp"
 #include "daemon/store/job_store.hpp"
+#include "daemon/store/storage_health.hpp"
 
 namespace ala::daemon {
 
@@ -40,6 +41,10 @@ struct SchedulerOptions {
   std::chrono::milliseconds checkpoint_interval{2000};
   std::chrono::milliseconds flush_interval{250};
   std::chrono::milliseconds idle_poll{2000};    // how often an idle worker looks at the queue
+  // When set, workers claim nothing while it reports a problem, and a unit holds its results
+  // (computing no further) until the database can be written again; stopped meanwhile, its
+  // runs stay `running` and the next start resumes them from their last checkpoint.
+  StorageHealth* health = nullptr;
 };
 
 class Scheduler {

@@ -83,6 +83,13 @@ class IdempotencyConflict : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The storage itself failed (its file read-only or gone, the disk full), not the request:
+// nothing was written, and the same call may succeed later.
+class StorageUnavailable : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 enum class CancelResult { not_found, cancelled, already_cancelled, finished };
 enum class DeleteResult { not_found, running, deleted };
 
@@ -144,6 +151,8 @@ class JobStore {
   // The job's events with ids above `after_id`, in id order.
   virtual std::vector<JobEvent> events(std::int64_t job, std::int64_t after_id, int limit) = 0;
   virtual StoreCounts counts() = 0;
+  // The largest value one row can hold (a run's checkpoint among them), for admission.
+  virtual std::int64_t max_value_bytes() = 0;
 
   // --- The scheduler's side ---
   // Runs left `running` by a process that died go back to the queue. Returns how many.

@@ -65,7 +65,7 @@ GenerationStats stats_columns(const Statement& s, int first) {
 class SqliteStore::Connection {
  public:
   Connection(const std::string& path, ConfigCache& configs)
-      : db_(path, Database::Mode::read_write_create), configs_(configs) {
+      : db_(path, Database::Mode::read_write), configs_(configs) {
     db_.configure_for_use();
   }
 
@@ -82,6 +82,7 @@ class SqliteStore::Connection {
   bool job_exists(std::int64_t job);
   std::vector<JobEvent> events(std::int64_t job, std::int64_t after_id, int limit);
   StoreCounts counts();
+  std::int64_t max_value_bytes() { return db_.max_value_bytes(); }
   int requeue_interrupted();
   std::optional<WorkUnit> claim();
   std::optional<Checkpoint> checkpoint(std::int64_t job, int run);
@@ -563,8 +564,9 @@ bool SqliteStore::Connection::finish_job_if_done(std::int64_t job) {
 
 class SqliteStore::Lease {
  public:
-  Lease(SqliteStore& store, std::unique_ptr<Connection> c) : store_(store), c_(std::move(c)) {}
-  ~Lease() { store_.put_back(std::move(c_)); }
+  Lease(SqliteStore& store, std::unique_ptr<Connection> c, std::uint64_t generation)
+      : store_(store), c_(std::move(c)), generation_(generation) {}
+  ~Lease() { store_.put_back(std::move(c_), generation_); }
   Lease(const Lease&) = delete;
   Lease& operator=(const Lease&) = delete;
   Connection* operator->() { return c_.get(); }
@@ -572,70 +574,112 @@ class SqliteStore::Lease {
  private:
   SqliteStore& store_;
   std::unique_ptr<Connection> c_;
+  std::uint64_t generation_;
 };
 
-SqliteStore::SqliteStore(std::string path) : path_(std::move(path)) {
-  put_back(std::make_unique<Connection>(path_, configs_));  // opens the file once, up front
+SqliteStore::SqliteStore(std::string path, StorageHealth* health)
+    : path_(std::move(path)), health_(health) {
+  put_back(std::make_unique<Connection>(path_, configs_), 0);  // opens the file once, up front
 }
 
 SqliteStore::~SqliteStore() = default;
 
 SqliteStore::Lease SqliteStore::lease() {
+  std::uint64_t generation;
   {
     std::lock_guard lock(mutex_);
+    generation = generation_;
     if (!idle_.empty()) {
       auto c = std::move(idle_.back());
       idle_.pop_back();
-      return Lease(*this, std::move(c));
+      return Lease(*this, std::move(c), generation);
     }
   }
-  return Lease(*this, std::make_unique<Connection>(path_, configs_));
+  return Lease(*this, std::make_unique<Connection>(path_, configs_), generation);
 }
 
-void SqliteStore::put_back(std::unique_ptr<Connection> c) {
+void SqliteStore::put_back(std::unique_ptr<Connection> c, std::uint64_t generation) {
   if (!c) return;
   std::lock_guard lock(mutex_);
-  idle_.push_back(std::move(c));
+  if (generation == generation_) idle_.push_back(std::move(c));
+}
+
+void SqliteStore::renew() {
+  std::vector<std::unique_ptr<Connection>> old;
+  std::lock_guard lock(mutex_);
+  ++generation_;
+  old.swap(idle_);
+}
+
+template <class F>
+auto SqliteStore::guarded(F&& call) {
+  try {
+    return call(lease());
+  } catch (const DatabaseError& e) {
+    if (!is_storage_failure(e.code())) throw;
+    if (health_) {
+      health_->note_failure(e.code(), e.what());
+      throw StorageUnavailable(health_->problem().value_or(e.what()));
+    }
+    throw StorageUnavailable(e.what());
+  }
 }
 
 SubmitResult SqliteStore::submit(JobConfigPtr config,
                                  const std::optional<std::string>& idempotency_key) {
-  return lease()->submit(config, idempotency_key);
+  return guarded([&](Lease c) { return c->submit(config, idempotency_key); });
 }
-std::optional<JobSummary> SqliteStore::job(std::int64_t id) { return lease()->job(id); }
+std::optional<JobSummary> SqliteStore::job(std::int64_t id) {
+  return guarded([&](Lease c) { return c->job(id); });
+}
 std::vector<JobSummary> SqliteStore::jobs(std::optional<Status> status, int limit,
                                           std::optional<std::int64_t> before) {
-  return lease()->jobs(status, limit, before);
+  return guarded([&](Lease c) { return c->jobs(status, limit, before); });
 }
 std::optional<std::vector<GenerationStats>> SqliteStore::stats(std::int64_t job,
                                                                std::optional<int> run,
                                                                std::optional<int> after,
                                                                int limit) {
-  return lease()->stats(job, run, after, limit);
+  return guarded([&](Lease c) { return c->stats(job, run, after, limit); });
 }
 std::optional<StoredGenome> SqliteStore::best(std::int64_t job, std::optional<int> run) {
-  return lease()->best(job, run);
+  return guarded([&](Lease c) { return c->best(job, run); });
 }
-CancelResult SqliteStore::cancel(std::int64_t job) { return lease()->cancel(job); }
-DeleteResult SqliteStore::remove(std::int64_t job) { return lease()->remove(job); }
-bool SqliteStore::job_exists(std::int64_t job) { return lease()->job_exists(job); }
+CancelResult SqliteStore::cancel(std::int64_t job) {
+  return guarded([&](Lease c) { return c->cancel(job); });
+}
+DeleteResult SqliteStore::remove(std::int64_t job) {
+  return guarded([&](Lease c) { return c->remove(job); });
+}
+bool SqliteStore::job_exists(std::int64_t job) {
+  return guarded([&](Lease c) { return c->job_exists(job); });
+}
 std::vector<JobEvent> SqliteStore::events(std::int64_t job, std::int64_t after_id, int limit) {
-  return lease()->events(job, after_id, limit);
+  return guarded([&](Lease c) { return c->events(job, after_id, limit); });
 }
-StoreCounts SqliteStore::counts() { return lease()->counts(); }
-int SqliteStore::requeue_interrupted() { return lease()->requeue_interrupted(); }
-std::optional<WorkUnit> SqliteStore::claim() { return lease()->claim(); }
+StoreCounts SqliteStore::counts() {
+  return guarded([&](Lease c) { return c->counts(); });
+}
+std::int64_t SqliteStore::max_value_bytes() {
+  return guarded([&](Lease c) { return c->max_value_bytes(); });
+}
+int SqliteStore::requeue_interrupted() {
+  return guarded([&](Lease c) { return c->requeue_interrupted(); });
+}
+std::optional<WorkUnit> SqliteStore::claim() {
+  return guarded([&](Lease c) { return c->claim(); });
+}
 std::optional<Checkpoint> SqliteStore::checkpoint(const WorkUnit& unit, int run) {
-  return lease()->checkpoint(unit.job_id, run);
+  return guarded([&](Lease c) { return c->checkpoint(unit.job_id, run); });
 }
 void SqliteStore::rewind(const WorkUnit& unit, int run, int generation, const BestGenome& best) {
-  lease()->rewind(unit.job_id, run, generation, best);
+  guarded([&](Lease c) { c->rewind(unit.job_id, run, generation, best); });
 }
 bool SqliteStore::record(const WorkUnit& unit, std::span<const RunProgress> progress) {
-  return lease()->record(unit.job_id, progress);
+  return guarded([&](Lease c) { return c->record(unit.job_id, progress); });
 }
 void SqliteStore::fail(const WorkUnit& unit, const std::string& message) {
-  lease()->fail(unit.job_id, unit.runs, message);
+  guarded([&](Lease c) { c->fail(unit.job_id, unit.runs, message); });
 }
 
 }  // namespace ala::daemon

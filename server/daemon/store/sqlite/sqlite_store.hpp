@@ -15,13 +15,16 @@
 
 #include "daemon/store/config_cache.hpp"
 #include "daemon/store/job_store.hpp"
+#include "daemon/store/storage_health.hpp"
 
 namespace ala::daemon {
 
 class SqliteStore final : public JobStore {
  public:
-  // REQUIRES: prepare_database(path) succeeded.
-  explicit SqliteStore(std::string path);
+  // REQUIRES: prepare_database(path) succeeded. A failure of the storage itself (read-only,
+  // gone, full: is_storage_failure()) is thrown as StorageUnavailable, and told to `health`
+  // when given.
+  explicit SqliteStore(std::string path, StorageHealth* health = nullptr);
   ~SqliteStore() override;
   SqliteStore(const SqliteStore&) = delete;
   SqliteStore& operator=(const SqliteStore&) = delete;
@@ -39,6 +42,7 @@ class SqliteStore final : public JobStore {
   bool job_exists(std::int64_t job) override;
   std::vector<JobEvent> events(std::int64_t job, std::int64_t after_id, int limit) override;
   StoreCounts counts() override;
+  std::int64_t max_value_bytes() override;
 
   int requeue_interrupted() override;
   std::optional<WorkUnit> claim() override;
@@ -47,17 +51,25 @@ class SqliteStore final : public JobStore {
   bool record(const WorkUnit& unit, std::span<const RunProgress> progress) override;
   void fail(const WorkUnit& unit, const std::string& message) override;
 
+  // Connections opened so far are closed rather than lent again: after the file was read-only
+  // SQLite had opened them read-only, and they would stay so.
+  void renew();
+
  private:
   class Connection;  // one SQLite connection and the store's SQL (sqlite_store.cpp)
   class Lease;       // a connection borrowed for one call
 
   Lease lease();
-  void put_back(std::unique_ptr<Connection> c);
+  void put_back(std::unique_ptr<Connection> c, std::uint64_t generation);
+  template <class F>
+  auto guarded(F&& call);
 
   const std::string path_;
+  StorageHealth* const health_;
   ConfigCache configs_;
   std::mutex mutex_;
   std::vector<std::unique_ptr<Connection>> idle_;  // guarded by mutex_
+  std::uint64_t generation_ = 0;                   // guarded by mutex_: of renew()
 };
 
 }  // namespace ala::daemon
