@@ -1,5 +1,8 @@
-# alad: the command line (train, evaluate) and the daemon (serve).
+# alad: the command line (train, evaluate, study) and the daemon (serve).
 find_package(nlohmann_json 3 REQUIRED)
+
+# Studies (variants x seeds): pure code shared by the command line and the daemon.
+add_subdirectory(study)
 
 # The command line: subcommands that drive the core without a server.
 add_library(ala_cli STATIC
@@ -8,9 +11,10 @@ add_library(ala_cli STATIC
   cli/progress.cpp
   cli/train_command.cpp
   cli/evaluate_command.cpp
+  cli/study_command.cpp
 )
 target_include_directories(ala_cli PUBLIC .)
-target_link_libraries(ala_cli PUBLIC ala::core PRIVATE ala_warnings)
+target_link_libraries(ala_cli PUBLIC ala::core PRIVATE ala_study ala_warnings)
 
 # The daemon (serve): see daemon/CMakeLists.txt.
 add_subdirectory(daemon)

@@ -1,4 +1,4 @@
-// alad: the ALA command line and daemon. Subcommands: train, evaluate, serve.
+// alad: the ALA command line and daemon. Subcommands: train, evaluate, study, serve.
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -7,6 +7,7 @@
 #include "ala/input_error.hpp"
 #include "cli/arguments.hpp"
 #include "cli/evaluate_command.hpp"
+#include "cli/study_command.hpp"
 #include "cli/train_command.hpp"
 #include "daemon/serve_command.hpp"
 
@@ -21,6 +22,7 @@ commands:
   serve      run the daemon: HTTP/JSON API, job queue in SQLite, web dashboard
   train      run a training job here and write its results to a folder
   evaluate   live one genome once and print its life record
+  study      run a study (variants x seeds) here and write its result to a folder
 `alad COMMAND --help` describes each. Exit codes: 0 success, 2 bad input, 1 other failure.
 )";
 
@@ -37,6 +39,7 @@ int main(int argc, char** argv) {
   try {
     if (command == "train") return ala::cli::train_main(args);
     if (command == "evaluate") return ala::cli::evaluate_main(args);
+    if (command == "study") return ala::cli::study_main(args);
     if (command == "serve") return ala::serve_main(args);
     std::fprintf(stderr, "alad: unknown command '%s' (try alad --help)\n", command.c_str());
     return 2;

@@ -1,0 +1,305 @@
+#include "cli/study_command.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "ala/genome_file.hpp"
+#include "ala/input_error.hpp"
+#include "ala/job.hpp"
+#include "ala/network_shape.hpp"
+#include "ala/thread_pool.hpp"
+#include "cli/arguments.hpp"
+#include "cli/input_files.hpp"
+#include "cli/progress.hpp"
+#include "study/study.hpp"
+#include "study/study_result.hpp"
+
+namespace ala::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using nlohmann::ordered_json;
+using study::RunOutcome;
+using study::Study;
+using study::StudyResult;
+
+constexpr const char* kUsage = R"(usage: alad study --config STUDY.json [--out DIR] [--threads N] [--compare A,B]
+                  [--max-runs N] [--max-jobs N]
+
+Runs a study (docs/studies.md): a base job, named variants laid over it, an optional grid of
+values, and seeds per variant, every run with its own seed. The whole study is checked first;
+a bad one is refused with the field named and nothing is written. Then every job runs, one
+after the other, and the results go to
+  DIR/study.json          the study (defaults filled in), its plan (arms, jobs, seeds), the result
+  DIR/study.csv           the result, one row per arm
+  DIR/comparisons.csv     Fisher's exact test for every pair of arms
+  DIR/runs.csv            every run: arm, job, seed, solved, generations, best age, ...
+  DIR/jobs/J/             job J as `alad train` writes it (stats.jsonl, summary.json with the
+                          job's study tag, best.json)
+then prints a table of the arms and the verdict for the compared pair.
+
+  --config STUDY.json  the study (required)
+  --out DIR            where the results go (default: ala-study); must be new or empty
+  --threads N          evaluation threads (default: one per core)
+  --compare A,B        the two arms of the verdict (default: the study's compare, else the
+                       first two arms)
+  --max-runs N         refuse a study of more runs (default 10000)
+  --max-jobs N         refuse a study of more jobs (default 1000)
+Ctrl-C stops between generations and still writes the result so far (exit code 1).
+)";
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_study_interrupt(int) { g_interrupted = true; }
+
+double now_ms() {
+  using namespace std::chrono;
+  return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
+}
+
+// Streams one job's statistics to its stats.jsonl and the progress display, and keeps each
+// run's figures (the same as `alad train` keeps).
+class StudyJobObserver : public JobObserver {
+ public:
+  struct RunFigures {
+    GenerationStats last;
+    std::uint64_t agent_steps = 0;
+    double wall_ms = 0;
+  };
+
+  StudyJobObserver(std::ofstream& stats, Progress& progress, int runs, double start_ms)
+      : stats_(stats), progress_(progress), figures_(std::size_t(runs)), start_ms_(start_ms) {}
+
+  void on_generation(const GenerationStats& s) override {
+    stats_ << to_json(s).dump() << '\n';
+    RunFigures& f = figures_[std::size_t(s.run)];
+    f.last = s;
+    f.agent_steps += s.agent_steps;
+    f.wall_ms = now_ms() - start_ms_;
+    progress_.update(s);
+  }
+  void on_run_finished(const Run& r) override { progress_.run_finished(r.index(), r.solved()); }
+  bool stop_requested() override { return g_interrupted; }
+
+  const std::vector<RunFigures>& figures() const { return figures_; }
+
+ private:
+  std::ofstream& stats_;
+  Progress& progress_;
+  std::vector<RunFigures> figures_;
+  double start_ms_;
+};
+
+GenomeFile genome_file(const JobConfig& c, const Run& r) {
+  GenomeFile g;
+  g.network = NetworkShape::from(c.network);
+  g.genes = r.best().genes;
+  g.fitness = r.best().fitness;
+  g.run = r.index();
+  g.generation = r.best().generation;
+  return g;
+}
+
+template <class Json>
+void write_text(const fs::path& path, const Json& j) {
+  std::ofstream out(path);
+  if constexpr (std::is_same_v<Json, std::string>)
+    out << j;
+  else
+    out << j.dump(2) << '\n';
+  if (!out) throw std::runtime_error(path.string() + ": cannot be written");
+}
+
+// "A,B" where A and B are arm labels; labels may hold commas themselves (two grid fields), so
+// every comma is tried.
+std::pair<int, int> compare_option(const Study& s, const std::string& text) {
+  for (std::size_t at = text.find(','); at != std::string::npos; at = text.find(',', at + 1)) {
+    const int a = s.find_arm(text.substr(0, at)), b = s.find_arm(text.substr(at + 1));
+    if (a >= 0 && b >= 0 && a != b) return {a, b};
+  }
+  std::string labels;
+  for (const auto& arm : s.arms) labels += (labels.empty() ? "" : ", ") + arm.label;
+  throw UsageError("--compare: must be two different arms A,B of the study (" + labels +
+                   "), got '" + text + "'");
+}
+
+// A run ends by solving, by reaching max_generations, or (stop_when_solved "job") when a
+// sibling solved; any other end is an interruption, which gives no outcome.
+bool ended_by_its_rules(const Job& job, const Run& r) {
+  if (r.solved() || r.generation() >= job.config().ga.max_generations) return true;
+  if (job.config().stop_when_solved != StopWhenSolved::job) return false;
+  for (const Run& other : job.runs())
+    if (other.solved()) return true;
+  return false;
+}
+
+// Runs job `index` of the study into DIR/jobs/index and adds its runs' outcomes.
+void run_job(const Study& s, int index, const fs::path& folder, ThreadPool& pool, int threads,
+             std::vector<RunOutcome>& outcomes) {
+  const study::StudyJob& sj = s.jobs[std::size_t(index)];
+  auto config = std::make_shared<const JobConfig>(sj.config);
+  fs::create_directories(folder / "runs");
+  std::ofstream stats(folder / "stats.jsonl");
+  if (!stats) throw std::runtime_error((folder / "stats.jsonl").string() + ": cannot be written");
+
+  const auto& arm = s.arms[std::size_t(sj.arm)];
+  std::fprintf(stderr, "job %d/%zu: %s, seeds %llu-%llu (%d runs, population %d, up to %d "
+               "generations, %d threads)\n",
+               index + 1, s.jobs.size(), arm.label.c_str(), (unsigned long long)config->seed,
+               (unsigned long long)(config->seed + std::uint64_t(config->runs) - 1), config->runs,
+               config->ga.population, config->ga.max_generations, threads);
+  Progress progress(std::cerr, isatty(STDERR_FILENO) != 0, config->runs,
+                    config->ga.max_generations, 250);
+  const double start = now_ms();
+  StudyJobObserver observer(stats, progress, config->runs, start);
+  Job job(config);
+  job.run_to_end(pool, observer, now_ms);
+  progress.finish();
+  stats.flush();
+
+  json runs = json::array();
+  int solved = 0;
+  for (const Run& r : job.runs()) {
+    const auto& f = observer.figures()[std::size_t(r.index())];
+    runs.push_back({{"run", r.index()},
+                    {"seed", r.seed()},
+                    {"generations", r.generation()},
+                    {"solved", r.solved()},
+                    {"best", r.best().fitness},
+                    {"mean", f.last.mean},
+                    {"agent_steps", f.agent_steps},
+                    {"wall_ms", f.wall_ms}});
+    fs::create_directories(folder / "runs" / std::to_string(r.index()));
+    write_text(folder / "runs" / std::to_string(r.index()) / "best.json",
+               to_json(genome_file(*config, r)));
+    if (!ended_by_its_rules(job, r)) continue;  // cut short by Ctrl-C: no outcome
+    outcomes.push_back({index, r.index(), r.seed(), r.solved(), r.generation(),
+                        r.best().fitness, f.last.mean, f.agent_steps, f.wall_ms});
+    solved += r.solved() ? 1 : 0;
+  }
+  ordered_json summary{{"config", ordered_json(job_config_to_json(*config))},
+                       {"runs", ordered_json(runs)},
+                       {"study", study::job_tag(s, index)}};
+  write_text(folder / "summary.json", summary);
+  if (const int best = job.best_run(); best >= 0)
+    write_text(folder / "best.json", to_json(genome_file(*config, job.runs()[std::size_t(best)])));
+  std::fprintf(stderr, "job %d/%zu: %s: %d of %d solved in %.1f s\n", index + 1, s.jobs.size(),
+               arm.label.c_str(), solved, config->runs, (now_ms() - start) / 1000.0);
+}
+
+std::string spread_text(const std::optional<study::Spread>& s, double scale = 1) {
+  if (!s) return "-";
+  char t[64];
+  std::snprintf(t, sizeof t, "%g / %g / %g", s->min * scale, s->median * scale, s->max * scale);
+  return t;
+}
+
+void print_result(const Study& s, const StudyResult& r) {
+  std::size_t width = 3;
+  for (const auto& a : r.arms) width = std::max(width, a.label.size());
+  const int w = int(width);
+  std::printf("\n%-*s %9s %5s %11s  %-22s %-26s %-16s %13s\n", w, "Arm", "Solved", "Rate",
+              "Wilson 95%", "Generations to solution", "Wall s to solution", "Failed best age",
+              "Agent steps");
+  std::printf("%-*s %9s %5s %11s  %-22s %-26s %-16s %13s\n", w, "", "", "", "",
+              "min / median / max", "min / median / max", "min / med / max", "");
+  for (const auto& a : r.arms) {
+    char solved[32], rate[16], wilson[32];
+    std::snprintf(solved, sizeof solved, "%d/%d", a.solved, a.finished);
+    std::snprintf(rate, sizeof rate, "%.0f%%", 100 * a.rate);
+    std::snprintf(wilson, sizeof wilson, "%.0f%%-%.0f%%", 100 * a.wilson.low, 100 * a.wilson.high);
+    std::printf("%-*s %9s %5s %11s  %-22s %-26s %-16s %13llu\n", w, a.label.c_str(), solved,
+                rate, wilson, spread_text(a.generations_to_solution).c_str(),
+                spread_text(a.wall_ms_to_solution, 0.001).c_str(),
+                spread_text(a.failed_best_age).c_str(), (unsigned long long)a.agent_steps);
+  }
+  if (r.comparisons.size() > 1) {
+    std::printf("\nFisher's exact test (two-sided) between arms:\n");
+    for (const auto& c : r.comparisons)
+      std::printf("  %s vs %s: p = %.3g\n", r.arms[std::size_t(c.a)].label.c_str(),
+                  r.arms[std::size_t(c.b)].label.c_str(), c.p_value);
+  }
+  if (!r.verdict.empty()) std::printf("\nVerdict: %s\n", r.verdict.c_str());
+  std::printf("\nstudy \"%s\": %d of %d runs finished in %zu jobs\n", s.name.c_str(),
+              r.runs_finished, r.runs_planned, s.jobs.size());
+}
+
+}  // namespace
+
+int study_main(const std::vector<std::string>& args) {
+  const auto opts = Arguments::parse(args, {{"config"},
+                                            {"out"},
+                                            {"threads"},
+                                            {"compare"},
+                                            {"max-runs"},
+                                            {"max-jobs"},
+                                            {"help", false}});
+  if (opts.has("help")) {
+    std::cout << kUsage;
+    return 0;
+  }
+  if (!opts.value("config")) throw UsageError("--config STUDY.json is required (see --help)");
+  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = opts.integer("threads", 1, 1024).value_or(cores);
+  study::StudyLimits limits;
+  limits.max_runs = opts.integer("max-runs", 1, 1000000).value_or(limits.max_runs);
+  limits.max_jobs = opts.integer("max-jobs", 1, 100000).value_or(limits.max_jobs);
+  const std::string path = *opts.value("config");
+  Study s;
+  try {
+    s = study::parse_study_text(read_file(path), limits);
+  } catch (const InputError& e) {
+    throw UsageError((path == "-" ? std::string("<stdin>") : path) + ": " + e.what());
+  }
+  std::optional<std::pair<int, int>> compare;
+  if (auto c = opts.value("compare")) compare = compare_option(s, *c);
+
+  const fs::path out = opts.value("out").value_or("ala-study");
+  std::error_code ec;
+  if (fs::exists(out, ec) && !(fs::is_directory(out, ec) && fs::is_empty(out, ec)))
+    throw UsageError(out.string() + ": exists and is not an empty folder (a study writes a "
+                     "fresh one)");
+  fs::create_directories(out / "jobs", ec);
+  if (ec) throw UsageError(out.string() + ": cannot create the folder (" + ec.message() + ")");
+  write_text(out / "study.json", ordered_json{{"study", study::study_to_json(s)},
+                                               {"plan", study::study_plan_to_json(s)},
+                                               {"result", nullptr}});
+
+  std::signal(SIGINT, on_study_interrupt);
+  std::signal(SIGTERM, on_study_interrupt);
+  ThreadPool pool(threads);
+  std::fprintf(stderr, "study \"%s\": %zu arms, %d runs in %zu jobs, %d threads\n",
+               s.name.c_str(), s.arms.size(), s.total_runs(), s.jobs.size(), threads);
+  const double start = now_ms();
+  std::vector<RunOutcome> outcomes;
+  for (int j = 0; j < int(s.jobs.size()) && !g_interrupted; ++j)
+    run_job(s, j, out / "jobs" / std::to_string(j), pool, threads, outcomes);
+
+  const StudyResult result = study::study_result(s, outcomes, compare);
+  write_text(out / "study.json", ordered_json{{"study", study::study_to_json(s)},
+                                               {"plan", study::study_plan_to_json(s)},
+                                               {"result", study::to_json(result)}});
+  write_text(out / "study.csv", study::arms_csv(s, result));
+  write_text(out / "comparisons.csv", study::comparisons_csv(result));
+  write_text(out / "runs.csv", study::runs_csv(s, outcomes));
+  print_result(s, result);
+  std::printf("wall time %.1f s; results in %s\n", (now_ms() - start) / 1000.0,
+              out.string().c_str());
+  if (g_interrupted) {
+    std::fprintf(stderr, "interrupted: the result so far is in %s\n", out.string().c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace ala::cli
