@@ -197,10 +197,11 @@ void run_job(const Study& s, int index, const fs::path& folder, ThreadPool& pool
                arm.label.c_str(), solved, config->runs, (now_ms() - start) / 1000.0);
 }
 
-std::string spread_text(const std::optional<study::Spread>& s, double scale = 1) {
+std::string spread_text(const std::optional<study::Spread>& s, const char* format = "%g / %g / %g",
+                        double scale = 1) {
   if (!s) return "-";
-  char t[64];
-  std::snprintf(t, sizeof t, "%g / %g / %g", s->min * scale, s->median * scale, s->max * scale);
+  char t[96];
+  std::snprintf(t, sizeof t, format, s->min * scale, s->median * scale, s->max * scale);
   return t;
 }
 
@@ -209,7 +210,7 @@ void print_result(const Study& s, const StudyResult& r) {
   for (const auto& a : r.arms) width = std::max(width, a.label.size());
   const int w = int(width);
   std::printf("\n%-*s %9s %5s %11s  %-22s %-26s %-16s %13s\n", w, "Arm", "Solved", "Rate",
-              "Wilson 95%", "Generations to solution", "Wall s to solution", "Failed best age",
+              "Wilson 95%", "Generations to solution", "Wall time to solution, s", "Failed best age",
               "Agent steps");
   std::printf("%-*s %9s %5s %11s  %-22s %-26s %-16s %13s\n", w, "", "", "", "",
               "min / median / max", "min / median / max", "min / med / max", "");
@@ -220,7 +221,7 @@ void print_result(const Study& s, const StudyResult& r) {
     std::snprintf(wilson, sizeof wilson, "%.0f%%-%.0f%%", 100 * a.wilson.low, 100 * a.wilson.high);
     std::printf("%-*s %9s %5s %11s  %-22s %-26s %-16s %13llu\n", w, a.label.c_str(), solved,
                 rate, wilson, spread_text(a.generations_to_solution).c_str(),
-                spread_text(a.wall_ms_to_solution, 0.001).c_str(),
+                spread_text(a.wall_ms_to_solution, "%.2f / %.2f / %.2f", 0.001).c_str(),
                 spread_text(a.failed_best_age).c_str(), (unsigned long long)a.agent_steps);
   }
   if (r.comparisons.size() > 1) {

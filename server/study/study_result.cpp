@@ -1,6 +1,7 @@
 #include "study/study_result.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <set>
 #include <sstream>
@@ -74,8 +75,11 @@ std::string cell(const std::string& s) {
   return q + "\"";
 }
 
-// The shortest text that reads back as the same double.
-std::string number(double x) { return nlohmann::json(x).dump(); }
+// A whole number as an integer, anything else as the shortest text that reads back the same.
+std::string number(double x) {
+  if (x == std::floor(x) && std::abs(x) < 1e15) return std::to_string((long long)x);
+  return nlohmann::json(x).dump();
+}
 
 void spread_cells(std::ostringstream& o, const std::optional<Spread>& s) {
   if (s)
