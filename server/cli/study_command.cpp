@@ -209,17 +209,17 @@ void print_result(const Study& s, const StudyResult& r) {
   std::size_t width = 3;
   for (const auto& a : r.arms) width = std::max(width, a.label.size());
   const int w = int(width);
-  std::printf("\n%-*s %9s %5s %11s  %-22s %-26s %-16s %13s\n", w, "Arm", "Solved", "Rate",
+  std::printf("\n%-*s %9s %5s %11s  %-24s %-26s %-16s %13s\n", w, "Arm", "Solved", "Rate",
               "Wilson 95%", "Generations to solution", "Wall time to solution, s", "Failed best age",
               "Agent steps");
-  std::printf("%-*s %9s %5s %11s  %-22s %-26s %-16s %13s\n", w, "", "", "", "",
+  std::printf("%-*s %9s %5s %11s  %-24s %-26s %-16s %13s\n", w, "", "", "", "",
               "min / median / max", "min / median / max", "min / med / max", "");
   for (const auto& a : r.arms) {
     char solved[32], rate[16], wilson[32];
     std::snprintf(solved, sizeof solved, "%d/%d", a.solved, a.finished);
     std::snprintf(rate, sizeof rate, "%.0f%%", 100 * a.rate);
     std::snprintf(wilson, sizeof wilson, "%.0f%%-%.0f%%", 100 * a.wilson.low, 100 * a.wilson.high);
-    std::printf("%-*s %9s %5s %11s  %-22s %-26s %-16s %13llu\n", w, a.label.c_str(), solved,
+    std::printf("%-*s %9s %5s %11s  %-24s %-26s %-16s %13llu\n", w, a.label.c_str(), solved,
                 rate, wilson, spread_text(a.generations_to_solution).c_str(),
                 spread_text(a.wall_ms_to_solution, "%.2f / %.2f / %.2f", 0.001).c_str(),
                 spread_text(a.failed_best_age).c_str(), (unsigned long long)a.agent_steps);
