@@ -193,8 +193,9 @@ void run_job(const Study& s, int index, const fs::path& folder, ThreadPool& pool
   write_text(folder / "summary.json", summary);
   if (const int best = job.best_run(); best >= 0)
     write_text(folder / "best.json", to_json(genome_file(*config, job.runs()[std::size_t(best)])));
-  std::fprintf(stderr, "job %d/%zu: %s: %d of %d solved in %.1f s\n", index + 1, s.jobs.size(),
-               arm.label.c_str(), solved, config->runs, (now_ms() - start) / 1000.0);
+  std::fprintf(stderr, "job %d/%zu: %s: %d of %d solved in %.1f s%s\n", index + 1, s.jobs.size(),
+               arm.label.c_str(), solved, config->runs, (now_ms() - start) / 1000.0,
+               g_interrupted ? " (interrupted)" : "");
 }
 
 std::string spread_text(const std::optional<study::Spread>& s, const char* format = "%g / %g / %g",

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "ala/input_error.hpp"
+#include "ala/random.hpp"
 
 namespace ala::study {
 namespace {
@@ -110,6 +111,10 @@ TEST(StudySeeding, NoTwoRunsOfAStudyShareASeed) {
     EXPECT_EQ(*distinct.rbegin(), s.seed + std::uint64_t(seeds.size()) - 1) << text;
     for (const StudyJob& j : s.jobs)
       EXPECT_EQ(j.config.seed, s.arms[std::size_t(j.arm)].first_seed + std::uint64_t(j.first_replicate));
+    // Distinct seeds give distinct generators: the runs' initial states all differ.
+    std::set<Random::State> states;
+    for (std::uint64_t seed : seeds) states.insert(Random(seed).state());
+    EXPECT_EQ(states.size(), seeds.size()) << text;
   }
 }
 
