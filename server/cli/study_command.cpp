@@ -34,7 +34,8 @@ using study::RunOutcome;
 using study::Study;
 using study::StudyResult;
 
-constexpr const char* kUsage = R"(usage: alad study --config STUDY.json [--out DIR] [--threads N] [--compare A,B]
+constexpr const char* kUsage =
+    R"(usage: alad study --config STUDY.json [--out DIR] [--threads N] [--compare A,B]
                   [--max-runs N] [--max-jobs N]
 
 Runs a study (docs/studies.md): a base job, named variants laid over it, an optional grid of
@@ -153,13 +154,14 @@ void run_job(const Study& s, int index, const fs::path& folder, ThreadPool& pool
   if (!stats) throw std::runtime_error((folder / "stats.jsonl").string() + ": cannot be written");
 
   const auto& arm = s.arms[std::size_t(sj.arm)];
-  std::fprintf(stderr, "job %d/%zu: %s, seeds %llu-%llu (%d runs, population %d, up to %d "
+  std::fprintf(stderr,
+               "job %d/%zu: %s, seeds %llu-%llu (%d runs, population %d, up to %d "
                "generations, %d threads)\n",
                index + 1, s.jobs.size(), arm.label.c_str(), (unsigned long long)config->seed,
                (unsigned long long)(config->seed + std::uint64_t(config->runs) - 1), config->runs,
                config->ga.population, config->ga.max_generations, threads);
-  Progress progress(std::cerr, isatty(STDERR_FILENO) != 0, config->runs,
-                    config->ga.max_generations, 250);
+  Progress progress(std::cerr, isatty(STDERR_FILENO) != 0, config->runs, config->ga.max_generations,
+                    250);
   const double start = now_ms();
   StudyJobObserver observer(stats, progress, config->runs, start);
   Job job(config);
@@ -183,8 +185,8 @@ void run_job(const Study& s, int index, const fs::path& folder, ThreadPool& pool
     write_text(folder / "runs" / std::to_string(r.index()) / "best.json",
                to_json(genome_file(*config, r)));
     if (!ended_by_its_rules(job, r)) continue;  // cut short by Ctrl-C: no outcome
-    outcomes.push_back({index, r.index(), r.seed(), r.solved(), r.generation(),
-                        r.best().fitness, f.last.mean, f.agent_steps, f.wall_ms});
+    outcomes.push_back({index, r.index(), r.seed(), r.solved(), r.generation(), r.best().fitness,
+                        f.last.mean, f.agent_steps, f.wall_ms});
     solved += r.solved() ? 1 : 0;
   }
   ordered_json summary{{"config", ordered_json(job_config_to_json(*config))},
@@ -211,8 +213,8 @@ void print_result(const Study& s, const StudyResult& r) {
   for (const auto& a : r.arms) width = std::max(width, a.label.size());
   const int w = int(width);
   std::printf("\n%-*s %9s %5s %11s  %-24s %-26s %-16s %13s\n", w, "Arm", "Solved", "Rate",
-              "Wilson 95%", "Generations to solution", "Wall time to solution, s", "Failed best age",
-              "Agent steps");
+              "Wilson 95%", "Generations to solution", "Wall time to solution, s",
+              "Failed best age", "Agent steps");
   std::printf("%-*s %9s %5s %11s  %-24s %-26s %-16s %13s\n", w, "", "", "", "",
               "min / median / max", "min / median / max", "min / med / max", "");
   for (const auto& a : r.arms) {
@@ -220,8 +222,8 @@ void print_result(const Study& s, const StudyResult& r) {
     std::snprintf(solved, sizeof solved, "%d/%d", a.solved, a.finished);
     std::snprintf(rate, sizeof rate, "%.0f%%", 100 * a.rate);
     std::snprintf(wilson, sizeof wilson, "%.0f%%-%.0f%%", 100 * a.wilson.low, 100 * a.wilson.high);
-    std::printf("%-*s %9s %5s %11s  %-24s %-26s %-16s %13llu\n", w, a.label.c_str(), solved,
-                rate, wilson, spread_text(a.generations_to_solution).c_str(),
+    std::printf("%-*s %9s %5s %11s  %-24s %-26s %-16s %13llu\n", w, a.label.c_str(), solved, rate,
+                wilson, spread_text(a.generations_to_solution).c_str(),
                 spread_text(a.wall_ms_to_solution, "%.2f / %.2f / %.2f", 0.001).c_str(),
                 spread_text(a.failed_best_age).c_str(), (unsigned long long)a.agent_steps);
   }
@@ -239,13 +241,9 @@ void print_result(const Study& s, const StudyResult& r) {
 }  // namespace
 
 int study_main(const std::vector<std::string>& args) {
-  const auto opts = Arguments::parse(args, {{"config"},
-                                            {"out"},
-                                            {"threads"},
-                                            {"compare"},
-                                            {"max-runs"},
-                                            {"max-jobs"},
-                                            {"help", false}});
+  const auto opts = Arguments::parse(
+      args,
+      {{"config"}, {"out"}, {"threads"}, {"compare"}, {"max-runs"}, {"max-jobs"}, {"help", false}});
   if (opts.has("help")) {
     std::cout << kUsage;
     return 0;
@@ -269,19 +267,20 @@ int study_main(const std::vector<std::string>& args) {
   const fs::path out = opts.value("out").value_or("ala-study");
   std::error_code ec;
   if (fs::exists(out, ec) && !(fs::is_directory(out, ec) && fs::is_empty(out, ec)))
-    throw UsageError(out.string() + ": exists and is not an empty folder (a study writes a "
+    throw UsageError(out.string() +
+                     ": exists and is not an empty folder (a study writes a "
                      "fresh one)");
   fs::create_directories(out / "jobs", ec);
   if (ec) throw UsageError(out.string() + ": cannot create the folder (" + ec.message() + ")");
   write_text(out / "study.json", ordered_json{{"study", study::study_to_json(s)},
-                                               {"plan", study::study_plan_to_json(s)},
-                                               {"result", nullptr}});
+                                              {"plan", study::study_plan_to_json(s)},
+                                              {"result", nullptr}});
 
   std::signal(SIGINT, on_study_interrupt);
   std::signal(SIGTERM, on_study_interrupt);
   ThreadPool pool(threads);
-  std::fprintf(stderr, "study \"%s\": %zu arms, %d runs in %zu jobs, %d threads\n",
-               s.name.c_str(), s.arms.size(), s.total_runs(), s.jobs.size(), threads);
+  std::fprintf(stderr, "study \"%s\": %zu arms, %d runs in %zu jobs, %d threads\n", s.name.c_str(),
+               s.arms.size(), s.total_runs(), s.jobs.size(), threads);
   const double start = now_ms();
   std::vector<RunOutcome> outcomes;
   for (int j = 0; j < int(s.jobs.size()) && !g_interrupted; ++j)
@@ -289,8 +288,8 @@ int study_main(const std::vector<std::string>& args) {
 
   const StudyResult result = study::study_result(s, outcomes, compare);
   write_text(out / "study.json", ordered_json{{"study", study::study_to_json(s)},
-                                               {"plan", study::study_plan_to_json(s)},
-                                               {"result", study::to_json(result)}});
+                                              {"plan", study::study_plan_to_json(s)},
+                                              {"result", study::to_json(result)}});
   write_text(out / "study.csv", study::arms_csv(s, result));
   write_text(out / "comparisons.csv", study::comparisons_csv(result));
   write_text(out / "runs.csv", study::runs_csv(s, outcomes));

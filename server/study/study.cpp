@@ -62,7 +62,8 @@ std::string arm_label(const Study& s, int variant, const std::vector<json>& valu
 // The arm's job configuration as JSON, before the study's own fields are set.
 json arm_config(const Study& s, int variant, const std::vector<json>& values) {
   json j = merge_config(s.base, s.variants[std::size_t(variant)].patch);
-  for (std::size_t f = 0; f < values.size(); ++f) set_field(j, s.grid[f].path, values[f], "grid." + s.grid[f].path);
+  for (std::size_t f = 0; f < values.size(); ++f)
+    set_field(j, s.grid[f].path, values[f], "grid." + s.grid[f].path);
   return j;
 }
 
@@ -73,8 +74,7 @@ JobConfig parse_with_study_fields(json j, const std::string& name, std::uint64_t
   return parse_job_config(j);
 }
 
-std::string text_field(const ordered_json& j, const char* key, std::string value,
-                       std::size_t max) {
+std::string text_field(const ordered_json& j, const char* key, std::string value, std::size_t max) {
   if (auto it = j.find(key); it != j.end()) {
     if (!it->is_string() || it->get<std::string>().empty() || it->get<std::string>().size() > max)
       fail(key, "must be a string of 1 to " + std::to_string(max) + " characters (got " +
@@ -86,7 +86,8 @@ std::string text_field(const ordered_json& j, const char* key, std::string value
 
 long long integer_field(const ordered_json& v, const std::string& field, long long lo,
                         long long hi) {
-  if (!v.is_number_integer() || (v.is_number_unsigned() && v.get<std::uint64_t>() > std::uint64_t(hi)) ||
+  if (!v.is_number_integer() ||
+      (v.is_number_unsigned() && v.get<std::uint64_t>() > std::uint64_t(hi)) ||
       v.get<long long>() < lo || v.get<long long>() > hi)
     fail(field, "must be an integer between " + std::to_string(lo) + " and " + std::to_string(hi) +
                     " (got " + shown(v) + ")");
@@ -152,8 +153,10 @@ void parse_grid(const ordered_json& j, Study& s) {
   auto it = j.find("grid");
   if (it == j.end()) return;
   if (!it->is_object() || it->empty() || it->size() > kMaxGridFields)
-    fail("grid", "must be an object of one or two dotted field paths, each with an array of "
-                 "values (got " + shown(*it) + ")");
+    fail("grid",
+         "must be an object of one or two dotted field paths, each with an array of "
+         "values (got " +
+             shown(*it) + ")");
   for (const auto& [path, values] : it->items()) {
     const std::string field = "grid." + path;
     const std::string first = path.substr(0, path.find('.'));
@@ -287,7 +290,8 @@ void parse_compare(const ordered_json& j, Study& s) {
     return;
   }
   if (!it->is_array() || it->size() != 2 || !(*it)[0].is_string() || !(*it)[1].is_string())
-    fail("compare", "must be two arm names, e.g. [\"torus\", \"bounded\"] (got " + shown(*it) + ")");
+    fail("compare",
+         "must be two arm names, e.g. [\"torus\", \"bounded\"] (got " + shown(*it) + ")");
   const int a = s.find_arm((*it)[0].get<std::string>());
   const int b = s.find_arm((*it)[1].get<std::string>());
   if (a < 0) fail("compare[0]", "is not an arm of the study (got " + shown((*it)[0]) + ")");
@@ -312,8 +316,8 @@ int Study::find_arm(const std::string& label) const {
 
 Study parse_study(const ordered_json& j, const StudyLimits& limits) {
   if (!j.is_object()) fail("", "a study must be a JSON object (got " + shown(j) + ")");
-  static const std::set<std::string> kKnown{"name",  "seed",    "seeds", "runs_per_job",
-                                            "base",  "variants", "grid", "compare"};
+  static const std::set<std::string> kKnown{"name", "seed",     "seeds", "runs_per_job",
+                                            "base", "variants", "grid",  "compare"};
   for (const auto& [key, value] : j.items())
     if (!kKnown.count(key)) fail(key, "unknown field");
   Study s;
@@ -376,7 +380,8 @@ ordered_json job_tag(const Study& s, int job) {
   const StudyJob& jb = s.jobs.at(std::size_t(job));
   const Arm& arm = s.arms[std::size_t(jb.arm)];
   ordered_json grid = ordered_json::object();
-  for (std::size_t f = 0; f < s.grid.size(); ++f) grid[s.grid[f].path] = ordered_json(arm.grid_values[f]);
+  for (std::size_t f = 0; f < s.grid.size(); ++f)
+    grid[s.grid[f].path] = ordered_json(arm.grid_values[f]);
   return {{"study", s.name},
           {"variant", s.variants[std::size_t(arm.variant)].name},
           {"arm", arm.label},

@@ -44,21 +44,18 @@ std::string verdict_text(const StudyResult& r, int ia, int ib) {
   const ArmResult& b = r.arms[std::size_t(ib)];
   std::string text;
   if (!r.complete())
-    text = "So far (" + std::to_string(r.runs_finished) + " of " +
-           std::to_string(r.runs_planned) +
+    text = "So far (" + std::to_string(r.runs_finished) + " of " + std::to_string(r.runs_planned) +
            " runs finished; the early finishers lean towards solved runs): ";
   if (a.finished == 0 || b.finished == 0)
     return text + (a.finished == 0 ? a.label : b.label) + " has no finished run yet.";
   const double p = p_value(r, ia, ib);
   text += describe(a) + "; " + describe(b) + ". ";
   if (p < 0.05)
-    text += a.label + " solves " + (a.rate > b.rate ? "more" : "less") + " often than " +
-            b.label + ": Fisher's exact test gives p = " + p_text(p) +
-            " (two-sided), below 0.05.";
+    text += a.label + " solves " + (a.rate > b.rate ? "more" : "less") + " often than " + b.label +
+            ": Fisher's exact test gives p = " + p_text(p) + " (two-sided), below 0.05.";
   else
-    text += "The difference is not significant at the 5% level (Fisher's exact test, "
-            "two-sided p = " + p_text(p) + "): these runs do not show that either solves more "
-            "often.";
+    text += "The difference is not significant at the 5% level (Fisher's exact test, two-sided "
+            "p = " + p_text(p) + "): these runs do not show that either solves more often.";
   return text;
 }
 
@@ -134,8 +131,9 @@ StudyResult study_result(const Study& study, std::span<const RunOutcome> outcome
   for (int a = 0; a < int(arms); ++a)
     for (int b = a + 1; b < int(arms); ++b) {
       const ArmResult &x = r.arms[std::size_t(a)], &y = r.arms[std::size_t(b)];
-      r.comparisons.push_back({a, b, fisher_exact_two_sided(x.solved, x.finished - x.solved,
-                                                           y.solved, y.finished - y.solved)});
+      r.comparisons.push_back({a, b,
+                               fisher_exact_two_sided(x.solved, x.finished - x.solved, y.solved,
+                                                      y.finished - y.solved)});
     }
   const auto chosen = pair.value_or(study.compare);
   if (chosen.first >= 0) {
@@ -178,12 +176,9 @@ ordered_json to_json(const StudyResult& r) {
                  r.arms[std::size_t(r.verdict_pair.second)].label}},
                {"p_value", p_value(r, r.verdict_pair.first, r.verdict_pair.second)},
                {"text", r.verdict}};
-  return {{"runs_planned", r.runs_planned},
-          {"runs_finished", r.runs_finished},
-          {"complete", r.complete()},
-          {"arms", arms},
-          {"comparisons", pairs},
-          {"verdict", verdict}};
+  return {{"runs_planned", r.runs_planned}, {"runs_finished", r.runs_finished},
+          {"complete", r.complete()},       {"arms", arms},
+          {"comparisons", pairs},           {"verdict", verdict}};
 }
 
 std::string arms_csv(const Study& study, const StudyResult& r) {
@@ -197,7 +192,8 @@ std::string arms_csv(const Study& study, const StudyResult& r) {
     const ArmResult& a = r.arms[i];
     const Arm& arm = study.arms[i];
     o << cell(a.label) << ',' << cell(study.variants[std::size_t(arm.variant)].name);
-    for (const auto& v : arm.grid_values) o << ',' << cell(v.is_string() ? v.get<std::string>() : v.dump());
+    for (const auto& v : arm.grid_values)
+      o << ',' << cell(v.is_string() ? v.get<std::string>() : v.dump());
     o << ',' << a.planned << ',' << a.finished << ',' << a.solved << ',' << number(a.rate) << ','
       << number(a.wilson.low) << ',' << number(a.wilson.high);
     spread_cells(o, a.generations_to_solution);
@@ -228,9 +224,9 @@ std::string runs_csv(const Study& study, std::span<const RunOutcome> outcomes) {
   o << "arm,job,run,seed,solved,generations,best,mean,agent_steps,wall_ms\r\n";
   for (const RunOutcome& x : sorted) {
     const int arm = study.jobs.at(std::size_t(x.job)).arm;
-    o << cell(study.arms[std::size_t(arm)].label) << ',' << x.job << ',' << x.run << ','
-      << x.seed << ',' << (x.solved ? 1 : 0) << ',' << x.generations << ',' << x.best << ','
-      << number(x.mean) << ',' << x.agent_steps << ',' << number(x.wall_ms) << "\r\n";
+    o << cell(study.arms[std::size_t(arm)].label) << ',' << x.job << ',' << x.run << ',' << x.seed
+      << ',' << (x.solved ? 1 : 0) << ',' << x.generations << ',' << x.best << ',' << number(x.mean)
+      << ',' << x.agent_steps << ',' << number(x.wall_ms) << "\r\n";
   }
   return o.str();
 }

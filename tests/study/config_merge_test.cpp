@@ -13,10 +13,9 @@ using nlohmann::json;
 TEST(MergeConfig, ObjectsMergeMemberByMember) {
   const json base = {{"ga", {{"population", 60}, {"elitism", 1}}}, {"runs", 3}};
   const json patch = {{"ga", {{"population", 80}}}, {"world", {{"topology", "bounded"}}}};
-  EXPECT_EQ(merge_config(base, patch),
-            (json{{"ga", {{"population", 80}, {"elitism", 1}}},
-                  {"runs", 3},
-                  {"world", {{"topology", "bounded"}}}}));
+  EXPECT_EQ(merge_config(base, patch), (json{{"ga", {{"population", 80}, {"elitism", 1}}},
+                                             {"runs", 3},
+                                             {"world", {{"topology", "bounded"}}}}));
 }
 
 TEST(MergeConfig, ArraysAreReplacedNotMerged) {

@@ -12,7 +12,8 @@ namespace {
 Study two_arms() { return parse_study_text(R"({"seeds": 5, "variants": {"a": {}, "b": {}}})"); }
 
 RunOutcome solved(int job, int run, int generations, double wall_ms, std::uint64_t steps) {
-  return {job, run, std::uint64_t(1 + 5 * job + run), true, generations, 500, 300.0, steps, wall_ms};
+  return {job,   run,    std::uint64_t(1 + 5 * job + run), true, generations, 500, 300.0,
+          steps, wall_ms};
 }
 RunOutcome failed(int job, int run, int best, std::uint64_t steps) {
   return {job, run, std::uint64_t(1 + 5 * job + run), false, 2000, best, 20.0, steps, 900.0};
@@ -22,8 +23,8 @@ RunOutcome failed(int job, int run, int best, std::uint64_t steps) {
 // best age 17; b: none solved, best ages 12, 16, 14, 13, 15.
 std::vector<RunOutcome> outcomes() {
   return {solved(0, 0, 10, 100, 1000), solved(0, 1, 40, 400, 2000), solved(0, 2, 20, 200, 3000),
-          solved(0, 3, 30, 300, 4000), failed(0, 4, 17, 5000), failed(1, 0, 12, 10),
-          failed(1, 1, 16, 10),        failed(1, 2, 14, 10),   failed(1, 3, 13, 10),
+          solved(0, 3, 30, 300, 4000), failed(0, 4, 17, 5000),      failed(1, 0, 12, 10),
+          failed(1, 1, 16, 10),        failed(1, 2, 14, 10),        failed(1, 3, 13, 10),
           failed(1, 4, 15, 10)};
 }
 
@@ -148,7 +149,8 @@ TEST(StudyResult, CsvRowsPerArmPerPairAndPerRun) {
   EXPECT_NE(arms.find(",,,,,,,12,14,16,50\r\n"), std::string::npos) << arms;
   EXPECT_EQ(comparisons_csv(r),
             "arm_a,arm_b,solved_a,finished_a,solved_b,finished_b,p_value\r\n"
-            "a,b,4,5,0,5," + nlohmann::json(r.comparisons[0].p_value).dump() + "\r\n");
+            "a,b,4,5,0,5," +
+                nlohmann::json(r.comparisons[0].p_value).dump() + "\r\n");
   const std::string runs = runs_csv(s, all);
   EXPECT_NE(runs.find("\r\na,0,1,2,1,40,500,300,2000,400\r\n"), std::string::npos) << runs;
   EXPECT_NE(runs.find("\r\nb,1,4,10,0,2000,15,20,10,900\r\n"), std::string::npos) << runs;

@@ -21,7 +21,8 @@ Study parse(const std::string& text, const StudyLimits& limits = {}) {
 }
 
 // The field an invalid study is refused with, and the message.
-std::pair<std::string, std::string> refusal(const std::string& text, const StudyLimits& limits = {}) {
+std::pair<std::string, std::string> refusal(const std::string& text,
+                                            const StudyLimits& limits = {}) {
   try {
     parse(text, limits);
   } catch (const InputError& e) {
@@ -110,7 +111,8 @@ TEST(StudySeeding, NoTwoRunsOfAStudyShareASeed) {
     EXPECT_EQ(*distinct.begin(), s.seed) << text;
     EXPECT_EQ(*distinct.rbegin(), s.seed + std::uint64_t(seeds.size()) - 1) << text;
     for (const StudyJob& j : s.jobs)
-      EXPECT_EQ(j.config.seed, s.arms[std::size_t(j.arm)].first_seed + std::uint64_t(j.first_replicate));
+      EXPECT_EQ(j.config.seed,
+                s.arms[std::size_t(j.arm)].first_seed + std::uint64_t(j.first_replicate));
     // Distinct seeds give distinct generators: the runs' initial states all differ.
     std::set<Random::State> states;
     for (std::uint64_t seed : seeds) states.insert(Random(seed).state());
@@ -127,7 +129,8 @@ TEST(StudySeeding, AppendingAVariantKeepsTheEarlierSeeds) {
 
 TEST(StudyGrid, OneArmPerVariantAndGridPointFirstFieldOutermost) {
   const Study s = parse(R"({"seeds": 2, "variants": {"v": {}},
-      "grid": {"ga.gene_mutation_probability": [0.01, 0.05], "world.topology": ["torus", "bounded"]}})");
+      "grid": {"ga.gene_mutation_probability": [0.01, 0.05],
+               "world.topology": ["torus", "bounded"]}})");
   ASSERT_EQ(s.arms.size(), 4u);
   EXPECT_EQ(s.arms[0].label, "v/ga.gene_mutation_probability=0.01,world.topology=torus");
   EXPECT_EQ(s.arms[1].label, "v/ga.gene_mutation_probability=0.01,world.topology=bounded");
@@ -227,15 +230,18 @@ TEST(StudyValidation, LimitsOnRunsAndJobs) {
   StudyLimits limits;
   limits.max_runs = 20;
   limits.max_jobs = 3;
-  auto [field, message] = refusal(R"({"seeds": 7, "variants": {"a": {}, "b": {}, "c": {}}})", limits);
+  auto [field, message] =
+      refusal(R"({"seeds": 7, "variants": {"a": {}, "b": {}, "c": {}}})", limits);
   EXPECT_EQ(field, "seeds");
   EXPECT_NE(message.find("21 runs"), std::string::npos) << message;
   EXPECT_NE(message.find("limit of 20"), std::string::npos) << message;
-  std::tie(field, message) = refusal(R"({"seeds": 6, "runs_per_job": 2, "variants": {"a": {}, "b": {}}})", limits);
+  std::tie(field, message) =
+      refusal(R"({"seeds": 6, "runs_per_job": 2, "variants": {"a": {}, "b": {}}})", limits);
   EXPECT_EQ(field, "runs_per_job");
   EXPECT_NE(message.find("6 jobs"), std::string::npos) << message;
   // A grid multiplies both.
-  std::tie(field, message) = refusal(R"({"seeds": 5, "grid": {"ga.elitism": [0, 1, 2, 3, 4]}})", limits);
+  std::tie(field, message) =
+      refusal(R"({"seeds": 5, "grid": {"ga.elitism": [0, 1, 2, 3, 4]}})", limits);
   EXPECT_EQ(field, "seeds");
   EXPECT_NO_THROW(parse(R"({"seeds": 20})", limits));
 }
