@@ -175,6 +175,24 @@ class StudyTest(unittest.TestCase):
         self.assertIn(f"p = {verdict['p_value']:.3g}", verdict["text"])
         self.assertIn(verdict["text"], self.result.stdout)
 
+    def test_each_job_is_an_ordinary_job_that_alad_train_repeats(self):
+        for j, tag in enumerate(self.doc["plan"]["jobs"]):
+            config = write_study(self.tmp.name, f"job{j}.json", tag["config"])
+            out = os.path.join(self.tmp.name, f"train{j}")
+            res = alad("train", "--config", config, "--out", out, "--threads", "2")
+            self.assertEqual(res.returncode, 0, res.stderr)
+
+            def records(folder):
+                with open(os.path.join(folder, "stats.jsonl")) as f:
+                    rows = [json.loads(line) for line in f]
+                for r in rows:
+                    del r["elapsed_ms"]
+                return rows
+            self.assertEqual(records(out), records(os.path.join(self.out, "jobs", str(j))))
+            with open(os.path.join(out, "best.json")) as f, \
+                    open(os.path.join(self.out, "jobs", str(j), "best.json")) as g:
+                self.assertEqual(json.load(f), json.load(g))
+
     def test_csv_holds_the_same_figures(self):
         with open(os.path.join(self.out, "study.csv"), newline="") as f:
             rows = list(csv.DictReader(f))
