@@ -16,6 +16,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 set(ALA_MIGRATIONS
   ${PROJECT_SOURCE_DIR}/migrations/0001_init.sql
   ${PROJECT_SOURCE_DIR}/migrations/0002_generation_events_by_reference.sql
+  ${PROJECT_SOURCE_DIR}/migrations/0003_studies.sql
 )
 string(REPLACE ";" "|" ala_migrations_arg "${ALA_MIGRATIONS}")
 add_custom_command(
@@ -38,6 +39,8 @@ add_library(ala_daemon STATIC
   http/router.cpp
   http/static_files.cpp
   http/stats_routes.cpp
+  http/study_routes.cpp
+  http/study_views.cpp
   http/views.cpp
   jobs/event_hub.cpp
   jobs/event_stream.cpp
@@ -51,6 +54,9 @@ add_library(ala_daemon STATIC
   store/sqlite/database.cpp
   store/sqlite/schema.cpp
   store/sqlite/sqlite_store.cpp
+  store/sqlite/study_store.cpp
+  store/study_cache.cpp
+  store/study_records.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_migrations.cpp
 )
 # server/ is the include root ("daemon/serve_command.hpp"), for main.cpp and the tests.
@@ -59,5 +65,5 @@ target_compile_definitions(ala_daemon PRIVATE
   ALA_SOURCE_WEB_DIR="${PROJECT_SOURCE_DIR}/web/dist")
 # Public: the daemon's headers speak nlohmann::json and the core's types.
 target_link_libraries(ala_daemon
-  PUBLIC ala::core nlohmann_json::nlohmann_json
+  PUBLIC ala::core ala_study nlohmann_json::nlohmann_json
   PRIVATE spdlog::spdlog SQLite::SQLite3 PkgConfig::HTTPLIB ala_warnings)

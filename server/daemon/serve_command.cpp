@@ -107,6 +107,7 @@ int serve(const ServeOptions& options) {
   ApiOptions api_options;
   api_options.token = options.token;
   api_options.max_streams = options.max_streams;
+  api_options.studies = {options.max_study_jobs, options.max_study_runs};
   Api api(store, scheduler, hub, metrics, web, api_options);
   HttpServerOptions http_options;
   http_options.bind = options.bind;

@@ -54,6 +54,8 @@ options (environment variables in brackets; flags win):
   --checkpoint-every N   generations between checkpoints of a run (default 5)
   --checkpoint-seconds S and at least S seconds between them (default 2; 0: generations only)
   --max-streams N        event streams open at once (default 32)
+  --max-study-jobs N     the most jobs one study may make (default 1000)
+  --max-study-runs N     the most runs one study may make (default 10000)
   --log-level LEVEL      trace, debug, info, warn, error, critical, off (default info)
   --help                 this text
 
@@ -119,6 +121,10 @@ ServeOptions parse_serve_options(const std::vector<std::string>& args, const Get
       o.checkpoint_seconds = parse_int("--checkpoint-seconds", value(), 0, 86400);
     } else if (flag == "--max-streams") {
       o.max_streams = parse_int("--max-streams", value(), 1, 1000);
+    } else if (flag == "--max-study-jobs") {
+      o.max_study_jobs = parse_int("--max-study-jobs", value(), 1, 1000000);
+    } else if (flag == "--max-study-runs") {
+      o.max_study_runs = parse_int("--max-study-runs", value(), 1, 100000000);
     } else if (flag == "--log-level") {
       o.log_level = value();
       if (std::find(kLogLevels.begin(), kLogLevels.end(), o.log_level) == kLogLevels.end())

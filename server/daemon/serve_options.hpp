@@ -29,6 +29,8 @@ struct ServeOptions {
   int checkpoint_every = 5;
   int checkpoint_seconds = 2;
   int max_streams = 32;
+  int max_study_jobs = 1000;   // the most jobs one study may make
+  int max_study_runs = 10000;  // the most runs one study may make
 };
 
 using Getenv = std::function<const char*(const char*)>;

@@ -5,3 +5,7 @@ add_test(NAME blackbox_daemon
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/daemon_test.py
           --alad $<TARGET_FILE:alad> -v)
 set_tests_properties(blackbox_daemon PROPERTIES TIMEOUT 600 LABELS blackbox)
+add_test(NAME blackbox_study
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/study_test.py
+          --alad $<TARGET_FILE:alad> -v)
+set_tests_properties(blackbox_study PROPERTIES TIMEOUT 600 LABELS blackbox)

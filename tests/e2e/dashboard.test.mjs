@@ -331,6 +331,59 @@ async function main() {
     await shot(page, '08-jobs-list');
   }, page);
 
+  await step('"vary this job" refuses a bad variant with the study field named', async () => {
+    allowed = [{ status: 400, url: '/api/v1/studies' }];
+    await page.goto(`${BASE}/#/jobs/${state.jobId}`);
+    await page.click('#vary summary');
+    await page.fill('#vary-variants', '{"x": {"ga": {"populaton": 3}}}');
+    await page.click('#vary-submit');
+    const err = page.locator('#vary-error');
+    await until('the study error', async () => (await err.innerText()).trim().length > 0, 10000);
+    const text = await err.innerText();
+    assert(text.includes('variants.x.ga.populaton'), `error text "${text}"`);
+    assert((await err.getAttribute('data-field')) === 'variants.x.ga.populaton', 'field not named');
+    assert(/#\/jobs\//.test(page.url()), 'left the job page on a refused study');
+  }, page);
+
+  await step('"vary this job" starts a study and lands on its page', async () => {
+    await page.goto(`${BASE}/#/jobs/${state.jobId}`);
+    await page.click('#vary summary');
+    await page.fill('#vary-seeds', '2');
+    await page.fill('#vary-variants', JSON.stringify({
+      torus: { ga: { population: 60, max_generations: 30 } },
+      bounded: { ga: { population: 60, max_generations: 30 }, world: { topology: 'bounded' } },
+    }));
+    await page.click('#vary-submit');
+    await page.waitForURL(/#\/studies\/\d+$/);
+    state.studyId = Number(page.url().match(/studies\/(\d+)$/)[1]);
+    const s = await api('GET', `/api/v1/studies/${state.studyId}`);
+    assert(s.status === 200, `study answered ${s.status}`);
+    const job = (await api('GET', `/api/v1/jobs/${state.jobId}`)).body;
+    assert(JSON.stringify(s.body.definition.base.world) === JSON.stringify(job.config.world), 'the base is not the job');
+    assert(s.body.definition.base.ga.population === job.config.ga.population, 'the base is not the job');
+    assert(s.body.jobs.length === 2, `${s.body.jobs.length} jobs`);
+  }, page);
+
+  await step('the study page shows rates with intervals, generations to solution and every run', async () => {
+    await page.locator('#study-status .badge', { hasText: 'completed' }).waitFor({ timeout: 120000 });
+    await until('both arms and all four runs', async () =>
+      (await page.locator('#study-bars .study-bar-row').count()) === 2 &&
+      (await page.locator('#study-runs tr').count()) === 4, 20000);
+    const s = (await api('GET', `/api/v1/studies/${state.studyId}`)).body;
+    const first = page.locator('#study-bars .study-bar-row[data-arm="torus"]');
+    const text = await first.innerText();
+    const a = s.result.arms[0];
+    assert(text.includes(`${a.solved}/${a.finished}`), `bar text "${text}"`);
+    const ci = await first.locator('.study-bar-ci').getAttribute('style');
+    assert(ci.includes(`left: ${(a.wilson_95[0] * 100).toFixed(2)}%`), `interval style "${ci}"`);
+    assert((await page.locator('#study-generations .study-bar-row').count()) === 2, 'no generation rows');
+    const link = page.locator('#study-runs tr a').first();
+    assert((await link.getAttribute('href')) === `#/jobs/${s.jobs[0].id}`, 'run row does not link its job');
+    await shot(page, '08b-study');
+    await link.click();
+    await page.locator('#job-study a', { hasText: `study #${state.studyId}` }).waitFor();
+  }, page);
+
   await step('an invalid field shows the API error beside it', async () => {
     allowed = [{ status: 400, url: '/api/v1/jobs' }];
     await page.goto(BASE + '/#/new');

@@ -111,6 +111,11 @@ export const api = {
   best: (id) => request('GET', `/jobs/${id}/best`),
   runBest: (id, run) => request('GET', `/jobs/${id}/runs/${run}/best`),
   bestLife: (id) => request('GET', `/jobs/${id}/best/life`),
+  studies: (query = '') => request('GET', '/studies' + query),
+  study: (id, query = '') => request('GET', `/studies/${id}${query}`),
+  createStudy: (study) => request('POST', '/studies', study),
+  cancelStudy: (id) => request('POST', `/studies/${id}/cancel`),
+  removeStudy: (id) => request('DELETE', `/studies/${id}`),
   evaluate: (genome, config) => request('POST', '/evaluate', config ? { genome, config } : { genome }),
 };
 

@@ -6,6 +6,7 @@ import { h, toDate, ago, duration, num, download, statusBadge } from './dom.js';
 import { AgeChart, runColor } from './charts.js';
 import { Replay } from './replay-view.js';
 import { progressBars, maxGenerations } from './jobs-view.js';
+import { varyForm } from './vary-form.js';
 
 const FIELDS = ['run', 'generation', 'best', 'mean', 'min', 'median', 'std', 'solved', 'agent_steps', 'elapsed_ms'];
 const ACTIVE = ['queued', 'running'];
@@ -170,8 +171,17 @@ export function mountJob(root, id) {
     summaryBody.replaceChildren(...rows);
   }
 
+  let varyAdded = false;
   function renderJob() {
     if (!job) return;
+    if (!varyAdded) {
+      // Once the configuration is known: the study this job belongs to, and the form that
+      // starts a new study from it.
+      varyAdded = true;
+      const head = root.querySelector('section.card');
+      if (job.study) head.append(h('p', { class: 'small', id: 'job-study' }, 'Part of ', h('a', { href: `#/studies/${job.study.id}` }, `study #${job.study.id} (${job.study.study})`), `, variant ${job.study.variant}`));
+      head.after(varyForm(job));
+    }
     const name = job.name || (job.config && job.config.name) || '';
     title.textContent = `Job #${job.id}${name ? ' · ' + name : ''}`;
     document.title = `${title.textContent} — ALA`;

@@ -1,10 +1,11 @@
-// The dashboard's entry: a hash router over three views (jobs, new job, a job's page).
-// Hash routes (#/, #/new, #/jobs/7) need nothing from the daemon beyond serving index.html at /.
+// The dashboard's entry: a hash router over four views (jobs, new job, a job's page, a study's page).
+// Hash routes (#/, #/new, #/jobs/7, #/studies/3) need nothing from the daemon beyond serving index.html at /.
 import 'uplot/dist/uPlot.min.css';
 import './style.css';
 import { mountJobs } from './jobs-view.js';
 import { mountNewJob } from './new-job-view.js';
 import { mountJob } from './job-view.js';
+import { mountStudy } from './study-view.js';
 
 const app = document.getElementById('app');
 let cleanup = null;
@@ -19,6 +20,8 @@ function route() {
   if (hash === '/new' || hash.startsWith('/new?')) {
     nav = 'new';
     cleanup = mountNewJob(app, new URLSearchParams(hash.split('?')[1] || ''));
+  } else if ((m = hash.match(/^\/studies\/(\d+)$/))) {
+    cleanup = mountStudy(app, Number(m[1]));
   } else if ((m = hash.match(/^\/jobs\/(\d+)$/))) {
     cleanup = mountJob(app, Number(m[1]));
   } else {

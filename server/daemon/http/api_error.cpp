@@ -10,6 +10,7 @@ const char* to_string(ErrorCode c) {
     case ErrorCode::invalid_json: return "invalid_json";
     case ErrorCode::invalid_config: return "invalid_config";
     case ErrorCode::invalid_genome: return "invalid_genome";
+    case ErrorCode::invalid_study: return "invalid_study";
     case ErrorCode::invalid_parameter: return "invalid_parameter";
     case ErrorCode::invalid_id: return "invalid_id";
     case ErrorCode::unauthorized: return "unauthorized";
@@ -36,6 +37,7 @@ int http_status(ErrorCode c) {
     case ErrorCode::invalid_json:
     case ErrorCode::invalid_config:
     case ErrorCode::invalid_genome:
+    case ErrorCode::invalid_study:
     case ErrorCode::invalid_parameter:
     case ErrorCode::invalid_id: return 400;
     case ErrorCode::unauthorized: return 401;

@@ -16,6 +16,7 @@ enum class ErrorCode {
   invalid_json,            // 400: the body is not JSON, or not the JSON value expected
   invalid_config,          // 400: a job configuration field breaks a rule
   invalid_genome,          // 400: a genome file breaks a rule
+  invalid_study,           // 400: a study field breaks a rule (docs/studies.md)
   invalid_parameter,       // 400: a query parameter or header is wrong
   invalid_id,              // 400: an id in the path is not a positive integer
   unauthorized,            // 401

@@ -16,25 +16,9 @@ using nlohmann::json;
 
 constexpr int kDefaultJobsLimit = 20;
 constexpr int kMaxJobsLimit = 100;
-constexpr std::size_t kMaxIdempotencyKey = 200;
 
 HttpResponse get_defaults(const HttpRequest&, const RouteParams&) {
   return json_response(200, job_config_to_json(parse_job_config(json::object())));
-}
-
-std::optional<std::string> idempotency_key(const HttpRequest& request) {
-  std::optional<std::string> key = request.header("Idempotency-Key");
-  if (key) {
-    const bool printable = std::all_of(key->begin(), key->end(), [](char c) {
-      return c >= 0x21 && c <= 0x7e;
-    });
-    if (key->empty() || key->size() > kMaxIdempotencyKey || !printable)
-      raise(ErrorCode::invalid_parameter,
-            "Idempotency-Key: must be 1 to " + std::to_string(kMaxIdempotencyKey) +
-                " visible ASCII characters",
-            "Idempotency-Key");
-  }
-  return key;
 }
 
 HttpResponse post_job(ApiContext& c, const HttpRequest& request) {

@@ -110,4 +110,20 @@ nlohmann::json parse_body(const HttpRequest& r, int max_depth) {
   return body;
 }
 
+// Shared by the routes that create (jobs, studies).
+std::optional<std::string> idempotency_key(const HttpRequest& request) {
+  std::optional<std::string> key = request.header("Idempotency-Key");
+  if (key) {
+    const bool printable = std::all_of(key->begin(), key->end(), [](char c) {
+      return c >= 0x21 && c <= 0x7e;
+    });
+    if (key->empty() || key->size() > kMaxIdempotencyKey || !printable)
+      raise(ErrorCode::invalid_parameter,
+            "Idempotency-Key: must be 1 to " + std::to_string(kMaxIdempotencyKey) +
+                " visible ASCII characters",
+            "Idempotency-Key");
+  }
+  return key;
+}
+
 }  // namespace ala::daemon

@@ -39,6 +39,10 @@ std::optional<std::int64_t> int_param(const HttpRequest& r, const char* name, st
 // The body as a JSON object: Content-Type application/json, at most `max_depth` levels deep.
 nlohmann::json parse_body(const HttpRequest& r, int max_depth);
 
+// The Idempotency-Key header, if sent: 1 to kMaxIdempotencyKey visible ASCII characters.
+inline constexpr std::size_t kMaxIdempotencyKey = 200;
+std::optional<std::string> idempotency_key(const HttpRequest& r);
+
 // Runs a core parser, turning its InputError into the API's error `code`, the field placed
 // under `prefix` ("config" gives "config.ga.population").
 template <class F>

@@ -18,6 +18,7 @@
 #include "daemon/jobs/metrics.hpp"
 #include "daemon/jobs/scheduler.hpp"
 #include "daemon/store/job_store.hpp"
+#include "study/study.hpp"
 
 namespace ala::daemon {
 
@@ -30,6 +31,7 @@ struct ApiOptions {
   int max_json_depth = 32;
   std::chrono::milliseconds cancel_wait{5000};  // how long cancel waits for running runs
   EventStreamOptions events;
+  study::StudyLimits studies;  // the most jobs and runs one study may make
 };
 
 // What the handlers work with. Thread-safe: every member is.
@@ -50,6 +52,8 @@ void add_job_routes(Router& router, ApiContext& context);
 void add_stats_routes(Router& router, ApiContext& context);
 // /api/v1/jobs/{id}/best, .../best/life, .../runs/{run}/best, /api/v1/evaluate
 void add_genome_routes(Router& router, ApiContext& context);
+// /api/v1/studies (list, submit), /api/v1/studies/{id} (get, delete), .../cancel, .../*.csv
+void add_study_routes(Router& router, ApiContext& context);
 // /livez, /readyz, /metrics
 void add_health_routes(Router& router, ApiContext& context);
 

@@ -2,6 +2,7 @@
 
 #include "ala/genome_file.hpp"
 #include "ala/network_shape.hpp"
+#include "daemon/http/study_views.hpp"
 
 namespace ala::daemon {
 
@@ -41,6 +42,7 @@ json to_json(const JobSummary& job) {
             {"best", opt(job.best)},
             {"best_run", opt(job.best_run)}};
   if (job.error) j["error"] = *job.error;
+  if (job.study) j["study"] = study_tag_view(*job.study);
   return j;
 }
 

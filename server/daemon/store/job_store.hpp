@@ -29,6 +29,7 @@
 #include "ala/run.hpp"
 #include "daemon/model/job_event.hpp"
 #include "daemon/model/status.hpp"
+#include "daemon/store/study_records.hpp"
 
 namespace ala::daemon {
 
@@ -62,6 +63,7 @@ struct JobSummary {
   std::vector<RunSummary> runs;
   std::optional<int> best;      // the job's best fitness so far
   std::optional<int> best_run;  // the run that holds it (ties to the lower run)
+  std::optional<JobStudyRef> study;  // set for a job a study made (study_records.hpp)
 };
 
 struct StoredGenome {
@@ -144,6 +146,22 @@ class JobStore {
   // The job's events with ids above `after_id`, in id order.
   virtual std::vector<JobEvent> events(std::int64_t job, std::int64_t after_id, int limit) = 0;
   virtual StoreCounts counts() = 0;
+
+  // --- Studies (study_records.hpp) ---
+  // The study row, then its jobs (with their runs and events) in the study's job order, all in
+  // one transaction. `study` came from study::parse_study. Throws IdempotencyConflict.
+  virtual StudySubmitResult submit_study(StudyPtr study,
+                                         const std::optional<std::string>& idempotency_key) = 0;
+  virtual std::optional<StudySummary> study(std::int64_t id) = 0;
+  // Newest first; ids below `before` when given.
+  virtual std::vector<StudySummary> studies(int limit, std::optional<std::int64_t> before) = 0;
+  // One outcome per completed run of the study's jobs (job and run order), from the runs' stored
+  // figures; std::nullopt when the study does not exist.
+  virtual std::optional<std::vector<study::RunOutcome>> study_outcomes(std::int64_t id) = 0;
+  // Marks the study cancelled and cancels its unfinished jobs (as cancel() does), atomically.
+  virtual CancelResult cancel_study(std::int64_t id) = 0;
+  // Deletes the study and its jobs; `running` (nothing deleted) while one of its runs runs.
+  virtual DeleteResult delete_study(std::int64_t id) = 0;
 
   // --- The scheduler's side ---
   // Runs left `running` by a process that died go back to the queue. Returns how many.

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "daemon/store/sqlite/database.hpp"
+#include "daemon/store/sqlite/study_sql.hpp"
 
 namespace ala::daemon {
 namespace {
@@ -59,8 +60,8 @@ GenerationStats stats_columns(const Statement& s, int first) {
 // time. Configurations come from (and go to) the store's shared cache.
 class SqliteStore::Connection {
  public:
-  Connection(const std::string& path, ConfigCache& configs)
-      : db_(path, Database::Mode::read_write_create), configs_(configs) {
+  Connection(const std::string& path, ConfigCache& configs, StudyCache& studies)
+      : db_(path, Database::Mode::read_write_create), configs_(configs), studies_(studies) {
     db_.configure_for_use();
   }
 
@@ -77,6 +78,13 @@ class SqliteStore::Connection {
   bool job_exists(std::int64_t job);
   std::vector<JobEvent> events(std::int64_t job, std::int64_t after_id, int limit);
   StoreCounts counts();
+  StudySubmitResult submit_study(const StudyPtr& study,
+                                 const std::optional<std::string>& idempotency_key);
+  std::optional<StudySummary> study(std::int64_t id);
+  std::vector<StudySummary> studies(int limit, std::optional<std::int64_t> before);
+  std::optional<std::vector<study::RunOutcome>> study_outcomes(std::int64_t id);
+  CancelResult cancel_study(std::int64_t id);
+  DeleteResult delete_study(std::int64_t id);
   int requeue_interrupted();
   std::optional<WorkUnit> claim();
   std::optional<Checkpoint> checkpoint(std::int64_t job, int run);
@@ -86,6 +94,8 @@ class SqliteStore::Connection {
 
  private:
   JobSummary load_job(Statement& row);
+  std::int64_t insert_job(const JobConfig& config, const std::string& canonical);
+  CancelResult cancel_in_transaction(std::int64_t job);
   std::vector<RunSummary> load_runs(std::int64_t job);
   void add_event(std::int64_t job, const JobEvent& e);
   void set_run_status(std::int64_t job, int run, Status s);
@@ -93,6 +103,7 @@ class SqliteStore::Connection {
 
   Database db_;
   ConfigCache& configs_;
+  StudyCache& studies_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -114,27 +125,34 @@ SubmitResult SqliteStore::Connection::submit(const JobConfigPtr& config,
       return {*job(id), false};
     }
   }
-  db_.prepare("INSERT INTO jobs (name, status, config, stop_when_solved) VALUES (?, 'queued', ?, ?)")
-      .bind(1, config->name)
-      .bind(2, canonical)
-      .bind(3, to_string(config->stop_when_solved))
-      .run();
-  const std::int64_t id = db_.last_insert_rowid();
-  Statement insert_run =
-      db_.prepare("INSERT INTO runs (job_id, run, seed, status) VALUES (?, ?, ?, 'queued')");
-  for (int r = 0; r < config->runs; ++r) {
-    insert_run.bind(1, id).bind(2, r).bind(3, std::int64_t(run_seed(*config, r))).run();
-  }
+  const std::int64_t id = insert_job(*config, canonical);
   if (idempotency_key)
     db_.prepare("INSERT INTO idempotency_keys (key, config, job_id) VALUES (?, ?, ?)")
         .bind(1, *idempotency_key)
         .bind(2, canonical)
         .bind(3, id)
         .run();
-  add_event(id, job_status_event(id, Status::queued));
   tx.commit();
   configs_.put(id, config);
   return {*job(id), true};
+}
+
+// The job, its seeded runs and its `queued` event, inside the caller's transaction.
+std::int64_t SqliteStore::Connection::insert_job(const JobConfig& config,
+                                                 const std::string& canonical) {
+  db_.prepare("INSERT INTO jobs (name, status, config, stop_when_solved) VALUES (?, 'queued', ?, ?)")
+      .bind(1, config.name)
+      .bind(2, canonical)
+      .bind(3, to_string(config.stop_when_solved))
+      .run();
+  const std::int64_t id = db_.last_insert_rowid();
+  Statement insert_run =
+      db_.prepare("INSERT INTO runs (job_id, run, seed, status) VALUES (?, ?, ?, 'queued')");
+  for (int r = 0; r < config.runs; ++r) {
+    insert_run.bind(1, id).bind(2, r).bind(3, std::int64_t(run_seed(config, r))).run();
+  }
+  add_event(id, job_status_event(id, Status::queued));
+  return id;
 }
 
 JobSummary SqliteStore::Connection::load_job(Statement& row) {
@@ -147,6 +165,8 @@ JobSummary SqliteStore::Connection::load_job(Statement& row) {
   j.started_at = row.opt_text(5);
   j.finished_at = row.opt_text(6);
   j.error = row.opt_text(7);
+  if (auto study = row.opt_int64(8))
+    j.study = sqlite_studies::job_ref(db_, studies_, *study, int(row.int64(9)));
   j.runs = load_runs(j.id);
   if (j.status == Status::queued) {
     Statement ahead = db_.prepare(
@@ -187,7 +207,8 @@ std::vector<RunSummary> SqliteStore::Connection::load_runs(std::int64_t job) {
   return runs;
 }
 
-#define ALA_JOB_COLUMNS "id, name, status, config, created_at, started_at, finished_at, error"
+#define ALA_JOB_COLUMNS \
+  "id, name, status, config, created_at, started_at, finished_at, error, study_id, study_job"
 
 std::optional<JobSummary> SqliteStore::Connection::job(std::int64_t id) {
   Statement s = db_.prepare("SELECT " ALA_JOB_COLUMNS " FROM jobs WHERE id = ?");
@@ -248,6 +269,12 @@ std::optional<StoredGenome> SqliteStore::Connection::best(std::int64_t job,
 
 CancelResult SqliteStore::Connection::cancel(std::int64_t job) {
   Transaction tx(db_);
+  const CancelResult result = cancel_in_transaction(job);
+  if (result == CancelResult::cancelled) tx.commit();
+  return result;
+}
+
+CancelResult SqliteStore::Connection::cancel_in_transaction(std::int64_t job) {
   Statement s = db_.prepare("SELECT status FROM jobs WHERE id = ?");
   s.bind(1, job);
   if (!s.step()) return CancelResult::not_found;
@@ -265,7 +292,6 @@ CancelResult SqliteStore::Connection::cancel(std::int64_t job) {
     add_event(job, run_status_event(job, run, Status::cancelled, generation));
   }
   if (!finish_job_if_done(job)) add_event(job, job_status_event(job, Status::cancelled));
-  tx.commit();
   return CancelResult::cancelled;
 }
 
@@ -323,6 +349,76 @@ StoreCounts SqliteStore::Connection::counts() {
   while (runs.step())
     (status_column(runs, 0) == Status::queued ? c.runs_queued : c.runs_running) = runs.int64(1);
   return c;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Studies (their SQL in study_store.cpp)
+
+StudySubmitResult SqliteStore::Connection::submit_study(
+    const StudyPtr& s, const std::optional<std::string>& idempotency_key) {
+  const std::string definition = study::study_to_json(*s).dump();
+  Transaction tx(db_);
+  if (idempotency_key) {
+    if (auto id = sqlite_studies::study_for_key(db_, *idempotency_key, definition)) {
+      tx.commit();
+      return {*study(*id), false};
+    }
+  }
+  const std::int64_t id = sqlite_studies::insert_study(db_, *s, definition, idempotency_key);
+  std::vector<std::pair<std::int64_t, JobConfigPtr>> made;
+  for (std::size_t j = 0; j < s->jobs.size(); ++j) {
+    auto config = std::make_shared<const JobConfig>(s->jobs[j].config);
+    const std::int64_t job_id = insert_job(*config, job_config_to_json(*config).dump());
+    sqlite_studies::tag_job(db_, job_id, id, int(j));
+    made.emplace_back(job_id, std::move(config));
+  }
+  tx.commit();
+  studies_.put(id, s);
+  for (auto& [job_id, config] : made) configs_.put(job_id, std::move(config));
+  return {*study(id), true};
+}
+
+std::optional<StudySummary> SqliteStore::Connection::study(std::int64_t id) {
+  return sqlite_studies::load_study(db_, studies_, id);
+}
+
+std::vector<StudySummary> SqliteStore::Connection::studies(int limit,
+                                                           std::optional<std::int64_t> before) {
+  return sqlite_studies::load_studies(db_, studies_, limit, before);
+}
+
+std::optional<std::vector<study::RunOutcome>> SqliteStore::Connection::study_outcomes(
+    std::int64_t id) {
+  Statement s = db_.prepare("SELECT 1 FROM studies WHERE id = ?");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return sqlite_studies::load_outcomes(db_, id);  // one statement: one moment
+}
+
+CancelResult SqliteStore::Connection::cancel_study(std::int64_t id) {
+  Transaction tx(db_);
+  auto s = sqlite_studies::load_study(db_, studies_, id);
+  if (!s) return CancelResult::not_found;
+  const Status before = study_status(*s);
+  if (s->cancelled && is_terminal(before)) return CancelResult::already_cancelled;
+  if (is_terminal(before)) return CancelResult::finished;
+  sqlite_studies::mark_cancelled(db_, id);
+  for (const StudyJobState& j : s->jobs)
+    if (!is_terminal(j.status)) cancel_in_transaction(j.job_id);
+  tx.commit();
+  return CancelResult::cancelled;
+}
+
+DeleteResult SqliteStore::Connection::delete_study(std::int64_t id) {
+  Transaction tx(db_);
+  auto s = sqlite_studies::load_study(db_, studies_, id);
+  if (!s) return DeleteResult::not_found;
+  if (sqlite_studies::any_running(db_, id)) return DeleteResult::running;
+  sqlite_studies::delete_study_row(db_, id);
+  tx.commit();
+  for (const StudyJobState& j : s->jobs) configs_.forget(j.job_id);
+  studies_.forget(id);
+  return DeleteResult::deleted;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -562,7 +658,7 @@ class SqliteStore::Lease {
 };
 
 SqliteStore::SqliteStore(std::string path) : path_(std::move(path)) {
-  put_back(std::make_unique<Connection>(path_, configs_));  // opens the file once, up front
+  put_back(std::make_unique<Connection>(path_, configs_, studies_));  // opens the file once, up front
 }
 
 SqliteStore::~SqliteStore() = default;
@@ -576,7 +672,7 @@ SqliteStore::Lease SqliteStore::lease() {
       return Lease(*this, std::move(c));
     }
   }
-  return Lease(*this, std::make_unique<Connection>(path_, configs_));
+  return Lease(*this, std::make_unique<Connection>(path_, configs_, studies_));
 }
 
 void SqliteStore::put_back(std::unique_ptr<Connection> c) {
@@ -610,6 +706,19 @@ std::vector<JobEvent> SqliteStore::events(std::int64_t job, std::int64_t after_i
   return lease()->events(job, after_id, limit);
 }
 StoreCounts SqliteStore::counts() { return lease()->counts(); }
+StudySubmitResult SqliteStore::submit_study(StudyPtr study,
+                                            const std::optional<std::string>& idempotency_key) {
+  return lease()->submit_study(study, idempotency_key);
+}
+std::optional<StudySummary> SqliteStore::study(std::int64_t id) { return lease()->study(id); }
+std::vector<StudySummary> SqliteStore::studies(int limit, std::optional<std::int64_t> before) {
+  return lease()->studies(limit, before);
+}
+std::optional<std::vector<study::RunOutcome>> SqliteStore::study_outcomes(std::int64_t id) {
+  return lease()->study_outcomes(id);
+}
+CancelResult SqliteStore::cancel_study(std::int64_t id) { return lease()->cancel_study(id); }
+DeleteResult SqliteStore::delete_study(std::int64_t id) { return lease()->delete_study(id); }
 int SqliteStore::requeue_interrupted() { return lease()->requeue_interrupted(); }
 std::optional<WorkUnit> SqliteStore::claim() { return lease()->claim(); }
 std::optional<Checkpoint> SqliteStore::checkpoint(const WorkUnit& unit, int run) {

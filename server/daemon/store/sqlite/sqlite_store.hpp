@@ -15,6 +15,7 @@
 
 #include "daemon/store/config_cache.hpp"
 #include "daemon/store/job_store.hpp"
+#include "daemon/store/study_cache.hpp"
 
 namespace ala::daemon {
 
@@ -40,6 +41,14 @@ class SqliteStore final : public JobStore {
   std::vector<JobEvent> events(std::int64_t job, std::int64_t after_id, int limit) override;
   StoreCounts counts() override;
 
+  StudySubmitResult submit_study(StudyPtr study,
+                                 const std::optional<std::string>& idempotency_key) override;
+  std::optional<StudySummary> study(std::int64_t id) override;
+  std::vector<StudySummary> studies(int limit, std::optional<std::int64_t> before) override;
+  std::optional<std::vector<study::RunOutcome>> study_outcomes(std::int64_t id) override;
+  CancelResult cancel_study(std::int64_t id) override;
+  DeleteResult delete_study(std::int64_t id) override;
+
   int requeue_interrupted() override;
   std::optional<WorkUnit> claim() override;
   std::optional<Checkpoint> checkpoint(const WorkUnit& unit, int run) override;
@@ -56,6 +65,7 @@ class SqliteStore final : public JobStore {
 
   const std::string path_;
   ConfigCache configs_;
+  StudyCache studies_;
   std::mutex mutex_;
   std::vector<std::unique_ptr<Connection>> idle_;  // guarded by mutex_
 };

@@ -1,0 +1,196 @@
+// Studies: submitting (the whole study checked first, then the study and all its jobs stored in
+// one transaction), listing, reading with the live result (JSON or CSV), cancelling, deleting.
+#include <memory>
+#include <string>
+#include <utility>
+
+#include <spdlog/spdlog.h>
+
+#include "daemon/http/request_parsing.hpp"
+#include "daemon/http/routes.hpp"
+#include "daemon/http/study_views.hpp"
+
+namespace ala::daemon {
+namespace {
+
+using nlohmann::json;
+
+constexpr int kDefaultStudiesLimit = 20;
+constexpr int kMaxStudiesLimit = 100;
+
+[[noreturn]] void raise_no_such_study(std::int64_t id) {
+  raise(ErrorCode::not_found, "study " + std::to_string(id) + " does not exist");
+}
+
+std::int64_t study_id_param(const RouteParams& params) {
+  const auto id = parse_integer(params.at(0), 1, kMaxId);
+  if (!id) raise(ErrorCode::invalid_id, "study id: must be a positive integer (got " +
+                                            shown(params.at(0)) + ")", "id");
+  return *id;
+}
+
+// json_response() of views.hpp, for the ordered views of studies.
+HttpResponse ordered_response(int status, const nlohmann::ordered_json& body) {
+  HttpResponse r;
+  r.status = status;
+  r.body = body.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+  return r;
+}
+
+HttpResponse text_response(std::string content_type, std::string body) {
+  HttpResponse r;
+  r.content_type = std::move(content_type);
+  r.body = std::move(body);
+  return r;
+}
+
+// ?compare=A,B: two different arm labels of the study.
+std::optional<std::pair<int, int>> compare_param(const HttpRequest& request,
+                                                 const study::Study& s) {
+  const auto text = request.param("compare");
+  if (!text) return std::nullopt;
+  const auto comma = text->find(',');
+  if (comma != std::string::npos) {
+    const int a = s.find_arm(text->substr(0, comma));
+    const int b = s.find_arm(text->substr(comma + 1));
+    if (a >= 0 && b >= 0 && a != b) return std::pair{a, b};
+  }
+  raise(ErrorCode::invalid_parameter,
+        "compare: must be two different arms A,B of the study (got " + shown(*text) + ")",
+        "compare");
+}
+
+struct LiveStudy {
+  StudySummary summary;
+  std::vector<study::RunOutcome> outcomes;
+  study::StudyResult result;
+};
+
+LiveStudy load(ApiContext& c, const HttpRequest& request, std::int64_t id) {
+  auto summary = c.store.study(id);
+  if (!summary) raise_no_such_study(id);
+  auto outcomes = c.store.study_outcomes(id);
+  if (!outcomes) raise_no_such_study(id);  // deleted in between
+  const auto pair = compare_param(request, *summary->study);
+  study::StudyResult result = study::study_result(*summary->study, *outcomes, pair);
+  return {std::move(*summary), std::move(*outcomes), std::move(result)};
+}
+
+HttpResponse post_study(ApiContext& c, const HttpRequest& request) {
+  const std::optional<std::string> key = idempotency_key(request);
+  parse_body(request, c.options.max_json_depth);  // content type, depth, an object
+  // Again as ordered_json: the order of the variants fixes their seeds.
+  const auto body = nlohmann::ordered_json::parse(request.body);
+  // The one parse and validation: every arm's job through parse_job_config, the limits on jobs
+  // and runs. Nothing is stored unless all of it passes.
+  const auto parsed = std::make_shared<const study::Study>(parse_with(
+      ErrorCode::invalid_study, "", [&] { return study::parse_study(body, c.options.studies); }));
+  StudySubmitResult result;
+  try {
+    result = c.store.submit_study(parsed, key);
+  } catch (const IdempotencyConflict& e) {
+    raise(ErrorCode::idempotency_conflict, e.what(), "Idempotency-Key");
+  }
+  if (result.created) {
+    spdlog::info("study {}: queued ({} jobs, {} runs)", result.study.id, parsed->jobs.size(),
+                 parsed->total_runs());
+    c.hub.publish();
+    c.scheduler.wake();
+  }
+  const auto outcomes =
+      c.store.study_outcomes(result.study.id).value_or(std::vector<study::RunOutcome>{});
+  HttpResponse r = ordered_response(result.created ? 201 : 200,
+                                 study_view(result.study, study::study_result(*parsed, outcomes)));
+  r.headers.emplace_back("Location", "/api/v1/studies/" + std::to_string(result.study.id));
+  if (!result.created) r.headers.emplace_back("Idempotent-Replayed", "true");
+  return r;
+}
+
+HttpResponse list_studies(ApiContext& c, const HttpRequest& request) {
+  const int limit =
+      int(int_param(request, "limit", 1, kMaxStudiesLimit).value_or(kDefaultStudiesLimit));
+  const auto before = int_param(request, "before", 1, kMaxId);
+  return ordered_response(200, study_list_view(c.store.studies(limit, before), limit));
+}
+
+HttpResponse get_study(ApiContext& c, const HttpRequest& request, const RouteParams& params) {
+  const LiveStudy s = load(c, request, study_id_param(params));
+  const auto format = request.param("format");
+  if (format && *format == "csv")
+    return text_response("text/csv", study::arms_csv(*s.summary.study, s.result));
+  if (format && *format != "json")
+    raise(ErrorCode::invalid_parameter, "format: must be json or csv (got " + shown(*format) + ")",
+          "format");
+  return ordered_response(200, study_view(s.summary, s.result));
+}
+
+// /result.csv, /comparisons.csv, /runs.csv
+HttpResponse get_csv(ApiContext& c, const HttpRequest& request, const RouteParams& params,
+                     const std::string& which) {
+  const LiveStudy s = load(c, request, study_id_param(params));
+  if (which == "comparisons") return text_response("text/csv", study::comparisons_csv(s.result));
+  if (which == "runs")
+    return text_response("text/csv", study::runs_csv(*s.summary.study, s.outcomes));
+  return text_response("text/csv", study::arms_csv(*s.summary.study, s.result));
+}
+
+HttpResponse post_cancel(ApiContext& c, const HttpRequest& request, const RouteParams& params) {
+  const std::int64_t id = study_id_param(params);
+  const auto before = c.store.study(id);
+  if (!before) raise_no_such_study(id);
+  switch (c.store.cancel_study(id)) {
+    case CancelResult::not_found: raise_no_such_study(id);
+    case CancelResult::finished:
+      raise(ErrorCode::job_finished, "study " + std::to_string(id) + " has already finished");
+    case CancelResult::cancelled:
+      spdlog::info("study {}: cancel requested", id);
+      c.hub.publish();
+      break;
+    case CancelResult::already_cancelled: break;
+  }
+  // Running runs are the scheduler's to stop.
+  for (const StudyJobState& j : before->jobs)
+    if (!is_terminal(j.status)) c.scheduler.cancel(j.job_id, c.options.cancel_wait);
+  const LiveStudy after = load(c, request, id);
+  return ordered_response(200, study_view(after.summary, after.result));
+}
+
+HttpResponse delete_study(ApiContext& c, const RouteParams& params) {
+  const std::int64_t id = study_id_param(params);
+  switch (c.store.delete_study(id)) {
+    case DeleteResult::not_found: raise_no_such_study(id);
+    case DeleteResult::running:
+      raise(ErrorCode::job_running,
+            "a job of study " + std::to_string(id) + " is running; cancel the study first");
+    case DeleteResult::deleted: break;
+  }
+  spdlog::info("study {}: deleted with its jobs", id);
+  c.hub.publish();  // streams of its jobs notice they are gone
+  HttpResponse r;
+  r.status = 204;
+  r.content_type.clear();
+  return r;
+}
+
+}  // namespace
+
+void add_study_routes(Router& router, ApiContext& c) {
+  router.add("GET", "/api/v1/studies", Access::token,
+             [&c](const HttpRequest& r, const RouteParams&) { return list_studies(c, r); });
+  router.add("POST", "/api/v1/studies", Access::token,
+             [&c](const HttpRequest& r, const RouteParams&) { return post_study(c, r); });
+  router.add("GET", "/api/v1/studies/{id}", Access::token,
+             [&c](const HttpRequest& r, const RouteParams& p) { return get_study(c, r, p); });
+  router.add("DELETE", "/api/v1/studies/{id}", Access::token,
+             [&c](const HttpRequest&, const RouteParams& p) { return delete_study(c, p); });
+  router.add("POST", "/api/v1/studies/{id}/cancel", Access::token,
+             [&c](const HttpRequest& r, const RouteParams& p) { return post_cancel(c, r, p); });
+  for (const char* which : {"result", "comparisons", "runs"}) {
+    router.add("GET", std::string("/api/v1/studies/{id}/") + which + ".csv", Access::token,
+               [&c, which](const HttpRequest& r, const RouteParams& p) {
+                 return get_csv(c, r, p, which);
+               });
+  }
+}
+
+}  // namespace ala::daemon
