@@ -334,7 +334,9 @@ async function main() {
   await step('"vary this job" refuses a bad variant with the study field named', async () => {
     allowed = [{ status: 400, url: '/api/v1/studies' }];
     await page.goto(`${BASE}/#/jobs/${state.jobId}`);
-    await page.click('#vary summary');
+    // Opened, not toggled: going to the same #/jobs/N again does not reload the page.
+    await page.locator('#vary summary').waitFor();
+    await page.locator('#vary').evaluate((d) => { d.open = true; });
     await page.fill('#vary-variants', '{"x": {"ga": {"populaton": 3}}}');
     await page.click('#vary-submit');
     const err = page.locator('#vary-error');
@@ -347,7 +349,9 @@ async function main() {
 
   await step('"vary this job" starts a study and lands on its page', async () => {
     await page.goto(`${BASE}/#/jobs/${state.jobId}`);
-    await page.click('#vary summary');
+    // Opened, not toggled: going to the same #/jobs/N again does not reload the page.
+    await page.locator('#vary summary').waitFor();
+    await page.locator('#vary').evaluate((d) => { d.open = true; });
     await page.fill('#vary-seeds', '2');
     await page.fill('#vary-variants', JSON.stringify({
       torus: { ga: { population: 60, max_generations: 30 } },
