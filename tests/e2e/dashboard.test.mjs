@@ -354,8 +354,9 @@ async function main() {
     await page.locator('#vary').evaluate((d) => { d.open = true; });
     await page.fill('#vary-seeds', '2');
     await page.fill('#vary-variants', JSON.stringify({
-      torus: { ga: { population: 60, max_generations: 30 } },
-      bounded: { ga: { population: 60, max_generations: 30 }, world: { topology: 'bounded' } },
+      // A short life to reach (max_age 40), so that some runs solve and show as dots.
+      torus: { agent: { max_age: 40 }, ga: { population: 100, max_generations: 60 } },
+      bounded: { agent: { max_age: 40 }, ga: { population: 100, max_generations: 60 }, world: { topology: 'bounded' } },
     }));
     await page.click('#vary-submit');
     await page.waitForURL(/#\/studies\/\d+$/);
@@ -381,6 +382,9 @@ async function main() {
     const ci = await first.locator('.study-bar-ci').getAttribute('style');
     assert(ci.includes(`left: ${(a.wilson_95[0] * 100).toFixed(2)}%`), `interval style "${ci}"`);
     assert((await page.locator('#study-generations .study-bar-row').count()) === 2, 'no generation rows');
+    const solved = s.result.arms.reduce((n, arm) => n + arm.solved, 0);
+    assert((await page.locator('#study-generations .study-dot').count()) === solved, `not one dot per solved run (${solved})`);
+    assert((await page.locator('#study-runs tr.solved').count()) === solved, 'solved rows');
     const link = page.locator('#study-runs tr a').first();
     assert((await link.getAttribute('href')) === `#/jobs/${s.jobs[0].id}`, 'run row does not link its job');
     await shot(page, '08b-study');
