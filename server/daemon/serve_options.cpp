@@ -72,6 +72,8 @@ options (environment variables in brackets; flags win):
   --max-streams N        event streams open at once (default 32)
   --request-timeout S    seconds a request may take to arrive whole, head and body, from its
                          first byte (default 10; a slower one gets 408 and is closed)
+  --max-study-jobs N     the most jobs one study may make (default 1000)
+  --max-study-runs N     the most runs one study may make (default 10000)
   --log-level LEVEL      trace, debug, info, warn, error, critical, off (default info)
   --help                 this text
 
@@ -139,6 +141,10 @@ ServeOptions parse_serve_options(const std::vector<std::string>& args, const Get
       o.max_streams = parse_int("--max-streams", value(), 1, 1000);
     } else if (flag == "--request-timeout") {
       o.request_timeout = parse_int("--request-timeout", value(), 1, 3600);
+    } else if (flag == "--max-study-jobs") {
+      o.max_study_jobs = parse_int("--max-study-jobs", value(), 1, 1000000);
+    } else if (flag == "--max-study-runs") {
+      o.max_study_runs = parse_int("--max-study-runs", value(), 1, 100000000);
     } else if (flag == "--log-level") {
       o.log_level = value();
       if (std::find(kLogLevels.begin(), kLogLevels.end(), o.log_level) == kLogLevels.end())

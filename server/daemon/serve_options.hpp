@@ -30,6 +30,8 @@ struct ServeOptions {
   int checkpoint_seconds = 2;
   int max_streams = 32;
   int request_timeout = 10;  // seconds for a whole request, from its first byte
+  int max_study_jobs = 1000;   // the most jobs one study may make
+  int max_study_runs = 10000;  // the most runs one study may make
 };
 
 using Getenv = std::function<const char*(const char*)>;

@@ -14,6 +14,7 @@ import { progressBars, maxGenerations, displayStatus, isRunDone, isSolved } from
 import { SortableTable, solvedSummary } from './table.js';
 import { isDown, onConnection, check as checkConnection } from './connection.js';
 import { StatsStore } from './stats-store.js';
+import { varyForm } from './vary-form.js';
 
 const FIELDS = ['run', 'generation', 'best', 'mean', 'min', 'median', 'std', 'solved', 'agent_steps', 'elapsed_ms'];
 const ACTIVE = ['queued', 'running'];
@@ -196,8 +197,17 @@ export function mountJob(root, id) {
     liveNote.textContent = '';
   }
 
+  let varyAdded = false;
   function renderJob() {
     if (!job || deleted) return;
+    if (!varyAdded) {
+      // Once the configuration is known: the study this job belongs to, and the form that
+      // starts a new study from it.
+      varyAdded = true;
+      const head = root.querySelector('section.card');
+      if (job.study) head.append(h('p', { class: 'small', id: 'job-study' }, 'Part of ', h('a', { href: `#/studies/${job.study.id}` }, `study #${job.study.id} (${job.study.study})`), `, variant ${job.study.variant}`));
+      head.after(varyForm(job));
+    }
     const name = job.name || (job.config && job.config.name) || '';
     title.textContent = `Job #${job.id}${name ? ' · ' + name : ''}`;
     document.title = `${title.textContent} — ALA`;

@@ -19,6 +19,7 @@
 #include "daemon/jobs/scheduler.hpp"
 #include "daemon/store/job_store.hpp"
 #include "daemon/store/storage_health.hpp"
+#include "study/study.hpp"
 
 namespace ala::daemon {
 
@@ -33,6 +34,7 @@ struct ApiOptions {
   EventStreamOptions events;
   // When set, /readyz and the writes answer 503 while it reports a problem.
   StorageHealth* health = nullptr;
+  study::StudyLimits studies;  // the most jobs and runs one study may make
 };
 
 // What the handlers work with. Thread-safe: every member is.
@@ -53,6 +55,8 @@ void add_job_routes(Router& router, ApiContext& context);
 void add_stats_routes(Router& router, ApiContext& context);
 // /api/v1/jobs/{id}/best, .../best/life, .../runs/{run}/best, /api/v1/evaluate
 void add_genome_routes(Router& router, ApiContext& context);
+// /api/v1/studies (list, submit), /api/v1/studies/{id} (get, delete), .../cancel, .../*.csv
+void add_study_routes(Router& router, ApiContext& context);
 // /livez, /readyz, /metrics
 void add_health_routes(Router& router, ApiContext& context);
 

@@ -4,6 +4,7 @@
 #include "ala/generation_stats.hpp"
 #include "ala/genome_file.hpp"
 #include "ala/network_shape.hpp"
+#include "daemon/http/study_views.hpp"
 
 namespace ala::daemon {
 
@@ -48,6 +49,7 @@ json to_json(const JobSummary& job) {
             {"best", age(job.best)},
             {"best_run", opt(job.best_run)}};
   if (job.error) j["error"] = *job.error;
+  if (job.study) j["study"] = study_tag_view(*job.study);
   return j;
 }
 
