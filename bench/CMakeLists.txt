@@ -5,3 +5,12 @@ target_include_directories(evaluation_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/
 target_compile_definitions(evaluation_bench PRIVATE
   ALA_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 target_link_libraries(evaluation_bench PRIVATE ala::core benchmark::benchmark ala_warnings)
+
+# The optimiser race against pagmo2 (scripts/race): built when Debian's libpagmo-dev is there.
+find_package(pagmo CONFIG QUIET)
+if(pagmo_FOUND)
+  add_executable(optimiser_race optimiser_race.cpp)
+  target_link_libraries(optimiser_race PRIVATE ala::core Pagmo::pagmo ala_warnings)
+else()
+  message(STATUS "pagmo2 not found (Debian: libpagmo-dev): the optimiser race is not built")
+endif()

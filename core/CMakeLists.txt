@@ -3,15 +3,20 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(ala_core
   src/breeding.cpp
   src/checkpoint.cpp
+  src/cma_es.cpp
   src/config.cpp
   src/generation_stats.cpp
+  src/ga_plus.cpp
   src/genome_file.cpp
   src/job.cpp
   src/life_record.cpp
   src/network_shape.cpp
+  src/optimiser.cpp
+  src/optimiser_config.cpp
   src/population_evaluator.cpp
   src/reference_life.cpp
   src/run.cpp
+  src/snes.cpp
   src/thread_pool.cpp
   src/world.cpp
 )
@@ -19,5 +24,8 @@ add_library(ala::core ALIAS ala_core)
 target_include_directories(ala_core PUBLIC include)
 # Public: the configuration, genome and statistics headers speak nlohmann::json.
 target_link_libraries(ala_core PUBLIC nlohmann_json::nlohmann_json PRIVATE ala_warnings)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Private: only cma_es.cpp decomposes covariance matrices; no public header names Eigen.
+target_link_libraries(ala_core PRIVATE Eigen3::Eigen)
 find_package(Threads REQUIRED)
 target_link_libraries(ala_core PUBLIC Threads::Threads)

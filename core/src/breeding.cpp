@@ -12,8 +12,9 @@ bool same_genes(const double* a, const double* b, std::size_t n) {
   return std::memcmp(a, b, n * sizeof(double)) == 0;
 }
 
-// Writes the children of parents a and b into slots `first` and, if `second` is valid, `second`.
-void cross(const Population& cur, std::size_t a, std::size_t b, const GaConfig& ga, Random& rng,
+}  // namespace
+
+void cross(const Population& cur, std::size_t a, std::size_t b, CrossoverKind kind, Random& rng,
            Population& next, std::size_t first, bool keep_second) {
   const std::size_t L = cur.length;
   const double* pa = cur.genome(a).data();
@@ -32,7 +33,7 @@ void cross(const Population& cur, std::size_t a, std::size_t b, const GaConfig& 
     std::copy(pa + lo, pa + hi, c2 + lo);
     std::copy(pb + hi, pb + L, c2 + hi);
   };
-  switch (ga.crossover) {
+  switch (kind) {
     case CrossoverKind::one_point: {
       const std::size_t cut = 1 + rng.below(std::uint32_t(L - 1));
       swap_range(cut, L);
@@ -62,31 +63,6 @@ void cross(const Population& cur, std::size_t a, std::size_t b, const GaConfig& 
   inherit(c1, first);
   if (c2) inherit(c2, first + 1);
 }
-
-// Each gene mutates independently with probability p, so the number of genes skipped before the
-// next mutation is geometric: floor(log(u) / log(1 - p)) for u uniform in (0, 1]. Drawing the
-// gaps costs one random number per mutated gene instead of one per gene.
-class MutationGaps {
- public:
-  MutationGaps(double p, std::size_t length)
-      : length_(length), log_keep_(p < 1.0 ? std::log1p(-p) : 0.0), never_(p <= 0.0),
-        always_(p >= 1.0) {}
-
-  std::size_t skip(Random& rng) const {
-    if (never_) return length_;
-    if (always_) return 0;
-    const double gap = std::floor(std::log1p(-rng.uniform01()) / log_keep_);
-    return gap < double(length_) ? std::size_t(gap) : length_;
-  }
-
- private:
-  std::size_t length_;
-  double log_keep_;
-  bool never_;
-  bool always_;
-};
-
-}  // namespace
 
 std::size_t tournament(const Population& p, int size, Random& rng) {
   const auto n = std::uint32_t(p.size());
@@ -120,7 +96,7 @@ void breed(const Population& cur, const GaConfig& ga, Random& rng, Population& n
       const std::size_t a = tournament(cur, ga.tournament_size, rng);
       const std::size_t b = tournament(cur, ga.tournament_size, rng);
       const bool both = slot + 1 < P;
-      cross(cur, a, b, ga, rng, next, slot, both);
+      cross(cur, a, b, ga.crossover, rng, next, slot, both);
       slot += both ? 2 : 1;
     } else if (u < ga.crossover_rate + ga.mutation_rate) {
       const std::size_t a = tournament(cur, ga.tournament_size, rng);

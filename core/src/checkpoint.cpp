@@ -3,7 +3,12 @@
 //   magic "ALACKPT1" | u32 format version | u64 seed | i32 run | i32 generation
 //   | u8 finished | u8 solved | 4 x u64 random state | u64 population size | u64 genome length
 //   | genes (P x L doubles) | fitness (P x i32) | best: i32 fitness, i32 generation, L doubles
+//   | version 2 only: u64 n, n bytes of optimiser state (optimiser.hpp)
 //   | u64 FNV-1a hash of everything before it
+//
+// The paper's GA has no state beyond its population, so its checkpoints stay version 1, byte
+// for byte what they were; every other optimiser writes version 2. Either version is refused
+// by a job of the other kind.
 //
 // Numbers are stored in the machine's byte order (x86-64: little-endian).
 #include <cstring>
@@ -11,13 +16,19 @@
 
 #include "ala/input_error.hpp"
 #include "ala/network_shape.hpp"
+#include "ala/optimiser.hpp"
 #include "ala/run.hpp"
 
 namespace ala {
 namespace {
 
 constexpr char kMagic[8] = {'A', 'L', 'A', 'C', 'K', 'P', 'T', '1'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kGaVersion = 1;
+constexpr std::uint32_t kOptimiserVersion = 2;
+
+std::uint32_t version_for(const JobConfig& c) {
+  return c.optimiser.kind == OptimiserKind::ga ? kGaVersion : kOptimiserVersion;
+}
 
 std::uint64_t fnv1a(const std::uint8_t* p, std::size_t n) {
   std::uint64_t h = 0xcbf29ce484222325ull;
@@ -51,6 +62,8 @@ class Reader {
     pos_ += n;
   }
   std::size_t position() const { return pos_; }
+  // REQUIRES: n bytes are left.
+  void skip(std::size_t n) { pos_ += n; }
 
  private:
   std::span<const std::uint8_t> in_;
@@ -63,7 +76,8 @@ struct CheckpointCodec {
   static std::vector<std::uint8_t> encode(const Run& r) {
     Writer w;
     w.put_bytes(kMagic, sizeof kMagic);
-    w.put(kVersion);
+    const std::uint32_t version = version_for(*r.config_);
+    w.put(version);
     w.put(r.seed_);
     w.put(std::int32_t(r.index_));
     w.put(std::int32_t(r.generation_));
@@ -79,6 +93,12 @@ struct CheckpointCodec {
     std::vector<double> best = r.best_.genes;
     best.resize(r.population_.length, 0.0);
     w.put_bytes(best.data(), best.size() * sizeof(double));
+    if (version == kOptimiserVersion) {
+      StateWriter state;
+      r.optimiser_->save(state);
+      w.put(std::uint64_t(state.out.size()));
+      w.put_bytes(state.out.data(), state.out.size());
+    }
     w.put(fnv1a(w.out.data(), w.out.size()));
     return std::move(w.out);
   }
@@ -91,9 +111,19 @@ struct CheckpointCodec {
     in.get_bytes(magic, sizeof magic);
     if (std::memcmp(magic, kMagic, sizeof magic) != 0)
       throw InputError("checkpoint", "is not an ALA run checkpoint");
-    if (const auto v = in.get<std::uint32_t>(); v != kVersion)
+    const std::uint32_t version = version_for(*config);
+    if (const auto v = in.get<std::uint32_t>(); v != version) {
+      if (v == kGaVersion || v == kOptimiserVersion)
+        throw InputError("checkpoint", "was made by " +
+                                           std::string(v == kGaVersion ? "the paper's GA" :
+                                                                         "another optimiser") +
+                                           ", not by this job's optimiser (" +
+                                           to_string(config->optimiser.kind) + ")");
       throw InputError("checkpoint", "has format version " + std::to_string(v) +
-                                         ", this build reads version " + std::to_string(kVersion));
+                                         ", this build reads versions " +
+                                         std::to_string(kGaVersion) + " and " +
+                                         std::to_string(kOptimiserVersion));
+    }
     if (bytes.size() < sizeof(std::uint64_t) ||
         fnv1a(bytes.data(), bytes.size() - sizeof(std::uint64_t)) !=
             [&] {
@@ -118,6 +148,14 @@ struct CheckpointCodec {
     r.best_.genes.resize(r.population_.length);
     in.get_bytes(r.best_.genes.data(), r.best_.genes.size() * sizeof(double));
     if (r.best_.fitness == kUnknownFitness) r.best_.genes.clear();
+    if (version == kOptimiserVersion) {
+      const auto size = in.get<std::uint64_t>();
+      if (size > bytes.size() - in.position()) throw InputError("checkpoint", "is truncated");
+      StateReader state(bytes.subspan(in.position(), std::size_t(size)));
+      r.optimiser_->load(state);
+      state.finish();
+      in.skip(std::size_t(size));
+    }
     if (in.position() + sizeof(std::uint64_t) != bytes.size())
       throw InputError("checkpoint", "has trailing bytes");
     return r;

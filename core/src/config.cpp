@@ -246,12 +246,14 @@ JobConfig parse_job_config(const json& j) {
   if (const json* v = r.member("agent")) parse_agent(*v, c.agent, c.world);
   if (const json* v = r.member("network")) parse_network(*v, c.network);
   if (const json* v = r.member("ga")) parse_ga(*v, c.ga);
+  parse_optimiser_config(r.member("optimiser"), c);  // optimiser_config.cpp
   r.finish();
 
-  const std::uint64_t bytes = std::uint64_t(c.runs) * std::uint64_t(c.ga.population) *
+  const std::uint64_t bytes = std::uint64_t(c.runs) * std::uint64_t(population_size(c)) *
                               genome_length(c.network) * sizeof(double) * 2;
   if (bytes > kMaxJobPopulationBytes)
-    r.fail("ga.population",
+    r.fail(population_size(c) == std::size_t(c.ga.population) ? "ga.population"
+                                                               : "optimiser.population",
            "runs x population x genome length needs " + std::to_string(bytes >> 20) +
                " MiB for the populations, more than the " +
                std::to_string(kMaxJobPopulationBytes >> 20) + " MiB one job may use");
@@ -259,7 +261,7 @@ JobConfig parse_job_config(const json& j) {
 }
 
 json job_config_to_json(const JobConfig& c) {
-  return json{
+  json j{
       {"name", c.name},
       {"seed", c.seed},
       {"runs", c.runs},
@@ -294,6 +296,9 @@ json job_config_to_json(const JobConfig& c) {
         {"gene_mutation_probability", c.ga.gene_mutation_probability},
         {"elitism", c.ga.elitism}}},
   };
+  // Absent for the paper's GA, so that its canonical configuration is what it always was.
+  if (json o = optimiser_config_to_json(c.optimiser); !o.is_null()) j["optimiser"] = std::move(o);
+  return j;
 }
 
 std::uint64_t run_seed(const JobConfig& c, int run) { return c.seed + std::uint64_t(run); }

@@ -30,7 +30,7 @@ bool Job::step(ThreadPool& pool, JobObserver& observer, const Clock& clock) {
 
   // Phase 1: every genome of every active run, in chunks over the pool.
   const double start = clock ? clock() : 0.0;
-  const std::size_t n = std::size_t(config_->ga.population);
+  const std::size_t n = active.front()->population().size();  // the same in every run
   const std::size_t chunks = (n + kEvaluationChunk - 1) / kEvaluationChunk;
   pool.parallel_for(active.size() * chunks, [&](std::size_t task) {
     Run& r = *active[task / chunks];

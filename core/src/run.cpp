@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
-#include "ala/breeding.hpp"
 #include "ala/network_shape.hpp"
+#include "ala/optimiser.hpp"
 #include "ala/population_evaluator.hpp"
 #include "ala/thread_pool.hpp"
 
@@ -15,9 +15,10 @@ Run::Run(std::shared_ptr<const JobConfig> config, int index)
       index_(index),
       seed_(run_seed(*config_, index)),
       rng_(seed_),
-      population_(std::size_t(config_->ga.population), genome_length(config_->network)),
+      optimiser_(make_optimiser(*config_)),
+      population_(population_size(*config_), genome_length(config_->network)),
       next_(population_.size(), population_.length) {
-  for (double& g : population_.genes) g = rng_.gene();
+  optimiser_->first_generation(rng_, population_);
 }
 
 Run::Run(Run&& o) noexcept { *this = std::move(o); }
@@ -31,6 +32,7 @@ Run& Run::operator=(Run&& o) noexcept {
   finished_ = o.finished_;
   solved_ = o.solved_;
   rng_ = o.rng_;
+  optimiser_ = std::move(o.optimiser_);
   population_ = std::move(o.population_);
   next_ = std::move(o.next_);
   best_ = std::move(o.best_);
@@ -66,7 +68,7 @@ GenerationStats Run::complete_generation() {
   solved_ = s.best == max_age;
   finished_ = solved_ || generation_ >= config_->ga.max_generations;
   if (!finished_) {
-    breed(population_, config_->ga, rng_, next_);
+    optimiser_->next_generation(population_, rng_, next_);
     std::swap(population_, next_);
   }
   return s;

@@ -153,9 +153,11 @@ int train_main(const std::vector<std::string>& args) {
   const double start = now_ms();
   TrainObserver observer(stats, progress, config->runs, start);
   Job job(config);
-  std::fprintf(stderr, "training \"%s\": %d runs, population %d, up to %d generations, %d threads\n",
-               config->name.c_str(), config->runs, config->ga.population,
-               config->ga.max_generations, threads);
+  std::fprintf(stderr,
+               "training \"%s\": %d runs, population %zu, up to %d generations, %d threads\n"
+               "optimiser: %s\n",
+               config->name.c_str(), config->runs, population_size(*config),
+               config->ga.max_generations, threads, describe_optimiser(*config).c_str());
   job.run_to_end(pool, observer, now_ms);
   const double wall_ms = now_ms() - start;
   progress.finish();

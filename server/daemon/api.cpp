@@ -387,8 +387,9 @@ HttpResponse Api::post_job(const HttpRequest& request, const Params&) {
     raise(ErrorCode::idempotency_conflict, e.what(), "Idempotency-Key");
   }
   if (result.created) {
-    spdlog::info("job {}: queued ({} runs, population {}, {} generations)", result.job.id,
-                 config.runs, config.ga.population, config.ga.max_generations);
+    spdlog::info("job {}: queued ({} runs, population {}, {} generations, optimiser {})",
+                 result.job.id, config.runs, population_size(config), config.ga.max_generations,
+                 describe_optimiser(config));
     hub_.publish();
     scheduler_.wake();
   }

@@ -17,6 +17,9 @@
 // Not thread-safe; draws only from the Random it is given.
 #pragma once
 
+#include <cmath>
+#include <cstddef>
+
 #include "ala/config.hpp"
 #include "ala/population.hpp"
 #include "ala/random.hpp"
@@ -25,6 +28,35 @@ namespace ala {
 
 // Index of a tournament winner. REQUIRES: every fitness in `p` is known.
 std::size_t tournament(const Population& p, int size, Random& rng);
+
+// Writes the children of parents a and b of `cur` into slots `first` and, if keep_second,
+// `first + 1` of `next`; a child identical to a parent keeps the parent's fitness, any other
+// child's is unknown. REQUIRES: genome length >= 2.
+void cross(const Population& cur, std::size_t a, std::size_t b, CrossoverKind kind, Random& rng,
+           Population& next, std::size_t first, bool keep_second);
+
+// Each gene mutates independently with probability p, so the number of genes skipped before the
+// next mutation is geometric: floor(log(u) / log(1 - p)) for u uniform in (0, 1]. Drawing the
+// gaps costs one random number per mutated gene instead of one per gene.
+class MutationGaps {
+ public:
+  MutationGaps(double p, std::size_t length)
+      : length_(length), log_keep_(p < 1.0 ? std::log1p(-p) : 0.0), never_(p <= 0.0),
+        always_(p >= 1.0) {}
+
+  std::size_t skip(Random& rng) const {
+    if (never_) return length_;
+    if (always_) return 0;
+    const double gap = std::floor(std::log1p(-rng.uniform01()) / log_keep_);
+    return gap < double(length_) ? std::size_t(gap) : length_;
+  }
+
+ private:
+  std::size_t length_;
+  double log_keep_;
+  bool never_;
+  bool always_;
+};
 
 // Fills `next` (same size and genome length as `current`) from `current`.
 // REQUIRES: every fitness in `current` is known; `ga` is valid.

@@ -12,6 +12,8 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "ala/optimiser_config.hpp"
+
 namespace ala {
 
 enum class Topology { torus, bounded };
@@ -66,6 +68,7 @@ struct JobConfig {
   AgentConfig agent;
   NetworkConfig network;
   GaConfig ga;
+  OptimiserConfig optimiser;  // optional section; the default is the paper's GA
 };
 
 // Largest memory one job may need for its populations (current and next, all runs at once).

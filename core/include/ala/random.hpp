@@ -1,9 +1,10 @@
-// Random is the GA's only source of randomness: xoshiro256** (Blackman and Vigna), seeded by
+// Random is the optimisers' only source of randomness: xoshiro256** (Blackman and Vigna), seeded by
 // expanding a 64-bit seed with splitmix64. Its whole state is four words, so a run's checkpoint
 // carries it exactly. Not thread-safe: one generator per run.
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 namespace ala {
@@ -44,6 +45,12 @@ class Random {
     return std::uint32_t(((next() >> 32) * std::uint64_t(n)) >> 32);
   }
   bool chance(double p) { return uniform01() < p; }
+  // Standard normal, by Box-Muller from two uniforms (the second value is not kept, so the
+  // state stays the four words above).
+  double normal() {
+    const double r = std::sqrt(-2.0 * std::log1p(-uniform01()));  // 1 - u is in (0, 1]
+    return r * std::cos(6.283185307179586 * uniform01());
+  }
 
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

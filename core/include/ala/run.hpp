@@ -3,7 +3,8 @@
 // caller can spread the first over threads and several runs:
 //   1. evaluate(): lives the genomes of a range (disjoint ranges may run on different threads);
 //   2. complete_generation(): statistics, best genome, stop test, and breeding of the next
-//      population (single-threaded; the only user of the random generator).
+//      population by the configured optimiser (optimiser.hpp; single-threaded; the only user
+//      of the random generator).
 // step() does both on a ThreadPool. After complete_generation() the run's whole state can be
 // saved with checkpoint() and restored with Run::restore(); a restored run continues exactly as
 // the original would have.
@@ -25,6 +26,7 @@
 
 namespace ala {
 
+class Optimiser;
 class PopulationEvaluator;
 class ThreadPool;
 
@@ -82,6 +84,7 @@ class Run {
   bool finished_ = false;
   bool solved_ = false;
   Random rng_{0};
+  std::unique_ptr<Optimiser> optimiser_;
   Population population_;
   Population next_;
   BestGenome best_;

@@ -1,0 +1,218 @@
+// The optimiser race (docs/optimisers.md, scripts/race): each of our optimiser presets and
+// pagmo2's sga and cmaes on the same problem, the Table 1 world, network and fitness, one
+// thread each, seed after seed. pagmo lives each genome with our reference evaluator
+// (ala::live) wrapped as a pagmo problem (fitness = -age, since pagmo minimises; genes bounded
+// to [-1, 1], the range the paper's GA draws from); our presets use the fast evaluator, as a
+// job does. For every (optimiser, seed) it prints one JSON line: solved, the generations, the
+// agent-steps and the time (wall and CPU of this thread) until the first living agent (age
+// max_age), or until the generation cap when none lived.
+//
+//   optimiser_race [--seeds N] [--first-seed S] [--only NAME[,NAME...]] [--list]
+//
+// Not a test and not part of CI (it takes many minutes); CI only builds it.
+#include <time.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <pagmo/algorithm.hpp>
+#include <pagmo/algorithms/cmaes.hpp>
+#include <pagmo/algorithms/sga.hpp>
+#include <pagmo/population.hpp>
+#include <pagmo/problem.hpp>
+
+#include "ala/config.hpp"
+#include "ala/life.hpp"
+#include "ala/network_shape.hpp"
+#include "ala/population_evaluator.hpp"
+#include "ala/run.hpp"
+
+namespace {
+
+using nlohmann::json;
+
+double wall_ms() {
+  using namespace std::chrono;
+  return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
+}
+
+double cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) / 1e6;
+}
+
+struct Outcome {
+  bool solved = false;
+  int generations = 0;
+  std::uint64_t agent_steps = 0;
+  double wall_ms = 0;
+  double cpu_ms = 0;
+};
+
+// One of our presets: the Table 1 job with one run, seed `seed`, and this optimiser section.
+Outcome run_ours(const json& optimiser, int max_generations, std::uint64_t seed) {
+  json j = {{"seed", seed}, {"runs", 1}, {"ga", {{"max_generations", max_generations}}}};
+  if (!optimiser.is_null()) j["optimiser"] = optimiser;
+  const auto config = std::make_shared<const ala::JobConfig>(ala::parse_job_config(j));
+  const double wall0 = wall_ms(), cpu0 = cpu_ms();
+  ala::Run run(config, 0);
+  ala::PopulationEvaluator evaluator(run.environment());
+  Outcome o;
+  while (!run.finished()) {
+    run.evaluate(evaluator, 0, run.population().size());
+    o.agent_steps += run.complete_generation().agent_steps;
+  }
+  o.wall_ms = wall_ms() - wall0;
+  o.cpu_ms = cpu_ms() - cpu0;
+  o.solved = run.solved();
+  o.generations = run.generation();
+  return o;
+}
+
+// The Table 1 problem for pagmo. Copies share the environment and the step counter.
+struct AgeProblem {
+  std::shared_ptr<const ala::Environment> env;
+  std::shared_ptr<std::uint64_t> steps;
+
+  pagmo::vector_double fitness(const pagmo::vector_double& x) const {
+    const ala::Life life = ala::live(*env, x);
+    *steps += std::uint64_t(life.age);
+    return {-double(life.age)};
+  }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
+    const std::size_t n = ala::genome_length(env->network);
+    return {pagmo::vector_double(n, -1.0), pagmo::vector_double(n, 1.0)};
+  }
+  std::string get_name() const { return "ALA Table 1 (fitness = -age)"; }
+};
+
+// A pagmo algorithm advanced one generation per evolve() call, so that the first living agent
+// is seen in the generation it appears. The first generation is the initial population.
+Outcome run_pagmo(const std::function<pagmo::algorithm(unsigned)>& make, unsigned population,
+                  int max_generations, std::uint64_t seed) {
+  const ala::JobConfig config;
+  AgeProblem udp{std::make_shared<const ala::Environment>(config),
+                 std::make_shared<std::uint64_t>(0)};
+  const auto steps = udp.steps;
+  const double target = -double(config.agent.max_age);
+  const double wall0 = wall_ms(), cpu0 = cpu_ms();
+  pagmo::algorithm algo = make(unsigned(seed));
+  pagmo::population pop(pagmo::problem(udp), population, unsigned(seed));
+  Outcome o;
+  o.generations = 1;
+  o.solved = pop.champion_f()[0] <= target;
+  while (!o.solved && o.generations < max_generations) {
+    pop = algo.evolve(pop);
+    ++o.generations;
+    // The best of this generation, not the champion of all time: cmaes does not keep the best.
+    for (const auto& f : pop.get_f()) o.solved = o.solved || f[0] <= target;
+  }
+  o.wall_ms = wall_ms() - wall0;
+  o.cpu_ms = cpu_ms() - cpu0;
+  o.agent_steps = *steps;
+  return o;
+}
+
+struct Contender {
+  std::string name;
+  int max_generations;
+  std::function<Outcome(std::uint64_t)> run;
+};
+
+std::vector<Contender> contenders() {
+  const int cap = 2000;        // the paper's max_generations
+  const int cma_cap = 500;     // full CMA-ES costs O(n^2) per sample: capped to keep the race short
+  const unsigned lambda = 22;  // 4 + floor(3 ln 540), Hansen's default for the 540 genes
+  std::vector<Contender> c;
+  auto ours = [&](std::string name, json optimiser, int max) {
+    c.push_back({std::move(name), max, [optimiser, max](std::uint64_t seed) {
+                   return run_ours(optimiser, max, seed);
+                 }});
+  };
+  ours("ga", nullptr, cap);
+  ours("ga_plus", {{"kind", "ga_plus"}}, cap);
+  ours("sep_cma_es", {{"kind", "sep_cma_es"}}, cap);
+  ours("snes", {{"kind", "snes"}}, cap);
+  ours("cma_es", {{"kind", "cma_es"}}, cma_cap);
+  c.push_back({"pagmo_sga", cap, [cap](std::uint64_t seed) {
+                 // The settings of issue 15: (mu + lambda) "pure elitism" (sga's only
+                 // reinsertion), single-point crossover with pagmo's default cr = 0.9, uniform
+                 // mutation of each gene with probability 0.02, tournaments of 5.
+                 auto make = [](unsigned s) {
+                   return pagmo::algorithm(pagmo::sga(1u, 0.9, 1.0, 0.02, 1.0, 5u, "single",
+                                                      "uniform", "tournament", s));
+                 };
+                 return run_pagmo(make, 500, cap, seed);
+               }});
+  c.push_back({"pagmo_cmaes", cma_cap, [cma_cap, lambda](std::uint64_t seed) {
+                 // Hansen's defaults (-1 lets pagmo compute them), sigma0 0.5 as ours; memory
+                 // keeps the adaptation across the one-generation evolve() calls; the ftol and
+                 // xtol stops are off (an age plateau would end the run early).
+                 auto make = [](unsigned s) {
+                   return pagmo::algorithm(
+                       pagmo::cmaes(1u, -1, -1, -1, -1, 0.5, 0.0, 0.0, true, false, s));
+                 };
+                 return run_pagmo(make, lambda, cma_cap, seed);
+               }});
+  return c;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int seeds = 20;
+  std::uint64_t first = 1;
+  std::string only;
+  bool list = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "optimiser_race: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--seeds") seeds = std::atoi(value().c_str());
+    else if (a == "--first-seed") first = std::strtoull(value().c_str(), nullptr, 10);
+    else if (a == "--only") only = "," + value() + ",";
+    else if (a == "--list") list = true;
+    else {
+      std::fprintf(stderr, "usage: optimiser_race [--seeds N] [--first-seed S] [--only A,B] [--list]\n");
+      return 2;
+    }
+  }
+  const auto all = contenders();
+  if (list) {
+    for (const auto& c : all) std::printf("%s\n", c.name.c_str());
+    return 0;
+  }
+  // Seed after seed, every contender in turn: load from elsewhere on the machine then falls on
+  // all of them alike.
+  for (int k = 0; k < seeds; ++k) {
+    const std::uint64_t seed = first + std::uint64_t(k);
+    for (const auto& c : all) {
+      if (!only.empty() && only.find("," + c.name + ",") == std::string::npos) continue;
+      const Outcome o = c.run(seed);
+      std::printf("%s\n", json{{"optimiser", c.name},
+                               {"seed", seed},
+                               {"max_generations", c.max_generations},
+                               {"solved", o.solved},
+                               {"generations", o.generations},
+                               {"agent_steps", o.agent_steps},
+                               {"wall_ms", o.wall_ms},
+                               {"cpu_ms", o.cpu_ms}}
+                              .dump()
+                              .c_str());
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
