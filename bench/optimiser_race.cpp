@@ -7,7 +7,7 @@
 // agent-steps and the time (wall and CPU of this thread) until the first living agent (age
 // max_age), or until the generation cap when none lived.
 //
-//   optimiser_race [--seeds N] [--first-seed S] [--only NAME[,NAME...]] [--list]
+//   optimiser_race [--seeds N] [--first-seed S] [--only NAME[,NAME...]] [--cma-cap G] [--list]
 //
 // Not a test and not part of CI (it takes many minutes); CI only builds it.
 #include <time.h>
@@ -126,9 +126,11 @@ struct Contender {
   std::function<Outcome(std::uint64_t)> run;
 };
 
-std::vector<Contender> contenders() {
-  const int cap = 2000;        // the paper's max_generations
-  const int cma_cap = 500;     // full CMA-ES costs O(n^2) per sample: capped to keep the race short
+// `cma_cap`: the generation cap of full CMA-ES (ours and pagmo's). It decomposes a 540 x 540
+// matrix every few generations (ours) and costs seconds a generation (pagmo's, measured: 427 s
+// for 50 generations on this loaded machine), so the race caps it.
+std::vector<Contender> contenders(int cma_cap) {
+  const int cap = 2000;  // the paper's max_generations
   const unsigned lambda = 22;  // 4 + floor(3 ln 540), Hansen's default for the 540 genes
   std::vector<Contender> c;
   auto ours = [&](std::string name, json optimiser, int max) {
@@ -171,6 +173,7 @@ int main(int argc, char** argv) {
   std::uint64_t first = 1;
   std::string only;
   bool list = false;
+  int cma_cap = 50;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -183,13 +186,14 @@ int main(int argc, char** argv) {
     if (a == "--seeds") seeds = std::atoi(value().c_str());
     else if (a == "--first-seed") first = std::strtoull(value().c_str(), nullptr, 10);
     else if (a == "--only") only = "," + value() + ",";
+    else if (a == "--cma-cap") cma_cap = std::atoi(value().c_str());
     else if (a == "--list") list = true;
     else {
-      std::fprintf(stderr, "usage: optimiser_race [--seeds N] [--first-seed S] [--only A,B] [--list]\n");
+      std::fprintf(stderr, "usage: optimiser_race [--seeds N] [--first-seed S] [--only A,B] [--cma-cap G] [--list]\n");
       return 2;
     }
   }
-  const auto all = contenders();
+  const auto all = contenders(cma_cap);
   if (list) {
     for (const auto& c : all) std::printf("%s\n", c.name.c_str());
     return 0;

@@ -17,3 +17,7 @@ ala_test(thread_pool_test thread_pool_test.cpp LIBS ala::core)
 # Not a test: regenerates tests/data/evolved_population.bin (see the file's header).
 add_executable(make_evolved_population make_evolved_population.cpp)
 target_link_libraries(make_evolved_population PRIVATE ala::core ala_warnings)
+ala_test(evolution_strategy_test evolution_strategy_test.cpp LIBS ala::core)
+ala_test(ga_plus_test ga_plus_test.cpp LIBS ala::core)
+ala_test(optimiser_job_test optimiser_job_test.cpp LIBS ala::core)
+ala_test(optimiser_config_test optimiser_config_test.cpp LIBS ala::core)
