@@ -30,14 +30,20 @@ void GaPlus::select_survivors(const Population& children) {
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t x, std::size_t y) { return fitness(x) > fitness(y); });
-  Population survivors(mu, L);
+  // Surviving parents stay where they are; surviving children take, in rank order, the slots
+  // of the parents that did not survive (in slot order). Only the new genomes are copied.
+  std::vector<char> parent_survives(mu, 0);
+  for (std::size_t s = 0; s < mu; ++s)
+    if (order[s] >= lambda) parent_survives[order[s] - lambda] = 1;
+  std::size_t free_slot = 0;
   for (std::size_t s = 0; s < mu; ++s) {
     const std::size_t k = order[s];
-    const auto genes = k < lambda ? children.genome(k) : parents_.genome(k - lambda);
-    std::copy(genes.begin(), genes.end(), survivors.genome(s).begin());
-    survivors.fitness[s] = fitness(k);
+    if (k >= lambda) continue;
+    while (parent_survives[free_slot]) ++free_slot;
+    std::copy_n(children.genome(k).data(), L, parents_.genome(free_slot).data());
+    parents_.fitness[free_slot] = children.fitness[k];
+    ++free_slot;
   }
-  parents_ = std::move(survivors);
 }
 
 void GaPlus::mutate(Random& rng, Population& next, std::size_t slot) const {

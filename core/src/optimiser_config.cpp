@@ -73,7 +73,7 @@ void parse_optimiser_config(const json* j, JobConfig& c) {
   // nothing.
   const bool es = is_evolution_strategy(o.kind);
   const bool plus = o.kind == OptimiserKind::ga_plus;
-  o.sigma = plus ? 0.3 : es ? 0.5 : 0.0;
+  o.sigma = plus ? 0.5 : es ? 0.5 : 0.0;
   o.population = es ? default_lambda(genes) : 0;
   if (!j) return;
   for (const auto& [key, v] : j->items()) {

@@ -665,6 +665,10 @@ class HostileRequestTest(DaemonTestCase):
             ("POST", "/api/v1/jobs", '{"world": {"layout": ["H0", "X0"]}}', json_type, 400,
              "invalid_config", None),
             ("POST", "/api/v1/jobs", '{"ga": []}', json_type, 400, "invalid_config", "ga"),
+            ("POST", "/api/v1/jobs", '{"optimiser": {"kind": "pso"}}', json_type, 400,
+             "invalid_config", "optimiser.kind"),
+            ("POST", "/api/v1/jobs", '{"optimiser": {"kind": "snes", "sigma": -1}}', json_type,
+             400, "invalid_config", "optimiser.sigma"),
             ("POST", "/api/v1/jobs", "{}", dict(json_type, **{"Idempotency-Key": "k" * 300}), 400,
              "invalid_parameter", "Idempotency-Key"),
             ("GET", "/api/v1/jobs?limit=0", None, {}, 400, "invalid_parameter", "limit"),
@@ -795,6 +799,17 @@ class CrashTest(DaemonTestCase):
         clean_id = clean.submit(CRASH_JOB)
         clean.wait_job(clean_id)
         self.assertSameResult(clean, clean_id, reference)
+
+    def test_kill9_an_optimiser_job_gives_the_uninterrupted_result(self):
+        # The optimiser's own state (here sep-CMA-ES's mean, paths and variances) goes through
+        # the checkpoints in SQLite too.
+        job = dict(CRASH_JOB, name="sep", optimiser={"kind": "sep_cma_es", "population": 300})
+        reference = train(self.workdir, job)
+        d, job_id, hits = self.interrupt_repeatedly(job, "kill", [40, 90, 150, 220])
+        self.assertGreaterEqual(hits, 2, "the kills should land while the job runs")
+        self.assertEqual(d.job(job_id)["config"]["optimiser"],
+                         {"kind": "sep_cma_es", "population": 300, "sigma": 0.5})
+        self.assertSameResult(d, job_id, reference)
 
     def test_kill9_lockstep_job(self):
         reference = train(self.workdir, LOCKSTEP_JOB)

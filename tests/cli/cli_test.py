@@ -106,6 +106,57 @@ class TrainTest(unittest.TestCase):
         self.assertEqual(outcome(self.out), outcome(other))
 
 
+class OptimiserTest(unittest.TestCase):
+    def train(self, tmp, config, threads):
+        path = os.path.join(tmp, "job.json")
+        with open(path, "w") as f:
+            json.dump(config, f)
+        out = os.path.join(tmp, f"out-{threads}")
+        res = alad("train", "--config", path, "--out", out, "--threads", str(threads))
+        self.assertEqual(res.returncode, 0, res.stderr)
+        return res, out
+
+    def test_train_names_the_optimiser_and_keeps_it_in_the_summary(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            res, out = self.train(tmp, {**SMALL, "optimiser": {"kind": "ga_plus"}}, 2)
+            self.assertIn("optimiser: ga_plus ((mu + lambda) = (60 + 60), gaussian mutation, "
+                          "sigma 0.5)", res.stderr)
+            with open(os.path.join(out, "summary.json")) as f:
+                summary = json.load(f)
+            self.assertEqual(summary["config"]["optimiser"],
+                             {"kind": "ga_plus", "mutation": "gaussian", "sigma": 0.5})
+            res, _ = self.train(tmp, SMALL, 1)
+            self.assertIn("optimiser: ga (the paper's GA", res.stderr)
+
+    def test_an_evolution_strategy_gives_the_same_results_at_any_thread_count(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            config = {**SMALL, "optimiser": {"kind": "snes", "population": 60}}
+            res, one = self.train(tmp, config, 1)
+            self.assertIn("optimiser: snes (lambda 60, sigma 0.5)", res.stderr)
+            _, two = self.train(tmp, config, 2)
+            def outcome(folder):
+                with open(os.path.join(folder, "stats.jsonl")) as f:
+                    rows = [json.loads(l) for l in f]
+                for r in rows:
+                    del r["elapsed_ms"]
+                with open(os.path.join(folder, "best.json")) as f:
+                    return rows, json.load(f)
+
+            rows, best = outcome(one)
+            self.assertEqual(len(rows), 3 * 25)
+            self.assertEqual(len(best["genes"]), 540)
+            self.assertEqual((rows, best), outcome(two))
+
+    def test_a_bad_optimiser_exits_2_naming_the_field(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "bad.json")
+            with open(path, "w") as f:
+                json.dump({"optimiser": {"kind": "cma_es", "mutation": "replace"}}, f)
+            res = alad("train", "--config", path, "--out", tmp)
+            self.assertEqual(res.returncode, 2, res.stderr)
+            self.assertIn('optimiser.mutation: is not a setting of kind "cma_es"', res.stderr)
+
+
 class EvaluateTest(unittest.TestCase):
     def genome(self, **changes):
         g = {"format": "ala-genome", "version": 1,

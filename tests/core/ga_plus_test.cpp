@@ -40,15 +40,16 @@ TEST(ga_plus_survivors, are_the_best_of_parents_and_children_children_first_on_t
 
   const Population lived = evaluated(children, {4, 1, 9, 1});
   ga.next_generation(lived, rng, next);
-  // Candidates by age: child 2 (9), parent 3 (8), child 0 (4) before parents 0 and 1 (4).
-  EXPECT_EQ(ga.parents().fitness, (std::vector<int>{9, 8, 4, 4}));
+  // Candidates by age: child 2 (9), parent 3 (8), child 0 (4) before parents 0 and 1 (4). So
+  // parents 0 and 3 stay in their slots, and children 2 and 0 take the slots of parents 1 and 2.
+  EXPECT_EQ(ga.parents().fitness, (std::vector<int>{4, 9, 4, 8}));
   auto same = [](std::span<const double> a, std::span<const double> b) {
     return std::equal(a.begin(), a.end(), b.begin(), b.end());
   };
-  EXPECT_TRUE(same(ga.parents().genome(0), lived.genome(2)));
-  EXPECT_TRUE(same(ga.parents().genome(1), first.genome(3)));
+  EXPECT_TRUE(same(ga.parents().genome(0), first.genome(0)));
+  EXPECT_TRUE(same(ga.parents().genome(1), lived.genome(2)));
   EXPECT_TRUE(same(ga.parents().genome(2), lived.genome(0)));
-  EXPECT_TRUE(same(ga.parents().genome(3), first.genome(0)));
+  EXPECT_TRUE(same(ga.parents().genome(3), first.genome(3)));
 }
 
 // For every child, the parent it came from: the survivor nearest to it.

@@ -27,7 +27,7 @@ TEST(optimiser_config, defaults_of_each_kind) {
   };
   const JobConfig plus = parse(R"({"kind": "ga_plus"})");
   EXPECT_EQ(plus.optimiser.mutation, MutationKind::gaussian);
-  EXPECT_EQ(plus.optimiser.sigma, 0.3);
+  EXPECT_EQ(plus.optimiser.sigma, 0.5);
   EXPECT_EQ(population_size(plus), 500u);
   for (const char* kind : {"cma_es", "sep_cma_es", "snes"}) {
     const JobConfig es = parse((std::string(R"({"kind": ")") + kind + "\"}").c_str());

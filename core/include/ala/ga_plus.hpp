@@ -3,7 +3,8 @@
 // reinsertion pagmo2's sga calls "pure elitism"). One generation:
 //
 //   survivors = the best mu of (children, parents), children first among equals, so that a
-//               population on a plateau keeps drifting to new genomes
+//               population on a plateau keeps drifting to new genomes (a surviving child takes
+//               the slot of a parent that did not survive: only new genomes are copied)
 //   while the children are not lambda:
 //     a, b = two tournament winners among the survivors (ga.tournament_size)
 //     with ga.crossover_rate: cross a and b (ga.crossover) into two children, else copy them
@@ -29,8 +30,8 @@ class GaPlus final : public Optimiser {
   void save(StateWriter& w) const override;
   void load(StateReader& r) override;
 
-  // The mu survivors the next children are bred from (empty before the first generation is
-  // evaluated).
+  // The mu survivors the next children are bred from, in no particular order (empty before
+  // the first generation is evaluated).
   const Population& parents() const { return parents_; }
 
  private:
