@@ -12,6 +12,7 @@
 // Not a test and not part of CI (it takes many minutes); CI only builds it.
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -166,6 +167,17 @@ std::vector<Contender> contenders(int cma_cap) {
   return c;
 }
 
+// Whether `name` is one of the comma-separated names of `list`.
+bool listed(const std::string& list, const std::string& name) {
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t end = std::min(list.find(',', start), list.size());
+    if (list.compare(start, end - start, name) == 0) return true;
+    start = end + 1;
+  }
+  return false;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -185,7 +197,7 @@ int main(int argc, char** argv) {
     };
     if (a == "--seeds") seeds = std::atoi(value().c_str());
     else if (a == "--first-seed") first = std::strtoull(value().c_str(), nullptr, 10);
-    else if (a == "--only") only = "," + value() + ",";
+    else if (a == "--only") only = value();
     else if (a == "--cma-cap") cma_cap = std::atoi(value().c_str());
     else if (a == "--list") list = true;
     else {
@@ -203,7 +215,7 @@ int main(int argc, char** argv) {
   for (int k = 0; k < seeds; ++k) {
     const std::uint64_t seed = first + std::uint64_t(k);
     for (const auto& c : all) {
-      if (!only.empty() && only.find("," + c.name + ",") == std::string::npos) continue;
+      if (!only.empty() && !listed(only, c.name)) continue;
       const Outcome o = c.run(seed);
       std::printf("%s\n", json{{"optimiser", c.name},
                                {"seed", seed},
