@@ -429,6 +429,7 @@ JobConfig parse_job_config(const json& j) {
   if (!c.worlds.empty()) c.world = c.worlds.front();
   if (const json* v = r.member("network")) parse_network(*v, c.network);
   if (const json* v = r.member("ga")) parse_ga(*v, c.ga);
+  parse_optimiser_config(r.member("optimiser"), c);  // optimiser_config.cpp
   r.finish();
 
   // The score (a sum of ages) must fit an int.
@@ -438,10 +439,11 @@ JobConfig parse_job_config(const json& j) {
                            std::to_string(c.agent.max_age) + ") must be at most " +
                            std::to_string(INT32_MAX));
 
-  const std::uint64_t bytes = std::uint64_t(c.runs) * std::uint64_t(c.ga.population) *
+  const std::uint64_t bytes = std::uint64_t(c.runs) * std::uint64_t(population_size(c)) *
                               genome_length(c.network) * sizeof(double) * 2;
   if (bytes > kMaxJobPopulationBytes)
-    r.fail("ga.population",
+    r.fail(population_size(c) == std::size_t(c.ga.population) ? "ga.population"
+                                                               : "optimiser.population",
            "runs x population x genome length needs " + std::to_string(bytes >> 20) +
                " MiB for the populations, more than the " +
                std::to_string(kMaxJobPopulationBytes >> 20) + " MiB one job may use");
@@ -520,6 +522,8 @@ json job_config_to_json(const JobConfig& c) {
     j["episodes"] = c.episodes;
   }
   if (!c.test_worlds.empty()) j["test_worlds"] = world_list_to_json(c.test_worlds, starts);
+  // Absent for the paper's GA, so that its canonical configuration is what it always was.
+  if (json o = optimiser_config_to_json(c.optimiser); !o.is_null()) j["optimiser"] = std::move(o);
   return j;
 }
 

@@ -4,8 +4,8 @@
 #include <cstring>
 #include <numeric>
 
-#include "ala/breeding.hpp"
 #include "ala/network_shape.hpp"
+#include "ala/optimiser.hpp"
 #include "ala/population_evaluator.hpp"
 #include "ala/thread_pool.hpp"
 
@@ -35,9 +35,10 @@ Run::Run(std::shared_ptr<const JobConfig> config, int index)
       index_(index),
       seed_(run_seed(*config_, index)),
       rng_(seed_),
-      population_(std::size_t(config_->ga.population), genome_length(config_->network)),
+      optimiser_(make_optimiser(*config_)),
+      population_(population_size(*config_), genome_length(config_->network)),
       next_(population_.size(), population_.length) {
-  for (double& g : population_.genes) g = rng_.gene();
+  optimiser_->first_generation(rng_, population_);
   trials_ = draw_trials(*env_, seed_, 1, TrialStream::training);
   if (stochastic_) mark_copies();
 }
@@ -113,6 +114,7 @@ Run& Run::operator=(Run&& o) noexcept {
   finished_ = o.finished_;
   solved_ = o.solved_;
   rng_ = o.rng_;
+  optimiser_ = std::move(o.optimiser_);
   population_ = std::move(o.population_);
   next_ = std::move(o.next_);
   best_ = std::move(o.best_);
@@ -157,7 +159,7 @@ GenerationStats Run::complete_generation() {
   finished_ = solved_ || generation_ >= config_->ga.max_generations;
   copy_of_.clear();
   if (!finished_) {
-    breed(population_, config_->ga, rng_, next_);
+    optimiser_->next_generation(population_, rng_, next_);
     std::swap(population_, next_);
     if (stochastic_) {
       // New draws: what a genome scored last generation says nothing certain about this one.

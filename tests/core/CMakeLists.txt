@@ -23,3 +23,7 @@ ala_test(stochastic_life_test stochastic_life_test.cpp LIBS ala::core ala_test_s
 ala_test(table1_pinned_test table1_pinned_test.cpp LIBS ala::core)
 ala_test(worlds_agreement_test worlds_agreement_test.cpp LIBS ala::core)
 ala_test(worlds_determinism_test worlds_determinism_test.cpp LIBS ala::core ala_test_support)
+ala_test(evolution_strategy_test evolution_strategy_test.cpp LIBS ala::core)
+ala_test(ga_plus_test ga_plus_test.cpp LIBS ala::core)
+ala_test(optimiser_job_test optimiser_job_test.cpp LIBS ala::core)
+ala_test(optimiser_config_test optimiser_config_test.cpp LIBS ala::core)

@@ -16,6 +16,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "ala/network_shape.hpp"
+#include "ala/optimiser_config.hpp"
 
 namespace ala {
 
@@ -83,6 +84,7 @@ struct JobConfig {
   AgentConfig agent;
   NetworkConfig network;
   GaConfig ga;
+  OptimiserConfig optimiser;  // optional section; the default is the paper's GA
 };
 
 // Most hidden layers a network may have.

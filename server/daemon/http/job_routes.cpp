@@ -62,8 +62,9 @@ HttpResponse post_job(ApiContext& c, const HttpRequest& request) {
     raise(ErrorCode::idempotency_conflict, e.what(), "Idempotency-Key");
   }
   if (result.created) {
-    spdlog::info("job {}: queued ({} runs, population {}, {} generations)", result.job.id,
-                 config->runs, config->ga.population, config->ga.max_generations);
+    spdlog::info("job {}: queued ({} runs, population {}, {} generations, optimiser {})",
+                 result.job.id, config->runs, population_size(*config),
+                 config->ga.max_generations, describe_optimiser(*config));
     c.hub.publish();
     c.scheduler.wake();
   }
