@@ -43,6 +43,7 @@ RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       cmake g++ ninja-build pkg-config \
       libcpp-httplib-dev nlohmann-json3-dev libeigen3-dev libsqlite3-dev libspdlog-dev \
+      libpqxx-dev \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
@@ -66,7 +67,7 @@ ARG DEBIAN_FRONTEND
 # PID 1 (forwards SIGTERM to alad, reaps), curl for the health check.
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
-      libcpp-httplib0.11 libsqlite3-0 libspdlog1.10 libfmt9 \
+      libcpp-httplib0.11 libsqlite3-0 libspdlog1.10 libfmt9 libpqxx-6.4 libpq5 \
       tini curl \
  && rm -rf /var/lib/apt/lists/*
 RUN groupadd --system --gid 10001 ala \
