@@ -7,6 +7,8 @@ find_package(PkgConfig REQUIRED)
 # Debian ships cpp-httplib compiled (not header-only); its pkg-config file carries the macros the
 # library was built with, which change the layout of its classes, so they must be used here too.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# The PostgreSQL store (store/postgres_*): libpqxx 6.4 from Debian, over libpq.
+pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx)
 
 # Migrations are compiled into the binary, so the daemon never looks for SQL files at run time.
 # List them here in order; the number in the file name is the schema version it produces.
@@ -23,6 +25,21 @@ add_custom_command(
   COMMENT "Embedding database migrations"
   VERBATIM)
 
+# The PostgreSQL store's migrations (migrations/postgres/), embedded the same way.
+set(ALA_POSTGRES_MIGRATIONS
+  ${PROJECT_SOURCE_DIR}/migrations/postgres/0001_init.sql
+)
+string(REPLACE ";" "|" ala_pg_migrations_arg "${ALA_POSTGRES_MIGRATIONS}")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_postgres_migrations.cpp
+  COMMAND ${CMAKE_COMMAND} "-DSOURCES=${ala_pg_migrations_arg}"
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_postgres_migrations.cpp
+          -DFUNCTION=embedded_postgres_migrations -DHEADER=daemon/store/postgres_schema.hpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_migrations.cmake
+  DEPENDS ${ALA_POSTGRES_MIGRATIONS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_migrations.cmake
+  COMMENT "Embedding PostgreSQL migrations"
+  VERBATIM)
+
 add_library(ala_daemon STATIC
   api.cpp
   api_error.cpp
@@ -36,7 +53,12 @@ add_library(ala_daemon STATIC
   serve_options.cpp
   static_files.cpp
   store.cpp
+  store/lease_keeper.cpp
+  store/postgres_notifications.cpp
+  store/postgres_schema.cpp
+  store/postgres_store.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_migrations.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_postgres_migrations.cpp
 )
 # server/ is the include root ("daemon/serve_command.hpp"), for main.cpp and the tests.
 target_include_directories(ala_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -45,4 +67,5 @@ target_compile_definitions(ala_daemon PRIVATE
 # Public: the daemon's headers speak nlohmann::json and the core's types.
 target_link_libraries(ala_daemon
   PUBLIC ala::core nlohmann_json::nlohmann_json
-  PRIVATE spdlog::spdlog SQLite::SQLite3 PkgConfig::HTTPLIB ala_warnings)
+  PRIVATE spdlog::spdlog SQLite::SQLite3 PkgConfig::HTTPLIB ala_warnings
+  PUBLIC PkgConfig::PQXX)

@@ -103,6 +103,8 @@ struct WorkUnit {
   std::int64_t job_id = 0;
   std::string config_json;
   std::vector<int> runs;
+  // The fencing token of a shared store (PostgreSQL): which claim of the runs this unit is.
+  int attempt = 0;
 };
 
 struct Checkpoint {

@@ -5,3 +5,8 @@ ala_test(server_store_test store_test.cpp LIBS ala_daemon)
 ala_test(server_api_test api_test.cpp LIBS ala_daemon)
 ala_test(server_scheduler_test scheduler_test.cpp LIBS ala_daemon)
 ala_test(server_serve_options_test serve_options_test.cpp LIBS ala_daemon)
+# The PostgreSQL store on a real server that the test starts itself (skipped, saying why, where
+# PostgreSQL is not installed).
+ala_test(server_postgres_store_test postgres_store_test.cpp LIBS ala_daemon)
+target_compile_definitions(server_postgres_store_test PRIVATE
+  ALA_TEMP_POSTGRES="${PROJECT_SOURCE_DIR}/tests/postgres/temp-postgres")
