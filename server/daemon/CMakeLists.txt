@@ -34,7 +34,7 @@ add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_postgres_migrations.cpp
   COMMAND ${CMAKE_COMMAND} "-DSOURCES=${ala_pg_migrations_arg}"
           -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_postgres_migrations.cpp
-          -DFUNCTION=embedded_postgres_migrations -DHEADER=daemon/store/postgres_schema.hpp
+          -DFUNCTION=embedded_postgres_migrations -DHEADER=daemon/store/postgres/postgres_schema.hpp
           -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_migrations.cmake
   DEPENDS ${ALA_POSTGRES_MIGRATIONS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_migrations.cmake
   COMMENT "Embedding PostgreSQL migrations"
@@ -53,10 +53,10 @@ add_library(ala_daemon STATIC
   serve_options.cpp
   static_files.cpp
   store.cpp
-  store/lease_keeper.cpp
-  store/postgres_notifications.cpp
-  store/postgres_schema.cpp
-  store/postgres_store.cpp
+  store/postgres/lease_keeper.cpp
+  store/postgres/postgres_notifications.cpp
+  store/postgres/postgres_schema.cpp
+  store/postgres/postgres_store.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_migrations.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_postgres_migrations.cpp
 )

@@ -1,7 +1,7 @@
 // PostgresStore on a real PostgreSQL server (TempPostgres): the schema's preparation and
 // refusals, the same answers as the SQLite store for the same calls, claims that skip what
 // another node holds, leases that expire and are renewed, and fencing by attempt.
-#include "daemon/store/postgres_store.hpp"
+#include "daemon/store/postgres/postgres_store.hpp"
 
 #include <thread>
 
@@ -11,7 +11,7 @@
 
 #include "daemon/api.hpp"
 #include "daemon/schema.hpp"
-#include "daemon/store/postgres_schema.hpp"
+#include "daemon/store/postgres/postgres_schema.hpp"
 #include "temp_dir.hpp"
 #include "temp_postgres.hpp"
 

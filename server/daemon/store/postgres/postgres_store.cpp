@@ -1,4 +1,4 @@
-#include "daemon/store/postgres_store.hpp"
+#include "daemon/store/postgres/postgres_store.hpp"
 
 #include <charconv>
 #include <cstring>

@@ -1,4 +1,4 @@
-#include "daemon/store/postgres_schema.hpp"
+#include "daemon/store/postgres/postgres_schema.hpp"
 
 #include <pqxx/pqxx>
 

@@ -1,4 +1,4 @@
-#include "daemon/store/lease_keeper.hpp"
+#include "daemon/store/postgres/lease_keeper.hpp"
 
 #include <optional>
 

@@ -10,7 +10,7 @@
 #include <mutex>
 #include <thread>
 
-#include "daemon/store/postgres_store.hpp"
+#include "daemon/store/postgres/postgres_store.hpp"
 
 namespace ala::daemon {
 

@@ -1,4 +1,4 @@
-#include "daemon/store/postgres_notifications.hpp"
+#include "daemon/store/postgres/postgres_notifications.hpp"
 
 #include <charconv>
 #include <chrono>
