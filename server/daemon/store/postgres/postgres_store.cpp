@@ -132,7 +132,13 @@ struct PostgresStore::Connection : pqxx::connection {
 };
 
 PostgresStore::PostgresStore(const PostgresNode& node)
-    : node_(node), conn_(std::make_unique<Connection>(node.url)) {}
+    : node_(node), conn_(std::make_unique<Connection>(node.url)) {
+  // The durability of the SQLite store (WAL, synchronous=NORMAL): a crash of the database
+  // server may lose the last commits, never consistency. Losing them costs a few generations,
+  // which the run computes again from its checkpoint; waiting for a disk flush on every commit
+  // would cost more than the evolution (docs/scaling.md).
+  if (!node_.durable_commits) pqxx::nontransaction(*conn_).exec("SET synchronous_commit = off");
+}
 
 PostgresStore::~PostgresStore() = default;
 

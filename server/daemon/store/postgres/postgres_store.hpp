@@ -48,6 +48,8 @@ struct PostgresNode {
   std::string url;
   std::string id;  // the lease owner's name: host, process and a random part
   std::chrono::milliseconds lease{30000};
+  // Wait for the server's disk flush on every commit (synchronous_commit on).
+  bool durable_commits = false;
 };
 
 // A fresh node id, unique across hosts and restarts.
