@@ -85,7 +85,8 @@ CREATE TABLE checkpoints (
 );
 ALTER TABLE checkpoints ALTER COLUMN data SET STORAGE EXTERNAL;
 
--- The event log: its id is the SSE event id. Ids of one job's events are allocated and committed
+-- The event log: its id is the SSE event id. A generation is stored once: its event points at
+-- its stats row (job, run, generation), which gives the payload when the event is read. Ids of one job's events are allocated and committed
 -- in order, because every transaction that adds events to a job holds the job's advisory lock
 -- (pg_advisory_xact_lock(job id)) from before its first insert until it commits; a stream that
 -- has read up to id N therefore never misses a later commit with a smaller id.
@@ -95,7 +96,8 @@ CREATE TABLE events (
   kind       text    NOT NULL CHECK (kind IN ('generation', 'status', 'end')),
   run        integer,
   generation integer,
-  data       text    NOT NULL
+  data       text,   -- NULL exactly for generation events: their payload is their stats row
+  CHECK ((kind = 'generation') = (data IS NULL))
 );
 CREATE INDEX events_by_job ON events (job_id, id);
 CREATE INDEX events_by_run ON events (job_id, run, generation);

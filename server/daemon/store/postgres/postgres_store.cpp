@@ -113,6 +113,22 @@ void lock_all_runs(pqxx::transaction_base& tx, std::int64_t job) {
   tx.exec_params("SELECT run FROM runs WHERE job_id = $1 ORDER BY run FOR UPDATE", job);
 }
 
+// A stats row from column `first` on, in the order of the stats table.
+GenerationStats stats_from(const pqxx::row& row, int first) {
+  GenerationStats g;
+  g.run = row[first].as<int>();
+  g.generation = row[first + 1].as<int>();
+  g.best = row[first + 2].as<int>();
+  g.mean = real(row[first + 3]);
+  g.min = row[first + 4].as<int>();
+  g.median = real(row[first + 5]);
+  g.std = real(row[first + 6]);
+  g.solved = row[first + 7].as<int>();
+  g.agent_steps = std::uint64_t(row[first + 8].as<std::int64_t>());
+  g.elapsed_ms = real(row[first + 9]);
+  return g;
+}
+
 using ReadTx = pqxx::transaction<pqxx::isolation_level::repeatable_read,
                                  pqxx::readwrite_policy::read_only>;
 
@@ -289,20 +305,7 @@ std::optional<std::vector<GenerationStats>> PostgresStore::stats(std::int64_t jo
       job, Nullable(run).get(), Nullable(after).get(), limit);
   std::vector<GenerationStats> result;
   result.reserve(r.size());
-  for (const pqxx::row& row : r) {
-    GenerationStats g;
-    g.run = row[0].as<int>();
-    g.generation = row[1].as<int>();
-    g.best = row[2].as<int>();
-    g.mean = real(row[3]);
-    g.min = row[4].as<int>();
-    g.median = real(row[5]);
-    g.std = real(row[6]);
-    g.solved = row[7].as<int>();
-    g.agent_steps = std::uint64_t(row[8].as<std::int64_t>());
-    g.elapsed_ms = real(row[9]);
-    result.push_back(g);
-  }
+  for (const pqxx::row& row : r) result.push_back(stats_from(row, 0));
   return result;
 }
 
@@ -366,14 +369,29 @@ DeleteResult PostgresStore::remove(std::int64_t job) {
 }
 
 std::vector<Event> PostgresStore::events(std::int64_t job, std::int64_t after_id, int limit) {
+  // A generation event's payload is its stats row (stored once); other events keep theirs.
   pqxx::nontransaction tx(*conn_);
   const pqxx::result r = tx.exec_params(
-      "SELECT id, kind, data FROM events WHERE job_id = $1 AND id > $2 ORDER BY id LIMIT $3", job,
-      after_id, limit);
+      "SELECT e.id, e.kind, e.data, s.run, s.generation, s.best, s.mean, s.min, s.median, s.std, "
+      "s.solved, s.agent_steps, s.elapsed_ms "
+      "FROM events e LEFT JOIN stats s ON e.data IS NULL AND s.job_id = e.job_id "
+      "AND s.run = e.run AND s.generation = e.generation "
+      "WHERE e.job_id = $1 AND e.id > $2 ORDER BY e.id LIMIT $3",
+      job, after_id, limit);
   std::vector<Event> result;
   result.reserve(r.size());
-  for (const pqxx::row& row : r)
-    result.push_back({row[0].as<std::int64_t>(), row[1].as<std::string>(), row[2].as<std::string>()});
+  for (const pqxx::row& row : r) {
+    Event e{row[0].as<std::int64_t>(), row[1].as<std::string>(), {}};
+    if (!row[2].is_null()) {
+      e.data = row[2].as<std::string>();
+    } else {
+      if (row[3].is_null())
+        throw std::runtime_error("event " + std::to_string(e.id) +
+                                 " has neither a payload nor statistics");
+      e.data = to_json(stats_from(row, 3)).dump();
+    }
+    result.push_back(std::move(e));
+  }
   return result;
 }
 
@@ -527,7 +545,7 @@ bool PostgresStore::record(const WorkUnit& unit, std::span<const RunProgress> pr
           "agent_steps, elapsed_ms) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11)",
           job, p.run, g.generation, g.best, text(g.mean), g.min, text(g.median), text(g.std),
           g.solved, std::int64_t(g.agent_steps), text(g.elapsed_ms));
-      add_event(tx, job, "generation", p.run, g.generation, to_json(g).dump());
+      add_event(tx, job, "generation", p.run, g.generation, std::nullopt);
     }
     if (!p.stats.empty())
       tx.exec_params("UPDATE runs SET generation = $3, last_mean = $4 WHERE job_id = $1 AND run = $2",
@@ -603,10 +621,10 @@ int PostgresStore::renew_leases() {
 
 void PostgresStore::add_event(pqxx::transaction_base& tx, std::int64_t job, const char* kind,
                               std::optional<int> run, std::optional<int> generation,
-                              const std::string& data) {
+                              const std::optional<std::string>& data) {
   tx.exec_params("INSERT INTO events (job_id, kind, run, generation, data) "
                  "VALUES ($1, $2, $3, $4, $5)",
-                 job, kind, Nullable(run).get(), Nullable(generation).get(), data);
+                 job, kind, Nullable(run).get(), Nullable(generation).get(), Nullable(data).get());
 }
 
 void PostgresStore::set_run_status(pqxx::transaction_base& tx, std::int64_t job, int run,

@@ -96,7 +96,8 @@ class PostgresStore {
   std::vector<RunSummary> load_runs(pqxx::transaction_base& tx, std::int64_t job);
   void fence(pqxx::transaction_base& tx, const WorkUnit& unit, const std::vector<int>& runs);
   void add_event(pqxx::transaction_base& tx, std::int64_t job, const char* kind,
-                 std::optional<int> run, std::optional<int> generation, const std::string& data);
+                 std::optional<int> run, std::optional<int> generation,
+                 const std::optional<std::string>& data);  // nullopt: a generation's
   void set_run_status(pqxx::transaction_base& tx, std::int64_t job, int run, Status s);
   bool finish_job_if_done(pqxx::transaction_base& tx, std::int64_t job);
 
