@@ -4,7 +4,9 @@
 //   record/stats              one generation, no checkpoint
 //   record/stats+checkpoint   one generation and the checkpoint
 // PostgreSQL is measured when ALA_BENCH_PG holds a database URL (scripts/bench-scaling starts a
-// throwaway server and sets it); the SQLite database is a file in the temporary directory.
+// throwaway server and sets it), as alad commits (synchronous_commit off: "postgres") and waiting
+// for the disk flush of every commit ("postgres-durable"); the SQLite database is a file in the
+// temporary directory (WAL, synchronous=NORMAL, as alad uses it).
 // Wall-clock time per call: the cost is I/O and round trips, not CPU.
 #include <benchmark/benchmark.h>
 
@@ -79,14 +81,15 @@ void sqlite_record(benchmark::State& state, bool checkpoint) {
   std::filesystem::remove_all(dir);
 }
 
-void postgres_record(benchmark::State& state, const std::string& url, bool checkpoint) {
+void postgres_record(benchmark::State& state, const std::string& url, bool checkpoint,
+                     bool durable) {
   {
     pqxx::connection c(url);
     pqxx::nontransaction tx(c);
     tx.exec("DROP SCHEMA public CASCADE; CREATE SCHEMA public");
   }
   prepare_postgres(url);
-  PostgresStore store(PostgresNode{url, "bench", std::chrono::seconds(60)});
+  PostgresStore store(PostgresNode{url, "bench", std::chrono::seconds(60), durable});
   store.submit(JobConfig{}, std::nullopt);
   const WorkUnit unit = *store.claim();
   record_loop(state, unit.runs.front(), checkpoint,
@@ -105,11 +108,14 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMicrosecond)
         ->UseRealTime();
     if (const char* url = std::getenv("ALA_BENCH_PG"); url && *url)
-      benchmark::RegisterBenchmark(
-          ("postgres/record/" + suffix).c_str(),
-          [checkpoint, u = std::string(url)](benchmark::State& s) { postgres_record(s, u, checkpoint); })
-          ->Unit(benchmark::kMicrosecond)
-          ->UseRealTime();
+      for (bool durable : {false, true})
+        benchmark::RegisterBenchmark(
+            ((durable ? "postgres-durable/record/" : "postgres/record/") + suffix).c_str(),
+            [checkpoint, durable, u = std::string(url)](benchmark::State& s) {
+              postgres_record(s, u, checkpoint, durable);
+            })
+            ->Unit(benchmark::kMicrosecond)
+            ->UseRealTime();
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
