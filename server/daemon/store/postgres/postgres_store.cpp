@@ -539,23 +539,49 @@ bool PostgresStore::record(const WorkUnit& unit, std::span<const RunProgress> pr
   lock_job_events(tx, job);
   bool released_terminal = false;
   for (const RunProgress& p : progress) {
-    for (const GenerationStats& g : p.stats) {
+    // Round trips are the cost of a write: one statement stores every generation of the batch
+    // and its event (in generation order, so that event ids follow generations), one updates
+    // the run.
+    if (!p.stats.empty()) {
+      std::string columns[9];
+      for (std::string& c : columns) c.push_back('{');
+      for (std::size_t i = 0; i < p.stats.size(); ++i) {
+        const GenerationStats& g = p.stats[i];
+        const std::string values[9] = {
+            text(g.generation), text(g.best), text(g.mean), text(g.min), text(g.median),
+            text(g.std), text(g.solved), text(std::int64_t(g.agent_steps)), text(g.elapsed_ms)};
+        for (int c = 0; c < 9; ++c) {
+          if (i) columns[c] += ',';
+          columns[c] += values[c];
+        }
+      }
+      for (std::string& c : columns) c += "}";
       tx.exec_params(
-          "INSERT INTO stats (job_id, run, generation, best, mean, min, median, std, solved, "
-          "agent_steps, elapsed_ms) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11)",
-          job, p.run, g.generation, g.best, text(g.mean), g.min, text(g.median), text(g.std),
-          g.solved, std::int64_t(g.agent_steps), text(g.elapsed_ms));
-      add_event(tx, job, "generation", p.run, g.generation, std::nullopt);
+          "WITH s AS (INSERT INTO stats (job_id, run, generation, best, mean, min, median, std, "
+          "solved, agent_steps, elapsed_ms) "
+          "SELECT $1, $2, * FROM unnest($3::int[], $4::int[], $5::float8[], $6::int[], "
+          "$7::float8[], $8::float8[], $9::int[], $10::bigint[], $11::float8[]) "
+          "RETURNING generation) "
+          "INSERT INTO events (job_id, kind, run, generation) "
+          "SELECT $1, 'generation', $2, generation FROM s ORDER BY generation",
+          job, p.run, columns[0], columns[1], columns[2], columns[3], columns[4], columns[5],
+          columns[6], columns[7], columns[8]);
     }
-    if (!p.stats.empty())
-      tx.exec_params("UPDATE runs SET generation = $3, last_mean = $4 WHERE job_id = $1 AND run = $2",
-                     job, p.run, p.stats.back().generation, text(p.stats.back().mean));
+    const std::optional<int> last =
+        p.stats.empty() ? std::nullopt : std::optional<int>(p.stats.back().generation);
+    const std::optional<double> last_mean =
+        p.stats.empty() ? std::nullopt : std::optional<double>(p.stats.back().mean);
     if (p.best)
-      tx.exec_params("UPDATE runs SET best_fitness = $3, best_generation = $4, best_genes = $5 "
+      tx.exec_params("UPDATE runs SET generation = coalesce($3, generation), "
+                     "last_mean = coalesce($4, last_mean), solved = $5, best_fitness = $6, "
+                     "best_generation = $7, best_genes = $8 WHERE job_id = $1 AND run = $2",
+                     job, p.run, Nullable(last).get(), Nullable(last_mean).get(), p.solved,
+                     p.best->fitness, p.best->generation, genes_bytes(p.best->genes));
+    else
+      tx.exec_params("UPDATE runs SET generation = coalesce($3, generation), "
+                     "last_mean = coalesce($4, last_mean), solved = $5 "
                      "WHERE job_id = $1 AND run = $2",
-                     job, p.run, p.best->fitness, p.best->generation, genes_bytes(p.best->genes));
-    tx.exec_params("UPDATE runs SET solved = $3 WHERE job_id = $1 AND run = $2", job, p.run,
-                   p.solved);
+                     job, p.run, Nullable(last).get(), Nullable(last_mean).get(), p.solved);
     if (p.checkpoint)
       tx.exec_params(
           "INSERT INTO checkpoints (job_id, run, generation, data) "
