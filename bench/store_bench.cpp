@@ -20,8 +20,8 @@
 #include <unistd.h>
 
 #include "ala/run.hpp"
-#include "daemon/schema.hpp"
-#include "daemon/store.hpp"
+#include "daemon/store/sqlite/schema.hpp"
+#include "daemon/store/sqlite/sqlite_store.hpp"
 #include "daemon/store/postgres/postgres_schema.hpp"
 #include "daemon/store/postgres/postgres_store.hpp"
 
@@ -72,11 +72,11 @@ void sqlite_record(benchmark::State& state, bool checkpoint) {
   std::filesystem::remove(path);
   prepare_database(path);
   {
-    Store store(path);
-    store.submit(JobConfig{}, std::nullopt);
+    SqliteStore store(path);
+    store.submit(std::make_shared<const JobConfig>(), std::nullopt);
     const WorkUnit unit = *store.claim();
     record_loop(state, unit.runs.front(), checkpoint,
-                [&](std::span<const RunProgress> p) { store.record(unit.job_id, p); });
+                [&](std::span<const RunProgress> p) { store.record(unit, p); });
   }
   std::filesystem::remove_all(dir);
 }
@@ -90,7 +90,7 @@ void postgres_record(benchmark::State& state, const std::string& url, bool check
   }
   prepare_postgres(url);
   PostgresStore store(PostgresNode{url, "bench", std::chrono::seconds(60), durable});
-  store.submit(JobConfig{}, std::nullopt);
+  store.submit(std::make_shared<const JobConfig>(), std::nullopt);
   const WorkUnit unit = *store.claim();
   record_loop(state, unit.runs.front(), checkpoint,
               [&](std::span<const RunProgress> p) { store.record(unit, p); });

@@ -11,16 +11,20 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include "daemon/api.hpp"
-#include "daemon/database.hpp"
-#include "daemon/event_stream.hpp"
-#include "daemon/http_server.hpp"
-#include "daemon/metrics.hpp"
-#include "daemon/scheduler.hpp"
-#include "daemon/schema.hpp"
+#include "daemon/http/api.hpp"
+#include "daemon/http/http_server.hpp"
+#include "daemon/http/static_files.hpp"
+#include "daemon/jobs/event_hub.hpp"
+#include "daemon/jobs/metrics.hpp"
+#include "daemon/jobs/scheduler.hpp"
 #include "daemon/serve_options.hpp"
-#include "daemon/static_files.hpp"
-#include "daemon/store.hpp"
+#include "daemon/store/postgres/lease_keeper.hpp"
+#include "daemon/store/postgres/postgres_notifications.hpp"
+#include "daemon/store/postgres/postgres_schema.hpp"
+#include "daemon/store/postgres/postgres_store.hpp"
+#include "daemon/store/sqlite/database.hpp"
+#include "daemon/store/sqlite/schema.hpp"
+#include "daemon/store/sqlite/sqlite_store.hpp"
 
 namespace ala {
 namespace {
@@ -69,22 +73,25 @@ int serve(const ServeOptions& options) {
   sigaddset(&stop_signals, SIGINT);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
+  // A postgresql:// URL: the store shared by any number of nodes, which need no lock file.
+  const bool shared = is_postgres_url(options.db);
+  const std::string db_name = shared ? redacted_url(options.db) : options.db;
   try {
-    const PreparedDatabase db = prepare_database(options.db);
+    const PreparedDatabase db = shared ? prepare_postgres(options.db) : prepare_database(options.db);
     if (db.version_before != db.version)
-      spdlog::info("database {}: schema version {} -> {}", options.db, db.version_before,
+      spdlog::info("database {}: schema version {} -> {}", db_name, db.version_before,
                    db.version);
   } catch (const SchemaRefused& e) {
     std::cerr << "alad serve: " << e.what() << "\n";
     return 2;
-  } catch (const DatabaseError& e) {
-    std::cerr << "alad serve: database " << options.db << ": " << e.what() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "alad serve: database " << db_name << ": " << e.what() << "\n";
     return 1;
   }
 
   std::optional<InstanceLock> lock;
   try {
-    lock.emplace(options.db);
+    if (!shared) lock.emplace(options.db);
   } catch (const std::exception& e) {
     std::cerr << "alad serve: " << e.what() << "\n";
     return 1;
@@ -98,16 +105,31 @@ int serve(const ServeOptions& options) {
   }
   EventHub hub;
   Metrics metrics;
-  StorePool stores(options.db);
+  std::unique_ptr<JobStore> store_owner;
+  PostgresStore* postgres = nullptr;
+  try {
+    if (shared) {
+      auto p = std::make_unique<PostgresStore>(PostgresNode{
+          options.db, make_node_id(), std::chrono::milliseconds(options.lease_ms)});
+      postgres = p.get();
+      store_owner = std::move(p);
+    } else {
+      store_owner = std::make_unique<SqliteStore>(options.db);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "alad serve: database " << db_name << ": " << e.what() << "\n";
+    return 1;
+  }
+  JobStore& store = *store_owner;
   SchedulerOptions scheduling;
   scheduling.workers = options.workers;
   scheduling.checkpoint_every = options.checkpoint_every;
   scheduling.checkpoint_interval = std::chrono::seconds(options.checkpoint_seconds);
-  Scheduler scheduler(options.db, hub, metrics, scheduling);
+  Scheduler scheduler(store, hub, metrics, scheduling);
   ApiOptions api_options;
   api_options.token = options.token;
   api_options.max_streams = options.max_streams;
-  Api api(stores, scheduler, hub, metrics, web, api_options);
+  Api api(store, scheduler, hub, metrics, web, api_options);
   HttpServerOptions http_options;
   http_options.bind = options.bind;
   http_options.port = options.port;
@@ -121,16 +143,39 @@ int serve(const ServeOptions& options) {
   }
   http.start();
   spdlog::info("listening on http://{}:{} (database {}, {} workers{}{})", options.bind,
-               http.port(), options.db, options.workers, options.token ? ", token required" : "",
+               http.port(), db_name, options.workers, options.token ? ", token required" : "",
                web.root() ? ", dashboard " + web.root()->string() : "");
 
   try {
-    if (int n = stores.lease()->requeue_interrupted(); n > 0)
+    if (int n = store.requeue_interrupted(); n > 0)
       spdlog::info("{} interrupted run{} back in the queue", n, n == 1 ? "" : "s");
   } catch (const std::exception& e) {
     spdlog::error("cannot recover interrupted runs: {}", e.what());
     http.stop();
     return 1;
+  }
+  // Shared store: this node renews its leases, and hears the other nodes' events, new work and
+  // cancels.
+  std::optional<LeaseKeeper> leases;
+  std::optional<PostgresNotifications> notifications;
+  if (postgres) {
+    spdlog::info("node {}: leases of {} ms, renewed every {} ms", postgres->node().id,
+                 options.lease_ms, options.renew_ms);
+    leases.emplace(postgres->node(), std::chrono::milliseconds(options.renew_ms));
+    leases->start();
+    notifications.emplace(
+        options.db,
+        NotificationHandlers{[&hub](std::int64_t) { hub.publish(); }, [&scheduler] { scheduler.wake(); },
+                             [&scheduler](std::int64_t job) {
+                               scheduler.cancel(job, std::chrono::milliseconds(0));
+                             }});
+    try {
+      notifications->start();
+    } catch (const std::exception& e) {
+      spdlog::error("cannot listen to the database: {}", e.what());
+      http.stop();
+      return 1;
+    }
   }
   scheduler.start();
   api.set_readiness(Readiness::ready);
@@ -140,6 +185,8 @@ int serve(const ServeOptions& options) {
   spdlog::info("{}: stopping", signal == SIGTERM ? "SIGTERM" : "SIGINT");
   api.set_readiness(Readiness::stopping);
   scheduler.stop();  // running runs checkpoint and go back to the queue
+  if (notifications) notifications->stop();
+  if (leases) leases->stop();  // after the scheduler: its runs keep their leases until released
   hub.close();       // event streams end
   http.stop();
   spdlog::info("stopped");

@@ -29,6 +29,10 @@ struct ServeOptions {
   int checkpoint_every = 5;
   int checkpoint_seconds = 2;
   int max_streams = 32;
+  // With a PostgreSQL store (--db postgresql://...): how long this node keeps its runs without
+  // renewing them, and how often it renews them.
+  int lease_ms = 30000;
+  int renew_ms = 10000;
 };
 
 using Getenv = std::function<const char*(const char*)>;

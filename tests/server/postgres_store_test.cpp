@@ -9,8 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <pqxx/pqxx>
 
-#include "daemon/api.hpp"
-#include "daemon/schema.hpp"
+#include "daemon/http/views.hpp"
+#include "daemon/store/sqlite/schema.hpp"
+#include "daemon/store/sqlite/sqlite_store.hpp"
 #include "daemon/store/postgres/postgres_schema.hpp"
 #include "temp_dir.hpp"
 #include "temp_postgres.hpp"
@@ -22,12 +23,12 @@ using namespace std::chrono_literals;
 using testing::PostgresTest;
 using testing::TempDir;
 
-JobConfig small_config(int runs = 2, StopWhenSolved mode = StopWhenSolved::run) {
+JobConfigPtr small_config(int runs = 2, StopWhenSolved mode = StopWhenSolved::run) {
   nlohmann::json j = {{"runs", runs},
                       {"seed", 11},
                       {"stop_when_solved", mode == StopWhenSolved::run ? "run" : "job"},
                       {"ga", {{"population", 10}, {"max_generations", 5}}}};
-  return parse_job_config(j);
+  return std::make_shared<const JobConfig>(parse_job_config(j));
 }
 
 // Values that only survive a round trip bit for bit if nothing rounds them.
@@ -143,7 +144,7 @@ TEST_F(server_postgres_store, AnswersAsTheSqliteStoreDoes) {
   TempDir dir;
   const std::string path = dir.file("twin.db");
   prepare_database(path);
-  Store lite(path);
+  SqliteStore lite(path);
   PostgresStore pg(node("n1"));
 
   auto same_job = [&](std::int64_t id) {
@@ -165,11 +166,13 @@ TEST_F(server_postgres_store, AnswersAsTheSqliteStoreDoes) {
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t i = 0; i < a.size(); ++i) {
       EXPECT_EQ(a[i].kind, b[i].kind);
+      EXPECT_EQ(a[i].run, b[i].run);
+      EXPECT_EQ(a[i].generation, b[i].generation);
       EXPECT_EQ(a[i].data, b[i].data);
     }
   };
 
-  const std::vector<std::pair<JobConfig, std::optional<std::string>>> submissions = {
+  const std::vector<std::pair<JobConfigPtr, std::optional<std::string>>> submissions = {
       {small_config(3), "key"}, {small_config(2, StopWhenSolved::job), std::nullopt}};
   for (const auto& [config, key] : submissions) {
     const auto ra = lite.submit(config, key);
@@ -185,12 +188,12 @@ TEST_F(server_postgres_store, AnswersAsTheSqliteStoreDoes) {
   ASSERT_TRUE(ua && ub);
   EXPECT_EQ(ua->runs, ub->runs);
   EXPECT_EQ(ub->attempt, 1);
-  for (auto* p : {&*ua, &*ub}) EXPECT_EQ(p->config_json, ua->config_json);
+  EXPECT_EQ(job_config_to_json(*ub->config), job_config_to_json(*ua->config));
   RunProgress p0 = generations(0, 1, 3);
   p0.best = genome(14, 2);
   p0.checkpoint = checkpoint_bytes(1);
   std::vector<RunProgress> batch{p0};
-  EXPECT_FALSE(lite.record(ua->job_id, batch));
+  EXPECT_FALSE(lite.record(*ua, batch));
   EXPECT_FALSE(pg.record(*ub, batch));
   auto ua1 = lite.claim();
   auto ub1 = pg.claim();
@@ -201,7 +204,7 @@ TEST_F(server_postgres_store, AnswersAsTheSqliteStoreDoes) {
   p1.solved = true;
   p1.release_as = Status::completed;
   batch = {p1};
-  lite.record(ua1->job_id, batch);
+  lite.record(*ua1, batch);
   pg.record(*ub1, batch);
   same_job(1);
   EXPECT_EQ(lite.cancel(1), CancelResult::cancelled);
@@ -209,13 +212,13 @@ TEST_F(server_postgres_store, AnswersAsTheSqliteStoreDoes) {
   EXPECT_EQ(pg.cancel(1), CancelResult::already_cancelled);
   same_job(1);
   // Run 0 rewinds to generation 2, then lets go: the job ends cancelled.
-  lite.rewind(1, 0, 2, genome(14, 2));
+  lite.rewind(*ua, 0, 2, genome(14, 2));
   pg.rewind(*ub, 0, 2, genome(14, 2));
   RunProgress release;
   release.run = 0;
   release.release_as = Status::queued;
   batch = {release};
-  EXPECT_TRUE(lite.record(1, batch));
+  EXPECT_TRUE(lite.record(*ua, batch));
   EXPECT_TRUE(pg.record(*ub, batch));
   same_job(1);
   same_events(1);
@@ -240,9 +243,8 @@ TEST_F(server_postgres_store, AnswersAsTheSqliteStoreDoes) {
   auto lb = pg.claim();
   ASSERT_TRUE(la && lb);
   EXPECT_EQ(lb->runs, (std::vector<int>{0, 1}));
-  const std::vector<int> both{0, 1};
-  lite.fail(2, both, "boom");
-  pg.fail(*lb, both, "boom");
+  lite.fail(*la, "boom");
+  pg.fail(*lb, "boom");
   same_job(2);
   same_events(2);
   EXPECT_FALSE(pg.claim().has_value());
@@ -267,7 +269,7 @@ TEST_F(server_postgres_store, CheckpointsRoundTrip) {
   p.checkpoint = checkpoint_bytes(7);
   std::vector<RunProgress> batch{p};
   pg.record(*unit, batch);
-  auto c = pg.checkpoint(1, 0);
+  auto c = pg.checkpoint(*unit, 0);
   ASSERT_TRUE(c);
   EXPECT_EQ(c->generation, 4);
   EXPECT_EQ(c->data, checkpoint_bytes(7));
@@ -335,10 +337,9 @@ TEST_F(server_postgres_store, AnExpiredLeaseIsTakenOverAndTheOldAttemptFenced) {
   late[0].release_as = Status::completed;
   EXPECT_THROW(a.record(*old, late), LeaseLost);
   EXPECT_THROW(a.rewind(*old, 0, 0, BestGenome{}), LeaseLost);
-  const std::vector<int> run0{0};
-  EXPECT_THROW(a.fail(*old, run0, "stale"), LeaseLost);
+  EXPECT_THROW(a.fail(*old, "stale"), LeaseLost);
   EXPECT_EQ(b.stats(1, std::nullopt, std::nullopt, 100)->size(), 0u);
-  EXPECT_FALSE(b.checkpoint(1, 0).has_value());
+  EXPECT_FALSE(b.checkpoint(*taken, 0).has_value());
   EXPECT_EQ(b.job(1)->runs[0].status, Status::running);
 
   std::vector<RunProgress> fresh{generations(0, 1, 5)};
@@ -391,12 +392,12 @@ TEST_F(server_postgres_store, EventIdsOfAJobAreCommittedInOrder) {
     PostgresStore r(node("reader"));
     std::int64_t last = 0;
     while (!done) {
-      for (const Event& e : r.events(1, last, 1000)) {
+      for (const JobEvent& e : r.events(1, last, 1000)) {
         seen.push_back(e.id);
         last = e.id;
       }
     }
-    for (const Event& e : r.events(1, last, 100000)) seen.push_back(e.id);
+    for (const JobEvent& e : r.events(1, last, 100000)) seen.push_back(e.id);
   });
   std::vector<std::thread> writers;
   for (int w = 0; w < 2; ++w)

@@ -23,7 +23,7 @@ void LeaseKeeper::stop() {
 }
 
 void LeaseKeeper::loop() {
-  std::optional<PostgresStore> store;
+  std::optional<PostgresStore> store;  // one connection, made on first use
   std::unique_lock lock(mutex_);
   while (!wake_.wait_for(lock, interval_, [&] { return stopping_; })) {
     lock.unlock();

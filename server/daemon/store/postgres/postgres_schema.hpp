@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "daemon/schema.hpp"
+#include "daemon/store/sqlite/schema.hpp"
 
 namespace ala::daemon {
 

@@ -1,9 +1,12 @@
 #include "daemon/store/postgres/postgres_store.hpp"
 
+#include <algorithm>
+
 #include <charconv>
 #include <cstring>
 #include <random>
 
+#include <nlohmann/json.hpp>
 #include <pqxx/pqxx>
 #include <unistd.h>
 
@@ -99,10 +102,6 @@ std::string int_array(std::span<const int> values) {
   return s + "}";
 }
 
-nlohmann::json run_status_event(std::int64_t job, int run, Status s, int generation) {
-  return {{"job", job}, {"run", run}, {"status", to_string(s)}, {"generation", generation}};
-}
-
 // The job's advisory lock: held by every transaction that adds events to the job.
 void lock_job_events(pqxx::transaction_base& tx, std::int64_t job) {
   tx.exec_params("SELECT pg_advisory_xact_lock($1)", job);
@@ -143,26 +142,60 @@ std::string make_node_id() {
   return std::string(host) + ":" + std::to_string(::getpid()) + ":" + suffix;
 }
 
-struct PostgresStore::Connection : pqxx::connection {
-  using pqxx::connection::connection;
+// One connection and the store's SQL. Not thread-safe: used by one call at a time.
+class PostgresStore::Session {
+ public:
+  Session(const PostgresNode& node, ConfigCache& configs);
+
+  SubmitResult submit(const JobConfigPtr& config, const std::optional<std::string>& key);
+  std::optional<JobSummary> job(std::int64_t id);
+  std::vector<JobSummary> jobs(std::optional<Status> status, int limit,
+                               std::optional<std::int64_t> before);
+  std::optional<std::vector<GenerationStats>> stats(std::int64_t job, std::optional<int> run,
+                                                    std::optional<int> after, int limit);
+  std::optional<StoredGenome> best(std::int64_t job, std::optional<int> run);
+  CancelResult cancel(std::int64_t job);
+  DeleteResult remove(std::int64_t job);
+  bool job_exists(std::int64_t job);
+  std::vector<JobEvent> events(std::int64_t job, std::int64_t after_id, int limit);
+  StoreCounts counts();
+  int requeue_interrupted();
+  std::optional<WorkUnit> claim();
+  std::optional<Checkpoint> checkpoint(std::int64_t job, int run);
+  void rewind(const WorkUnit& unit, int run, int generation, const BestGenome& best);
+  bool record(const WorkUnit& unit, std::span<const RunProgress> progress);
+  void fail(const WorkUnit& unit, const std::string& message);
+  int renew_leases();
+  bool usable() { return conn_.is_open(); }
+
+ private:
+  JobSummary load_job(pqxx::transaction_base& tx, std::int64_t id);
+  std::vector<RunSummary> load_runs(pqxx::transaction_base& tx, std::int64_t job);
+  void fence(pqxx::transaction_base& tx, const WorkUnit& unit, const std::vector<int>& runs);
+  void add_event(pqxx::transaction_base& tx, std::int64_t job, const JobEvent& e);
+  void set_run_status(pqxx::transaction_base& tx, std::int64_t job, int run, Status s);
+  bool finish_job_if_done(pqxx::transaction_base& tx, std::int64_t job);
+
+  const PostgresNode& node_;
+  ConfigCache& configs_;
+  pqxx::connection conn_;
 };
 
-PostgresStore::PostgresStore(const PostgresNode& node)
-    : node_(node), conn_(std::make_unique<Connection>(node.url)) {
+PostgresStore::Session::Session(const PostgresNode& node, ConfigCache& configs)
+    : node_(node), configs_(configs), conn_(node.url) {
   // The durability of the SQLite store (WAL, synchronous=NORMAL): a crash of the database
   // server may lose the last commits, never consistency. Losing them costs a few generations,
   // which the run computes again from its checkpoint; waiting for a disk flush on every commit
   // would cost more than the evolution (docs/scaling.md).
-  if (!node_.durable_commits) pqxx::nontransaction(*conn_).exec("SET synchronous_commit = off");
+  if (!node_.durable_commits) pqxx::nontransaction(conn_).exec("SET synchronous_commit = off");
 }
-
-PostgresStore::~PostgresStore() = default;
 
 // ---------------------------------------------------------------------------------------------
 // The API's side
 
-SubmitResult PostgresStore::submit(const JobConfig& config,
-                                   const std::optional<std::string>& idempotency_key) {
+SubmitResult PostgresStore::Session::submit(const JobConfigPtr& config_ptr,
+                                            const std::optional<std::string>& idempotency_key) {
+  const JobConfig& config = *config_ptr;
   const std::string canonical = job_config_to_json(config).dump();
   std::string seed_array = "{";
   for (int r = 0; r < config.runs; ++r) {
@@ -177,7 +210,7 @@ SubmitResult PostgresStore::submit(const JobConfig& config,
       std::int64_t id = 0;
       bool created = false;
       {
-        pqxx::work tx(*conn_);
+        pqxx::work tx(conn_);
         if (idempotency_key) {
           const pqxx::result seen = tx.exec_params(
               "SELECT config, job_id FROM idempotency_keys WHERE key = $1", *idempotency_key);
@@ -201,12 +234,12 @@ SubmitResult PostgresStore::submit(const JobConfig& config,
             tx.exec_params("INSERT INTO idempotency_keys (key, config, job_id) VALUES ($1, $2, $3)",
                            *idempotency_key, canonical, id);
           // A new job: no other transaction sees it yet, so no event lock is needed.
-          add_event(tx, id, "status", std::nullopt, std::nullopt,
-                    nlohmann::json{{"job", id}, {"status", "queued"}}.dump());
+          add_event(tx, id, job_status_event(id, Status::queued));
           created = true;
         }
         tx.commit();
       }
+      if (created) configs_.put(id, config_ptr);
       return {*job(id), created};
     } catch (const pqxx::unique_violation&) {
       if (round > 0 || !idempotency_key) throw;
@@ -214,7 +247,7 @@ SubmitResult PostgresStore::submit(const JobConfig& config,
   }
 }
 
-JobSummary PostgresStore::load_job(pqxx::transaction_base& tx, std::int64_t id) {
+JobSummary PostgresStore::Session::load_job(pqxx::transaction_base& tx, std::int64_t id) {
   const pqxx::result r =
       tx.exec_params("SELECT " ALA_PG_JOB_COLUMNS " FROM jobs WHERE id = $1", id);
   const pqxx::row row = r.at(0);
@@ -222,7 +255,7 @@ JobSummary PostgresStore::load_job(pqxx::transaction_base& tx, std::int64_t id) 
   j.id = row[0].as<std::int64_t>();
   j.name = row[1].as<std::string>();
   j.status = status_field(row[2]);
-  j.config_json = row[3].as<std::string>();
+  j.config = configs_.get(j.id, row[3].as<std::string>());
   j.created_at = row[4].as<std::string>();
   j.started_at = opt_text(row[5]);
   j.finished_at = opt_text(row[6]);
@@ -243,7 +276,7 @@ JobSummary PostgresStore::load_job(pqxx::transaction_base& tx, std::int64_t id) 
   return j;
 }
 
-std::vector<RunSummary> PostgresStore::load_runs(pqxx::transaction_base& tx, std::int64_t job) {
+std::vector<RunSummary> PostgresStore::Session::load_runs(pqxx::transaction_base& tx, std::int64_t job) {
   const pqxx::result r = tx.exec_params(
       "SELECT run, seed, status, generation, best_fitness, last_mean, solved, " ALA_PG_TIME(
           "started_at") ", " ALA_PG_TIME("finished_at") ", "
@@ -268,20 +301,20 @@ std::vector<RunSummary> PostgresStore::load_runs(pqxx::transaction_base& tx, std
   return runs;
 }
 
-std::optional<JobSummary> PostgresStore::job(std::int64_t id) {
-  ReadTx tx(*conn_);
+std::optional<JobSummary> PostgresStore::Session::job(std::int64_t id) {
+  ReadTx tx(conn_);
   if (tx.exec_params("SELECT 1 FROM jobs WHERE id = $1", id).empty()) return std::nullopt;
   return load_job(tx, id);
 }
 
-bool PostgresStore::job_exists(std::int64_t id) {
-  pqxx::nontransaction tx(*conn_);
+bool PostgresStore::Session::job_exists(std::int64_t id) {
+  pqxx::nontransaction tx(conn_);
   return !tx.exec_params("SELECT 1 FROM jobs WHERE id = $1", id).empty();
 }
 
-std::vector<JobSummary> PostgresStore::jobs(std::optional<Status> status, int limit,
+std::vector<JobSummary> PostgresStore::Session::jobs(std::optional<Status> status, int limit,
                                             std::optional<std::int64_t> before) {
-  ReadTx tx(*conn_);
+  ReadTx tx(conn_);
   const pqxx::result ids = tx.exec_params(
       "SELECT id FROM jobs WHERE ($1::text IS NULL OR status = $1) "
       "AND ($2::bigint IS NULL OR id < $2) ORDER BY id DESC LIMIT $3",
@@ -292,11 +325,11 @@ std::vector<JobSummary> PostgresStore::jobs(std::optional<Status> status, int li
   return result;
 }
 
-std::optional<std::vector<GenerationStats>> PostgresStore::stats(std::int64_t job,
+std::optional<std::vector<GenerationStats>> PostgresStore::Session::stats(std::int64_t job,
                                                                  std::optional<int> run,
                                                                  std::optional<int> after,
                                                                  int limit) {
-  ReadTx tx(*conn_);
+  ReadTx tx(conn_);
   if (tx.exec_params("SELECT 1 FROM jobs WHERE id = $1", job).empty()) return std::nullopt;
   const pqxx::result r = tx.exec_params(
       "SELECT run, generation, best, mean, min, median, std, solved, agent_steps, elapsed_ms "
@@ -309,8 +342,8 @@ std::optional<std::vector<GenerationStats>> PostgresStore::stats(std::int64_t jo
   return result;
 }
 
-std::optional<StoredGenome> PostgresStore::best(std::int64_t job, std::optional<int> run) {
-  pqxx::nontransaction tx(*conn_);
+std::optional<StoredGenome> PostgresStore::Session::best(std::int64_t job, std::optional<int> run) {
+  pqxx::nontransaction tx(conn_);
   const pqxx::result r = tx.exec_params(
       "SELECT r.run, r.best_fitness, r.best_generation, r.best_genes, j.config "
       "FROM runs r JOIN jobs j ON j.id = r.job_id "
@@ -323,12 +356,12 @@ std::optional<StoredGenome> PostgresStore::best(std::int64_t job, std::optional<
   g.fitness = r[0][1].as<int>();
   g.generation = r[0][2].as<int>();
   g.genes = genes_from(r[0][3]);
-  g.config_json = r[0][4].as<std::string>();
+  g.config = configs_.get(job, r[0][4].as<std::string>());
   return g;
 }
 
-CancelResult PostgresStore::cancel(std::int64_t job) {
-  pqxx::work tx(*conn_);
+CancelResult PostgresStore::Session::cancel(std::int64_t job) {
+  pqxx::work tx(conn_);
   lock_all_runs(tx, job);
   lock_job_events(tx, job);
   const pqxx::result s = tx.exec_params("SELECT status FROM jobs WHERE id = $1 FOR UPDATE", job);
@@ -342,18 +375,15 @@ CancelResult PostgresStore::cancel(std::int64_t job) {
   for (const pqxx::row& row : queued) {
     const int run = row[0].as<int>();
     set_run_status(tx, job, run, Status::cancelled);
-    add_event(tx, job, "status", run, std::nullopt,
-              run_status_event(job, run, Status::cancelled, row[1].as<int>()).dump());
+    add_event(tx, job, run_status_event(job, run, Status::cancelled, row[1].as<int>()));
   }
-  if (!finish_job_if_done(tx, job))
-    add_event(tx, job, "status", std::nullopt, std::nullopt,
-              nlohmann::json{{"job", job}, {"status", "cancelled"}}.dump());
+  if (!finish_job_if_done(tx, job)) add_event(tx, job, job_status_event(job, Status::cancelled));
   tx.commit();
   return CancelResult::cancelled;
 }
 
-DeleteResult PostgresStore::remove(std::int64_t job) {
-  pqxx::work tx(*conn_);
+DeleteResult PostgresStore::Session::remove(std::int64_t job) {
+  pqxx::work tx(conn_);
   lock_all_runs(tx, job);
   lock_job_events(tx, job);
   const pqxx::result s = tx.exec_params(
@@ -365,38 +395,45 @@ DeleteResult PostgresStore::remove(std::int64_t job) {
     return DeleteResult::running;
   tx.exec_params("DELETE FROM jobs WHERE id = $1", job);
   tx.commit();
+  configs_.forget(job);
   return DeleteResult::deleted;
 }
 
-std::vector<Event> PostgresStore::events(std::int64_t job, std::int64_t after_id, int limit) {
+std::vector<JobEvent> PostgresStore::Session::events(std::int64_t job, std::int64_t after_id, int limit) {
   // A generation event's payload is its stats row (stored once); other events keep theirs.
-  pqxx::nontransaction tx(*conn_);
+  pqxx::nontransaction tx(conn_);
   const pqxx::result r = tx.exec_params(
       "SELECT e.id, e.kind, e.data, s.run, s.generation, s.best, s.mean, s.min, s.median, s.std, "
-      "s.solved, s.agent_steps, s.elapsed_ms "
+      "s.solved, s.agent_steps, s.elapsed_ms, e.run, e.generation "
       "FROM events e LEFT JOIN stats s ON e.data IS NULL AND s.job_id = e.job_id "
       "AND s.run = e.run AND s.generation = e.generation "
       "WHERE e.job_id = $1 AND e.id > $2 ORDER BY e.id LIMIT $3",
       job, after_id, limit);
-  std::vector<Event> result;
+  std::vector<JobEvent> result;
   result.reserve(r.size());
   for (const pqxx::row& row : r) {
-    Event e{row[0].as<std::int64_t>(), row[1].as<std::string>(), {}};
+    const auto kind = event_kind_from_string(row[1].c_str());
+    if (!kind) throw std::runtime_error(std::string("unknown event kind in the database: ") + row[1].c_str());
+    JobEvent e;
     if (!row[2].is_null()) {
+      e.kind = *kind;
       e.data = row[2].as<std::string>();
+      if (auto run = opt_int64(row[13])) e.run = int(*run);
+      if (auto generation = opt_int64(row[14])) e.generation = int(*generation);
     } else {
       if (row[3].is_null())
-        throw std::runtime_error("event " + std::to_string(e.id) +
+        throw std::runtime_error("event " + row[0].as<std::string>() +
                                  " has neither a payload nor statistics");
-      e.data = to_json(stats_from(row, 3)).dump();
+      e = generation_event(stats_from(row, 3));
     }
+    e.id = row[0].as<std::int64_t>();
     result.push_back(std::move(e));
   }
   return result;
 }
 
-StoreCounts PostgresStore::counts() {
-  ReadTx tx(*conn_);
+StoreCounts PostgresStore::Session::counts() {
+  ReadTx tx(conn_);
   StoreCounts c;
   for (int i = 0; i < 5; ++i) c.jobs_by_status.emplace_back(Status(i), 0);
   for (const pqxx::row& row : tx.exec("SELECT status, count(*) FROM jobs GROUP BY status"))
@@ -412,8 +449,8 @@ StoreCounts PostgresStore::counts() {
 // ---------------------------------------------------------------------------------------------
 // The scheduler's side
 
-int PostgresStore::requeue_interrupted() {
-  pqxx::work tx(*conn_);
+int PostgresStore::Session::requeue_interrupted() {
+  pqxx::work tx(conn_);
   const pqxx::result r = tx.exec(
       "UPDATE runs SET status = 'queued', lease_owner = NULL, lease_expires_at = NULL "
       "WHERE status = 'running' AND lease_expires_at < now()");
@@ -421,8 +458,8 @@ int PostgresStore::requeue_interrupted() {
   return int(r.affected_rows());
 }
 
-std::optional<WorkUnit> PostgresStore::claim() {
-  pqxx::work tx(*conn_);
+std::optional<WorkUnit> PostgresStore::Session::claim() {
+  pqxx::work tx(conn_);
   // The queue: the first open run nobody holds. SKIP LOCKED passes over rows that another
   // node's claim (or write) holds at this moment, so claims never queue behind each other.
   const pqxx::result next = tx.exec(
@@ -434,8 +471,9 @@ std::optional<WorkUnit> PostgresStore::claim() {
   if (next.empty()) return std::nullopt;
   WorkUnit unit;
   unit.job_id = next[0][0].as<std::int64_t>();
-  unit.config_json = next[0][3].as<std::string>();
-  if (next[0][2].as<std::string>() == "job") {
+  unit.config = configs_.get(unit.job_id, next[0][3].as<std::string>());
+  // The one place that decides how a job's runs are worked on.
+  if (unit.config->stop_when_solved == StopWhenSolved::job) {
     // A lockstep job is claimed whole: every open run, each free, or none.
     const pqxx::result open = tx.exec_params(
         "SELECT run, status = 'queued' OR lease_expires_at < now() FROM runs "
@@ -467,28 +505,26 @@ std::optional<WorkUnit> PostgresStore::claim() {
   for (const pqxx::row& row : claimed) generations.emplace_back(row[0].as<int>(), row[1].as<int>());
   std::sort(generations.begin(), generations.end());
   for (auto [run, generation] : generations)
-    add_event(tx, unit.job_id, "status", run, std::nullopt,
-              run_status_event(unit.job_id, run, Status::running, generation).dump());
+    add_event(tx, unit.job_id, run_status_event(unit.job_id, run, Status::running, generation));
   const pqxx::result started = tx.exec_params(
       "UPDATE jobs SET status = 'running', started_at = " ALA_PG_NOW
       " WHERE id = $1 AND status = 'queued' RETURNING id",
       unit.job_id);
   if (!started.empty())
-    add_event(tx, unit.job_id, "status", std::nullopt, std::nullopt,
-              nlohmann::json{{"job", unit.job_id}, {"status", "running"}}.dump());
+    add_event(tx, unit.job_id, job_status_event(unit.job_id, Status::running));
   tx.commit();
   return unit;
 }
 
-std::optional<Checkpoint> PostgresStore::checkpoint(std::int64_t job, int run) {
-  pqxx::nontransaction tx(*conn_);
+std::optional<Checkpoint> PostgresStore::Session::checkpoint(std::int64_t job, int run) {
+  pqxx::nontransaction tx(conn_);
   const pqxx::result r = tx.exec_params(
       "SELECT generation, data FROM checkpoints WHERE job_id = $1 AND run = $2", job, run);
   if (r.empty()) return std::nullopt;
   return Checkpoint{r[0][0].as<int>(), bytes_from(r[0][1])};
 }
 
-void PostgresStore::fence(pqxx::transaction_base& tx, const WorkUnit& unit,
+void PostgresStore::Session::fence(pqxx::transaction_base& tx, const WorkUnit& unit,
                           const std::vector<int>& runs) {
   // Takes the rows' locks (in run order) and extends the lease in one statement; a row that was
   // claimed again since (another attempt), or let go, is not updated.
@@ -503,9 +539,9 @@ void PostgresStore::fence(pqxx::transaction_base& tx, const WorkUnit& unit,
                     std::to_string(unit.attempt) + " no longer holds its runs (lease lost)");
 }
 
-void PostgresStore::rewind(const WorkUnit& unit, int run, int generation, const BestGenome& best) {
+void PostgresStore::Session::rewind(const WorkUnit& unit, int run, int generation, const BestGenome& best) {
   const std::int64_t job = unit.job_id;
-  pqxx::work tx(*conn_);
+  pqxx::work tx(conn_);
   fence(tx, unit, {run});
   lock_job_events(tx, job);
   tx.exec_params("DELETE FROM stats WHERE job_id = $1 AND run = $2 AND generation > $3", job, run,
@@ -529,12 +565,12 @@ void PostgresStore::rewind(const WorkUnit& unit, int run, int generation, const 
   tx.commit();
 }
 
-bool PostgresStore::record(const WorkUnit& unit, std::span<const RunProgress> progress) {
+bool PostgresStore::Session::record(const WorkUnit& unit, std::span<const RunProgress> progress) {
   const std::int64_t job = unit.job_id;
   std::vector<int> runs;
   for (const RunProgress& p : progress) runs.push_back(p.run);
   std::sort(runs.begin(), runs.end());
-  pqxx::work tx(*conn_);
+  pqxx::work tx(conn_);
   fence(tx, unit, runs);
   lock_job_events(tx, job);
   bool released_terminal = false;
@@ -599,8 +635,7 @@ bool PostgresStore::record(const WorkUnit& unit, std::span<const RunProgress> pr
       const int generation =
           tx.exec_params1("SELECT generation FROM runs WHERE job_id = $1 AND run = $2", job, p.run)[0]
               .as<int>();
-      add_event(tx, job, "status", p.run, std::nullopt,
-                run_status_event(job, p.run, release, generation).dump());
+      add_event(tx, job, run_status_event(job, p.run, release, generation));
       released_terminal = released_terminal || is_terminal(release);
     }
   }
@@ -609,27 +644,24 @@ bool PostgresStore::record(const WorkUnit& unit, std::span<const RunProgress> pr
   return finished;
 }
 
-void PostgresStore::fail(const WorkUnit& unit, std::span<const int> runs,
-                         const std::string& message) {
+void PostgresStore::Session::fail(const WorkUnit& unit, const std::string& message) {
   const std::int64_t job = unit.job_id;
-  std::vector<int> sorted(runs.begin(), runs.end());
+  std::vector<int> sorted(unit.runs.begin(), unit.runs.end());
   std::sort(sorted.begin(), sorted.end());
-  pqxx::work tx(*conn_);
+  pqxx::work tx(conn_);
   fence(tx, unit, sorted);
   lock_job_events(tx, job);
   for (int run : sorted) {
     set_run_status(tx, job, run, Status::failed);
-    add_event(tx, job, "status", run, std::nullopt,
-              nlohmann::json{{"job", job}, {"run", run}, {"status", "failed"}, {"error", message}}
-                  .dump());
+    add_event(tx, job, run_failed_event(job, run, message));
   }
   tx.exec_params("UPDATE jobs SET error = coalesce(error, $2) WHERE id = $1", job, message);
   finish_job_if_done(tx, job);
   tx.commit();
 }
 
-int PostgresStore::renew_leases() {
-  pqxx::work tx(*conn_);
+int PostgresStore::Session::renew_leases() {
+  pqxx::work tx(conn_);
   // SKIP LOCKED: a row locked now is being written by this node's own worker, whose write
   // extends the lease anyway; waiting for it could only deadlock with a cancel.
   const pqxx::result r = tx.exec_params(
@@ -645,15 +677,18 @@ int PostgresStore::renew_leases() {
 // ---------------------------------------------------------------------------------------------
 // Helpers; each runs inside the caller's transaction.
 
-void PostgresStore::add_event(pqxx::transaction_base& tx, std::int64_t job, const char* kind,
-                              std::optional<int> run, std::optional<int> generation,
-                              const std::optional<std::string>& data) {
+void PostgresStore::Session::add_event(pqxx::transaction_base& tx, std::int64_t job,
+                                       const JobEvent& e) {
+  // A generation event's payload is the stats row written beside it: not stored twice.
+  const std::optional<std::string> data =
+      e.kind == EventKind::generation ? std::nullopt : std::optional<std::string>(e.data);
   tx.exec_params("INSERT INTO events (job_id, kind, run, generation, data) "
                  "VALUES ($1, $2, $3, $4, $5)",
-                 job, kind, Nullable(run).get(), Nullable(generation).get(), Nullable(data).get());
+                 job, to_string(e.kind), Nullable(e.run).get(), Nullable(e.generation).get(),
+                 Nullable(data).get());
 }
 
-void PostgresStore::set_run_status(pqxx::transaction_base& tx, std::int64_t job, int run,
+void PostgresStore::Session::set_run_status(pqxx::transaction_base& tx, std::int64_t job, int run,
                                    Status s) {
   // Only `running` holds a lease; a run let go has none.
   tx.exec_params("UPDATE runs SET status = $3, lease_owner = NULL, lease_expires_at = NULL, "
@@ -665,7 +700,7 @@ void PostgresStore::set_run_status(pqxx::transaction_base& tx, std::int64_t job,
     tx.exec_params("DELETE FROM checkpoints WHERE job_id = $1 AND run = $2", job, run);
 }
 
-bool PostgresStore::finish_job_if_done(pqxx::transaction_base& tx, std::int64_t job) {
+bool PostgresStore::Session::finish_job_if_done(pqxx::transaction_base& tx, std::int64_t job) {
   const pqxx::result s = tx.exec_params(
       "SELECT j.status, j.finished_at IS NOT NULL, "
       "(SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status IN ('queued', 'running')), "
@@ -683,32 +718,91 @@ bool PostgresStore::finish_job_if_done(pqxx::transaction_base& tx, std::int64_t 
   const std::optional<std::int64_t> best = opt_int64(s[0][5]);
   tx.exec_params("UPDATE jobs SET status = $2, finished_at = " ALA_PG_NOW " WHERE id = $1", job,
                  to_string(final));
-  add_event(tx, job, "status", std::nullopt, std::nullopt,
-            nlohmann::json{{"job", job}, {"status", to_string(final)}}.dump());
-  nlohmann::json end = {{"job", job}, {"status", to_string(final)}, {"best", nullptr}};
-  if (best) end["best"] = *best;
-  add_event(tx, job, "end", std::nullopt, std::nullopt, end.dump());
+  add_event(tx, job, job_status_event(job, final));
+  add_event(tx, job, end_event(job, final, best ? std::optional<int>(int(*best)) : std::nullopt));
   return true;
 }
 
 // ---------------------------------------------------------------------------------------------
 
-PostgresStorePool::Lease PostgresStorePool::lease() {
+class PostgresStore::Borrowed {
+ public:
+  Borrowed(PostgresStore& store, std::unique_ptr<Session> s) : store_(store), s_(std::move(s)) {}
+  ~Borrowed() { store_.put_back(std::move(s_)); }
+  Borrowed(const Borrowed&) = delete;
+  Borrowed& operator=(const Borrowed&) = delete;
+  Session* operator->() { return s_.get(); }
+
+ private:
+  PostgresStore& store_;
+  std::unique_ptr<Session> s_;
+};
+
+PostgresStore::PostgresStore(PostgresNode node) : node_(std::move(node)) {
+  put_back(std::make_unique<Session>(node_, configs_));  // connects once, up front
+}
+
+PostgresStore::~PostgresStore() = default;
+
+PostgresStore::Borrowed PostgresStore::borrow() {
   {
     std::lock_guard lock(mutex_);
     if (!idle_.empty()) {
       auto s = std::move(idle_.back());
       idle_.pop_back();
-      return Lease(*this, std::move(s));
+      return Borrowed(*this, std::move(s));
     }
   }
-  return Lease(*this, std::make_unique<PostgresStore>(node_));
+  return Borrowed(*this, std::make_unique<Session>(node_, configs_));
 }
 
-void PostgresStorePool::put_back(std::unique_ptr<PostgresStore> s) {
-  if (!s) return;
+void PostgresStore::put_back(std::unique_ptr<Session> s) {
+  // A session whose connection broke (the server restarted, the network went) is dropped; the
+  // next call opens a new one.
+  if (!s || !s->usable()) return;
   std::lock_guard lock(mutex_);
   idle_.push_back(std::move(s));
 }
+
+SubmitResult PostgresStore::submit(JobConfigPtr config,
+                                   const std::optional<std::string>& idempotency_key) {
+  return borrow()->submit(config, idempotency_key);
+}
+std::optional<JobSummary> PostgresStore::job(std::int64_t id) { return borrow()->job(id); }
+std::vector<JobSummary> PostgresStore::jobs(std::optional<Status> status, int limit,
+                                            std::optional<std::int64_t> before) {
+  return borrow()->jobs(status, limit, before);
+}
+std::optional<std::vector<GenerationStats>> PostgresStore::stats(std::int64_t job,
+                                                                 std::optional<int> run,
+                                                                 std::optional<int> after,
+                                                                 int limit) {
+  return borrow()->stats(job, run, after, limit);
+}
+std::optional<StoredGenome> PostgresStore::best(std::int64_t job, std::optional<int> run) {
+  return borrow()->best(job, run);
+}
+CancelResult PostgresStore::cancel(std::int64_t job) { return borrow()->cancel(job); }
+DeleteResult PostgresStore::remove(std::int64_t job) { return borrow()->remove(job); }
+bool PostgresStore::job_exists(std::int64_t job) { return borrow()->job_exists(job); }
+std::vector<JobEvent> PostgresStore::events(std::int64_t job, std::int64_t after_id, int limit) {
+  return borrow()->events(job, after_id, limit);
+}
+StoreCounts PostgresStore::counts() { return borrow()->counts(); }
+int PostgresStore::requeue_interrupted() { return borrow()->requeue_interrupted(); }
+std::optional<WorkUnit> PostgresStore::claim() { return borrow()->claim(); }
+std::optional<Checkpoint> PostgresStore::checkpoint(const WorkUnit& unit, int run) {
+  return borrow()->checkpoint(unit.job_id, run);
+}
+void PostgresStore::rewind(const WorkUnit& unit, int run, int generation, const BestGenome& best) {
+  borrow()->rewind(unit, run, generation, best);
+}
+bool PostgresStore::record(const WorkUnit& unit, std::span<const RunProgress> progress) {
+  return borrow()->record(unit, progress);
+}
+void PostgresStore::fail(const WorkUnit& unit, const std::string& message) {
+  borrow()->fail(unit, message);
+}
+int PostgresStore::renew_leases() { return borrow()->renew_leases(); }
 
 }  // namespace ala::daemon

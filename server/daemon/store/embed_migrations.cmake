@@ -1,12 +1,12 @@
 # Writes OUTPUT, a C++ file holding every migration of SOURCES ("|"-separated paths, in order) as
 # a raw string literal, returned by the function FUNCTION (default embedded_migrations) declared
-# in HEADER (default daemon/schema.hpp). Run with cmake -P at build time.
+# in HEADER (default daemon/store/sqlite/schema.hpp). Run with cmake -P at build time.
 string(REPLACE "|" ";" sources "${SOURCES}")
 if(NOT FUNCTION)
   set(FUNCTION embedded_migrations)
 endif()
 if(NOT HEADER)
-  set(HEADER daemon/schema.hpp)
+  set(HEADER daemon/store/sqlite/schema.hpp)
 endif()
 set(body "")
 foreach(path IN LISTS sources)
