@@ -160,7 +160,11 @@ class MultiNodeTest(PostgresTestCase):
             def taken_over():
                 rows = {int(r[0]): r for r in owners()}
                 return all(int(rows[run][3]) >= 2 for run in killed_runs + stalled_runs)
-            self.wait_for("the runs to be taken over", taken_over, timeout=60)
+            try:
+                self.wait_for("the runs to be taken over", taken_over, timeout=60)
+            except AssertionError:
+                raise AssertionError("runs %s, killed %s, stalled %s (pid %d), rescuer:\n%s" % (
+                    owners(), killed_runs, stalled_runs, stalled.proc.pid, rescuer.output()))
         finally:
             os.kill(stalled.proc.pid, signal.SIGCONT)
         # The stalled node wakes up, tries to write what it computed meanwhile, and is refused.

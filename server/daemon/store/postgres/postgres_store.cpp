@@ -187,7 +187,12 @@ PostgresStore::Session::Session(const PostgresNode& node, ConfigCache& configs)
   // server may lose the last commits, never consistency. Losing them costs a few generations,
   // which the run computes again from its checkpoint; waiting for a disk flush on every commit
   // would cost more than the evolution (docs/scaling.md).
-  if (!node_.durable_commits) pqxx::nontransaction(conn_).exec("SET synchronous_commit = off");
+  pqxx::nontransaction tx(conn_);
+  if (!node_.durable_commits) tx.exec("SET synchronous_commit = off");
+  // A node that stalls inside a transaction (stopped, swapped out, cut off) would hold its row
+  // locks for ever, and SKIP LOCKED claims would pass its runs by even after its lease expired:
+  // the server ends such a session once it has been idle in a transaction for a lease.
+  tx.exec("SET idle_in_transaction_session_timeout = " + std::to_string(node_.lease.count()));
 }
 
 // ---------------------------------------------------------------------------------------------
