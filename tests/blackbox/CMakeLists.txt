@@ -5,3 +5,9 @@ add_test(NAME blackbox_daemon
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/daemon_test.py
           --alad $<TARGET_FILE:alad> -v)
 set_tests_properties(blackbox_daemon PROPERTIES TIMEOUT 600 LABELS blackbox)
+# Several nodes on one PostgreSQL database that the suite starts itself (tests/postgres/
+# temp-postgres); skipped, saying why, where PostgreSQL is not installed.
+add_test(NAME blackbox_postgres
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/postgres_test.py
+          --alad $<TARGET_FILE:alad> -v)
+set_tests_properties(blackbox_postgres PROPERTIES TIMEOUT 600 LABELS blackbox)

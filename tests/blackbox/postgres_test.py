@@ -218,6 +218,35 @@ class MultiNodeTest(PostgresTestCase):
         self.assertNotIn("took run", b.output(), "node B should only have streamed")
 
 
+class PsqlAsSqlite:
+    """Just enough of the sqlite3 module for daemon_test's look into the database after a delete:
+    connect(url).execute(sql, (ints...)).fetchone(), run through psql."""
+
+    class Connection:
+        def __init__(self, url):
+            self.url = url
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            return False
+
+        def execute(self, sql, params=()):
+            for p in params:
+                sql = sql.replace("?", str(int(p)), 1)
+            rows = [[int(v) if v.lstrip("-").isdigit() else v for v in row]
+                    for row in PG.query(self.url, sql)]
+
+            class Cursor:
+                def fetchone(self):
+                    return rows[0] if rows else None
+            return Cursor()
+
+    def connect(self, url):
+        return self.Connection(url)
+
+
 class PostgresApiTest(dt.ApiTest):
     """The API suite of daemon_test.py, each daemon on a fresh PostgreSQL database."""
 
@@ -226,6 +255,13 @@ class PostgresApiTest(dt.ApiTest):
         d = dt.Daemon(self.workdir, db, **kw)
         self.daemons.append(d)
         return d
+
+    def test_cancel_keeps_stats_and_best_then_delete(self):
+        saved, dt.sqlite3 = dt.sqlite3, PsqlAsSqlite()
+        try:
+            super().test_cancel_keeps_stats_and_best_then_delete()
+        finally:
+            dt.sqlite3 = saved
 
 
 def main():
