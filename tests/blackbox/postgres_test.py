@@ -168,10 +168,15 @@ class MultiNodeTest(PostgresTestCase):
         finally:
             os.kill(stalled.proc.pid, signal.SIGCONT)
         # The stalled node wakes up, tries to write what it computed meanwhile, and is refused.
-        self.wait_for("the stalled node to notice", lambda: "lease lost" in stalled.output(), timeout=30)
+        # (Its write is fenced off: "lease lost"; or, if it was stopped inside a transaction, the
+        # server ended that session after a lease: "store is unavailable". Nothing is written.)
+        self.wait_for("the stalled node to notice", lambda: "lease lost" in stalled.output() or
+                      "store is unavailable" in stalled.output(), timeout=30)
         j = rescuer.wait_job(job_id, timeout=300)
         self.assertEqual(j["status"], "completed", j)
-        self.assertIn("resumes after generation", rescuer.output())
+        # The runs resumed from their checkpoints (on the rescuer, or on the stalled node once it
+        # woke up and found a run free again).
+        self.assertIn("resumes after generation", rescuer.output() + stalled.output())
         self.assertEveryGenerationOnce()
         self.assertSameResult(rescuer, job_id, reference)
         self.assertSameResult(stalled, job_id, reference)

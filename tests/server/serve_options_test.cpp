@@ -86,6 +86,19 @@ TEST(server_serve_options, BadValuesNameTheFlag) {
   expect_usage_error({}, "ALA_PORT", {{"ALA_PORT", "http"}});
 }
 
+TEST(server_serve_options, LeasesFromFlagsOrEnvironmentRenewedWithinTheLease) {
+  const ServeOptions d = parse({});
+  EXPECT_EQ(d.lease_ms, 30000);
+  EXPECT_EQ(d.renew_ms, 10000);
+  const ServeOptions o = parse({"--renew-ms", "250"}, {{"ALA_LEASE_MS", "2000"}});
+  EXPECT_EQ(o.lease_ms, 2000);
+  EXPECT_EQ(o.renew_ms, 250);
+  EXPECT_EQ(parse({"--lease-ms=900"}, {{"ALA_LEASE_MS", "2000"}, {"ALA_RENEW_MS", "300"}}).lease_ms, 900);
+  expect_usage_error({"--lease-ms", "2000", "--renew-ms", "2000"}, "--renew-ms");
+  expect_usage_error({"--lease-ms", "50"}, "--lease-ms");
+  expect_usage_error({}, "ALA_RENEW_MS", {{"ALA_RENEW_MS", "x"}});
+}
+
 TEST(server_serve_options, Help) {
   EXPECT_TRUE(parse({"--help"}).help);
   EXPECT_NE(serve_usage().find("--token-file"), std::string::npos);

@@ -226,6 +226,11 @@ void Scheduler::execute(const WorkUnit& unit) {
     // A shared store: this node's lease ran out (it stalled, or lost the database) and another
     // node took the runs over. Nothing of this unit was written; the runs are theirs now.
     spdlog::warn("job {}: {}; another node took the runs over", unit.job_id, e.what());
+  } catch (const StoreUnavailable& e) {
+    // The database went away mid-unit: not the job's fault. Its runs go back to the queue when
+    // their lease expires, and resume from their last checkpoint.
+    spdlog::warn("job {}: the store is unavailable ({}); the runs resume after their lease",
+                 unit.job_id, e.what());
   } catch (const std::exception& e) {
     spdlog::error("job {}: failed: {}", unit.job_id, e.what());
     try {

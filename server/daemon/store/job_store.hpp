@@ -110,6 +110,14 @@ class LeaseLost : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A store on a server (PostgreSQL) lost its connection, or the server went away, during a call:
+// nothing of it was written. A unit that meets it stops; its runs come back to the queue once
+// their lease expires.
+class StoreUnavailable : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct Checkpoint {
   int generation = 0;
   std::vector<std::uint8_t> data;

@@ -733,10 +733,14 @@ bool PostgresStore::Session::finish_job_if_done(pqxx::transaction_base& tx, std:
 class PostgresStore::Borrowed {
  public:
   Borrowed(PostgresStore& store, std::unique_ptr<Session> s) : store_(store), s_(std::move(s)) {}
-  ~Borrowed() { store_.put_back(std::move(s_)); }
+  ~Borrowed() {
+    if (s_) store_.put_back(std::move(s_));
+  }
   Borrowed(const Borrowed&) = delete;
   Borrowed& operator=(const Borrowed&) = delete;
   Session* operator->() { return s_.get(); }
+  Session& operator*() { return *s_; }
+  void discard() { s_.reset(); }
 
  private:
   PostgresStore& store_;
@@ -769,45 +773,81 @@ void PostgresStore::put_back(std::unique_ptr<Session> s) {
   idle_.push_back(std::move(s));
 }
 
+template <class Call>
+auto PostgresStore::with_session(Call call) {
+  Borrowed session = borrow();
+  try {
+    return call(*session);
+  } catch (const pqxx::broken_connection& e) {
+    session.discard();
+    throw StoreUnavailable(std::string("the database connection broke: ") + e.what());
+  } catch (const pqxx::sql_error& e) {
+    // Class 08: connection exceptions; 57P: the server is shutting down or restarting;
+    // 25P03: ended by idle_in_transaction_session_timeout (this node stalled mid-transaction).
+    const std::string state = e.sqlstate();
+    if (state.starts_with("08") || state.starts_with("57P") || state == "25P03") {
+      session.discard();
+      throw StoreUnavailable(std::string("the database is unavailable: ") + e.what());
+    }
+    throw;
+  }
+}
+
 SubmitResult PostgresStore::submit(JobConfigPtr config,
                                    const std::optional<std::string>& idempotency_key) {
-  return borrow()->submit(config, idempotency_key);
+  return with_session([&](Session& s) { return s.submit(config, idempotency_key); });
 }
-std::optional<JobSummary> PostgresStore::job(std::int64_t id) { return borrow()->job(id); }
+std::optional<JobSummary> PostgresStore::job(std::int64_t id) {
+  return with_session([&](Session& s) { return s.job(id); });
+}
 std::vector<JobSummary> PostgresStore::jobs(std::optional<Status> status, int limit,
                                             std::optional<std::int64_t> before) {
-  return borrow()->jobs(status, limit, before);
+  return with_session([&](Session& s) { return s.jobs(status, limit, before); });
 }
 std::optional<std::vector<GenerationStats>> PostgresStore::stats(std::int64_t job,
                                                                  std::optional<int> run,
                                                                  std::optional<int> after,
                                                                  int limit) {
-  return borrow()->stats(job, run, after, limit);
+  return with_session([&](Session& s) { return s.stats(job, run, after, limit); });
 }
 std::optional<StoredGenome> PostgresStore::best(std::int64_t job, std::optional<int> run) {
-  return borrow()->best(job, run);
+  return with_session([&](Session& s) { return s.best(job, run); });
 }
-CancelResult PostgresStore::cancel(std::int64_t job) { return borrow()->cancel(job); }
-DeleteResult PostgresStore::remove(std::int64_t job) { return borrow()->remove(job); }
-bool PostgresStore::job_exists(std::int64_t job) { return borrow()->job_exists(job); }
+CancelResult PostgresStore::cancel(std::int64_t job) {
+  return with_session([&](Session& s) { return s.cancel(job); });
+}
+DeleteResult PostgresStore::remove(std::int64_t job) {
+  return with_session([&](Session& s) { return s.remove(job); });
+}
+bool PostgresStore::job_exists(std::int64_t job) {
+  return with_session([&](Session& s) { return s.job_exists(job); });
+}
 std::vector<JobEvent> PostgresStore::events(std::int64_t job, std::int64_t after_id, int limit) {
-  return borrow()->events(job, after_id, limit);
+  return with_session([&](Session& s) { return s.events(job, after_id, limit); });
 }
-StoreCounts PostgresStore::counts() { return borrow()->counts(); }
-int PostgresStore::requeue_interrupted() { return borrow()->requeue_interrupted(); }
-std::optional<WorkUnit> PostgresStore::claim() { return borrow()->claim(); }
+StoreCounts PostgresStore::counts() {
+  return with_session([&](Session& s) { return s.counts(); });
+}
+int PostgresStore::requeue_interrupted() {
+  return with_session([&](Session& s) { return s.requeue_interrupted(); });
+}
+std::optional<WorkUnit> PostgresStore::claim() {
+  return with_session([&](Session& s) { return s.claim(); });
+}
 std::optional<Checkpoint> PostgresStore::checkpoint(const WorkUnit& unit, int run) {
-  return borrow()->checkpoint(unit.job_id, run);
+  return with_session([&](Session& s) { return s.checkpoint(unit.job_id, run); });
 }
 void PostgresStore::rewind(const WorkUnit& unit, int run, int generation, const BestGenome& best) {
-  borrow()->rewind(unit, run, generation, best);
+  with_session([&](Session& s) { s.rewind(unit, run, generation, best); });
 }
 bool PostgresStore::record(const WorkUnit& unit, std::span<const RunProgress> progress) {
-  return borrow()->record(unit, progress);
+  return with_session([&](Session& s) { return s.record(unit, progress); });
 }
 void PostgresStore::fail(const WorkUnit& unit, const std::string& message) {
-  borrow()->fail(unit, message);
+  with_session([&](Session& s) { s.fail(unit, message); });
 }
-int PostgresStore::renew_leases() { return borrow()->renew_leases(); }
+int PostgresStore::renew_leases() {
+  return with_session([&](Session& s) { return s.renew_leases(); });
+}
 
 }  // namespace ala::daemon

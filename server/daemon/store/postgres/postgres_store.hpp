@@ -86,6 +86,10 @@ class PostgresStore final : public JobStore {
 
   Borrowed borrow();
   void put_back(std::unique_ptr<Session> s);
+  // Runs `call` on a borrowed session; a lost connection becomes StoreUnavailable, and the
+  // session is dropped.
+  template <class Call>
+  auto with_session(Call call);
 
   const PostgresNode node_;
   ConfigCache configs_;
