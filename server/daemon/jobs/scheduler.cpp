@@ -209,19 +209,29 @@ void Scheduler::worker_loop(int worker) {
     else
       spdlog::info("job {}: worker {} took runs {} to {} (lockstep)", unit->job_id, worker,
                    unit->runs.front(), unit->runs.back());
-    execute(*unit);
+    const bool finished = execute(*unit);
     runs_active_ -= int(unit->runs.size());
     {
       std::lock_guard lock(mutex_);
       active_jobs_.erase(active_jobs_.find(unit->job_id));
     }
     unit_done_.notify_all();
+    // Logged once the runs are no longer counted as active (a client that sees the job finished
+    // sees this worker idle too).
+    if (finished) {
+      try {
+        auto summary = store_.job(unit->job_id);
+        spdlog::info("job {}: {}", unit->job_id, summary ? to_string(summary->status) : "gone");
+      } catch (const std::exception& e) {
+        spdlog::info("job {}: finished ({})", unit->job_id, e.what());
+      }
+    }
   }
 }
 
-void Scheduler::execute(const WorkUnit& unit) {
+bool Scheduler::execute(const WorkUnit& unit) {
   try {
-    drive(unit);
+    return drive(unit);
   } catch (const LeaseLost& e) {
     // A shared store: this node's lease ran out (it stalled, or lost the database) and another
     // node took the runs over. Nothing of this unit was written; the runs are theirs now.
@@ -241,22 +251,20 @@ void Scheduler::execute(const WorkUnit& unit) {
       spdlog::error("job {}: cannot record the failure: {}", unit.job_id, e2.what());
     }
   }
+  return false;
 }
 
-void Scheduler::flush(const WorkUnit& unit, std::vector<RunProgress>& progress) {
+bool Scheduler::flush(const WorkUnit& unit, std::vector<RunProgress>& progress) {
   const bool finished = store_.record(unit, progress);
   for (RunProgress& p : progress) clear(p);
   hub_.publish();
-  if (finished) {
-    auto summary = store_.job(unit.job_id);
-    spdlog::info("job {}: {}", unit.job_id, summary ? to_string(summary->status) : "gone");
-  }
+  return finished;
 }
 
 // The one work loop, for a single run and a lockstep job alike: one generation of every run per
 // step, a flush of what was computed at most every flush interval (and after the first
 // generation, so that a new job shows progress at once), a checkpoint when the policy says so.
-void Scheduler::drive(const WorkUnit& unit) {
+bool Scheduler::drive(const WorkUnit& unit) {
   if (unit.config->stop_when_solved == StopWhenSolved::job &&
       int(unit.runs.size()) != unit.config->runs)
     throw std::runtime_error("a lockstep job must be claimed whole");
@@ -279,10 +287,8 @@ void Scheduler::drive(const WorkUnit& unit) {
   bool first = true;
   for (;;) {
     const bool more = job.step(pool, observer, clock);
-    if (observer.interruption()) {  // nothing was stepped; the observer set the releases
-      flush(unit, progress);
-      return;
-    }
+    if (observer.interruption())  // nothing was stepped; the observer set the releases
+      return flush(unit, progress);
     int generation = 0;
     for (std::size_t k = 0; k < unit.runs.size(); ++k) {
       const Run& run = job.runs()[k];
@@ -292,8 +298,7 @@ void Scheduler::drive(const WorkUnit& unit) {
     }
     if (!more) {
       for (RunProgress& p : progress) p.release_as = Status::completed;
-      flush(unit, progress);
-      return;
+      return flush(unit, progress);
     }
     const bool checkpoint_due = checkpoints.due(generation);
     if (checkpoint_due)

@@ -68,12 +68,14 @@ class Scheduler {
   class UnitObserver;
 
   void worker_loop(int worker);
-  // Works on the unit until its runs finish or it is interrupted; records a failure.
-  void execute(const WorkUnit& unit);
-  void drive(const WorkUnit& unit);
+  // Works on the unit until its runs finish or it is interrupted; records a failure. Returns
+  // true if the unit's last write finished the job.
+  bool execute(const WorkUnit& unit);
+  bool drive(const WorkUnit& unit);
   // Why the unit must stop now, if it must.
   std::optional<Interruption> interrupted(std::int64_t job);
-  void flush(const WorkUnit& unit, std::vector<RunProgress>& progress);
+  // Returns true if the write finished the job.
+  bool flush(const WorkUnit& unit, std::vector<RunProgress>& progress);
 
   JobStore& store_;
   EventHub& hub_;
