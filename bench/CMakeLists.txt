@@ -14,3 +14,9 @@ if(pagmo_FOUND)
 else()
   message(STATUS "pagmo2 not found (Debian: libpagmo-dev): the optimiser race is not built")
 endif()
+
+# The store's cost per generation, SQLite against PostgreSQL (scripts/bench-scaling).
+if(ALA_BUILD_SERVER)
+  add_executable(store_bench store_bench.cpp)
+  target_link_libraries(store_bench PRIVATE ala_daemon benchmark::benchmark ala_warnings)
+endif()

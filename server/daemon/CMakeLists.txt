@@ -1,5 +1,5 @@
 # The daemon behind `alad serve`, in layers (docs/architecture.md): model/ (status, job events),
-# store/ (the JobStore interface; sqlite/ its SQLite implementation), jobs/ (the scheduler that
+# store/ (the JobStore interface; sqlite/ its SQLite implementation, postgres/ its PostgreSQL one), jobs/ (the scheduler that
 # drives the core, the event hub and stream, metrics), http/ (transport, router, routes, views),
 # and serve_command, which wires them. A static library so that tests/server can link it without
 # main().
@@ -10,6 +10,8 @@ find_package(PkgConfig REQUIRED)
 # Debian ships cpp-httplib compiled (not header-only); its pkg-config file carries the macros the
 # library was built with, which change the layout of its classes, so they must be used here too.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# The PostgreSQL store (store/postgres/): libpqxx 6.4 from Debian, over libpq.
+pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx)
 
 # Migrations are compiled into the binary, so the daemon never looks for SQL files at run time.
 # List them here in order; the number in the file name is the schema version it produces.
@@ -24,9 +26,24 @@ add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_migrations.cpp
   COMMAND ${CMAKE_COMMAND} "-DSOURCES=${ala_migrations_arg}"
           -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_migrations.cpp
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/store/sqlite/embed_migrations.cmake
-  DEPENDS ${ALA_MIGRATIONS} ${CMAKE_CURRENT_SOURCE_DIR}/store/sqlite/embed_migrations.cmake
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/store/embed_migrations.cmake
+  DEPENDS ${ALA_MIGRATIONS} ${CMAKE_CURRENT_SOURCE_DIR}/store/embed_migrations.cmake
   COMMENT "Embedding database migrations"
+  VERBATIM)
+
+# The PostgreSQL store's migrations (migrations/postgres/), embedded the same way.
+set(ALA_POSTGRES_MIGRATIONS
+  ${PROJECT_SOURCE_DIR}/migrations/postgres/0001_init.sql
+)
+string(REPLACE ";" "|" ala_pg_migrations_arg "${ALA_POSTGRES_MIGRATIONS}")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_postgres_migrations.cpp
+  COMMAND ${CMAKE_COMMAND} "-DSOURCES=${ala_pg_migrations_arg}"
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_postgres_migrations.cpp
+          -DFUNCTION=embedded_postgres_migrations -DHEADER=daemon/store/postgres/postgres_schema.hpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/store/embed_migrations.cmake
+  DEPENDS ${ALA_POSTGRES_MIGRATIONS} ${CMAKE_CURRENT_SOURCE_DIR}/store/embed_migrations.cmake
+  COMMENT "Embedding PostgreSQL migrations"
   VERBATIM)
 
 add_library(ala_daemon STATIC
@@ -63,7 +80,12 @@ add_library(ala_daemon STATIC
   store/study_cache.cpp
   store/study_records.cpp
   store/storage_health.cpp
+  store/postgres/lease_keeper.cpp
+  store/postgres/postgres_notifications.cpp
+  store/postgres/postgres_schema.cpp
+  store/postgres/postgres_store.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_migrations.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_postgres_migrations.cpp
 )
 # server/ is the include root ("daemon/serve_command.hpp"), for main.cpp and the tests.
 target_include_directories(ala_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -72,4 +94,5 @@ target_compile_definitions(ala_daemon PRIVATE
 # Public: the daemon's headers speak nlohmann::json and the core's types.
 target_link_libraries(ala_daemon
   PUBLIC ala::core ala_study nlohmann_json::nlohmann_json
-  PRIVATE spdlog::spdlog SQLite::SQLite3 PkgConfig::HTTPLIB ala_warnings)
+  PRIVATE spdlog::spdlog SQLite::SQLite3 PkgConfig::HTTPLIB ala_warnings
+  PUBLIC PkgConfig::PQXX)

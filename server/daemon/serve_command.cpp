@@ -19,6 +19,10 @@
 #include "daemon/jobs/metrics.hpp"
 #include "daemon/jobs/scheduler.hpp"
 #include "daemon/serve_options.hpp"
+#include "daemon/store/postgres/lease_keeper.hpp"
+#include "daemon/store/postgres/postgres_notifications.hpp"
+#include "daemon/store/postgres/postgres_schema.hpp"
+#include "daemon/store/postgres/postgres_store.hpp"
 #include "daemon/store/sqlite/database.hpp"
 #include "daemon/store/sqlite/schema.hpp"
 #include "daemon/store/sqlite/sqlite_store.hpp"
@@ -85,22 +89,25 @@ int serve(const ServeOptions& options) {
   sigaddset(&stop_signals, SIGINT);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
+  // A postgresql:// URL: the store shared by any number of nodes, which need no lock file.
+  const bool shared = is_postgres_url(options.db);
+  const std::string db_name = shared ? redacted_url(options.db) : options.db;
   try {
-    const PreparedDatabase db = prepare_database(options.db);
+    const PreparedDatabase db = shared ? prepare_postgres(options.db) : prepare_database(options.db);
     if (db.version_before != db.version)
-      spdlog::info("database {}: schema version {} -> {}", options.db, db.version_before,
+      spdlog::info("database {}: schema version {} -> {}", db_name, db.version_before,
                    db.version);
   } catch (const SchemaRefused& e) {
     std::cerr << "alad serve: " << e.what() << "\n";
     return 2;
-  } catch (const DatabaseError& e) {
-    std::cerr << "alad serve: database " << options.db << ": " << e.what() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "alad serve: database " << db_name << ": " << e.what() << "\n";
     return 1;
   }
 
   std::optional<InstanceLock> lock;
   try {
-    lock.emplace(options.db);
+    if (!shared) lock.emplace(options.db);
   } catch (const std::exception& e) {
     std::cerr << "alad serve: " << e.what() << "\n";
     return 1;
@@ -114,20 +121,42 @@ int serve(const ServeOptions& options) {
   }
   EventHub hub;
   Metrics metrics;
-  StorageHealth health(options.db);
-  SqliteStore store(options.db, &health);
-  health.on_recovery([&store] { store.renew(); });
-  health.start_monitor(std::chrono::milliseconds(500));
+  // SQLite: a monitor of the database file (read-only, gone, replaced). A PostgreSQL server
+  // reports its own failures, and a lost node's runs pass to the others by their leases.
+  std::optional<StorageHealth> health;
+  std::unique_ptr<JobStore> store_owner;
+  PostgresStore* postgres = nullptr;
+  SqliteStore* sqlite = nullptr;
+  try {
+    if (shared) {
+      auto p = std::make_unique<PostgresStore>(PostgresNode{
+          options.db, make_node_id(), std::chrono::milliseconds(options.lease_ms)});
+      postgres = p.get();
+      store_owner = std::move(p);
+    } else {
+      health.emplace(options.db);
+      auto s = std::make_unique<SqliteStore>(options.db, &*health);
+      sqlite = s.get();
+      store_owner = std::move(s);
+      health->on_recovery([sqlite] { sqlite->renew(); });
+      health->start_monitor(std::chrono::milliseconds(500));
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "alad serve: database " << db_name << ": " << e.what() << "\n";
+    return 1;
+  }
+  JobStore& store = *store_owner;
+  StorageHealth* const storage_health = health ? &*health : nullptr;
   SchedulerOptions scheduling;
   scheduling.workers = options.workers;
   scheduling.checkpoint_every = options.checkpoint_every;
   scheduling.checkpoint_interval = std::chrono::seconds(options.checkpoint_seconds);
-  scheduling.health = &health;
+  scheduling.health = storage_health;
   Scheduler scheduler(store, hub, metrics, scheduling);
   ApiOptions api_options;
   api_options.token = options.token;
   api_options.max_streams = options.max_streams;
-  api_options.health = &health;
+  api_options.health = storage_health;
   api_options.studies = {options.max_study_jobs, options.max_study_runs};
   Api api(store, scheduler, hub, metrics, web, api_options);
   HttpServerOptions http_options;
@@ -146,7 +175,7 @@ int serve(const ServeOptions& options) {
   http.start();
   if (auto warning = exposure_warning(options)) spdlog::warn("{}", *warning);
   spdlog::info("listening on http://{}:{} (database {}, {} workers{}{})", options.bind,
-               http.port(), options.db, options.workers, options.token ? ", token required" : "",
+               http.port(), db_name, options.workers, options.token ? ", token required" : "",
                web.root() ? ", dashboard " + web.root()->string() : "");
 
   try {
@@ -157,6 +186,29 @@ int serve(const ServeOptions& options) {
     http.stop();
     return 1;
   }
+  // Shared store: this node renews its leases, and hears the other nodes' events, new work and
+  // cancels.
+  std::optional<LeaseKeeper> leases;
+  std::optional<PostgresNotifications> notifications;
+  if (postgres) {
+    spdlog::info("node {}: leases of {} ms, renewed every {} ms", postgres->node().id,
+                 options.lease_ms, options.renew_ms);
+    leases.emplace(postgres->node(), std::chrono::milliseconds(options.renew_ms));
+    leases->start();
+    notifications.emplace(
+        options.db,
+        NotificationHandlers{[&hub](std::int64_t) { hub.publish(); }, [&scheduler] { scheduler.wake(); },
+                             [&scheduler](std::int64_t job) {
+                               scheduler.cancel(job, std::chrono::milliseconds(0));
+                             }});
+    try {
+      notifications->start();
+    } catch (const std::exception& e) {
+      spdlog::error("cannot listen to the database: {}", e.what());
+      http.stop();
+      return 1;
+    }
+  }
   scheduler.start();
   api.set_readiness(Readiness::ready);
 
@@ -165,6 +217,8 @@ int serve(const ServeOptions& options) {
   spdlog::info("{}: stopping", signal == SIGTERM ? "SIGTERM" : "SIGINT");
   api.set_readiness(Readiness::stopping);
   scheduler.stop();  // running runs checkpoint and go back to the queue
+  if (notifications) notifications->stop();
+  if (leases) leases->stop();  // after the scheduler: its runs keep their leases until released
   hub.close();       // event streams end
   http.stop();
   spdlog::info("stopped");

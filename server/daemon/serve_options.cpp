@@ -59,7 +59,9 @@ Runs the ALA daemon: takes training jobs over HTTP/JSON (see docs/api.md), queue
 runs them on a pool of workers, and serves their statistics, event streams and best genomes.
 
 options (environment variables in brackets; flags win):
-  --db PATH              SQLite database, created if missing [ALA_DB] (default ./ala.db)
+  --db PATH|URL          SQLite database, created if missing, or a postgresql:// URL: the
+                         PostgreSQL store, shared by any number of nodes [ALA_DB]
+                         (default ./ala.db)
   --bind ADDR            address to listen on [ALA_BIND] (default 127.0.0.1)
   --port N               port, 0 for any free one [ALA_PORT] (default 8080)
   --workers N            runs computed at once [ALA_WORKERS] (default: one per core)
@@ -74,6 +76,10 @@ options (environment variables in brackets; flags win):
                          first byte (default 10; a slower one gets 408 and is closed)
   --max-study-jobs N     the most jobs one study may make (default 1000)
   --max-study-runs N     the most runs one study may make (default 10000)
+  --lease-ms N           PostgreSQL: how long this node keeps its runs without renewing them
+                         [ALA_LEASE_MS] (default 30000)
+  --renew-ms N           PostgreSQL: how often it renews them, less than the lease
+                         [ALA_RENEW_MS] (default 10000)
   --log-level LEVEL      trace, debug, info, warn, error, critical, off (default info)
   --help                 this text
 
@@ -97,6 +103,8 @@ ServeOptions parse_serve_options(const std::vector<std::string>& args, const Get
   if (auto v = env("ALA_WORKERS")) o.workers = parse_int("ALA_WORKERS", *v, 1, 1024);
   if (auto v = env("ALA_WEB")) o.web = *v;
   if (auto v = env("ALA_TOKEN")) o.token = checked_token("ALA_TOKEN", *v);
+  if (auto v = env("ALA_LEASE_MS")) o.lease_ms = parse_int("ALA_LEASE_MS", *v, 100, 86400000);
+  if (auto v = env("ALA_RENEW_MS")) o.renew_ms = parse_int("ALA_RENEW_MS", *v, 10, 86400000);
 
   for (std::size_t i = 0; i < args.size(); ++i) {
     std::string flag = args[i];
@@ -145,6 +153,10 @@ ServeOptions parse_serve_options(const std::vector<std::string>& args, const Get
       o.max_study_jobs = parse_int("--max-study-jobs", value(), 1, 1000000);
     } else if (flag == "--max-study-runs") {
       o.max_study_runs = parse_int("--max-study-runs", value(), 1, 100000000);
+    } else if (flag == "--lease-ms") {
+      o.lease_ms = parse_int("--lease-ms", value(), 100, 86400000);
+    } else if (flag == "--renew-ms") {
+      o.renew_ms = parse_int("--renew-ms", value(), 10, 86400000);
     } else if (flag == "--log-level") {
       o.log_level = value();
       if (std::find(kLogLevels.begin(), kLogLevels.end(), o.log_level) == kLogLevels.end())
@@ -154,6 +166,10 @@ ServeOptions parse_serve_options(const std::vector<std::string>& args, const Get
       throw UsageError(flag + ": unknown option (see alad serve --help)");
     }
   }
+  if (o.renew_ms >= o.lease_ms)
+    throw UsageError("--renew-ms: must be less than --lease-ms (" + std::to_string(o.lease_ms) +
+                     "), or the lease expires before it is renewed (got " +
+                     std::to_string(o.renew_ms) + ")");
   if (!o.help && !is_loopback(o.bind) && !o.token && !o.insecure)
     throw UsageError("--bind " + o.bind +
                      ": refusing a non-loopback address without a token (give --token-file or "

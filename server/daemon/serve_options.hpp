@@ -32,6 +32,10 @@ struct ServeOptions {
   int request_timeout = 10;  // seconds for a whole request, from its first byte
   int max_study_jobs = 1000;   // the most jobs one study may make
   int max_study_runs = 10000;  // the most runs one study may make
+  // With a PostgreSQL store (--db postgresql://...): how long this node keeps its runs without
+  // renewing them, and how often it renews them.
+  int lease_ms = 30000;
+  int renew_ms = 10000;
 };
 
 using Getenv = std::function<const char*(const char*)>;

@@ -8,3 +8,8 @@ ala_test(server_serve_options_test serve_options_test.cpp LIBS ala_daemon)
 ala_test(server_request_head_test request_head_test.cpp LIBS ala_daemon)
 ala_test(server_storage_health_test storage_health_test.cpp LIBS ala_daemon)
 ala_test(server_study_store_test study_store_test.cpp LIBS ala_daemon)
+# The PostgreSQL store on a real server that the test starts itself (skipped, saying why, where
+# PostgreSQL is not installed).
+ala_test(server_postgres_store_test postgres_store_test.cpp LIBS ala_daemon)
+target_compile_definitions(server_postgres_store_test PRIVATE
+  ALA_TEMP_POSTGRES="${PROJECT_SOURCE_DIR}/tests/postgres/temp-postgres")

@@ -216,27 +216,47 @@ void Scheduler::worker_loop(int worker) {
     else
       spdlog::info("job {}: worker {} took runs {} to {} (lockstep)", unit->job_id, worker,
                    unit->runs.front(), unit->runs.back());
-    execute(*unit);
+    const bool finished = execute(*unit);
     runs_active_ -= int(unit->runs.size());
     {
       std::lock_guard lock(mutex_);
       active_jobs_.erase(active_jobs_.find(unit->job_id));
     }
     unit_done_.notify_all();
+    // Logged once the runs are no longer counted as active (a client that sees the job finished
+    // sees this worker idle too).
+    if (finished) {
+      try {
+        auto summary = store_.job(unit->job_id);
+        spdlog::info("job {}: {}", unit->job_id, summary ? to_string(summary->status) : "gone");
+      } catch (const std::exception& e) {
+        spdlog::info("job {}: finished ({})", unit->job_id, e.what());
+      }
+    }
   }
 }
 
-void Scheduler::execute(const WorkUnit& unit) {
+bool Scheduler::execute(const WorkUnit& unit) {
   for (;;) {
     try {
-      drive(unit);
-      return;
+      return drive(unit);
+    } catch (const LeaseLost& e) {
+      // A shared store: this node's lease ran out (it stalled, or lost the database) and another
+      // node took the runs over. Nothing of this unit was written; the runs are theirs now.
+      spdlog::warn("job {}: {}; another node took the runs over", unit.job_id, e.what());
+      return false;
+    } catch (const StoreUnavailable& e) {
+      // A shared store went away mid-unit: not the job's fault. Its runs go back to the queue
+      // when their lease expires, and resume from their last checkpoint.
+      spdlog::warn("job {}: the store is unavailable ({}); the runs resume after their lease",
+                   unit.job_id, e.what());
+      return false;
     } catch (const StorageLost& e) {
       // The storage failed, not the job: nothing is recorded, and its runs, still `running` in
       // the database, resume from their last checkpoint at the next start.
       spdlog::warn("job {}: {}; its runs resume from their last checkpoint at the next start",
                    unit.job_id, e.what());
-      return;
+      return false;
     } catch (const StorageUnavailable& e) {
       // Reading the checkpoint or rewinding failed: once the database is back, the unit starts
       // again from its last checkpoint, as after a crash (which is how it was made safe to).
@@ -244,7 +264,7 @@ void Scheduler::execute(const WorkUnit& unit) {
         continue;
       spdlog::warn("job {}: stopped: {}; its runs resume from their last checkpoint at the "
                    "next start", unit.job_id, e.what());
-      return;
+      return false;
     } catch (const std::exception& e) {
       spdlog::error("job {}: failed: {}", unit.job_id, e.what());
       try {
@@ -254,12 +274,12 @@ void Scheduler::execute(const WorkUnit& unit) {
         // The runs stay `running` in the database; the next start puts them back in the queue.
         spdlog::error("job {}: cannot record the failure: {}", unit.job_id, e2.what());
       }
-      return;
+      return false;
     }
   }
 }
 
-void Scheduler::flush(const WorkUnit& unit, std::vector<RunProgress>& progress) {
+bool Scheduler::flush(const WorkUnit& unit, std::vector<RunProgress>& progress) {
   bool finished = false;
   for (;;) {
     // record() is atomic: after a failure nothing of it is stored, and the same progress can
@@ -276,16 +296,13 @@ void Scheduler::flush(const WorkUnit& unit, std::vector<RunProgress>& progress) 
   }
   for (RunProgress& p : progress) clear(p);
   hub_.publish();
-  if (finished) {
-    auto summary = store_.job(unit.job_id);
-    spdlog::info("job {}: {}", unit.job_id, summary ? to_string(summary->status) : "gone");
-  }
+  return finished;
 }
 
 // The one work loop, for a single run and a lockstep job alike: one generation of every run per
 // step, a flush of what was computed at most every flush interval (and after the first
 // generation, so that a new job shows progress at once), a checkpoint when the policy says so.
-void Scheduler::drive(const WorkUnit& unit) {
+bool Scheduler::drive(const WorkUnit& unit) {
   if (unit.config->stop_when_solved == StopWhenSolved::job &&
       int(unit.runs.size()) != unit.config->runs)
     throw std::runtime_error("a lockstep job must be claimed whole");
@@ -308,10 +325,8 @@ void Scheduler::drive(const WorkUnit& unit) {
   bool first = true;
   for (;;) {
     const bool more = job.step(pool, observer, clock);
-    if (observer.interruption()) {  // nothing was stepped; the observer set the releases
-      flush(unit, progress);
-      return;
-    }
+    if (observer.interruption())  // nothing was stepped; the observer set the releases
+      return flush(unit, progress);
     int generation = 0;
     for (std::size_t k = 0; k < unit.runs.size(); ++k) {
       const Run& run = job.runs()[k];
@@ -321,8 +336,7 @@ void Scheduler::drive(const WorkUnit& unit) {
     }
     if (!more) {
       for (RunProgress& p : progress) p.release_as = Status::completed;
-      flush(unit, progress);
-      return;
+      return flush(unit, progress);
     }
     const bool checkpoint_due = checkpoints.due(generation);
     if (checkpoint_due)

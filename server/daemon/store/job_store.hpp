@@ -107,6 +107,24 @@ struct WorkUnit {
   std::int64_t job_id = 0;
   JobConfigPtr config;
   std::vector<int> runs;  // ascending
+  // Which claim of these runs this is: the fencing token of a store shared between processes
+  // (PostgreSQL), checked by every write of the unit. Always 0 in the SQLite store.
+  int attempt = 0;
+};
+
+// A store shared between processes refused a write of the unit: its runs were claimed again by
+// another process (the unit's lease had expired). Nothing was written; the unit must stop.
+class LeaseLost : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A store on a server (PostgreSQL) lost its connection, or the server went away, during a call:
+// nothing of it was written. A unit that meets it stops; its runs come back to the queue once
+// their lease expires.
+class StoreUnavailable : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 struct Checkpoint {

@@ -1,0 +1,100 @@
+// PostgresStore is the JobStore in PostgreSQL (schema: migrations/postgres/), for any number of
+// alad nodes sharing one database (docs/scaling.md). It keeps the SQLite store's concepts and
+// answers (the API cannot tell them apart) and adds what sharing needs:
+//  - claim() takes the oldest job's next run with FOR UPDATE SKIP LOCKED, so nodes never wait
+//    for each other's claims, and puts it under this node's lease (runs.lease_owner,
+//    lease_expires_at), which LeaseKeeper renews while the node lives. A run whose lease
+//    expired (its node died, stalled or lost the database) is claimable again.
+//  - Every claim increments the run's attempt: the fencing token. The unit carries it, and every
+//    write of the unit (statistics, best genome, checkpoint, status) first checks, under the
+//    run's row lock, that the run is still `running` under that attempt; otherwise it throws
+//    LeaseLost and writes nothing, so a node that lost its lease never overwrites the work of
+//    the node that took over.
+//  - Every transaction that adds events to a job holds the job's advisory lock until it commits,
+//    so a job's event ids are committed in order (a stream never misses one), and the schema's
+//    triggers NOTIFY the other nodes (PostgresNotifications).
+// Lock order, the same everywhere so that transactions never deadlock: the job's run rows (in
+// run order), then the job's advisory lock, then the job's row.
+// Thread-safe: each call borrows one of the store's connections.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "daemon/store/config_cache.hpp"
+#include "daemon/store/job_store.hpp"
+
+namespace ala::daemon {
+
+// What every connection of one node shares.
+struct PostgresNode {
+  std::string url;
+  std::string id;  // the lease owner's name: host, process and a random part
+  std::chrono::milliseconds lease{30000};
+  // Wait for the server's disk flush on every commit (synchronous_commit on).
+  bool durable_commits = false;
+};
+
+// A fresh node id, unique across hosts and restarts.
+std::string make_node_id();
+
+class PostgresStore final : public JobStore {
+ public:
+  // REQUIRES: prepare_postgres(node.url) succeeded. Connects once, so that a wrong URL fails
+  // here.
+  explicit PostgresStore(PostgresNode node);
+  ~PostgresStore() override;
+  PostgresStore(const PostgresStore&) = delete;
+  PostgresStore& operator=(const PostgresStore&) = delete;
+
+  SubmitResult submit(JobConfigPtr config,
+                      const std::optional<std::string>& idempotency_key) override;
+  std::optional<JobSummary> job(std::int64_t id) override;
+  std::vector<JobSummary> jobs(std::optional<Status> status, int limit,
+                               std::optional<std::int64_t> before) override;
+  std::optional<std::vector<GenerationStats>> stats(std::int64_t job, std::optional<int> run,
+                                                    std::optional<int> after, int limit) override;
+  std::optional<StoredGenome> best(std::int64_t job, std::optional<int> run) override;
+  CancelResult cancel(std::int64_t job) override;
+  DeleteResult remove(std::int64_t job) override;
+  bool job_exists(std::int64_t job) override;
+  std::vector<JobEvent> events(std::int64_t job, std::int64_t after_id, int limit) override;
+  StoreCounts counts() override;
+
+  // Runs whose lease expired go back to the queue (never a live node's). Returns how many.
+  int requeue_interrupted() override;
+  // The oldest job's next queued run, or a run whose lease expired; the unit carries its
+  // attempt.
+  std::optional<WorkUnit> claim() override;
+  std::optional<Checkpoint> checkpoint(const WorkUnit& unit, int run) override;
+  // The writes of a unit throw LeaseLost, writing nothing, once its attempt is no longer current.
+  void rewind(const WorkUnit& unit, int run, int generation, const BestGenome& best) override;
+  bool record(const WorkUnit& unit, std::span<const RunProgress> progress) override;
+  void fail(const WorkUnit& unit, const std::string& message) override;
+
+  // Extends the lease of every run this node holds. Returns how many.
+  int renew_leases();
+  const PostgresNode& node() const { return node_; }
+
+ private:
+  class Session;   // one connection and the store's SQL (postgres_store.cpp)
+  class Borrowed;  // a session borrowed for one call
+
+  Borrowed borrow();
+  void put_back(std::unique_ptr<Session> s);
+  // Runs `call` on a borrowed session; a lost connection becomes StoreUnavailable, and the
+  // session is dropped.
+  template <class Call>
+  auto with_session(Call call);
+
+  const PostgresNode node_;
+  ConfigCache configs_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<Session>> idle_;  // guarded by mutex_
+};
+
+}  // namespace ala::daemon
