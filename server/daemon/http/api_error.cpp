@@ -29,6 +29,7 @@ const char* to_string(ErrorCode c) {
     case ErrorCode::too_many_streams: return "too_many_streams";
     case ErrorCode::not_ready: return "not_ready";
     case ErrorCode::storage_unavailable: return "storage_unavailable";
+    case ErrorCode::not_implemented: return "not_implemented";
     case ErrorCode::internal: return "internal";
   }
   return "internal";
@@ -59,6 +60,7 @@ int http_status(ErrorCode c) {
     case ErrorCode::too_many_streams:
     case ErrorCode::not_ready:
     case ErrorCode::storage_unavailable: return 503;
+    case ErrorCode::not_implemented: return 501;
     case ErrorCode::internal: return 500;
   }
   return 500;

@@ -35,6 +35,7 @@ enum class ErrorCode {
   too_many_streams,        // 503: the event-stream cap is reached
   not_ready,               // 503: starting or stopping, or the database cannot be written
   storage_unavailable,     // 503: a write refused while the database cannot be written
+  not_implemented,         // 501: a feature this daemon's store does not have
   internal,                // 500
 };
 

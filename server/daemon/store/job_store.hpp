@@ -175,6 +175,8 @@ class JobStore {
   virtual std::int64_t max_value_bytes() = 0;
 
   // --- Studies (study_records.hpp) ---
+  // Whether this store keeps studies (the PostgreSQL store does not yet: the API answers 501).
+  virtual bool keeps_studies() const { return true; }
   // The study row, then its jobs (with their runs and events) in the study's job order, all in
   // one transaction. `study` came from study::parse_study. Throws IdempotencyConflict.
   virtual StudySubmitResult submit_study(StudyPtr study,

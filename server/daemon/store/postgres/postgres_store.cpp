@@ -850,4 +850,23 @@ int PostgresStore::renew_leases() {
   return with_session([&](Session& s) { return s.renew_leases(); });
 }
 
+// Studies: not kept by this store yet (keeps_studies() is false; the API answers 501).
+namespace {
+[[noreturn]] void no_studies() {
+  throw std::logic_error("the PostgreSQL store does not keep studies");
+}
+}  // namespace
+StudySubmitResult PostgresStore::submit_study(StudyPtr, const std::optional<std::string>&) {
+  no_studies();
+}
+std::optional<StudySummary> PostgresStore::study(std::int64_t) { no_studies(); }
+std::vector<StudySummary> PostgresStore::studies(int, std::optional<std::int64_t>) {
+  no_studies();
+}
+std::optional<std::vector<study::RunOutcome>> PostgresStore::study_outcomes(std::int64_t) {
+  no_studies();
+}
+CancelResult PostgresStore::cancel_study(std::int64_t) { no_studies(); }
+DeleteResult PostgresStore::delete_study(std::int64_t) { no_studies(); }
+
 }  // namespace ala::daemon

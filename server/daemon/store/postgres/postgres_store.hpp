@@ -64,6 +64,19 @@ class PostgresStore final : public JobStore {
   bool job_exists(std::int64_t job) override;
   std::vector<JobEvent> events(std::int64_t job, std::int64_t after_id, int limit) override;
   StoreCounts counts() override;
+  // PostgreSQL's bytea holds at most 1 GiB.
+  std::int64_t max_value_bytes() override { return std::int64_t{1} << 30; }
+
+  // Studies are not kept here yet: keeps_studies() is false, so the API never calls the rest,
+  // which throw std::logic_error.
+  bool keeps_studies() const override { return false; }
+  StudySubmitResult submit_study(StudyPtr study,
+                                 const std::optional<std::string>& idempotency_key) override;
+  std::optional<StudySummary> study(std::int64_t id) override;
+  std::vector<StudySummary> studies(int limit, std::optional<std::int64_t> before) override;
+  std::optional<std::vector<study::RunOutcome>> study_outcomes(std::int64_t id) override;
+  CancelResult cancel_study(std::int64_t id) override;
+  DeleteResult delete_study(std::int64_t id) override;
 
   // Runs whose lease expired go back to the queue (never a live node's). Returns how many.
   int requeue_interrupted() override;
