@@ -16,6 +16,10 @@ export const CHARTS = [
   // configuration (null: from the data).
   { key: 'best', title: 'Best age', yTop: (config) => config?.agent?.max_age ?? null },
   { key: 'mean', title: 'Mean age', yTop: () => null },
+  // The run's best genome in the held-out test worlds (docs/api.md, "test_worlds"): only a job
+  // with test worlds has these fields, and their charts stay hidden until a record holds one.
+  { key: 'test_mean', title: 'Test age (held-out worlds)', optional: true, yTop: (config) => config?.agent?.max_age ?? null },
+  { key: 'test_survived', title: 'Test survival (held-out worlds)', optional: true, yLabel: 'fraction reaching max age', yFloor: 1, yTop: () => 1 },
 ];
 
 const PALETTE = ['#2f7ed8', '#e4572e', '#29a36a', '#a05cd6', '#f0a202', '#17a2b8', '#d6336c', '#6c757d', '#8d6e63', '#3f51b5'];
@@ -66,7 +70,7 @@ export class ChartGroup {
       const el = h('div', { class: 'chart', id: `chart-${def.key}`, dataset: { points: 0 } });
       const png = h('button', { type: 'button', class: 'small', id: `chart-${def.key}-png`, title: `${def.title} as a PNG image`, onclick: () => this.downloadPng(def, el) }, 'PNG');
       const csv = h('button', { type: 'button', class: 'small', id: `chart-${def.key}-csv`, title: `${def.title} per generation and run as CSV`, onclick: () => this.downloadCsv(def) }, 'CSV');
-      return { def, el, box: h('div', { class: 'chart-box' }, el, h('div', { class: 'chart-dl' }, png, csv)) };
+      return { def, el, box: h('div', { class: 'chart-box', id: `chart-${def.key}-box`, hidden: Boolean(def.optional) }, el, h('div', { class: 'chart-dl' }, png, csv)) };
     });
     this.el = h('div', { class: 'chart-group' }, this.toolbar, this.empty,
       h('div', { class: 'charts' }, this.boxes.map((b) => b.box)), this.readout);
@@ -127,7 +131,7 @@ export class ChartGroup {
         y: this.logY
           // From the power of ten below the data to a little above the top.
           ? { distr: 3, log: 10, range: (u, min, max) => [Math.pow(10, Math.floor(Math.log10(Math.max(1, (min || 1) * 0.9)))), Math.max(10, top || max || 10) * 1.3] }
-          : { range: (u, min, max) => [0, Math.max(10, top ?? (max || 0)) * 1.05] },
+          : { range: (u, min, max) => [0, Math.max(def.yFloor ?? 10, top ?? (max || 0)) * 1.05] },
       },
       // The tick labels drawn are kept in data-xticks / data-yticks (the canvas holds no text).
       axes: [
@@ -136,8 +140,8 @@ export class ChartGroup {
           el.dataset.xticks = labels.filter(Boolean).join(',');
           return labels;
         } },
-        { ...axis, label: 'age', size: 50, values: (u, splits) => {
-          const labels = this.logY ? logLabels(splits) : splits.map((v) => (Number.isInteger(v) ? String(v) : v.toFixed(1)));
+        { ...axis, label: def.yLabel || 'age', size: 50, values: (u, splits) => {
+          const labels = this.logY ? logLabels(splits) : splits.map((v) => (Number.isInteger(v) ? String(v) : v.toFixed(def.yFloor === 1 ? 2 : 1)));
           el.dataset.yticks = labels.filter(Boolean).join(',');
           return labels;
         } },
@@ -211,7 +215,19 @@ export class ChartGroup {
     for (const col of c.raw) for (const v of col) if (v !== null) n++;
     b.el.dataset.points = String(n);
     b.el.dataset.series = String(this.series.length);
+    // An optional chart (a field only some jobs have) shows once a record holds its field.
+    if (b.def.optional) {
+      const hide = n === 0;
+      if (b.box.hidden !== hide) {
+        b.box.hidden = hide;
+        const plot = this.plots[this.boxes.indexOf(b)];
+        if (!hide && plot) queueMicrotask(() => plot.setSize(this.size(b.el)));
+      }
+    }
   }
+
+  /** The charts shown (an optional chart without data is hidden). */
+  shown() { return this.boxes.filter((b) => !b.box.hidden); }
 
   /** How long building and drawing took (uPlot draws in a microtask after setData). */
   timed(t0) {
@@ -252,7 +268,8 @@ export class ChartGroup {
   /** The readout at data index idx: generation idx+1, each series' value in each chart. */
   renderReadout(idx) {
     const gen = idx + 1;
-    const cached = this.boxes.map((b) => this.cache.get(b.def.key));
+    const boxes = this.shown();
+    const cached = boxes.map((b) => this.cache.get(b.def.key));
     if (cached.some((c) => !c)) return;
     const cols = cached.map((c) => c.cols);
     const smoothed = this.smooth > 0 ? cached.map((c) => c.smoothed) : null;
@@ -271,7 +288,7 @@ export class ChartGroup {
     };
     const rows = this.series.map((s, si) => h('tr', { dataset: { series: s.id } },
       h('th', {}, h('span', { class: 'swatch', style: `background:${s.color}` }), s.label),
-      this.boxes.map((b, ci) => cell(ci, si))));
+      boxes.map((b, ci) => cell(ci, si))));
     if (this.series.length > 1) {
       const bands = cached.map((c) => c.band);
       rows.push(h('tr', { class: 'band-row' }, h('th', {}, this.smooth > 0 ? 'median (range), smoothed' : 'median (range)'),
@@ -279,7 +296,7 @@ export class ChartGroup {
     }
     this.readout.replaceChildren(h('table', { class: 'readout-table' },
       h('thead', {}, h('tr', {}, h('th', { id: 'readout-generation', dataset: { generation: gen } }, `generation ${gen}`),
-        this.boxes.map((b) => h('th', { class: 'num' }, b.def.title)))),
+        boxes.map((b) => h('th', { class: 'num' }, b.def.title)))),
       h('tbody', {}, rows)));
   }
 
@@ -330,5 +347,6 @@ export class ChartGroup {
 
 function fmt(v) {
   if (v === null || v === undefined || !Number.isFinite(v)) return '–';
-  return Number.isInteger(v) ? String(v) : v.toFixed(1);
+  if (Number.isInteger(v)) return String(v);
+  return Math.abs(v) < 1 ? v.toFixed(2) : v.toFixed(1);
 }

@@ -6,10 +6,11 @@
 // States it shows as they are: queued (position, no "live" over an empty chart), running with
 // no generation yet, done, deleted (no actions, no downloads), and "daemon unreachable" (the
 // status is then unknown: the last known one is kept in the badge's title).
-import { api, eventsUrl, jobHistory } from './api.js';
+import { api, eventsUrl, jobHistory, request } from './api.js';
 import { h, toDate, ago, duration, num, download, statusBadge } from './dom.js';
 import { ChartGroup, runColor } from './charts.js';
 import { Replay } from './replay-view.js';
+import { worldChoices } from './replay-worlds.js';
 import { progressBars, maxGenerations, displayStatus, isRunDone, isSolved } from './progress.js';
 import { SortableTable, solvedSummary } from './table.js';
 import { isDown, onConnection, check as checkConnection } from './connection.js';
@@ -60,6 +61,9 @@ export function mountJob(root, id) {
   const replay = new Replay();
   const replayMsg = h('p', { class: 'muted small', id: 'replay-msg' }, 'Load the best agent’s life, or paste a genome file.');
   const replayBestBtn = h('button', { type: 'button', class: 'primary', id: 'replay-best', onclick: replayBest }, 'Replay best agent');
+  // With several worlds (training and held-out test worlds): which one the best agent lives in.
+  let worlds = [];
+  const worldSel = h('select', { id: 'replay-world', 'aria-label': 'World to replay in', hidden: true, onchange: () => { if (!replay.el.hidden) replayBest(); } });
   const genomeText = h('textarea', { id: 'genome-text', rows: 4, class: 'mono', placeholder: '{"format": "ala-genome", "version": 1, ...}', spellcheck: false });
   const genomeFile = h('input', { type: 'file', id: 'genome-file', accept: '.json,application/json', onchange: loadFile });
   const genomeErr = h('p', { class: 'field-error', id: 'genome-error', role: 'alert' });
@@ -94,7 +98,7 @@ export function mountJob(root, id) {
       h('h2', {}, 'Summary'),
       h('div', { class: 'table-wrap' }, summary.el)),
     h('section', { class: 'card', id: 'replay-card' },
-      h('div', { class: 'card-head' }, h('h2', {}, 'Replay'), h('div', { class: 'actions' }, replayBestBtn)),
+      h('div', { class: 'card-head' }, h('h2', {}, 'Replay'), h('div', { class: 'actions' }, worldSel, replayBestBtn)),
       replayMsg,
       replay.el,
       h('details', { class: 'genome-input' },
@@ -242,6 +246,12 @@ export function mountJob(root, id) {
     replayBestBtn.disabled = !anything;
     compareLink.href = `#/compare?runs=${((job.runs || []).map((r) => `${job.id}.${r.run}`).join(',')) || job.id}`;
     document.getElementById('job-config').textContent = JSON.stringify(job.config, null, 2);
+    const choices = worldChoices(job.config);
+    if (choices.map((c) => c.key).join() !== worlds.map((c) => c.key).join()) {
+      worlds = choices;
+      worldSel.replaceChildren(...choices.map((c) => h('option', { value: c.key }, c.label)));
+      worldSel.hidden = choices.length < 2;
+    }
     renderSummary();
     renderEmpty();
     renderLive();
@@ -433,9 +443,9 @@ export function mountJob(root, id) {
     else download(`job-${id}-stats.json`, JSON.stringify({ stats: recs }, null, 1));
   }
 
-  function showReplay(life, genome, label) {
+  function showReplay(life, genome, label, config = job && job.config) {
     replay.el.hidden = false;
-    replay.load(life, job && job.config, label, genome);
+    replay.load(life, config, label, genome);
     replayMsg.textContent = '';
     replay.play();
   }
@@ -444,8 +454,14 @@ export function mountJob(root, id) {
     replayBestBtn.disabled = true;
     replayMsg.textContent = 'Loading the best agent’s life…';
     try {
-      const [life, genome] = await Promise.all([api.bestLife(id), api.best(id)]);
-      showReplay(life, genome, 'Best agent of the job');
+      const choice = worlds.find((c) => c.key === worldSel.value) || worlds[0];
+      if (!choice || worlds.length < 2) {
+        const [life, genome] = await Promise.all([api.bestLife(id), api.best(id)]);
+        showReplay(life, genome, 'Best agent of the job', choice ? choice.config : job && job.config);
+      } else {
+        const [life, genome] = await Promise.all([request('GET', `/jobs/${id}/best/life${choice.query}`), api.best(id)]);
+        showReplay(life, genome, `Best agent of the job, ${choice.label}`, choice.config);
+      }
     } catch (e) {
       replayMsg.textContent = `No best agent yet: ${e.message}`;
     } finally {
