@@ -9,7 +9,7 @@
 
 const LEVEL = 1e6; // kMaxLevel in core/src/config.cpp
 
-// kind: 'text' | 'int' | 'number' | 'choice' | 'layout' | 'start' | 'section' | 'rates'
+// kind: 'text' | 'int' | 'number' | 'choice' | 'layout' | 'start' | 'section' | 'rates' | 'layers'
 export const FIELDS = {
   name: { label: 'Name', kind: 'text', maxLength: 200 },
   seed: { label: 'Seed', kind: 'int', min: 0, max: 2 ** 53 - 1, hint: 'run i is seeded from this and i' },
@@ -31,8 +31,8 @@ export const FIELDS = {
   'agent.maintenance_cost': { label: 'Maintenance cost per step', kind: 'number', min: 0, max: LEVEL },
   'agent.max_age': { label: 'Max age', kind: 'int', min: 1, max: 100000, hint: 'a life this long is solved' },
   network: { label: 'Network (Elman)', kind: 'section' },
-  'network.hidden': { label: 'Hidden neurons', kind: 'int', min: 1, max: 1000 },
-  'network.context': { label: 'Context neurons', kind: 'int', min: 0, max: 1000, hint: 'at most the hidden count' },
+  'network.hidden': { label: 'Hidden neurons', kind: 'layers', min: 1, max: 1000, maxLayers: 8, hint: 'one number, or layer sizes separated by commas (“20, 10”)' },
+  'network.context': { label: 'Context neurons', kind: 'int', min: 0, max: 1000, hint: 'at most the (first) hidden layer' },
   'network.activation': { label: 'Activation', kind: 'choice', choices: ['linear', 'tanh', 'sigmoid', 'relu'] },
   ga: { label: 'Genetic algorithm', kind: 'section' },
   'ga.population': { label: 'Population', kind: 'int', min: 2, max: 100000 },
@@ -45,7 +45,45 @@ export const FIELDS = {
   'ga.crossover': { label: 'Crossover', kind: 'choice', choices: ['one_point', 'two_point', 'uniform'] },
   'ga.gene_mutation_probability': { label: 'Gene mutation probability', kind: 'number', min: 0, max: 1 },
   'ga.elitism': { label: 'Elitism', kind: 'int', min: 0, max: 100000, hint: 'best genomes copied unchanged; less than the population' },
+  // The optimiser (docs/api.md, docs/optimisers.md): not in the defaults; "ga" sends nothing.
+  // `for` lists the kinds that read a field (the daemon refuses one the kind does not read).
+  optimiser: { label: 'Optimiser', kind: 'section' },
+  'optimiser.kind': { label: 'Optimiser', kind: 'choice', choices: ['ga', 'ga_plus', 'cma_es', 'sep_cma_es', 'snes'], hint: '“ga”: the paper’s genetic algorithm' },
+  'optimiser.mutation': { label: 'Mutation', kind: 'choice', choices: ['gaussian', 'replace'], default: 'gaussian', for: ['ga_plus'] },
+  'optimiser.sigma': { label: 'Sigma', kind: 'number', min: 0, max: LEVEL, openLow: true, default: 0.5, for: ['ga_plus', 'cma_es', 'sep_cma_es', 'snes'], hint: 'step size (ga_plus: with gaussian mutation)' },
+  'optimiser.population': { label: 'Population (strategy)', kind: 'int', min: 4, max: 100000, default: '4 + floor(3 ln genes)', for: ['cma_es', 'sep_cma_es', 'snes'] },
 };
+
+/** The optimiser fields that the kind (and, for ga_plus, the mutation) reads. */
+export function optimiserFields(kind, mutation) {
+  if (!kind || kind === 'ga') return [];
+  const out = [];
+  for (const f of ['mutation', 'sigma', 'population']) {
+    if (!FIELDS[`optimiser.${f}`].for.includes(kind)) continue;
+    if (f === 'sigma' && kind === 'ga_plus' && mutation === 'replace') continue;
+    out.push(f);
+  }
+  return out;
+}
+
+/**
+ * Hidden layer sizes as typed: "20" -> {value: 20}, "20, 10" -> {value: [20, 10]}, "" -> {}
+ * (the default), anything else {error}. One layer is sent as a number (the paper's form).
+ */
+export function parseLayers(text, spec = FIELDS['network.hidden']) {
+  const s = String(text ?? '').trim();
+  if (s === '') return {};
+  const parts = s.replace(/^\[|\]$/g, '').split(',').map((x) => x.trim());
+  if (parts.length > spec.maxLayers) return { error: `at most ${spec.maxLayers} layers (got ${parts.length})` };
+  const sizes = [];
+  for (const [i, p] of parts.entries()) {
+    const r = parseNumber(p, { kind: 'int', min: spec.min, max: spec.max });
+    if (p === '') return { error: `layer ${i + 1} is empty` };
+    if (r.error) return { error: parts.length > 1 ? `layer ${i + 1} ${r.error}` : r.error };
+    sizes.push(r.value);
+  }
+  return { value: sizes.length === 1 ? sizes[0] : sizes };
+}
 
 export const fieldOf = (path) => FIELDS[path] || null;
 export const labelOf = (path) => (FIELDS[path] && FIELDS[path].label) || path.split('.').pop().replace(/_/g, ' ');
@@ -93,9 +131,10 @@ export function at(obj, path) {
  */
 export function crossChecks(cfg) {
   const out = [];
-  const hidden = at(cfg, 'network.hidden');
+  const layers = at(cfg, 'network.hidden');
+  const hidden = Array.isArray(layers) ? layers[0] : layers;
   const context = at(cfg, 'network.context');
-  if (Number.isFinite(hidden) && Number.isFinite(context) && context > hidden) out.push({ field: 'network.context', message: `must be at most the number of hidden neurons (${hidden}), got ${context}` });
+  if (Number.isFinite(hidden) && Number.isFinite(context) && context > hidden) out.push({ field: 'network.context', message: Array.isArray(layers) ? `must be at most the first hidden layer (${hidden}), got ${context}` : `must be at most the number of hidden neurons (${hidden}), got ${context}` });
   const pop = at(cfg, 'ga.population');
   const tour = at(cfg, 'ga.tournament_size');
   const elit = at(cfg, 'ga.elitism');
@@ -152,7 +191,7 @@ export function plainMessage(message, field) {
   let m = String(message || '');
   if (field && m.startsWith(field + ': ')) m = m.slice(field.length + 2);
   else m = m.replace(/^(config\.|genome\.)?[a-z_]+(\.[a-z_]+)*(\[\d+\])?: /, '');
-  m = m.replace(/\b(?:config\.)?((?:world|agent|network|ga)\.[a-z_]+)\b/g, (all, p) => (FIELDS[p] ? `“${FIELDS[p].label}”` : all));
+  m = m.replace(/\b(?:config\.)?((?:world|agent|network|ga|optimiser)\.[a-z_]+)\b/g, (all, p) => (FIELDS[p] ? `“${FIELDS[p].label}”` : all));
   m = m.replace(/\bcrossover_rate \+ mutation_rate \+ reproduction_rate\b/, 'the three rates');
   return m;
 }

@@ -8,7 +8,7 @@
 import { api, ApiError } from './api.js';
 import { h } from './dom.js';
 import { cellKind, CELL } from './replay-model.js';
-import { FIELDS, fieldOf, labelOf, rank, parseNumber, crossChecks, worldWarnings, plainMessage, slotFor, at, ratesSum } from './form-fields.js';
+import { FIELDS, fieldOf, labelOf, rank, parseNumber, parseLayers, optimiserFields, crossChecks, worldWarnings, plainMessage, slotFor, at, ratesSum } from './form-fields.js';
 
 function ordered(obj, prefix) {
   const full = (k) => (prefix ? `${prefix}.${k}` : k);
@@ -22,6 +22,7 @@ function kindFits(spec, def) {
   if (!spec) return false;
   if (spec.kind === 'int' || spec.kind === 'number') return typeof def === 'number';
   if (spec.kind === 'choice' || spec.kind === 'text') return typeof def === 'string';
+  if (spec.kind === 'layers') return typeof def === 'number' || Array.isArray(def);
   return true;
 }
 
@@ -130,6 +131,14 @@ function buildFields(defaults, values, onChange) {
     const spec = kindFits(fieldOf(path), def) ? fieldOf(path) : {};
     const has = given !== undefined;
     const choices = spec.kind === 'choice' ? spec.choices : null;
+    if (spec.kind === 'layers') {
+      // One layer or several: "20" or "20, 10" (network.hidden, docs/brains.md).
+      const text = (v) => (Array.isArray(v) ? v.join(', ') : String(v));
+      const inp = h('input', { type: 'text', id, name: path, value: has ? text(given) : '', placeholder: `${text(def)} (default)`,
+        autocomplete: 'off', spellcheck: false });
+      readers.push([path, () => parseLayers(inp.value, spec)]);
+      return field(path, inp);
+    }
     if (choices || typeof def === 'boolean') {
       const opts = choices ? [...new Set([...choices, def])] : [true, false];
       const sel = h('select', { id, name: path },
@@ -211,15 +220,54 @@ function buildFields(defaults, values, onChange) {
     return items;
   }
 
+  /**
+   * The optimiser: a kind, then only the fields that kind reads (the daemon refuses the
+   * others). "ga" (the default) sends no optimiser section at all.
+   */
+  function optimiserSection(given) {
+    const g = given || {};
+    const kinds = FIELDS['optimiser.kind'].choices;
+    const kindSel = h('select', { id: idFor('optimiser.kind'), name: 'optimiser.kind' },
+      h('option', { value: '', selected: !g.kind }, 'ga (default)'),
+      kinds.filter((k) => k !== 'ga').map((k) => h('option', { value: k, selected: g.kind === k }, k)));
+    const mutSel = h('select', { id: idFor('optimiser.mutation'), name: 'optimiser.mutation' },
+      h('option', { value: '', selected: !g.mutation }, 'gaussian (default)'),
+      FIELDS['optimiser.mutation'].choices.map((m) => h('option', { value: m, selected: g.mutation === m }, m)));
+    const num = (f) => h('input', { type: 'text', id: idFor(`optimiser.${f}`), name: `optimiser.${f}`, value: g[f] !== undefined ? String(g[f]) : '',
+      placeholder: `${FIELDS[`optimiser.${f}`].default} (default)`, autocomplete: 'off', spellcheck: false, inputmode: f === 'sigma' ? 'decimal' : 'numeric' });
+    const inputs = { mutation: mutSel, sigma: num('sigma'), population: num('population') };
+    const boxes = Object.fromEntries(Object.entries(inputs).map(([f, el]) => [f, field(`optimiser.${f}`, el)]));
+    const mutation = () => mutSel.value || 'gaussian';
+    const sync = () => {
+      const on = optimiserFields(kindSel.value, mutation());
+      for (const [f, box] of Object.entries(boxes)) box.hidden = !on.includes(f);
+    };
+    kindSel.addEventListener('change', sync);
+    mutSel.addEventListener('change', sync);
+    sync();
+    for (const f of ['mutation', 'sigma', 'population']) {
+      readers.push([`optimiser.${f}`, () => {
+        if (!optimiserFields(kindSel.value, mutation()).includes(f)) return {};
+        if (f === 'mutation') return mutSel.value ? { value: mutSel.value } : {};
+        return parseNumber(inputs[f].value, FIELDS[`optimiser.${f}`]);
+      }]);
+    }
+    readers.push(['optimiser.kind', () => (kindSel.value ? { value: kindSel.value } : {})]);
+    return h('fieldset', { class: 'section', dataset: { section: 'optimiser' } }, h('legend', {}, labelOf('optimiser')),
+      h('div', { class: 'fields' }, field('optimiser.kind', kindSel), boxes.mutation, boxes.sigma, boxes.population));
+  }
+
   const top = h('fieldset', { class: 'section', dataset: { section: 'job' } }, h('legend', {}, 'Job'), h('div', { class: 'fields' }, section('', defaults, values)));
   const parts = [top];
   for (const [key, def] of ordered(defaults, '')) {
+    if (key === 'optimiser') continue;
     if (def && typeof def === 'object' && !Array.isArray(def)) {
       parts.push(h('fieldset', { class: 'section', dataset: { section: key } },
         h('legend', {}, labelOf(key)),
         h('div', { class: 'fields' }, section(key, def, values ? values[key] : undefined))));
     }
   }
+  parts.push(optimiserSection(values ? values.optimiser : undefined));
   if (layout) layout.redraw();
 
   /** {config (only what the user set), effective (over the defaults), errors: [{field, message}]} */

@@ -61,3 +61,32 @@ test("the daemon's messages lose their paths; the rates' sum has its own line", 
   assert.equal(slotFor('ga.reproduction_rate', 'ga.reproduction_rate: must be between 0 and 1 (got 2)'), 'ga.reproduction_rate');
   assert.equal(slotFor('config.ga.population', 'x'), 'ga.population');
 });
+
+test('hidden layers: one number, a comma list, and what is wrong with either', async () => {
+  const { parseLayers } = await import('../src/form-fields.js');
+  assert.deepEqual(parseLayers(''), {});
+  assert.deepEqual(parseLayers(' 20 '), { value: 20 });
+  assert.deepEqual(parseLayers('20, 10'), { value: [20, 10] });
+  assert.deepEqual(parseLayers('[6,4]'), { value: [6, 4] });
+  assert.match(parseLayers('0').error, /between 1 and 1000/);
+  assert.match(parseLayers('6, 1001').error, /^layer 2 must be between 1 and 1000/);
+  assert.match(parseLayers('6,,4').error, /layer 2 is empty/);
+  assert.match(parseLayers('6, x').error, /layer 2 “x” is not a number/);
+  assert.match(parseLayers('1,1,1,1,1,1,1,1,1').error, /at most 8 layers \(got 9\)/);
+  assert.deepEqual(parseLayers('1,1,1,1,1,1,1,1'), { value: [1, 1, 1, 1, 1, 1, 1, 1] });
+});
+
+test('context is checked against the first hidden layer', async () => {
+  const { crossChecks } = await import('../src/form-fields.js');
+  assert.deepEqual(crossChecks({ network: { hidden: [6, 4], context: 6 } }), []);
+  assert.deepEqual(crossChecks({ network: { hidden: [6, 4], context: 7 } }).map((c) => c.message), ['must be at most the first hidden layer (6), got 7']);
+});
+
+test('optimiser fields shown only for the kinds that read them', async () => {
+  const { optimiserFields } = await import('../src/form-fields.js');
+  assert.deepEqual(optimiserFields('', 'gaussian'), []);
+  assert.deepEqual(optimiserFields('ga', 'gaussian'), []);
+  assert.deepEqual(optimiserFields('ga_plus', 'gaussian'), ['mutation', 'sigma']);
+  assert.deepEqual(optimiserFields('ga_plus', 'replace'), ['mutation']);
+  for (const k of ['cma_es', 'sep_cma_es', 'snes']) assert.deepEqual(optimiserFields(k, 'gaussian'), ['sigma', 'population']);
+});
