@@ -21,25 +21,42 @@ const ACTIVATIONS = {
   relu: (v) => (v > 0 ? v : 0),
 };
 
-/** The network's sizes and gene offsets (section 4's order), from a genome file's `network`. */
+/**
+ * The network's sizes and gene offsets, from a genome file's `network` (an integer `hidden`, or
+ * a list of layer sizes: docs/brains.md). The genes are W_in (H1 x I) | W_ctx (H1 x C) | b_1 |
+ * W_2 (H2 x H1) | b_2 | ... | W_out (O x Hn) | b_out | c0; with one layer, section 4's order.
+ * H is the first layer (the one the context copies), `deeper` the layers after it.
+ */
 export function shapeOf(network) {
-  const H = network.hidden;
+  const sizes = Array.isArray(network.hidden) ? network.hidden : [network.hidden];
   const C = network.context;
   const I = network.inputs ?? INPUTS;
   const O = network.outputs ?? OUTPUTS;
-  if (!Number.isInteger(H) || !Number.isInteger(C) || H < 1 || C < 0 || C > H) throw new Error(`unsupported network ${JSON.stringify(network)}`);
+  const H = sizes[0];
+  if (!sizes.length || sizes.length > 8 || !sizes.every((x) => Number.isInteger(x) && x >= 1) || !Number.isInteger(C) || C < 0 || C > H) throw new Error(`unsupported network ${JSON.stringify(network)}`);
   const f = ACTIVATIONS[network.activation || 'linear'];
   if (!f) throw new Error(`unknown activation "${network.activation}"`);
   const wIn = 0;
   const wCtx = wIn + H * I;
   const bH = wCtx + H * C;
-  const wOut = bH + H;
-  const bOut = wOut + O * H;
+  let p = bH + H;
+  const deeper = [];
+  for (let k = 1; k < sizes.length; k++) {
+    deeper.push({ n: sizes[k], prev: sizes[k - 1], w: p, b: p + sizes[k] * sizes[k - 1] });
+    p += sizes[k] * sizes[k - 1] + sizes[k];
+  }
+  const last = sizes[sizes.length - 1];
+  const wOut = p;
+  const bOut = wOut + O * last;
   const c0 = bOut + O;
-  return { I, H, C, O, f, activation: network.activation || 'linear', wIn, wCtx, bH, wOut, bOut, c0, length: c0 + C };
+  return { I, H, C, O, f, activation: network.activation || 'linear', sizes, deeper, last, wIn, wCtx, bH, wOut, bOut, c0, length: c0 + C };
 }
 
-/** One step of thought: hidden and output values for inputs x and context c. */
+/**
+ * One step of thought: the first hidden layer (`hidden`), every layer (`layers`) and the
+ * outputs for inputs x and context c. Each sum is the bias, then its inputs in index order
+ * (then, in layer 1, the context), as both evaluators of the core add them.
+ */
 export function think(n, g, x, c) {
   const hidden = new Array(n.H);
   for (let i = 0; i < n.H; i++) {
@@ -48,13 +65,26 @@ export function think(n, g, x, c) {
     for (let k = 0; k < n.C; k++) s += g[n.wCtx + i * n.C + k] * c[k];
     hidden[i] = n.f(s);
   }
+  const layers = [hidden];
+  let cur = hidden;
+  for (const L of n.deeper || []) {
+    const next = new Array(L.n);
+    for (let i = 0; i < L.n; i++) {
+      let s = g[L.b + i];
+      for (let j = 0; j < L.prev; j++) s += g[L.w + i * L.prev + j] * cur[j];
+      next[i] = n.f(s);
+    }
+    layers.push(next);
+    cur = next;
+  }
+  const last = n.last ?? n.H;
   const out = new Array(n.O);
   for (let k = 0; k < n.O; k++) {
     let s = g[n.bOut + k];
-    for (let i = 0; i < n.H; i++) s += g[n.wOut + k * n.H + i] * hidden[i];
+    for (let i = 0; i < last; i++) s += g[n.wOut + k * last + i] * cur[i];
     out[k] = n.f(s);
   }
-  return { hidden, out };
+  return { hidden, layers, out };
 }
 
 /**
@@ -93,8 +123,8 @@ export function simulate(genome, config) {
     const x = [here === CELL.HOME ? 1 : 0, here === CELL.ENERGY ? 1 : 0, full ? 1 : 0, energy, maintenance];
     // 2. Think.
     const used = context;
-    const { hidden, out } = think(n, g, x, context);
-    if (!hidden.every(Number.isFinite) || !out.every(Number.isFinite)) return { age, cause: 'brain', steps };
+    const { hidden, layers, out } = think(n, g, x, context);
+    if (!layers.every((l) => l.every(Number.isFinite)) || !out.every(Number.isFinite)) return { age, cause: 'brain', steps };
     // 3. Act: the largest output, ties to the lowest index.
     let best = 0;
     for (let k = 1; k < n.O; k++) if (out[k] > out[best]) best = k;

@@ -55,7 +55,9 @@ export class MindStrip {
     this.el.dataset.context = String(shape.C);
     if (agreement && agreement.agree) {
       this.status.className = 'small ok-text';
-      this.status.textContent = `Recomputed in the browser from the genome (${shape.activation}, ${shape.H} hidden, ${shape.C} context): the same ${steps.length} actions as the daemon’s life.`;
+      // Several hidden layers: all are computed (the actions depend on them), the strip draws the first (the one the context copies).
+      const hid = shape.sizes && shape.sizes.length > 1 ? `hidden layers [${shape.sizes.join(', ')}], the strip shows layer 1` : `${shape.H} hidden`;
+      this.status.textContent = `Recomputed in the browser from the genome (${shape.activation}, ${hid}, ${shape.C} context): the same ${steps.length} actions as the daemon’s life.`;
     } else {
       this.status.className = 'small warn-text';
       this.status.textContent = `The browser’s network and the daemon’s life part at step ${agreement ? agreement.firstDifference : '?'}: the strip shows the browser’s life, which may differ from the replay from there on.`;
@@ -63,7 +65,7 @@ export class MindStrip {
     this.hScale = scaleOf(steps, (s) => s.hidden);
     this.cScale = scaleOf(steps, (s) => s.context);
     this.labels.replaceChildren(
-      h('span', { style: `height:${shape.H * ROW_PX}px` }, `hidden (${shape.H})`),
+      h('span', { style: `height:${shape.H * ROW_PX}px` }, shape.sizes && shape.sizes.length > 1 ? `hidden layer 1 (${shape.H})` : `hidden (${shape.H})`),
       h('span', { style: `height:${GAP_PX}px` }),
       h('span', { style: `height:${Math.max(1, shape.C) * ROW_PX}px` }, `context (${shape.C})`));
     this.draw();

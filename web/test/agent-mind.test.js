@@ -75,3 +75,32 @@ test('a genome of the wrong length is refused', () => {
   const { config, genome } = load('tanh');
   assert.throws(() => simulate({ ...genome, genes: genome.genes.slice(1) }, config), /genes/);
 });
+
+test('two hidden layers [6, 4]: the same life as the daemon, action for action', () => {
+  const { config, genome, life } = load('layers');
+  assert.deepEqual(genome.network.hidden, [6, 4]);
+  const n = shapeOf(genome.network);
+  // W_in 6x5, W_ctx 6x3, b_1 6, W_2 4x6, b_2 4, W_out 5x4, b_out 5, c0 3.
+  assert.equal(n.length, 30 + 18 + 6 + 24 + 4 + 20 + 5 + 3);
+  assert.equal(n.length, genome.genes.length);
+  const mine = simulate(genome, config);
+  assert.equal(mine.age, life.age);
+  assert.equal(mine.cause, life.cause);
+  for (let k = 0; k < life.steps.length; k++) {
+    const a = mine.steps[k];
+    const b = life.steps[k];
+    assert.deepEqual([a.t, a.action, a.row, a.col], [b.t, b.action, b.row, b.col], `step ${k + 1}`);
+    assert.equal(a.hidden.length, 6);
+  }
+  assert.deepEqual(compareLives(mine, life), { agree: true, steps: life.steps.length, firstDifference: null });
+});
+
+test('a two-layer network whose second layer is dropped takes other actions (the layers matter)', () => {
+  const { config, genome, life } = load('layers');
+  const n = shapeOf(genome.network);
+  // Zero W_2 and b_2: the second layer outputs f(0) = 0, so every output is its bias.
+  const genes = genome.genes.slice();
+  for (let i = n.deeper[0].w; i < n.wOut; i++) genes[i] = 0;
+  const other = simulate({ ...genome, genes }, config);
+  assert.equal(compareLives(other, life).agree, false);
+});
