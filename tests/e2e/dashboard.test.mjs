@@ -548,6 +548,99 @@ async function main() {
     state.smallId = id;
   }, page);
 
+  await step('a job with test worlds: test-age charts beside best and mean, and a world picker for the replay', async () => {
+    // A job without test worlds has no test chart.
+    await page.evaluate((id) => { location.hash = `#/jobs/${id}`; }, state.smallId);
+    await until('the small job\'s charts', async () => Number(await page.getAttribute('#chart-best', 'data-points')) === 3, 10000);
+    assert(await page.locator('#chart-test_mean-box').isHidden(), 'a job without test worlds shows a test chart');
+    assert(await page.locator('#replay-world').isHidden(), 'a job with one world offers a world picker');
+
+    const cfg = { runs: 1, name: 'e2e-test-worlds', test_worlds: [{ generate: { rows: 4, cols: 4, count: 2, seed: 3 } }], ga: { population: 50, max_generations: 5 } };
+    const made = await api('POST', '/api/v1/jobs', cfg);
+    assert(made.status === 201 || made.status === 200, `create: ${made.status} ${JSON.stringify(made.body)}`);
+    const id = made.body.id;
+    await until('the test-worlds job to complete', async () => (await api('GET', `/api/v1/jobs/${id}`)).body.status === 'completed', 30000, 200);
+    const job = (await api('GET', `/api/v1/jobs/${id}`)).body;
+    const tests = job.config.test_worlds;
+    assert(Array.isArray(tests) && tests.length === 2 && tests.every((w) => Array.isArray(w.layout) && w.layout.length === 4), `stored test worlds ${JSON.stringify(tests)}`);
+    const stats = (await api('GET', `/api/v1/jobs/${id}/stats`)).body;
+    const recs = Array.isArray(stats) ? stats : stats.stats;
+    assert(recs.length === 5 && recs.every((r) => Number.isFinite(r.test_mean) && r.test_survived >= 0 && r.test_survived <= 1), `stats records ${JSON.stringify(recs[0])}`);
+
+    await page.evaluate((jid) => { location.hash = `#/jobs/${jid}`; }, id);
+    await page.locator('#job-title', { hasText: 'e2e-test-worlds' }).waitFor();
+    await until('the test-age chart', async () => Number(await page.getAttribute('#chart-test_mean', 'data-points')) === 5, 10000);
+    assert(await page.locator('#chart-test_mean-box').isVisible(), 'the test-age chart is hidden');
+    assert(await page.locator('#chart-test_survived-box').isVisible(), 'the test-survival chart is hidden');
+    const title = await page.locator('#chart-test_mean .u-title').innerText();
+    assert(title === 'Test age (held-out worlds)', `chart title "${title}"`);
+    // The drawn values are the records' test_mean, generation by generation.
+    const drawn = await page.evaluate(() => Array.from(document.getElementById('chart-test_mean').__uplot.data[1]));
+    assert(JSON.stringify(drawn) === JSON.stringify(recs.map((r) => r.test_mean)), `drawn ${drawn}, records ${recs.map((r) => r.test_mean)}`);
+
+    // The world picker: one training world, two test worlds; test world 1 is drawn as stored.
+    const opts = await page.locator('#replay-world option').allInnerTexts();
+    assert(JSON.stringify(opts) === JSON.stringify(['training world 0 (4×4)', 'test world 0 (4×4)', 'test world 1 (4×4)']), `options ${JSON.stringify(opts)}`);
+    await page.selectOption('#replay-world', 'test-1');
+    await page.click('#replay-best');
+    await page.locator('#replay-title', { hasText: 'test world 1' }).waitFor();
+    const life = (await api('GET', `/api/v1/jobs/${id}/best/life?test=1&world=1`)).body;
+    assert(Number(await page.textContent('#replay-age')) === life.age, `replay age ${await page.textContent('#replay-age')}, daemon ${life.age}`);
+    const kinds = await page.locator('#replay-grid .cell').evaluateAll((els) => els.map((e) => (e.classList.contains('home') ? 'H' : e.classList.contains('energy') ? 'E' : '0')).join(''));
+    const want = tests[1].layout.join('').toUpperCase().replace(/[^HE]/g, '0');
+    assert(kinds === want, `drawn layout ${kinds}, stored ${want}`);
+    await page.click('#replay-play').catch(() => {});
+    await page.click('#replay-first');
+    const start = tests[1].start || job.config.agent.start;
+    const at = await page.locator('#replay-grid .agent').evaluate((el) => el.parentElement && [Number(el.parentElement.dataset.row), Number(el.parentElement.dataset.col)]);
+    assert(at && at[0] === start[0] && at[1] === start[1], `agent drawn at ${at}, start ${start}`);
+    await shot(page, '10c-test-worlds');
+  }, page);
+
+  await step('the form sends several hidden layers and an optimiser preset, only its own fields', async () => {
+    await page.evaluate(() => { location.hash = '#/new'; });
+    await page.locator('#new-job-form [data-field="network.hidden"] input').waitFor();
+    const box = (f) => page.locator(`[data-field="${f}"]`);
+    // Only the fields the kind reads are shown.
+    assert(await box('optimiser.sigma').isHidden() && await box('optimiser.population').isHidden() && await box('optimiser.mutation').isHidden(), 'ga shows optimiser fields');
+    await page.selectOption('#f-optimiser-kind', 'ga_plus');
+    assert(await box('optimiser.mutation').isVisible() && await box('optimiser.sigma').isVisible() && await box('optimiser.population').isHidden(), 'ga_plus fields');
+    await page.selectOption('#f-optimiser-mutation', 'replace');
+    assert(await box('optimiser.sigma').isHidden(), 'ga_plus with replace shows sigma');
+    await page.selectOption('#f-optimiser-kind', 'snes');
+    assert(await box('optimiser.mutation').isHidden() && await box('optimiser.sigma').isVisible() && await box('optimiser.population').isVisible(), 'snes fields');
+    // Errors in words, nothing sent.
+    await page.fill('[data-field="network.hidden"] input', '6, 0');
+    await page.fill('#f-optimiser-sigma', '-1');
+    await page.fill('#f-optimiser-population', '3');
+    await page.click('#submit-job');
+    const err = (f) => page.locator(`[data-field="${f}"] .field-error`).innerText();
+    await until('the errors', async () => (await err('network.hidden')).length > 0, 5000);
+    assert((await err('network.hidden')) === 'layer 2 must be between 1 and 1000 (got 0)', `hidden: "${await err('network.hidden')}"`);
+    assert((await err('optimiser.sigma')) === 'must be greater than 0 and at most 1000000 (got -1)', `sigma: "${await err('optimiser.sigma')}"`);
+    assert((await err('optimiser.population')) === 'must be between 4 and 100000 (got 3)', `population: "${await err('optimiser.population')}"`);
+    assert(/#\/new/.test(page.url()), 'left the form with errors');
+    await page.fill('[data-field="network.hidden"] input', '6, 4');
+    await page.fill('[data-field="network.context"] input', '6');
+    await page.fill('#f-optimiser-sigma', '0.3');
+    await page.fill('#f-optimiser-population', '20');
+    await page.fill('[data-field="runs"] input', '1');
+    await page.fill('[data-field="ga.max_generations"] input', '3');
+    await page.fill('[data-field="name"] input', 'e2e-layers-snes');
+    await page.click('#submit-job');
+    await page.waitForURL(/#\/jobs\/\d+$/);
+    const id = Number(page.url().match(/#\/jobs\/(\d+)$/)[1]);
+    const job = (await api('GET', `/api/v1/jobs/${id}`)).body;
+    assert(JSON.stringify(job.config.network.hidden) === '[6,4]' && job.config.network.context === 6, `network ${JSON.stringify(job.config.network)}`);
+    const o = job.config.optimiser || {};
+    assert(o.kind === 'snes' && o.sigma === 0.3 && o.population === 20 && !('mutation' in o), `optimiser ${JSON.stringify(o)}`);
+    await page.locator('#job-status .badge', { hasText: 'completed' }).waitFor({ timeout: 30000 });
+    // "Run again" refills the layer list and the preset.
+    await page.evaluate((jid) => { location.hash = `#/new?from=${jid}`; }, id);
+    await until('the refilled form', async () => (await page.inputValue('[data-field="network.hidden"] input')) === '6, 4', 10000);
+    assert((await page.inputValue('#f-optimiser-kind')) === 'snes' && (await page.inputValue('#f-optimiser-sigma')) === '0.3' && (await page.inputValue('#f-optimiser-population')) === '20', 'the preset is not refilled');
+  }, page);
+
   await step('the jobs list follows a running job live', async () => {
     // No energy cell: no agent lives past initial_energy / energy_cost steps, so no run is ever
     // solved and the job runs until it is cancelled.
