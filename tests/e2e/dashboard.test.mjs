@@ -597,7 +597,7 @@ async function main() {
     await shot(page, '10c-test-worlds');
   }, page);
 
-  await step('the form sends several hidden layers and an optimiser preset, only its own fields', async () => {
+  await step('the form sends several hidden layers and an optimiser preset, only its own fields; the replay computes both layers', async () => {
     await page.evaluate(() => { location.hash = '#/new'; });
     await page.locator('#new-job-form [data-field="network.hidden"] input').waitFor();
     const box = (f) => page.locator(`[data-field="${f}"]`);
@@ -635,6 +635,21 @@ async function main() {
     const o = job.config.optimiser || {};
     assert(o.kind === 'snes' && o.sigma === 0.3 && o.population === 20 && !('mutation' in o), `optimiser ${JSON.stringify(o)}`);
     await page.locator('#job-status .badge', { hasText: 'completed' }).waitFor({ timeout: 30000 });
+    // The two-layer best agent in the replay: the browser's forward pass takes the daemon's
+    // actions, and the strip says it draws the first layer.
+    await page.click('#replay-best');
+    await page.locator('#mind[data-agree]').waitFor();
+    await page.click('#replay-play');
+    const mind = page.locator('#mind');
+    assert(await mind.getAttribute('data-agree') === 'true', `the mind disagrees: ${await page.innerText('#mind-status')}`);
+    assert(await mind.getAttribute('data-hidden') === '6', `hidden rows ${await mind.getAttribute('data-hidden')}`);
+    assert(/hidden layers \[6, 4\], the strip shows layer 1/.test(await page.innerText('#mind-status')), `status "${await page.innerText('#mind-status')}"`);
+    const life = (await api('GET', `/api/v1/jobs/${id}/best/life`)).body;
+    const genome = (await api('GET', `/api/v1/jobs/${id}/best`)).body;
+    assert(JSON.stringify(genome.network.hidden) === '[6,4]', `genome network ${JSON.stringify(genome.network)}`);
+    const cmp = compareLives(simulate(genome, job.config), life);
+    assert(cmp.agree && cmp.steps === life.age, `node's forward pass and /best/life differ at step ${cmp.firstDifference}`);
+    console.log(`  two-layer best agent: ${life.age} steps, the same actions in the browser and the daemon`);
     // "Run again" refills the layer list and the preset.
     await page.evaluate((jid) => { location.hash = `#/new?from=${jid}`; }, id);
     await until('the refilled form', async () => (await page.inputValue('[data-field="network.hidden"] input')) === '6, 4', 10000);
