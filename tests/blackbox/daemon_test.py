@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Black-box tests of `alad serve`: the real binary on a free port with a fresh database,
-spoken to over real HTTP. Python 3 standard library only.
+spoken to over real HTTP. Python 3 standard library, PyYAML and jsonschema (openapi_check.py
+checks every response against docs/openapi.yaml).
 
     python3 daemon_test.py --alad build/server/alad [-v] [TestName ...]
 """
@@ -18,6 +19,8 @@ import sys
 import tempfile
 import time
 import unittest
+
+from openapi_check import CHECKER as OPENAPI
 
 ALAD = None  # set from the command line
 
@@ -106,6 +109,7 @@ class Daemon:
             conn.request(method, path, body=body, headers=headers)
             resp = conn.getresponse()
             data = resp.read()
+            OPENAPI.check(method, path, resp.status, resp.getheaders(), data)
             ctype = resp.getheader("Content-Type", "")
             value = data
             if ctype.startswith("application/json") and data:
@@ -169,6 +173,7 @@ def open_stream(d, job_id, timeout):
     c = http.client.HTTPConnection("127.0.0.1", d.port, timeout=timeout)
     c.request("GET", "/api/v1/jobs/%d/events" % job_id)
     r = c.getresponse()
+    OPENAPI.check("GET", "/api/v1/jobs/%d/events" % job_id, r.status, r.getheaders(), streamed=True)
     assert r.status == 200, "event stream refused with %d" % r.status
     r.readline()
     return c, r
@@ -184,6 +189,8 @@ def read_events(daemon, job_id, last_event_id=None, query="", timeout=60):
     conn = http.client.HTTPConnection("127.0.0.1", daemon.port, timeout=timeout)
     conn.request("GET", "/api/v1/jobs/%d/events%s" % (job_id, query), headers=headers)
     resp = conn.getresponse()
+    OPENAPI.check("GET", "/api/v1/jobs/%d/events" % job_id, resp.status, resp.getheaders(),
+                  streamed=True)
     assert resp.status == 200, (resp.status, resp.read())
     assert resp.getheader("Content-Type").startswith("text/event-stream")
     events, current = [], {}
@@ -195,6 +202,7 @@ def read_events(daemon, job_id, last_event_id=None, query="", timeout=60):
         if line == "":
             if "event" in current:
                 events.append((int(current["id"]), current["event"], json.loads(current["data"])))
+                OPENAPI.check_event("/api/v1/jobs/%d/events" % job_id, *events[-1][1:])
             current = {}
             continue
         if line.startswith(":"):
@@ -210,7 +218,10 @@ def stream_status(daemon, job_id):
     conn = http.client.HTTPConnection("127.0.0.1", daemon.port, timeout=10)
     try:
         conn.request("GET", "/api/v1/jobs/%d/events" % job_id)
-        return conn.getresponse().status
+        r = conn.getresponse()
+        OPENAPI.check("GET", "/api/v1/jobs/%d/events" % job_id, r.status, r.getheaders(),
+                      r.read() if r.status != 200 else b"", streamed=r.status == 200)
+        return r.status
     finally:
         conn.close()
 

@@ -1,0 +1,1095 @@
+openapi: 3.1.0
+# The machine-readable contract of `alad serve`. It describes what the daemon does today; where
+# docs/api.md says otherwise, the difference is noted in the description concerned ("Today:").
+# The daemon embeds this file (converted to JSON at build time) and serves it at
+# /api/v1/openapi.json; the black-box suite checks every response it receives against it.
+info:
+  title: ALA daemon API
+  version: 0.1.0
+  summary: Training jobs for evolved Elman networks, their statistics, event streams and genomes.
+  description: |
+    `alad serve` takes training jobs over HTTP/JSON, queues their runs in SQLite, runs them on a
+    pool of workers, stores every generation's statistics, streams them live as Server-Sent
+    Events and serves the best genomes. The prose version of this contract is docs/api.md; the
+    model's rules (job configuration, genome file, life record) are SPEC.md sections 7 to 11.
+
+    Conventions:
+    - Request bodies are JSON (`Content-Type: application/json`, else 415), at most 1 MiB (413)
+      and 32 levels deep (400), sent with a `Content-Length` (a chunked body is 411).
+    - Ids in paths and integers in query strings are ASCII digits without sign or leading zeros.
+    - Timestamps are UTC ISO-8601 strings with milliseconds (`2026-01-31T12:00:00.123Z`).
+    - Every error has the shape of `Error`, with the status its `code` maps to.
+    - A method that a path does not list is answered `405 method_not_allowed` with an `Allow`
+      header (on /api/ routes with a token set, a request without a valid token is answered 401
+      first). `HEAD` is answered like `GET` without a body (today even where `Allow` does not
+      list it). Malformed requests (request line, headers) are answered `400 bad_request`, a
+      request line over 8 KiB `414 uri_too_long`, by the transport, before any route.
+  license:
+    name: Proprietary (the ALA project)
+    identifier: LicenseRef-ALA
+servers:
+  - url: http://127.0.0.1:8080
+    description: the default bind address and port of `alad serve`
+tags:
+  - name: jobs
+    description: Training jobs, their runs, statistics and events.
+  - name: genomes
+    description: Best genomes and their lives.
+  - name: service
+    description: Configuration defaults, health, metrics and this description.
+  - name: dashboard
+    description: The dashboard's static files.
+security:
+  - {}
+  - bearer: []
+paths:
+  /api/v1/defaults:
+    get:
+      tags: [service]
+      operationId: getDefaults
+      summary: The default job configuration
+      description: SPEC.md section 9, every field present (Table 1 of the paper).
+      responses:
+        "200":
+          description: The default configuration.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/JobConfig"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "500": {$ref: "#/components/responses/Internal"}
+
+  /api/v1/openapi.json:
+    get:
+      tags: [service]
+      operationId: getOpenApi
+      summary: This description, as JSON
+      description: docs/openapi.yaml converted to JSON when alad was built.
+      responses:
+        "200":
+          description: The OpenAPI document.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [openapi, info, paths]
+                properties:
+                  openapi: {type: string, pattern: "^3\\.1\\."}
+                  info: {type: object}
+                  paths: {type: object}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "500": {$ref: "#/components/responses/Internal"}
+
+  /api/v1/jobs:
+    get:
+      tags: [jobs]
+      operationId: listJobs
+      summary: List jobs, newest first
+      description: |
+        Pages by id: pass the `next_before` of a page as `before` to get the next one.
+        Today `next_before` is set whenever a page is full, so a last page that happens to be
+        full is followed by an empty page with `next_before: null`.
+      parameters:
+        - name: status
+          in: query
+          description: Only jobs in this state.
+          schema: {$ref: "#/components/schemas/Status"}
+        - name: limit
+          in: query
+          description: Jobs per page.
+          schema: {type: integer, minimum: 1, maximum: 100, default: 20}
+        - name: before
+          in: query
+          description: Only jobs with a smaller id.
+          schema: {$ref: "#/components/schemas/Id"}
+      responses:
+        "200":
+          description: A page of jobs.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/JobList"}
+        "400": {$ref: "#/components/responses/InvalidParameter"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "500": {$ref: "#/components/responses/Internal"}
+    post:
+      tags: [jobs]
+      operationId: submitJob
+      summary: Submit a job
+      description: |
+        Every field of the configuration is optional and takes its default. With an
+        `Idempotency-Key`, a request repeating an earlier one (the same configuration once
+        defaults are filled in) creates nothing: it is answered `200` with the job the first one
+        created, as it is now, and `Idempotent-Replayed: true`. Keys never expire today; they go
+        with their job when it is deleted.
+      parameters:
+        - $ref: "#/components/parameters/IdempotencyKey"
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/JobConfigInput"}
+            example: {name: quick, runs: 4, ga: {population: 200, max_generations: 300}}
+      responses:
+        "201":
+          description: The job was created and queued.
+          headers:
+            Location: {$ref: "#/components/headers/Location"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Job"}
+        "200":
+          description: A repeated request with the same `Idempotency-Key`; nothing was created.
+          headers:
+            Location: {$ref: "#/components/headers/Location"}
+            Idempotent-Replayed:
+              description: Always `true`.
+              required: true
+              schema: {type: string, const: "true"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Job"}
+        "400":
+          description: |
+            `invalid_json` (body empty, not JSON, not an object, too deep), `invalid_config`
+            (a field breaks a rule, or is unknown: today an unknown top-level field is
+            `invalid_config`, where docs/api.md says `invalid_json`), `invalid_parameter`
+            (`Idempotency-Key`), `bad_request`.
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+                properties:
+                  error:
+                    properties:
+                      code: {enum: [invalid_json, invalid_config, invalid_parameter, bad_request]}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "409":
+          description: The `Idempotency-Key` was used before with another configuration.
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+                properties:
+                  error:
+                    properties:
+                      code: {const: idempotency_conflict}
+                      field: {const: Idempotency-Key}
+        "411": {$ref: "#/components/responses/LengthRequired"}
+        "413": {$ref: "#/components/responses/BodyTooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "500": {$ref: "#/components/responses/Internal"}
+
+  /api/v1/jobs/{id}:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    get:
+      tags: [jobs]
+      operationId: getJob
+      summary: One job
+      responses:
+        "200":
+          description: The job.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Job"}
+        "400": {$ref: "#/components/responses/InvalidId"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "500": {$ref: "#/components/responses/Internal"}
+    delete:
+      tags: [jobs]
+      operationId: deleteJob
+      summary: Delete a job that is not running
+      description: |
+        Removes the job with its runs, statistics, checkpoints, events and idempotency keys.
+        Open event streams of the job end. Today the 204 carries `Content-Length: 0`.
+      responses:
+        "204":
+          description: Deleted.
+        "400": {$ref: "#/components/responses/InvalidId"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: The job is running; cancel it first.
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+                properties:
+                  error:
+                    properties:
+                      code: {const: job_running}
+        "500": {$ref: "#/components/responses/Internal"}
+
+  /api/v1/jobs/{id}/cancel:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    post:
+      tags: [jobs]
+      operationId: cancelJob
+      summary: Cancel a job
+      description: |
+        Queued runs are cancelled at once; running runs stop after their current generation and
+        keep their statistics and best genome. Answered once the runs have stopped (waiting up
+        to 5 s). Cancelling a cancelled job is harmless. No body is needed, and any body sent is
+        ignored (its type is not checked).
+      responses:
+        "200":
+          description: The job after the cancel.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Job"}
+        "400": {$ref: "#/components/responses/InvalidId"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: The job has completed or failed.
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+                properties:
+                  error:
+                    properties:
+                      code: {const: job_finished}
+        "411": {$ref: "#/components/responses/LengthRequired"}
+        "413": {$ref: "#/components/responses/BodyTooLarge"}
+        "500": {$ref: "#/components/responses/Internal"}
+
+  /api/v1/jobs/{id}/stats:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    get:
+      tags: [jobs]
+      operationId: getStats
+      summary: Generation records of a job
+      description: |
+        SPEC.md section 7 records in (run, generation) order. To page through one run, pass
+        `run` and the last generation seen as `after`. Today `after` without `run` applies to
+        every run (so it cannot page through a whole job), and a `run` the job does not have
+        gives `200` with an empty list (where `runs/{run}/best` is 404).
+      parameters:
+        - name: run
+          in: query
+          description: Only this run.
+          schema: {type: integer, minimum: 0, maximum: 1000000}
+        - name: after
+          in: query
+          description: Only generations after this one.
+          schema: {type: integer, minimum: 0, maximum: 1000000000}
+        - name: limit
+          in: query
+          description: Records at most.
+          schema: {type: integer, minimum: 1, maximum: 10000, default: 1000}
+      responses:
+        "200":
+          description: The records.
+          content:
+            application/json:
+              schema:
+                type: object
+                additionalProperties: false
+                required: [stats]
+                properties:
+                  stats:
+                    type: array
+                    items: {$ref: "#/components/schemas/GenerationStats"}
+        "400": {$ref: "#/components/responses/InvalidIdOrParameter"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "500": {$ref: "#/components/responses/Internal"}
+
+  /api/v1/jobs/{id}/events:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    get:
+      tags: [jobs]
+      operationId: streamEvents
+      summary: The job's events as Server-Sent Events
+      description: |
+        The stream starts with `retry: 2000`, replays the job's events from the beginning (or
+        after `Last-Event-ID`), then follows new ones live; it closes after the `end` event.
+        Each event is `id: N` (increasing), `event: KIND` and `data: JSON` on one line, where
+        KIND and the data are one of `x-sse-events`. Idle streams get a `: keepalive` comment
+        every 15 s. The browser's EventSource cannot send headers, so this route alone also
+        takes the token as `?token=`. Past `--max-streams` open streams, 503 (today without a
+        `Retry-After` header).
+      security:
+        - {}
+        - bearer: []
+        - queryToken: []
+      parameters:
+        - name: Last-Event-ID
+          in: header
+          description: Only events after this id (EventSource sends it when it reconnects).
+          schema: {type: integer, minimum: 0}
+        - name: last_event_id
+          in: query
+          description: The same as `Last-Event-ID`, for a first connection; the header wins.
+          schema: {type: integer, minimum: 0}
+      responses:
+        "200":
+          description: The event stream.
+          headers:
+            Cache-Control:
+              description: Always `no-cache`.
+              schema: {type: string, const: no-cache}
+            X-Accel-Buffering:
+              description: Always `no`, so that a proxy does not hold events back.
+              schema: {type: string, const: "no"}
+          content:
+            text/event-stream:
+              schema: {type: string}
+              example: |
+                retry: 2000
+
+                id: 41
+                event: generation
+                data: {"agent_steps":53057,"best":31,"elapsed_ms":12.5,"generation":12,"mean":14.2,"median":12.0,"min":10,"run":0,"solved":0,"std":4.1}
+
+                id: 57
+                event: end
+                data: {"best":500,"job":7,"status":"completed"}
+          x-sse-events:
+            generation: {$ref: "#/components/schemas/GenerationStats"}
+            status: {$ref: "#/components/schemas/StatusEvent"}
+            end: {$ref: "#/components/schemas/EndEvent"}
+        "400": {$ref: "#/components/responses/InvalidIdOrParameter"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "500": {$ref: "#/components/responses/Internal"}
+        "503":
+          description: The event-stream cap (`--max-streams`) is reached.
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+                properties:
+                  error:
+                    properties:
+                      code: {const: too_many_streams}
+
+  /api/v1/jobs/{id}/best:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    get:
+      tags: [genomes]
+      operationId: getBestGenome
+      summary: The job's best genome
+      description: The best over its runs (ties to the lower run), as a genome file (SPEC.md section 10).
+      responses:
+        "200":
+          description: The genome, with `fitness`, `job`, `run` and `generation`.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/StoredGenome"}
+        "400": {$ref: "#/components/responses/InvalidId"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotYet"}
+        "500": {$ref: "#/components/responses/Internal"}
+
+  /api/v1/jobs/{id}/best/life:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    get:
+      tags: [genomes]
+      operationId: getBestLife
+      summary: The life of the job's best genome
+      description: Its life record (SPEC.md section 11) in the job's own world.
+      responses:
+        "200":
+          description: The life record.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/LifeRecord"}
+        "400": {$ref: "#/components/responses/InvalidId"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotYet"}
+        "500": {$ref: "#/components/responses/Internal"}
+
+  /api/v1/jobs/{id}/runs/{run}/best:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+      - name: run
+        in: path
+        required: true
+        description: The run, from 0.
+        schema: {type: integer, minimum: 0, maximum: 1000000}
+    get:
+      tags: [genomes]
+      operationId: getRunBestGenome
+      summary: One run's best genome
+      responses:
+        "200":
+          description: The genome, with `fitness`, `job`, `run` and `generation`.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/StoredGenome"}
+        "400":
+          description: "`invalid_id` (field `id` or `run`), or `bad_request`."
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+                properties:
+                  error:
+                    properties:
+                      code: {enum: [invalid_id, bad_request]}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotYet"}
+        "500": {$ref: "#/components/responses/Internal"}
+
+  /api/v1/evaluate:
+    post:
+      tags: [genomes]
+      operationId: evaluateGenome
+      summary: Live a genome once
+      description: |
+        The world and agent come from `config` (defaults otherwise); the network is the
+        genome's own unless `config` has a `network`, which must then match the genome's
+        (`invalid_genome`, field `genome.network`). Errors in the genome are `invalid_genome`
+        with fields like `genome.genes`; in the configuration, `invalid_config` with fields like
+        `config.ga.population`; an unknown top-level field is `invalid_json`.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/EvaluateRequest"}
+      responses:
+        "200":
+          description: The life record.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/LifeRecord"}
+        "400":
+          description: "`invalid_json`, `invalid_genome`, `invalid_config` or `bad_request`."
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+                properties:
+                  error:
+                    properties:
+                      code: {enum: [invalid_json, invalid_genome, invalid_config, bad_request]}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "411": {$ref: "#/components/responses/LengthRequired"}
+        "413": {$ref: "#/components/responses/BodyTooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "500": {$ref: "#/components/responses/Internal"}
+
+  /livez:
+    get:
+      tags: [service]
+      operationId: getLiveness
+      summary: Liveness
+      description: Answers while the process serves. Never needs a token.
+      security: [{}]
+      responses:
+        "200":
+          description: Alive.
+          content:
+            application/json:
+              schema:
+                type: object
+                additionalProperties: false
+                required: [status]
+                properties:
+                  status: {const: alive}
+        "400": {$ref: "#/components/responses/BadRequest"}
+
+  /readyz:
+    get:
+      tags: [service]
+      operationId: getReadiness
+      summary: Readiness
+      description: Ready once the database is open and the workers run. Never needs a token.
+      security: [{}]
+      responses:
+        "200":
+          description: Ready.
+          content:
+            application/json:
+              schema:
+                type: object
+                additionalProperties: false
+                required: [status]
+                properties:
+                  status: {const: ready}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "503":
+          description: Starting or stopping (`message` says which).
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+                properties:
+                  error:
+                    properties:
+                      code: {const: not_ready}
+                      message: {enum: [starting, stopping]}
+
+  /metrics:
+    get:
+      tags: [service]
+      operationId: getMetrics
+      summary: Prometheus metrics
+      description: |
+        Prometheus text format 0.0.4. With a token set, this route needs it too (docs/api.md
+        says so; the README speaks only of /api/ routes). Counted requests are labelled by route
+        pattern, never by raw path; today the label is `status` (not Prometheus' `code`), and
+        411/413/414 answered by the transport are not counted.
+      responses:
+        "200":
+          description: The metrics.
+          content:
+            text/plain:
+              schema: {type: string}
+              example: |
+                # TYPE ala_jobs gauge
+                ala_jobs{status="queued"} 2
+                ala_runs_running 4
+                ala_queue_depth 12
+                ala_generations_total 48213
+                ala_agent_steps_total 912345678
+                ala_http_requests_total{method="GET",route="/api/v1/jobs/{id}",status="200"} 311
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "500": {$ref: "#/components/responses/Internal"}
+
+  /{file}:
+    parameters:
+      - name: file
+        in: path
+        required: true
+        description: |
+          Any other path (it may hold slashes): a file of the dashboard directory, `/` being
+          `index.html`. `..`, hidden names and links out of the directory are never followed.
+          Paths under /api/ that name no route are 404 (401 first when a token is set and
+          missing).
+        schema: {type: string}
+    get:
+      tags: [dashboard]
+      operationId: getStaticFile
+      summary: The dashboard's files
+      security: [{}]
+      responses:
+        "200":
+          description: The file, with its type (`text/html`, `text/javascript`, ...).
+          headers:
+            Cache-Control:
+              description: "`no-cache` for index.html, `public, max-age=3600` for the rest."
+              schema: {type: string}
+          content:
+            "*/*":
+              schema: {type: string, format: binary}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+
+components:
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+      description: |
+        Needed by every /api/ route and /metrics when the daemon has a token (`--token-file` or
+        `ALA_TOKEN`); without a token, nothing is needed.
+    queryToken:
+      type: apiKey
+      in: query
+      name: token
+      description: The token in the URL, for the events route only (EventSource sends no headers).
+
+  parameters:
+    JobId:
+      name: id
+      in: path
+      required: true
+      description: The job's id.
+      schema: {$ref: "#/components/schemas/Id"}
+    IdempotencyKey:
+      name: Idempotency-Key
+      in: header
+      description: Makes a retried submission safe; 1 to 200 visible ASCII characters.
+      schema: {type: string, minLength: 1, maxLength: 200, pattern: "^[!-~]+$"}
+
+  headers:
+    Location:
+      description: The job's URL, `/api/v1/jobs/{id}`.
+      required: true
+      schema: {type: string, pattern: "^/api/v1/jobs/[1-9][0-9]*$"}
+
+  responses:
+    BadRequest:
+      description: The HTTP request itself is malformed (`bad_request`).
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              error:
+                properties:
+                  code: {const: bad_request}
+    InvalidId:
+      description: "`invalid_id`: the id in the path is not a positive integer; or `bad_request`."
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              error:
+                properties:
+                  code: {enum: [invalid_id, bad_request]}
+    InvalidParameter:
+      description: "`invalid_parameter` (the `field` names it), or `bad_request`."
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              error:
+                properties:
+                  code: {enum: [invalid_parameter, bad_request]}
+    InvalidIdOrParameter:
+      description: "`invalid_id`, `invalid_parameter` (the `field` names it), or `bad_request`."
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              error:
+                properties:
+                  code: {enum: [invalid_id, invalid_parameter, bad_request]}
+    Unauthorized:
+      description: A token is set and the request has none, or a wrong one.
+      headers:
+        WWW-Authenticate:
+          description: Always `Bearer`.
+          required: true
+          schema: {type: string, const: Bearer}
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              error:
+                properties:
+                  code: {const: unauthorized}
+    NotFound:
+      description: No such job (or route, or file).
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              error:
+                properties:
+                  code: {const: not_found}
+    NotYet:
+      description: |
+        `not_found`: no such job (or run: field `run`); `not_available`: the job has no
+        generation stored yet.
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              error:
+                properties:
+                  code: {enum: [not_found, not_available]}
+    LengthRequired:
+      description: The body was sent chunked (`Transfer-Encoding`); send a `Content-Length`.
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              error:
+                properties:
+                  code: {const: length_required}
+    BodyTooLarge:
+      description: The body is over 1 MiB.
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              error:
+                properties:
+                  code: {const: body_too_large}
+    UnsupportedMediaType:
+      description: The body's `Content-Type` is not `application/json` (today without a `field`).
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              error:
+                properties:
+                  code: {const: unsupported_media_type}
+    Internal:
+      description: A bug; the log has the details.
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              error:
+                properties:
+                  code: {const: internal}
+
+  schemas:
+    Id:
+      description: A positive integer id (at most 18 digits).
+      type: integer
+      minimum: 1
+      maximum: 999999999999999999
+
+    Status:
+      description: The state of a job or a run.
+      type: string
+      enum: [queued, running, completed, cancelled, failed]
+
+    Timestamp:
+      description: UTC, ISO-8601 with milliseconds.
+      type: string
+      pattern: "^[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9]{2}:[0-9]{2}:[0-9]{2}\\.[0-9]{3}Z$"
+
+    Error:
+      description: |
+        The one shape of every error. `code` is stable and always maps to one status; `field`
+        names the one field to blame when there is one (a dotted path into the body, a query
+        parameter, a header name or a path parameter).
+      type: object
+      additionalProperties: false
+      required: [error]
+      properties:
+        error:
+          type: object
+          additionalProperties: false
+          required: [code, message]
+          properties:
+            code:
+              type: string
+              enum: [bad_request, invalid_json, invalid_config, invalid_genome, invalid_parameter,
+                     invalid_id, unauthorized, not_found, not_available, method_not_allowed,
+                     job_running, job_finished, idempotency_conflict, length_required,
+                     body_too_large, uri_too_long, unsupported_media_type, too_many_streams,
+                     not_ready, internal]
+            message: {type: string}
+            field: {type: string, minLength: 1}
+
+    WorldConfigInput:
+      description: SPEC.md section 1.
+      type: object
+      additionalProperties: false
+      properties:
+        layout:
+          description: Rows of `0` or `.` (empty), `H` (home), `E` (energy), all of one length.
+          type: array
+          minItems: 1
+          maxItems: 64
+          items: {type: string, minLength: 1, maxLength: 64, pattern: "^[0.HE]+$"}
+        topology: {type: string, enum: [torus, bounded]}
+        energy_per_cell: {type: number, minimum: 0, maximum: 1000000}
+        maintenance_per_home: {type: number, minimum: 0, maximum: 1000000}
+        energy_regrowth_delay: {type: integer, minimum: 0, maximum: 1000000}
+
+    AgentConfigInput:
+      description: SPEC.md section 2.
+      type: object
+      additionalProperties: false
+      properties:
+        start:
+          description: "[row, col], inside the world."
+          type: array
+          minItems: 2
+          maxItems: 2
+          items: {type: integer, minimum: 0}
+        initial_energy: {type: number, minimum: 0, maximum: 1000000}
+        initial_maintenance: {type: number, minimum: 0, maximum: 1000000}
+        max_energy: {type: number, exclusiveMinimum: 0, maximum: 1000000}
+        max_maintenance: {type: number, exclusiveMinimum: 0, maximum: 1000000}
+        energy_cost: {type: number, minimum: 0, maximum: 1000000}
+        maintenance_cost: {type: number, minimum: 0, maximum: 1000000}
+        max_age: {type: integer, minimum: 1, maximum: 100000}
+
+    NetworkConfigInput:
+      description: SPEC.md section 3; `context` at most `hidden`.
+      type: object
+      additionalProperties: false
+      properties:
+        hidden: {type: integer, minimum: 1, maximum: 1000}
+        context: {type: integer, minimum: 0, maximum: 1000}
+        activation: {$ref: "#/components/schemas/Activation"}
+
+    GaConfigInput:
+      description: |
+        SPEC.md section 5. The three rates must sum to 1; `tournament_size` at most
+        `population`; `elitism` less than `population`.
+      type: object
+      additionalProperties: false
+      properties:
+        population: {type: integer, minimum: 2, maximum: 100000}
+        max_generations: {type: integer, minimum: 1, maximum: 1000000}
+        crossover_rate: {type: number, minimum: 0, maximum: 1}
+        mutation_rate: {type: number, minimum: 0, maximum: 1}
+        reproduction_rate: {type: number, minimum: 0, maximum: 1}
+        tournament_size: {type: integer, minimum: 1, maximum: 100000}
+        crossover: {type: string, enum: [one_point, two_point, uniform]}
+        gene_mutation_probability: {type: number, minimum: 0, maximum: 1}
+        elitism: {type: integer, minimum: 0, maximum: 100000}
+
+    Activation:
+      type: string
+      enum: [linear, tanh, sigmoid, relu]
+
+    JobConfigInput:
+      description: |
+        A job configuration (SPEC.md section 9); every field is optional and takes its default.
+        Rules across fields (for instance runs x population x genome length within 2 GiB) are
+        checked by the daemon and answered `invalid_config` naming the field.
+      type: object
+      additionalProperties: false
+      properties:
+        name: {type: string, maxLength: 200}
+        seed: {type: integer, minimum: 0, maximum: 9007199254740991}
+        runs: {type: integer, minimum: 1, maximum: 100}
+        stop_when_solved: {type: string, enum: [run, job]}
+        world: {$ref: "#/components/schemas/WorldConfigInput"}
+        agent: {$ref: "#/components/schemas/AgentConfigInput"}
+        network: {$ref: "#/components/schemas/NetworkConfigInput"}
+        ga: {$ref: "#/components/schemas/GaConfigInput"}
+
+    JobConfig:
+      description: A job configuration with every default filled in.
+      type: object
+      additionalProperties: false
+      required: [name, seed, runs, stop_when_solved, world, agent, network, ga]
+      properties:
+        name: {type: string, maxLength: 200}
+        seed: {type: integer, minimum: 0, maximum: 9007199254740991}
+        runs: {type: integer, minimum: 1, maximum: 100}
+        stop_when_solved: {type: string, enum: [run, job]}
+        world:
+          allOf:
+            - $ref: "#/components/schemas/WorldConfigInput"
+            - required: [layout, topology, energy_per_cell, maintenance_per_home,
+                         energy_regrowth_delay]
+        agent:
+          allOf:
+            - $ref: "#/components/schemas/AgentConfigInput"
+            - required: [start, initial_energy, initial_maintenance, max_energy,
+                         max_maintenance, energy_cost, maintenance_cost, max_age]
+        network:
+          allOf:
+            - $ref: "#/components/schemas/NetworkConfigInput"
+            - required: [hidden, context, activation]
+        ga:
+          allOf:
+            - $ref: "#/components/schemas/GaConfigInput"
+            - required: [population, max_generations, crossover_rate, mutation_rate,
+                         reproduction_rate, tournament_size, crossover,
+                         gene_mutation_probability, elitism]
+
+    Run:
+      description: One run of a job.
+      type: object
+      additionalProperties: false
+      required: [run, seed, status, generation, best, mean, solved, started_at, finished_at,
+                 wall_ms]
+      properties:
+        run: {type: integer, minimum: 0}
+        seed: {type: integer, minimum: 0}
+        status: {$ref: "#/components/schemas/Status"}
+        generation:
+          description: Generations stored.
+          type: integer
+          minimum: 0
+        best:
+          description: The run's best fitness so far; null before the first generation.
+          type: [integer, "null"]
+          minimum: 0
+        mean:
+          description: The mean age of its last generation; null before the first.
+          type: [number, "null"]
+        solved:
+          description: |
+            Whether the run reached `max_age` (a boolean here, where a generation record's
+            `solved` is a count).
+          type: boolean
+        started_at:
+          description: When a worker first claimed the run.
+          oneOf: [{$ref: "#/components/schemas/Timestamp"}, {type: "null"}]
+        finished_at:
+          oneOf: [{$ref: "#/components/schemas/Timestamp"}, {type: "null"}]
+        wall_ms:
+          description: |
+            From `started_at` to `finished_at` (or now), down-time included; null before the
+            run starts. Today not rounded.
+          type: [number, "null"]
+          minimum: 0
+
+    Job:
+      type: object
+      additionalProperties: false
+      required: [id, name, status, config, created_at, started_at, finished_at, queue_position,
+                 runs, best, best_run]
+      properties:
+        id: {$ref: "#/components/schemas/Id"}
+        name: {type: string}
+        status: {$ref: "#/components/schemas/Status"}
+        config: {$ref: "#/components/schemas/JobConfig"}
+        created_at: {$ref: "#/components/schemas/Timestamp"}
+        started_at:
+          oneOf: [{$ref: "#/components/schemas/Timestamp"}, {type: "null"}]
+        finished_at:
+          oneOf: [{$ref: "#/components/schemas/Timestamp"}, {type: "null"}]
+        queue_position:
+          description: While queued, 1 + the number of older jobs with runs still waiting.
+          type: [integer, "null"]
+          minimum: 1
+        runs:
+          type: array
+          items: {$ref: "#/components/schemas/Run"}
+        best:
+          description: The best fitness over the runs so far.
+          type: [integer, "null"]
+          minimum: 0
+        best_run:
+          description: The run holding `best` (ties to the lower run).
+          type: [integer, "null"]
+          minimum: 0
+        error:
+          description: Present on a failed job.
+          type: string
+
+    JobList:
+      type: object
+      additionalProperties: false
+      required: [jobs, next_before]
+      properties:
+        jobs:
+          type: array
+          items: {$ref: "#/components/schemas/Job"}
+        next_before:
+          description: The `before` of the next page; null on the last page.
+          oneOf: [{$ref: "#/components/schemas/Id"}, {type: "null"}]
+
+    GenerationStats:
+      description: One generation of one run (SPEC.md section 7).
+      type: object
+      additionalProperties: false
+      required: [run, generation, best, mean, min, median, std, solved, agent_steps, elapsed_ms]
+      properties:
+        run: {type: integer, minimum: 0}
+        generation: {type: integer, minimum: 1}
+        best: {type: integer, minimum: 0}
+        mean: {type: number, minimum: 0}
+        min: {type: integer, minimum: 0}
+        median: {type: number, minimum: 0}
+        std: {type: number, minimum: 0}
+        solved:
+          description: How many genomes of the generation reached `max_age`.
+          type: integer
+          minimum: 0
+        agent_steps: {type: integer, minimum: 0}
+        elapsed_ms: {type: number, minimum: 0}
+
+    NetworkShape:
+      type: object
+      additionalProperties: false
+      required: [inputs, hidden, context, outputs, activation]
+      properties:
+        inputs: {const: 5}
+        hidden: {type: integer, minimum: 1, maximum: 1000}
+        context: {type: integer, minimum: 0, maximum: 1000}
+        outputs: {const: 5}
+        activation: {$ref: "#/components/schemas/Activation"}
+
+    GenomeFile:
+      description: |
+        SPEC.md section 10. `genes` holds H*5 + H*C + H + 5*H + 5 + C numbers (540 for the
+        defaults); `fitness`, `job`, `run` and `generation` may be absent in a genome written by
+        hand.
+      type: object
+      additionalProperties: false
+      required: [format, version, network, genes]
+      properties:
+        format: {const: ala-genome}
+        version: {const: 1}
+        network: {$ref: "#/components/schemas/NetworkShape"}
+        layout:
+          const: [w_in, w_ctx, b_hidden, w_out, b_out, context_init]
+        genes:
+          type: array
+          items: {type: number}
+        fitness: {type: integer, minimum: 0, maximum: 100000}
+        job: {type: integer, minimum: 0}
+        run: {type: integer, minimum: 0, maximum: 100000}
+        generation: {type: integer, minimum: 0, maximum: 1000000000}
+
+    StoredGenome:
+      description: A genome file as the daemon serves it, saying where it was found.
+      allOf:
+        - $ref: "#/components/schemas/GenomeFile"
+        - type: object
+          required: [layout, fitness, job, run, generation]
+
+    LifeRecord:
+      description: SPEC.md section 11; `steps` has `age` entries.
+      type: object
+      additionalProperties: false
+      required: [age, cause, steps]
+      properties:
+        age: {type: integer, minimum: 0}
+        cause: {type: string, enum: [energy, maintenance, brain, max_age]}
+        steps:
+          type: array
+          items:
+            type: object
+            additionalProperties: false
+            required: [t, action, row, col, energy, maintenance]
+            properties:
+              t: {type: integer, minimum: 1}
+              action: {type: string, enum: [stay, north, east, south, west]}
+              row: {type: integer, minimum: 0}
+              col: {type: integer, minimum: 0}
+              energy: {type: number}
+              maintenance: {type: number}
+
+    EvaluateRequest:
+      type: object
+      additionalProperties: false
+      required: [genome]
+      properties:
+        genome: {$ref: "#/components/schemas/GenomeFile"}
+        config: {$ref: "#/components/schemas/JobConfigInput"}
+
+    StatusEvent:
+      description: |
+        The data of a `status` event: a state change of the job (`job`, `status`) or of a run
+        (`job`, `run`, `status`, `generation`; a failed run has `error` instead of
+        `generation`). A run interrupted by a restart shows `queued`, then `running` again.
+      type: object
+      additionalProperties: false
+      required: [job, status]
+      properties:
+        job: {$ref: "#/components/schemas/Id"}
+        run: {type: integer, minimum: 0}
+        status: {$ref: "#/components/schemas/Status"}
+        generation: {type: integer, minimum: 0}
+        error: {type: string}
+
+    EndEvent:
+      description: The data of the `end` event, the last of a stream.
+      type: object
+      additionalProperties: false
+      required: [job, status, best]
+      properties:
+        job: {$ref: "#/components/schemas/Id"}
+        status: {type: string, enum: [completed, cancelled, failed]}
+        best:
+          type: [integer, "null"]
+          minimum: 0
