@@ -41,15 +41,16 @@ FROM debian:bookworm AS build
 ARG DEBIAN_FRONTEND
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
-      cmake g++ ninja-build pkg-config \
-      libcpp-httplib-dev nlohmann-json3-dev libeigen3-dev libsqlite3-dev libspdlog-dev \
+      cmake g++ ninja-build pkg-config python3 python3-yaml \
+      libcpp-httplib-dev nlohmann-json3-dev libeigen3-dev libsqlite3-dev libspdlog-dev libcli11-dev \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
 COPY --from=web /src/web/dist/ web/dist/
 # ALA_NATIVE=OFF (the default, spelled out): code for any x86-64, not this build machine's.
 # cmake --install puts alad in bin/ and the dashboard (web/dist) in share/ala/web, where alad looks
-# for it beside its binary; the migrations are compiled into alad.
+# for it beside its binary; the migrations and docs/openapi.yaml (as JSON, converted with
+# python3-yaml) are compiled into alad.
 RUN cmake -S . -B /build -G Ninja \
       -DCMAKE_BUILD_TYPE=Release -DALA_NATIVE=OFF \
       -DALA_BUILD_TESTS=OFF -DALA_BUILD_BENCH=OFF \

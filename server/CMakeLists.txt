@@ -12,6 +12,8 @@ add_library(ala_cli STATIC
 target_include_directories(ala_cli PUBLIC .)
 target_link_libraries(ala_cli PUBLIC ala::core PRIVATE ala_warnings)
 
+# docs/openapi.yaml compiled in as JSON, which the daemon serves: see openapi/CMakeLists.txt.
+add_subdirectory(openapi)
 # The daemon (serve): see daemon/CMakeLists.txt.
 add_subdirectory(daemon)
 

@@ -25,6 +25,7 @@ add_custom_command(
 
 add_library(ala_daemon STATIC
   api.cpp
+  api_openapi.cpp
   api_error.cpp
   database.cpp
   event_stream.cpp
@@ -45,4 +46,4 @@ target_compile_definitions(ala_daemon PRIVATE
 # Public: the daemon's headers speak nlohmann::json and the core's types.
 target_link_libraries(ala_daemon
   PUBLIC ala::core nlohmann_json::nlohmann_json
-  PRIVATE spdlog::spdlog SQLite::SQLite3 PkgConfig::HTTPLIB ala_warnings)
+  PRIVATE spdlog::spdlog SQLite::SQLite3 PkgConfig::HTTPLIB ala_openapi ala_warnings)

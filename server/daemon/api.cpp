@@ -221,6 +221,7 @@ const std::vector<Api::Route>& Api::routes() {
       {"GET", "/api/v1/jobs/{id}/runs/{run}/best", &Api::get_run_best},
       {"POST", "/api/v1/jobs/{id}/cancel", &Api::post_cancel},
       {"POST", "/api/v1/evaluate", &Api::post_evaluate},
+      {"GET", "/api/v1/openapi.json", &Api::get_openapi},
   };
   return table;
 }

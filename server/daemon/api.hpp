@@ -66,6 +66,7 @@ class Api {
   HttpResponse post_cancel(const HttpRequest&, const Params&);
   HttpResponse delete_job(const HttpRequest&, const Params&);
   HttpResponse post_evaluate(const HttpRequest&, const Params&);
+  HttpResponse get_openapi(const HttpRequest&, const Params&);  // api_openapi.cpp
   HttpResponse best_genome(std::int64_t job, std::optional<int> run);
 
   static const std::vector<Route>& routes();

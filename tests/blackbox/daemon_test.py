@@ -913,6 +913,16 @@ class DatabaseTest(DaemonTestCase):
             self.assertEqual(db.execute("PRAGMA application_id").fetchone()[0], 0x414C4144)
 
 
+class OpenApiTest(DaemonTestCase):
+    def test_serves_the_spec_it_was_built_with(self):
+        d = self.daemon(token="t0ken", env={"ALA_TOKEN": "t0ken"}).start()
+        status, headers, served = d.get("/api/v1/openapi.json")
+        self.assertEqual(status, 200)
+        self.assertEqual(headers["Content-Type"], "application/json")
+        self.assertEqual(served, OPENAPI.spec)  # docs/openapi.yaml, parsed here by PyYAML
+        self.assertError(d.get("/api/v1/openapi.json", auth=False), 401, "unauthorized")
+
+
 def main():
     global ALAD
     parser = argparse.ArgumentParser()
