@@ -22,6 +22,22 @@ if(ALA_NATIVE)
   target_compile_options(ala_warnings INTERFACE -march=native)
 endif()
 
+# The commit alad was configured from, for `alad --version`; a tree without git (the container's
+# build context) gives "unknown" unless -DALA_GIT_COMMIT=... says it.
+if(NOT DEFINED ALA_GIT_COMMIT)
+  find_package(Git QUIET)
+  set(ALA_GIT_COMMIT unknown)
+  if(GIT_FOUND)
+    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
+                    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                    OUTPUT_VARIABLE ala_git_commit OUTPUT_STRIP_TRAILING_WHITESPACE
+                    RESULT_VARIABLE ala_git_result ERROR_QUIET)
+    if(ala_git_result EQUAL 0 AND ala_git_commit)
+      set(ALA_GIT_COMMIT ${ala_git_commit})
+    endif()
+  endif()
+endif()
+
 include(GNUInstallDirs)
 add_subdirectory(core)
 if(ALA_BUILD_SERVER)

@@ -2,21 +2,26 @@
 find_package(nlohmann_json 3 REQUIRED)
 
 # The command line: subcommands that drive the core without a server.
+find_package(CLI11 2 CONFIG REQUIRED)  # the command-line parser (Debian: libcli11-dev)
+
 add_library(ala_cli STATIC
-  cli/arguments.cpp
+  cli/usage_error.cpp
   cli/input_files.cpp
   cli/progress.cpp
   cli/train_command.cpp
   cli/evaluate_command.cpp
 )
 target_include_directories(ala_cli PUBLIC .)
-target_link_libraries(ala_cli PUBLIC ala::core PRIVATE ala_warnings)
+target_link_libraries(ala_cli PUBLIC ala::core CLI11::CLI11 PRIVATE ala_warnings)
 
 # docs/openapi.yaml compiled in as JSON, which the daemon serves: see openapi/CMakeLists.txt.
 add_subdirectory(openapi)
 # The daemon (serve): see daemon/CMakeLists.txt.
 add_subdirectory(daemon)
 
+# alad --version: the project's version and the commit CMake was configured from.
+configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/ala_version.hpp @ONLY)
 add_executable(alad main.cpp)
+target_include_directories(alad PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(alad PRIVATE ala_cli ala_daemon ala_warnings)
 install(TARGETS alad RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,53 +1,105 @@
-// alad: the ALA command line and daemon. Subcommands: train, evaluate, serve.
+// alad: the ALA command line and daemon. Subcommands: train, evaluate, serve. One CLI11 parser:
+// the subcommands declare their own options (add_train_options, add_evaluate_options,
+// add_serve_flags); serve's arguments are handed on to parse_serve_options, which reads them
+// with the same declarations and adds the environment.
 #include <cstdio>
 #include <exception>
+#include <iostream>
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "ala/input_error.hpp"
-#include "cli/arguments.hpp"
+#include "ala_version.hpp"
 #include "cli/evaluate_command.hpp"
 #include "cli/train_command.hpp"
+#include "cli/usage_error.hpp"
 #include "daemon/serve_command.hpp"
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: alad COMMAND [OPTIONS]
+std::string version_text() {
+  return std::string("alad ") + ala::kVersion + " (commit " + ala::kGitCommit + ")";
+}
 
-Evolves Elman recurrent networks that keep an artificial agent alive (the "Autonomous Life
-Agent"), by a genetic algorithm.
-
-commands:
-  serve      run the daemon: HTTP/JSON API, job queue in SQLite, web dashboard
-  train      run a training job here and write its results to a folder
-  evaluate   live one genome once and print its life record
-`alad COMMAND --help` describes each. Exit codes: 0 success, 2 bad input, 1 other failure.
-)";
+// The help of every subcommand starts "usage: alad COMMAND", as the rest of alad's messages do.
+void lower_case_usage(CLI::App& app) {
+  app.get_formatter()->label("Usage", "usage");
+  app.get_formatter()->column_width(24);
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::vector<std::string> all(argv + 1, argv + argc);
-  if (all.empty() || all[0] == "--help" || all[0] == "-h" || all[0] == "help") {
-    std::fputs(kUsage, all.empty() ? stderr : stdout);
-    return all.empty() ? 2 : 0;
+  CLI::App app(
+      "Evolves Elman recurrent networks that keep an artificial agent alive (the \"Autonomous "
+      "Life Agent\"), by a genetic algorithm.",
+      "alad");
+  lower_case_usage(app);
+  app.set_version_flag("--version", version_text(), "print the version and the git commit");
+  app.require_subcommand(0, 1);
+
+  ala::cli::TrainOptions train;
+  CLI::App* train_cmd =
+      app.add_subcommand("train", "run a training job here and write its results to a folder");
+  ala::cli::add_train_options(*train_cmd, train);
+
+  ala::cli::EvaluateOptions evaluate;
+  CLI::App* evaluate_cmd =
+      app.add_subcommand("evaluate", "live one genome once and print its life record");
+  ala::cli::add_evaluate_options(*evaluate_cmd, evaluate);
+
+  // serve's own parser (daemon/serve_options) reads its arguments, so that its flags, help and
+  // environment are checked in one place: here they are only passed on, unparsed.
+  CLI::App* serve_cmd = app.add_subcommand(
+      "serve", "run the daemon: HTTP/JSON API, job queue in SQLite, web dashboard");
+  serve_cmd->set_help_flag();
+  serve_cmd->prefix_command();
+
+  // Set after the subcommands, which would inherit it.
+  app.footer("`alad COMMAND --help` describes each. Exit codes: 0 success, 2 bad input (one line "
+             "on stderr names it), 1 other failure.");
+
+  if (argc < 2) {
+    std::cerr << app.help();
+    return 2;
   }
-  const std::string command = all[0];
-  const std::vector<std::string> args(all.begin() + 1, all.end());
+  std::string command = "alad";
   try {
-    if (command == "train") return ala::cli::train_main(args);
-    if (command == "evaluate") return ala::cli::evaluate_main(args);
-    if (command == "serve") return ala::serve_main(args);
-    std::fprintf(stderr, "alad: unknown command '%s' (try alad --help)\n", command.c_str());
+    if (std::string(argv[1]) == "help") throw CLI::CallForHelp();
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::CallForVersion&) {
+    std::cout << version_text() << "\n";
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    for (CLI::App* sub : app.get_subcommands()) command = "alad " + sub->get_name();
+    std::fprintf(stderr, "%s: %s\n", command.c_str(), e.what());
+    return 2;
+  }
+  try {
+    if (serve_cmd->parsed()) return ala::serve_main(serve_cmd->remaining());
+    if (train_cmd->parsed()) {
+      command = "alad train";
+      return ala::cli::train_main(train);
+    }
+    if (evaluate_cmd->parsed()) {
+      command = "alad evaluate";
+      return ala::cli::evaluate_main(evaluate);
+    }
+    std::cerr << app.help();
     return 2;
   } catch (const ala::cli::UsageError& e) {
-    std::fprintf(stderr, "alad %s: %s\n", command.c_str(), e.what());
+    std::fprintf(stderr, "%s: %s\n", command.c_str(), e.what());
     return 2;
   } catch (const ala::InputError& e) {
-    std::fprintf(stderr, "alad %s: %s\n", command.c_str(), e.what());
+    std::fprintf(stderr, "%s: %s\n", command.c_str(), e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "alad %s: %s\n", command.c_str(), e.what());
+    std::fprintf(stderr, "%s: %s\n", command.c_str(), e.what());
     return 1;
   }
 }

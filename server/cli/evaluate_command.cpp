@@ -2,43 +2,41 @@
 
 #include <iostream>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "ala/life.hpp"
 #include "ala/life_record.hpp"
-#include "cli/arguments.hpp"
 #include "cli/input_files.hpp"
+#include "cli/usage_error.hpp"
 
 namespace ala::cli {
-namespace {
 
-constexpr const char* kUsage = R"(usage: alad evaluate --genome G.json [--config JOB.json]
+void add_evaluate_options(CLI::App& evaluate, EvaluateOptions& o) {
+  const std::string about = (
+      "Lives the genome once in the configured world (default: Table 1 of the paper) and prints "
+      "its life record (SPEC.md section 11) as JSON on standard output. The genome's own network "
+      "(hidden, context, activation) is used; a configuration whose network section says "
+      "otherwise is refused.");
+  evaluate.add_option("--genome", o.genome, "the genome file (SPEC.md section 10); - reads stdin")
+      ->type_name("G.json");
+  evaluate.add_option("--config", o.config, "the job configuration whose world and agent to use")
+      ->type_name("JOB.json");
+  evaluate.add_flag("--json", o.json, "the record on one line (default: one step a line)");
+  evaluate.footer(about);
+}
 
-Lives the genome once in the configured world (default: Table 1 of the paper) and prints its life
-record (SPEC.md section 11) as JSON on standard output. `--genome -` reads standard input.
-The genome's own network (hidden, context, activation) is used; a configuration whose network
-section says otherwise is refused.
-)";
-
-}  // namespace
-
-int evaluate_main(const std::vector<std::string>& args) {
-  const auto opts = Arguments::parse(args, {{"genome"}, {"config"}, {"help", false}});
-  if (opts.has("help")) {
-    std::cout << kUsage;
-    return 0;
-  }
-  const auto genome_path = opts.value("genome");
-  if (!genome_path) throw UsageError("--genome is required (a genome file, or - for stdin)");
-  const GenomeFile genome = read_genome(*genome_path);
+int evaluate_main(const EvaluateOptions& o) {
+  if (o.genome.empty()) throw UsageError("--genome is required (a genome file, or - for stdin)");
+  const GenomeFile genome = read_genome(o.genome);
 
   JobConfig config;
-  if (const auto path = opts.value("config")) {
-    config = read_job_config(*path);
+  if (!o.config.empty()) {
+    config = read_job_config(o.config);
     const NetworkConfig& n = config.network;
     if (n.hidden != genome.network.hidden || n.context != genome.network.context ||
         n.activation != genome.network.activation)
-      throw UsageError(*path + ": network: the configuration's network (" +
+      throw UsageError(o.config + ": network: the configuration's network (" +
                        std::to_string(n.hidden) + " hidden, " + std::to_string(n.context) +
                        " context, " + to_string(n.activation) + ") is not the genome's (" +
                        std::to_string(genome.network.hidden) + " hidden, " +
@@ -48,7 +46,18 @@ int evaluate_main(const std::vector<std::string>& args) {
     config.network = network_config(genome.network);
   }
   const Environment env(config);
-  std::cout << to_json(live_recorded(env, genome.genes)).dump() << '\n';
+  const nlohmann::json record = to_json(live_recorded(env, genome.genes));
+  if (o.json) {
+    std::cout << record.dump() << '\n';
+    return 0;
+  }
+  // For reading: still JSON, one step a line.
+  std::cout << "{\"age\": " << record["age"] << ", \"cause\": " << record["cause"]
+            << ", \"steps\": [";
+  const auto& steps = record["steps"];
+  for (std::size_t i = 0; i < steps.size(); ++i)
+    std::cout << (i ? ",\n  " : "\n  ") << steps[i].dump();
+  std::cout << (steps.empty() ? "]}\n" : "\n]}\n");
   return 0;
 }
 

@@ -2,11 +2,23 @@
 #pragma once
 
 #include <string>
-#include <vector>
+
+namespace CLI {
+class App;
+}
 
 namespace ala::cli {
 
-// Returns the exit code: 0 done, 2 bad input, 1 any other failure.
-int evaluate_main(const std::vector<std::string>& args);
+struct EvaluateOptions {
+  std::string genome;  // a genome file, "-" for standard input; required
+  std::string config;  // a job configuration file; empty: Table 1
+  bool json = false;   // the record on one line (the default: one step a line, for reading)
+};
+
+// Declares evaluate's options on its subcommand; parsing fills `options`.
+void add_evaluate_options(CLI::App& evaluate, EvaluateOptions& options);
+
+// Returns the exit code: 0 done; throws UsageError for bad input.
+int evaluate_main(const EvaluateOptions& options);
 
 }  // namespace ala::cli

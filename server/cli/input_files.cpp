@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "ala/input_error.hpp"
-#include "cli/arguments.hpp"
+#include "cli/usage_error.hpp"
 
 namespace ala::cli {
 namespace {

@@ -9,15 +9,17 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "ala/genome_file.hpp"
 #include "ala/job.hpp"
 #include "ala/network_shape.hpp"
 #include "ala/thread_pool.hpp"
-#include "cli/arguments.hpp"
+#include "cli/usage_error.hpp"
 #include "cli/input_files.hpp"
 #include "cli/progress.hpp"
 
@@ -26,21 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-constexpr const char* kUsage = R"(usage: alad train [--config JOB.json] [--out DIR] [--threads N]
-
-Runs a training job (SPEC.md section 9; every field optional) on this machine and writes
-  DIR/stats.jsonl        every generation of every run, one JSON record a line
-  DIR/summary.json       the configuration with defaults filled in, and one entry per run
-  DIR/best.json          the job's best genome
-  DIR/runs/R/best.json   each run's best genome
-then prints a summary like the paper's Table 2.
-
-  --config JOB.json  the job configuration (default: Table 1 of the paper)
-  --out DIR          where the results go (default: ala-out)
-  --threads N        evaluation threads (default: one per core)
-Ctrl-C stops between generations and still writes the results so far (exit code 1).
-)";
 
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_interrupt(int) { g_interrupted = true; }
@@ -124,44 +111,90 @@ void print_table(const Job& job, const std::vector<TrainObserver::RunFigures>& f
               wall_ms > 0 ? double(steps) / (wall_ms / 1000.0) : 0.0);
 }
 
-}  // namespace
+// What train writes into its folder: anything else there is left alone, even with --force.
+bool is_result_entry(const fs::path& name) {
+  return name == "stats.jsonl" || name == "summary.json" || name == "best.json" || name == "runs";
+}
 
-int train_main(const std::vector<std::string>& args) {
-  const auto opts = Arguments::parse(
-      args, {{"config"}, {"out"}, {"threads"}, {"help", false}});
-  if (opts.has("help")) {
-    std::cout << kUsage;
-    return 0;
-  }
-  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = opts.integer("threads", 1, 1024).value_or(cores);
-  auto config = std::make_shared<const JobConfig>(
-      opts.value("config") ? read_job_config(*opts.value("config")) : JobConfig{});
-  const fs::path out = opts.value("out").value_or("ala-out");
-
+// Creates `out`, or checks that it is empty; with `force`, removes an earlier job's results from
+// it first, so that no runs/R of the earlier job is left beside the new ones.
+void prepare_out(const fs::path& out, bool force) {
   std::error_code ec;
+  if (fs::exists(out, ec) && fs::is_directory(out, ec) && !fs::is_empty(out, ec)) {
+    if (!force)
+      throw UsageError("--out " + out.string() +
+                       ": the folder is not empty (results of an earlier job?); give --force to "
+                       "replace them, or another folder");
+    for (const auto& entry : fs::directory_iterator(out, ec))
+      if (is_result_entry(entry.path().filename())) fs::remove_all(entry.path(), ec);
+    if (ec) throw UsageError(out.string() + ": cannot remove the earlier results (" +
+                             ec.message() + ")");
+  }
   fs::create_directories(out / "runs", ec);
   if (ec) throw UsageError(out.string() + ": cannot create the folder (" + ec.message() + ")");
+}
+
+}  // namespace
+
+void add_train_options(CLI::App& train, TrainOptions& o) {
+  const std::string about = (
+      "Runs a training job (SPEC.md section 9; every field optional) on this machine and writes\n"
+      "  DIR/stats.jsonl        every generation of every run, one JSON record a line\n"
+      "  DIR/summary.json       the configuration with defaults filled in, one entry per run\n"
+      "  DIR/best.json          the job's best genome\n"
+      "  DIR/runs/R/best.json   each run's best genome\n"
+      "then prints a summary like the paper's Table 2 (or, with --json, the summary as JSON).");
+  train.add_option("--config", o.config, "the job configuration (default: Table 1 of the paper)")
+      ->type_name("JOB.json");
+  train.add_option("--out", o.out, "where the results go: a new or empty folder")
+      ->type_name("DIR")
+      ->default_str("ala-out");
+  train.add_option("--threads", o.threads, "evaluation threads (default: one per core)")
+      ->type_name("N");
+  train.add_flag("--json", o.json,
+                 "print the summary as one JSON document on stdout instead of the table");
+  train.add_flag("-q,--quiet", o.quiet, "no progress on stderr and no table (errors only)");
+  train.add_flag("--force", o.force,
+                 "replace the results of an earlier job in --out (other files stay)");
+  train.footer(about +
+               "\nCtrl-C stops between generations and still writes the results so far (exit "
+               "code 1).");
+}
+
+int train_main(const TrainOptions& o) {
+  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = o.threads.empty() ? cores : integer_option("--threads", o.threads, 1, 1024);
+  auto config = std::make_shared<const JobConfig>(
+      o.config.empty() ? JobConfig{} : read_job_config(o.config));
+  if (o.out.empty()) throw UsageError("--out needs a folder");
+  const fs::path out = o.out;
+  prepare_out(out, o.force);
   std::ofstream stats(out / "stats.jsonl");
   if (!stats) throw UsageError((out / "stats.jsonl").string() + ": cannot be written");
 
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
   ThreadPool pool(threads);
-  Progress progress(std::cerr, isatty(STDERR_FILENO) != 0, config->runs,
+  std::ostringstream discarded;  // --quiet: progress goes nowhere
+  Progress progress(o.quiet ? static_cast<std::ostream&>(discarded) : std::cerr,
+                    !o.quiet && isatty(STDERR_FILENO) != 0, config->runs,
                     config->ga.max_generations);
   const double start = now_ms();
   TrainObserver observer(stats, progress, config->runs, start);
   Job job(config);
-  std::fprintf(stderr, "training \"%s\": %d runs, population %d, up to %d generations, %d threads\n",
-               config->name.c_str(), config->runs, config->ga.population,
-               config->ga.max_generations, threads);
+  if (!o.quiet)
+    std::fprintf(stderr,
+                 "training \"%s\": %d runs, population %d, up to %d generations, %d threads\n",
+                 config->name.c_str(), config->runs, config->ga.population,
+                 config->ga.max_generations, threads);
   job.run_to_end(pool, observer, now_ms);
   const double wall_ms = now_ms() - start;
   progress.finish();
   stats.flush();
 
   json runs = json::array();
+  std::uint64_t agent_steps = 0;
+  int solved = 0;
   for (const Run& r : job.runs()) {
     const auto& f = observer.figures()[std::size_t(r.index())];
     runs.push_back({{"run", r.index()},
@@ -172,16 +205,33 @@ int train_main(const std::vector<std::string>& args) {
                     {"mean", f.last.mean},
                     {"agent_steps", f.agent_steps},
                     {"wall_ms", f.wall_ms}});
+    agent_steps += f.agent_steps;
+    solved += r.solved() ? 1 : 0;
     fs::create_directories(out / "runs" / std::to_string(r.index()));
     write_json(out / "runs" / std::to_string(r.index()) / "best.json",
                to_json(genome_file(*config, r)));
   }
-  write_json(out / "summary.json", {{"config", job_config_to_json(*config)}, {"runs", runs}});
+  const json summary = {{"config", job_config_to_json(*config)}, {"runs", runs}};
+  write_json(out / "summary.json", summary);
   if (const int best = job.best_run(); best >= 0)
     write_json(out / "best.json", to_json(genome_file(*config, job.runs()[std::size_t(best)])));
 
-  print_table(job, observer.figures(), wall_ms);
-  std::printf("results in %s\n", out.string().c_str());
+  if (o.json) {
+    // summary.json, and the job's totals: what a script would otherwise read off the table.
+    json doc = summary;
+    doc["out"] = out.string();
+    doc["best"] = job.best_run() >= 0 ? json(job.runs()[std::size_t(job.best_run())].best().fitness)
+                                      : json(nullptr);
+    doc["best_run"] = job.best_run() >= 0 ? json(job.best_run()) : json(nullptr);
+    doc["solved"] = solved;
+    doc["agent_steps"] = agent_steps;
+    doc["wall_ms"] = wall_ms;
+    doc["interrupted"] = g_interrupted.load();
+    std::cout << doc.dump() << std::endl;
+  } else if (!o.quiet) {
+    print_table(job, observer.figures(), wall_ms);
+    std::printf("results in %s\n", out.string().c_str());
+  }
   if (g_interrupted) {
     std::fprintf(stderr, "interrupted: the results so far are in %s\n", out.string().c_str());
     return 1;

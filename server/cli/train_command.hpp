@@ -3,11 +3,26 @@
 #pragma once
 
 #include <string>
-#include <vector>
+
+namespace CLI {
+class App;
+}
 
 namespace ala::cli {
 
-// Returns the exit code: 0 done, 2 bad input, 1 any other failure (or interrupted).
-int train_main(const std::vector<std::string>& args);
+struct TrainOptions {
+  std::string config;          // a job configuration file; empty: Table 1
+  std::string out = "ala-out";  // the results folder: new or empty, unless `force`
+  std::string threads;         // empty: one per core
+  bool json = false;           // stdout: one JSON document instead of the table
+  bool quiet = false;          // no progress, no table
+  bool force = false;          // replace the results of an earlier job in `out`
+};
+
+// Declares train's options on its subcommand; parsing fills `options`.
+void add_train_options(CLI::App& train, TrainOptions& options);
+
+// Returns the exit code: 0 done, 1 interrupted or failed; throws UsageError for bad input.
+int train_main(const TrainOptions& options);
 
 }  // namespace ala::cli

@@ -4,6 +4,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(CLI11 2 CONFIG REQUIRED)  # serve's flags (serve_options.cpp)
 # Debian ships cpp-httplib compiled (not header-only); its pkg-config file carries the macros the
 # library was built with, which change the layout of its classes, so they must be used here too.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
@@ -46,4 +47,5 @@ target_compile_definitions(ala_daemon PRIVATE
 # Public: the daemon's headers speak nlohmann::json and the core's types.
 target_link_libraries(ala_daemon
   PUBLIC ala::core nlohmann_json::nlohmann_json
-  PRIVATE spdlog::spdlog SQLite::SQLite3 PkgConfig::HTTPLIB ala_openapi ala_warnings)
+  PRIVATE spdlog::spdlog SQLite::SQLite3 PkgConfig::HTTPLIB CLI11::CLI11 ala_openapi
+          ala_warnings)

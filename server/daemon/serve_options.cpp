@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <charconv>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <thread>
+
+#include <CLI/CLI.hpp>
 
 namespace ala::daemon {
 namespace {
@@ -36,33 +39,64 @@ bool is_loopback(const std::string& address) {
   return address == "localhost" || address == "::1" || address.starts_with("127.");
 }
 
-std::string serve_usage() {
-  return R"(usage: alad serve [options]
-
-Runs the ALA daemon: takes training jobs over HTTP/JSON (see docs/api.md), queues them in SQLite,
-runs them on a pool of workers, and serves their statistics, event streams and best genomes.
-
-options (environment variables in brackets; flags win):
-  --db PATH              SQLite database, created if missing [ALA_DB] (default ./ala.db)
-  --bind ADDR            address to listen on [ALA_BIND] (default 127.0.0.1)
-  --port N               port, 0 for any free one [ALA_PORT] (default 8080)
-  --workers N            runs computed at once [ALA_WORKERS] (default: one per core)
-  --web DIR              dashboard files served at / [ALA_WEB]
-  --token-file F         file holding the API token [ALA_TOKEN holds the token itself];
-                         with a token every /api/ route needs "Authorization: Bearer TOKEN"
-  --insecure             allow a non-loopback --bind without a token
-  --checkpoint-every N   generations between checkpoints of a run (default 5)
-  --checkpoint-seconds S and at least S seconds between them (default 2; 0: generations only)
-  --max-streams N        event streams open at once (default 32)
-  --log-level LEVEL      trace, debug, info, warn, error, critical, off (default info)
-  --help                 this text
-
-exit codes: 0 after a clean stop (SIGTERM or SIGINT), 2 bad input (a flag, or a database that
-is not a usable ALA database), 1 any other failure.
-)";
+void add_serve_flags(CLI::App& serve, ServeFlags& f) {
+  const std::string about = (
+      "Runs the ALA daemon: takes training jobs over HTTP/JSON (see docs/api.md), queues them in "
+      "SQLite, runs them on a pool of workers, and serves their statistics, event streams and "
+      "best genomes. Environment variables are in brackets; flags win over them.");
+  serve.description("run the daemon: HTTP/JSON API, job queue in SQLite, web dashboard");
+  auto text = [&](const char* name, std::optional<std::string>& into, const char* type,
+                  const char* help) {
+    serve.add_option_function<std::string>(name, [&into](const std::string& v) { into = v; },
+                                           help)
+        ->type_name(type);
+  };
+  text("--db", f.db, "PATH", "SQLite database, created if missing [ALA_DB] (default ./ala.db)");
+  text("--bind", f.bind, "ADDR", "address to listen on [ALA_BIND] (default 127.0.0.1)");
+  text("--port", f.port, "N", "port, 0 for any free one [ALA_PORT] (default 8080)");
+  text("--threads", f.threads, "N",
+       "runs computed at once [ALA_THREADS or ALA_WORKERS] (default: one per core)");
+  // The old name, kept working; hidden from the help (an empty group).
+  serve.add_option_function<std::string>(
+           "--workers", [&f](const std::string& v) { f.workers = v; }, "the same as --threads")
+      ->group("");
+  text("--web", f.web, "DIR", "dashboard files served at / [ALA_WEB]");
+  text("--token-file", f.token_file, "F",
+       "file holding the API token [ALA_TOKEN holds the token itself]; with a token, every "
+       "/api/ route and /metrics need \"Authorization: Bearer TOKEN\"");
+  serve.add_flag("--insecure", f.insecure, "allow a non-loopback --bind without a token");
+  text("--checkpoint-every", f.checkpoint_every, "N",
+       "generations between checkpoints of a run (default 5)");
+  text("--checkpoint-seconds", f.checkpoint_seconds, "S",
+       "and at least S seconds between them (default 2; 0: generations only)");
+  text("--max-streams", f.max_streams, "N", "event streams open at once (default 32)");
+  text("--log-level", f.log_level, "LEVEL",
+       "trace, debug, info, warn, error, critical, off (default info)");
+  serve.add_flag("-q,--quiet", f.quiet, "log warnings and errors only (--log-level warn)");
+  serve.footer(
+      about + "\n\nexit codes: 0 after a clean stop (SIGTERM or SIGINT), 2 bad input (a flag, or a database "
+      "that is not a usable ALA database), 1 any other failure.");
 }
 
-ServeOptions parse_serve_options(const std::vector<std::string>& args, const Getenv& getenv) {
+namespace {
+
+// A standalone parser for `alad serve`, named so that its help reads "usage: alad serve".
+std::unique_ptr<CLI::App> serve_app(ServeFlags& flags) {
+  auto app = std::make_unique<CLI::App>("", "alad serve");
+  app->get_formatter()->label("Usage", "usage");
+  app->get_formatter()->column_width(26);
+  add_serve_flags(*app, flags);
+  return app;
+}
+
+}  // namespace
+
+std::string serve_usage() {
+  ServeFlags flags;
+  return serve_app(flags)->help();
+}
+
+ServeOptions resolve_serve_options(const ServeFlags& f, const Getenv& getenv) {
   ServeOptions o;
   const unsigned cores = std::thread::hardware_concurrency();
   o.workers = cores == 0 ? 1 : int(cores);
@@ -75,64 +109,64 @@ ServeOptions parse_serve_options(const std::vector<std::string>& args, const Get
   if (auto v = env("ALA_BIND")) o.bind = *v;
   if (auto v = env("ALA_PORT")) o.port = parse_int("ALA_PORT", *v, 0, 65535);
   if (auto v = env("ALA_WORKERS")) o.workers = parse_int("ALA_WORKERS", *v, 1, 1024);
+  if (auto v = env("ALA_THREADS")) o.workers = parse_int("ALA_THREADS", *v, 1, 1024);
   if (auto v = env("ALA_WEB")) o.web = *v;
   if (auto v = env("ALA_TOKEN")) o.token = checked_token("ALA_TOKEN", *v);
 
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string flag = args[i];
-    std::optional<std::string> inline_value;
-    if (auto eq = flag.find('='); flag.starts_with("--") && eq != std::string::npos) {
-      inline_value = flag.substr(eq + 1);
-      flag = flag.substr(0, eq);
-    }
-    auto value = [&]() -> std::string {
-      if (inline_value) return *inline_value;
-      if (i + 1 >= args.size()) throw UsageError(flag + ": needs a value");
-      return args[++i];
-    };
-    if (flag == "--help" || flag == "-h") {
-      o.help = true;
-    } else if (flag == "--db") {
-      o.db = value();
-      if (o.db.empty()) throw UsageError("--db: needs a path");
-    } else if (flag == "--bind") {
-      o.bind = value();
-      if (o.bind.empty()) throw UsageError("--bind: needs an address");
-    } else if (flag == "--port") {
-      o.port = parse_int("--port", value(), 0, 65535);
-    } else if (flag == "--workers") {
-      o.workers = parse_int("--workers", value(), 1, 1024);
-    } else if (flag == "--web") {
-      o.web = value();
-    } else if (flag == "--token-file") {
-      const std::string path = value();
-      std::ifstream in(path);
-      if (!in) throw UsageError("--token-file: cannot read " + path);
-      std::ostringstream text;
-      text << in.rdbuf();
-      o.token = checked_token("--token-file " + path, text.str());
-    } else if (flag == "--insecure") {
-      o.insecure = true;
-    } else if (flag == "--checkpoint-every") {
-      o.checkpoint_every = parse_int("--checkpoint-every", value(), 1, 1000000);
-    } else if (flag == "--checkpoint-seconds") {
-      o.checkpoint_seconds = parse_int("--checkpoint-seconds", value(), 0, 86400);
-    } else if (flag == "--max-streams") {
-      o.max_streams = parse_int("--max-streams", value(), 1, 1000);
-    } else if (flag == "--log-level") {
-      o.log_level = value();
-      if (std::find(kLogLevels.begin(), kLogLevels.end(), o.log_level) == kLogLevels.end())
-        throw UsageError("--log-level: must be one of trace, debug, info, warn, error, "
-                         "critical, off (got \"" + o.log_level + "\")");
-    } else {
-      throw UsageError(flag + ": unknown option (see alad serve --help)");
-    }
+  if (f.db) {
+    o.db = *f.db;
+    if (o.db.empty()) throw UsageError("--db: needs a path");
   }
-  if (!o.help && !is_loopback(o.bind) && !o.token && !o.insecure)
+  if (f.bind) {
+    o.bind = *f.bind;
+    if (o.bind.empty()) throw UsageError("--bind: needs an address");
+  }
+  if (f.port) o.port = parse_int("--port", *f.port, 0, 65535);
+  if (f.workers) o.workers = parse_int("--workers", *f.workers, 1, 1024);
+  if (f.threads) o.workers = parse_int("--threads", *f.threads, 1, 1024);
+  if (f.web) o.web = *f.web;
+  if (f.token_file) {
+    const std::string& path = *f.token_file;
+    std::ifstream in(path);
+    if (!in) throw UsageError("--token-file: cannot read " + path);
+    std::ostringstream text;
+    text << in.rdbuf();
+    o.token = checked_token("--token-file " + path, text.str());
+  }
+  o.insecure = f.insecure;
+  if (f.checkpoint_every)
+    o.checkpoint_every = parse_int("--checkpoint-every", *f.checkpoint_every, 1, 1000000);
+  if (f.checkpoint_seconds)
+    o.checkpoint_seconds = parse_int("--checkpoint-seconds", *f.checkpoint_seconds, 0, 86400);
+  if (f.max_streams) o.max_streams = parse_int("--max-streams", *f.max_streams, 1, 1000);
+  if (f.quiet) o.log_level = "warn";
+  if (f.log_level) {
+    o.log_level = *f.log_level;
+    if (std::find(kLogLevels.begin(), kLogLevels.end(), o.log_level) == kLogLevels.end())
+      throw UsageError("--log-level: must be one of trace, debug, info, warn, error, "
+                       "critical, off (got \"" + o.log_level + "\")");
+  }
+  if (!is_loopback(o.bind) && !o.token && !o.insecure)
     throw UsageError("--bind " + o.bind +
                      ": refusing a non-loopback address without a token (give --token-file or "
                      "ALA_TOKEN, or --insecure)");
   return o;
+}
+
+ServeOptions parse_serve_options(const std::vector<std::string>& args, const Getenv& getenv) {
+  ServeFlags flags;
+  auto app = serve_app(flags);
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them backwards
+  try {
+    app->parse(reversed);
+  } catch (const CLI::CallForHelp&) {
+    ServeOptions o;
+    o.help = true;
+    return o;
+  } catch (const CLI::ParseError& e) {
+    throw UsageError(e.what());
+  }
+  return resolve_serve_options(flags, getenv);
 }
 
 }  // namespace ala::daemon

@@ -1,6 +1,7 @@
 // ServeOptions is everything `alad serve` is told by its flags and environment variables
-// (flags win), checked in one place: parse_serve_options() throws UsageError naming the flag or
-// variable at fault, before anything is opened or bound.
+// (flags win), checked in one place: resolve_serve_options() throws UsageError naming the flag or
+// variable at fault, before anything is opened or bound. The flags are declared once, on a CLI11
+// (sub)command, by add_serve_flags(); parse_serve_options() is that parser on its own.
 #pragma once
 
 #include <functional>
@@ -8,6 +9,10 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+namespace CLI {
+class App;
+}
 
 namespace ala::daemon {
 
@@ -33,8 +38,22 @@ struct ServeOptions {
 
 using Getenv = std::function<const char*(const char*)>;
 
-// `args` excludes "alad" and "serve". Reads --token-file here, so that a missing file is a usage
-// error too.
+// The flags as given on the command line, unchecked (nullopt: not given).
+struct ServeFlags {
+  std::optional<std::string> db, bind, port, threads, workers, web, token_file, checkpoint_every,
+      checkpoint_seconds, max_streams, log_level;
+  bool insecure = false;
+  bool quiet = false;
+};
+
+// Declares serve's flags and help on `serve`; parsing fills `flags`.
+void add_serve_flags(CLI::App& serve, ServeFlags& flags);
+// Defaults, then the environment, then the flags; every value checked. Reads --token-file here,
+// so that a missing file is a usage error too.
+ServeOptions resolve_serve_options(const ServeFlags& flags, const Getenv& getenv);
+
+// `args` excludes "alad" and "serve": parses them with add_serve_flags() and resolves them;
+// `--help` or `-h` gives help = true.
 ServeOptions parse_serve_options(const std::vector<std::string>& args, const Getenv& getenv);
 std::string serve_usage();
 bool is_loopback(const std::string& address);

@@ -921,6 +921,9 @@ class OpenApiTest(DaemonTestCase):
         self.assertEqual(headers["Content-Type"], "application/json")
         self.assertEqual(served, OPENAPI.spec)  # docs/openapi.yaml, parsed here by PyYAML
         self.assertError(d.get("/api/v1/openapi.json", auth=False), 401, "unauthorized")
+        version = subprocess.run([ALAD, "--version"], capture_output=True, text=True)
+        self.assertEqual(version.returncode, 0, version.stderr)
+        self.assertEqual(version.stdout.split()[1], served["info"]["version"])
 
 
 def main():

@@ -5,12 +5,14 @@ Usage: cli_test.py PATH_TO_ALAD
 """
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
 import unittest
 
 ALAD = None
+SOURCE_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 SMALL = {"runs": 3, "seed": 4, "ga": {"population": 60, "max_generations": 25}}
 
 
@@ -106,6 +108,74 @@ class TrainTest(unittest.TestCase):
         self.assertEqual(outcome(self.out), outcome(other))
 
 
+class TrainOptionsTest(unittest.TestCase):
+    TINY = {"runs": 2, "seed": 9, "ga": {"population": 20, "max_generations": 6}}
+
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.config = os.path.join(self.tmp.name, "job.json")
+        with open(self.config, "w") as f:
+            json.dump(self.TINY, f)
+        self.out = os.path.join(self.tmp.name, "out")
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def train(self, *extra):
+        return alad("train", "--config", self.config, "--out", self.out, "--threads", "1", *extra)
+
+    def test_json_is_the_summary_and_the_totals(self):
+        res = self.train("--json")
+        self.assertEqual(res.returncode, 0, res.stderr)
+        doc = json.loads(res.stdout)  # the whole of stdout is one JSON document
+        with open(os.path.join(self.out, "summary.json")) as f:
+            summary = json.load(f)
+        self.assertEqual(doc["config"], summary["config"])
+        self.assertEqual(doc["runs"], summary["runs"])
+        self.assertEqual(doc["config"]["ga"]["population"], 20)
+        self.assertEqual([r["run"] for r in doc["runs"]], [0, 1])
+        self.assertEqual(doc["best"], max(r["best"] for r in doc["runs"]))
+        self.assertEqual(doc["runs"][doc["best_run"]]["best"], doc["best"])
+        self.assertEqual(doc["solved"], sum(r["solved"] for r in doc["runs"]))
+        self.assertEqual(doc["agent_steps"], sum(r["agent_steps"] for r in doc["runs"]))
+        self.assertEqual(doc["out"], self.out)
+        self.assertIs(doc["interrupted"], False)
+        self.assertGreater(doc["wall_ms"], 0)
+        self.assertIn("run 0: generation 6/6", res.stderr)  # progress still on stderr
+
+    def test_quiet_prints_nothing(self):
+        res = self.train("--quiet")
+        self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertEqual((res.stdout, res.stderr), ("", ""))
+        self.assertTrue(os.path.exists(os.path.join(self.out, "best.json")))
+        res = alad("train", "--config", self.config, "--out", self.out + "2", "-q", "--json")
+        self.assertEqual(res.stderr, "")
+        self.assertEqual(len(json.loads(res.stdout)["runs"]), 2)
+
+    def test_a_folder_with_results_is_refused_unless_force(self):
+        self.assertEqual(self.train().returncode, 0)
+        with open(os.path.join(self.out, "notes.txt"), "w") as f:
+            f.write("mine")
+        os.makedirs(os.path.join(self.out, "runs", "7"))  # as an earlier 8-run job leaves
+        before = sorted(os.listdir(os.path.join(self.out, "runs")))
+        res = self.train()
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("--force", res.stderr)
+        self.assertEqual(len(res.stderr.strip().splitlines()), 1, res.stderr)
+        self.assertEqual(sorted(os.listdir(os.path.join(self.out, "runs"))), before)
+        res = self.train("--force")
+        self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertEqual(sorted(os.listdir(os.path.join(self.out, "runs"))), ["0", "1"])
+        with open(os.path.join(self.out, "notes.txt")) as f:
+            self.assertEqual(f.read(), "mine")  # not ours: left alone
+        with open(os.path.join(self.out, "stats.jsonl")) as f:
+            self.assertEqual(len(f.read().splitlines()), 12)  # 2 runs x 6, not appended
+
+    def test_an_empty_folder_is_fine(self):
+        os.makedirs(self.out)
+        self.assertEqual(self.train().returncode, 0)
+
+
 class EvaluateTest(unittest.TestCase):
     def genome(self, **changes):
         g = {"format": "ala-genome", "version": 1,
@@ -124,6 +194,15 @@ class EvaluateTest(unittest.TestCase):
         self.assertEqual(record["cause"], "energy")
         self.assertEqual(record["steps"][0], {"t": 1, "action": "stay", "row": 0, "col": 0,
                                               "energy": 0.9, "maintenance": 1.0})
+
+    def test_json_is_one_line_and_the_default_one_step_a_line(self):
+        res = alad("evaluate", "--genome", "-", "--json", stdin=self.genome())
+        self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertEqual(len(res.stdout.splitlines()), 1)
+        record = json.loads(res.stdout)
+        readable = alad("evaluate", "--genome", "-", stdin=self.genome()).stdout
+        self.assertEqual(json.loads(readable), record)
+        self.assertEqual(len(readable.splitlines()), 2 + record["age"])
 
     def test_config_changes_the_world(self):
         with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
@@ -155,10 +234,22 @@ class EvaluateTest(unittest.TestCase):
 
 class CommandLineTest(unittest.TestCase):
     def test_help_on_every_subcommand(self):
-        for args in (["--help"], ["train", "--help"], ["evaluate", "--help"], ["serve", "--help"]):
+        for args in (["--help"], ["train", "--help"], ["evaluate", "--help"], ["serve", "--help"],
+                     ["-h"], ["train", "-h"], ["evaluate", "-h"], ["serve", "-h"], ["help"]):
             res = alad(*args)
             self.assertEqual(res.returncode, 0, args)
-            self.assertIn("usage", res.stdout.lower(), args)
+            self.assertIn("usage: alad", res.stdout, args)
+        for command in ("train", "evaluate", "serve"):
+            self.assertIn("usage: alad " + command, alad(command, "-h").stdout)
+            self.assertIn(command, alad("--help").stdout)
+
+    def test_version_is_cmakes_project_version_and_a_commit(self):
+        with open(os.path.join(SOURCE_DIR, "CMakeLists.txt")) as f:
+            declared = re.search(r"project\(ala VERSION ([0-9.]+)", f.read()).group(1)
+        res = alad("--version")
+        self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertRegex(res.stdout.strip(), r"^alad ([0-9.]+) \(commit ([0-9a-f]{7,40}|unknown)\)$")
+        self.assertEqual(res.stdout.split()[1], declared)
 
     def test_bad_input_exits_2_naming_what_was_wrong(self):
         with tempfile.TemporaryDirectory() as tmp:
@@ -170,6 +261,10 @@ class CommandLineTest(unittest.TestCase):
                 (["train", "--config", os.path.join(tmp, "missing.json")], "cannot be read"),
                 (["train", "--threads", "zero"], "--threads"),
                 (["train", "--colour", "red"], "--colour"),
+                (["train", "--threads", "0x10"], "--threads"),
+                (["serve", "--threads", "0"], "--threads"),
+                (["serve", "--workers", "0"], "--workers"),
+                (["evaluate", "--genome"], "--genome"),
                 (["frobnicate"], "frobnicate"),
             ]
             for args, needle in cases:

@@ -86,9 +86,32 @@ TEST(server_serve_options, BadValuesNameTheFlag) {
   expect_usage_error({}, "ALA_PORT", {{"ALA_PORT", "http"}});
 }
 
+TEST(server_serve_options, ThreadsWithWorkersAsTheOldName) {
+  EXPECT_EQ(parse({"--threads", "3"}).workers, 3);
+  EXPECT_EQ(parse({"--workers=5"}).workers, 5);
+  EXPECT_EQ(parse({}, {{"ALA_THREADS", "6"}}).workers, 6);
+  EXPECT_EQ(parse({}, {{"ALA_WORKERS", "7"}}).workers, 7);
+  EXPECT_EQ(parse({"--threads", "2"}, {{"ALA_THREADS", "6"}}).workers, 2);
+  expect_usage_error({"--threads", "0"}, "--threads");
+  expect_usage_error({"--threads", "0x10"}, "--threads");  // no hex, as CLI11 alone would take
+  expect_usage_error({}, "ALA_THREADS", {{"ALA_THREADS", "many"}});
+  EXPECT_EQ(serve_usage().find("--workers"), std::string::npos);  // the old name is not shown
+}
+
+TEST(server_serve_options, QuietIsLogLevelWarnUnlessALevelIsGiven) {
+  EXPECT_EQ(parse({}).log_level, "info");
+  EXPECT_EQ(parse({"--quiet"}).log_level, "warn");
+  EXPECT_EQ(parse({"-q"}).log_level, "warn");
+  EXPECT_EQ(parse({"-q", "--log-level", "debug"}).log_level, "debug");
+}
+
 TEST(server_serve_options, Help) {
   EXPECT_TRUE(parse({"--help"}).help);
+  EXPECT_TRUE(parse({"-h"}).help);
+  EXPECT_TRUE(parse({"--bind", "0.0.0.0", "--help"}).help);  // help before the refusals
+  EXPECT_NE(serve_usage().find("usage: alad serve"), std::string::npos);
   EXPECT_NE(serve_usage().find("--token-file"), std::string::npos);
+  EXPECT_NE(serve_usage().find("ALA_TOKEN"), std::string::npos);
 }
 
 }  // namespace
