@@ -872,26 +872,79 @@ components:
         seed: {type: integer, minimum: 0, maximum: 9007199254740991}
         runs: {type: integer, minimum: 1, maximum: 100}
         stop_when_solved: {type: string, enum: [run, job]}
-        world:
-          allOf:
-            - $ref: "#/components/schemas/WorldConfigInput"
-            - required: [layout, topology, energy_per_cell, maintenance_per_home,
-                         energy_regrowth_delay]
-        agent:
-          allOf:
-            - $ref: "#/components/schemas/AgentConfigInput"
-            - required: [start, initial_energy, initial_maintenance, max_energy,
-                         max_maintenance, energy_cost, maintenance_cost, max_age]
-        network:
-          allOf:
-            - $ref: "#/components/schemas/NetworkConfigInput"
-            - required: [hidden, context, activation]
-        ga:
-          allOf:
-            - $ref: "#/components/schemas/GaConfigInput"
-            - required: [population, max_generations, crossover_rate, mutation_rate,
-                         reproduction_rate, tournament_size, crossover,
-                         gene_mutation_probability, elitism]
+        world: {$ref: "#/components/schemas/WorldConfig"}
+        agent: {$ref: "#/components/schemas/AgentConfig"}
+        network: {$ref: "#/components/schemas/NetworkConfig"}
+        ga: {$ref: "#/components/schemas/GaConfig"}
+
+    WorldConfig:
+      description: SPEC.md section 1, every field present.
+      type: object
+      additionalProperties: false
+      required: [layout, topology, energy_per_cell, maintenance_per_home,
+                 energy_regrowth_delay]
+      properties:
+        layout:
+          description: Rows of `0` or `.` (empty), `H` (home), `E` (energy), all of one length.
+          type: array
+          minItems: 1
+          maxItems: 64
+          items: {type: string, minLength: 1, maxLength: 64, pattern: "^[0.HE]+$"}
+        topology: {type: string, enum: [torus, bounded]}
+        energy_per_cell: {type: number, minimum: 0, maximum: 1000000}
+        maintenance_per_home: {type: number, minimum: 0, maximum: 1000000}
+        energy_regrowth_delay: {type: integer, minimum: 0, maximum: 1000000}
+
+    AgentConfig:
+      description: SPEC.md section 2, every field present.
+      type: object
+      additionalProperties: false
+      required: [start, initial_energy, initial_maintenance, max_energy, max_maintenance,
+                 energy_cost, maintenance_cost, max_age]
+      properties:
+        start:
+          description: "[row, col], inside the world."
+          type: array
+          minItems: 2
+          maxItems: 2
+          items: {type: integer, minimum: 0}
+        initial_energy: {type: number, minimum: 0, maximum: 1000000}
+        initial_maintenance: {type: number, minimum: 0, maximum: 1000000}
+        max_energy: {type: number, exclusiveMinimum: 0, maximum: 1000000}
+        max_maintenance: {type: number, exclusiveMinimum: 0, maximum: 1000000}
+        energy_cost: {type: number, minimum: 0, maximum: 1000000}
+        maintenance_cost: {type: number, minimum: 0, maximum: 1000000}
+        max_age: {type: integer, minimum: 1, maximum: 100000}
+
+    NetworkConfig:
+      description: SPEC.md section 3, every field present; `context` at most `hidden`.
+      type: object
+      additionalProperties: false
+      required: [hidden, context, activation]
+      properties:
+        hidden: {type: integer, minimum: 1, maximum: 1000}
+        context: {type: integer, minimum: 0, maximum: 1000}
+        activation: {$ref: "#/components/schemas/Activation"}
+
+    GaConfig:
+      description: |
+        SPEC.md section 5. The three rates must sum to 1; `tournament_size` at most
+        `population`; `elitism` less than `population`.
+      type: object
+      additionalProperties: false
+      required: [population, max_generations, crossover_rate, mutation_rate,
+                 reproduction_rate, tournament_size, crossover, gene_mutation_probability,
+                 elitism]
+      properties:
+        population: {type: integer, minimum: 2, maximum: 100000}
+        max_generations: {type: integer, minimum: 1, maximum: 1000000}
+        crossover_rate: {type: number, minimum: 0, maximum: 1}
+        mutation_rate: {type: number, minimum: 0, maximum: 1}
+        reproduction_rate: {type: number, minimum: 0, maximum: 1}
+        tournament_size: {type: integer, minimum: 1, maximum: 100000}
+        crossover: {type: string, enum: [one_point, two_point, uniform]}
+        gene_mutation_probability: {type: number, minimum: 0, maximum: 1}
+        elitism: {type: integer, minimum: 0, maximum: 100000}
 
     Run:
       description: One run of a job.
@@ -1036,6 +1089,13 @@ components:
         - $ref: "#/components/schemas/GenomeFile"
         - type: object
           required: [layout, fitness, job, run, generation]
+          properties:
+            layout:
+              const: [w_in, w_ctx, b_hidden, w_out, b_out, context_init]
+            fitness: {type: integer, minimum: 0, maximum: 100000}
+            job: {$ref: "#/components/schemas/Id"}
+            run: {type: integer, minimum: 0, maximum: 100000}
+            generation: {type: integer, minimum: 1, maximum: 1000000000}
 
     LifeRecord:
       description: SPEC.md section 11; `steps` has `age` entries.

@@ -55,6 +55,26 @@ class CheckerTest(unittest.TestCase):
             self.c.check(*args, **kw)
         self.assertIn(needle, str(caught.exception))
 
+    def test_every_component_is_used(self):
+        # The lint's no-unused-components is off (it does not count x-sse-events): this is it.
+        spec, reached, todo = self.c.spec, set(), [self.c.spec["paths"]]
+        while todo:
+            node = todo.pop()
+            if isinstance(node, dict):
+                ref = node.get("$ref")
+                if isinstance(ref, str) and ref not in reached:
+                    reached.add(ref)
+                    target = spec
+                    for part in ref[2:].split("/"):
+                        target = target[part]
+                    todo.append(target)
+                todo.extend(node.values())
+            elif isinstance(node, list):
+                todo.extend(node)
+        for kind in ("schemas", "responses", "parameters", "headers"):
+            for name in spec["components"].get(kind, {}):
+                self.assertIn("#/components/%s/%s" % (kind, name), reached)
+
     def test_routes(self):
         self.assertEqual(self.c.route("/api/v1/jobs/5/best/life"), "/api/v1/jobs/{id}/best/life")
         self.assertEqual(self.c.route("/api/v1/jobs/5/runs/1/best?x=1"),

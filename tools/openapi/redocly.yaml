@@ -1,10 +1,14 @@
-# Lint rules for docs/openapi.yaml: Redocly's recommended set, every warning an error (CI fails on
-# any), with the few exceptions below, each for a reason.
+# Lint rules for docs/openapi.yaml (`npm run lint`; CTest's openapi_lint): Redocly's
+# recommended-strict set, where every warning is an error, with the exceptions below, each for a
+# reason. openapi-typescript reads this file too when it generates the client's types.
 extends:
   - recommended-strict
 rules:
-  # The daemon is on loopback by default: http://127.0.0.1:8080 is the truth, not a mistake.
-  no-server-example.com: error
-  # /{file} (the dashboard's files) and /api/v1/... cannot clash in the daemon: it routes /api/
-  # first. Redocly sees /{file} and /livez as ambiguous.
+  # /{file} (the dashboard's files) and the fixed paths cannot clash in the daemon: it routes
+  # /livez, /readyz, /metrics and /api/ first. Redocly sees /{file} and /livez as ambiguous.
   no-ambiguous-paths: off
+  # StatusEvent and EndEvent, the data of the event stream's `status` and `end` events, are used
+  # only from the `x-sse-events` extension (OpenAPI 3.1 cannot describe the events of a
+  # text/event-stream body), which Redocly does not count. tests/blackbox/openapi_check_test.py
+  # checks instead that every component is reachable from the paths, x-sse-events included.
+  no-unused-components: off
