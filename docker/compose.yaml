@@ -17,7 +17,7 @@ services:
     image: ala:latest
     environment:
       ALA_TOKEN: ${ALA_TOKEN:?set ALA_TOKEN to the API token (visible ASCII, no spaces)}
-      # ALA_WORKERS: "4"     # runs computed at once; default one per core
+      # ALA_THREADS: "4"     # runs computed at once; default one per core (ALA_WORKERS works too)
     ports:
       - "127.0.0.1:${ALA_HOST_PORT:-8080}:8080"
     volumes:

@@ -33,7 +33,7 @@ void lower_case_usage(CLI::App& app) {
 
 int main(int argc, char** argv) {
   CLI::App app(
-      "Evolves Elman recurrent networks that keep an artificial agent alive (the \"Autonomous "
+      "Evolves Elman recurrent networks that keep an artificial agent alive (the \"Autonomous\n"
       "Life Agent\"), by a genetic algorithm.",
       "alad");
   lower_case_usage(app);
@@ -58,8 +58,8 @@ int main(int argc, char** argv) {
   serve_cmd->prefix_command();
 
   // Set after the subcommands, which would inherit it.
-  app.footer("`alad COMMAND --help` describes each. Exit codes: 0 success, 2 bad input (one line "
-             "on stderr names it), 1 other failure.");
+  app.footer("`alad COMMAND --help` describes each. Exit codes: 0 success, 2 bad input (one\n"
+             "line on stderr names it), 1 other failure.");
 
   if (argc < 2) {
     std::cerr << app.help();

@@ -13,11 +13,13 @@
 namespace ala::cli {
 
 void add_evaluate_options(CLI::App& evaluate, EvaluateOptions& o) {
-  const std::string about = (
-      "Lives the genome once in the configured world (default: Table 1 of the paper) and prints "
-      "its life record (SPEC.md section 11) as JSON on standard output. The genome's own network "
-      "(hidden, context, activation) is used; a configuration whose network section says "
-      "otherwise is refused.");
+  const std::string about =
+      "Lives the genome once in the configured world (default: Table 1 of the paper) and prints\n"
+      "its life record (SPEC.md section 11) as JSON on standard output. The genome's own\n"
+      "network (hidden, context, activation) is used; a configuration whose network section\n"
+      "says otherwise is refused.";
+  // As before CLI11: an option given twice takes its last value (a script can append one).
+  evaluate.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   evaluate.add_option("--genome", o.genome, "the genome file (SPEC.md section 10); - reads stdin")
       ->type_name("G.json");
   evaluate.add_option("--config", o.config, "the job configuration whose world and agent to use")

@@ -137,13 +137,15 @@ void prepare_out(const fs::path& out, bool force) {
 }  // namespace
 
 void add_train_options(CLI::App& train, TrainOptions& o) {
-  const std::string about = (
+  const std::string about =
       "Runs a training job (SPEC.md section 9; every field optional) on this machine and writes\n"
       "  DIR/stats.jsonl        every generation of every run, one JSON record a line\n"
       "  DIR/summary.json       the configuration with defaults filled in, one entry per run\n"
       "  DIR/best.json          the job's best genome\n"
       "  DIR/runs/R/best.json   each run's best genome\n"
-      "then prints a summary like the paper's Table 2 (or, with --json, the summary as JSON).");
+      "then prints a summary like the paper's Table 2 (or, with --json, the summary as JSON).";
+  // As before CLI11: an option given twice takes its last value (a script can append one).
+  train.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   train.add_option("--config", o.config, "the job configuration (default: Table 1 of the paper)")
       ->type_name("JOB.json");
   train.add_option("--out", o.out, "where the results go: a new or empty folder")

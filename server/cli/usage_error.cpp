@@ -8,7 +8,7 @@ int integer_option(const std::string& option, const std::string& text, int lo, i
   int x = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
   if (text.empty() || ec != std::errc() || end != text.data() + text.size() || x < lo || x > hi)
-    throw UsageError(option + " must be an integer between " + std::to_string(lo) + " and " +
+    throw UsageError(option + ": must be an integer between " + std::to_string(lo) + " and " +
                      std::to_string(hi) + " (got '" + text + "')");
   return x;
 }

@@ -40,11 +40,13 @@ bool is_loopback(const std::string& address) {
 }
 
 void add_serve_flags(CLI::App& serve, ServeFlags& f) {
-  const std::string about = (
-      "Runs the ALA daemon: takes training jobs over HTTP/JSON (see docs/api.md), queues them in "
-      "SQLite, runs them on a pool of workers, and serves their statistics, event streams and "
-      "best genomes. Environment variables are in brackets; flags win over them.");
+  const std::string about =
+      "Runs the ALA daemon: takes training jobs over HTTP/JSON (docs/api.md, docs/openapi.yaml),\n"
+      "queues them in SQLite, runs them on a pool of workers, and serves their statistics, event\n"
+      "streams and best genomes. Environment variables are in brackets; flags win over them.";
   serve.description("run the daemon: HTTP/JSON API, job queue in SQLite, web dashboard");
+  // As before CLI11: an option given twice takes its last value (a script can append one).
+  serve.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   auto text = [&](const char* name, std::optional<std::string>& into, const char* type,
                   const char* help) {
     serve.add_option_function<std::string>(name, [&into](const std::string& v) { into = v; },
@@ -62,8 +64,8 @@ void add_serve_flags(CLI::App& serve, ServeFlags& f) {
       ->group("");
   text("--web", f.web, "DIR", "dashboard files served at / [ALA_WEB]");
   text("--token-file", f.token_file, "F",
-       "file holding the API token [ALA_TOKEN holds the token itself]; with a token, every "
-       "/api/ route and /metrics need \"Authorization: Bearer TOKEN\"");
+       "file holding the API token [ALA_TOKEN holds the token itself];\n"
+       "with a token, every /api/ route and /metrics need \"Authorization: Bearer TOKEN\"");
   serve.add_flag("--insecure", f.insecure, "allow a non-loopback --bind without a token");
   text("--checkpoint-every", f.checkpoint_every, "N",
        "generations between checkpoints of a run (default 5)");
@@ -73,9 +75,9 @@ void add_serve_flags(CLI::App& serve, ServeFlags& f) {
   text("--log-level", f.log_level, "LEVEL",
        "trace, debug, info, warn, error, critical, off (default info)");
   serve.add_flag("-q,--quiet", f.quiet, "log warnings and errors only (--log-level warn)");
-  serve.footer(
-      about + "\n\nexit codes: 0 after a clean stop (SIGTERM or SIGINT), 2 bad input (a flag, or a database "
-      "that is not a usable ALA database), 1 any other failure.");
+  serve.footer(about +
+               "\n\nexit codes: 0 after a clean stop (SIGTERM or SIGINT), 2 bad input (a flag, or a\n"
+               "database that is not a usable ALA database), 1 any other failure.");
 }
 
 namespace {

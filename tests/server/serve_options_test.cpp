@@ -92,6 +92,7 @@ TEST(server_serve_options, ThreadsWithWorkersAsTheOldName) {
   EXPECT_EQ(parse({}, {{"ALA_THREADS", "6"}}).workers, 6);
   EXPECT_EQ(parse({}, {{"ALA_WORKERS", "7"}}).workers, 7);
   EXPECT_EQ(parse({"--threads", "2"}, {{"ALA_THREADS", "6"}}).workers, 2);
+  EXPECT_EQ(parse({"--threads", "2", "--threads", "4"}).workers, 4);  // the last one wins
   expect_usage_error({"--threads", "0"}, "--threads");
   expect_usage_error({"--threads", "0x10"}, "--threads");  // no hex, as CLI11 alone would take
   expect_usage_error({}, "ALA_THREADS", {{"ALA_THREADS", "many"}});
