@@ -619,6 +619,7 @@ def raw_request(port, data, timeout=10):
     response = b"".join(chunks)
     head, _, body = response.partition(b"\r\n\r\n")
     status = int(head.split(b" ")[1])
+    OPENAPI.check_raw(data, status, head, body)
     try:
         body = json.loads(body)
     except ValueError:

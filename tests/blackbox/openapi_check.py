@@ -182,6 +182,34 @@ class OpenApiChecker:
             self._validate(value, "%s/content/%s/schema" % (pointer, _escape(media)), where)
         self._count(method, template, status)
 
+    # Statuses the transport answers before any route, with the code each stands for.
+    TRANSPORT = {400: "bad_request", 413: "body_too_large", 414: "uri_too_long"}
+
+    def check_raw(self, request, status, head, body):
+        """Checks a response to bytes written to the socket as they are (`request`), given the
+        response's head (status line and headers) and body. A request whose request line HTTP
+        cannot read, or one too long (414), is answered by the transport before any route: the
+        status must be one the transport uses and the body an Error with the matching code.
+        Anything else is checked as check() would."""
+        lines = head.decode("latin-1").split("\r\n")
+        headers = [tuple(part.strip() for part in line.split(":", 1))
+                   for line in lines[1:] if ":" in line]
+        request_line = request.split(b"\r\n", 1)[0]
+        m = re.match(rb"^([A-Z]+) (/[!-~]*) HTTP/1\.[01]$", request_line)
+        if m and status != 414:
+            self.check(m.group(1).decode(), m.group(2).decode(), status, headers, body)
+            return
+        where = "%r -> %d (transport)" % (request_line[:40], status)
+        if status not in self.TRANSPORT:
+            raise AssertionError("%s: the transport answers only %s" % (
+                where, ", ".join(map(str, sorted(self.TRANSPORT)))))
+        lower = {k.lower(): v for k, v in headers}
+        self._check_error_body(where, lower, body)
+        code = json.loads(body)["error"]["code"]
+        if code != self.TRANSPORT[status]:
+            raise AssertionError("%s: code %s, expected %s" % (where, code, self.TRANSPORT[status]))
+        self._count("(raw)", "(transport)", status)
+
     def _check_error_body(self, where, lower, body):
         if _essence(lower.get("content-type", "")) != "application/json":
             raise AssertionError(where + ": an error must be application/json")

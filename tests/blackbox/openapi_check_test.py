@@ -145,6 +145,22 @@ class CheckerTest(unittest.TestCase):
         self.refused("status 200 is not documented", "PUT", "/api/v1/jobs", 200, JSON,
                      body(job()))
 
+    def test_raw_requests(self):
+        head = b"HTTP/1.1 400 Bad Request\r\nContent-Type: application/json"
+        self.c.check_raw(b"HELLO\r\n\r\n", 400, head, error("bad_request"))
+        self.c.check_raw(b"GET /" + b"a" * 9000 + b" HTTP/1.1\r\n\r\n", 414,
+                         b"HTTP/1.1 414 x\r\nContent-Type: application/json", error("uri_too_long"))
+        with self.assertRaises(AssertionError):
+            self.c.check_raw(b"HELLO\r\n\r\n", 400, head, error("invalid_json"))
+        with self.assertRaises(AssertionError):
+            self.c.check_raw(b"HELLO\r\n\r\n", 404, head, error("not_found"))
+        # A readable request line is checked against its route.
+        self.c.check_raw(b"GET /livez HTTP/1.1\r\n\r\n", 200,
+                         b"HTTP/1.1 200 OK\r\nContent-Type: application/json",
+                         body({"status": "alive"}))
+        with self.assertRaises(AssertionError):
+            self.c.check_raw(b"GET /livez HTTP/1.1\r\n\r\n", 404, head, error("not_found"))
+
     def test_refuses_events_off_the_schema(self):
         with self.assertRaises(AssertionError):
             self.c.check_event("/api/v1/jobs/7/events", "end", {"job": 7, "status": "completed"})
