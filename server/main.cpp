@@ -75,6 +75,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion&) {
     std::cout << version_text() << "\n";
     return 0;
+  } catch (const CLI::ExtrasError&) {
+    // CLI11 lists what it did not expect backwards ("red --colour"): name the first one.
+    CLI::App* where = &app;
+    for (CLI::App* sub : app.get_subcommands()) where = sub;
+    const std::vector<std::string> extra = where->remaining();
+    command = where == &app ? "alad" : "alad " + where->get_name();
+    const std::string first = extra.empty() ? std::string("?") : extra.front();
+    std::fprintf(stderr, "%s: unexpected %s '%s' (see %s --help)\n", command.c_str(),
+                 first.starts_with("-") ? "option" : "argument", first.c_str(), command.c_str());
+    return 2;
   } catch (const CLI::ParseError& e) {
     for (CLI::App* sub : app.get_subcommands()) command = "alad " + sub->get_name();
     std::fprintf(stderr, "%s: %s\n", command.c_str(), e.what());

@@ -165,6 +165,12 @@ ServeOptions parse_serve_options(const std::vector<std::string>& args, const Get
     ServeOptions o;
     o.help = true;
     return o;
+  } catch (const CLI::ExtrasError&) {
+    // CLI11 lists what it did not expect backwards: name the first one.
+    const std::vector<std::string> extra = app->remaining();
+    const std::string first = extra.empty() ? std::string("?") : extra.front();
+    throw UsageError(first + ": unknown " + (first.starts_with("-") ? "option" : "argument") +
+                     " (see alad serve --help)");
   } catch (const CLI::ParseError& e) {
     throw UsageError(e.what());
   }
