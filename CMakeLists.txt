@@ -38,6 +38,8 @@ if(NOT DEFINED ALA_GIT_COMMIT)
   endif()
 endif()
 
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(AlaPython)
 include(GNUInstallDirs)
 add_subdirectory(core)
 if(ALA_BUILD_SERVER)

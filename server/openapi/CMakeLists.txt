@@ -1,10 +1,10 @@
 # docs/openapi.yaml as JSON inside the binary (ala_openapi), converted at build time with Python
 # and PyYAML (Debian: python3-yaml).
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
+ala_python_with(ALA_PYTHON_YAML yaml)
 set(ALA_OPENAPI_YAML ${PROJECT_SOURCE_DIR}/docs/openapi.yaml)
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp
-  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/yaml_to_json.py
+  COMMAND ${ALA_PYTHON_YAML} ${CMAKE_CURRENT_SOURCE_DIR}/yaml_to_json.py
           ${ALA_OPENAPI_YAML} ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp
   DEPENDS ${ALA_OPENAPI_YAML} ${CMAKE_CURRENT_SOURCE_DIR}/yaml_to_json.py
   COMMENT "Embedding docs/openapi.yaml as JSON"
