@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Black-box tests of `alad serve`: the real binary on a free port with a fresh database,
-spoken to over real HTTP. Python 3 standard library only.
+spoken to over real HTTP. Python 3 standard library, PyYAML and jsonschema (openapi_check.py
+checks every response against docs/openapi.yaml).
 
     python3 daemon_test.py --alad build/server/alad [-v] [TestName ...]
 """
@@ -19,6 +20,8 @@ import sys
 import tempfile
 import time
 import unittest
+
+from openapi_check import CHECKER as OPENAPI
 
 ALAD = None  # set from the command line
 ROOT = pathlib.Path(__file__).resolve().parents[2]  # the source tree
@@ -108,6 +111,7 @@ class Daemon:
             conn.request(method, path, body=body, headers=headers)
             resp = conn.getresponse()
             data = resp.read()
+            OPENAPI.check(method, path, resp.status, resp.getheaders(), data)
             ctype = resp.getheader("Content-Type", "")
             value = data
             if ctype.startswith("application/json") and data:
@@ -171,6 +175,7 @@ def open_stream(d, job_id, timeout):
     c = http.client.HTTPConnection("127.0.0.1", d.port, timeout=timeout)
     c.request("GET", "/api/v1/jobs/%d/events" % job_id)
     r = c.getresponse()
+    OPENAPI.check("GET", "/api/v1/jobs/%d/events" % job_id, r.status, r.getheaders(), streamed=True)
     assert r.status == 200, "event stream refused with %d" % r.status
     r.readline()
     return c, r
@@ -186,6 +191,8 @@ def read_events(daemon, job_id, last_event_id=None, query="", timeout=60):
     conn = http.client.HTTPConnection("127.0.0.1", daemon.port, timeout=timeout)
     conn.request("GET", "/api/v1/jobs/%d/events%s" % (job_id, query), headers=headers)
     resp = conn.getresponse()
+    OPENAPI.check("GET", "/api/v1/jobs/%d/events" % job_id, resp.status, resp.getheaders(),
+                  streamed=True)
     assert resp.status == 200, (resp.status, resp.read())
     assert resp.getheader("Content-Type").startswith("text/event-stream")
     events, current = [], {}
@@ -197,6 +204,7 @@ def read_events(daemon, job_id, last_event_id=None, query="", timeout=60):
         if line == "":
             if "event" in current:
                 events.append((int(current["id"]), current["event"], json.loads(current["data"])))
+                OPENAPI.check_event("/api/v1/jobs/%d/events" % job_id, *events[-1][1:])
             current = {}
             continue
         if line.startswith(":"):
@@ -212,7 +220,10 @@ def stream_status(daemon, job_id):
     conn = http.client.HTTPConnection("127.0.0.1", daemon.port, timeout=10)
     try:
         conn.request("GET", "/api/v1/jobs/%d/events" % job_id)
-        return conn.getresponse().status
+        r = conn.getresponse()
+        OPENAPI.check("GET", "/api/v1/jobs/%d/events" % job_id, r.status, r.getheaders(),
+                      r.read() if r.status != 200 else b"", streamed=r.status == 200)
+        return r.status
     finally:
         conn.close()
 
@@ -610,6 +621,7 @@ def raw_request(port, data, timeout=10):
     response = b"".join(chunks)
     head, _, body = response.partition(b"\r\n\r\n")
     status = int(head.split(b" ")[1])
+    OPENAPI.check_raw(data, status, head, body)
     try:
         body = json.loads(body)
     except ValueError:
@@ -904,6 +916,19 @@ class DatabaseTest(DaemonTestCase):
             newest = max(int(f.name[:4]) for f in (ROOT / "migrations").glob("[0-9]*_*.sql"))
             self.assertEqual(db.execute("PRAGMA user_version").fetchone()[0], newest)
             self.assertEqual(db.execute("PRAGMA application_id").fetchone()[0], 0x414C4144)
+
+
+class OpenApiTest(DaemonTestCase):
+    def test_serves_the_spec_it_was_built_with(self):
+        d = self.daemon(token="t0ken", env={"ALA_TOKEN": "t0ken"}).start()
+        status, headers, served = d.get("/api/v1/openapi.json")
+        self.assertEqual(status, 200)
+        self.assertEqual(headers["Content-Type"], "application/json")
+        self.assertEqual(served, OPENAPI.spec)  # docs/openapi.yaml, parsed here by PyYAML
+        self.assertError(d.get("/api/v1/openapi.json", auth=False), 401, "unauthorized")
+        version = subprocess.run([ALAD, "--version"], capture_output=True, text=True)
+        self.assertEqual(version.returncode, 0, version.stderr)
+        self.assertEqual(version.stdout.split()[1], served["info"]["version"])
 
 
 def main():

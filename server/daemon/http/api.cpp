@@ -17,6 +17,7 @@ Api::Api(JobStore& store, Scheduler& scheduler, EventHub& hub, Metrics& metrics,
   add_stats_routes(router_, context_);
   add_genome_routes(router_, context_);
   add_health_routes(router_, context_);
+  add_meta_routes(router_, context_);
 }
 
 HttpResponse Api::handle(const HttpRequest& request) {

@@ -1,4 +1,4 @@
-// The API's routes, registered by resource: each add_*_routes() puts its resource's routes on the
+// The API's routes, registered by resource (and the API's own description): each add_*_routes() puts its resource's routes on the
 // router, with handlers that read and write through the store and tell the scheduler about new
 // or cancelled work. Handlers parse with request_parsing.hpp, answer with views.hpp and fail by
 // throwing ApiError. None touches SQL or cpp-httplib.
@@ -52,5 +52,7 @@ void add_stats_routes(Router& router, ApiContext& context);
 void add_genome_routes(Router& router, ApiContext& context);
 // /livez, /readyz, /metrics
 void add_health_routes(Router& router, ApiContext& context);
+// /api/v1/openapi.json
+void add_meta_routes(Router& router, ApiContext& context);
 
 }  // namespace ala::daemon
