@@ -156,25 +156,21 @@ paths:
             `invalid_config`, where docs/api.md says `invalid_json`), `invalid_parameter`
             (`Idempotency-Key`), `bad_request`.
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: "#/components/schemas/Error"
                 properties:
-                  error:
-                    properties:
-                      code: {enum: [invalid_json, invalid_config, invalid_parameter, bad_request]}
+                  code: {enum: [invalid_json, invalid_config, invalid_parameter, bad_request]}
         "401": {$ref: "#/components/responses/Unauthorized"}
         "409":
           description: The `Idempotency-Key` was used before with another configuration.
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: "#/components/schemas/Error"
                 properties:
-                  error:
-                    properties:
-                      code: {const: idempotency_conflict}
-                      field: {const: Idempotency-Key}
+                  code: {const: idempotency_conflict}
+                  field: {const: Idempotency-Key}
         "411": {$ref: "#/components/responses/LengthRequired"}
         "413": {$ref: "#/components/responses/BodyTooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
@@ -213,13 +209,11 @@ paths:
         "409":
           description: The job is running; cancel it first.
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: "#/components/schemas/Error"
                 properties:
-                  error:
-                    properties:
-                      code: {const: job_running}
+                  code: {const: job_running}
         "500": {$ref: "#/components/responses/Internal"}
 
   /api/v1/jobs/{id}/cancel:
@@ -246,13 +240,11 @@ paths:
         "409":
           description: The job has completed or failed.
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: "#/components/schemas/Error"
                 properties:
-                  error:
-                    properties:
-                      code: {const: job_finished}
+                  code: {const: job_finished}
         "411": {$ref: "#/components/responses/LengthRequired"}
         "413": {$ref: "#/components/responses/BodyTooLarge"}
         "500": {$ref: "#/components/responses/Internal"}
@@ -362,13 +354,11 @@ paths:
         "503":
           description: The event-stream cap (`--max-streams`) is reached.
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: "#/components/schemas/Error"
                 properties:
-                  error:
-                    properties:
-                      code: {const: too_many_streams}
+                  code: {const: too_many_streams}
 
   /api/v1/jobs/{id}/best:
     parameters:
@@ -429,13 +419,11 @@ paths:
         "400":
           description: "`invalid_id` (field `id` or `run`), or `bad_request`."
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: "#/components/schemas/Error"
                 properties:
-                  error:
-                    properties:
-                      code: {enum: [invalid_id, bad_request]}
+                  code: {enum: [invalid_id, bad_request]}
         "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotYet"}
         "500": {$ref: "#/components/responses/Internal"}
@@ -465,13 +453,11 @@ paths:
         "400":
           description: "`invalid_json`, `invalid_genome`, `invalid_config` or `bad_request`."
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: "#/components/schemas/Error"
                 properties:
-                  error:
-                    properties:
-                      code: {enum: [invalid_json, invalid_genome, invalid_config, bad_request]}
+                  code: {enum: [invalid_json, invalid_genome, invalid_config, bad_request]}
         "401": {$ref: "#/components/responses/Unauthorized"}
         "411": {$ref: "#/components/responses/LengthRequired"}
         "413": {$ref: "#/components/responses/BodyTooLarge"}
@@ -518,16 +504,14 @@ paths:
                   status: {const: ready}
         "400": {$ref: "#/components/responses/BadRequest"}
         "503":
-          description: Starting or stopping (`message` says which).
+          description: Starting or stopping (`detail` says which).
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: "#/components/schemas/Error"
                 properties:
-                  error:
-                    properties:
-                      code: {const: not_ready}
-                      message: {enum: [starting, stopping]}
+                  code: {const: not_ready}
+                  detail: {enum: [starting, stopping]}
 
   /metrics:
     get:
@@ -624,43 +608,35 @@ components:
     BadRequest:
       description: The HTTP request itself is malformed (`bad_request`).
       content:
-        application/json:
+        application/problem+json:
           schema:
             $ref: "#/components/schemas/Error"
             properties:
-              error:
-                properties:
-                  code: {const: bad_request}
+              code: {const: bad_request}
     InvalidId:
       description: "`invalid_id`: the id in the path is not a positive integer; or `bad_request`."
       content:
-        application/json:
+        application/problem+json:
           schema:
             $ref: "#/components/schemas/Error"
             properties:
-              error:
-                properties:
-                  code: {enum: [invalid_id, bad_request]}
+              code: {enum: [invalid_id, bad_request]}
     InvalidParameter:
       description: "`invalid_parameter` (the `field` names it), or `bad_request`."
       content:
-        application/json:
+        application/problem+json:
           schema:
             $ref: "#/components/schemas/Error"
             properties:
-              error:
-                properties:
-                  code: {enum: [invalid_parameter, bad_request]}
+              code: {enum: [invalid_parameter, bad_request]}
     InvalidIdOrParameter:
       description: "`invalid_id`, `invalid_parameter` (the `field` names it), or `bad_request`."
       content:
-        application/json:
+        application/problem+json:
           schema:
             $ref: "#/components/schemas/Error"
             properties:
-              error:
-                properties:
-                  code: {enum: [invalid_id, invalid_parameter, bad_request]}
+              code: {enum: [invalid_id, invalid_parameter, bad_request]}
     Unauthorized:
       description: A token is set and the request has none, or a wrong one.
       headers:
@@ -669,75 +645,61 @@ components:
           required: true
           schema: {type: string, const: Bearer}
       content:
-        application/json:
+        application/problem+json:
           schema:
             $ref: "#/components/schemas/Error"
             properties:
-              error:
-                properties:
-                  code: {const: unauthorized}
+              code: {const: unauthorized}
     NotFound:
       description: No such job (or route, or file).
       content:
-        application/json:
+        application/problem+json:
           schema:
             $ref: "#/components/schemas/Error"
             properties:
-              error:
-                properties:
-                  code: {const: not_found}
+              code: {const: not_found}
     NotYet:
       description: |
         `not_found`: no such job (or run: field `run`); `not_available`: the job has no
         generation stored yet.
       content:
-        application/json:
+        application/problem+json:
           schema:
             $ref: "#/components/schemas/Error"
             properties:
-              error:
-                properties:
-                  code: {enum: [not_found, not_available]}
+              code: {enum: [not_found, not_available]}
     LengthRequired:
       description: The body was sent chunked (`Transfer-Encoding`); send a `Content-Length`.
       content:
-        application/json:
+        application/problem+json:
           schema:
             $ref: "#/components/schemas/Error"
             properties:
-              error:
-                properties:
-                  code: {const: length_required}
+              code: {const: length_required}
     BodyTooLarge:
       description: The body is over 1 MiB.
       content:
-        application/json:
+        application/problem+json:
           schema:
             $ref: "#/components/schemas/Error"
             properties:
-              error:
-                properties:
-                  code: {const: body_too_large}
+              code: {const: body_too_large}
     UnsupportedMediaType:
       description: The body's `Content-Type` is not `application/json` (today without a `field`).
       content:
-        application/json:
+        application/problem+json:
           schema:
             $ref: "#/components/schemas/Error"
             properties:
-              error:
-                properties:
-                  code: {const: unsupported_media_type}
+              code: {const: unsupported_media_type}
     Internal:
       description: A bug; the log has the details.
       content:
-        application/json:
+        application/problem+json:
           schema:
             $ref: "#/components/schemas/Error"
             properties:
-              error:
-                properties:
-                  code: {const: internal}
+              code: {const: internal}
 
   schemas:
     Id:
@@ -758,27 +720,29 @@ components:
 
     Error:
       description: |
-        The one shape of every error. `code` is stable and always maps to one status; `field`
-        names the one field to blame when there is one (a dotted path into the body, a query
-        parameter, a header name or a path parameter).
+        The one shape of every error: an RFC 9457 problem details object, served as
+        `application/problem+json`. `type` identifies the problem (a URI that is not meant to be
+        fetched: `https://ala.invalid/problems/` followed by the code), `title` is the same for
+        every occurrence of that type, `status` repeats the HTTP status and `detail` explains this
+        occurrence. Two extension members: `code` is stable and always maps to one status;
+        `field` names the one field to blame when there is one (a dotted path into the body, a
+        query parameter, a header name or a path parameter).
       type: object
       additionalProperties: false
-      required: [error]
+      required: [type, title, status, detail, code]
       properties:
-        error:
-          type: object
-          additionalProperties: false
-          required: [code, message]
-          properties:
-            code:
-              type: string
-              enum: [bad_request, invalid_json, invalid_config, invalid_genome, invalid_parameter,
-                     invalid_id, unauthorized, not_found, not_available, method_not_allowed,
-                     job_running, job_finished, idempotency_conflict, length_required,
-                     body_too_large, uri_too_long, unsupported_media_type, too_many_streams,
-                     not_ready, internal]
-            message: {type: string}
-            field: {type: string, minLength: 1}
+        type: {type: string, pattern: "^https://ala\\.invalid/problems/[a-z_]+$"}
+        title: {type: string, minLength: 1}
+        status: {type: integer, minimum: 400, maximum: 599}
+        detail: {type: string}
+        code:
+          type: string
+          enum: [bad_request, invalid_json, invalid_config, invalid_genome, invalid_parameter,
+                 invalid_id, unauthorized, not_found, not_available, method_not_allowed,
+                 job_running, job_finished, idempotency_conflict, length_required,
+                 body_too_large, uri_too_long, unsupported_media_type, too_many_streams,
+                 not_ready, not_implemented, internal]
+        field: {type: string, minLength: 1}
 
     WorldConfigInput:
       description: SPEC.md section 1.

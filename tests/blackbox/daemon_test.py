@@ -114,7 +114,7 @@ class Daemon:
             OPENAPI.check(method, path, resp.status, resp.getheaders(), data)
             ctype = resp.getheader("Content-Type", "")
             value = data
-            if ctype.startswith("application/json") and data:
+            if ctype.startswith(("application/json", "application/problem+json")) and data:
                 value = json.loads(data)
             return resp.status, dict(resp.getheaders()), value
         finally:
@@ -278,10 +278,14 @@ class DaemonTestCase(unittest.TestCase):
         got_status, _, body = response
         self.assertEqual(got_status, status, body)
         self.assertIsInstance(body, dict, body)
-        self.assertEqual(body["error"]["code"], code, body)
-        self.assertIsInstance(body["error"]["message"], str)
+        # RFC 9457 problem details, with `code` and `field` as extension members.
+        self.assertEqual(body["code"], code, body)
+        self.assertEqual(body["status"], status, body)
+        self.assertEqual(body["type"], "https://ala.invalid/problems/" + code, body)
+        self.assertIsInstance(body["title"], str)
+        self.assertIsInstance(body["detail"], str)
         if field is not None:
-            self.assertEqual(body["error"].get("field"), field, body)
+            self.assertEqual(body.get("field"), field, body)
 
     def assertSameResult(self, daemon, job_id, reference):
         ref_stats, ref_best, ref_runs = reference
@@ -743,7 +747,7 @@ class HostileRequestTest(DaemonTestCase):
                 self.assertLess(time.time() - t0, seconds)
                 self.assertEqual(got, status, body)
                 self.assertIsInstance(body, dict, body)
-                self.assertIn("code", body["error"])
+                self.assertIn("code", body)
 
         # Still serving, and still right.
         self.assertEqual(d.get("/livez")[0], 200)

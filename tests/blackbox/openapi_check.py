@@ -36,6 +36,9 @@ def _escape(token):
     return token.replace("~", "~0").replace("/", "~1")
 
 
+JSON_TYPES = ("application/json", "application/problem+json")  # bodies parsed and validated
+
+
 def _essence(content_type):
     return content_type.split(";")[0].strip().lower()
 
@@ -174,7 +177,7 @@ class OpenApiChecker:
         if media is None:
             raise AssertionError("%s: Content-Type %s is not documented (documented: %s)" % (
                 where, ctype, ", ".join(content)))
-        if _essence(media) == "application/json" and not streamed and method != "HEAD":
+        if _essence(media) in JSON_TYPES and not streamed and method != "HEAD":
             try:
                 value = json.loads(body)
             except ValueError as e:
@@ -205,14 +208,14 @@ class OpenApiChecker:
                 where, ", ".join(map(str, sorted(self.TRANSPORT)))))
         lower = {k.lower(): v for k, v in headers}
         self._check_error_body(where, lower, body)
-        code = json.loads(body)["error"]["code"]
+        code = json.loads(body)["code"]
         if code != self.TRANSPORT[status]:
             raise AssertionError("%s: code %s, expected %s" % (where, code, self.TRANSPORT[status]))
         self._count("(raw)", "(transport)", status)
 
     def _check_error_body(self, where, lower, body):
-        if _essence(lower.get("content-type", "")) != "application/json":
-            raise AssertionError(where + ": an error must be application/json")
+        if _essence(lower.get("content-type", "")) != "application/problem+json":
+            raise AssertionError(where + ": an error must be application/problem+json")
         self._validate(json.loads(body), "/components/schemas/Error", where)
 
     def check_event(self, path, kind, data):

@@ -10,14 +10,21 @@ import unittest
 from openapi_check import OpenApiChecker
 
 JSON = [("Content-Type", "application/json")]
+PROBLEM = [("Content-Type", "application/problem+json")]  # RFC 9457
 
 
 def body(value):
     return json.dumps(value).encode()
 
 
-def error(code, message="m", **extra):
-    return body({"error": dict({"code": code, "message": message}, **extra)})
+STATUS = {"invalid_id": 400, "invalid_parameter": 400, "invalid_json": 400, "bad_request": 400,
+          "method_not_allowed": 405, "unauthorized": 401, "not_found": 404, "job_running": 409,
+          "uri_too_long": 414}
+
+
+def error(code, detail="m", **extra):
+    return body(dict({"type": "https://ala.invalid/problems/" + code, "title": "t",
+                      "status": STATUS[code], "detail": detail, "code": code}, **extra))
 
 
 RUN = {"run": 0, "seed": 1, "status": "running", "generation": 3, "best": 12, "mean": 10.5,
@@ -90,11 +97,11 @@ class CheckerTest(unittest.TestCase):
         self.c.check("POST", "/api/v1/jobs", 201, JSON + [("Location", "/api/v1/jobs/7")],
                      body(job(status="queued", queue_position=1)))
         self.c.check("GET", "/api/v1/jobs", 200, JSON, body({"jobs": [job()], "next_before": 7}))
-        self.c.check("GET", "/api/v1/jobs/7", 400, JSON, error("invalid_id", field="id"))
+        self.c.check("GET", "/api/v1/jobs/7", 400, PROBLEM, error("invalid_id", field="id"))
         self.c.check("DELETE", "/api/v1/jobs/7", 204, [], b"")
-        self.c.check("PUT", "/api/v1/jobs", 405, JSON + [("Allow", "GET, POST")],
+        self.c.check("PUT", "/api/v1/jobs", 405, PROBLEM + [("Allow", "GET, POST")],
                      error("method_not_allowed"))
-        self.c.check("GET", "/api/v1/jobs", 401, JSON + [("WWW-Authenticate", "Bearer")],
+        self.c.check("GET", "/api/v1/jobs", 401, PROBLEM + [("WWW-Authenticate", "Bearer")],
                      error("unauthorized"))
         self.c.check("GET", "/metrics", 200, [("Content-Type", "text/plain; version=0.0.4")],
                      b"ala_runs_running 0\n")
@@ -106,9 +113,9 @@ class CheckerTest(unittest.TestCase):
                            {"job": 7, "status": "completed", "best": 500})
 
     def test_refuses_an_undocumented_status(self):
-        self.refused("status 404 is not documented", "GET", "/livez", 404, JSON,
+        self.refused("status 404 is not documented", "GET", "/livez", 404, PROBLEM,
                      error("not_found"))
-        self.refused("status 409 is not documented", "GET", "/api/v1/jobs/7", 409, JSON,
+        self.refused("status 409 is not documented", "GET", "/api/v1/jobs/7", 409, PROBLEM,
                      error("job_running"))
 
     def test_refuses_a_body_off_the_schema(self):
@@ -123,8 +130,8 @@ class CheckerTest(unittest.TestCase):
         self.refused("not JSON", "GET", "/livez", 200, JSON, b"{")
 
     def test_refuses_an_error_code_not_listed_for_that_status_and_route(self):
-        self.refused("code", "GET", "/api/v1/jobs/7", 400, JSON, error("invalid_parameter"))
-        self.refused("field", "GET", "/api/v1/jobs/7", 400, JSON, error("invalid_id", field=""))
+        self.refused("code", "GET", "/api/v1/jobs/7", 400, PROBLEM, error("invalid_parameter"))
+        self.refused("field", "GET", "/api/v1/jobs/7", 400, PROBLEM, error("invalid_id", field=""))
 
     def test_refuses_a_wrong_content_type_or_a_body_where_none_is_documented(self):
         self.refused("Content-Type text/plain", "GET", "/livez", 200,
@@ -136,20 +143,21 @@ class CheckerTest(unittest.TestCase):
         self.refused("Location is missing", "POST", "/api/v1/jobs", 201, JSON, body(job()))
         self.refused("header Location", "POST", "/api/v1/jobs", 201,
                      JSON + [("Location", "/jobs/7")], body(job()))
-        self.refused("WWW-Authenticate is missing", "GET", "/api/v1/jobs", 401, JSON,
+        self.refused("WWW-Authenticate is missing", "GET", "/api/v1/jobs", 401, PROBLEM,
                      error("unauthorized"))
-        self.refused("Allow says GET", "PUT", "/api/v1/jobs", 405, JSON + [("Allow", "GET")],
+        self.refused("Allow says GET", "PUT", "/api/v1/jobs", 405, PROBLEM + [("Allow", "GET")],
                      error("method_not_allowed"))
-        self.refused("needs an Allow header", "PUT", "/api/v1/jobs", 405, JSON,
+        self.refused("needs an Allow header", "PUT", "/api/v1/jobs", 405, PROBLEM,
                      error("method_not_allowed"))
         self.refused("status 200 is not documented", "PUT", "/api/v1/jobs", 200, JSON,
                      body(job()))
 
     def test_raw_requests(self):
-        head = b"HTTP/1.1 400 Bad Request\r\nContent-Type: application/json"
+        head = b"HTTP/1.1 400 Bad Request\r\nContent-Type: application/problem+json"
         self.c.check_raw(b"HELLO\r\n\r\n", 400, head, error("bad_request"))
         self.c.check_raw(b"GET /" + b"a" * 9000 + b" HTTP/1.1\r\n\r\n", 414,
-                         b"HTTP/1.1 414 x\r\nContent-Type: application/json", error("uri_too_long"))
+                         b"HTTP/1.1 414 x\r\nContent-Type: application/problem+json",
+                         error("uri_too_long"))
         with self.assertRaises(AssertionError):
             self.c.check_raw(b"HELLO\r\n\r\n", 400, head, error("invalid_json"))
         with self.assertRaises(AssertionError):

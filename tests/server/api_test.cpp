@@ -70,12 +70,13 @@ class ApiTest : public ::testing::Test {
   void expect_error(const HttpResponse& r, int status, const std::string& code,
                     std::optional<std::string> field = std::nullopt) {
     EXPECT_EQ(r.status, status) << r.body;
-    ASSERT_EQ(r.content_type, "application/json");
+    ASSERT_EQ(r.content_type, "application/problem+json");
     const json b = json::parse(r.body);
-    EXPECT_EQ(b["error"]["code"], code) << r.body;
-    EXPECT_TRUE(b["error"]["message"].is_string());
+    EXPECT_EQ(b["code"], code) << r.body;
+    EXPECT_EQ(b["status"], status) << r.body;
+    EXPECT_TRUE(b["detail"].is_string());
     if (field) {
-      EXPECT_EQ(b["error"].value("field", ""), *field) << r.body;
+      EXPECT_EQ(b.value("field", ""), *field) << r.body;
     }
   }
 
@@ -104,10 +105,13 @@ using server_api = ApiTest;
 TEST_F(server_api, InvalidConfigHasTheDocumentedShape) {
   const HttpResponse r = call("POST", "/api/v1/jobs", R"({"ga": {"population": 1}})");
   EXPECT_EQ(r.status, 400);
-  const json expected = {{"error",
-                          {{"code", "invalid_config"},
-                           {"message", "ga.population: must be between 2 and 100000 (got 1)"},
-                           {"field", "ga.population"}}}};
+  EXPECT_EQ(r.content_type, "application/problem+json");
+  const json expected = {{"type", "https://ala.invalid/problems/invalid_config"},
+                         {"title", "Invalid job configuration"},
+                         {"status", 400},
+                         {"detail", "ga.population: must be between 2 and 100000 (got 1)"},
+                         {"code", "invalid_config"},
+                         {"field", "ga.population"}};
   EXPECT_EQ(body(r), expected);
 }
 

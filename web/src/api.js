@@ -7,11 +7,15 @@
 const BASE = '/api/v1';
 const TOKEN_KEY = 'ala.token';
 
-/** An error answer from the API: {"error": {"code", "message", "field"}}. */
+/**
+ * An error answer from the API: RFC 9457 problem details (application/problem+json)
+ * {"type", "title", "status", "detail", "code", "field"}; `code` and `field` are the API's
+ * extension members.
+ */
 export class ApiError extends Error {
   constructor(status, body) {
-    const e = (body && body.error) || {};
-    super(e.message || `HTTP ${status}`);
+    const e = body && typeof body === 'object' ? body : {};
+    super(e.detail || e.title || `HTTP ${status}`);
     this.status = status;
     this.code = e.code || 'http_' + status;
     this.field = e.field || null;
@@ -97,7 +101,7 @@ export async function request(method, path, body, { raw = false, headers: extra 
     if (!res.ok) throw new ApiError(res.status, data);
     return data;
   }
-  throw new ApiError(401, { error: { code: 'unauthorized', message: 'token refused' } });
+  throw new ApiError(401, { code: 'unauthorized', detail: 'token refused' });
 }
 
 export const api = {

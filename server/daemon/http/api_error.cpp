@@ -3,6 +3,10 @@
 #include <nlohmann/json.hpp>
 
 namespace ala::daemon {
+namespace {
+// Problem types are identifiers, not pages: .invalid (RFC 2606) never resolves.
+constexpr const char* kProblemTypeBase = "https://ala.invalid/problems/";
+}  // namespace
 
 const char* to_string(ErrorCode c) {
   switch (c) {
@@ -23,6 +27,7 @@ const char* to_string(ErrorCode c) {
     case ErrorCode::body_too_large: return "body_too_large";
     case ErrorCode::uri_too_long: return "uri_too_long";
     case ErrorCode::unsupported_media_type: return "unsupported_media_type";
+    case ErrorCode::not_implemented: return "not_implemented";
     case ErrorCode::too_many_streams: return "too_many_streams";
     case ErrorCode::not_ready: return "not_ready";
     case ErrorCode::internal: return "internal";
@@ -49,11 +54,39 @@ int http_status(ErrorCode c) {
     case ErrorCode::body_too_large: return 413;
     case ErrorCode::uri_too_long: return 414;
     case ErrorCode::unsupported_media_type: return 415;
+    case ErrorCode::not_implemented: return 501;
     case ErrorCode::too_many_streams:
     case ErrorCode::not_ready: return 503;
     case ErrorCode::internal: return 500;
   }
   return 500;
+}
+
+const char* title(ErrorCode c) {
+  switch (c) {
+    case ErrorCode::bad_request: return "Malformed request";
+    case ErrorCode::invalid_json: return "Body is not the JSON expected";
+    case ErrorCode::invalid_config: return "Invalid job configuration";
+    case ErrorCode::invalid_genome: return "Invalid genome";
+    case ErrorCode::invalid_parameter: return "Invalid parameter";
+    case ErrorCode::invalid_id: return "Invalid id";
+    case ErrorCode::unauthorized: return "Token required";
+    case ErrorCode::not_found: return "Not found";
+    case ErrorCode::not_available: return "Nothing to show yet";
+    case ErrorCode::method_not_allowed: return "Method not allowed";
+    case ErrorCode::job_running: return "Job is running";
+    case ErrorCode::job_finished: return "Job has finished";
+    case ErrorCode::idempotency_conflict: return "Idempotency key reused";
+    case ErrorCode::length_required: return "Content-Length required";
+    case ErrorCode::body_too_large: return "Body too large";
+    case ErrorCode::uri_too_long: return "Request line too long";
+    case ErrorCode::unsupported_media_type: return "Unsupported media type";
+    case ErrorCode::not_implemented: return "Method not implemented";
+    case ErrorCode::too_many_streams: return "Too many event streams";
+    case ErrorCode::not_ready: return "Not ready";
+    case ErrorCode::internal: return "Internal error";
+  }
+  return "Internal error";
 }
 
 ErrorCode error_code_for_status(int status) {
@@ -65,20 +98,26 @@ ErrorCode error_code_for_status(int status) {
     case 413: return ErrorCode::body_too_large;
     case 414: return ErrorCode::uri_too_long;
     case 415: return ErrorCode::unsupported_media_type;
+    case 501: return ErrorCode::not_implemented;
     case 503: return ErrorCode::not_ready;
     default: return status >= 500 ? ErrorCode::internal : ErrorCode::bad_request;
   }
 }
 
 HttpResponse error_response(const ApiError& e) {
-  nlohmann::json error = {{"code", to_string(e.code)}, {"message", e.message}};
-  if (!e.field.empty()) error["field"] = e.field;
   HttpResponse r;
   r.status = http_status(e.code);
-  // Messages may quote what the client sent; replace invalid UTF-8 rather than throw.
-  r.body = nlohmann::json{{"error", error}}.dump(-1, ' ', false,
-                                                  nlohmann::json::error_handler_t::replace);
+  r.content_type = "application/problem+json";
+  nlohmann::json problem = {{"type", std::string(kProblemTypeBase) + to_string(e.code)},
+                            {"title", title(e.code)},
+                            {"status", r.status},
+                            {"detail", e.message},
+                            {"code", to_string(e.code)}};
+  if (!e.field.empty()) problem["field"] = e.field;
+  // Details may quote what the client sent; replace invalid UTF-8 rather than throw.
+  r.body = problem.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   if (e.code == ErrorCode::unauthorized) r.headers.emplace_back("WWW-Authenticate", "Bearer");
+  if (r.status == 503) r.headers.emplace_back("Retry-After", std::to_string(kRetryAfterSeconds));
   return r;
 }
 

@@ -1,7 +1,11 @@
-// ApiError is the one error shape of the HTTP API:
-//   {"error": {"code": "...", "message": "...", "field": "..."}}
+// ApiError is the one error shape of the HTTP API, an RFC 9457 problem details object served as
+// application/problem+json:
+//   {"type": "https://ala.invalid/problems/<code>", "title": "...", "status": 400,
+//    "detail": "...", "code": "...", "field": "..."}
 // with a stable machine code and the HTTP status that code always maps to (http_status(), the
-// single place where that mapping lives). `field` is present when one field is to blame.
+// single place where that mapping lives). `code` and `field` are extension members; `field` is
+// present when one field is to blame. A 503 carries Retry-After.
+// Thread-safe: plain values and pure functions.
 #pragma once
 
 #include <cstdint>
@@ -29,6 +33,7 @@ enum class ErrorCode {
   body_too_large,          // 413
   uri_too_long,            // 414
   unsupported_media_type,  // 415
+  not_implemented,         // 501: a method the daemon does not know
   too_many_streams,        // 503: the event-stream cap is reached
   not_ready,               // 503: starting or stopping
   internal,                // 500
@@ -36,6 +41,10 @@ enum class ErrorCode {
 
 const char* to_string(ErrorCode c);
 int http_status(ErrorCode c);
+// The problem type's title: the same for every occurrence of a code.
+const char* title(ErrorCode c);
+// Seconds a client should wait before retrying a 503.
+inline constexpr int kRetryAfterSeconds = 1;
 
 struct ApiError {
   ApiError(ErrorCode c, std::string m, std::string f = {})

@@ -132,6 +132,6 @@ test("submits a job, waits for it and reads its best genome through the generate
     params: { path: { id, run: 99 } },
   });
   assert.equal(missing.response.status, 404);
-  assert.equal(missing.error!.error.code, "not_found");
-  assert.equal(missing.error!.error.field, "run");
+  assert.equal(missing.error!.code, "not_found");
+  assert.equal(missing.error!.field, "run");
 });
