@@ -23,7 +23,11 @@ info:
       header (on /api/ routes with a token set, a request without a valid token is answered 401
       first). `HEAD` is answered like `GET` without a body (today even where `Allow` does not
       list it). Malformed requests (request line, headers) are answered `400 bad_request`, a
-      request line over 8 KiB `414 uri_too_long`, by the transport, before any route.
+      request line over 8 KiB `414 uri_too_long`, a method HTTP does not define `501
+      not_implemented`, by the transport, before any route.
+    - Every response a route answers carries `X-Request-Id`: the request's own (when it is at
+      most 64 printable characters) or one the daemon made; the access log (debug) names it.
+    - A 503 carries `Retry-After` (seconds).
   license:
     name: Proprietary (the ALA project)
     identifier: LicenseRef-ALA
@@ -77,6 +81,30 @@ paths:
                   openapi: {type: string, pattern: "^3\\.1\\."}
                   info: {type: object}
                   paths: {type: object}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "500": {$ref: "#/components/responses/Internal"}
+
+  /api/v1/version:
+    get:
+      tags: [service]
+      operationId: getVersion
+      summary: The version and git commit alad was built from
+      description: The same as `alad --version` and the labels of the `ala_build_info` metric.
+      responses:
+        "200":
+          description: The build.
+          content:
+            application/json:
+              schema:
+                type: object
+                additionalProperties: false
+                required: [version, commit]
+                properties:
+                  version: {type: string, description: CMake's project version, example: 0.1.0}
+                  commit:
+                    type: string
+                    description: The short git commit CMake was configured from, or `unknown`.
         "400": {$ref: "#/components/responses/BadRequest"}
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}

@@ -43,6 +43,7 @@ add_library(ala_daemon STATIC
   http/views.cpp
   jobs/event_hub.cpp
   jobs/event_stream.cpp
+  jobs/histogram.cpp
   jobs/metrics.cpp
   jobs/scheduler.cpp
   model/job_event.cpp
@@ -57,6 +58,8 @@ add_library(ala_daemon STATIC
 )
 # server/ is the include root ("daemon/serve_command.hpp"), for main.cpp and the tests.
 target_include_directories(ala_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# ala_version.hpp (server/CMakeLists.txt), for /api/v1/version and ala_build_info.
+target_include_directories(ala_daemon PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/..)
 target_compile_definitions(ala_daemon PRIVATE
   ALA_SOURCE_WEB_DIR="${PROJECT_SOURCE_DIR}/web/dist")
 # Public: the daemon's headers speak nlohmann::json and the core's types.

@@ -11,6 +11,7 @@ import hashlib
 import http.client
 import json
 import os
+import re
 import pathlib
 import signal
 import socket
@@ -404,7 +405,7 @@ class ApiTest(DaemonTestCase):
         self.assertIn("ala_queue_depth 0", text)
         self.assertIn("ala_runs_running 0", text)
         self.assertIn("ala_generations_total 80", text)
-        self.assertIn('ala_http_requests_total{method="POST",route="/api/v1/jobs",status="201"} 1',
+        self.assertIn('ala_http_requests_total{method="POST",route="/api/v1/jobs",code="201"} 1',
                       text)
 
     def test_cancel_keeps_stats_and_best_then_delete(self):
@@ -933,6 +934,61 @@ class OpenApiTest(DaemonTestCase):
         version = subprocess.run([ALAD, "--version"], capture_output=True, text=True)
         self.assertEqual(version.returncode, 0, version.stderr)
         self.assertEqual(version.stdout.split()[1], served["info"]["version"])
+
+
+class OperatorsTest(DaemonTestCase):
+    """What operators rely on: the build, request ids, transport refusals counted, histograms."""
+
+    def test_version_build_info_request_ids_refusals_and_histograms(self):
+        d = self.daemon().start()
+        status, _, version = d.get("/api/v1/version")
+        self.assertEqual(status, 200, version)
+        cli = subprocess.run([ALAD, "--version"], capture_output=True, text=True)
+        self.assertEqual(cli.returncode, 0, cli.stderr)
+        self.assertIn(version["version"], cli.stdout)
+        self.assertIn(version["commit"], cli.stdout)
+
+        # X-Request-Id: a client's own is kept, otherwise one is made, different each time.
+        _, headers, _ = d.request("GET", "/livez", headers={"X-Request-Id": "abc-123"})
+        self.assertEqual(headers["X-Request-Id"], "abc-123")
+        ids = {d.get("/livez")[1]["X-Request-Id"] for _ in range(3)}
+        self.assertEqual(len(ids), 3, ids)
+
+        # Refused by the transport before any route, and counted.
+        self.assertEqual(raw_request(d.port, b"BREW /livez HTTP/1.1\r\nHost: x\r\n\r\n")[0], 501)
+        got, body = raw_request(d.port, b"BREW /livez HTTP/1.1\r\nHost: x\r\n\r\n")
+        self.assertEqual((got, body["code"]), (501, "not_implemented"), body)
+        self.assertEqual(raw_request(d.port, b"GET /" + b"a" * 9000 + b" HTTP/1.1\r\n\r\n")[0], 414)
+        self.assertEqual(raw_request(
+            d.port, b"POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+            b"Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n")[0], 411)
+        self.assertEqual(raw_request(
+            d.port, b"POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+            b"Content-Length: 99999999999\r\n\r\n{}")[0], 413)
+
+        job_id = d.submit(SMALL_JOB)
+        d.wait_job(job_id)
+        text = d.get("/metrics")[2].decode()
+        self.assertIn('ala_build_info{version="%s",commit="%s"} 1' % (
+            version["version"], version["commit"]), text)
+        self.assertIn('ala_http_refusals_total{code="not_implemented"} 2', text)
+        self.assertIn('ala_http_refusals_total{code="uri_too_long"} 1', text)
+        self.assertIn('ala_http_refusals_total{code="length_required"} 1', text)
+        self.assertIn('ala_http_refusals_total{code="body_too_large"} 1', text)
+        self.assertIn('ala_http_requests_total{method="POST",route="(transport)",code="411"} 1',
+                      text)
+        self.assertIn('ala_http_requests_total{method="POST",route="(transport)",code="413"} 1',
+                      text)
+        # The histograms: every /livez request so far is in the +Inf bucket (4 of them), and
+        # each of the job's 80 generations was one step of a unit (2 runs, 40 generations).
+        self.assertIn('ala_http_request_duration_seconds_bucket{route="/livez",le="+Inf"} 4',
+                      text)
+        self.assertIn('ala_http_request_duration_seconds_count{route="/livez"} 4', text)
+        steps = re.search(r"^ala_generation_duration_seconds_count (\d+)$", text, re.M)
+        self.assertIsNotNone(steps, text)
+        self.assertIn(int(steps.group(1)), (40, 80))  # lockstep: 40 steps; one unit per run: 80
+        self.assertIn('ala_generation_duration_seconds_bucket{le="+Inf"} %s' % steps.group(1),
+                      text)
 
 
 def main():

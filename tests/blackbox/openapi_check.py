@@ -186,7 +186,8 @@ class OpenApiChecker:
         self._count(method, template, status)
 
     # Statuses the transport answers before any route, with the code each stands for.
-    TRANSPORT = {400: "bad_request", 413: "body_too_large", 414: "uri_too_long"}
+    TRANSPORT = {400: "bad_request", 411: "length_required", 413: "body_too_large",
+                 414: "uri_too_long", 501: "not_implemented"}
 
     def check_raw(self, request, status, head, body):
         """Checks a response to bytes written to the socket as they are (`request`), given the
@@ -199,7 +200,7 @@ class OpenApiChecker:
                    for line in lines[1:] if ":" in line]
         request_line = request.split(b"\r\n", 1)[0]
         m = re.match(rb"^([A-Z]+) (/[!-~]*) HTTP/1\.[01]$", request_line)
-        if m and status != 414:
+        if m and status not in (414, 501):
             self.check(m.group(1).decode(), m.group(2).decode(), status, headers, body)
             return
         where = "%r -> %d (transport)" % (request_line[:40], status)

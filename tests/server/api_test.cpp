@@ -61,6 +61,12 @@ class ApiTest : public ::testing::Test {
 
   json body(const HttpResponse& r) { return json::parse(r.body); }
 
+  static std::string header_of(const HttpResponse& r, const std::string& name) {
+    for (const auto& [k, v] : r.headers)
+      if (k == name) return v;
+    return "(none)";
+  }
+
   std::int64_t submit(const json& job = kSmallJob) {
     const HttpResponse r = call("POST", "/api/v1/jobs", job.dump());
     EXPECT_EQ(r.status, 201) << r.body;
@@ -385,13 +391,17 @@ TEST_F(server_api, MetricsAndProbes) {
   api_.set_readiness(Readiness::stopping);
   expect_error(call("GET", "/readyz"), 503, "not_ready");
   api_.set_readiness(Readiness::starting);
-  expect_error(call("GET", "/readyz"), 503, "not_ready");
+  const HttpResponse starting = call("GET", "/readyz");
+  expect_error(starting, 503, "not_ready");
+  // Every 503 says when to come back.
+  EXPECT_EQ(header_of(starting, "Retry-After"), "1");
+  EXPECT_EQ(json::parse(starting.body)["detail"], "starting");
   const HttpResponse m = call("GET", "/metrics");
   EXPECT_EQ(m.status, 200);
   EXPECT_NE(m.body.find("ala_jobs{status=\"queued\"} 1"), std::string::npos);
   EXPECT_NE(m.body.find("ala_queue_depth 2"), std::string::npos);
   EXPECT_NE(m.body.find(
-                "ala_http_requests_total{method=\"POST\",route=\"/api/v1/jobs\",status=\"201\"} 1"),
+                "ala_http_requests_total{method=\"POST\",route=\"/api/v1/jobs\",code=\"201\"} 1"),
             std::string::npos)
       << m.body;
   expect_error(call("POST", "/livez"), 405, "method_not_allowed");

@@ -1,5 +1,10 @@
 #include "daemon/http/api.hpp"
 
+#include <chrono>
+#include <cstdio>
+#include <random>
+#include <set>
+
 #include <spdlog/spdlog.h>
 
 #include "daemon/http/api_error.hpp"
@@ -11,7 +16,8 @@ Api::Api(JobStore& store, Scheduler& scheduler, EventHub& hub, Metrics& metrics,
          const StaticFiles& web, ApiOptions options)
     : options_(std::move(options)), web_(web), metrics_(metrics),
       context_{store, scheduler, hub, metrics, options_, readiness_,
-               std::make_shared<std::atomic<int>>(0)} {
+               std::make_shared<std::atomic<int>>(0)},
+      id_base_(std::random_device{}()) {
   // Registration order is the order of the methods in a 405's Allow header.
   add_job_routes(router_, context_);
   add_stats_routes(router_, context_);
@@ -20,7 +26,69 @@ Api::Api(JobStore& store, Scheduler& scheduler, EventHub& hub, Metrics& metrics,
   add_meta_routes(router_, context_);
 }
 
+namespace {
+
+// Client errors are the client's business (debug); the 503s of a daemon starting or stopping are
+// expected (info); anything else at 5xx is ours (error).
+void log_outcome(const HttpRequest& request, const HttpResponse& response) {
+  if (response.status >= 500 && response.status != 503 && response.status != 501)
+    spdlog::error("{} {} -> {}", request.method, request.path, response.status);
+  else if (response.status == 503)
+    spdlog::info("{} {} -> {}", request.method, request.path, response.status);
+  else if (response.status >= 400)
+    spdlog::debug("{} {} -> {} {}", request.method, request.path, response.status,
+                  response.body.substr(0, 200));
+}
+
+// A client's own X-Request-Id is kept when it is short and printable.
+bool usable_request_id(const std::string& id) {
+  if (id.empty() || id.size() > 64) return false;
+  for (char ch : id)
+    if (ch <= ' ' || ch > '~') return false;
+  return true;
+}
+
+}  // namespace
+
+std::string Api::request_id(const HttpRequest& request) {
+  if (auto given = request.header("X-Request-Id"); given && usable_request_id(*given))
+    return *given;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx",
+                static_cast<unsigned long long>(id_base_ * 0x9E3779B97F4A7C15ull +
+                                                next_request_.fetch_add(1)));
+  return buf;
+}
+
+HttpResponse Api::refuse(const std::string& method, const std::string& path, int status) {
+  // cpp-httplib answers 400 to a request line whose method it does not know; that is 501.
+  static const std::set<std::string> kKnown = {"GET",     "HEAD",  "POST",  "PUT", "DELETE",
+                                               "CONNECT", "OPTIONS", "TRACE", "PATCH", "PRI"};
+  bool unknown_method = status == 400 && !method.empty() && !kKnown.contains(method);
+  for (char ch : method)
+    if (ch < 'A' || ch > 'Z') unknown_method = false;
+  const ErrorCode code = unknown_method ? ErrorCode::not_implemented : error_code_for_status(status);
+  std::string message;
+  switch (code) {
+    case ErrorCode::body_too_large: message = "the request body is larger than the limit"; break;
+    case ErrorCode::length_required:
+      message = "send the body with a Content-Length, not chunked";
+      break;
+    case ErrorCode::not_implemented: message = method + " is not a method this daemon knows"; break;
+    default: message = "the request could not be served (" + std::to_string(status) + ")";
+  }
+  HttpResponse r = error_response({code, message});
+  r.route = "(transport)";
+  metrics_.count_refusal(to_string(code));
+  metrics_.count_request(unknown_method ? "(other)" : method.empty() ? "(none)" : method,
+                         r.route, r.status, 0.0);
+  spdlog::debug("{} {} -> {} (transport)", method, path.substr(0, 200), r.status);
+  return r;
+}
+
 HttpResponse Api::handle(const HttpRequest& request) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string id = request_id(request);
   HttpResponse response;
   try {
     response = dispatch(request);
@@ -31,12 +99,16 @@ HttpResponse Api::handle(const HttpRequest& request) {
     response = error_response({ErrorCode::internal, "internal error"});
   }
   if (response.route.empty()) response.route = "unmatched";
-  metrics_.count_request(request.method, response.route, response.status);
-  if (response.status >= 500)
-    spdlog::error("{} {} -> {}", request.method, request.path, response.status);
-  else if (response.status >= 400)
-    spdlog::info("{} {} -> {} {}", request.method, request.path, response.status,
-                 response.body.substr(0, 200));
+  response.headers.emplace_back("X-Request-Id", id);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  metrics_.count_request(request.method, response.route, response.status, seconds);
+  log_outcome(request, response);
+  // The access log: one line per request, at debug.
+  spdlog::debug("access method={} route={} status={} bytes={} latency_ms={:.3f} request_id={}",
+                request.method, response.route, response.status,
+                response.stream ? std::string("stream") : std::to_string(response.body.size()),
+                seconds * 1000.0, id);
   return response;
 }
 

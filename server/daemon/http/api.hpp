@@ -6,7 +6,9 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
+#include <string>
 
 #include "daemon/http/http_message.hpp"
 #include "daemon/http/router.hpp"
@@ -23,12 +25,16 @@ class Api {
   Api& operator=(const Api&) = delete;
 
   HttpResponse handle(const HttpRequest& request);
+  // The answer to a request the transport refuses before any route (a malformed request's 400,
+  // 411, 413, 414, an unknown method's 501), counted and logged like any other.
+  HttpResponse refuse(const std::string& method, const std::string& path, int status);
   void set_readiness(Readiness r) { readiness_ = r; }
   int streams_open() const { return context_.streams->load(); }
 
  private:
   HttpResponse dispatch(const HttpRequest& request);
   bool authorised(const HttpRequest& request, Access access) const;
+  std::string request_id(const HttpRequest& request);
 
   const ApiOptions options_;
   const StaticFiles& web_;
@@ -36,6 +42,8 @@ class Api {
   std::atomic<Readiness> readiness_{Readiness::starting};
   ApiContext context_;
   Router router_;
+  const std::uint64_t id_base_;                 // random per process, so ids differ across runs
+  std::atomic<std::uint64_t> next_request_{0};
 };
 
 }  // namespace ala::daemon

@@ -73,11 +73,8 @@ HttpServer::HttpServer(Api& api, HttpServerOptions options)
   //   closes the connection, which never happens: it has no body, so it is answered at once.
   s.set_pre_routing_handler([&api](const httplib::Request& req, httplib::Response& res) {
     if (req.has_header("Transfer-Encoding")) {
-      const HttpResponse e = error_response(
-          {ErrorCode::length_required, "send the body with a Content-Length, not chunked"});
-      res.status = e.status;
+      write_back(api.refuse(req.method, req.path, 411), res);
       res.set_header("Connection", "close");
-      res.set_content(e.body, e.content_type);
       return httplib::Server::HandlerResponse::Handled;
     }
     const bool wants_body = req.method == "POST" || req.method == "PUT" || req.method == "PATCH";
@@ -87,17 +84,11 @@ HttpServer::HttpServer(Api& api, HttpServerOptions options)
     return httplib::Server::HandlerResponse::Handled;
   });
 
-  // Statuses raised by cpp-httplib itself (no body yet): give them the API's error shape.
-  s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+  // Statuses raised by cpp-httplib itself (no body yet): the API answers them (error shape,
+  // metrics, log).
+  s.set_error_handler([&api](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty() || res.is_chunked_content_provider_) return;
-    const ErrorCode code = error_code_for_status(res.status);
-    std::string message = code == ErrorCode::body_too_large
-                              ? "the request body is larger than the limit"
-                              : "the request could not be served (" +
-                                    std::to_string(res.status) + ")";
-    const HttpResponse e = error_response({code, message});
-    res.set_content(e.body, e.content_type);
-    spdlog::info("{} {} -> {} (transport)", req.method, req.path, res.status);
+    write_back(api.refuse(req.method, req.path, res.status), res);
   });
   s.set_exception_handler(
       [](const httplib::Request& req, httplib::Response& res, std::exception_ptr) {

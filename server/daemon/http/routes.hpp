@@ -52,7 +52,7 @@ void add_stats_routes(Router& router, ApiContext& context);
 void add_genome_routes(Router& router, ApiContext& context);
 // /livez, /readyz, /metrics
 void add_health_routes(Router& router, ApiContext& context);
-// /api/v1/openapi.json
+// /api/v1/openapi.json, /api/v1/version
 void add_meta_routes(Router& router, ApiContext& context);
 
 }  // namespace ala::daemon

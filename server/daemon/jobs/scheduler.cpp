@@ -269,11 +269,14 @@ void Scheduler::drive(const WorkUnit& unit) {
   auto last_flush = std::chrono::steady_clock::now();
   bool first = true;
   for (;;) {
+    const auto step_start = std::chrono::steady_clock::now();
     const bool more = job.step(pool, observer, clock);
     if (observer.interruption()) {  // nothing was stepped; the observer set the releases
       flush(unit, progress);
       return;
     }
+    metrics_.observe_generation_seconds(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count());
     int generation = 0;
     for (std::size_t k = 0; k < unit.runs.size(); ++k) {
       const Run& run = job.runs()[k];
