@@ -115,9 +115,8 @@ paths:
       operationId: listJobs
       summary: List jobs, newest first
       description: |
-        Pages by id: pass the `next_before` of a page as `before` to get the next one.
-        Today `next_before` is set whenever a page is full, so a last page that happens to be
-        full is followed by an empty page with `next_before: null`.
+        Pages by id: pass the `next_before` of a page as `before` to get the next one;
+        `next_before` is null on the last page (even when it is full).
       parameters:
         - name: status
           in: query
@@ -285,10 +284,11 @@ paths:
       operationId: getStats
       summary: Generation records of a job
       description: |
-        SPEC.md section 7 records in (run, generation) order. To page through one run, pass
-        `run` and the last generation seen as `after`. Today `after` without `run` applies to
-        every run (so it cannot page through a whole job), and a `run` the job does not have
-        gives `200` with an empty list (where `runs/{run}/best` is 404).
+        SPEC.md section 7 records in (run, generation) order. Without `run` and `after`, pages
+        through the whole job: pass a page's `next` as `cursor` to get the next page; `next` is
+        null on the last page. To page through one run, pass `run` and the last generation seen
+        as `after` (then there is no `next`); `after` without `run` applies to every run. A `run`
+        the job does not have is `404 not_found` (`field`: `run`), as for `runs/{run}/best`.
       parameters:
         - name: run
           in: query
@@ -302,6 +302,10 @@ paths:
           in: query
           description: Records at most.
           schema: {type: integer, minimum: 1, maximum: 10000, default: 1000}
+        - name: cursor
+          in: query
+          description: The `next` of an earlier page (opaque); not with `run` or `after`.
+          schema: {type: string}
       responses:
         "200":
           description: The records.
@@ -315,6 +319,11 @@ paths:
                   stats:
                     type: array
                     items: {$ref: "#/components/schemas/GenerationStats"}
+                  next:
+                    description: |
+                      Paging a whole job: the cursor of the next page, null on the last one.
+                      Absent with `run` or `after`.
+                    type: [string, "null"]
         "400": {$ref: "#/components/responses/InvalidIdOrParameter"}
         "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
@@ -713,13 +722,14 @@ components:
             properties:
               code: {const: body_too_large}
     UnsupportedMediaType:
-      description: The body's `Content-Type` is not `application/json` (today without a `field`).
+      description: "The body's `Content-Type` is not `application/json` (`field`: `Content-Type`)."
       content:
         application/problem+json:
           schema:
             $ref: "#/components/schemas/Error"
             properties:
               code: {const: unsupported_media_type}
+              field: {const: Content-Type}
     Internal:
       description: A bug; the log has the details.
       content:

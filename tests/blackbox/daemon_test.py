@@ -496,6 +496,12 @@ class ApiTest(DaemonTestCase):
                 break
         self.assertEqual(seen, sorted(ids, reverse=True))
         self.assertEqual(pages, 3)
+        # A last page that happens to be full has no next page.
+        status, _, full = d.get("/api/v1/jobs?limit=7")
+        self.assertEqual(len(full["jobs"]), 7)
+        self.assertIsNone(full["next_before"], full)
+        status, _, first = d.get("/api/v1/jobs?limit=6")
+        self.assertEqual(first["next_before"], first["jobs"][-1]["id"])
         d.post("/api/v1/jobs/%d/cancel" % d.submit(LONG_JOB))
         status, _, cancelled = d.get("/api/v1/jobs?status=cancelled")
         self.assertEqual([j["status"] for j in cancelled["jobs"]], ["cancelled"])
@@ -660,11 +666,11 @@ class HostileRequestTest(DaemonTestCase):
             ("PUT", "/api/v1/jobs", "{}", json_type, 405, "method_not_allowed", None),
             ("PATCH", j, "{}", json_type, 405, "method_not_allowed", None),
             ("DELETE", "/api/v1/defaults", None, {}, 405, "method_not_allowed", None),
-            ("POST", "/api/v1/jobs", "{}", {}, 415, "unsupported_media_type", None),
+            ("POST", "/api/v1/jobs", "{}", {}, 415, "unsupported_media_type", "Content-Type"),
             ("POST", "/api/v1/jobs", "{}", {"Content-Type": "text/plain"}, 415,
-             "unsupported_media_type", None),
+             "unsupported_media_type", "Content-Type"),
             ("POST", "/api/v1/jobs", "{}", {"Content-Type": "application/jsonx"}, 415,
-             "unsupported_media_type", None),
+             "unsupported_media_type", "Content-Type"),
             ("POST", "/api/v1/jobs", "", json_type, 400, "invalid_json", None),
             ("POST", "/api/v1/jobs", "{", json_type, 400, "invalid_json", None),
             ("POST", "/api/v1/jobs", "[]", json_type, 400, "invalid_json", None),
@@ -694,6 +700,9 @@ class HostileRequestTest(DaemonTestCase):
             ("GET", j + "/stats?run=x", None, {}, 400, "invalid_parameter", "run"),
             ("GET", j + "/stats?after=1.5", None, {}, 400, "invalid_parameter", "after"),
             ("GET", j + "/runs/99/best", None, {}, 404, "not_found", "run"),
+            # A run the job does not have: 404 like runs/{run}/best, not an empty page.
+            ("GET", j + "/stats?run=2", None, {}, 404, "not_found", "run"),
+            ("GET", j + "/stats?run=99", None, {}, 404, "not_found", "run"),
             ("GET", j + "/runs/x/best", None, {}, 400, "invalid_id", "run"),
             ("GET", j + "/events", None, {"Last-Event-ID": "abc"}, 400, "invalid_parameter",
              "Last-Event-ID"),
@@ -989,6 +998,32 @@ class OperatorsTest(DaemonTestCase):
         self.assertIn(int(steps.group(1)), (40, 80))  # lockstep: 40 steps; one unit per run: 80
         self.assertIn('ala_generation_duration_seconds_bucket{le="+Inf"} %s' % steps.group(1),
                       text)
+
+
+class StatsCursorTest(DaemonTestCase):
+    def test_a_cursor_pages_through_a_whole_job(self):
+        d = self.daemon().start()
+        job_id = d.submit(SMALL_JOB)  # 2 runs of 40 generations: 80 records
+        d.wait_job(job_id)
+        everything = d.all_stats(job_id)
+        self.assertEqual(len(everything), 80)
+        for limit, pages_expected in ((7, 12), (40, 2)):
+            seen, cursor, pages = [], None, 0
+            while True:
+                path = "/api/v1/jobs/%d/stats?limit=%d" % (job_id, limit)
+                status, _, page = d.get(path + ("&cursor=" + cursor if cursor else ""))
+                self.assertEqual(status, 200, page)
+                seen += page["stats"]
+                pages += 1
+                cursor = page["next"]
+                if cursor is None:
+                    break
+            self.assertEqual(pages, pages_expected)  # a full last page has no next page
+            self.assertEqual(seen, everything)
+        self.assertError(d.get("/api/v1/jobs/%d/stats?cursor=zz" % job_id), 400,
+                         "invalid_parameter", "cursor")
+        self.assertError(d.get("/api/v1/jobs/%d/stats?cursor=0.1&run=0" % job_id), 400,
+                         "invalid_parameter", "cursor")
 
 
 def main():

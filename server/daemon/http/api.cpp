@@ -60,11 +60,13 @@ std::string Api::request_id(const HttpRequest& request) {
   return buf;
 }
 
-HttpResponse Api::refuse(const std::string& method, const std::string& path, int status) {
+HttpResponse Api::refuse(const std::string& method, const std::string& target, int status) {
   // cpp-httplib answers 400 to a request line whose method it does not know; that is 501.
   static const std::set<std::string> kKnown = {"GET",     "HEAD",  "POST",  "PUT", "DELETE",
                                                "CONNECT", "OPTIONS", "TRACE", "PATCH", "PRI"};
-  bool unknown_method = status == 400 && !method.empty() && !kKnown.contains(method);
+  // Only a request line that is otherwise well formed (method, target, version) is a 501.
+  bool unknown_method =
+      status == 400 && !method.empty() && target.starts_with('/') && !kKnown.contains(method);
   for (char ch : method)
     if (ch < 'A' || ch > 'Z') unknown_method = false;
   const ErrorCode code = unknown_method ? ErrorCode::not_implemented : error_code_for_status(status);
@@ -82,7 +84,7 @@ HttpResponse Api::refuse(const std::string& method, const std::string& path, int
   metrics_.count_refusal(to_string(code));
   metrics_.count_request(unknown_method ? "(other)" : method.empty() ? "(none)" : method,
                          r.route, r.status, 0.0);
-  spdlog::debug("{} {} -> {} (transport)", method, path.substr(0, 200), r.status);
+  spdlog::debug("{} {} -> {} (transport)", method, target.substr(0, 200), r.status);
   return r;
 }
 

@@ -26,8 +26,9 @@ class Api {
 
   HttpResponse handle(const HttpRequest& request);
   // The answer to a request the transport refuses before any route (a malformed request's 400,
-  // 411, 413, 414, an unknown method's 501), counted and logged like any other.
-  HttpResponse refuse(const std::string& method, const std::string& path, int status);
+  // 411, 413, 414, an unknown method's 501), counted and logged like any other. `target` is the
+  // request line's target as read (empty when the request line could not be split).
+  HttpResponse refuse(const std::string& method, const std::string& target, int status);
   void set_readiness(Readiness r) { readiness_ = r; }
   int streams_open() const { return context_.streams->load(); }
 

@@ -73,7 +73,7 @@ HttpServer::HttpServer(Api& api, HttpServerOptions options)
   //   closes the connection, which never happens: it has no body, so it is answered at once.
   s.set_pre_routing_handler([&api](const httplib::Request& req, httplib::Response& res) {
     if (req.has_header("Transfer-Encoding")) {
-      write_back(api.refuse(req.method, req.path, 411), res);
+      write_back(api.refuse(req.method, req.target, 411), res);
       res.set_header("Connection", "close");
       return httplib::Server::HandlerResponse::Handled;
     }
@@ -88,7 +88,7 @@ HttpServer::HttpServer(Api& api, HttpServerOptions options)
   // metrics, log).
   s.set_error_handler([&api](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty() || res.is_chunked_content_provider_) return;
-    write_back(api.refuse(req.method, req.path, res.status), res);
+    write_back(api.refuse(req.method, req.target, res.status), res);
   });
   s.set_exception_handler(
       [](const httplib::Request& req, httplib::Response& res, std::exception_ptr) {

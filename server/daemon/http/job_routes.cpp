@@ -73,7 +73,8 @@ HttpResponse list_jobs(ApiContext& c, const HttpRequest& request) {
   }
   const int limit = int(int_param(request, "limit", 1, kMaxJobsLimit).value_or(kDefaultJobsLimit));
   const auto before = int_param(request, "before", 1, kMaxId);
-  return json_response(200, job_list_view(c.store.jobs(status, limit, before), limit));
+  // One more than the page: next_before is set only when there is a next page.
+  return json_response(200, job_list_view(c.store.jobs(status, limit + 1, before), limit));
 }
 
 HttpResponse get_job(ApiContext& c, const RouteParams& params) {

@@ -89,7 +89,8 @@ void require_json_body(const HttpRequest& r) {
       (type->size() > expected.size() && (*type)[expected.size()] != ';' &&
        (*type)[expected.size()] != ' '))
     raise(ErrorCode::unsupported_media_type,
-          "Content-Type must be application/json (got " + shown(type.value_or("none")) + ")");
+          "Content-Type must be application/json (got " + shown(type.value_or("none")) + ")",
+          "Content-Type");
 }
 
 }  // namespace

@@ -1,5 +1,8 @@
 // Statistics and events: a job's stored generations, and its event log as Server-Sent Events.
 #include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "daemon/http/request_parsing.hpp"
 #include "daemon/http/routes.hpp"
@@ -11,12 +14,66 @@ namespace {
 constexpr int kDefaultStatsLimit = 1000;
 constexpr int kMaxStatsLimit = 10000;
 
+// A stats cursor, "<run>.<generation>" of the last record a page held; opaque to clients.
+struct StatsCursor {
+  int run = 0;
+  std::optional<int> generation;  // none: from the run's first record
+};
+
+StatsCursor parse_cursor(const std::string& text) {
+  const auto dot = text.find('.');
+  const auto run = dot == std::string::npos ? std::nullopt : parse_integer(text.substr(0, dot), 0, 1'000'000);
+  const auto gen = dot == std::string::npos ? std::nullopt
+                                            : parse_integer(text.substr(dot + 1), 0, 1'000'000'000);
+  if (!run || !gen)
+    raise(ErrorCode::invalid_parameter,
+          "cursor: must be the `next` of an earlier page (got " + shown(text) + ")", "cursor");
+  return {int(*run), int(*gen)};
+}
+
+// Pages through a whole job in (run, generation) order: the runs one after the other, from the
+// cursor on. One record more than the page is read, so that `next` is null on the last page.
+HttpResponse get_stats_pages(ApiContext& c, std::int64_t id, const HttpRequest& request,
+                             int limit) {
+  auto job = c.store.job(id);
+  if (!job) raise_no_such_job(id);
+  StatsCursor at;
+  if (auto text = request.param("cursor")) at = parse_cursor(*text);
+  std::vector<GenerationStats> page;
+  const std::size_t wanted = std::size_t(limit) + 1;
+  for (int run = at.run; run < int(job->runs.size()) && page.size() < wanted; ++run) {
+    const auto after = run == at.run ? at.generation : std::nullopt;
+    auto part = c.store.stats(id, run, after, int(wanted - page.size()));
+    if (!part) raise_no_such_job(id);
+    page.insert(page.end(), part->begin(), part->end());
+  }
+  nlohmann::json next = nullptr;
+  if (page.size() > std::size_t(limit)) {
+    page.resize(std::size_t(limit));
+    next = std::to_string(page.back().run) + "." + std::to_string(page.back().generation);
+  }
+  nlohmann::json body = stats_view(page);
+  body["next"] = next;
+  return json_response(200, body);
+}
+
 HttpResponse get_stats(ApiContext& c, const HttpRequest& request, const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
   const auto run = int_param(request, "run", 0, 1'000'000);
   const auto after = int_param(request, "after", 0, 1'000'000'000);
   const int limit =
       int(int_param(request, "limit", 1, kMaxStatsLimit).value_or(kDefaultStatsLimit));
+  if (request.param("cursor") && (run || after))
+    raise(ErrorCode::invalid_parameter, "cursor: not with run or after", "cursor");
+  if (!run && !after) return get_stats_pages(c, id, request, limit);
+  if (run) {
+    // A run the job does not have is a 404, as for runs/{run}/best, not an empty page.
+    auto job = c.store.job(id);
+    if (!job) raise_no_such_job(id);
+    if (*run >= std::int64_t(job->runs.size()))
+      raise(ErrorCode::not_found,
+            "job " + std::to_string(id) + " has no run " + std::to_string(*run), "run");
+  }
   auto stats = c.store.stats(id, run ? std::optional<int>(int(*run)) : std::nullopt,
                              after ? std::optional<int>(int(*after)) : std::nullopt, limit);
   if (!stats) raise_no_such_job(id);

@@ -1,5 +1,7 @@
 #include "daemon/http/views.hpp"
 
+#include <algorithm>
+
 #include "ala/genome_file.hpp"
 #include "ala/network_shape.hpp"
 
@@ -46,9 +48,10 @@ json to_json(const JobSummary& job) {
 
 json job_list_view(const std::vector<JobSummary>& jobs, int limit) {
   json list = json::array();
-  for (const JobSummary& j : jobs) list.push_back(to_json(j));
+  const std::size_t shown = std::min(jobs.size(), std::size_t(limit));
+  for (std::size_t i = 0; i < shown; ++i) list.push_back(to_json(jobs[i]));
   json next = nullptr;
-  if (int(jobs.size()) == limit && !jobs.empty()) next = jobs.back().id;
+  if (jobs.size() > shown) next = jobs[shown - 1].id;
   return {{"jobs", std::move(list)}, {"next_before", next}};
 }
 

@@ -20,7 +20,8 @@ HttpResponse json_response(int status, const nlohmann::json& body);
 
 // The JSON of a job.
 nlohmann::json to_json(const JobSummary& job);
-// {"jobs": [...], "next_before": id or null}; `limit` is the page size asked for.
+// {"jobs": [...], "next_before": id or null}; `limit` is the page size asked for, `jobs` may hold
+// one more (then there is a next page and next_before is set).
 nlohmann::json job_list_view(const std::vector<JobSummary>& jobs, int limit);
 // {"stats": [...]}
 nlohmann::json stats_view(const std::vector<GenerationStats>& stats);
