@@ -21,8 +21,8 @@ info:
     - Every error has the shape of `Error`, with the status its `code` maps to.
     - A method that a path does not list is answered `405 method_not_allowed` with an `Allow`
       header (on /api/ routes with a token set, a request without a valid token is answered 401
-      first). `HEAD` is answered like `GET` without a body (today even where `Allow` does not
-      list it). Malformed requests (request line, headers) are answered `400 bad_request`, a
+      first). `HEAD` is answered like `GET` without a body, and `Allow` lists it wherever it
+      lists `GET`. Malformed requests (request line, headers) are answered `400 bad_request`, a
       request line over 8 KiB `414 uri_too_long`, a method HTTP does not define `501
       not_implemented`, by the transport, before any route.
     - Every response a route answers carries `X-Request-Id`: the request's own (when it is at

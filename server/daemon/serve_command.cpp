@@ -2,12 +2,16 @@
 
 #include <csignal>
 #include <cstdlib>
+#include <ctime>
 #include <iostream>
+#include <memory>
+#include <string_view>
 
 #include <fcntl.h>
 #include <pthread.h>
 #include <sys/file.h>
 #include <unistd.h>
+#include <spdlog/pattern_formatter.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -51,12 +55,43 @@ class InstanceLock {
   int fd_ = -1;
 };
 
-void set_up_logging(const std::string& level) {
+// The message as the body of a JSON string: quotes, backslashes and control characters escaped.
+class JsonMessageFlag : public spdlog::custom_flag_formatter {
+ public:
+  void format(const spdlog::details::log_msg& msg, const std::tm&,
+              spdlog::memory_buf_t& dest) override {
+    static constexpr char kHex[] = "0123456789abcdef";
+    for (char ch : std::string_view(msg.payload.data(), msg.payload.size())) {
+      const auto c = static_cast<unsigned char>(ch);
+      if (c == '"' || c == '\\') {
+        dest.push_back('\\');
+        dest.push_back(ch);
+      } else if (c < 0x20) {
+        for (char e : {'\\', 'u', '0', '0', kHex[c >> 4], kHex[c & 15]}) dest.push_back(e);
+      } else {
+        dest.push_back(ch);
+      }
+    }
+  }
+  std::unique_ptr<custom_flag_formatter> clone() const override {
+    return std::make_unique<JsonMessageFlag>();
+  }
+};
+
+// Timestamps in UTC with a Z, whatever the machine's time zone; text, or one JSON object a line.
+void set_up_logging(const std::string& level, const std::string& format) {
   auto logger = spdlog::get("alad");
   if (!logger) logger = spdlog::stderr_color_mt("alad");
   spdlog::set_default_logger(logger);
   spdlog::set_level(spdlog::level::from_str(level));
-  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+  if (format == "json") {
+    auto formatter = std::make_unique<spdlog::pattern_formatter>(spdlog::pattern_time_type::utc);
+    formatter->add_flag<JsonMessageFlag>('*').set_pattern(
+        R"({"time":"%Y-%m-%dT%H:%M:%S.%eZ","level":"%l","message":"%*"})");
+    spdlog::set_formatter(std::move(formatter));
+  } else {
+    spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%eZ %^%l%$ %v", spdlog::pattern_time_type::utc);
+  }
 }
 
 int serve(const ServeOptions& options) {
@@ -160,7 +195,7 @@ int serve_main(const std::vector<std::string>& args) {
     std::cout << serve_usage();
     return 0;
   }
-  set_up_logging(options.log_level);
+  set_up_logging(options.log_level, options.log_format);
   try {
     return serve(options);
   } catch (const std::exception& e) {

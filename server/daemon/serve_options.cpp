@@ -73,7 +73,10 @@ void add_serve_flags(CLI::App& serve, ServeFlags& f) {
        "and at least S seconds between them (default 2; 0: generations only)");
   text("--max-streams", f.max_streams, "N", "event streams open at once (default 32)");
   text("--log-level", f.log_level, "LEVEL",
-       "trace, debug, info, warn, error, critical, off (default info)");
+       "trace, debug, info, warn, error, critical, off (default info) [ALA_LOG_LEVEL];\n"
+       "debug adds an access log line per request");
+  text("--log-format", f.log_format, "FORMAT",
+       "text or json (one JSON object per line) (default text) [ALA_LOG_FORMAT]");
   serve.add_flag("-q,--quiet", f.quiet, "log warnings and errors only (--log-level warn)");
   serve.footer(about +
                "\n\nexit codes: 0 after a clean stop (SIGTERM or SIGINT), 2 bad input (a flag, or a\n"
@@ -114,6 +117,23 @@ ServeOptions resolve_serve_options(const ServeFlags& f, const Getenv& getenv) {
   if (auto v = env("ALA_THREADS")) o.workers = parse_int("ALA_THREADS", *v, 1, 1024);
   if (auto v = env("ALA_WEB")) o.web = *v;
   if (auto v = env("ALA_TOKEN")) o.token = checked_token("ALA_TOKEN", *v);
+  auto check_level = [](const std::string& from, const std::string& level) {
+    if (std::find(kLogLevels.begin(), kLogLevels.end(), level) == kLogLevels.end())
+      throw UsageError(from + ": must be one of trace, debug, info, warn, error, "
+                       "critical, off (got \"" + level + "\")");
+  };
+  auto check_format = [](const std::string& from, const std::string& format) {
+    if (format != "text" && format != "json")
+      throw UsageError(from + ": must be text or json (got \"" + format + "\")");
+  };
+  if (auto v = env("ALA_LOG_LEVEL")) {
+    check_level("ALA_LOG_LEVEL", *v);
+    o.log_level = *v;
+  }
+  if (auto v = env("ALA_LOG_FORMAT")) {
+    check_format("ALA_LOG_FORMAT", *v);
+    o.log_format = *v;
+  }
 
   if (f.db) {
     o.db = *f.db;
@@ -143,10 +163,12 @@ ServeOptions resolve_serve_options(const ServeFlags& f, const Getenv& getenv) {
   if (f.max_streams) o.max_streams = parse_int("--max-streams", *f.max_streams, 1, 1000);
   if (f.quiet) o.log_level = "warn";
   if (f.log_level) {
+    check_level("--log-level", *f.log_level);
     o.log_level = *f.log_level;
-    if (std::find(kLogLevels.begin(), kLogLevels.end(), o.log_level) == kLogLevels.end())
-      throw UsageError("--log-level: must be one of trace, debug, info, warn, error, "
-                       "critical, off (got \"" + o.log_level + "\")");
+  }
+  if (f.log_format) {
+    check_format("--log-format", *f.log_format);
+    o.log_format = *f.log_format;
   }
   if (!is_loopback(o.bind) && !o.token && !o.insecure)
     throw UsageError("--bind " + o.bind +

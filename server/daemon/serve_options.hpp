@@ -31,6 +31,7 @@ struct ServeOptions {
   std::optional<std::string> token;
   bool insecure = false;
   std::string log_level = "info";
+  std::string log_format = "text";  // text or json (one object per line)
   int checkpoint_every = 5;
   int checkpoint_seconds = 2;
   int max_streams = 32;
@@ -41,7 +42,7 @@ using Getenv = std::function<const char*(const char*)>;
 // The flags as given on the command line, unchecked (nullopt: not given).
 struct ServeFlags {
   std::optional<std::string> db, bind, port, threads, workers, web, token_file, checkpoint_every,
-      checkpoint_seconds, max_streams, log_level;
+      checkpoint_seconds, max_streams, log_level, log_format;
   bool insecure = false;
   bool quiet = false;
 };

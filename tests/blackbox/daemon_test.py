@@ -1000,6 +1000,36 @@ class OperatorsTest(DaemonTestCase):
                       text)
 
 
+class LogTest(DaemonTestCase):
+    def test_json_logs_in_utc_with_an_access_log_at_debug(self):
+        d = self.daemon(extra=["--log-format", "json", "--log-level", "debug"]).start()
+        d.request("GET", "/livez", headers={"X-Request-Id": "probe-7"})
+        self.assertEqual(d.get("/api/v1/jobs/424242")[0], 404)
+        d.stop()
+        lines = [json.loads(line) for line in d.output().splitlines() if line.strip()]
+        self.assertTrue(lines)
+        for line in lines:
+            self.assertEqual(set(line), {"time", "level", "message"}, line)
+            self.assertRegex(line["time"], r"^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z$")
+        access = [l for l in lines if "request_id=probe-7" in l["message"]]
+        self.assertEqual(len(access), 1, lines)
+        self.assertEqual(access[0]["level"], "debug")
+        self.assertIn("access method=GET route=/livez status=200 bytes=", access[0]["message"])
+        self.assertIn("latency_ms=", access[0]["message"])
+        # A client error is the client's business: logged at debug, never above.
+        missing = [l for l in lines if "/api/v1/jobs/424242 -> 404" in l["message"]]
+        self.assertEqual([l["level"] for l in missing], ["debug"], lines)
+
+    def test_text_logs_are_utc_and_4xx_stay_below_info(self):
+        d = self.daemon().start()
+        self.assertEqual(d.get("/api/v1/jobs/424242")[0], 404)
+        d.stop()
+        out = d.output()
+        first = out.splitlines()[0]
+        self.assertRegex(first, r"^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z info ")
+        self.assertNotIn("424242", out)  # at info, a 404 is not logged
+
+
 class StatsCursorTest(DaemonTestCase):
     def test_a_cursor_pages_through_a_whole_job(self):
         d = self.daemon().start()

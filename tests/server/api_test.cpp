@@ -155,7 +155,7 @@ TEST_F(server_api, UnknownRoutesAndMethods) {
   expect_error(call("GET", "/api/v1/jobs/"), 404, "not_found");
   const HttpResponse r = call("PUT", "/api/v1/jobs", "{}");
   expect_error(r, 405, "method_not_allowed");
-  EXPECT_EQ(header_of(r, "Allow"), "GET, POST");
+  EXPECT_EQ(header_of(r, "Allow"), "GET, HEAD, POST");
   expect_error(call("GET", "/dashboard.js"), 404, "not_found");  // no web directory
 }
 

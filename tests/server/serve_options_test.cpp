@@ -106,6 +106,20 @@ TEST(server_serve_options, QuietIsLogLevelWarnUnlessALevelIsGiven) {
   EXPECT_EQ(parse({"-q", "--log-level", "debug"}).log_level, "debug");
 }
 
+TEST(server_serve_options, LogLevelAndFormatFromTheEnvironmentThenFlags) {
+  EXPECT_EQ(parse({}).log_format, "text");
+  const ServeOptions env = parse({}, {{"ALA_LOG_LEVEL", "debug"}, {"ALA_LOG_FORMAT", "json"}});
+  EXPECT_EQ(env.log_level, "debug");
+  EXPECT_EQ(env.log_format, "json");
+  const ServeOptions flags = parse({"--log-level", "error", "--log-format", "text"},
+                                   {{"ALA_LOG_LEVEL", "debug"}, {"ALA_LOG_FORMAT", "json"}});
+  EXPECT_EQ(flags.log_level, "error");
+  EXPECT_EQ(flags.log_format, "text");
+  expect_usage_error({}, "ALA_LOG_LEVEL", {{"ALA_LOG_LEVEL", "loud"}});
+  expect_usage_error({}, "ALA_LOG_FORMAT", {{"ALA_LOG_FORMAT", "xml"}});
+  expect_usage_error({"--log-format", "xml"}, "--log-format");
+}
+
 TEST(server_serve_options, Help) {
   EXPECT_TRUE(parse({"--help"}).help);
   EXPECT_TRUE(parse({"-h"}).help);

@@ -18,7 +18,9 @@ Router::Match Router::match(const HttpRequest& request) const {
       m.params = std::move(params);
       return m;
     }
-    m.allowed += m.allowed.empty() ? r.method : ", " + r.method;
+    // HEAD is answered wherever GET is, so Allow lists it beside GET.
+    const std::string methods = r.method == "GET" ? "GET, HEAD" : r.method;
+    m.allowed += m.allowed.empty() ? methods : ", " + methods;
   }
   return m;
 }
