@@ -179,8 +179,8 @@ paths:
         "400":
           description: |
             `invalid_json` (body empty, not JSON, not an object, too deep), `invalid_config`
-            (a field breaks a rule, or is unknown: today an unknown top-level field is
-            `invalid_config`, where docs/api.md says `invalid_json`), `invalid_parameter`
+            (a field breaks a rule, or is unknown, at the top level too: `field` names it),
+            `invalid_parameter`
             (`Idempotency-Key`), `bad_request`.
           content:
             application/problem+json:
@@ -253,8 +253,8 @@ paths:
       description: |
         Queued runs are cancelled at once; running runs stop after their current generation and
         keep their statistics and best genome. Answered once the runs have stopped (waiting up
-        to 5 s). Cancelling a cancelled job is harmless. No body is needed, and any body sent is
-        ignored (its type is not checked).
+        to 5 s). Cancelling a cancelled job is harmless. No body is needed; a body sent anyway is
+        ignored but must say `Content-Type: application/json` (else 415).
       responses:
         "200":
           description: The job after the cancel.
@@ -274,6 +274,7 @@ paths:
                   code: {const: job_finished}
         "411": {$ref: "#/components/responses/LengthRequired"}
         "413": {$ref: "#/components/responses/BodyTooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
         "500": {$ref: "#/components/responses/Internal"}
 
   /api/v1/jobs/{id}/stats:
@@ -342,8 +343,8 @@ paths:
         Each event is `id: N` (increasing), `event: KIND` and `data: JSON` on one line, where
         KIND and the data are one of `x-sse-events`. Idle streams get a `: keepalive` comment
         every 15 s. The browser's EventSource cannot send headers, so this route alone also
-        takes the token as `?token=`. Past `--max-streams` open streams, 503 (today without a
-        `Retry-After` header).
+        takes the token as `?token=`. Past `--max-streams` open streams, 503 with
+        `Retry-After`.
       security:
         - {}
         - bearer: []
@@ -556,10 +557,13 @@ paths:
       operationId: getMetrics
       summary: Prometheus metrics
       description: |
-        Prometheus text format 0.0.4. With a token set, this route needs it too (docs/api.md
-        says so; the README speaks only of /api/ routes). Counted requests are labelled by route
-        pattern, never by raw path; today the label is `status` (not Prometheus' `code`), and
-        411/413/414 answered by the transport are not counted.
+        Prometheus text format 0.0.4. With a token set, this route needs it too; as outside
+        /api/ generally, the method is checked first (a POST is 405 whatever the token).
+        Counted requests are labelled by method, route pattern (never the raw path) and `code`;
+        requests the transport refuses (400, 411, 413, 414, 501) are counted under route
+        `(transport)` and in `ala_http_refusals_total`. Histograms:
+        `ala_http_request_duration_seconds` (by route), `ala_generation_duration_seconds`;
+        `ala_build_info{version, commit}` is 1.
       responses:
         "200":
           description: The metrics.
@@ -982,7 +986,7 @@ components:
         wall_ms:
           description: |
             From `started_at` to `finished_at` (or now), down-time included; null before the
-            run starts. Today not rounded.
+            run starts. Rounded to the microsecond (3 decimals).
           type: [number, "null"]
           minimum: 0
 

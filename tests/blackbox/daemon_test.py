@@ -702,6 +702,9 @@ class HostileRequestTest(DaemonTestCase):
             ("GET", j + "/runs/99/best", None, {}, 404, "not_found", "run"),
             # A run the job does not have: 404 like runs/{run}/best, not an empty page.
             ("GET", j + "/stats?run=2", None, {}, 404, "not_found", "run"),
+            # cancel takes no body; one sent anyway must say application/json.
+            ("POST", j + "/cancel", "x", {"Content-Type": "text/plain"}, 415,
+             "unsupported_media_type", "Content-Type"),
             ("GET", j + "/stats?run=99", None, {}, 404, "not_found", "run"),
             ("GET", j + "/runs/x/best", None, {}, 400, "invalid_id", "run"),
             ("GET", j + "/events", None, {"Last-Event-ID": "abc"}, 400, "invalid_parameter",
@@ -977,6 +980,11 @@ class OperatorsTest(DaemonTestCase):
 
         job_id = d.submit(SMALL_JOB)
         d.wait_job(job_id)
+        # Wall times to the microsecond.
+        for run in d.job(job_id)["runs"]:
+            self.assertGreater(run["wall_ms"], 0)
+            self.assertEqual(run["wall_ms"], round(run["wall_ms"], 3), run)
+            self.assertIsInstance(run["solved"], bool)  # a run's flag; a record's is a count
         text = d.get("/metrics")[2].decode()
         self.assertIn('ala_build_info{version="%s",commit="%s"} 1' % (
             version["version"], version["commit"]), text)

@@ -84,8 +84,9 @@ HttpResponse get_job(ApiContext& c, const RouteParams& params) {
   return json_response(200, to_json(*job));
 }
 
-HttpResponse post_cancel(ApiContext& c, const RouteParams& params) {
+HttpResponse post_cancel(ApiContext& c, const HttpRequest& request, const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
+  require_json_if_body(request);
   switch (c.store.cancel(id)) {
     case CancelResult::not_found: raise_no_such_job(id);
     case CancelResult::finished:
@@ -131,7 +132,7 @@ void add_job_routes(Router& router, ApiContext& c) {
   router.add("DELETE", "/api/v1/jobs/{id}", Access::token,
              [&c](const HttpRequest&, const RouteParams& p) { return delete_job(c, p); });
   router.add("POST", "/api/v1/jobs/{id}/cancel", Access::token,
-             [&c](const HttpRequest&, const RouteParams& p) { return post_cancel(c, p); });
+             [&c](const HttpRequest& r, const RouteParams& p) { return post_cancel(c, r, p); });
 }
 
 }  // namespace ala::daemon

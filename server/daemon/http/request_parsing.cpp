@@ -95,6 +95,10 @@ void require_json_body(const HttpRequest& r) {
 
 }  // namespace
 
+void require_json_if_body(const HttpRequest& r) {
+  if (!r.body.empty() || r.header("Content-Type")) require_json_body(r);
+}
+
 nlohmann::json parse_body(const HttpRequest& r, int max_depth) {
   require_json_body(r);
   if (r.body.empty()) raise(ErrorCode::invalid_json, "the request body is empty");

@@ -38,6 +38,8 @@ std::optional<std::int64_t> int_param(const HttpRequest& r, const char* name, st
                                       std::int64_t max);
 // The body as a JSON object: Content-Type application/json, at most `max_depth` levels deep.
 nlohmann::json parse_body(const HttpRequest& r, int max_depth);
+// For routes that take no body: one that is sent anyway must still say application/json (415).
+void require_json_if_body(const HttpRequest& r);
 
 // Runs a core parser, turning its InputError into the API's error `code`, the field placed
 // under `prefix` ("config" gives "config.ga.population").

@@ -1,11 +1,20 @@
 #include "daemon/http/views.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 
 #include "ala/genome_file.hpp"
 #include "ala/network_shape.hpp"
 
 namespace ala::daemon {
+namespace {
+// Wall times to the microsecond: more digits are noise from the clock, not information.
+std::optional<double> rounded_ms(std::optional<double> ms) {
+  if (!ms) return ms;
+  return std::round(*ms * 1000.0) / 1000.0;
+}
+}  // namespace
 
 using nlohmann::json;
 
@@ -29,7 +38,7 @@ json to_json(const JobSummary& job) {
                     {"solved", r.solved},
                     {"started_at", opt(r.started_at)},
                     {"finished_at", opt(r.finished_at)},
-                    {"wall_ms", opt(r.wall_ms)}});
+                    {"wall_ms", opt(rounded_ms(r.wall_ms))}});
   }
   json j = {{"id", job.id},
             {"name", job.name},
