@@ -146,9 +146,10 @@ paths:
       description: |
         Every field of the configuration is optional and takes its default. With an
         `Idempotency-Key`, a request repeating an earlier one (the same configuration once
-        defaults are filled in) creates nothing: it is answered `200` with the job the first one
-        created, as it is now, and `Idempotent-Replayed: true`. Keys never expire today; they go
-        with their job when it is deleted.
+        defaults are filled in) creates nothing: it is answered with the original response
+        (`201` and the body the first request got, the job as it was then) and
+        `Idempotent-Replayed: true`. Keys expire 24 hours after their first use (then the key
+        makes a new job); they go with their job when it is deleted.
       parameters:
         - $ref: "#/components/parameters/IdempotencyKey"
       requestBody:
@@ -159,14 +160,18 @@ paths:
             example: {name: quick, runs: 4, ga: {population: 200, max_generations: 300}}
       responses:
         "201":
-          description: The job was created and queued.
+          description: |
+            The job was created and queued; or a replay of that answer (same body, with
+            `Idempotent-Replayed: true`).
           headers:
             Location: {$ref: "#/components/headers/Location"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Job"}
         "200":
-          description: A repeated request with the same `Idempotency-Key`; nothing was created.
+          description: |
+            A repeated request with an `Idempotency-Key` first used before schema version 3
+            (no response kept): the job as it is now; nothing was created.
           headers:
             Location: {$ref: "#/components/headers/Location"}
             Idempotent-Replayed:

@@ -17,6 +17,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 set(ALA_MIGRATIONS
   ${PROJECT_SOURCE_DIR}/migrations/0001_init.sql
   ${PROJECT_SOURCE_DIR}/migrations/0002_generation_events_by_reference.sql
+  ${PROJECT_SOURCE_DIR}/migrations/0003_idempotency_responses.sql
 )
 string(REPLACE ";" "|" ala_migrations_arg "${ALA_MIGRATIONS}")
 add_custom_command(

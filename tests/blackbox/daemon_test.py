@@ -463,9 +463,13 @@ class ApiTest(DaemonTestCase):
         d = self.daemon().start()
         key = {"Idempotency-Key": "dashboard-42"}
         s1, _, j1 = d.post("/api/v1/jobs", SMALL_JOB, headers=key)
+        d.wait_job(j1["id"])
         s2, h2, j2 = d.post("/api/v1/jobs", SMALL_JOB, headers=key)
-        self.assertEqual((s1, s2), (201, 200))
-        self.assertEqual(j1["id"], j2["id"])
+        # The replay is the original response: 201 and the body of then (queued), not the job
+        # as it is now (completed).
+        self.assertEqual((s1, s2), (201, 201))
+        self.assertEqual(j2, j1)
+        self.assertEqual(j2["status"], "queued")
         self.assertEqual(h2.get("Idempotent-Replayed"), "true")
         # The same configuration spelt differently is the same request.
         spelt = dict(SMALL_JOB, stop_when_solved="run")

@@ -13,6 +13,7 @@
 #include "ala/thread_pool.hpp"
 #include "daemon/http/request_parsing.hpp"
 #include "daemon/http/views.hpp"
+#include "daemon/store/sqlite/database.hpp"
 #include "daemon/store/sqlite/schema.hpp"
 #include "daemon/store/sqlite/sqlite_store.hpp"
 #include "temp_dir.hpp"
@@ -234,8 +235,17 @@ TEST_F(server_api, IdempotencyKey) {
   const HttpResponse first = call("POST", "/api/v1/jobs", kSmallJob.dump(), key);
   const HttpResponse again = call("POST", "/api/v1/jobs", kSmallJob.dump(), key);
   EXPECT_EQ(first.status, 201);
-  EXPECT_EQ(again.status, 200);
-  EXPECT_EQ(body(first)["id"], body(again)["id"]);
+  EXPECT_EQ(again.status, 201);  // the original response, replayed
+  EXPECT_EQ(again.body, first.body);
+  // A key older than its time to live is forgotten: the same request makes a new job.
+  {
+    Database db(path_, Database::Mode::read_write_create);
+    db.exec("UPDATE idempotency_keys SET created_at = '2000-01-01T00:00:00.000Z'");
+  }
+  const HttpResponse later = call("POST", "/api/v1/jobs", kSmallJob.dump(), key);
+  EXPECT_EQ(later.status, 201);
+  EXPECT_NE(body(later)["id"], body(first)["id"]);
+  EXPECT_EQ(call("POST", "/api/v1/jobs", kSmallJob.dump(), key).body, later.body);
   expect_error(call("POST", "/api/v1/jobs", R"({"runs": 3})", key), 409, "idempotency_conflict");
   expect_error(call("POST", "/api/v1/jobs", "{}", {{"Idempotency-Key", "has space"}}), 400,
                "invalid_parameter", "Idempotency-Key");

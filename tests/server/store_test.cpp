@@ -371,7 +371,7 @@ TEST(server_store_migration, GenerationEventsSurviveTheUpgradeUnchanged) {
         .bind(1, generation_data)
         .run();
   }
-  EXPECT_EQ(prepare_database(path).version, 2);
+  EXPECT_EQ(prepare_database(path).version, 3);  // the newest migration (0003: idempotency responses)
   EXPECT_EQ(count_rows(path, "SELECT count(*) FROM events WHERE data IS NULL"), 1);
   SqliteStore store(path);
   const auto events = store.events(1, 0, 10);

@@ -55,7 +55,16 @@ HttpResponse post_job(ApiContext& c, const HttpRequest& request) {
     c.hub.publish();
     c.scheduler.wake();
   }
-  HttpResponse r = json_response(result.created ? 201 : 200, to_json(result.job));
+  HttpResponse r;
+  if (!result.created && result.original_response) {
+    // A replay is answered as the first request was: 201 and the body it got then.
+    r.status = 201;
+    r.body = *result.original_response;
+  } else {
+    // (A key kept before responses were, schema version 2, answers the job as it is now.)
+    r = json_response(result.created ? 201 : 200, to_json(result.job));
+    if (result.created && key) c.store.keep_response(*key, r.body);
+  }
   r.headers.emplace_back("Location", "/api/v1/jobs/" + std::to_string(result.job.id));
   if (!result.created) r.headers.emplace_back("Idempotent-Replayed", "true");
   return r;

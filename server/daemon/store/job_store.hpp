@@ -75,7 +75,12 @@ struct StoredGenome {
 struct SubmitResult {
   JobSummary job;
   bool created = false;  // false: an earlier request with the same idempotency key
+  // When not created: the body the first request was answered with (keep_response), if kept.
+  std::optional<std::string> original_response;
 };
+
+// How long an idempotency key is remembered; an expired key is free to make a new job.
+inline constexpr int kIdempotencyKeyTtlSeconds = 24 * 60 * 60;
 
 // An idempotency key reused with a different configuration.
 class IdempotencyConflict : public std::runtime_error {
@@ -126,6 +131,8 @@ class JobStore {
   // `config` came from parse_job_config. Throws IdempotencyConflict.
   virtual SubmitResult submit(JobConfigPtr config,
                               const std::optional<std::string>& idempotency_key) = 0;
+  // The body a new job's creation was answered with, replayed for its idempotency key.
+  virtual void keep_response(const std::string& idempotency_key, const std::string& body) = 0;
   virtual std::optional<JobSummary> job(std::int64_t id) = 0;
   // Newest first; ids below `before` when given.
   virtual std::vector<JobSummary> jobs(std::optional<Status> status, int limit,

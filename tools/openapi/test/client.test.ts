@@ -86,13 +86,14 @@ test("submits a job, waits for it and reads its best genome through the generate
   assert.equal(submitted.data!.config.ga.population, 50);
   assert.equal(submitted.data!.config.ga.tournament_size, 5);  // a default, filled in
 
-  // The same key and body again: the same job, nothing new.
+  // The same key and body again: the original response replayed, nothing new.
   const replayed = await client.POST("/api/v1/jobs", {
     body: JOB,
     params: { header: { "Idempotency-Key": "client-test-1" } },
   });
-  assert.equal(replayed.response.status, 200);
-  assert.equal(replayed.data!.id, id);
+  assert.equal(replayed.response.status, 201);
+  assert.equal(replayed.response.headers.get("Idempotent-Replayed"), "true");
+  assert.deepEqual(replayed.data, submitted.data);
 
   const done: Job = await until("the job to end", async () => {
     const { data } = await client.GET("/api/v1/jobs/{id}", { params: { path: { id } } });

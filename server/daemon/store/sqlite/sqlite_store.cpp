@@ -66,6 +66,12 @@ class SqliteStore::Connection {
 
   SubmitResult submit(const JobConfigPtr& config,
                       const std::optional<std::string>& idempotency_key);
+  void keep_response(const std::string& idempotency_key, const std::string& body) {
+    db_.prepare("UPDATE idempotency_keys SET response = ? WHERE key = ?")
+        .bind(1, body)
+        .bind(2, idempotency_key)
+        .run();
+  }
   std::optional<JobSummary> job(std::int64_t id);
   std::vector<JobSummary> jobs(std::optional<Status> status, int limit,
                                std::optional<std::int64_t> before);
@@ -103,15 +109,24 @@ SubmitResult SqliteStore::Connection::submit(const JobConfigPtr& config,
   const std::string canonical = job_config_to_json(*config).dump();
   Transaction tx(db_);
   if (idempotency_key) {
-    Statement seen = db_.prepare("SELECT config, job_id FROM idempotency_keys WHERE key = ?");
+    // Expired keys go first: ISO-8601 UTC strings of one format compare as times.
+    std::string ttl = std::to_string(-kIdempotencyKeyTtlSeconds);  // "-86400"
+    ttl += " seconds";
+    db_.prepare("DELETE FROM idempotency_keys WHERE created_at < strftime('%Y-%m-%dT%H:%M:%fZ', "
+                "'now', ?)")
+        .bind(1, ttl)
+        .run();
+    Statement seen =
+        db_.prepare("SELECT config, job_id, response FROM idempotency_keys WHERE key = ?");
     seen.bind(1, *idempotency_key);
     if (seen.step()) {
       if (seen.text(0) != canonical)
         throw IdempotencyConflict("Idempotency-Key was already used for a different job "
                                   "configuration");
       const std::int64_t id = seen.int64(1);
+      std::optional<std::string> response = seen.opt_text(2);
       tx.commit();
-      return {*job(id), false};
+      return {*job(id), false, std::move(response)};
     }
   }
   db_.prepare("INSERT INTO jobs (name, status, config, stop_when_solved) VALUES (?, 'queued', ?, ?)")
@@ -126,7 +141,8 @@ SubmitResult SqliteStore::Connection::submit(const JobConfigPtr& config,
     insert_run.bind(1, id).bind(2, r).bind(3, std::int64_t(run_seed(*config, r))).run();
   }
   if (idempotency_key)
-    db_.prepare("INSERT INTO idempotency_keys (key, config, job_id) VALUES (?, ?, ?)")
+    db_.prepare("INSERT INTO idempotency_keys (key, config, job_id, created_at) "
+                "VALUES (?, ?, ?, strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))")
         .bind(1, *idempotency_key)
         .bind(2, canonical)
         .bind(3, id)
@@ -134,7 +150,7 @@ SubmitResult SqliteStore::Connection::submit(const JobConfigPtr& config,
   add_event(id, job_status_event(id, Status::queued));
   tx.commit();
   configs_.put(id, config);
-  return {*job(id), true};
+  return {*job(id), true, std::nullopt};
 }
 
 JobSummary SqliteStore::Connection::load_job(Statement& row) {
@@ -604,6 +620,9 @@ std::optional<StoredGenome> SqliteStore::best(std::int64_t job, std::optional<in
   return lease()->best(job, run);
 }
 CancelResult SqliteStore::cancel(std::int64_t job) { return lease()->cancel(job); }
+void SqliteStore::keep_response(const std::string& idempotency_key, const std::string& body) {
+  lease()->keep_response(idempotency_key, body);
+}
 DeleteResult SqliteStore::remove(std::int64_t job) { return lease()->remove(job); }
 bool SqliteStore::job_exists(std::int64_t job) { return lease()->job_exists(job); }
 std::vector<JobEvent> SqliteStore::events(std::int64_t job, std::int64_t after_id, int limit) {

@@ -28,6 +28,7 @@ class SqliteStore final : public JobStore {
 
   SubmitResult submit(JobConfigPtr config,
                       const std::optional<std::string>& idempotency_key) override;
+  void keep_response(const std::string& idempotency_key, const std::string& body) override;
   std::optional<JobSummary> job(std::int64_t id) override;
   std::vector<JobSummary> jobs(std::optional<Status> status, int limit,
                                std::optional<std::int64_t> before) override;
