@@ -231,7 +231,7 @@ paths:
       summary: Delete a job that is not running
       description: |
         Removes the job with its runs, statistics, checkpoints, events and idempotency keys.
-        Open event streams of the job end. Today the 204 carries `Content-Length: 0`.
+        Open event streams of the job end. Today the 204 carries `Content-Length: 0` (cpp-httplib 0.11 adds it to every response without a body).
       responses:
         "204":
           description: Deleted.
