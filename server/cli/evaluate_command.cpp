@@ -1,9 +1,11 @@
 #include "cli/evaluate_command.hpp"
 
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "ala/genome_file.hpp"
@@ -11,55 +13,55 @@
 #include "ala/life.hpp"
 #include "ala/life_record.hpp"
 #include "ala/trial.hpp"
-#include "cli/arguments.hpp"
 #include "cli/input_files.hpp"
+#include "cli/usage_error.hpp"
 
 namespace ala::cli {
-namespace {
 
 using nlohmann::json;
 
-constexpr const char* kUsage = R"(usage: alad evaluate --genome G.json [--config JOB.json] [--world W.json | --test]
+void add_evaluate_options(CLI::App& evaluate, EvaluateOptions& o) {
+  const std::string about =
+      "Lives the genome in the configured world (default: Table 1 of the paper) and prints its\n"
+      "life record (SPEC.md section 11) as JSON on standard output. The genome's own network\n"
+      "(hidden, context, activation) is used; a configuration whose network section says\n"
+      "otherwise is refused.\n\n"
+      "With more than one life (several worlds, or \"episodes\" above 1) it prints\n"
+      "{\"lives\": [record + \"world\", \"episode\", \"start\"], \"mean_age\", \"survived\"}\n"
+      "instead (on one line), survived being the fraction of lives that reached max_age. Slips\n"
+      "and random starts draw from the job's seed (generation 0), so the output is repeatable.";
+  // As before CLI11: an option given twice takes its last value (a script can append one).
+  evaluate.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  evaluate.add_option("--genome", o.genome, "the genome file (SPEC.md section 10); - reads stdin")
+      ->type_name("G.json");
+  evaluate.add_option("--config", o.config, "the job configuration whose world and agent to use")
+      ->type_name("JOB.json");
+  evaluate
+      .add_option("--world", o.world,
+                  "live in this world instead: a world object (like a job's \"world\") or a\n"
+                  "list of worlds and generators (like a job's \"worlds\")")
+      ->type_name("W.json");
+  evaluate.add_flag("--test", o.test, "live in the job's test worlds (--config with test_worlds)");
+  evaluate.add_flag("--json", o.json, "the record on one line (default: one step a line)");
+  evaluate.footer(about);
+}
 
-Lives the genome in the configured world (default: Table 1 of the paper) and prints its life
-record (SPEC.md section 11) as JSON on standard output. `--genome -` reads standard input.
-The genome's own network (hidden, context, activation) is used; a configuration whose network
-section says otherwise is refused.
-
-  --world W.json  live in this world instead: a world object (like a job's "world") or a list of
-                  worlds and generators (like a job's "worlds")
-  --test          live in the job's test worlds (--config with "test_worlds")
-
-With more than one life (several worlds, or "episodes" above 1) it prints
-{"lives": [record + "world", "episode", "start"], "mean_age", "survived"} instead, survived being
-the fraction of lives that reached max_age. Slips and random starts draw from the job's seed
-(generation 0), so the output is repeatable.
-)";
-
-}  // namespace
-
-int evaluate_main(const std::vector<std::string>& args) {
-  const auto opts = Arguments::parse(
-      args, {{"genome"}, {"config"}, {"world"}, {"test", false}, {"help", false}});
-  if (opts.has("help")) {
-    std::cout << kUsage;
-    return 0;
-  }
-  const auto genome_path = opts.value("genome");
-  if (!genome_path) throw UsageError("--genome is required (a genome file, or - for stdin)");
-  const GenomeFile genome = read_genome(*genome_path);
-  if (opts.has("test") && opts.value("world"))
-    throw UsageError("--test and --world cannot be given together");
+int evaluate_main(const EvaluateOptions& o) {
+  if (o.genome.empty()) throw UsageError("--genome is required (a genome file, or - for stdin)");
+  const GenomeFile genome = read_genome(o.genome);
+  if (o.test && !o.world.empty()) throw UsageError("--test and --world cannot be given together");
 
   // The job's own JSON, so that a replaced world list is read with the job's other settings.
   json raw = json::object();
-  const auto config_path = opts.value("config");
+  const std::optional<std::string> config_path =
+      o.config.empty() ? std::nullopt : std::optional<std::string>(o.config);
   if (config_path) {
     read_job_config(*config_path);  // checks it, naming the file
     raw = read_json(*config_path);
   }
   std::string source = config_path ? *config_path : "configuration";
-  if (const auto world_path = opts.value("world")) {
+  if (!o.world.empty()) {
+    const std::string* world_path = &o.world;
     const json w = read_json(*world_path);
     raw.erase("world");
     raw.erase("worlds");
@@ -67,7 +69,7 @@ int evaluate_main(const std::vector<std::string>& args) {
     raw[w.is_array() ? "worlds" : "world"] = w;
     source = *world_path;
   }
-  if (opts.has("test")) {
+  if (o.test) {
     if (!raw.contains("test_worlds"))
       throw UsageError("--test needs --config with test_worlds");
     raw.erase("world");
@@ -96,7 +98,7 @@ int evaluate_main(const std::vector<std::string>& args) {
   };
   if (n.hidden != genome.network.hidden || n.further != genome.network.further ||
       n.context != genome.network.context || n.activation != genome.network.activation)
-    throw UsageError(*config_path + ": network: the configuration's network (" +
+    throw UsageError(config_path.value_or(source) + ": network: the configuration's network (" +
                      sizes(n.hidden, n.further) + " hidden, " + std::to_string(n.context) +
                      " context, " + to_string(n.activation) + ") is not the genome's (" +
                      sizes(genome.network.hidden, genome.network.further) + " hidden, " +
@@ -105,7 +107,18 @@ int evaluate_main(const std::vector<std::string>& args) {
 
   const Environment env(config);
   const std::vector<Trial> trials = draw_trials(env, config.seed, 0, TrialStream::evaluation);
-  std::cout << evaluation_to_json(env, genome.genes, trials).dump() << '\n';
+  const json record = evaluation_to_json(env, genome.genes, trials);
+  if (o.json || trials.size() != 1) {
+    std::cout << record.dump() << '\n';
+    return 0;
+  }
+  // For reading: still JSON, one step a line.
+  std::cout << "{\"age\": " << record["age"] << ", \"cause\": " << record["cause"]
+            << ", \"steps\": [";
+  const auto& steps = record["steps"];
+  for (std::size_t i = 0; i < steps.size(); ++i)
+    std::cout << (i ? ",\n  " : "\n  ") << steps[i].dump();
+  std::cout << (steps.empty() ? "]}\n" : "\n]}\n");
   return 0;
 }
 

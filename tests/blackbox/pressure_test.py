@@ -402,7 +402,7 @@ class TransportTest(DaemonTestCase):
             data, _ = read_response(s, 5)
         self.assertTrue(data.startswith(b"HTTP/1.1 400"), data)
         body = json.loads(data.partition(b"\r\n\r\n")[2])
-        self.assertEqual(body["error"]["field"], "Idempotency-Key")
+        self.assertEqual(body["field"], "Idempotency-Key")
         self.assertEqual(d.get("/api/v1/jobs")[2]["jobs"], [])
 
     def test_job_whose_checkpoint_cannot_be_stored_is_refused(self):
@@ -414,7 +414,7 @@ class TransportTest(DaemonTestCase):
         t0 = time.time()
         self.assertError(d.post("/api/v1/jobs", job), 400, "invalid_config", "ga.population")
         self.assertLess(time.time() - t0, 2)
-        self.assertIn("checkpoint", d.post("/api/v1/jobs", job)[2]["error"]["message"])
+        self.assertIn("checkpoint", d.post("/api/v1/jobs", job)[2]["detail"])
         self.assertEqual(d.get("/api/v1/jobs")[2]["jobs"], [])
         # A smaller population of the same network fits.
         job["ga"]["population"] = 2000
@@ -452,7 +452,7 @@ class StorageTest(DaemonTestCase):
 
     def readyz(self, d):
         status, _, body = d.get("/readyz")
-        return status, (body.get("error", {}).get("message", "") if isinstance(body, dict) else "")
+        return status, (body.get("detail", "") if isinstance(body, dict) else "")
 
     def test_read_only_database(self):
         d = self.daemon().start()

@@ -89,8 +89,10 @@ using server_postgres_store = PostgresStoreTest;
 
 TEST_F(server_postgres_store, PreparesOnceAndRefusesOtherDatabases) {
   const PreparedDatabase again = prepare_postgres(url());
-  EXPECT_EQ(again.version_before, 1);
-  EXPECT_EQ(again.version, 1);
+  const int newest = int(embedded_postgres_migrations().size());  // 0002: idempotency responses
+  EXPECT_EQ(newest, 2);
+  EXPECT_EQ(again.version_before, newest);
+  EXPECT_EQ(again.version, newest);
 
   const std::string other = server_->create_database("pg_other_app");
   {

@@ -250,18 +250,12 @@ HttpServer::HttpServer(Api& api, HttpServerOptions options)
     return httplib::Server::HandlerResponse::Handled;
   });
 
-  // Statuses raised by cpp-httplib itself (no body yet): give them the API's error shape.
-  s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+  // Statuses raised by cpp-httplib itself (no body yet): the API answers them (error shape,
+  // metrics, log), and the connection closes after them.
+  s.set_error_handler([&api](const httplib::Request& req, httplib::Response& res) {
     if (res.status >= 400) res.set_header("Connection", "close");
     if (!res.body.empty() || res.is_chunked_content_provider_) return;
-    const ErrorCode code = error_code_for_status(res.status);
-    std::string message = code == ErrorCode::body_too_large
-                              ? "the request body is larger than the limit"
-                              : "the request could not be served (" +
-                                    std::to_string(res.status) + ")";
-    const HttpResponse e = error_response({code, message});
-    res.set_content(e.body, e.content_type);
-    spdlog::debug("{} {} -> {} (transport)", req.method, req.path, res.status);
+    write_back(api.refuse(req.method, req.target, res.status), res);
   });
   s.set_exception_handler(
       [](const httplib::Request& req, httplib::Response& res, std::exception_ptr) {

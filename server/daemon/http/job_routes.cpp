@@ -68,7 +68,16 @@ HttpResponse post_job(ApiContext& c, const HttpRequest& request) {
     c.hub.publish();
     c.scheduler.wake();
   }
-  HttpResponse r = json_response(result.created ? 201 : 200, to_json(result.job));
+  HttpResponse r;
+  if (!result.created && result.original_response) {
+    // A replay is answered as the first request was: 201 and the body it got then.
+    r.status = 201;
+    r.body = *result.original_response;
+  } else {
+    // (A key kept before responses were, schema version 2, answers the job as it is now.)
+    r = json_response(result.created ? 201 : 200, to_json(result.job));
+    if (result.created && key) c.store.keep_response(*key, r.body);
+  }
   r.headers.emplace_back("Location", "/api/v1/jobs/" + std::to_string(result.job.id));
   if (!result.created) r.headers.emplace_back("Idempotent-Replayed", "true");
   return r;
@@ -86,7 +95,8 @@ HttpResponse list_jobs(ApiContext& c, const HttpRequest& request) {
   }
   const int limit = int(int_param(request, "limit", 1, kMaxJobsLimit).value_or(kDefaultJobsLimit));
   const auto before = int_param(request, "before", 1, kMaxId);
-  return json_response(200, job_list_view(c.store.jobs(status, limit, before), limit));
+  // One more than the page: next_before is set only when there is a next page.
+  return json_response(200, job_list_view(c.store.jobs(status, limit + 1, before), limit));
 }
 
 HttpResponse get_job(ApiContext& c, const RouteParams& params) {
@@ -96,8 +106,9 @@ HttpResponse get_job(ApiContext& c, const RouteParams& params) {
   return json_response(200, to_json(*job));
 }
 
-HttpResponse post_cancel(ApiContext& c, const RouteParams& params) {
+HttpResponse post_cancel(ApiContext& c, const HttpRequest& request, const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
+  require_json_if_body(request);
   require_writable(c);
   switch (c.store.cancel(id)) {
     case CancelResult::not_found: raise_no_such_job(id);
@@ -145,7 +156,7 @@ void add_job_routes(Router& router, ApiContext& c) {
   router.add("DELETE", "/api/v1/jobs/{id}", Access::token,
              [&c](const HttpRequest&, const RouteParams& p) { return delete_job(c, p); });
   router.add("POST", "/api/v1/jobs/{id}/cancel", Access::token,
-             [&c](const HttpRequest&, const RouteParams& p) { return post_cancel(c, p); });
+             [&c](const HttpRequest& r, const RouteParams& p) { return post_cancel(c, r, p); });
 }
 
 }  // namespace ala::daemon

@@ -1,5 +1,9 @@
 #include "daemon/http/views.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
 #include "ala/config.hpp"
 #include "ala/generation_stats.hpp"
 #include "ala/genome_file.hpp"
@@ -7,6 +11,13 @@
 #include "daemon/http/study_views.hpp"
 
 namespace ala::daemon {
+namespace {
+// Wall times to the microsecond: more digits are noise from the clock, not information.
+std::optional<double> rounded_ms(std::optional<double> ms) {
+  if (!ms) return ms;
+  return std::round(*ms * 1000.0) / 1000.0;
+}
+}  // namespace
 
 using nlohmann::json;
 
@@ -35,7 +46,7 @@ json to_json(const JobSummary& job) {
                     {"solved", r.solved},
                     {"started_at", opt(r.started_at)},
                     {"finished_at", opt(r.finished_at)},
-                    {"wall_ms", opt(r.wall_ms)}});
+                    {"wall_ms", opt(rounded_ms(r.wall_ms))}});
   }
   json j = {{"id", job.id},
             {"name", job.name},
@@ -55,9 +66,10 @@ json to_json(const JobSummary& job) {
 
 json job_list_view(const std::vector<JobSummary>& jobs, int limit) {
   json list = json::array();
-  for (const JobSummary& j : jobs) list.push_back(to_json(j));
+  const std::size_t shown = std::min(jobs.size(), std::size_t(limit));
+  for (std::size_t i = 0; i < shown; ++i) list.push_back(to_json(jobs[i]));
   json next = nullptr;
-  if (int(jobs.size()) == limit && !jobs.empty()) next = jobs.back().id;
+  if (jobs.size() > shown) next = jobs[shown - 1].id;
   return {{"jobs", std::move(list)}, {"next_before", next}};
 }
 

@@ -156,6 +156,7 @@ class PostgresStore::Session {
   std::optional<StoredGenome> best(std::int64_t job, std::optional<int> run);
   CancelResult cancel(std::int64_t job);
   DeleteResult remove(std::int64_t job);
+  void keep_response(const std::string& idempotency_key, const std::string& body);
   bool job_exists(std::int64_t job);
   std::vector<JobEvent> events(std::int64_t job, std::int64_t after_id, int limit);
   StoreCounts counts();
@@ -214,16 +215,23 @@ SubmitResult PostgresStore::Session::submit(const JobConfigPtr& config_ptr,
     try {
       std::int64_t id = 0;
       bool created = false;
+      std::optional<std::string> response;
       {
         pqxx::work tx(conn_);
         if (idempotency_key) {
+          // Expired keys go first, as in the SQLite store.
+          tx.exec_params("DELETE FROM idempotency_keys WHERE created_at < now() - $1 * interval "
+                         "'1 second'",
+                         kIdempotencyKeyTtlSeconds);
           const pqxx::result seen = tx.exec_params(
-              "SELECT config, job_id FROM idempotency_keys WHERE key = $1", *idempotency_key);
+              "SELECT config, job_id, response FROM idempotency_keys WHERE key = $1",
+              *idempotency_key);
           if (!seen.empty()) {
             if (seen[0][0].as<std::string>() != canonical)
               throw IdempotencyConflict("Idempotency-Key was already used for a different job "
                                         "configuration");
             id = seen[0][1].as<std::int64_t>();
+            if (!seen[0][2].is_null()) response = seen[0][2].as<std::string>();
           }
         }
         if (id == 0) {
@@ -245,7 +253,7 @@ SubmitResult PostgresStore::Session::submit(const JobConfigPtr& config_ptr,
         tx.commit();
       }
       if (created) configs_.put(id, config_ptr);
-      return {*job(id), created};
+      return {*job(id), created, std::move(response)};
     } catch (const pqxx::unique_violation&) {
       if (round > 0 || !idempotency_key) throw;
     }
@@ -310,6 +318,14 @@ std::optional<JobSummary> PostgresStore::Session::job(std::int64_t id) {
   ReadTx tx(conn_);
   if (tx.exec_params("SELECT 1 FROM jobs WHERE id = $1", id).empty()) return std::nullopt;
   return load_job(tx, id);
+}
+
+void PostgresStore::Session::keep_response(const std::string& idempotency_key,
+                                           const std::string& body) {
+  pqxx::work tx(conn_);
+  tx.exec_params("UPDATE idempotency_keys SET response = $1 WHERE key = $2", body,
+                 idempotency_key);
+  tx.commit();
 }
 
 bool PostgresStore::Session::job_exists(std::int64_t id) {
@@ -818,6 +834,9 @@ CancelResult PostgresStore::cancel(std::int64_t job) {
 }
 DeleteResult PostgresStore::remove(std::int64_t job) {
   return with_session([&](Session& s) { return s.remove(job); });
+}
+void PostgresStore::keep_response(const std::string& idempotency_key, const std::string& body) {
+  with_session([&](Session& s) { s.keep_response(idempotency_key, body); });
 }
 bool PostgresStore::job_exists(std::int64_t job) {
   return with_session([&](Session& s) { return s.job_exists(job); });

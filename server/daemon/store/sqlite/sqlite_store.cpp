@@ -72,6 +72,12 @@ class SqliteStore::Connection {
 
   SubmitResult submit(const JobConfigPtr& config,
                       const std::optional<std::string>& idempotency_key);
+  void keep_response(const std::string& idempotency_key, const std::string& body) {
+    db_.prepare("UPDATE idempotency_keys SET response = ? WHERE key = ?")
+        .bind(1, body)
+        .bind(2, idempotency_key)
+        .run();
+  }
   std::optional<JobSummary> job(std::int64_t id);
   std::vector<JobSummary> jobs(std::optional<Status> status, int limit,
                                std::optional<std::int64_t> before);
@@ -120,27 +126,37 @@ SubmitResult SqliteStore::Connection::submit(const JobConfigPtr& config,
   const std::string canonical = job_config_to_json(*config).dump();
   Transaction tx(db_);
   if (idempotency_key) {
-    Statement seen = db_.prepare("SELECT config, job_id FROM idempotency_keys WHERE key = ?");
+    // Expired keys go first: ISO-8601 UTC strings of one format compare as times.
+    std::string ttl = std::to_string(-kIdempotencyKeyTtlSeconds);  // "-86400"
+    ttl += " seconds";
+    db_.prepare("DELETE FROM idempotency_keys WHERE created_at < strftime('%Y-%m-%dT%H:%M:%fZ', "
+                "'now', ?)")
+        .bind(1, ttl)
+        .run();
+    Statement seen =
+        db_.prepare("SELECT config, job_id, response FROM idempotency_keys WHERE key = ?");
     seen.bind(1, *idempotency_key);
     if (seen.step()) {
       if (seen.text(0) != canonical)
         throw IdempotencyConflict("Idempotency-Key was already used for a different job "
                                   "configuration");
       const std::int64_t id = seen.int64(1);
+      std::optional<std::string> response = seen.opt_text(2);
       tx.commit();
-      return {*job(id), false};
+      return {*job(id), false, std::move(response)};
     }
   }
   const std::int64_t id = insert_job(*config, canonical);
   if (idempotency_key)
-    db_.prepare("INSERT INTO idempotency_keys (key, config, job_id) VALUES (?, ?, ?)")
+    db_.prepare("INSERT INTO idempotency_keys (key, config, job_id, created_at) "
+                "VALUES (?, ?, ?, strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))")
         .bind(1, *idempotency_key)
         .bind(2, canonical)
         .bind(3, id)
         .run();
   tx.commit();
   configs_.put(id, config);
-  return {*job(id), true};
+  return {*job(id), true, std::nullopt};
 }
 
 // The job, its seeded runs and its `queued` event, inside the caller's transaction.
@@ -749,6 +765,9 @@ DeleteResult SqliteStore::remove(std::int64_t job) {
 }
 bool SqliteStore::job_exists(std::int64_t job) {
   return guarded([&](Lease c) { return c->job_exists(job); });
+}
+void SqliteStore::keep_response(const std::string& idempotency_key, const std::string& body) {
+  guarded([&](Lease c) { c->keep_response(idempotency_key, body); });
 }
 std::vector<JobEvent> SqliteStore::events(std::int64_t job, std::int64_t after_id, int limit) {
   return guarded([&](Lease c) { return c->events(job, after_id, limit); });
