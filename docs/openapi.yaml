@@ -569,14 +569,14 @@ paths:
         "201":
           description: The study was created and its jobs queued.
           headers:
-            Location: {$ref: "#/components/headers/Location"}
+            Location: {$ref: "#/components/headers/StudyLocation"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Study"}
         "200":
           description: "A repeated request with the same `Idempotency-Key`: the study it made."
           headers:
-            Location: {$ref: "#/components/headers/Location"}
+            Location: {$ref: "#/components/headers/StudyLocation"}
             Idempotent-Replayed:
               description: Always `true`.
               required: true
@@ -898,7 +898,9 @@ paths:
       tags: [service]
       operationId: getReadiness
       summary: Readiness
-      description: Ready once the database is open and the workers run. Never needs a token.
+      description: |
+        Ready once the database is open and the workers run, and while the database can be
+        written. Never needs a token.
       security: [{}]
       responses:
         "200":
@@ -913,14 +915,15 @@ paths:
                   status: {const: ready}
         "400": {$ref: "#/components/responses/BadRequest"}
         "503":
-          description: Starting or stopping (`detail` says which).
+          description: |
+            Starting or stopping (`detail` is `starting` or `stopping`), or the database cannot
+            be written (`detail` says why: read-only, gone, replaced, unreachable).
           content:
             application/problem+json:
               schema:
                 $ref: "#/components/schemas/Error"
                 properties:
                   code: {const: not_ready}
-                  detail: {enum: [starting, stopping]}
 
   /metrics:
     get:
@@ -1015,6 +1018,10 @@ components:
       description: The job's URL, `/api/v1/jobs/{id}`.
       required: true
       schema: {type: string, pattern: "^/api/v1/jobs/[1-9][0-9]*$"}
+    StudyLocation:
+      description: The study's URL, `/api/v1/studies/{id}`.
+      required: true
+      schema: {type: string, pattern: "^/api/v1/studies/[1-9][0-9]*$"}
 
   responses:
     BadRequest:

@@ -441,8 +441,10 @@ def wait_for(predicate, timeout, what):
 
 class StorageTest(DaemonTestCase):
     def set_read_only(self, paths, read_only):
-        """chmod for an ordinary user; root ignores file modes, so chattr's immutable flag."""
-        for p in paths:
+        """chmod for an ordinary user; root ignores file modes, so chattr's immutable flag.
+        Restored last to first (the write-ahead log before the file), so that no moment has the
+        file writable and its log not, a second problem the daemon would log."""
+        for p in (paths if read_only else list(reversed(paths))):
             if os.geteuid() == 0:
                 r = subprocess.run(["chattr", "+i" if read_only else "-i", p], capture_output=True)
                 if r.returncode != 0:

@@ -43,8 +43,10 @@ const char* reason(int status) {
 std::string error_message(int status, const std::string& message) {
   const HttpResponse e = error_response({error_code_for_status(status), message});
   std::string out = "HTTP/1.1 " + std::to_string(status) + " " + reason(status) + "\r\n";
-  out += "Content-Type: application/json\r\nContent-Length: " + std::to_string(e.body.size()) +
-         "\r\nConnection: close\r\n\r\n";
+  out += "Content-Type: " + e.content_type + "\r\nContent-Length: " +
+         std::to_string(e.body.size()) + "\r\n";
+  if (status == 503) out += "Retry-After: 1\r\n";  // as every 503 of the API carries one
+  out += "Connection: close\r\n\r\n";
   out += e.body;
   return out;
 }
@@ -282,6 +284,21 @@ void ConnectionGate::examine(Held& h) {
 
 void ConnectionGate::refuse(Held& h, int status, const std::string& message) {
   spdlog::debug("connection {}: {} {}", h.conn->fd, status, message);
+  if (options_.on_refusal) {
+    // The request line's first two words, as far as they arrived.
+    const std::string& in = h.conn->in;
+    const std::size_t line_end = std::min(in.find_first_of("\r\n"), in.size());
+    const std::size_t sp = in.find(' ');
+    std::string method = in.substr(0, std::min(sp, line_end));
+    for (char ch : method)
+      if (ch < 'A' || ch > 'Z') method.clear();
+    std::string target;
+    if (sp < line_end) {
+      const std::size_t sp2 = std::min(in.find(' ', sp + 1), line_end);
+      target = in.substr(sp + 1, std::min<std::size_t>(sp2 - sp - 1, 256));
+    }
+    options_.on_refusal(method, target, status);
+  }
   send_now(h.conn->fd, error_message(status, message));
   start_draining(h);
 }

@@ -47,6 +47,10 @@ struct GateOptions {
   std::chrono::milliseconds idle_timeout{5000};
   std::size_t max_connections = 1024;
   HeadLimits limits;
+  // Told of every request the gate answers itself (400, 408, 411, 413, 414, 431), with the
+  // request line's method and target as far as they arrived; called on the gate's thread.
+  std::function<void(const std::string& method, const std::string& target, int status)>
+      on_refusal;
 };
 
 class ConnectionGate {

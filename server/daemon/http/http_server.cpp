@@ -200,6 +200,7 @@ class Processor : public httplib::Server {
 struct HttpServer::Impl {
   Processor processor;
   std::unique_ptr<ConnectionGate> gate;
+  Api* refusals = nullptr;  // counts and logs what the gate refuses (Api::refuse)
   std::unique_ptr<TaskPool> api;
   std::unique_ptr<TaskPool> heavy;
   std::unique_ptr<TaskPool> streams;
@@ -221,6 +222,7 @@ struct HttpServer::Impl {
 
 HttpServer::HttpServer(Api& api, HttpServerOptions options)
     : impl_(std::make_unique<Impl>()), options_(std::move(options)) {
+  impl_->refusals = &api;
   httplib::Server& s = impl_->processor;
   impl_->write_timeout = options_.write_timeout;
   s.set_payload_max_length(options_.max_body);
@@ -277,6 +279,10 @@ void HttpServer::bind() {
   gate.max_connections = options_.max_connections;
   gate.limits.max_body = options_.max_body;
   Impl* impl = impl_.get();
+  // The gate answers these itself; the API counts them as the transport's refusals.
+  gate.on_refusal = [impl](const std::string& method, const std::string& target, int status) {
+    impl->refusals->refuse(method, target, status);
+  };
   impl_->gate = std::make_unique<ConnectionGate>(l.fd, gate, [impl](std::shared_ptr<Connection> c) {
     TaskPool* pool = nullptr;
     switch (lane_of(c->head)) {

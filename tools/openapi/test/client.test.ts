@@ -125,8 +125,11 @@ test("submits a job, waits for it and reads its best genome through the generate
   // The genome lives its recorded age again, in the job's world.
   const life = await client.POST("/api/v1/evaluate", { body: { genome, config: JOB } });
   assert.equal(life.response.status, 200, JSON.stringify(life.error));
-  assert.equal(life.data!.age, genome.fitness);
-  assert.equal(life.data!.steps.length, life.data!.age);
+  // One world and one episode: one life record (several lives would be {lives, mean_age, ...}).
+  const record = life.data!;
+  assert.ok("age" in record, JSON.stringify(record).slice(0, 200));
+  assert.equal(record.age, genome.fitness);
+  assert.equal(record.steps.length, record.age);
 
   // Errors come typed too.
   const missing = await client.GET("/api/v1/jobs/{id}/runs/{run}/best", {
