@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -9,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
+#include <optional>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -18,9 +21,9 @@
 #include "ala/job.hpp"
 #include "ala/network_shape.hpp"
 #include "ala/thread_pool.hpp"
-#include "cli/arguments.hpp"
 #include "cli/input_files.hpp"
 #include "cli/progress.hpp"
+#include "cli/usage_error.hpp"
 #include "study/study.hpp"
 #include "study/study_result.hpp"
 
@@ -59,6 +62,55 @@ then prints a table of the arms and the verdict for the compared pair.
   --max-jobs N         refuse a study of more jobs (default 1000)
 Ctrl-C stops between generations and still writes the result so far (exit code 1).
 )";
+
+// study's own arguments, which main hands on unparsed: "--name value" or "--name=value", the
+// last one given wins; --help alone takes no value.
+struct StudyArguments {
+  bool help = false;
+  std::map<std::string, std::string> values;
+
+  std::optional<std::string> value(const std::string& name) const {
+    auto it = values.find(name);
+    if (it == values.end()) return std::nullopt;
+    return it->second;
+  }
+  std::optional<int> integer(const std::string& name, int lo, int hi) const {
+    auto v = value(name);
+    if (!v) return std::nullopt;
+    return integer_option("--" + name, *v, lo, hi);
+  }
+};
+
+StudyArguments parse_study_arguments(const std::vector<std::string>& args) {
+  static const char* const kNames[] = {"config", "out", "threads", "compare", "max-runs",
+                                       "max-jobs"};
+  StudyArguments out;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (arg == "--help" || arg == "-h") {
+      out.help = true;
+      continue;
+    }
+    if (!arg.starts_with("--") || arg.size() == 2)
+      throw UsageError("unexpected argument '" + arg + "' (see alad study --help)");
+    std::string name = arg.substr(2);
+    std::optional<std::string> inline_value;
+    if (auto eq = name.find('='); eq != std::string::npos) {
+      inline_value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+    }
+    if (std::find(std::begin(kNames), std::end(kNames), name) == std::end(kNames))
+      throw UsageError("unknown option '--" + name + "' (see alad study --help)");
+    if (inline_value) {
+      out.values[name] = *inline_value;
+    } else if (i + 1 < args.size()) {
+      out.values[name] = args[++i];
+    } else {
+      throw UsageError("option '--" + name + "' needs a value");
+    }
+  }
+  return out;
+}
 
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_study_interrupt(int) { g_interrupted = true; }
@@ -241,10 +293,8 @@ void print_result(const Study& s, const StudyResult& r) {
 }  // namespace
 
 int study_main(const std::vector<std::string>& args) {
-  const auto opts = Arguments::parse(
-      args,
-      {{"config"}, {"out"}, {"threads"}, {"compare"}, {"max-runs"}, {"max-jobs"}, {"help", false}});
-  if (opts.has("help")) {
+  const StudyArguments opts = parse_study_arguments(args);
+  if (opts.help) {
     std::cout << kUsage;
     return 0;
   }

@@ -7,6 +7,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(CLI11 2 CONFIG REQUIRED)  # serve's flags (serve_options.cpp)
 # Debian ships cpp-httplib compiled (not header-only); its pkg-config file carries the macros the
 # library was built with, which change the layout of its classes, so they must be used here too.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
@@ -20,6 +21,7 @@ set(ALA_MIGRATIONS
   ${PROJECT_SOURCE_DIR}/migrations/0002_generation_events_by_reference.sql
   ${PROJECT_SOURCE_DIR}/migrations/0003_studies.sql
   ${PROJECT_SOURCE_DIR}/migrations/0004_test_stats.sql
+  ${PROJECT_SOURCE_DIR}/migrations/0005_idempotency_responses.sql
 )
 string(REPLACE ";" "|" ala_migrations_arg "${ALA_MIGRATIONS}")
 add_custom_command(
@@ -34,6 +36,7 @@ add_custom_command(
 # The PostgreSQL store's migrations (migrations/postgres/), embedded the same way.
 set(ALA_POSTGRES_MIGRATIONS
   ${PROJECT_SOURCE_DIR}/migrations/postgres/0001_init.sql
+  ${PROJECT_SOURCE_DIR}/migrations/postgres/0002_idempotency_responses.sql
 )
 string(REPLACE ";" "|" ala_pg_migrations_arg "${ALA_POSTGRES_MIGRATIONS}")
 add_custom_command(
@@ -56,6 +59,7 @@ add_library(ala_daemon STATIC
   http/job_routes.cpp
   http/listener.cpp
   http/request_head.cpp
+  http/meta_routes.cpp
   http/request_parsing.cpp
   http/router.cpp
   http/static_files.cpp
@@ -66,6 +70,7 @@ add_library(ala_daemon STATIC
   http/views.cpp
   jobs/event_hub.cpp
   jobs/event_stream.cpp
+  jobs/histogram.cpp
   jobs/metrics.cpp
   jobs/scheduler.cpp
   model/job_event.cpp
@@ -89,10 +94,12 @@ add_library(ala_daemon STATIC
 )
 # server/ is the include root ("daemon/serve_command.hpp"), for main.cpp and the tests.
 target_include_directories(ala_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# ala_version.hpp (server/CMakeLists.txt), for /api/v1/version and ala_build_info.
+target_include_directories(ala_daemon PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/..)
 target_compile_definitions(ala_daemon PRIVATE
   ALA_SOURCE_WEB_DIR="${PROJECT_SOURCE_DIR}/web/dist")
 # Public: the daemon's headers speak nlohmann::json and the core's types.
 target_link_libraries(ala_daemon
-  PUBLIC ala::core ala_study nlohmann_json::nlohmann_json
-  PRIVATE spdlog::spdlog SQLite::SQLite3 PkgConfig::HTTPLIB ala_warnings
-  PUBLIC PkgConfig::PQXX)
+  PUBLIC ala::core ala_study nlohmann_json::nlohmann_json PkgConfig::PQXX
+  PRIVATE spdlog::spdlog SQLite::SQLite3 PkgConfig::HTTPLIB CLI11::CLI11 ala_openapi
+          ala_warnings)

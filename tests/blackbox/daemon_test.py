@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Black-box tests of `alad serve`: the real binary on a free port with a fresh database,
-spoken to over real HTTP. Python 3 standard library only.
+spoken to over real HTTP. Python 3 standard library, PyYAML and jsonschema (openapi_check.py
+checks every response against docs/openapi.yaml).
 
     python3 daemon_test.py --alad build/server/alad [-v] [TestName ...]
 """
@@ -10,6 +11,7 @@ import hashlib
 import http.client
 import json
 import os
+import re
 import pathlib
 import signal
 import socket
@@ -19,6 +21,8 @@ import sys
 import tempfile
 import time
 import unittest
+
+from openapi_check import CHECKER as OPENAPI
 
 ALAD = None  # set from the command line
 ROOT = pathlib.Path(__file__).resolve().parents[2]  # the source tree
@@ -116,9 +120,10 @@ class Daemon:
             conn.request(method, path, body=body, headers=headers)
             resp = conn.getresponse()
             data = resp.read()
+            OPENAPI.check(method, path, resp.status, resp.getheaders(), data)
             ctype = resp.getheader("Content-Type", "")
             value = data
-            if ctype.startswith("application/json") and data:
+            if ctype.startswith(("application/json", "application/problem+json")) and data:
                 value = json.loads(data)
             return resp.status, dict(resp.getheaders()), value
         finally:
@@ -179,6 +184,7 @@ def open_stream(d, job_id, timeout):
     c = http.client.HTTPConnection("127.0.0.1", d.port, timeout=timeout)
     c.request("GET", "/api/v1/jobs/%d/events" % job_id)
     r = c.getresponse()
+    OPENAPI.check("GET", "/api/v1/jobs/%d/events" % job_id, r.status, r.getheaders(), streamed=True)
     assert r.status == 200, "event stream refused with %d" % r.status
     r.readline()
     return c, r
@@ -194,6 +200,8 @@ def read_events(daemon, job_id, last_event_id=None, query="", timeout=60):
     conn = http.client.HTTPConnection("127.0.0.1", daemon.port, timeout=timeout)
     conn.request("GET", "/api/v1/jobs/%d/events%s" % (job_id, query), headers=headers)
     resp = conn.getresponse()
+    OPENAPI.check("GET", "/api/v1/jobs/%d/events" % job_id, resp.status, resp.getheaders(),
+                  streamed=True)
     assert resp.status == 200, (resp.status, resp.read())
     assert resp.getheader("Content-Type").startswith("text/event-stream")
     events, current = [], {}
@@ -205,6 +213,7 @@ def read_events(daemon, job_id, last_event_id=None, query="", timeout=60):
         if line == "":
             if "event" in current:
                 events.append((int(current["id"]), current["event"], json.loads(current["data"])))
+                OPENAPI.check_event("/api/v1/jobs/%d/events" % job_id, *events[-1][1:])
             current = {}
             continue
         if line.startswith(":"):
@@ -220,7 +229,10 @@ def stream_status(daemon, job_id):
     conn = http.client.HTTPConnection("127.0.0.1", daemon.port, timeout=10)
     try:
         conn.request("GET", "/api/v1/jobs/%d/events" % job_id)
-        return conn.getresponse().status
+        r = conn.getresponse()
+        OPENAPI.check("GET", "/api/v1/jobs/%d/events" % job_id, r.status, r.getheaders(),
+                      r.read() if r.status != 200 else b"", streamed=r.status == 200)
+        return r.status
     finally:
         conn.close()
 
@@ -275,10 +287,14 @@ class DaemonTestCase(unittest.TestCase):
         got_status, _, body = response
         self.assertEqual(got_status, status, body)
         self.assertIsInstance(body, dict, body)
-        self.assertEqual(body["error"]["code"], code, body)
-        self.assertIsInstance(body["error"]["message"], str)
+        # RFC 9457 problem details, with `code` and `field` as extension members.
+        self.assertEqual(body["code"], code, body)
+        self.assertEqual(body["status"], status, body)
+        self.assertEqual(body["type"], "https://ala.invalid/problems/" + code, body)
+        self.assertIsInstance(body["title"], str)
+        self.assertIsInstance(body["detail"], str)
         if field is not None:
-            self.assertEqual(body["error"].get("field"), field, body)
+            self.assertEqual(body.get("field"), field, body)
 
     def assertSameResult(self, daemon, job_id, reference):
         ref_stats, ref_best, ref_runs = reference
@@ -397,7 +413,7 @@ class ApiTest(DaemonTestCase):
         self.assertIn("ala_queue_depth 0", text)
         self.assertIn("ala_runs_running 0", text)
         self.assertIn("ala_generations_total 80", text)
-        self.assertIn('ala_http_requests_total{method="POST",route="/api/v1/jobs",status="201"} 1',
+        self.assertIn('ala_http_requests_total{method="POST",route="/api/v1/jobs",code="201"} 1',
                       text)
 
     def test_cancel_keeps_stats_and_best_then_delete(self):
@@ -455,9 +471,13 @@ class ApiTest(DaemonTestCase):
         d = self.daemon().start()
         key = {"Idempotency-Key": "dashboard-42"}
         s1, _, j1 = d.post("/api/v1/jobs", SMALL_JOB, headers=key)
+        d.wait_job(j1["id"])
         s2, h2, j2 = d.post("/api/v1/jobs", SMALL_JOB, headers=key)
-        self.assertEqual((s1, s2), (201, 200))
-        self.assertEqual(j1["id"], j2["id"])
+        # The replay is the original response: 201 and the body of then (queued), not the job
+        # as it is now (completed).
+        self.assertEqual((s1, s2), (201, 201))
+        self.assertEqual(j2, j1)
+        self.assertEqual(j2["status"], "queued")
         self.assertEqual(h2.get("Idempotent-Replayed"), "true")
         # The same configuration spelt differently is the same request.
         spelt = dict(SMALL_JOB, stop_when_solved="run")
@@ -488,6 +508,12 @@ class ApiTest(DaemonTestCase):
                 break
         self.assertEqual(seen, sorted(ids, reverse=True))
         self.assertEqual(pages, 3)
+        # A last page that happens to be full has no next page.
+        status, _, full = d.get("/api/v1/jobs?limit=7")
+        self.assertEqual(len(full["jobs"]), 7)
+        self.assertIsNone(full["next_before"], full)
+        status, _, first = d.get("/api/v1/jobs?limit=6")
+        self.assertEqual(first["next_before"], first["jobs"][-1]["id"])
         d.post("/api/v1/jobs/%d/cancel" % d.submit(LONG_JOB))
         status, _, cancelled = d.get("/api/v1/jobs?status=cancelled")
         self.assertEqual([j["status"] for j in cancelled["jobs"]], ["cancelled"])
@@ -618,6 +644,7 @@ def raw_request(port, data, timeout=10):
     response = b"".join(chunks)
     head, _, body = response.partition(b"\r\n\r\n")
     status = int(head.split(b" ")[1])
+    OPENAPI.check_raw(data, status, head, body)
     try:
         body = json.loads(body)
     except ValueError:
@@ -651,11 +678,11 @@ class HostileRequestTest(DaemonTestCase):
             ("PUT", "/api/v1/jobs", "{}", json_type, 405, "method_not_allowed", None),
             ("PATCH", j, "{}", json_type, 405, "method_not_allowed", None),
             ("DELETE", "/api/v1/defaults", None, {}, 405, "method_not_allowed", None),
-            ("POST", "/api/v1/jobs", "{}", {}, 415, "unsupported_media_type", None),
+            ("POST", "/api/v1/jobs", "{}", {}, 415, "unsupported_media_type", "Content-Type"),
             ("POST", "/api/v1/jobs", "{}", {"Content-Type": "text/plain"}, 415,
-             "unsupported_media_type", None),
+             "unsupported_media_type", "Content-Type"),
             ("POST", "/api/v1/jobs", "{}", {"Content-Type": "application/jsonx"}, 415,
-             "unsupported_media_type", None),
+             "unsupported_media_type", "Content-Type"),
             ("POST", "/api/v1/jobs", "", json_type, 400, "invalid_json", None),
             ("POST", "/api/v1/jobs", "{", json_type, 400, "invalid_json", None),
             ("POST", "/api/v1/jobs", "[]", json_type, 400, "invalid_json", None),
@@ -689,6 +716,12 @@ class HostileRequestTest(DaemonTestCase):
             ("GET", j + "/stats?run=x", None, {}, 400, "invalid_parameter", "run"),
             ("GET", j + "/stats?after=1.5", None, {}, 400, "invalid_parameter", "after"),
             ("GET", j + "/runs/99/best", None, {}, 404, "not_found", "run"),
+            # A run the job does not have: 404 like runs/{run}/best, not an empty page.
+            ("GET", j + "/stats?run=2", None, {}, 404, "not_found", "run"),
+            # cancel takes no body; one sent anyway must say application/json.
+            ("POST", j + "/cancel", "x", {"Content-Type": "text/plain"}, 415,
+             "unsupported_media_type", "Content-Type"),
+            ("GET", j + "/stats?run=99", None, {}, 404, "not_found", "run"),
             ("GET", j + "/runs/x/best", None, {}, 400, "invalid_id", "run"),
             ("GET", j + "/events", None, {"Last-Event-ID": "abc"}, 400, "invalid_parameter",
              "Last-Event-ID"),
@@ -743,7 +776,7 @@ class HostileRequestTest(DaemonTestCase):
                 self.assertLess(time.time() - t0, seconds)
                 self.assertEqual(got, status, body)
                 self.assertIsInstance(body, dict, body)
-                self.assertIn("code", body["error"])
+                self.assertIn("code", body)
 
         # Still serving, and still right.
         self.assertEqual(d.get("/livez")[0], 200)
@@ -957,6 +990,135 @@ class DatabaseTest(DaemonTestCase):
             newest = max(int(f.name[:4]) for f in (ROOT / "migrations").glob("[0-9]*_*.sql"))
             self.assertEqual(db.execute("PRAGMA user_version").fetchone()[0], newest)
             self.assertEqual(db.execute("PRAGMA application_id").fetchone()[0], 0x414C4144)
+
+
+class OpenApiTest(DaemonTestCase):
+    def test_serves_the_spec_it_was_built_with(self):
+        d = self.daemon(token="t0ken", env={"ALA_TOKEN": "t0ken"}).start()
+        status, headers, served = d.get("/api/v1/openapi.json")
+        self.assertEqual(status, 200)
+        self.assertEqual(headers["Content-Type"], "application/json")
+        self.assertEqual(served, OPENAPI.spec)  # docs/openapi.yaml, parsed here by PyYAML
+        self.assertError(d.get("/api/v1/openapi.json", auth=False), 401, "unauthorized")
+        version = subprocess.run([ALAD, "--version"], capture_output=True, text=True)
+        self.assertEqual(version.returncode, 0, version.stderr)
+        self.assertEqual(version.stdout.split()[1], served["info"]["version"])
+
+
+class OperatorsTest(DaemonTestCase):
+    """What operators rely on: the build, request ids, transport refusals counted, histograms."""
+
+    def test_version_build_info_request_ids_refusals_and_histograms(self):
+        d = self.daemon().start()
+        status, _, version = d.get("/api/v1/version")
+        self.assertEqual(status, 200, version)
+        cli = subprocess.run([ALAD, "--version"], capture_output=True, text=True)
+        self.assertEqual(cli.returncode, 0, cli.stderr)
+        self.assertIn(version["version"], cli.stdout)
+        self.assertIn(version["commit"], cli.stdout)
+
+        # X-Request-Id: a client's own is kept, otherwise one is made, different each time.
+        _, headers, _ = d.request("GET", "/livez", headers={"X-Request-Id": "abc-123"})
+        self.assertEqual(headers["X-Request-Id"], "abc-123")
+        ids = {d.get("/livez")[1]["X-Request-Id"] for _ in range(3)}
+        self.assertEqual(len(ids), 3, ids)
+
+        # Refused by the transport before any route, and counted.
+        self.assertEqual(raw_request(d.port, b"BREW /livez HTTP/1.1\r\nHost: x\r\n\r\n")[0], 501)
+        got, body = raw_request(d.port, b"BREW /livez HTTP/1.1\r\nHost: x\r\n\r\n")
+        self.assertEqual((got, body["code"]), (501, "not_implemented"), body)
+        self.assertEqual(raw_request(d.port, b"GET /" + b"a" * 9000 + b" HTTP/1.1\r\n\r\n")[0], 414)
+        self.assertEqual(raw_request(
+            d.port, b"POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+            b"Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n")[0], 411)
+        self.assertEqual(raw_request(
+            d.port, b"POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+            b"Content-Length: 99999999999\r\n\r\n{}")[0], 413)
+
+        job_id = d.submit(SMALL_JOB)
+        d.wait_job(job_id)
+        # Wall times to the microsecond.
+        for run in d.job(job_id)["runs"]:
+            self.assertGreater(run["wall_ms"], 0)
+            self.assertEqual(run["wall_ms"], round(run["wall_ms"], 3), run)
+            self.assertIsInstance(run["solved"], bool)  # a run's flag; a record's is a count
+        text = d.get("/metrics")[2].decode()
+        self.assertIn('ala_build_info{version="%s",commit="%s"} 1' % (
+            version["version"], version["commit"]), text)
+        self.assertIn('ala_http_refusals_total{code="not_implemented"} 2', text)
+        self.assertIn('ala_http_refusals_total{code="uri_too_long"} 1', text)
+        self.assertIn('ala_http_refusals_total{code="length_required"} 1', text)
+        self.assertIn('ala_http_refusals_total{code="body_too_large"} 1', text)
+        self.assertIn('ala_http_requests_total{method="POST",route="(transport)",code="411"} 1',
+                      text)
+        self.assertIn('ala_http_requests_total{method="POST",route="(transport)",code="413"} 1',
+                      text)
+        # The histograms: every /livez request so far is in the +Inf bucket (4 of them), and
+        # each of the job's 80 generations was one step of a unit (2 runs, 40 generations).
+        self.assertIn('ala_http_request_duration_seconds_bucket{route="/livez",le="+Inf"} 4',
+                      text)
+        self.assertIn('ala_http_request_duration_seconds_count{route="/livez"} 4', text)
+        steps = re.search(r"^ala_generation_duration_seconds_count (\d+)$", text, re.M)
+        self.assertIsNotNone(steps, text)
+        self.assertIn(int(steps.group(1)), (40, 80))  # lockstep: 40 steps; one unit per run: 80
+        self.assertIn('ala_generation_duration_seconds_bucket{le="+Inf"} %s' % steps.group(1),
+                      text)
+
+
+class LogTest(DaemonTestCase):
+    def test_json_logs_in_utc_with_an_access_log_at_debug(self):
+        d = self.daemon(extra=["--log-format", "json", "--log-level", "debug"]).start()
+        d.request("GET", "/livez", headers={"X-Request-Id": "probe-7"})
+        self.assertEqual(d.get("/api/v1/jobs/424242")[0], 404)
+        d.stop()
+        lines = [json.loads(line) for line in d.output().splitlines() if line.strip()]
+        self.assertTrue(lines)
+        for line in lines:
+            self.assertEqual(set(line), {"time", "level", "message"}, line)
+            self.assertRegex(line["time"], r"^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z$")
+        access = [l for l in lines if "request_id=probe-7" in l["message"]]
+        self.assertEqual(len(access), 1, lines)
+        self.assertEqual(access[0]["level"], "debug")
+        self.assertIn("access method=GET route=/livez status=200 bytes=", access[0]["message"])
+        self.assertIn("latency_ms=", access[0]["message"])
+        # A client error is the client's business: logged at debug, never above.
+        missing = [l for l in lines if "/api/v1/jobs/424242 -> 404" in l["message"]]
+        self.assertEqual([l["level"] for l in missing], ["debug"], lines)
+
+    def test_text_logs_are_utc_and_4xx_stay_below_info(self):
+        d = self.daemon().start()
+        self.assertEqual(d.get("/api/v1/jobs/424242")[0], 404)
+        d.stop()
+        out = d.output()
+        first = out.splitlines()[0]
+        self.assertRegex(first, r"^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z info ")
+        self.assertNotIn("424242", out)  # at info, a 404 is not logged
+
+
+class StatsCursorTest(DaemonTestCase):
+    def test_a_cursor_pages_through_a_whole_job(self):
+        d = self.daemon().start()
+        job_id = d.submit(SMALL_JOB)  # 2 runs of 40 generations: 80 records
+        d.wait_job(job_id)
+        everything = d.all_stats(job_id)
+        self.assertEqual(len(everything), 80)
+        for limit, pages_expected in ((7, 12), (40, 2)):
+            seen, cursor, pages = [], None, 0
+            while True:
+                path = "/api/v1/jobs/%d/stats?limit=%d" % (job_id, limit)
+                status, _, page = d.get(path + ("&cursor=" + cursor if cursor else ""))
+                self.assertEqual(status, 200, page)
+                seen += page["stats"]
+                pages += 1
+                cursor = page["next"]
+                if cursor is None:
+                    break
+            self.assertEqual(pages, pages_expected)  # a full last page has no next page
+            self.assertEqual(seen, everything)
+        self.assertError(d.get("/api/v1/jobs/%d/stats?cursor=zz" % job_id), 400,
+                         "invalid_parameter", "cursor")
+        self.assertError(d.get("/api/v1/jobs/%d/stats?cursor=0.1&run=0" % job_id), 400,
+                         "invalid_parameter", "cursor")
 
 
 def main():

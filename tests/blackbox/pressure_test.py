@@ -402,7 +402,7 @@ class TransportTest(DaemonTestCase):
             data, _ = read_response(s, 5)
         self.assertTrue(data.startswith(b"HTTP/1.1 400"), data)
         body = json.loads(data.partition(b"\r\n\r\n")[2])
-        self.assertEqual(body["error"]["field"], "Idempotency-Key")
+        self.assertEqual(body["field"], "Idempotency-Key")
         self.assertEqual(d.get("/api/v1/jobs")[2]["jobs"], [])
 
     def test_job_whose_checkpoint_cannot_be_stored_is_refused(self):
@@ -414,7 +414,7 @@ class TransportTest(DaemonTestCase):
         t0 = time.time()
         self.assertError(d.post("/api/v1/jobs", job), 400, "invalid_config", "ga.population")
         self.assertLess(time.time() - t0, 2)
-        self.assertIn("checkpoint", d.post("/api/v1/jobs", job)[2]["error"]["message"])
+        self.assertIn("checkpoint", d.post("/api/v1/jobs", job)[2]["detail"])
         self.assertEqual(d.get("/api/v1/jobs")[2]["jobs"], [])
         # A smaller population of the same network fits.
         job["ga"]["population"] = 2000
@@ -441,8 +441,10 @@ def wait_for(predicate, timeout, what):
 
 class StorageTest(DaemonTestCase):
     def set_read_only(self, paths, read_only):
-        """chmod for an ordinary user; root ignores file modes, so chattr's immutable flag."""
-        for p in paths:
+        """chmod for an ordinary user; root ignores file modes, so chattr's immutable flag.
+        Restored last to first (the write-ahead log before the file), so that no moment has the
+        file writable and its log not, a second problem the daemon would log."""
+        for p in (paths if read_only else list(reversed(paths))):
             if os.geteuid() == 0:
                 r = subprocess.run(["chattr", "+i" if read_only else "-i", p], capture_output=True)
                 if r.returncode != 0:
@@ -452,7 +454,7 @@ class StorageTest(DaemonTestCase):
 
     def readyz(self, d):
         status, _, body = d.get("/readyz")
-        return status, (body.get("error", {}).get("message", "") if isinstance(body, dict) else "")
+        return status, (body.get("detail", "") if isinstance(body, dict) else "")
 
     def test_read_only_database(self):
         d = self.daemon().start()

@@ -245,7 +245,7 @@ class StudyTest(dt.DaemonTestCase):
         for study, field in bad:
             response = d.post("/api/v1/studies", study)
             self.assertError(response, 400, "invalid_study", field)
-            self.assertIn(field, response[2]["error"]["message"])
+            self.assertIn(field, response[2]["detail"])
         self.assertEqual(d.get("/api/v1/jobs")[2]["jobs"], [])
         self.assertEqual(d.get("/api/v1/studies")[2]["studies"], [])
         with sqlite3.connect(d.db) as db:

@@ -14,6 +14,7 @@
 #include "ala/thread_pool.hpp"
 #include "daemon/http/request_parsing.hpp"
 #include "daemon/http/views.hpp"
+#include "daemon/store/sqlite/database.hpp"
 #include "daemon/store/sqlite/schema.hpp"
 #include "daemon/store/sqlite/sqlite_store.hpp"
 #include "daemon/store/storage_health.hpp"
@@ -63,6 +64,12 @@ class ApiTest : public ::testing::Test {
 
   json body(const HttpResponse& r) { return json::parse(r.body); }
 
+  static std::string header_of(const HttpResponse& r, const std::string& name) {
+    for (const auto& [k, v] : r.headers)
+      if (k == name) return v;
+    return "(none)";
+  }
+
   std::int64_t submit(const json& job = kSmallJob) {
     const HttpResponse r = call("POST", "/api/v1/jobs", job.dump());
     EXPECT_EQ(r.status, 201) << r.body;
@@ -72,12 +79,13 @@ class ApiTest : public ::testing::Test {
   void expect_error(const HttpResponse& r, int status, const std::string& code,
                     std::optional<std::string> field = std::nullopt) {
     EXPECT_EQ(r.status, status) << r.body;
-    ASSERT_EQ(r.content_type, "application/json");
+    ASSERT_EQ(r.content_type, "application/problem+json");
     const json b = json::parse(r.body);
-    EXPECT_EQ(b["error"]["code"], code) << r.body;
-    EXPECT_TRUE(b["error"]["message"].is_string());
+    EXPECT_EQ(b["code"], code) << r.body;
+    EXPECT_EQ(b["status"], status) << r.body;
+    EXPECT_TRUE(b["detail"].is_string());
     if (field) {
-      EXPECT_EQ(b["error"].value("field", ""), *field) << r.body;
+      EXPECT_EQ(b.value("field", ""), *field) << r.body;
     }
   }
 
@@ -106,10 +114,13 @@ using server_api = ApiTest;
 TEST_F(server_api, InvalidConfigHasTheDocumentedShape) {
   const HttpResponse r = call("POST", "/api/v1/jobs", R"({"ga": {"population": 1}})");
   EXPECT_EQ(r.status, 400);
-  const json expected = {{"error",
-                          {{"code", "invalid_config"},
-                           {"message", "ga.population: must be between 2 and 100000 (got 1)"},
-                           {"field", "ga.population"}}}};
+  EXPECT_EQ(r.content_type, "application/problem+json");
+  const json expected = {{"type", "https://ala.invalid/problems/invalid_config"},
+                         {"title", "Invalid job configuration"},
+                         {"status", 400},
+                         {"detail", "ga.population: must be between 2 and 100000 (got 1)"},
+                         {"code", "invalid_config"},
+                         {"field", "ga.population"}};
   EXPECT_EQ(body(r), expected);
 }
 
@@ -147,8 +158,7 @@ TEST_F(server_api, UnknownRoutesAndMethods) {
   expect_error(call("GET", "/api/v1/jobs/"), 404, "not_found");
   const HttpResponse r = call("PUT", "/api/v1/jobs", "{}");
   expect_error(r, 405, "method_not_allowed");
-  ASSERT_EQ(r.headers.size(), 1u);
-  EXPECT_EQ(r.headers[0], (std::pair<std::string, std::string>{"Allow", "GET, POST"}));
+  EXPECT_EQ(header_of(r, "Allow"), "GET, HEAD, POST");
   expect_error(call("GET", "/dashboard.js"), 404, "not_found");  // no web directory
 }
 
@@ -227,8 +237,17 @@ TEST_F(server_api, IdempotencyKey) {
   const HttpResponse first = call("POST", "/api/v1/jobs", kSmallJob.dump(), key);
   const HttpResponse again = call("POST", "/api/v1/jobs", kSmallJob.dump(), key);
   EXPECT_EQ(first.status, 201);
-  EXPECT_EQ(again.status, 200);
-  EXPECT_EQ(body(first)["id"], body(again)["id"]);
+  EXPECT_EQ(again.status, 201);  // the original response, replayed
+  EXPECT_EQ(again.body, first.body);
+  // A key older than its time to live is forgotten: the same request makes a new job.
+  {
+    Database db(path_, Database::Mode::read_write_create);
+    db.exec("UPDATE idempotency_keys SET created_at = '2000-01-01T00:00:00.000Z'");
+  }
+  const HttpResponse later = call("POST", "/api/v1/jobs", kSmallJob.dump(), key);
+  EXPECT_EQ(later.status, 201);
+  EXPECT_NE(body(later)["id"], body(first)["id"]);
+  EXPECT_EQ(call("POST", "/api/v1/jobs", kSmallJob.dump(), key).body, later.body);
   expect_error(call("POST", "/api/v1/jobs", R"({"runs": 3})", key), 409, "idempotency_conflict");
   expect_error(call("POST", "/api/v1/jobs", "{}", {{"Idempotency-Key", "has space"}}), 400,
                "invalid_parameter", "Idempotency-Key");
@@ -383,13 +402,17 @@ TEST_F(server_api, MetricsAndProbes) {
   api_.set_readiness(Readiness::stopping);
   expect_error(call("GET", "/readyz"), 503, "not_ready");
   api_.set_readiness(Readiness::starting);
-  expect_error(call("GET", "/readyz"), 503, "not_ready");
+  const HttpResponse starting = call("GET", "/readyz");
+  expect_error(starting, 503, "not_ready");
+  // Every 503 says when to come back.
+  EXPECT_EQ(header_of(starting, "Retry-After"), "1");
+  EXPECT_EQ(json::parse(starting.body)["detail"], "starting");
   const HttpResponse m = call("GET", "/metrics");
   EXPECT_EQ(m.status, 200);
   EXPECT_NE(m.body.find("ala_jobs{status=\"queued\"} 1"), std::string::npos);
   EXPECT_NE(m.body.find("ala_queue_depth 2"), std::string::npos);
   EXPECT_NE(m.body.find(
-                "ala_http_requests_total{method=\"POST\",route=\"/api/v1/jobs\",status=\"201\"} 1"),
+                "ala_http_requests_total{method=\"POST\",route=\"/api/v1/jobs\",code=\"201\"} 1"),
             std::string::npos)
       << m.body;
   expect_error(call("POST", "/livez"), 405, "method_not_allowed");

@@ -125,9 +125,47 @@ TEST(server_serve_options, LeasesFromFlagsOrEnvironmentRenewedWithinTheLease) {
   expect_usage_error({}, "ALA_RENEW_MS", {{"ALA_RENEW_MS", "x"}});
 }
 
+TEST(server_serve_options, ThreadsWithWorkersAsTheOldName) {
+  EXPECT_EQ(parse({"--threads", "3"}).workers, 3);
+  EXPECT_EQ(parse({"--workers=5"}).workers, 5);
+  EXPECT_EQ(parse({}, {{"ALA_THREADS", "6"}}).workers, 6);
+  EXPECT_EQ(parse({}, {{"ALA_WORKERS", "7"}}).workers, 7);
+  EXPECT_EQ(parse({"--threads", "2"}, {{"ALA_THREADS", "6"}}).workers, 2);
+  EXPECT_EQ(parse({"--threads", "2", "--threads", "4"}).workers, 4);  // the last one wins
+  expect_usage_error({"--threads", "0"}, "--threads");
+  expect_usage_error({"--threads", "0x10"}, "--threads");  // no hex, as CLI11 alone would take
+  expect_usage_error({}, "ALA_THREADS", {{"ALA_THREADS", "many"}});
+  EXPECT_EQ(serve_usage().find("--workers"), std::string::npos);  // the old name is not shown
+}
+
+TEST(server_serve_options, QuietIsLogLevelWarnUnlessALevelIsGiven) {
+  EXPECT_EQ(parse({}).log_level, "info");
+  EXPECT_EQ(parse({"--quiet"}).log_level, "warn");
+  EXPECT_EQ(parse({"-q"}).log_level, "warn");
+  EXPECT_EQ(parse({"-q", "--log-level", "debug"}).log_level, "debug");
+}
+
+TEST(server_serve_options, LogLevelAndFormatFromTheEnvironmentThenFlags) {
+  EXPECT_EQ(parse({}).log_format, "text");
+  const ServeOptions env = parse({}, {{"ALA_LOG_LEVEL", "debug"}, {"ALA_LOG_FORMAT", "json"}});
+  EXPECT_EQ(env.log_level, "debug");
+  EXPECT_EQ(env.log_format, "json");
+  const ServeOptions flags = parse({"--log-level", "error", "--log-format", "text"},
+                                   {{"ALA_LOG_LEVEL", "debug"}, {"ALA_LOG_FORMAT", "json"}});
+  EXPECT_EQ(flags.log_level, "error");
+  EXPECT_EQ(flags.log_format, "text");
+  expect_usage_error({}, "ALA_LOG_LEVEL", {{"ALA_LOG_LEVEL", "loud"}});
+  expect_usage_error({}, "ALA_LOG_FORMAT", {{"ALA_LOG_FORMAT", "xml"}});
+  expect_usage_error({"--log-format", "xml"}, "--log-format");
+}
+
 TEST(server_serve_options, Help) {
   EXPECT_TRUE(parse({"--help"}).help);
+  EXPECT_TRUE(parse({"-h"}).help);
+  EXPECT_TRUE(parse({"--bind", "0.0.0.0", "--help"}).help);  // help before the refusals
+  EXPECT_NE(serve_usage().find("usage: alad serve"), std::string::npos);
   EXPECT_NE(serve_usage().find("--token-file"), std::string::npos);
+  EXPECT_NE(serve_usage().find("ALA_TOKEN"), std::string::npos);
 }
 
 }  // namespace

@@ -200,6 +200,7 @@ class Processor : public httplib::Server {
 struct HttpServer::Impl {
   Processor processor;
   std::unique_ptr<ConnectionGate> gate;
+  Api* refusals = nullptr;  // counts and logs what the gate refuses (Api::refuse)
   std::unique_ptr<TaskPool> api;
   std::unique_ptr<TaskPool> heavy;
   std::unique_ptr<TaskPool> streams;
@@ -221,6 +222,7 @@ struct HttpServer::Impl {
 
 HttpServer::HttpServer(Api& api, HttpServerOptions options)
     : impl_(std::make_unique<Impl>()), options_(std::move(options)) {
+  impl_->refusals = &api;
   httplib::Server& s = impl_->processor;
   impl_->write_timeout = options_.write_timeout;
   s.set_payload_max_length(options_.max_body);
@@ -250,18 +252,12 @@ HttpServer::HttpServer(Api& api, HttpServerOptions options)
     return httplib::Server::HandlerResponse::Handled;
   });
 
-  // Statuses raised by cpp-httplib itself (no body yet): give them the API's error shape.
-  s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+  // Statuses raised by cpp-httplib itself (no body yet): the API answers them (error shape,
+  // metrics, log), and the connection closes after them.
+  s.set_error_handler([&api](const httplib::Request& req, httplib::Response& res) {
     if (res.status >= 400) res.set_header("Connection", "close");
     if (!res.body.empty() || res.is_chunked_content_provider_) return;
-    const ErrorCode code = error_code_for_status(res.status);
-    std::string message = code == ErrorCode::body_too_large
-                              ? "the request body is larger than the limit"
-                              : "the request could not be served (" +
-                                    std::to_string(res.status) + ")";
-    const HttpResponse e = error_response({code, message});
-    res.set_content(e.body, e.content_type);
-    spdlog::debug("{} {} -> {} (transport)", req.method, req.path, res.status);
+    write_back(api.refuse(req.method, req.target, res.status), res);
   });
   s.set_exception_handler(
       [](const httplib::Request& req, httplib::Response& res, std::exception_ptr) {
@@ -283,6 +279,10 @@ void HttpServer::bind() {
   gate.max_connections = options_.max_connections;
   gate.limits.max_body = options_.max_body;
   Impl* impl = impl_.get();
+  // The gate answers these itself; the API counts them as the transport's refusals.
+  gate.on_refusal = [impl](const std::string& method, const std::string& target, int status) {
+    impl->refusals->refuse(method, target, status);
+  };
   impl_->gate = std::make_unique<ConnectionGate>(l.fd, gate, [impl](std::shared_ptr<Connection> c) {
     TaskPool* pool = nullptr;
     switch (lane_of(c->head)) {

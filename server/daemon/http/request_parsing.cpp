@@ -89,10 +89,15 @@ void require_json_body(const HttpRequest& r) {
       (type->size() > expected.size() && (*type)[expected.size()] != ';' &&
        (*type)[expected.size()] != ' '))
     raise(ErrorCode::unsupported_media_type,
-          "Content-Type must be application/json (got " + shown(type.value_or("none")) + ")");
+          "Content-Type must be application/json (got " + shown(type.value_or("none")) + ")",
+          "Content-Type");
 }
 
 }  // namespace
+
+void require_json_if_body(const HttpRequest& r) {
+  if (!r.body.empty() || r.header("Content-Type")) require_json_body(r);
+}
 
 nlohmann::json parse_body(const HttpRequest& r, int max_depth) {
   require_json_body(r);
