@@ -11,6 +11,7 @@ add_library(ala_cli STATIC
   cli/usage_error.cpp
   cli/input_files.cpp
   cli/progress.cpp
+  cli/job_output.cpp
   cli/train_command.cpp
   cli/evaluate_command.cpp
   cli/study_command.cpp

@@ -22,6 +22,7 @@
 #include "ala/network_shape.hpp"
 #include "ala/thread_pool.hpp"
 #include "cli/input_files.hpp"
+#include "cli/job_output.hpp"
 #include "cli/progress.hpp"
 #include "cli/usage_error.hpp"
 #include "study/study.hpp"
@@ -115,54 +116,6 @@ StudyArguments parse_study_arguments(const std::vector<std::string>& args) {
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_study_interrupt(int) { g_interrupted = true; }
 
-double now_ms() {
-  using namespace std::chrono;
-  return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
-}
-
-// Streams one job's statistics to its stats.jsonl and the progress display, and keeps each
-// run's figures (the same as `alad train` keeps).
-class StudyJobObserver : public JobObserver {
- public:
-  struct RunFigures {
-    GenerationStats last;
-    std::uint64_t agent_steps = 0;
-    double wall_ms = 0;
-  };
-
-  StudyJobObserver(std::ofstream& stats, Progress& progress, int runs, double start_ms)
-      : stats_(stats), progress_(progress), figures_(std::size_t(runs)), start_ms_(start_ms) {}
-
-  void on_generation(const GenerationStats& s) override {
-    stats_ << to_json(s).dump() << '\n';
-    RunFigures& f = figures_[std::size_t(s.run)];
-    f.last = s;
-    f.agent_steps += s.agent_steps;
-    f.wall_ms = now_ms() - start_ms_;
-    progress_.update(s);
-  }
-  void on_run_finished(const Run& r) override { progress_.run_finished(r.index(), r.solved()); }
-  bool stop_requested() override { return g_interrupted; }
-
-  const std::vector<RunFigures>& figures() const { return figures_; }
-
- private:
-  std::ofstream& stats_;
-  Progress& progress_;
-  std::vector<RunFigures> figures_;
-  double start_ms_;
-};
-
-GenomeFile genome_file(const JobConfig& c, const Run& r) {
-  GenomeFile g;
-  g.network = NetworkShape::from(c.network);
-  g.genes = r.best().genes;
-  g.fitness = r.best().fitness;
-  g.run = r.index();
-  g.generation = r.best().generation;
-  return g;
-}
-
 template <class Json>
 void write_text(const fs::path& path, const Json& j) {
   std::ofstream out(path);
@@ -215,7 +168,7 @@ void run_job(const Study& s, int index, const fs::path& folder, ThreadPool& pool
   Progress progress(std::cerr, isatty(STDERR_FILENO) != 0, config->runs, config->ga.max_generations,
                     250);
   const double start = now_ms();
-  StudyJobObserver observer(stats, progress, config->runs, start);
+  JobOutputObserver observer(stats, progress, config->runs, start, g_interrupted);
   Job job(config);
   job.run_to_end(pool, observer, now_ms);
   progress.finish();

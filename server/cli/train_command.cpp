@@ -21,6 +21,7 @@
 #include "ala/thread_pool.hpp"
 #include "cli/usage_error.hpp"
 #include "cli/input_files.hpp"
+#include "cli/job_output.hpp"
 #include "cli/progress.hpp"
 
 namespace ala::cli {
@@ -32,11 +33,6 @@ using nlohmann::json;
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_interrupt(int) { g_interrupted = true; }
 
-double now_ms() {
-  using namespace std::chrono;
-  return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
-}
-
 std::string clock_time(double ms) {
   const auto total = static_cast<long long>(ms);
   char text[32];
@@ -45,59 +41,13 @@ std::string clock_time(double ms) {
   return text;
 }
 
-// Streams statistics to stats.jsonl and the progress display, and keeps each run's figures.
-class TrainObserver : public JobObserver {
- public:
-  struct RunFigures {
-    GenerationStats last;
-    std::uint64_t agent_steps = 0;
-    double wall_ms = 0;
-  };
-
-  TrainObserver(std::ofstream& stats, Progress& progress, int runs, double start_ms)
-      : stats_(stats), progress_(progress), figures_(std::size_t(runs)), start_ms_(start_ms) {}
-
-  void on_generation(const GenerationStats& s) override {
-    stats_ << to_json(s).dump() << '\n';
-    RunFigures& f = figures_[std::size_t(s.run)];
-    f.last = s;
-    f.agent_steps += s.agent_steps;
-    f.wall_ms = now_ms() - start_ms_;
-    progress_.update(s);
-  }
-  void on_run_finished(const Run& r) override { progress_.run_finished(r.index(), r.solved()); }
-  bool stop_requested() override { return g_interrupted; }
-
-  const std::vector<RunFigures>& figures() const { return figures_; }
-
- private:
-  std::ofstream& stats_;
-  Progress& progress_;
-  std::vector<RunFigures> figures_;
-  double start_ms_;
-};
-
-GenomeFile genome_file(const JobConfig& c, const Run& r) {
-  GenomeFile g;
-  g.network = NetworkShape::from(c.network);
-  g.genes = r.best().genes;
-  g.fitness = r.best_age();
-  if (r.best_test()) {
-    g.test_mean = r.best_test()->mean;
-    g.test_survived = r.best_test()->survived;
-  }
-  g.run = r.index();
-  g.generation = r.best().generation;
-  return g;
-}
-
 void write_json(const fs::path& path, const json& j) {
   std::ofstream out(path);
   out << j.dump(2) << '\n';
   if (!out) throw std::runtime_error(path.string() + ": cannot be written");
 }
 
-void print_table(const Job& job, const std::vector<TrainObserver::RunFigures>& figures,
+void print_table(const Job& job, const std::vector<JobOutputObserver::RunFigures>& figures,
                  double wall_ms) {
   const bool tests = !job.config().test_worlds.empty();
   std::printf("\n%-5s %-16s %11s %12s %9s%s\n", "Run", "Running time", "Generations",
@@ -198,7 +148,7 @@ int train_main(const TrainOptions& o) {
                     !o.quiet && isatty(STDERR_FILENO) != 0, config->runs,
                     config->ga.max_generations);
   const double start = now_ms();
-  TrainObserver observer(stats, progress, config->runs, start);
+  JobOutputObserver observer(stats, progress, config->runs, start, g_interrupted);
   Job job(config);
   if (!o.quiet)
     std::fprintf(stderr,

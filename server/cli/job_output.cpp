@@ -1,0 +1,39 @@
+#include "cli/job_output.hpp"
+
+#include <chrono>
+
+#include <nlohmann/json.hpp>
+
+#include "ala/network_shape.hpp"
+
+namespace ala::cli {
+
+double now_ms() {
+  using namespace std::chrono;
+  return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
+}
+
+void JobOutputObserver::on_generation(const GenerationStats& s) {
+  stats_ << to_json(s).dump() << '\n';
+  RunFigures& f = figures_[std::size_t(s.run)];
+  f.last = s;
+  f.agent_steps += s.agent_steps;
+  f.wall_ms = now_ms() - start_ms_;
+  progress_.update(s);
+}
+
+GenomeFile genome_file(const JobConfig& c, const Run& r) {
+  GenomeFile g;
+  g.network = NetworkShape::from(c.network);
+  g.genes = r.best().genes;
+  g.fitness = r.best_age();  // the score as an age: a mean over the genome's lives
+  if (r.best_test()) {
+    g.test_mean = r.best_test()->mean;
+    g.test_survived = r.best_test()->survived;
+  }
+  g.run = r.index();
+  g.generation = r.best().generation;
+  return g;
+}
+
+}  // namespace ala::cli
