@@ -618,6 +618,10 @@ paths:
       operationId: getStudy
       summary: A study and its result so far
       parameters:
+        - name: compare
+          in: query
+          description: "`A,B`: the two arms (labels) of the verdict; default the study's `compare`."
+          schema: {type: string}
         - name: format
           in: query
           description: "`json` (default), or `csv`: the result, one row per arm."
@@ -736,6 +740,13 @@ paths:
       tags: [studies]
       operationId: getStudyResultCsv
       summary: The study's result, one row per arm
+      description: |
+        Columns `arm,variant`, one per grid field, `planned,finished,solved,rate,wilson_low,
+        wilson_high,generations_min,generations_median,generations_max,wall_ms_min,...,
+        failed_best_min,...,agent_steps`; when some arm has test worlds, then `test_lives,
+        test_runs,test_mean_min,test_mean_median,test_mean_max,test_survived_min,
+        test_survived_median,test_survived_max,test_all_survived`. Absent figures are empty
+        cells (every test cell of an arm without test worlds).
       responses:
         "200":
           description: CSV with a header row.
@@ -804,6 +815,10 @@ paths:
       tags: [studies]
       operationId: getStudyRunsCsv
       summary: Every run of the study
+      description: |
+        One row per completed run: `arm,job,run,seed,solved,generations,best,mean,agent_steps,
+        wall_ms`; when some arm has test worlds, then `test_mean,test_survived` (its best
+        genome in the test worlds at its last generation; empty for a run without them).
       responses:
         "200":
           description: CSV with a header row.
@@ -1705,7 +1720,104 @@ components:
       properties:
         definition: {type: object}
         plan: {type: object}
-        result: {type: object}
+        result: {$ref: "#/components/schemas/StudyResult"}
+
+    Spread:
+      description: Min, median (the mean of the middle two for an even count) and max.
+      type: object
+      additionalProperties: false
+      required: [min, median, max]
+      properties:
+        min: {type: number}
+        median: {type: number}
+        max: {type: number}
+
+    StudyResult:
+      description: |
+        The study's result from the runs completed so far (docs/studies.md, "The result"): per
+        arm, Fisher's exact test between every pair, and the verdict for the compared pair.
+      type: object
+      additionalProperties: false
+      required: [runs_planned, runs_finished, complete, arms, comparisons, verdict]
+      properties:
+        runs_planned: {type: integer, minimum: 1}
+        runs_finished: {type: integer, minimum: 0}
+        complete: {type: boolean}
+        arms:
+          type: array
+          items: {$ref: "#/components/schemas/StudyArmResult"}
+        comparisons:
+          type: array
+          items:
+            type: object
+            additionalProperties: false
+            required: [arms, p_value]
+            properties:
+              arms: {type: array, minItems: 2, maxItems: 2, items: {type: string}}
+              p_value: {type: number, minimum: 0, maximum: 1}
+        verdict:
+          description: "`null` for a study of one arm."
+          oneOf:
+            - type: "null"
+            - type: object
+              additionalProperties: false
+              required: [arms, p_value, text]
+              properties:
+                arms: {type: array, minItems: 2, maxItems: 2, items: {type: string}}
+                p_value: {type: number, minimum: 0, maximum: 1}
+                text: {type: string}
+
+    StudyArmResult:
+      description: |
+        One arm (a variant at a grid point). A spread is `null` when no run counts towards it
+        (none solved, none failed); `test` is `null` when the arm's jobs have no test worlds.
+      type: object
+      additionalProperties: false
+      required: [arm, planned, finished, solved, rate, wilson_95, generations_to_solution,
+                 wall_ms_to_solution, failed_best_age, agent_steps, test]
+      properties:
+        arm: {type: string}
+        planned: {type: integer, minimum: 1}
+        finished: {type: integer, minimum: 0, description: Runs completed so far.}
+        solved: {type: integer, minimum: 0}
+        rate: {type: number, minimum: 0, maximum: 1, description: solved / finished (0 with none finished).}
+        wilson_95:
+          description: The Wilson score 95% interval of the rate, [low, high].
+          type: array
+          minItems: 2
+          maxItems: 2
+          items: {type: number, minimum: 0, maximum: 1}
+        generations_to_solution:
+          description: Over the solved runs.
+          oneOf: [{$ref: "#/components/schemas/Spread"}, {type: "null"}]
+        wall_ms_to_solution:
+          description: Over the solved runs, in milliseconds.
+          oneOf: [{$ref: "#/components/schemas/Spread"}, {type: "null"}]
+        failed_best_age:
+          description: Over the finished runs that did not solve.
+          oneOf: [{$ref: "#/components/schemas/Spread"}, {type: "null"}]
+        agent_steps: {type: integer, minimum: 0}
+        test:
+          oneOf: [{$ref: "#/components/schemas/StudyTestFigures"}, {type: "null"}]
+
+    StudyTestFigures:
+      description: |
+        An arm's best genomes in its held-out test worlds (issue 13's `test_worlds`): for each
+        finished run, the best genome (by training fitness) at its last generation, that is the
+        run's last `test_mean` and `test_survived` in its statistics.
+      type: object
+      additionalProperties: false
+      required: [lives, runs, mean_age, survived, all_survived]
+      properties:
+        lives: {type: integer, minimum: 1, description: "Test lives of each run's best genome: test worlds x episodes."}
+        runs: {type: integer, minimum: 0, description: Finished runs with test figures.}
+        mean_age:
+          description: The runs' `test_mean` (mean age over the test lives).
+          oneOf: [{$ref: "#/components/schemas/Spread"}, {type: "null"}]
+        survived:
+          description: The runs' `test_survived` (the fraction of the test lives that reached max_age).
+          oneOf: [{$ref: "#/components/schemas/Spread"}, {type: "null"}]
+        all_survived: {type: integer, minimum: 0, description: Runs whose best genome reached max_age in every test life.}
 
     StudyInput:
       description: |

@@ -178,20 +178,29 @@ void run_job(const Study& s, int index, const fs::path& folder, ThreadPool& pool
   int solved = 0;
   for (const Run& r : job.runs()) {
     const auto& f = observer.figures()[std::size_t(r.index())];
-    runs.push_back({{"run", r.index()},
-                    {"seed", r.seed()},
-                    {"generations", r.generation()},
-                    {"solved", r.solved()},
-                    {"best", r.best().fitness},
-                    {"mean", f.last.mean},
-                    {"agent_steps", f.agent_steps},
-                    {"wall_ms", f.wall_ms}});
+    json entry = {{"run", r.index()},
+                  {"seed", r.seed()},
+                  {"generations", r.generation()},
+                  {"solved", r.solved()},
+                  {"best", r.best().fitness},
+                  {"mean", f.last.mean},
+                  {"agent_steps", f.agent_steps},
+                  {"wall_ms", f.wall_ms}};
+    // As `alad train`'s summary.json: the best genome in the test worlds, when there are some.
+    std::optional<double> test_mean, test_survived;
+    if (r.best_test()) {
+      test_mean = r.best_test()->mean;
+      test_survived = r.best_test()->survived;
+      entry["test_mean"] = *test_mean;
+      entry["test_survived"] = *test_survived;
+    }
+    runs.push_back(std::move(entry));
     fs::create_directories(folder / "runs" / std::to_string(r.index()));
     write_text(folder / "runs" / std::to_string(r.index()) / "best.json",
                to_json(genome_file(*config, r)));
     if (!ended_by_its_rules(job, r)) continue;  // cut short by Ctrl-C: no outcome
     outcomes.push_back({index, r.index(), r.seed(), r.solved(), r.generation(), r.best().fitness,
-                        f.last.mean, f.agent_steps, f.wall_ms});
+                        f.last.mean, f.agent_steps, f.wall_ms, test_mean, test_survived});
     solved += r.solved() ? 1 : 0;
   }
   ordered_json summary{{"config", ordered_json(job_config_to_json(*config))},
@@ -213,6 +222,32 @@ std::string spread_text(const std::optional<study::Spread>& s, const char* forma
   return t;
 }
 
+// The arms with test worlds: their best genomes' mean age and survival in those worlds.
+void print_test_figures(const StudyResult& r) {
+  std::size_t width = 3;
+  bool any = false;
+  for (const auto& a : r.arms) {
+    width = std::max(width, a.label.size());
+    any = any || a.test.has_value();
+  }
+  if (!any) return;
+  const int w = int(width);
+  std::printf("\nTest worlds (each run's best genome):\n");
+  std::printf("%-*s %6s %10s  %-24s %-24s %13s\n", w, "Arm", "Lives", "Runs", "Test mean age",
+              "Test survived, %", "All survived");
+  std::printf("%-*s %6s %10s  %-24s %-24s %13s\n", w, "", "", "", "min / median / max",
+              "min / median / max", "");
+  for (const auto& a : r.arms) {
+    if (!a.test) continue;
+    char runs[32], all[32];
+    std::snprintf(runs, sizeof runs, "%d/%d", a.test->runs, a.finished);
+    std::snprintf(all, sizeof all, "%d/%d", a.test->all_survived, a.test->runs);
+    std::printf("%-*s %6d %10s  %-24s %-24s %13s\n", w, a.label.c_str(), a.test->lives, runs,
+                spread_text(a.test->mean_age, "%.2f / %.2f / %.2f").c_str(),
+                spread_text(a.test->survived, "%.1f / %.1f / %.1f", 100).c_str(), all);
+  }
+}
+
 void print_result(const Study& s, const StudyResult& r) {
   std::size_t width = 3;
   for (const auto& a : r.arms) width = std::max(width, a.label.size());
@@ -232,6 +267,7 @@ void print_result(const Study& s, const StudyResult& r) {
                 spread_text(a.wall_ms_to_solution, "%.2f / %.2f / %.2f", 0.001).c_str(),
                 spread_text(a.failed_best_age).c_str(), (unsigned long long)a.agent_steps);
   }
+  print_test_figures(r);
   if (r.comparisons.size() > 1) {
     std::printf("\nFisher's exact test (two-sided) between arms:\n");
     for (const auto& c : r.comparisons)

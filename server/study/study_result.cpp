@@ -85,17 +85,46 @@ void spread_cells(std::ostringstream& o, const std::optional<Spread>& s) {
     o << ",,,";
 }
 
+// Test lives of each run of the arm: its jobs share one configuration but for name and seeds.
+// 0 when the arm has no test worlds.
+int test_lives(const Study& study, std::size_t arm) {
+  const JobConfig& c = study.jobs[std::size_t(study.arms[arm].first_job)].config;
+  return int(c.test_worlds.size()) * c.episodes;
+}
+
+bool any_test_worlds(const Study& study) {
+  for (std::size_t i = 0; i < study.arms.size(); ++i)
+    if (test_lives(study, i) > 0) return true;
+  return false;
+}
+
+ordered_json test_json(const std::optional<TestFigures>& t) {
+  if (!t) return nullptr;
+  return {{"lives", t->lives},
+          {"runs", t->runs},
+          {"mean_age", spread_json(t->mean_age)},
+          {"survived", spread_json(t->survived)},
+          {"all_survived", t->all_survived}};
+}
+
+void optional_cell(std::ostringstream& o, const std::optional<double>& x) {
+  o << ',';
+  if (x) o << number(*x);
+}
+
 }  // namespace
 
 StudyResult study_result(const Study& study, std::span<const RunOutcome> outcomes,
                          std::optional<std::pair<int, int>> pair) {
   const std::size_t arms = study.arms.size();
-  std::vector<std::vector<double>> gens(arms), wall(arms), failed(arms);
+  std::vector<std::vector<double>> gens(arms), wall(arms), failed(arms), test_mean(arms),
+      test_survived(arms);
   StudyResult r;
   r.arms.resize(arms);
   for (std::size_t i = 0; i < arms; ++i) {
     r.arms[i].label = study.arms[i].label;
     r.arms[i].planned = study.arms[i].seeds;
+    if (const int lives = test_lives(study, i); lives > 0) r.arms[i].test = TestFigures{lives};
   }
   std::set<std::pair<int, int>> seen;
   for (const RunOutcome& o : outcomes) {
@@ -110,6 +139,17 @@ StudyResult study_result(const Study& study, std::span<const RunOutcome> outcome
     ArmResult& a = r.arms[arm];
     ++a.finished;
     a.agent_steps += o.agent_steps;
+    if (o.test_mean || o.test_survived) {
+      if (!a.test || !o.test_mean || !o.test_survived)
+        throw std::invalid_argument("study_result: job " + std::to_string(o.job) + " run " +
+                                    std::to_string(o.run) +
+                                    (a.test ? " has half its test figures"
+                                            : " has test figures but its job no test worlds"));
+      ++a.test->runs;
+      test_mean[arm].push_back(*o.test_mean);
+      test_survived[arm].push_back(*o.test_survived);
+      a.test->all_survived += *o.test_survived == 1.0 ? 1 : 0;
+    }
     if (o.solved) {
       ++a.solved;
       gens[arm].push_back(o.generations);
@@ -125,6 +165,10 @@ StudyResult study_result(const Study& study, std::span<const RunOutcome> outcome
     a.generations_to_solution = spread(gens[i]);
     a.wall_ms_to_solution = spread(wall[i]);
     a.failed_best_age = spread(failed[i]);
+    if (a.test) {
+      a.test->mean_age = spread(test_mean[i]);
+      a.test->survived = spread(test_survived[i]);
+    }
     r.runs_planned += a.planned;
     r.runs_finished += a.finished;
   }
@@ -165,7 +209,8 @@ ordered_json to_json(const StudyResult& r) {
                     {"generations_to_solution", spread_json(a.generations_to_solution)},
                     {"wall_ms_to_solution", spread_json(a.wall_ms_to_solution)},
                     {"failed_best_age", spread_json(a.failed_best_age)},
-                    {"agent_steps", a.agent_steps}});
+                    {"agent_steps", a.agent_steps},
+                    {"test", test_json(a.test)}});
   for (const Comparison& c : r.comparisons)
     pairs.push_back({{"arms", {r.arms[std::size_t(c.a)].label, r.arms[std::size_t(c.b)].label}},
                      {"p_value", c.p_value}});
@@ -187,7 +232,12 @@ std::string arms_csv(const Study& study, const StudyResult& r) {
   for (const GridField& g : study.grid) o << ',' << cell(g.path);
   o << ",planned,finished,solved,rate,wilson_low,wilson_high,generations_min,"
        "generations_median,generations_max,wall_ms_min,wall_ms_median,wall_ms_max,"
-       "failed_best_min,failed_best_median,failed_best_max,agent_steps\r\n";
+       "failed_best_min,failed_best_median,failed_best_max,agent_steps";
+  const bool tests = any_test_worlds(study);
+  if (tests)
+    o << ",test_lives,test_runs,test_mean_min,test_mean_median,test_mean_max,test_survived_min,"
+         "test_survived_median,test_survived_max,test_all_survived";
+  o << "\r\n";
   for (std::size_t i = 0; i < r.arms.size(); ++i) {
     const ArmResult& a = r.arms[i];
     const Arm& arm = study.arms[i];
@@ -199,7 +249,16 @@ std::string arms_csv(const Study& study, const StudyResult& r) {
     spread_cells(o, a.generations_to_solution);
     spread_cells(o, a.wall_ms_to_solution);
     spread_cells(o, a.failed_best_age);
-    o << ',' << a.agent_steps << "\r\n";
+    o << ',' << a.agent_steps;
+    if (tests && a.test) {
+      o << ',' << a.test->lives << ',' << a.test->runs;
+      spread_cells(o, a.test->mean_age);
+      spread_cells(o, a.test->survived);
+      o << ',' << a.test->all_survived;
+    } else if (tests) {
+      o << ",,,,,,,,,";  // no test worlds: no figures, not zeros
+    }
+    o << "\r\n";
   }
   return o.str();
 }
@@ -221,12 +280,19 @@ std::string runs_csv(const Study& study, std::span<const RunOutcome> outcomes) {
     return std::pair(x.job, x.run) < std::pair(y.job, y.run);
   });
   std::ostringstream o;
-  o << "arm,job,run,seed,solved,generations,best,mean,agent_steps,wall_ms\r\n";
+  const bool tests = any_test_worlds(study);
+  o << "arm,job,run,seed,solved,generations,best,mean,agent_steps,wall_ms"
+    << (tests ? ",test_mean,test_survived\r\n" : "\r\n");
   for (const RunOutcome& x : sorted) {
     const int arm = study.jobs.at(std::size_t(x.job)).arm;
     o << cell(study.arms[std::size_t(arm)].label) << ',' << x.job << ',' << x.run << ',' << x.seed
       << ',' << (x.solved ? 1 : 0) << ',' << x.generations << ',' << x.best << ',' << number(x.mean)
-      << ',' << x.agent_steps << ',' << number(x.wall_ms) << "\r\n";
+      << ',' << x.agent_steps << ',' << number(x.wall_ms);
+    if (tests) {
+      optional_cell(o, x.test_mean);
+      optional_cell(o, x.test_survived);
+    }
+    o << "\r\n";
   }
   return o.str();
 }

@@ -9,6 +9,8 @@ standard library only.
 """
 
 import argparse
+import csv
+import io
 import math
 import os
 import sqlite3
@@ -34,6 +36,19 @@ STUDY = {
         "mutation": {"ga": {"gene_mutation_probability": 0.05}},
     },
     "compare": ["bounded", "torus"],
+}
+# Issue 16: an arm with held-out test worlds (4 generated 4x4 worlds) beside one without.
+TESTED_STUDY = {
+    "name": "tested",
+    "seed": 3,
+    "seeds": 3,
+    "runs_per_job": 3,
+    "base": {"agent": {"max_age": 40}, "ga": {"population": 80, "max_generations": 60}},
+    "variants": {
+        "held-out": {"test_worlds": [{"generate": {"rows": 4, "cols": 4, "count": 4,
+                                                   "seed": 9}}]},
+        "plain": {},
+    },
 }
 Z = 1.959963984540054
 
@@ -122,7 +137,8 @@ class StudyTest(dt.DaemonTestCase):
         return arms, p
 
     def assertSameFigures(self, served, recomputed):
-        self.assertEqual(served.keys() - {"wall_ms_to_solution"}, recomputed.keys())
+        self.assertIsNone(served["test"])  # STUDY has no test worlds
+        self.assertEqual(served.keys() - {"wall_ms_to_solution", "test"}, recomputed.keys())
         for k, v in recomputed.items():
             if k == "wilson_95":
                 for x, y in zip(served[k], v):
@@ -193,6 +209,55 @@ class StudyTest(dt.DaemonTestCase):
         self.assertEqual(status, 204)
         self.assertEqual(d.get("/api/v1/studies/%d" % study["id"])[0], 404)
         self.assertEqual(d.get("/api/v1/jobs")[2]["jobs"], [])
+
+    def test_test_world_figures_equal_those_from_the_jobs_stats(self):
+        d = self.daemon().start()
+        study = self.wait_study(d, self.submit_study(d, TESTED_STUDY)["id"])
+        self.assertEqual(study["status"], "completed")
+        arms = {a["arm"]: a for a in study["result"]["arms"]}
+        self.assertEqual(list(arms), ["held-out", "plain"])
+        per_run = {}  # (arm, job index, run) -> (test_mean, test_survived) of the last generation
+        for job in study["jobs"]:
+            runs = {}
+            for s in d.all_stats(job["id"]):
+                runs.setdefault(s["run"], []).append(s)
+            for run, rows in runs.items():
+                last = max(rows, key=lambda s: s["generation"])
+                if job["arm"] == "plain":
+                    self.assertTrue(all("test_mean" not in s for s in rows), rows[0])
+                else:
+                    per_run[(job["arm"], job["job"], run)] = (last["test_mean"],
+                                                              last["test_survived"])
+        means = [m for m, _ in per_run.values()]
+        survived = [f for _, f in per_run.values()]
+        self.assertEqual(len(per_run), 3)
+        self.assertEqual(arms["held-out"]["test"], {
+            "lives": 4, "runs": 3, "mean_age": spread(means), "survived": spread(survived),
+            "all_survived": sum(1 for f in survived if f == 1)})
+        self.assertIsNone(arms["plain"]["test"])  # no test worlds: no figures, not zeros
+        sys.stderr.write("(held-out: test mean ages %s, survived %s) " % (means, survived))
+
+        # The CSV forms: the same figures, empty cells for the arm without test worlds.
+        status, _, text = d.get("/api/v1/studies/%d/result.csv" % study["id"])
+        self.assertEqual(status, 200)
+        rows = {r["arm"]: r for r in csv.DictReader(io.StringIO(text.decode()))}
+        held = arms["held-out"]["test"]
+        self.assertEqual(float(rows["held-out"]["test_mean_median"]), held["mean_age"]["median"])
+        self.assertEqual(float(rows["held-out"]["test_survived_max"]), held["survived"]["max"])
+        self.assertEqual(int(rows["held-out"]["test_lives"]), 4)
+        self.assertEqual(int(rows["held-out"]["test_all_survived"]), held["all_survived"])
+        self.assertEqual({k: v for k, v in rows["plain"].items() if k.startswith("test_")},
+                         {k: "" for k in rows["plain"] if k.startswith("test_")})
+        status, _, text = d.get("/api/v1/studies/%d/runs.csv" % study["id"])
+        runs = list(csv.DictReader(io.StringIO(text.decode())))
+        self.assertEqual(len(runs), 6)
+        for r in runs:
+            key = (r["arm"], int(r["job"]), int(r["run"]))
+            if r["arm"] == "plain":
+                self.assertEqual((r["test_mean"], r["test_survived"]), ("", ""))
+            else:
+                self.assertEqual((float(r["test_mean"]), float(r["test_survived"])),
+                                 per_run[key])
 
     def test_kill9_in_the_middle_changes_nothing(self):
         clean = self.daemon("clean.db").start()

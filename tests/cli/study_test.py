@@ -265,6 +265,57 @@ class StudyTest(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(self.tmp.name, "c")))
 
 
+class TestWorldsStudyTest(unittest.TestCase):
+    """Issue 16: an arm with held-out test worlds reports its best genomes' figures there, taken
+    from each run's last generation in stats.jsonl; an arm without them reports none."""
+
+    def test_test_world_figures_equal_those_from_the_jobs_stats(self):
+        study = {"name": "tested", "seed": 3, "seeds": 4,
+                 "base": {"agent": {"max_age": 15}, "ga": {"population": 60, "max_generations": 40},
+                          "episodes": 2},
+                 "variants": {"plain": {},
+                              "held-out": {"test_worlds": [
+                                  {"generate": {"rows": 4, "cols": 4, "count": 3, "seed": 9}}]}}}
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "out")
+            res = alad("study", "--config", write_study(tmp, "s.json", study), "--out", out,
+                       "--threads", "2")
+            self.assertEqual(res.returncode, 0, res.stderr)
+            with open(os.path.join(out, "study.json")) as f:
+                arms = {a["arm"]: a for a in json.load(f)["result"]["arms"]}
+            lasts, summaries = [], []
+            with open(os.path.join(out, "jobs", "1", "stats.jsonl")) as f:
+                records = [json.loads(line) for line in f]
+            with open(os.path.join(out, "jobs", "1", "summary.json")) as f:
+                summary = json.load(f)
+            for run in summary["runs"]:
+                last = max((r for r in records if r["run"] == run["run"]),
+                           key=lambda r: r["generation"])
+                self.assertEqual((run["test_mean"], run["test_survived"]),
+                                 (last["test_mean"], last["test_survived"]))
+                lasts.append(last)
+            means = [r["test_mean"] for r in lasts]
+            survived = [r["test_survived"] for r in lasts]
+            self.assertEqual(arms["held-out"]["test"], {
+                "lives": 6, "runs": 4, "mean_age": spread(means), "survived": spread(survived),
+                "all_survived": sum(1 for x in survived if x == 1)})
+            self.assertIsNone(arms["plain"]["test"])
+            with open(os.path.join(out, "jobs", "0", "stats.jsonl")) as f:
+                self.assertNotIn("test_mean", f.read())
+            self.assertIn("Test worlds (each run's best genome):", res.stdout)
+            self.assertRegex(res.stdout, r"(?m)^held-out +6 +4/4 ")
+            self.assertNotRegex(res.stdout, r"(?m)^plain +6 ")
+            with open(os.path.join(out, "study.csv"), newline="") as f:
+                rows = {r["arm"]: r for r in csv.DictReader(f)}
+            self.assertEqual(float(rows["held-out"]["test_mean_min"]), min(means))
+            self.assertEqual(rows["plain"]["test_mean_min"], "")
+            with open(os.path.join(out, "runs.csv"), newline="") as f:
+                runs = list(csv.DictReader(f))
+            self.assertEqual([float(r["test_mean"]) for r in runs if r["arm"] == "held-out"],
+                             means)
+            self.assertEqual({r["test_mean"] for r in runs if r["arm"] == "plain"}, {""})
+
+
 if __name__ == "__main__":
     ALAD = sys.argv.pop(1)
     unittest.main(verbosity=2)

@@ -166,5 +166,96 @@ TEST(StudyResult, GridArmsGetOneCsvColumnPerField) {
       << arms;
 }
 
+// Issue 16: arm a has 2 test worlds x 2 episodes (4 test lives a run), arm b none.
+Study tested_and_untested() {
+  return parse_study_text(R"({"seeds": 5, "base": {"episodes": 2}, "variants": {
+      "a": {"test_worlds": [{"layout": ["HE"]}, {"layout": ["H0E"]}]}, "b": {}}})");
+}
+
+RunOutcome tested(int run, double test_mean, double test_survived) {
+  RunOutcome o = failed(0, run, 10, 1);
+  o.test_mean = test_mean;
+  o.test_survived = test_survived;
+  return o;
+}
+
+TEST(StudyResult, TestWorldFiguresPerArmByHandAndNoneWithoutTestWorlds) {
+  const Study s = tested_and_untested();
+  // a: test means 120, 40.5, 500, 75.25 (run 4 unfinished); survived 0.25, 0, 1, 0.5.
+  // b: every run finished, none with test figures.
+  std::vector<RunOutcome> o{tested(0, 120, 0.25), tested(1, 40.5, 0), tested(2, 500, 1),
+                            tested(3, 75.25, 0.5)};
+  for (int run = 0; run < 5; ++run) o.push_back(failed(1, run, 12, 1));
+  const StudyResult r = study_result(s, o);
+  const ArmResult& a = r.arms[0];
+  ASSERT_TRUE(a.test);
+  EXPECT_EQ(a.test->lives, 4);
+  EXPECT_EQ(a.test->runs, 4);
+  ASSERT_TRUE(a.test->mean_age);
+  EXPECT_DOUBLE_EQ(a.test->mean_age->min, 40.5);
+  EXPECT_DOUBLE_EQ(a.test->mean_age->median, 97.625);  // (75.25 + 120) / 2
+  EXPECT_DOUBLE_EQ(a.test->mean_age->max, 500);
+  ASSERT_TRUE(a.test->survived);
+  EXPECT_DOUBLE_EQ(a.test->survived->min, 0);
+  EXPECT_DOUBLE_EQ(a.test->survived->median, 0.375);  // (0.25 + 0.5) / 2
+  EXPECT_DOUBLE_EQ(a.test->survived->max, 1);
+  EXPECT_EQ(a.test->all_survived, 1);
+  EXPECT_FALSE(r.arms[1].test);  // no test worlds: no figures at all, not zeros
+
+  const auto j = to_json(r);
+  EXPECT_EQ(j["arms"][0]["test"]["lives"], 4);
+  EXPECT_EQ(j["arms"][0]["test"]["runs"], 4);
+  EXPECT_EQ(j["arms"][0]["test"]["mean_age"]["median"], 97.625);
+  EXPECT_EQ(j["arms"][0]["test"]["survived"]["max"], 1.0);
+  EXPECT_EQ(j["arms"][0]["test"]["all_survived"], 1);
+  ASSERT_TRUE(j["arms"][1].contains("test"));
+  EXPECT_TRUE(j["arms"][1]["test"].is_null());
+
+  const std::string arms = arms_csv(s, r);
+  EXPECT_EQ(arms.substr(arms.find(",agent_steps"), arms.find("\r\n") - arms.find(",agent_steps")),
+            ",agent_steps,test_lives,test_runs,test_mean_min,test_mean_median,test_mean_max,"
+            "test_survived_min,test_survived_median,test_survived_max,test_all_survived");
+  EXPECT_NE(arms.find(",4,4,4,40.5,97.625,500,0,0.375,1,1\r\nb,"), std::string::npos) << arms;
+  EXPECT_NE(arms.find(",5,,,,,,,,,\r\n"), std::string::npos) << arms;  // b: empty test cells
+  const std::string runs = runs_csv(s, o);
+  EXPECT_EQ(runs.substr(0, runs.find("\r\n")),
+            "arm,job,run,seed,solved,generations,best,mean,agent_steps,wall_ms,test_mean,"
+            "test_survived");
+  EXPECT_NE(runs.find("\r\na,0,1,2,0,2000,10,20,1,900,40.5,0\r\n"), std::string::npos) << runs;
+  EXPECT_NE(runs.find("\r\nb,1,0,6,0,2000,12,20,1,900,,\r\n"), std::string::npos) << runs;
+}
+
+TEST(StudyResult, AnArmWithTestWorldsButNoFinishedRunHasEmptySpreads) {
+  const Study s = tested_and_untested();
+  const StudyResult r = study_result(s, {});
+  ASSERT_TRUE(r.arms[0].test);
+  EXPECT_EQ(r.arms[0].test->lives, 4);
+  EXPECT_EQ(r.arms[0].test->runs, 0);
+  EXPECT_FALSE(r.arms[0].test->mean_age);
+  EXPECT_FALSE(r.arms[0].test->survived);
+  EXPECT_TRUE(to_json(r)["arms"][0]["test"]["mean_age"].is_null());
+}
+
+TEST(StudyResult, WithoutAnyTestWorldsTheCsvHasNoTestColumns) {
+  const Study s = two_arms();
+  const auto all = outcomes();
+  const StudyResult r = study_result(s, all);
+  EXPECT_EQ(arms_csv(s, r).find("test_"), std::string::npos);
+  EXPECT_EQ(runs_csv(s, all).find("test_"), std::string::npos);
+  EXPECT_TRUE(to_json(r)["arms"][0]["test"].is_null());
+}
+
+TEST(StudyResult, TestFiguresFromAJobWithoutTestWorldsOrHalfOfThemThrow) {
+  const Study s = tested_and_untested();
+  RunOutcome stray = failed(1, 0, 10, 1);  // arm b has no test worlds
+  stray.test_mean = 3;
+  stray.test_survived = 0;
+  RunOutcome half = tested(0, 3, 0);
+  half.test_survived.reset();
+  const std::vector<RunOutcome> one{stray}, other{half};
+  EXPECT_THROW(study_result(s, one), std::invalid_argument);
+  EXPECT_THROW(study_result(s, other), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace ala::study

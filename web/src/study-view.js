@@ -1,22 +1,60 @@
 // A study's page: its variants (arms) side by side — the solve rate with its Wilson 95% interval
-// as bars, the distribution of generations to solution, the verdict — and a table of every run
-// linking to its job. Refreshed every few seconds while the study runs (the result is live).
+// as bars, the distribution of generations to solution, the verdict, and for arms with held-out
+// test worlds their best genomes' figures there — and a table of every run linking to its job.
+// Refreshed every few seconds while the study runs (the result is live).
 import { api, request } from './api.js';
 import { h, num, statusBadge, download } from './dom.js';
 
 const ACTIVE = ['queued', 'running'];
 const POLL_MS = 2000;
 
-/** runs.csv (arm,job,run,seed,solved,generations,best,mean,agent_steps,wall_ms) as objects. */
+/**
+ * runs.csv (arm,job,run,seed,solved,generations,best,mean,agent_steps,wall_ms, and with test
+ * worlds test_mean,test_survived) as objects; an empty cell (a run without test worlds) is null.
+ */
 export function parseRunsCsv(text) {
-  const [head, ...lines] = text.trim().split('\n');
+  const [head, ...lines] = text.trim().split(/\r?\n/);
   const keys = head.split(',');
   return lines.filter(Boolean).map((line) => {
     const cells = line.split(',');
+    /** @type {Record<string, any>} */
     const row = {};
-    keys.forEach((k, i) => { row[k] = k === 'arm' ? cells[i] : k === 'solved' ? cells[i] === 'true' || cells[i] === '1' : Number(cells[i]); });
+    keys.forEach((k, i) => {
+      const c = cells[i];
+      row[k] = k === 'arm' ? c : k === 'solved' ? c === 'true' || c === '1' : c === '' || c === undefined ? null : Number(c);
+    });
     return row;
   });
+}
+
+const pct = (x) => `${(100 * x).toFixed(1)}%`;
+
+/** The arms' best genomes in their held-out test worlds; null when no arm has test worlds. */
+export function testWorldRows(result) {
+  const arms = result.arms.filter((a) => a.test);
+  if (!arms.length) return null;
+  return arms.map((a) => {
+    const t = a.test;
+    return {
+      arm: a.arm,
+      runs: `${t.runs} of ${a.finished} finished`,
+      lives: t.lives,
+      meanAge: t.mean_age ? `${num(t.mean_age.min)} / ${num(t.mean_age.median)} / ${num(t.mean_age.max)}` : '–',
+      survived: t.survived ? `${pct(t.survived.min)} / ${pct(t.survived.median)} / ${pct(t.survived.max)}` : '–',
+      allSurvived: `${t.all_survived} of ${t.runs}`,
+    };
+  });
+}
+
+function testWorldTable(result) {
+  const rows = testWorldRows(result);
+  if (!rows) return null;
+  return h('div', { class: 'table-wrap' }, h('table', { id: 'study-test' },
+    h('thead', {}, h('tr', {}, ['Arm', 'Runs', 'Test lives a run', 'Test mean age (min / median / max)', 'Test lives survived (min / median / max)', 'Runs surviving every test life'].map((c) => h('th', {}, c)))),
+    h('tbody', {}, rows.map((r) => h('tr', { dataset: { arm: r.arm } },
+      h('td', { class: 'mono' }, r.arm), h('td', {}, r.runs), h('td', {}, r.lives), h('td', {}, r.meanAge),
+      h('td', {}, r.survived), h('td', {}, r.allSurvived))))),
+  h('p', { class: 'muted small' }, 'Each run\'s best genome (by training fitness) at its last generation, in the arm\'s held-out test worlds; arms without test worlds are left out.'));
 }
 
 function rateBars(result) {
@@ -65,6 +103,9 @@ export function mountStudy(root, id) {
   const rates = h('div');
   const generations = h('div');
   const verdict = h('p', { id: 'study-verdict' });
+  const testWorlds = h('div');
+  const testCard = h('section', { class: 'card', id: 'study-test-card', hidden: true }, h('h2', {}, 'Held-out test worlds'), testWorlds);
+  const runsHead = h('tr', {});
   const runsBody = h('tbody', { id: 'study-runs' });
 
   root.append(
@@ -75,9 +116,10 @@ export function mountStudy(root, id) {
       meta, message),
     h('section', { class: 'card' }, h('h2', {}, 'Solve rate with its 95% interval'), rates, verdict),
     h('section', { class: 'card' }, h('h2', {}, 'Generations to solution'), generations),
+    testCard,
     h('section', { class: 'card' }, h('h2', {}, 'Every run'),
       h('div', { class: 'table-wrap' }, h('table', {},
-        h('thead', {}, h('tr', {}, ['Arm', 'Job', 'Run', 'Seed', 'Solved', 'Generations', 'Best age', 'Mean age'].map((c) => h('th', {}, c)))),
+        h('thead', {}, runsHead),
         runsBody))));
 
   async function refresh() {
@@ -104,6 +146,14 @@ export function mountStudy(root, id) {
     rates.replaceChildren(rateBars(r));
     generations.replaceChildren(generationDots(r, runs, maxGen));
     verdict.textContent = r.verdict && r.verdict.text ? r.verdict.text : '';
+    const table = testWorldTable(r);
+    testCard.hidden = !table;
+    testWorlds.replaceChildren(...(table ? [table] : []));
+    // Test columns only when some arm has test worlds; a run without them shows a dash there.
+    const tests = r.arms.some((a) => a.test);
+    const columns = ['Arm', 'Job', 'Run', 'Seed', 'Solved', 'Generations', 'Best age', 'Mean age'];
+    if (tests) columns.push('Test mean age', 'Test survived');
+    runsHead.replaceChildren(...columns.map((c) => h('th', {}, c)));
     const jobIds = new Map(s.jobs.map((j) => [j.job, j.id]));
     runsBody.replaceChildren(...runs.map((run) => {
       const jobId = jobIds.get(run.job);
@@ -111,7 +161,9 @@ export function mountStudy(root, id) {
         h('td', { class: 'mono' }, run.arm),
         h('td', {}, h('a', { href: `#/jobs/${jobId}` }, `#${jobId}`)),
         h('td', {}, run.run), h('td', {}, run.seed), h('td', {}, run.solved ? 'yes' : 'no'),
-        h('td', {}, run.generations), h('td', {}, run.best), h('td', {}, num(run.mean)));
+        h('td', {}, run.generations), h('td', {}, run.best), h('td', {}, num(run.mean)),
+        ...(tests ? [h('td', { class: 'test-mean' }, run.test_mean == null ? '–' : num(run.test_mean)),
+          h('td', { class: 'test-survived' }, run.test_survived == null ? '–' : pct(run.test_survived))] : []));
     }));
   }
 

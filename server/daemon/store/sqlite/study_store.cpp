@@ -92,15 +92,19 @@ std::vector<StudySummary> load_studies(Database& db, StudyCache& cache, int limi
 
 std::vector<study::RunOutcome> load_outcomes(Database& db, std::int64_t id) {
   // A run's agent-steps and wall time are the sums over its stored generations (elapsed_ms is
-  // each generation's evaluation and breeding), so time the daemon was down does not count.
+  // each generation's evaluation and breeding), so time the daemon was down does not count. Its
+  // test figures are those of its last generation (NULL for a job without test worlds).
   Statement s = db.prepare(
       "SELECT j.study_job, r.run, r.seed, r.solved, r.generation, coalesce(r.best_fitness, 0), "
       "coalesce(r.last_mean, 0), "
       "(SELECT coalesce(sum(agent_steps), 0) FROM stats t WHERE t.job_id = r.job_id AND "
       "t.run = r.run), "
       "(SELECT coalesce(sum(elapsed_ms), 0) FROM stats t WHERE t.job_id = r.job_id AND "
-      "t.run = r.run) "
+      "t.run = r.run), "
+      "last.test_mean, last.test_survived "
       "FROM runs r JOIN jobs j ON j.id = r.job_id "
+      "LEFT JOIN stats last ON last.job_id = r.job_id AND last.run = r.run AND "
+      "last.generation = r.generation "
       "WHERE j.study_id = ? AND r.status = 'completed' ORDER BY j.study_job, r.run");
   s.bind(1, id);
   std::vector<study::RunOutcome> result;
@@ -115,6 +119,8 @@ std::vector<study::RunOutcome> load_outcomes(Database& db, std::int64_t id) {
     o.mean = s.real(6);
     o.agent_steps = std::uint64_t(s.int64(7));
     o.wall_ms = s.real(8);
+    o.test_mean = s.opt_real(9);
+    o.test_survived = s.opt_real(10);
     result.push_back(o);
   }
   return result;
