@@ -1072,7 +1072,9 @@ components:
             properties:
               code: {enum: [invalid_id, invalid_parameter, bad_request]}
     Unauthorized:
-      description: A token is set and the request has none, or a wrong one.
+      description: |
+        A token is set and the request has none, or a wrong one. `field` names the credential:
+        `Authorization`, or `token` when a route that takes `?token=` got only that.
       headers:
         WWW-Authenticate:
           description: Always `Bearer`.
@@ -1084,6 +1086,8 @@ components:
             $ref: "#/components/schemas/Error"
             properties:
               code: {const: unauthorized}
+              field: {enum: [Authorization, token]}
+            required: [field]
     NotFound:
       description: No such job (or route, or file).
       content:
@@ -1103,21 +1107,27 @@ components:
             properties:
               code: {enum: [not_found, not_available]}
     LengthRequired:
-      description: The body was sent chunked (`Transfer-Encoding`); send a `Content-Length`.
+      description: "The body was sent chunked (`field`: `Transfer-Encoding`); send a `Content-Length`."
       content:
         application/problem+json:
           schema:
             $ref: "#/components/schemas/Error"
             properties:
               code: {const: length_required}
+              field: {const: Transfer-Encoding}
+            required: [field]
     BodyTooLarge:
-      description: The body is over 1 MiB.
+      description: |
+        The body is over 1 MiB. `field` is `Content-Length`, the
+        header that declared the body's size (the transport refuses it before reading the body).
       content:
         application/problem+json:
           schema:
             $ref: "#/components/schemas/Error"
             properties:
               code: {const: body_too_large}
+              field: {const: Content-Length}
+            required: [field]
     UnsupportedMediaType:
       description: "The body's `Content-Type` is not `application/json` (`field`: `Content-Type`)."
       content:

@@ -450,6 +450,36 @@ class ApiTest(DaemonTestCase):
                 n = db.execute("SELECT count(*) FROM %s WHERE job_id = ?" % table, (job_id,)).fetchone()[0]
                 self.assertEqual(n, 0, table)
 
+    def test_a_204_has_no_content_length_and_keeps_the_connection(self):
+        # RFC 9110 section 8.6: a server MUST NOT send Content-Length in a 204. The raw head is
+        # read here, then the same connection carries the next request.
+        d = self.daemon().start()
+        job_id = d.wait_job(d.submit(SMALL_JOB))["id"]
+        with socket.create_connection(("127.0.0.1", d.port), timeout=10) as s:
+            auth = "Authorization: Bearer %s\r\n" % d.token if d.token else ""
+            s.sendall(("DELETE /api/v1/jobs/%d HTTP/1.1\r\nHost: x\r\n%s\r\n"
+                       % (job_id, auth)).encode())
+            data = b""
+            while b"\r\n\r\n" not in data:
+                data += s.recv(4096)
+            head, rest = data.split(b"\r\n\r\n", 1)
+            lines = head.decode().split("\r\n")
+            self.assertEqual(lines[0], "HTTP/1.1 204 No Content")
+            names = [line.split(":", 1)[0].lower() for line in lines[1:]]
+            self.assertNotIn("content-length", names, head)
+            self.assertNotIn("transfer-encoding", names, head)
+            self.assertEqual(rest, b"")
+            OPENAPI.check("DELETE", "/api/v1/jobs/%d" % job_id, 204,
+                          [tuple(x.strip() for x in line.split(":", 1)) for line in lines[1:]])
+            s.sendall(("GET /api/v1/jobs/%d HTTP/1.1\r\nHost: x\r\n%s\r\n"
+                       % (job_id, auth)).encode())
+            data = b""
+            while b"\r\n\r\n" not in data:
+                chunk = s.recv(4096)
+                self.assertTrue(chunk, "the connection was closed after the 204")
+                data += chunk
+            self.assertTrue(data.startswith(b"HTTP/1.1 404 "), data[:80])
+
     def test_delete_running_job_conflicts_and_queue_position(self):
         d = self.daemon().start()
         first = d.submit(LONG_JOB)  # takes both workers
@@ -570,16 +600,17 @@ class AuthTest(DaemonTestCase):
         with open(token_file, "w") as f:
             f.write("correct-horse-battery\n")
         d = self.daemon(token="correct-horse-battery", extra=["--token-file", token_file]).start()
-        self.assertError(d.get("/api/v1/jobs", auth=False), 401, "unauthorized")
+        # Every 401 names the credential to blame: the Authorization header (or `token`, below).
+        self.assertError(d.get("/api/v1/jobs", auth=False), 401, "unauthorized", "Authorization")
         self.assertError(d.get("/api/v1/jobs", headers={"Authorization": "Bearer wrong"}), 401,
-                         "unauthorized")
+                         "unauthorized", "Authorization")
         self.assertError(d.get("/api/v1/jobs", headers={"Authorization": "correct-horse-battery"}),
-                         401, "unauthorized")
+                         401, "unauthorized", "Authorization")
         self.assertError(d.get("/api/v1/jobs",
                                headers={"Authorization": "Bearer correct-horse-batter"}),
-                         401, "unauthorized")
-        self.assertError(d.get("/api/v1/nope", auth=False), 401, "unauthorized")
-        self.assertError(d.get("/metrics", auth=False), 401, "unauthorized")
+                         401, "unauthorized", "Authorization")
+        self.assertError(d.get("/api/v1/nope", auth=False), 401, "unauthorized", "Authorization")
+        self.assertError(d.get("/metrics", auth=False), 401, "unauthorized", "Authorization")
         self.assertEqual(d.get("/api/v1/jobs")[0], 200)
         self.assertEqual(d.get("/metrics")[0], 200)
         self.assertEqual(d.get("/livez", auth=False)[0], 200)
@@ -587,9 +618,11 @@ class AuthTest(DaemonTestCase):
         job_id = d.submit(SMALL_JOB)
         # EventSource cannot send headers: the events route alone takes ?token=.
         self.assertError(d.get("/api/v1/jobs/%d?token=correct-horse-battery" % job_id, auth=False),
-                         401, "unauthorized")
+                         401, "unauthorized", "Authorization")  # ?token= is not for this route
         self.assertError(d.get("/api/v1/jobs/%d/events?token=wrong" % job_id, auth=False), 401,
-                         "unauthorized")
+                         "unauthorized", "token")
+        self.assertError(d.get("/api/v1/jobs/%d/events" % job_id, auth=False), 401,
+                         "unauthorized", "Authorization")
         d.token = None
         events = read_events(d, job_id, query="?token=correct-horse-battery")
         self.assertEqual(events[-1][1], "end")
@@ -690,7 +723,7 @@ class HostileRequestTest(DaemonTestCase):
             ("POST", "/api/v1/jobs", '{"runs": 1} trailing', json_type, 400, "invalid_json", None),
             ("POST", "/api/v1/jobs", b'{"name": "\xff\xfe"}', json_type, 400, "invalid_json", None),
             ("POST", "/api/v1/jobs", deep, json_type, 400, "invalid_json", None),
-            ("POST", "/api/v1/jobs", big, json_type, 413, "body_too_large", None),
+            ("POST", "/api/v1/jobs", big, json_type, 413, "body_too_large", "Content-Length"),
             ("POST", "/api/v1/jobs", '{"ga": {"population": 1}}', json_type, 400, "invalid_config",
              "ga.population"),
             ("POST", "/api/v1/jobs", '{"bogus": 1}', json_type, 400, "invalid_config", "bogus"),
@@ -754,6 +787,9 @@ class HostileRequestTest(DaemonTestCase):
         # Below HTTP's surface: malformed requests written to the socket as they are.
         # (bytes, status, seconds allowed). A Content-Length that lies is waited for until the
         # transport's read timeout (5 s), which bounds what a slow client can hold.
+        # The problem's field, where one header is to blame: the declared size of a body over
+        # the limit (413), the chunked encoding (411).
+        raw_fields = {413: "Content-Length", 411: "Transfer-Encoding"}
         raw_cases = [
             (b"HELLO\r\n\r\n", 400, 3),
             (b"GET /" + b"a" * 9000 + b" HTTP/1.1\r\nHost: x\r\n\r\n", 414, 3),
@@ -777,6 +813,8 @@ class HostileRequestTest(DaemonTestCase):
                 self.assertEqual(got, status, body)
                 self.assertIsInstance(body, dict, body)
                 self.assertIn("code", body)
+                if status in raw_fields:
+                    self.assertEqual(body.get("field"), raw_fields[status], body)
 
         # Still serving, and still right.
         self.assertEqual(d.get("/livez")[0], 200)

@@ -143,6 +143,10 @@ class OpenApiChecker:
                     self._check_error_body(where, lower, body)
                     self._count(method, template, status)
                     return
+        if status == 204 and ("content-length" in lower or "transfer-encoding" in lower):
+            # RFC 9110, sections 8.6 and 6.4.1: a server MUST NOT send either in a 204.
+            raise AssertionError("%s: a 204 must carry neither Content-Length nor "
+                                 "Transfer-Encoding (RFC 9110)" % where)
         responses = op["responses"]
         key = str(status)
         if key not in responses or (allowed is not None and key not in allowed):

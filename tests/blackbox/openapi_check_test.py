@@ -139,6 +139,12 @@ class CheckerTest(unittest.TestCase):
         self.refused("no Content-Type", "GET", "/livez", 200, [], b"{}")
         self.refused("documents no body", "DELETE", "/api/v1/jobs/7", 204, [], b"{}")
 
+    def test_refuses_content_length_or_transfer_encoding_in_a_204(self):
+        self.refused("neither Content-Length", "DELETE", "/api/v1/jobs/7", 204,
+                     [("Content-Length", "0")], b"")
+        self.refused("nor Transfer-Encoding", "DELETE", "/api/v1/studies/7", 204,
+                     [("Transfer-Encoding", "chunked")], b"")
+
     def test_refuses_missing_or_wrong_headers(self):
         self.refused("Location is missing", "POST", "/api/v1/jobs", 201, JSON, body(job()))
         self.refused("header Location", "POST", "/api/v1/jobs", 201,

@@ -13,9 +13,14 @@
 namespace ala::daemon {
 namespace {
 
-// 401, named after the route when one matched (so that metrics count it there).
-HttpResponse unauthorized(const Route* route) {
-  HttpResponse r = error_response({ErrorCode::unauthorized, "a valid bearer token is required"});
+// 401, named after the route when one matched (so that metrics count it there). Its field is
+// the credential that was missing or wrong: the Authorization header, or the `token` query
+// parameter when only that was sent to a route that takes it.
+HttpResponse unauthorized(const HttpRequest& request, const Route* route) {
+  const bool query_token = route && route->access == Access::token_or_query &&
+                           !request.header("Authorization") && request.param("token");
+  HttpResponse r = error_response({ErrorCode::unauthorized, "a valid bearer token is required",
+                                   query_token ? "token" : "Authorization"});
   if (route) r.route = route->pattern;
   return r;
 }
@@ -81,16 +86,20 @@ HttpResponse Api::refuse(const std::string& method, const std::string& target, i
   for (char ch : method)
     if (ch < 'A' || ch > 'Z') unknown_method = false;
   const ErrorCode code = unknown_method ? ErrorCode::not_implemented : error_code_for_status(status);
-  std::string message;
+  std::string message, field;
   switch (code) {
-    case ErrorCode::body_too_large: message = "the request body is larger than the limit"; break;
+    case ErrorCode::body_too_large:
+      message = "the request body is larger than the limit";
+      field = "Content-Length";
+      break;
     case ErrorCode::length_required:
       message = "send the body with a Content-Length, not chunked";
+      field = "Transfer-Encoding";
       break;
     case ErrorCode::not_implemented: message = method + " is not a method this daemon knows"; break;
     default: message = "the request could not be served (" + std::to_string(status) + ")";
   }
-  HttpResponse r = error_response({code, message});
+  HttpResponse r = error_response({code, message, field});
   r.route = "(transport)";
   metrics_.count_refusal(to_string(code));
   metrics_.count_request(unknown_method ? "(other)" : method.empty() ? "(none)" : method,
@@ -134,8 +143,9 @@ HttpResponse Api::handle(const HttpRequest& request) {
 // An ApiError from a handler is answered here so that the response keeps its route's name.
 HttpResponse Api::dispatch(const HttpRequest& request) {
   if (request.body.size() > options_.max_body)
-    raise(ErrorCode::body_too_large, "the request body is larger than " +
-                                         std::to_string(options_.max_body) + " bytes");
+    raise(ErrorCode::body_too_large,
+          "the request body is larger than " + std::to_string(options_.max_body) + " bytes",
+          "Content-Length");
   const std::string& path = request.path;
   const Router::Match m = router_.match(request);
   const bool api = path == "/api" || path.starts_with("/api/");
@@ -143,7 +153,7 @@ HttpResponse Api::dispatch(const HttpRequest& request) {
   if (api) {
     const bool query_token = m.route && m.route->access == Access::token_or_query;
     if (!authorised(request, query_token ? Access::token_or_query : Access::token))
-      return unauthorized(m.route);
+      return unauthorized(request, m.route);
     if (!m.route && m.path_known()) {
       r = error_response(
           {ErrorCode::method_not_allowed, request.method + " is not allowed on this route"});
@@ -159,7 +169,7 @@ HttpResponse Api::dispatch(const HttpRequest& request) {
       r.route = m.same_path->pattern;
       return r;
     }
-    if (!authorised(request, m.route->access)) return unauthorized(m.route);
+    if (!authorised(request, m.route->access)) return unauthorized(request, m.route);
   } else {
     if (request.method == "GET" || request.method == "HEAD")
       if (auto file = web_.serve(path)) return *file;

@@ -40,8 +40,8 @@ const char* reason(int status) {
 }
 
 // The whole response, in the API's error shape, for a request no thread has seen.
-std::string error_message(int status, const std::string& message) {
-  const HttpResponse e = error_response({error_code_for_status(status), message});
+std::string error_message(int status, const std::string& message, const std::string& field = {}) {
+  const HttpResponse e = error_response({error_code_for_status(status), message, field});
   std::string out = "HTTP/1.1 " + std::to_string(status) + " " + reason(status) + "\r\n";
   out += "Content-Type: " + e.content_type + "\r\nContent-Length: " +
          std::to_string(e.body.size()) + "\r\n";
@@ -257,7 +257,7 @@ void ConnectionGate::examine(Held& h) {
   }
   HeadScan scan = scan_request_head(c.in, options_.limits);
   if (scan.state == HeadScan::State::refused) {
-    refuse(h, scan.status, scan.message);
+    refuse(h, scan.status, scan.message, scan.field);
     return;
   }
   if (scan.state == HeadScan::State::incomplete) return;
@@ -282,7 +282,8 @@ void ConnectionGate::examine(Held& h) {
   dispatch_(std::move(conn));
 }
 
-void ConnectionGate::refuse(Held& h, int status, const std::string& message) {
+void ConnectionGate::refuse(Held& h, int status, const std::string& message,
+                            const std::string& field) {
   spdlog::debug("connection {}: {} {}", h.conn->fd, status, message);
   if (options_.on_refusal) {
     // The request line's first two words, as far as they arrived.
@@ -299,7 +300,7 @@ void ConnectionGate::refuse(Held& h, int status, const std::string& message) {
     }
     options_.on_refusal(method, target, status);
   }
-  send_now(h.conn->fd, error_message(status, message));
+  send_now(h.conn->fd, error_message(status, message, field));
   start_draining(h);
 }
 

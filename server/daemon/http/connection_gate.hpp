@@ -81,7 +81,8 @@ class ConnectionGate {
   void accept_all();
   void on_readable(Held& h);
   void examine(Held& h);  // dispatches, refuses, or waits for more
-  void refuse(Held& h, int status, const std::string& message);
+  // `field`: the header to blame (the problem's `field`), or empty.
+  void refuse(Held& h, int status, const std::string& message, const std::string& field = {});
   void start_draining(Held& h);
   void hold(std::shared_ptr<Connection> c, bool idle);
   void forget(int fd);

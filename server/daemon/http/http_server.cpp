@@ -252,6 +252,13 @@ HttpServer::HttpServer(Api& api, HttpServerOptions options)
     return httplib::Server::HandlerResponse::Handled;
   });
 
+  // RFC 9110 (section 8.6): a server MUST NOT send Content-Length in a 204. cpp-httplib (0.11.4,
+  // Server::write_response_core) gives every empty response "Content-Length: 0" just before it
+  // calls this handler and writes the head, so this is the one place to take it out again.
+  s.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
+    if (res.status == 204) res.headers.erase("Content-Length");
+  });
+
   // Statuses raised by cpp-httplib itself (no body yet): the API answers them (error shape,
   // metrics, log), and the connection closes after them.
   s.set_error_handler([&api](const httplib::Request& req, httplib::Response& res) {

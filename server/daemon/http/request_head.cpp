@@ -44,11 +44,12 @@ std::string decoded_path(std::string_view target) {
   return out;
 }
 
-HeadScan refused(int status, std::string message) {
+HeadScan refused(int status, std::string message, std::string field = {}) {
   HeadScan s;
   s.state = HeadScan::State::refused;
   s.status = status;
   s.message = std::move(message);
+  s.field = std::move(field);
   return s;
 }
 
@@ -117,19 +118,25 @@ HeadScan scan_request_head(std::string_view buffer, const HeadLimits& limits) {
                             std::all_of(value.begin(), value.end(),
                                         [](char c) { return c >= '0' && c <= '9'; });
         if (!digits)
-          return refused(400, "Content-Length: must be a non-negative integer (got \"" +
-                                  std::string(value.substr(0, 40)) + "\")");
+          return refused(400,
+                         "Content-Length: must be a non-negative integer (got \"" +
+                             std::string(value.substr(0, 40)) + "\")",
+                         "Content-Length");
         const std::size_t length = std::stoull(std::string(value));
         if (has_length && length != head.body_bytes)
-          return refused(400, "Content-Length: given twice with different values");
+          return refused(400, "Content-Length: given twice with different values",
+                         "Content-Length");
         if (length > limits.max_body)
-          return refused(413, "the request body is larger than the limit (" +
-                                  std::to_string(limits.max_body) + " bytes)");
+          return refused(413,
+                         "the request body is larger than the limit (" +
+                             std::to_string(limits.max_body) + " bytes)",
+                         "Content-Length");
         head.body_bytes = length;
         has_length = true;
       } else if (iequal(name, "Transfer-Encoding")) {
         // cpp-httplib 0.11 does not hold chunked bodies to the size limit.
-        return refused(411, "send the body with a Content-Length, not chunked");
+        return refused(411, "send the body with a Content-Length, not chunked",
+                       "Transfer-Encoding");
       } else if (iequal(name, "Expect") && iequal(value, "100-continue")) {
         head.expects_continue = true;
         head.expect_begin = line.begin;

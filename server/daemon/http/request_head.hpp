@@ -43,6 +43,7 @@ struct HeadScan {
   RequestHead head;  // when complete
   int status = 0;     // when refused: 400, 411, 413, 414, 431
   std::string message;
+  std::string field;  // when refused: the header to blame, or empty
 };
 
 HeadScan scan_request_head(std::string_view buffer, const HeadLimits& limits);
