@@ -1550,7 +1550,12 @@ components:
           type: string
         study:
           description: Present on a job a study made (docs/studies.md) - which study and arm.
+          allOf:
+            - $ref: "#/components/schemas/StudyTag"
           type: object
+          required: [id]
+          properties:
+            id: {$ref: "#/components/schemas/Id"}
 
     JobList:
       type: object
@@ -1728,9 +1733,91 @@ components:
       type: object
       required: [definition, plan, result]
       properties:
-        definition: {type: object}
-        plan: {type: object}
+        definition: {$ref: "#/components/schemas/StudyDefinition"}
+        plan: {$ref: "#/components/schemas/StudyPlan"}
         result: {$ref: "#/components/schemas/StudyResult"}
+
+    StudyDefinition:
+      description: |
+        The study as stored, every default filled in (submitting it again makes the same study
+        with the same seeds); `seeds` is given per variant.
+      type: object
+      additionalProperties: false
+      required: [name, seed, seeds, runs_per_job, base, variants]
+      properties:
+        name: {type: string}
+        seed: {type: integer, minimum: 0}
+        seeds:
+          type: object
+          additionalProperties: {type: integer, minimum: 1}
+        runs_per_job: {type: integer, minimum: 1, maximum: 100}
+        base: {type: object, description: "A job configuration without name, seed and runs."}
+        variants:
+          type: object
+          description: Partial job configurations by variant name, in the order written.
+          additionalProperties: {type: object}
+        grid:
+          type: object
+          additionalProperties: {type: array}
+        compare: {type: array, minItems: 2, maxItems: 2, items: {type: string}}
+
+    StudyTag:
+      description: Which study, variant, arm and replicates a job of a study holds.
+      type: object
+      required: [study, variant, arm, arm_index, grid, job, replicates, seeds]
+      properties:
+        study: {type: string, description: The study's name.}
+        variant: {type: string}
+        arm: {type: string}
+        arm_index: {type: integer, minimum: 0}
+        grid: {type: object, description: The arm's grid values by field path.}
+        job: {type: integer, minimum: 0, description: The job's index in the plan.}
+        replicates:
+          description: The first and last replicate of the arm that are this job's runs.
+          type: array
+          minItems: 2
+          maxItems: 2
+          items: {type: integer, minimum: 0}
+        seeds:
+          description: The first and last run seed of this job.
+          type: array
+          minItems: 2
+          maxItems: 2
+          items: {type: integer, minimum: 0}
+
+    StudyPlan:
+      description: The study's arms and jobs, with their seeds and full job configurations.
+      type: object
+      additionalProperties: false
+      required: [runs, arms, jobs]
+      properties:
+        runs: {type: integer, minimum: 1}
+        arms:
+          type: array
+          items:
+            type: object
+            additionalProperties: false
+            required: [arm, variant, runs, seeds, jobs]
+            properties:
+              arm: {type: string}
+              variant: {type: string}
+              runs: {type: integer, minimum: 1}
+              seeds: {type: array, minItems: 2, maxItems: 2, items: {type: integer, minimum: 0}}
+              jobs:
+                description: The first and last job index of the arm.
+                type: array
+                minItems: 2
+                maxItems: 2
+                items: {type: integer, minimum: 0}
+        jobs:
+          type: array
+          items:
+            allOf:
+              - $ref: "#/components/schemas/StudyTag"
+            type: object
+            required: [config]
+            properties:
+              config: {$ref: "#/components/schemas/JobConfig"}
 
     Spread:
       description: Min, median (the mean of the middle two for an even count) and max.

@@ -19,7 +19,7 @@ def body(value):
 
 STATUS = {"invalid_id": 400, "invalid_parameter": 400, "invalid_json": 400, "bad_request": 400,
           "method_not_allowed": 405, "unauthorized": 401, "not_found": 404, "job_running": 409,
-          "uri_too_long": 414}
+          "uri_too_long": 414, "body_too_large": 413}
 
 
 def error(code, detail="m", **extra):
@@ -102,7 +102,7 @@ class CheckerTest(unittest.TestCase):
         self.c.check("PUT", "/api/v1/jobs", 405, PROBLEM + [("Allow", "GET, POST")],
                      error("method_not_allowed"))
         self.c.check("GET", "/api/v1/jobs", 401, PROBLEM + [("WWW-Authenticate", "Bearer")],
-                     error("unauthorized"))
+                     error("unauthorized", field="Authorization"))
         self.c.check("GET", "/metrics", 200, [("Content-Type", "text/plain; version=0.0.4")],
                      b"ala_runs_running 0\n")
         self.c.check("GET", "/", 200, [("Content-Type", "text/html; charset=utf-8")], b"<p>")
@@ -128,6 +128,14 @@ class CheckerTest(unittest.TestCase):
         self.refused("created_at", "GET", "/api/v1/jobs/7", 200, JSON,
                      body(job(created_at="2026-01-31 12:00:00")))
         self.refused("not JSON", "GET", "/livez", 200, JSON, b"{")
+
+    def test_refuses_a_401_or_413_without_its_field(self):
+        self.refused("'field' is a required property", "GET", "/api/v1/jobs", 401,
+                     PROBLEM + [("WWW-Authenticate", "Bearer")], error("unauthorized"))
+        self.refused("field", "GET", "/api/v1/jobs", 401,
+                     PROBLEM + [("WWW-Authenticate", "Bearer")],
+                     error("unauthorized", field="Cookie"))
+        self.refused("field", "POST", "/api/v1/jobs", 413, PROBLEM, error("body_too_large"))
 
     def test_refuses_an_error_code_not_listed_for_that_status_and_route(self):
         self.refused("code", "GET", "/api/v1/jobs/7", 400, PROBLEM, error("invalid_parameter"))

@@ -16,3 +16,14 @@ add_test(NAME openapi_client COMMAND ${ALA_NPM} test --silent
          WORKING_DIRECTORY ${ala_openapi_tools})
 set_tests_properties(openapi_client PROPERTIES ENVIRONMENT "ALAD=$<TARGET_FILE:alad>"
                      TIMEOUT 180 LABELS blackbox)
+
+# The dashboard's API client (web/src/api.js) and the study page, type-checked against types
+# generated from docs/openapi.yaml: a call of a path, method, parameter, header or body field the
+# spec lacks, or a read of an answer's field it does not describe, fails (web: npm run typecheck;
+# its packages come from web/'s npm ci, which scripts/bootstrap runs).
+set(ala_web ${PROJECT_SOURCE_DIR}/web)
+if(NOT EXISTS ${ala_web}/node_modules)
+  message(WARNING "web/node_modules is missing: run scripts/bootstrap (npm ci there)")
+endif()
+add_test(NAME web_api_types COMMAND ${ALA_NPM} run --silent typecheck
+         WORKING_DIRECTORY ${ala_web})

@@ -152,7 +152,7 @@ export function mountCompare(root, params) {
       for (;;) {
         const have = store.lastOf(r.run)?.generation || 0;
         if (have >= (r.generation || 0)) break;
-        const page = await api.stats(jid, `?run=${r.run}&after=${have}&limit=10000`);
+        const page = await api.stats(jid, { run: r.run, after: have, limit: 10000 });
         const recs = (page && page.stats) || [];
         for (const rec of recs) store.add(rec);
         if (recs.length < 10000) break;
@@ -202,7 +202,7 @@ export function mountCompare(root, params) {
   async function refresh() {
     clearTimeout(timer);
     try {
-      const list = jobsOf(await api.jobs('?limit=100'));
+      const list = jobsOf(await api.jobs({ limit: 100 }));
       for (const j of list) jobs.set(j.id, j);
       // Jobs named in the URL but older than the list's first page.
       for (const k of [...picked, ...[...wholeJobs].map((j) => `${j}.0`)]) {

@@ -6,7 +6,7 @@
 // States it shows as they are: queued (position, no "live" over an empty chart), running with
 // no generation yet, done, deleted (no actions, no downloads), and "daemon unreachable" (the
 // status is then unknown: the last known one is kept in the badge's title).
-import { api, eventsUrl, jobHistory, request } from './api.js';
+import { api, eventsUrl, jobHistory } from './api.js';
 import { h, toDate, ago, duration, num, download, statusBadge } from './dom.js';
 import { ChartGroup, runColor } from './charts.js';
 import { Replay } from './replay-view.js';
@@ -306,7 +306,7 @@ export function mountJob(root, id) {
           const last = stats.lastOf(r.run);
           const have = last ? last.generation : 0;
           if (have >= (r.generation || 0)) break;
-          const page = await api.stats(id, `?run=${r.run}&after=${have}&limit=10000`);
+          const page = await api.stats(id, { run: r.run, after: have, limit: 10000 });
           const recs = (page && page.stats) || [];
           for (const rec of recs) stats.add(rec);
           if (recs.length < 10000) break;
@@ -424,7 +424,7 @@ export function mountJob(root, id) {
       for (const run of runIds()) {
         let after = 0;
         for (;;) {
-          const page = await api.stats(id, `?run=${run}&after=${after}&limit=10000`);
+          const page = await api.stats(id, { run, after, limit: 10000 });
           const recs = (page && page.stats) || [];
           out.push(...recs);
           if (recs.length < 10000) break;
@@ -459,7 +459,7 @@ export function mountJob(root, id) {
         const [life, genome] = await Promise.all([api.bestLife(id), api.best(id)]);
         showReplay(life, genome, 'Best agent of the job', choice ? choice.config : job && job.config);
       } else {
-        const [life, genome] = await Promise.all([request('GET', `/jobs/${id}/best/life${choice.query}`), api.best(id)]);
+        const [life, genome] = await Promise.all([api.bestLife(id, choice.test ? { test: '1', world: choice.index } : { world: choice.index }), api.best(id)]);
         showReplay(life, genome, `Best agent of the job, ${choice.label}`, choice.config);
       }
     } catch (e) {

@@ -84,10 +84,7 @@ export function mountJobs(root) {
       let before = null;
       let hasMore = false;
       for (let p = 0; p < pagesWanted; p++) {
-        const q = new URLSearchParams({ limit: '100' });
-        if (filter.value) q.set('status', filter.value);
-        if (before) q.set('before', before);
-        const answer = await api.jobs('?' + q);
+        const answer = await api.jobs({ limit: 100, status: filter.value || undefined, before: before || undefined });
         jobs.push(...jobsOf(answer));
         before = answer && answer.next_before;
         hasMore = Boolean(before);

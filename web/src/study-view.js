@@ -2,8 +2,15 @@
 // as bars, the distribution of generations to solution, the verdict, and for arms with held-out
 // test worlds their best genomes' figures there — and a table of every run linking to its job.
 // Refreshed every few seconds while the study runs (the result is live).
-import { api, request } from './api.js';
+import { api } from './api.js';
 import { h, num, statusBadge, download } from './dom.js';
+
+/**
+ * The answers' types, from docs/openapi.yaml (npm run typecheck checks this file against them).
+ * @typedef {import('./api-types').Schemas['Study']} Study
+ * @typedef {import('./api-types').Schemas['StudyResult']} StudyResult
+ * @typedef {Record<string, any>} RunRow a row of runs.csv
+ */
 
 const ACTIVE = ['queued', 'running'];
 const POLL_MS = 2000;
@@ -27,25 +34,30 @@ export function parseRunsCsv(text) {
   });
 }
 
+/** @param {number} x a fraction */
 const pct = (x) => `${(100 * x).toFixed(1)}%`;
 
-/** The arms' best genomes in their held-out test worlds; null when no arm has test worlds. */
+/**
+ * The arms' best genomes in their held-out test worlds; null when no arm has test worlds.
+ * @param {StudyResult} result
+ */
 export function testWorldRows(result) {
-  const arms = result.arms.filter((a) => a.test);
-  if (!arms.length) return null;
-  return arms.map((a) => {
+  const rows = result.arms.flatMap((a) => {
     const t = a.test;
-    return {
+    if (!t) return [];
+    return [{
       arm: a.arm,
       runs: `${t.runs} of ${a.finished} finished`,
       lives: t.lives,
       meanAge: t.mean_age ? `${num(t.mean_age.min)} / ${num(t.mean_age.median)} / ${num(t.mean_age.max)}` : '–',
       survived: t.survived ? `${pct(t.survived.min)} / ${pct(t.survived.median)} / ${pct(t.survived.max)}` : '–',
       allSurvived: `${t.all_survived} of ${t.runs}`,
-    };
+    }];
   });
+  return rows.length ? rows : null;
 }
 
+/** @param {StudyResult} result */
 function testWorldTable(result) {
   const rows = testWorldRows(result);
   if (!rows) return null;
@@ -57,6 +69,7 @@ function testWorldTable(result) {
   h('p', { class: 'muted small' }, 'Each run\'s best genome (by training fitness) at its last generation, in the arm\'s held-out test worlds; arms without test worlds are left out.'));
 }
 
+/** @param {StudyResult} result */
 function rateBars(result) {
   // One row per arm: a bar for the rate, a whisker for the Wilson interval, on a 0-100% axis.
   return h('div', { class: 'study-bars', id: 'study-bars' },
@@ -73,6 +86,11 @@ function rateBars(result) {
     }));
 }
 
+/**
+ * @param {StudyResult} result
+ * @param {RunRow[]} runs
+ * @param {number} maxGenerations
+ */
 function generationDots(result, runs, maxGenerations) {
   // Each solved run is a dot at its generation to solution, one line per arm.
   const max = Math.max(1, maxGenerations || Math.max(1, ...runs.map((r) => r.generations)));
@@ -125,7 +143,7 @@ export function mountStudy(root, id) {
   async function refresh() {
     try {
       study = await api.study(id);
-      const runsText = await (await request('GET', `/studies/${id}/runs.csv`, undefined, { raw: true })).text();
+      const runsText = await api.studyCsv(id, 'runs');
       if (!alive) return;
       render(study, parseRunsCsv(runsText));
       message.textContent = '';
@@ -135,6 +153,10 @@ export function mountStudy(root, id) {
     if (alive && (!study || ACTIVE.includes(study.status))) timer = setTimeout(refresh, POLL_MS);
   }
 
+  /**
+   * @param {Study} s
+   * @param {RunRow[]} runs
+   */
   function render(s, runs) {
     title.textContent = `Study #${s.id}: ${s.name}`;
     badge.replaceChildren(statusBadge(s.status));
@@ -183,8 +205,7 @@ export function mountStudy(root, id) {
 
   async function downloadCsv(ev) {
     ev.preventDefault();
-    const res = await request('GET', `/studies/${id}/result.csv`, undefined, { raw: true });
-    download(`study-${id}.csv`, await res.text(), 'text/csv');
+    download(`study-${id}.csv`, await api.studyCsv(id, 'result'), 'text/csv');
   }
 
   refresh();
