@@ -747,6 +747,11 @@ paths:
         test_runs,test_mean_min,test_mean_median,test_mean_max,test_survived_min,
         test_survived_median,test_survived_max,test_all_survived`. Absent figures are empty
         cells (every test cell of an arm without test worlds).
+      parameters:
+        - name: compare
+          in: query
+          description: "`A,B`: the two arms (labels) of the verdict; default the study's `compare`."
+          schema: {type: string}
       responses:
         "200":
           description: CSV with a header row.
@@ -781,6 +786,11 @@ paths:
       tags: [studies]
       operationId: getStudyComparisonsCsv
       summary: Fisher's exact test for every pair of arms
+      parameters:
+        - name: compare
+          in: query
+          description: "`A,B`: the two arms (labels) of the verdict; default the study's `compare`."
+          schema: {type: string}
       responses:
         "200":
           description: CSV with a header row.
@@ -819,6 +829,11 @@ paths:
         One row per completed run: `arm,job,run,seed,solved,generations,best,mean,agent_steps,
         wall_ms`; when some arm has test worlds, then `test_mean,test_survived` (its best
         genome in the test worlds at its last generation; empty for a run without them).
+      parameters:
+        - name: compare
+          in: query
+          description: "`A,B`: the two arms (labels) of the verdict; default the study's `compare`."
+          schema: {type: string}
       responses:
         "200":
           description: CSV with a header row.
@@ -1930,6 +1945,9 @@ components:
       properties:
         genome: {$ref: "#/components/schemas/GenomeFile"}
         config: {$ref: "#/components/schemas/JobConfigInput"}
+        worlds:
+          description: Worlds to live in instead of the configuration's (world objects and generators).
+          $ref: "#/components/schemas/WorldListInput"
 
     StatusEvent:
       description: |
