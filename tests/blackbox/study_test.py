@@ -37,16 +37,20 @@ STUDY = {
     },
     "compare": ["bounded", "torus"],
 }
-# Issue 16: an arm with held-out test worlds (4 generated 4x4 worlds) beside one without.
+# Issue 16: an arm with held-out test worlds beside one without. The test worlds are the
+# training world (Table 1's), the same layout bounded, and two generated 4x4 worlds, so that some
+# best genomes survive some of them (seed 3: 1 of 4 for two runs, none for the third).
+TABLE1_LAYOUT = ["H000", "0000", "000E", "0E00"]
 TESTED_STUDY = {
     "name": "tested",
     "seed": 3,
     "seeds": 3,
     "runs_per_job": 3,
-    "base": {"agent": {"max_age": 40}, "ga": {"population": 80, "max_generations": 60}},
+    "base": {"agent": {"max_age": 15}, "ga": {"population": 60, "max_generations": 40}},
     "variants": {
-        "held-out": {"test_worlds": [{"generate": {"rows": 4, "cols": 4, "count": 4,
-                                                   "seed": 9}}]},
+        "held-out": {"test_worlds": [
+            {"layout": TABLE1_LAYOUT}, {"layout": TABLE1_LAYOUT, "topology": "bounded"},
+            {"generate": {"rows": 4, "cols": 4, "count": 2, "seed": 9}}]},
         "plain": {},
     },
 }
@@ -235,6 +239,10 @@ class StudyTest(dt.DaemonTestCase):
             "lives": 4, "runs": 3, "mean_age": spread(means), "survived": spread(survived),
             "all_survived": sum(1 for f in survived if f == 1)})
         self.assertIsNone(arms["plain"]["test"])  # no test worlds: no figures, not zeros
+        # Not a trivial sample: some test lives survived, not all, and the runs differ.
+        self.assertGreater(sum(survived), 0)
+        self.assertLess(max(survived), 1)
+        self.assertGreater(len(set(means)), 1)
         sys.stderr.write("(held-out: test mean ages %s, survived %s) " % (means, survived))
 
         # The CSV forms: the same figures, empty cells for the arm without test worlds.

@@ -275,7 +275,8 @@ class TestWorldsStudyTest(unittest.TestCase):
                           "episodes": 2},
                  "variants": {"plain": {},
                               "held-out": {"test_worlds": [
-                                  {"generate": {"rows": 4, "cols": 4, "count": 3, "seed": 9}}]}}}
+                                  {"layout": ["H000", "0000", "000E", "0E00"]},
+                                  {"generate": {"rows": 4, "cols": 4, "count": 2, "seed": 9}}]}}}
         with tempfile.TemporaryDirectory() as tmp:
             out = os.path.join(tmp, "out")
             res = alad("study", "--config", write_study(tmp, "s.json", study), "--out", out,
@@ -300,6 +301,7 @@ class TestWorldsStudyTest(unittest.TestCase):
                 "lives": 6, "runs": 4, "mean_age": spread(means), "survived": spread(survived),
                 "all_survived": sum(1 for x in survived if x == 1)})
             self.assertIsNone(arms["plain"]["test"])
+            self.assertGreater(sum(survived), 0, survived)  # some test lives survived
             with open(os.path.join(out, "jobs", "0", "stats.jsonl")) as f:
                 self.assertNotIn("test_mean", f.read())
             self.assertIn("Test worlds (each run's best genome):", res.stdout)

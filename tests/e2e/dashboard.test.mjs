@@ -467,9 +467,44 @@ async function main() {
     assert((await page.locator('#study-runs tr.solved').count()) === solved, 'solved rows');
     const link = page.locator('#study-runs tr a').first();
     assert((await link.getAttribute('href')) === `#/jobs/${s.jobs[0].id}`, 'run row does not link its job');
+    // No arm has test worlds: no test-world card and no test columns, not zeros.
+    assert(await page.locator('#study-test-card').isHidden(), 'a test-world card without test worlds');
+    assert(!(await page.locator('table').last().innerText()).includes('Test mean age'), 'test columns without test worlds');
     await shot(page, '08b-study');
     await link.click();
     await page.locator('#job-study a', { hasText: `study #${state.studyId}` }).waitFor();
+  }, page);
+
+  await step('a study with held-out test worlds shows their figures for that arm only (issue 16)', async () => {
+    const layout = ['H000', '0000', '000E', '0E00'];
+    const posted = await api('POST', '/api/v1/studies', {
+      name: 'tested', seed: 3, seeds: 3,
+      base: { agent: { max_age: 15 }, ga: { population: 60, max_generations: 40 } },
+      variants: {
+        'held-out': { test_worlds: [{ layout }, { layout, topology: 'bounded' }, { generate: { rows: 4, cols: 4, count: 2, seed: 9 } }] },
+        plain: {},
+      },
+    });
+    assert(posted.status === 201, `study answered ${posted.status}`);
+    await page.goto(`${BASE}/#/studies/${posted.body.id}`);
+    await page.locator('#study-status .badge', { hasText: 'completed' }).waitFor({ timeout: 60000 });
+    await until('the test-world table and all six runs', async () =>
+      (await page.locator('#study-test tbody tr').count()) === 1 && (await page.locator('#study-runs tr').count()) === 6, 20000);
+    const s = (await api('GET', `/api/v1/studies/${posted.body.id}`)).body;
+    const t = s.result.arms[0].test;
+    assert(t && s.result.arms[1].test === null, 'the API has test figures for the wrong arms');
+    const row = page.locator('#study-test tbody tr[data-arm="held-out"]');
+    const cells = await row.locator('td').allInnerTexts();
+    const pct = (x) => `${(100 * x).toFixed(1)}%`;
+    assert(cells[2] === String(t.lives), `lives cell "${cells[2]}"`);
+    assert(cells[4] === `${pct(t.survived.min)} / ${pct(t.survived.median)} / ${pct(t.survived.max)}`, `survived cell "${cells[4]}"`);
+    assert(cells[5] === `${t.all_survived} of ${t.runs}`, `all-survived cell "${cells[5]}"`);
+    assert((await page.locator('#study-test tbody tr[data-arm="plain"]').count()) === 0, 'a row for the arm without test worlds');
+    const survived = await page.locator('#study-runs td.test-survived').allInnerTexts();
+    assert(survived.length === 6, `${survived.length} test-survived cells`);
+    assert(survived.slice(3).every((c) => c === '–'), `the plain arm's runs show "${survived.slice(3)}"`);
+    assert(survived.slice(0, 3).every((c) => /%$/.test(c)), `the held-out arm's runs show "${survived.slice(0, 3)}"`);
+    await shot(page, '08c-study-test-worlds');
   }, page);
 
   await step('the form: every error at once beside its field, in plain words; nothing silently defaulted', async () => {
