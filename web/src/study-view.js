@@ -49,7 +49,7 @@ export function testWorldRows(result) {
       arm: a.arm,
       runs: `${t.runs} of ${a.finished} finished`,
       lives: t.lives,
-      meanAge: t.mean_age ? `${num(t.mean_age.min)} / ${num(t.mean_age.median)} / ${num(t.mean_age.max)}` : '–',
+      meanAge: t.mean_age ? `${num(t.mean_age.min, 2)} / ${num(t.mean_age.median, 2)} / ${num(t.mean_age.max, 2)}` : '–',
       survived: t.survived ? `${pct(t.survived.min)} / ${pct(t.survived.median)} / ${pct(t.survived.max)}` : '–',
       allSurvived: `${t.all_survived} of ${t.runs}`,
     }];
@@ -184,7 +184,7 @@ export function mountStudy(root, id) {
         h('td', {}, h('a', { href: `#/jobs/${jobId}` }, `#${jobId}`)),
         h('td', {}, run.run), h('td', {}, run.seed), h('td', {}, run.solved ? 'yes' : 'no'),
         h('td', {}, run.generations), h('td', {}, run.best), h('td', {}, num(run.mean)),
-        ...(tests ? [h('td', { class: 'test-mean' }, run.test_mean == null ? '–' : num(run.test_mean)),
+        ...(tests ? [h('td', { class: 'test-mean' }, run.test_mean == null ? '–' : num(run.test_mean, 2)),
           h('td', { class: 'test-survived' }, run.test_survived == null ? '–' : pct(run.test_survived))] : []));
     }));
   }

@@ -27,7 +27,7 @@ test('test-world rows: only the arms with test worlds; none at all without', () 
     ],
   };
   assert.deepEqual(testWorldRows(result), [
-    { arm: 'held-out', runs: '3 of 3 finished', lives: 4, meanAge: '12 / 27.3 / 40', survived: '0.0% / 25.0% / 100.0%', allSurvived: '1 of 3' },
+    { arm: 'held-out', runs: '3 of 3 finished', lives: 4, meanAge: '12 / 27.25 / 40', survived: '0.0% / 25.0% / 100.0%', allSurvived: '1 of 3' },
     { arm: 'waiting', runs: '0 of 3 finished', lives: 4, meanAge: '–', survived: '–', allSurvived: '0 of 0' },
   ]);
   assert.equal(testWorldRows({ arms: [arm('plain', null)] }), null);
