@@ -182,7 +182,7 @@ void run_job(const Study& s, int index, const fs::path& folder, ThreadPool& pool
                   {"seed", r.seed()},
                   {"generations", r.generation()},
                   {"solved", r.solved()},
-                  {"best", r.best().fitness},
+                  {"best", age_to_json(r.best_age())},
                   {"mean", f.last.mean},
                   {"agent_steps", f.agent_steps},
                   {"wall_ms", f.wall_ms}};

@@ -98,6 +98,11 @@ bool any_test_worlds(const Study& study) {
   return false;
 }
 
+// A run's best fitness as an age, as `alad train` and the job's statistics report it.
+double best_age(const Study& study, const RunOutcome& o) {
+  return double(o.best_score) / fitness_scale(study.jobs.at(std::size_t(o.job)).config);
+}
+
 ordered_json test_json(const std::optional<TestFigures>& t) {
   if (!t) return nullptr;
   return {{"lives", t->lives},
@@ -124,7 +129,10 @@ StudyResult study_result(const Study& study, std::span<const RunOutcome> outcome
   for (std::size_t i = 0; i < arms; ++i) {
     r.arms[i].label = study.arms[i].label;
     r.arms[i].planned = study.arms[i].seeds;
-    if (const int lives = test_lives(study, i); lives > 0) r.arms[i].test = TestFigures{lives};
+    if (const int lives = test_lives(study, i); lives > 0) {
+      r.arms[i].test.emplace();
+      r.arms[i].test->lives = lives;
+    }
   }
   std::set<std::pair<int, int>> seen;
   for (const RunOutcome& o : outcomes) {
@@ -155,7 +163,7 @@ StudyResult study_result(const Study& study, std::span<const RunOutcome> outcome
       gens[arm].push_back(o.generations);
       wall[arm].push_back(o.wall_ms);
     } else {
-      failed[arm].push_back(o.best);
+      failed[arm].push_back(best_age(study, o));
     }
   }
   for (std::size_t i = 0; i < arms; ++i) {
@@ -286,7 +294,7 @@ std::string runs_csv(const Study& study, std::span<const RunOutcome> outcomes) {
   for (const RunOutcome& x : sorted) {
     const int arm = study.jobs.at(std::size_t(x.job)).arm;
     o << cell(study.arms[std::size_t(arm)].label) << ',' << x.job << ',' << x.run << ',' << x.seed
-      << ',' << (x.solved ? 1 : 0) << ',' << x.generations << ',' << x.best << ',' << number(x.mean)
+      << ',' << (x.solved ? 1 : 0) << ',' << x.generations << ',' << number(best_age(study, x)) << ',' << number(x.mean)
       << ',' << x.agent_steps << ',' << number(x.wall_ms);
     if (tests) {
       optional_cell(o, x.test_mean);

@@ -30,7 +30,9 @@ struct RunOutcome {
   std::uint64_t seed = 0;
   bool solved = false;
   int generations = 0;  // generations completed
-  int best = 0;         // best age reached
+  // The run's best fitness score (Population::fitness): the sum of its lives' ages, or the
+  // lowest ("min"); the result reports it as an age, score / fitness_scale of the job.
+  int best_score = 0;
   double mean = 0;      // mean age of the last generation
   std::uint64_t agent_steps = 0;
   double wall_ms = 0;  // the run's wall time as its runner measured it

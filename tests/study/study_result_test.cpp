@@ -13,10 +13,11 @@ Study two_arms() { return parse_study_text(R"({"seeds": 5, "variants": {"a": {},
 
 RunOutcome solved(int job, int run, int generations, double wall_ms, std::uint64_t steps) {
   return {job,   run,    std::uint64_t(1 + 5 * job + run), true, generations, 500, 300.0,
-          steps, wall_ms};
+          steps, wall_ms, {},  {}};
 }
 RunOutcome failed(int job, int run, int best, std::uint64_t steps) {
-  return {job, run, std::uint64_t(1 + 5 * job + run), false, 2000, best, 20.0, steps, 900.0};
+  return {job, run, std::uint64_t(1 + 5 * job + run), false, 2000, best, 20.0, steps, 900.0,
+          {},  {}};
 }
 
 // a: 4 of 5 solved at generations 10, 40, 20, 30 (wall 100, 400, 200, 300 ms), one failed at
@@ -221,8 +222,9 @@ TEST(StudyResult, TestWorldFiguresPerArmByHandAndNoneWithoutTestWorlds) {
   EXPECT_EQ(runs.substr(0, runs.find("\r\n")),
             "arm,job,run,seed,solved,generations,best,mean,agent_steps,wall_ms,test_mean,"
             "test_survived");
-  EXPECT_NE(runs.find("\r\na,0,1,2,0,2000,10,20,1,900,40.5,0\r\n"), std::string::npos) << runs;
-  EXPECT_NE(runs.find("\r\nb,1,0,6,0,2000,12,20,1,900,,\r\n"), std::string::npos) << runs;
+  // Two episodes: best scores 10 and 12 are ages 5 and 6.
+  EXPECT_NE(runs.find("\r\na,0,1,2,0,2000,5,20,1,900,40.5,0\r\n"), std::string::npos) << runs;
+  EXPECT_NE(runs.find("\r\nb,1,0,6,0,2000,6,20,1,900,,\r\n"), std::string::npos) << runs;
 }
 
 TEST(StudyResult, AnArmWithTestWorldsButNoFinishedRunHasEmptySpreads) {
@@ -255,6 +257,22 @@ TEST(StudyResult, TestFiguresFromAJobWithoutTestWorldsOrHalfOfThemThrow) {
   const std::vector<RunOutcome> one{stray}, other{half};
   EXPECT_THROW(study_result(s, one), std::invalid_argument);
   EXPECT_THROW(study_result(s, other), std::invalid_argument);
+}
+
+// A run's best is a fitness score (the sum of its lives' ages); the result reports ages, as
+// the job's statistics do: 2 worlds x 2 episodes make 4 lives per genome.
+TEST(StudyResult, BestOfSeveralLivesIsReportedAsAnAge) {
+  const Study s = parse_study_text(R"({"seeds": 2, "base": {"episodes": 2, "worlds": [
+      {"layout": ["HE"]}, {"layout": ["H0E"]}]}, "variants": {"a": {}}})");
+  const std::vector<RunOutcome> o{failed(0, 0, 50, 1), failed(0, 1, 70, 1)};
+  const StudyResult r = study_result(s, o);
+  ASSERT_TRUE(r.arms[0].failed_best_age);
+  EXPECT_DOUBLE_EQ(r.arms[0].failed_best_age->min, 12.5);
+  EXPECT_DOUBLE_EQ(r.arms[0].failed_best_age->median, 15);
+  EXPECT_DOUBLE_EQ(r.arms[0].failed_best_age->max, 17.5);
+  const std::string csv = runs_csv(s, o);
+  EXPECT_NE(csv.find(",2000,12.5,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",2000,17.5,"), std::string::npos) << csv;
 }
 
 }  // namespace

@@ -115,7 +115,7 @@ std::vector<study::RunOutcome> load_outcomes(Database& db, std::int64_t id) {
     o.seed = std::uint64_t(s.int64(2));
     o.solved = s.int64(3) != 0;
     o.generations = int(s.int64(4));
-    o.best = int(s.int64(5));
+    o.best_score = int(s.int64(5));
     o.mean = s.real(6);
     o.agent_steps = std::uint64_t(s.int64(7));
     o.wall_ms = s.real(8);
