@@ -20,6 +20,7 @@ add_library(ala_core
   src/thread_pool.cpp
   src/environment.cpp
   src/trial.cpp
+  src/variable_config.cpp
   src/world.cpp
   src/world_generator.cpp
 )

@@ -1,6 +1,7 @@
 // Parsing and validation of the job configuration: every rule of SPEC section 9 in one place.
 #include "ala/config.hpp"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -130,7 +131,10 @@ constexpr double kMaxLevel = 1e6;
 constexpr int kMaxWorlds = 1000;  // per list, generators expanded
 constexpr int kMaxEpisodes = 1000;
 
-void parse_layout(ObjectReader& r, std::vector<std::string>& layout) {
+// The agent's further variables, whose letters a layout may use.
+using Variables = std::vector<VariableConfig>;
+
+void parse_layout(ObjectReader& r, std::vector<std::string>& layout, const Variables& vars) {
   const json* v = r.member("layout");
   if (!v) return;
   const std::string field = r.field("layout");
@@ -151,9 +155,12 @@ void parse_layout(ObjectReader& r, std::vector<std::string>& layout) {
                             std::to_string(rows.front().size()) + "), got " +
                             std::to_string(s.size()));
     for (char c : s) {
-      if (c != '0' && c != '.' && c != 'H' && c != 'E')
-        r.fail(row_field, std::string("has the character '") + c +
-                              "': cells are 0 or . (empty), H (home), E (energy)");
+      if (c != '0' && c != '.' && c != 'H' && c != 'E' && variable_with_cell(vars, c) < 0) {
+        std::string cells = "cells are 0 or . (empty), H (home), E (energy)";
+        for (const VariableConfig& v : vars) cells += std::string(", ") + v.cell + " (" + v.name + ")";
+        if (vars.empty()) cells += " (other letters once declared in agent.variables)";
+        r.fail(row_field, std::string("has the character '") + c + "': " + cells);
+      }
     }
     rows.push_back(s);
   }
@@ -168,9 +175,9 @@ void parse_world_rules(ObjectReader& r, WorldConfig& w) {
   r.integer("energy_regrowth_delay", w.energy_regrowth_delay, 0, 1000000);
 }
 
-void parse_world(const json& j, WorldConfig& w) {
+void parse_world(const json& j, WorldConfig& w, const Variables& vars) {
   ObjectReader r(j, "world");
-  parse_layout(r, w.layout);
+  parse_layout(r, w.layout, vars);
   parse_world_rules(r, w);
   r.finish();
 }
@@ -195,11 +202,32 @@ void check_inside(const std::string& field, int row, int col, const WorldConfig&
                                 std::to_string(row) + ", " + std::to_string(col) + "])");
 }
 
+// generate.variables: {"water": 2, ...}, how many cells of each declared variable a generated
+// world has (none when left out).
+void parse_generated_variables(ObjectReader& gr, const std::string& field, const Variables& vars,
+                               VariableCells& cells) {
+  const json* v = gr.member("variables");
+  if (!v) return;
+  if (!v->is_object()) gr.fail(field, "must be an object of variable names and counts (got " +
+                                          shown(*v) + ")");
+  for (const auto& [name, count] : v->items()) {
+    const std::string at = field + "." + name;
+    const auto it = std::find_if(vars.begin(), vars.end(),
+                                 [&](const VariableConfig& x) { return x.name == name; });
+    if (it == vars.end()) gr.fail(at, "is not a variable of agent.variables");
+    const int most = kMaxGridSide * kMaxGridSide;
+    if (!count.is_number_integer() || count.get<long long>() < 0 || count.get<long long>() > most)
+      gr.fail(at, "must be an integer between 0 and " + std::to_string(most) + " (got " +
+                      shown(count) + ")");
+    cells.emplace_back(it->cell, count.get<int>());
+  }
+}
+
 // One list of worlds (`worlds` or `test_worlds`): world objects, each with an optional "start",
 // and generator entries {"generate": {...}, <world fields but layout>}, expanded in order.
 // Generated worlds are marked by `generated` (their start is resolved later).
 void parse_world_list(const json& v, const std::string& field, std::vector<WorldConfig>& out,
-                      std::vector<bool>& generated) {
+                      std::vector<bool>& generated, const Variables& vars) {
   if (!v.is_array() || v.empty())
     throw InputError(field, "must be a non-empty array of worlds (got " + shown(v) + ")");
   for (std::size_t i = 0; i < v.size(); ++i) {
@@ -217,28 +245,33 @@ void parse_world_list(const json& v, const std::string& field, std::vector<World
       gr.integer("homes", gen.homes, 1, kMaxGridSide * kMaxGridSide);
       gr.integer("energy", gen.energy, 1, kMaxGridSide * kMaxGridSide);
       gr.integer("count", gen.count, 1, kMaxWorlds);
+      VariableCells cells;
+      parse_generated_variables(gr, entry + ".generate.variables", vars, cells);
       std::int64_t seed = std::int64_t(gen.seed);
       gr.integer64("seed", seed, 0, std::int64_t(kMaxSeed));
       gen.seed = std::uint64_t(seed);
       gr.finish();
-      if (gen.homes + gen.energy > gen.rows * gen.cols)
+      int placed = gen.homes + gen.energy;
+      for (const auto& [letter, n] : cells) placed += n;
+      if (placed > gen.rows * gen.cols)
         gr.fail(entry + ".generate.energy",
-                "homes + energy (" + std::to_string(gen.homes + gen.energy) +
-                    ") must be at most rows x cols (" + std::to_string(gen.rows * gen.cols) + ")");
+                "homes + energy" + std::string(cells.empty() ? "" : " + variables") +
+                    " (" + std::to_string(placed) + ") must be at most rows x cols (" +
+                    std::to_string(gen.rows * gen.cols) + ")");
       parse_world_rules(r, w);
       r.finish();
       if (out.size() + std::size_t(gen.count) > std::size_t(kMaxWorlds))
         gr.fail(entry + ".generate.count",
                 "makes more than " + std::to_string(kMaxWorlds) + " worlds in " + field);
       for (int k = 0; k < gen.count; ++k) {
-        w.layout = generate_layout(gen, k);
+        w.layout = generate_layout(gen, k, cells);
         out.push_back(w);
         generated.push_back(true);
       }
       continue;
     }
     if (!r.member("layout")) r.fail(entry + ".layout", "is missing (or give generate)");
-    parse_layout(r, w.layout);
+    parse_layout(r, w.layout, vars);
     parse_world_rules(r, w);
     if (const json* s = r.member("start")) {
       int row = 0, col = 0;
@@ -323,6 +356,7 @@ void parse_agent(const json& j, AgentConfig& a, const WorldConfig* single, bool&
   r.number("energy_cost", a.energy_cost, 0, kMaxLevel);
   r.number("maintenance_cost", a.maintenance_cost, 0, kMaxLevel);
   r.integer("max_age", a.max_age, 1, 100000);
+  r.member("variables");  // read before the worlds (parse_job_config), whose layouts use them
   r.finish();
 }
 
@@ -401,16 +435,20 @@ JobConfig parse_job_config(const json& j) {
   c.seed = std::uint64_t(seed);
   r.integer("runs", c.runs, 1, 100);
   r.choice("stop_when_solved", c.stop_when_solved, kStops);
+  // The further variables first: the layouts may use their letters.
+  if (const auto agent = j.find("agent"); agent != j.end() && agent->is_object())
+    c.agent.variables = parse_variables(agent->contains("variables") ? &(*agent)["variables"] : nullptr);
+  const Variables& vars = c.agent.variables;
   const json* world = r.member("world");
-  if (world) parse_world(*world, c.world);
+  if (world) parse_world(*world, c.world, vars);
   std::vector<bool> generated, test_generated;
   if (const json* v = r.member("worlds")) {
     if (world) r.fail("worlds", "cannot be given with world (put that world in the list)");
-    parse_world_list(*v, "worlds", c.worlds, generated);
+    parse_world_list(*v, "worlds", c.worlds, generated, vars);
     c.world = c.worlds.front();
   }
   if (const json* v = r.member("test_worlds"))
-    parse_world_list(*v, "test_worlds", c.test_worlds, test_generated);
+    parse_world_list(*v, "test_worlds", c.test_worlds, test_generated, vars);
   if (const json* v = r.member("fitness")) {
     ObjectReader f(*v, "fitness");
     f.choice("aggregate", c.aggregate, kAggregates);
@@ -428,6 +466,7 @@ JobConfig parse_job_config(const json& j) {
   resolve_starts(c.test_worlds, test_generated, "test_worlds", c.agent, start_given);
   if (!c.worlds.empty()) c.world = c.worlds.front();
   if (const json* v = r.member("network")) parse_network(*v, c.network);
+  c.network.inputs = kInputs + variable_inputs(c.agent.variables);
   if (const json* v = r.member("ga")) parse_ga(*v, c.ga);
   parse_optimiser_config(r.member("optimiser"), c);  // optimiser_config.cpp
   r.finish();
@@ -522,6 +561,8 @@ json job_config_to_json(const JobConfig& c) {
     j["episodes"] = c.episodes;
   }
   if (!c.test_worlds.empty()) j["test_worlds"] = world_list_to_json(c.test_worlds, starts);
+  // Absent for the paper's agent, as above.
+  if (!c.agent.variables.empty()) j["agent"]["variables"] = variables_to_json(c.agent.variables);
   // Absent for the paper's GA, so that its canonical configuration is what it always was.
   if (json o = optimiser_config_to_json(c.optimiser); !o.is_null()) j["optimiser"] = std::move(o);
   return j;

@@ -10,7 +10,7 @@ Environment::Environment(const JobConfig& c, std::vector<WorldConfig> w)
       aggregate(c.aggregate),
       episodes(c.episodes) {
   worlds.reserve(world_configs.size());
-  for (const WorldConfig& wc : world_configs) worlds.emplace_back(wc);
+  for (const WorldConfig& wc : world_configs) worlds.emplace_back(wc, agent.variables);
 }
 
 std::pair<int, int> Environment::start(int w) const {

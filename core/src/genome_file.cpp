@@ -60,7 +60,7 @@ std::string sizes_of(const NetworkShape& s) { return hidden_of(s).dump(); }
 }  // namespace
 
 NetworkConfig network_config(const NetworkShape& s) {
-  return NetworkConfig{s.hidden, s.context, s.activation, s.further};
+  return NetworkConfig{s.hidden, s.context, s.activation, s.further, s.inputs};
 }
 
 json to_json(const GenomeFile& g) {
@@ -105,7 +105,9 @@ GenomeFile genome_file_from_json(const json& j) {
         key != "activation")
       throw InputError("network." + key, "unknown field");
   }
-  integer(require(n, "inputs", "network.inputs"), "network.inputs", kInputs, kInputs);
+  // The paper's five inputs, and more for an agent with further variables (agent.variables).
+  g.network.inputs =
+      integer(require(n, "inputs", "network.inputs"), "network.inputs", kInputs, kMaxInputs);
   integer(require(n, "outputs", "network.outputs"), "network.outputs", kOutputs, kOutputs);
   // An integer (one hidden layer), or the list of the layers' sizes.
   if (const json& h = require(n, "hidden", "network.hidden"); h.is_array()) {
@@ -145,8 +147,9 @@ GenomeFile genome_file_from_json(const json& j) {
   const std::size_t want = g.network.genome_length();
   if (genes.size() != want)
     throw InputError("genes", "has " + std::to_string(genes.size()) + " genes, but a network of " +
-                                  sizes_of(g.network) + " hidden and " +
-                                  std::to_string(g.network.context) + " context nodes needs " +
+                                  sizes_of(g.network) + " hidden, " +
+                                  std::to_string(g.network.context) + " context nodes and " +
+                                  std::to_string(g.network.inputs) + " inputs needs " +
                                   std::to_string(want));
   g.genes.reserve(want);
   for (std::size_t i = 0; i < genes.size(); ++i) {

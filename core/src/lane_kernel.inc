@@ -43,6 +43,12 @@ ALA_TARGET inline void load_lane(const KernelArgs& a, Lane* lanes, int l, std::s
   for (int k = 0; k < a.context; ++k) c[k * kLanes] = genes[a.context_init + k];
   int* full = a.full_from + l * a.energy_cells;
   for (int e = 0; e < a.energy_cells; ++e) full[e] = 0;
+  if (a.variables > 0) {
+    double* level = a.levels + l * kMaxVariables;
+    for (int v = 0; v < a.variables; ++v) level[v] = a.vars[v].initial;
+    int* vfull = a.var_full_from + l * a.variable_cells;
+    for (int c = 0; c < a.variable_cells; ++c) vfull[c] = 0;
+  }
   lanes[l] = Lane{life, genome, a.worlds + trial.world, trial.slip_key, true, trial.start_row,
                   trial.start_col, 0, a.initial_energy, a.initial_maintenance};
 }
@@ -76,7 +82,7 @@ ALA_TARGET inline bool take_next(const KernelArgs& a, Lane* lanes, int l, std::s
 template <int N, class Dims, Activation F>
 ALA_TARGET inline void think_block(Dims dims, const Vec* w_in, const Vec* w_ctx, const Vec* b_h,
                                    const Vec* x, const Vec* ctx, Vec* h, Vec& bad, int i0) {
-  constexpr int I = kInputs;
+  const int I = dims.inputs;
   const int C = dims.context;
   Vec s[N];
 #pragma GCC unroll 16
@@ -119,10 +125,19 @@ ALA_TARGET inline void feed_block(const Vec* w, const Vec* b, const Vec* in, int
   }
 }
 
+// The first further variable that ran out, or -1.
+ALA_TARGET inline int ran_out(const double* level, int variables) {
+  for (int k = 0; k < variables; ++k)
+    if (level[k] <= kEmptyLevel) return k;
+  return -1;
+}
+
 template <class Dims, Activation F, bool kTrace>
 ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
   const int H = dims.hidden, C = dims.context;
-  constexpr int I = kInputs, O = kOutputs;
+  constexpr int O = kOutputs;
+  // Inputs: the paper's five, and with further variables up to the most there can be.
+  constexpr int XN = Dims::body ? kMaxInputs : kInputs;
   Vec* weights = reinterpret_cast<Vec*>(a.weights);
   Vec* ctx = reinterpret_cast<Vec*>(a.context_buffer);
   Vec* h = reinterpret_cast<Vec*>(a.hidden_buffer);
@@ -133,6 +148,7 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
   const Vec* b_o = weights + a.b_out;
   int* full_from = a.full_from;  // [lane * cells + e]: first step number the cell is full again
   const int cells = a.energy_cells;  // the most energy cells of any world
+  const int var_cells = a.variable_cells;
   Lane lanes[kLanes];
 
   const bool by_genome =
@@ -152,9 +168,11 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
     // 1. Sense, every lane.
     // Zeroed, then filled lane by lane: GCC cannot see that the loop below writes every lane,
     // and a partial write into an uninitialised vector is a read of it (-Wmaybe-uninitialized).
-    Vec x[I]{};
+    Vec x[XN]{};
     bool on_full_energy[kLanes];
     Cell here[kLanes];
+    int here_slot[kLanes];  // with further variables: the cell's slot, or -1; and full or not
+    bool on_full_var[kLanes];
     for (int l = 0; l < kLanes; ++l) {
       const Lane& s = lanes[l];
       const KernelWorld& w = *s.w;
@@ -167,6 +185,20 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
       x[2][l] = on_full_energy[l] ? 1.0 : 0.0;
       x[3][l] = s.energy;
       x[4][l] = s.maintenance;
+      if constexpr (Dims::body) {
+        // As the reference: per variable, on its cell, its cell full (if it regrows), its level.
+        const int v = w.variable[cell];
+        here_slot[l] = w.variable_slot[cell];
+        on_full_var[l] = v >= 0 && s.age + 1 >= a.var_full_from[l * var_cells + here_slot[l]];
+        const double* level = a.levels + l * kMaxVariables;
+        for (int k = 0; k < dims.variables; ++k) {
+          const KernelVariable& kv = a.vars[k];
+          int j = kv.input;
+          x[j][l] = v == k ? 1.0 : 0.0;
+          if (kv.regrowth_delay > 0) x[++j][l] = v == k && on_full_var[l] ? 1.0 : 0.0;
+          x[j + 1][l] = level[k];
+        }
+      }
     }
 
     // 2. Think.
@@ -218,6 +250,7 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
       if (!s.busy) continue;
       const KernelWorld& w = *s.w;
       DeathCause cause = DeathCause::brain;
+      int variable = -1;
       bool dead = bad[l] != 0.0;  // NaN compares unequal too
       if (!dead) {
         int best = 0;
@@ -241,6 +274,9 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
         }
         s.energy -= a.energy_cost;
         s.maintenance -= a.maintenance_cost;
+        double* level = a.levels + l * kMaxVariables;
+        if constexpr (Dims::body)
+          for (int k = 0; k < dims.variables; ++k) level[k] -= a.vars[k].cost;
         ++s.age;  // now this step's number
         if (best == int(Action::stay)) {
           if (here[l] == Cell::home) {
@@ -253,6 +289,15 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
             full_from[l * cells + w.energy_index[s.row * w.cols + s.col]] =
                 s.age + w.regrowth_delay + 1;
           }
+          if constexpr (Dims::body) {
+            if (on_full_var[l]) {
+              const int v = w.variable[s.row * w.cols + s.col];
+              const KernelVariable& kv = a.vars[v];
+              const double m = level[v] + kv.refill;
+              level[v] = m < kv.max ? m : kv.max;
+              a.var_full_from[l * var_cells + here_slot[l]] = s.age + kv.regrowth_delay + 1;
+            }
+          }
         }
         if (s.energy <= kEmptyLevel) {
           cause = DeathCause::energy;
@@ -260,13 +305,16 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
         } else if (s.maintenance <= kEmptyLevel) {
           cause = DeathCause::maintenance;
           dead = true;
+        } else if (Dims::body && (variable = ran_out(level, dims.variables)) >= 0) {
+          cause = DeathCause::variable;
+          dead = true;
         } else if (s.age == a.max_age) {
           cause = DeathCause::max_age;
           dead = true;
         }
       }
       if (!dead) continue;
-      a.lives[s.life] = Life{s.age, cause};
+      a.lives[s.life] = Life{s.age, cause, variable};
       steps += std::uint64_t(s.age);
       if (!take_next(a, lanes, l, next, by_genome)) {
         clear_lane(a, lanes, l);
@@ -283,11 +331,13 @@ ALA_TARGET std::uint64_t live_all(const KernelArgs& a) {
   const bool fixed = a.hidden == DefaultDims::hidden && a.context == DefaultDims::context &&
                      a.layers == DefaultDims::layers;
   const RuntimeDims dyn{a.hidden, a.context, a.layers};
+  const BodyDims body{a.hidden, a.context, a.layers, a.inputs, a.variables};
   switch (a.activation) {
 #define ALA_CASE(F)                                                            \
   case F:                                                                      \
-    return fixed ? live_lanes<DefaultDims, F, kTrace>(a, DefaultDims{})        \
-                 : live_lanes<RuntimeDims, F, kTrace>(a, dyn);
+    return a.variables > 0 ? live_lanes<BodyDims, F, kTrace>(a, body)          \
+           : fixed         ? live_lanes<DefaultDims, F, kTrace>(a, DefaultDims{}) \
+                           : live_lanes<RuntimeDims, F, kTrace>(a, dyn);
     ALA_CASE(Activation::linear)
     ALA_CASE(Activation::tanh)
     ALA_CASE(Activation::sigmoid)

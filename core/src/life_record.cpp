@@ -13,8 +13,15 @@ nlohmann::json to_json(const LifeRecord& r) {
                      {"col", s.col},
                      {"energy", s.energy},
                      {"maintenance", s.maintenance}});
+    // Only an agent with further variables has this member: the paper's record is unchanged.
+    if (!r.variable_names.empty()) {
+      nlohmann::json levels = nlohmann::json::object();
+      for (std::size_t v = 0; v < r.variable_names.size(); ++v)
+        levels[r.variable_names[v]] = s.variables[v];
+      steps.back()["variables"] = std::move(levels);
+    }
   }
-  return {{"age", r.life.age}, {"cause", to_string(r.life.cause)}, {"steps", std::move(steps)}};
+  return {{"age", r.life.age}, {"cause", r.cause}, {"steps", std::move(steps)}};
 }
 
 nlohmann::json evaluation_to_json(const Environment& env, std::span<const double> genes,

@@ -14,16 +14,39 @@
 namespace ala {
 namespace {
 
-// Network sizes known at compile time (the defaults) or only at run time.
+// Network sizes known at compile time (the defaults) or only at run time; `body`: the agent has
+// further variables (agent.variables), and so more inputs than the paper's five. Without them
+// the kernel compiles exactly as it did before they existed.
 struct DefaultDims {
   static constexpr int hidden = 20;
   static constexpr int context = 15;
   static constexpr int layers = 1;
+  static constexpr bool body = false;
+  static constexpr int inputs = kInputs;
+  static constexpr int variables = 0;
 };
 struct RuntimeDims {
   int hidden;
   int context;
   int layers;
+  static constexpr bool body = false;
+  static constexpr int inputs = kInputs;
+  static constexpr int variables = 0;
+};
+struct BodyDims {
+  int hidden;
+  int context;
+  int layers;
+  static constexpr bool body = true;
+  int inputs;
+  int variables;
+};
+
+// One further variable, as plain data; `input` is the index of its first input.
+struct KernelVariable {
+  double initial, max, cost, refill;
+  int regrowth_delay;
+  int input;
 };
 
 // One world, as plain data.
@@ -34,6 +57,8 @@ struct KernelWorld {
   const int* energy_index;
   double energy_per_cell, maintenance_per_home;
   int regrowth_delay;
+  const int* variable;       // per cell: its further variable, or -1
+  const int* variable_slot;  // per cell: its index among the variables' cells, or -1
 };
 
 // Everything the step loop reads, as plain data.
@@ -67,6 +92,15 @@ struct KernelArgs {
   double* context_buffer;
   double* hidden_buffer;
   int* full_from;
+  // The further variables (none: `variables` is 0 and the rest unused), and the most cells of
+  // them any world has. Per lane: levels[lane * kMaxVariables + v], and the first step number
+  // each variable cell is full again, var_full_from[lane * variable_cells + slot].
+  int inputs;
+  int variables;
+  const KernelVariable* vars;
+  int variable_cells;
+  double* levels;
+  int* var_full_from;
 };
 
 namespace baseline {
@@ -135,11 +169,20 @@ struct PopulationEvaluator::Impl {
       const WorldConfig& wc = e.world_configs[i];
       worlds.push_back(KernelWorld{w.rows(), w.cols(), w.topology() == Topology::torus,
                                    w.cells(), w.energy_indices(), wc.energy_per_cell,
-                                   wc.maintenance_per_home, wc.energy_regrowth_delay});
+                                   wc.maintenance_per_home, wc.energy_regrowth_delay,
+                                   w.variables(), w.variable_slots()});
       cells = std::max(cells, w.energy_cells());
+      variable_cells = std::max(variable_cells, w.variable_cells());
     }
     energy_cells = cells;
     full_from.resize(std::size_t(kMaxLanes) * std::size_t(cells));
+    for (int v = 0, input = kInputs; v < int(e.agent.variables.size()); ++v) {
+      const VariableConfig& c = e.agent.variables[std::size_t(v)];
+      vars.push_back({c.initial, c.max, c.cost, c.refill, c.regrowth_delay, input});
+      input += variable_inputs(c);
+    }
+    levels.resize(std::size_t(kMaxLanes) * kMaxVariables);
+    var_full_from.resize(std::size_t(kMaxLanes) * std::size_t(variable_cells));
     first.world = 0;
     std::tie(first.start_row, first.start_col) = e.start(0);
   }
@@ -154,7 +197,9 @@ struct PopulationEvaluator::Impl {
                       shape.b_hidden(), shape.w_out(), shape.b_out(), shape.context_init(),
                       shape.layers(), layer_size.data(), layer_w.data(), layer_b.data(),
                       genomes, trials.data(), trials.size(), count, lives, trace,
-                      weights.get(), context.get(), hidden.get(), full_from.data()};
+                      weights.get(), context.get(), hidden.get(), full_from.data(),
+                      shape.inputs, int(vars.size()), vars.data(), variable_cells,
+                      levels.data(), var_full_from.data()};
   }
 
   // Lives every genome in every trial: lives[g * trials.size() + t].
@@ -183,6 +228,10 @@ struct PopulationEvaluator::Impl {
   std::vector<KernelWorld> worlds;
   int energy_cells = 1;
   std::vector<int> full_from;
+  std::vector<KernelVariable> vars;
+  int variable_cells = 1;
+  std::vector<double> levels;
+  std::vector<int> var_full_from;
   Trial first;  // the first world from its fixed start, slip key 0
 };
 

@@ -22,6 +22,11 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
   double energy = a.initial_energy, maintenance = a.initial_maintenance;
   std::vector<double> context(g.begin() + n.context_init(), g.begin() + n.genome_length());
   std::vector<int> empty_for(world.energy_cells(), 0);  // steps left until a cell is full
+  // The further variables: their levels, and the timers of their cells.
+  const std::vector<VariableConfig>& vars = a.variables;
+  std::vector<double> level(vars.size());
+  for (std::size_t v = 0; v < vars.size(); ++v) level[v] = vars[v].initial;
+  std::vector<int> var_empty_for(world.variable_cells(), 0);
   std::vector<double> x(n.inputs), o(n.outputs);
   // h[k]: the values of hidden layer k; layer 0 holds the context nodes.
   std::vector<std::vector<double>> h(std::size_t(n.layers()));
@@ -38,6 +43,15 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
     x[2] = here == Cell::energy && empty_for[e] == 0 ? 1.0 : 0.0;
     x[3] = energy;
     x[4] = maintenance;
+    // Then each further variable: on its cell, its cell full here (if it regrows), its level.
+    const int here_var = world.variable(row, col);
+    const int slot = world.variable_slot(row, col);
+    const bool on_full_var = here_var >= 0 && var_empty_for[slot] == 0;
+    for (int v = 0, j = kInputs; v < int(vars.size()); ++v) {
+      x[j++] = here_var == v ? 1.0 : 0.0;
+      if (vars[v].regrowth_delay > 0) x[j++] = here_var == v && on_full_var ? 1.0 : 0.0;
+      x[j++] = level[v];
+    }
 
     // 2. Think: bias, then inputs, then context, in index order.
     bool finite = true;
@@ -92,6 +106,7 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
     // 5. Pay.
     energy -= a.energy_cost;
     maintenance -= a.maintenance_cost;
+    for (std::size_t v = 0; v < vars.size(); ++v) level[v] -= vars[v].cost;
 
     // 6. Refill, on a stay only.
     int emptied = -1;
@@ -104,14 +119,24 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
         emptied = e;
       }
     }
+    int var_emptied = -1;
+    if (action == Action::stay && on_full_var) {
+      const VariableConfig& v = vars[std::size_t(here_var)];
+      level[here_var] = std::min(v.max, level[here_var] + v.refill);
+      var_empty_for[slot] = v.regrowth_delay;
+      var_emptied = slot;
+    }
 
     // 7. Timers of the cells emptied before this step advance.
     for (int c = 0; c < world.energy_cells(); ++c)
       if (c != emptied && empty_for[c] > 0) --empty_for[c];
+    for (int c = 0; c < world.variable_cells(); ++c)
+      if (c != var_emptied && var_empty_for[c] > 0) --var_empty_for[c];
 
     // 8. Age.
     ++age;
-    if constexpr (kRecord) record.steps.push_back({age, action, row, col, energy, maintenance});
+    if constexpr (kRecord)
+      record.steps.push_back({age, action, row, col, energy, maintenance, level});
 
     // 9. Death.
     if (energy <= kEmptyLevel) {
@@ -122,6 +147,11 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
       record.life = {age, DeathCause::maintenance};
       return record;
     }
+    for (std::size_t v = 0; v < vars.size(); ++v)
+      if (level[v] <= kEmptyLevel) {
+        record.life = {age, DeathCause::variable, int(v)};
+        return record;
+      }
     if (age == a.max_age) {
       record.life = {age, DeathCause::max_age};
       return record;
@@ -143,7 +173,10 @@ Life live(const Environment& env, std::span<const double> genes, const Trial& tr
 
 LifeRecord live_recorded(const Environment& env, std::span<const double> genes,
                          const Trial& trial) {
-  return live_impl<true>(env, genes, trial);
+  LifeRecord r = live_impl<true>(env, genes, trial);
+  r.cause = cause_name(r.life, env.agent);
+  for (const VariableConfig& v : env.agent.variables) r.variable_names.push_back(v.name);
+  return r;
 }
 
 Life live(const Environment& env, std::span<const double> genes) {
@@ -155,8 +188,13 @@ LifeRecord live_recorded(const Environment& env, std::span<const double> genes) 
 }
 
 const char* to_string(DeathCause c) {
-  static constexpr const char* kNames[] = {"energy", "maintenance", "brain", "max_age"};
+  static constexpr const char* kNames[] = {"energy", "maintenance", "brain", "max_age", "variable"};
   return kNames[int(c)];
+}
+
+std::string cause_name(const Life& life, const AgentConfig& agent) {
+  if (life.cause == DeathCause::variable) return agent.variables[std::size_t(life.variable)].name;
+  return to_string(life.cause);
 }
 
 }  // namespace ala

@@ -2,15 +2,23 @@
 
 namespace ala {
 
-World::World(const WorldConfig& w)
+World::World(const WorldConfig& w, std::span<const VariableConfig> variables)
     : rows_(int(w.layout.size())), cols_(int(w.layout.front().size())), topology_(w.topology) {
   cells_.reserve(std::size_t(rows_) * cols_);
   energy_index_.reserve(cells_.capacity());
   for (const auto& row : w.layout) {
     for (char c : row) {
-      const Cell cell = c == 'H' ? Cell::home : c == 'E' ? Cell::energy : Cell::empty;
+      int v = -1;
+      for (std::size_t k = 0; k < variables.size() && v < 0; ++k)
+        if (variables[k].cell == c) v = int(k);
+      const Cell cell = c == 'H'   ? Cell::home
+                        : c == 'E' ? Cell::energy
+                        : v >= 0   ? Cell::variable
+                                   : Cell::empty;
       cells_.push_back(cell);
       energy_index_.push_back(cell == Cell::energy ? energy_cells_++ : -1);
+      variable_.push_back(v);
+      variable_slot_.push_back(v >= 0 ? variable_cells_++ : -1);
     }
   }
 }

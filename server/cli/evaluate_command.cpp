@@ -105,6 +105,12 @@ int evaluate_main(const EvaluateOptions& o) {
                      std::to_string(genome.network.context) + " context, " +
                      to_string(genome.network.activation) + ")");
 
+  if (n.inputs != genome.network.inputs)
+    throw UsageError(config_path.value_or(source) + ": agent.variables: the agent senses " +
+                     std::to_string(n.inputs) + " inputs (5 and those of agent.variables), but "
+                     "the genome has " + std::to_string(genome.network.inputs) +
+                     (config_path ? "" : "; give --config with the job's agent.variables"));
+
   const Environment env(config);
   const std::vector<Trial> trials = draw_trials(env, config.seed, 0, TrialStream::evaluation);
   const json record = evaluation_to_json(env, genome.genes, trials);

@@ -17,6 +17,7 @@
 
 #include "ala/network_shape.hpp"
 #include "ala/optimiser_config.hpp"
+#include "ala/variable_config.hpp"
 
 namespace ala {
 
@@ -52,6 +53,9 @@ struct AgentConfig {
   bool random_start = false;
   // With this probability the chosen action is replaced by a uniformly random one (of 5).
   double slip_probability = 0.0;
+  // Further internal variables (water, ...), in the order the network senses them and their
+  // deaths are checked: after energy and maintenance. Empty for the paper's agent.
+  std::vector<VariableConfig> variables;
 };
 
 // A life is stochastic when it draws random numbers (slips or a random start).

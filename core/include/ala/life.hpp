@@ -11,6 +11,7 @@
 #pragma once
 
 #include <span>
+#include <string>
 #include <vector>
 
 #include "ala/config.hpp"
@@ -19,7 +20,8 @@
 
 namespace ala {
 
-enum class DeathCause { energy, maintenance, brain, max_age };
+// `variable`: one of the agent's further variables ran out (Life::variable says which).
+enum class DeathCause { energy, maintenance, brain, max_age, variable };
 const char* to_string(DeathCause c);
 
 // Death thresholds: a level at or below this is empty.
@@ -28,8 +30,12 @@ inline constexpr double kEmptyLevel = 1e-9;
 struct Life {
   int age = 0;
   DeathCause cause = DeathCause::energy;
+  int variable = -1;  // with cause `variable`: its index in agent.variables
   bool operator==(const Life&) const = default;
 };
+
+// The cause as a life record names it: to_string(cause), or the variable's name.
+std::string cause_name(const Life& life, const AgentConfig& agent);
 
 struct LifeStep {
   int t;  // 1-based step number
@@ -38,11 +44,14 @@ struct LifeStep {
   int col;
   double energy;
   double maintenance;
+  std::vector<double> variables;  // the further variables' levels, in agent.variables' order
 };
 
 struct LifeRecord {
   Life life;
   std::vector<LifeStep> steps;  // steps[k] is the state after step k+1
+  std::string cause;            // cause_name(life, agent)
+  std::vector<std::string> variable_names;  // of LifeStep::variables
 };
 
 // Everything a life depends on besides the genome and its trial: the worlds a genome lives in

@@ -25,10 +25,15 @@ struct NetworkConfig {
   int context = 15;
   Activation activation = Activation::linear;
   std::vector<int> further;  // hidden layers after the first; empty for the paper's network
+  // Not a field of the JSON: the paper's five inputs plus those of the agent's further variables
+  // (variable_config.hpp), which parse_job_config() sets from agent.variables.
+  int inputs = 5;
 };
 
 inline constexpr int kInputs = 5;   // home, energy cell, full energy cell, energy, maintenance
 inline constexpr int kOutputs = 5;  // stay, north, east, south, west
+// The most inputs: the paper's five and three for each of at most 8 further variables.
+inline constexpr int kMaxInputs = kInputs + 3 * 8;
 
 struct NetworkShape {
   int inputs = kInputs;
@@ -39,7 +44,7 @@ struct NetworkShape {
   std::vector<int> further;  // sizes of hidden layers 2..n; empty for the paper's network
 
   static NetworkShape from(const NetworkConfig& n) {
-    return NetworkShape{kInputs, n.hidden, n.context, kOutputs, n.activation, n.further};
+    return NetworkShape{n.inputs, n.hidden, n.context, kOutputs, n.activation, n.further};
   }
 
   // Hidden layers, and the size of hidden layer k (0-based: layer 0 is the first).

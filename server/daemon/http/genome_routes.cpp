@@ -90,6 +90,13 @@ HttpResponse post_evaluate(ApiContext& c, const HttpRequest& request) {
   const bool own_network = !config_json.contains("network");
   JobConfig config = parse_with(ErrorCode::invalid_config, "config",
                                 [&] { return parse_job_config(config_json); });
+  // The inputs follow from agent.variables; a genome made for other variables cannot live here.
+  if (genome.network.inputs != config.network.inputs)
+    raise(ErrorCode::invalid_genome,
+          "genome.network.inputs: the genome has " + std::to_string(genome.network.inputs) +
+              " inputs, but the configuration's agent senses " +
+              std::to_string(config.network.inputs) + " (5 and those of agent.variables)",
+          "genome.network.inputs");
   if (own_network) {
     config.network = network_config(genome.network);
   } else if (!(NetworkShape::from(config.network) == genome.network)) {
