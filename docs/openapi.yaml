@@ -1191,11 +1191,13 @@ components:
       additionalProperties: false
       properties:
         layout:
-          description: Rows of `0` or `.` (empty), `H` (home), `E` (energy), all of one length.
+          description: |
+            Rows of `0` or `.` (empty), `H` (home), `E` (energy), all of one length, and the cell
+            letters of `agent.variables` (docs/bodies.md); any other letter is refused.
           type: array
           minItems: 1
           maxItems: 64
-          items: {type: string, minLength: 1, maxLength: 64, pattern: "^[0.HE]+$"}
+          items: {type: string, minLength: 1, maxLength: 64, pattern: "^[0.A-Z]+$"}
         topology: {type: string, enum: [torus, bounded]}
         energy_per_cell: {type: number, minimum: 0, maximum: 1000000}
         maintenance_per_home: {type: number, minimum: 0, maximum: 1000000}
@@ -1230,6 +1232,12 @@ components:
                   energy: {type: integer, minimum: 1}
                   count: {type: integer, minimum: 1, maximum: 1000}
                   seed: {type: integer, minimum: 0}
+                  variables:
+                    description: |
+                      Cells of each variable of `agent.variables`, by name (e.g. `{"water": 1}`),
+                      placed after the homes and energy cells.
+                    type: object
+                    additionalProperties: {type: integer, minimum: 0, maximum: 4096}
               topology: {type: string, enum: [torus, bounded]}
               energy_per_cell: {type: number, minimum: 0, maximum: 1000000}
               maintenance_per_home: {type: number, minimum: 0, maximum: 1000000}
@@ -1268,6 +1276,40 @@ components:
         energy_cost: {type: number, minimum: 0, maximum: 1000000}
         maintenance_cost: {type: number, minimum: 0, maximum: 1000000}
         max_age: {type: integer, minimum: 1, maximum: 100000}
+        variables: {$ref: "#/components/schemas/Variables"}
+
+    Variables:
+      description: |
+        Further internal variables beyond energy and maintenance (docs/bodies.md), at most 8:
+        each has a cell letter of its own, costs every action, refills on a stay on a full cell
+        of it, and kills the agent when it runs out (the death cause is its name). Each adds
+        network inputs after the paper's five: on its cell, its cell full (only when
+        `regrowth_delay` > 0), its level.
+      type: array
+      maxItems: 8
+      items:
+        type: object
+        additionalProperties: false
+        required: [name, cell]
+        properties:
+          name:
+            description: Unique; not energy, maintenance, brain or max_age.
+            type: string
+            pattern: "^[a-z][a-z0-9_]{0,31}$"
+          cell:
+            description: Unique upper-case letter, not H or E.
+            type: string
+            pattern: "^[A-DF-GI-Z]$"
+          initial: {type: number, minimum: 0, maximum: 1000000, default: 1}
+          max: {type: number, exclusiveMinimum: 0, maximum: 1000000, default: 1}
+          cost: {type: number, minimum: 0, maximum: 1000000, default: 0.1}
+          refill: {type: number, minimum: 0, maximum: 1000000, default: 1}
+          regrowth_delay:
+            description: Steps a used cell stays empty; 0, the default, never runs out.
+            type: integer
+            minimum: 0
+            maximum: 1000000
+            default: 0
 
     NetworkConfigInput:
       description: SPEC.md section 3; `context` at most the first hidden layer.
@@ -1386,11 +1428,13 @@ components:
           maxItems: 2
           items: {type: integer, minimum: 0}
         layout:
-          description: Rows of `0` or `.` (empty), `H` (home), `E` (energy), all of one length.
+          description: |
+            Rows of `0` or `.` (empty), `H` (home), `E` (energy), all of one length, and the cell
+            letters of `agent.variables` (docs/bodies.md); any other letter is refused.
           type: array
           minItems: 1
           maxItems: 64
-          items: {type: string, minLength: 1, maxLength: 64, pattern: "^[0.HE]+$"}
+          items: {type: string, minLength: 1, maxLength: 64, pattern: "^[0.A-Z]+$"}
         topology: {type: string, enum: [torus, bounded]}
         energy_per_cell: {type: number, minimum: 0, maximum: 1000000}
         maintenance_per_home: {type: number, minimum: 0, maximum: 1000000}
@@ -1419,6 +1463,9 @@ components:
         energy_cost: {type: number, minimum: 0, maximum: 1000000}
         maintenance_cost: {type: number, minimum: 0, maximum: 1000000}
         max_age: {type: integer, minimum: 1, maximum: 100000}
+        variables:
+          description: Present only when the job declares further variables; every field given.
+          allOf: [{$ref: "#/components/schemas/Variables"}]
 
     NetworkConfig:
       description: SPEC.md section 3, every field present; `context` at most `hidden`.
@@ -1573,7 +1620,11 @@ components:
       additionalProperties: false
       required: [inputs, hidden, context, outputs, activation]
       properties:
-        inputs: {const: 5}
+        inputs:
+          description: 5, plus 2 or 3 for each of agent.variables (docs/bodies.md).
+          type: integer
+          minimum: 5
+          maximum: 29
         hidden: {$ref: "#/components/schemas/Hidden"}
         context: {type: integer, minimum: 0, maximum: 1000}
         outputs: {const: 5}
@@ -1581,8 +1632,8 @@ components:
 
     GenomeFile:
       description: |
-        SPEC.md section 10. `genes` holds H*5 + H*C + H + 5*H + 5 + C numbers (540 for the
-        defaults); `fitness`, `job`, `run` and `generation` may be absent in a genome written by
+        SPEC.md section 10. `genes` holds H*I + H*C + H + 5*H + 5 + C numbers (I = `inputs`;
+        540 for the defaults); `fitness`, `job`, `run` and `generation` may be absent in a genome written by
         hand.
       type: object
       additionalProperties: false
@@ -1628,7 +1679,10 @@ components:
       required: [age, cause, steps]
       properties:
         age: {type: integer, minimum: 0}
-        cause: {type: string, enum: [energy, maintenance, brain, max_age]}
+        cause:
+          description: energy, maintenance, brain, max_age, or the name of a variable of
+            agent.variables that ran out.
+          type: string
         steps:
           type: array
           items:
@@ -1642,6 +1696,10 @@ components:
               col: {type: integer, minimum: 0}
               energy: {type: number}
               maintenance: {type: number}
+              variables:
+                description: Only with agent.variables; each variable's level, by name.
+                type: object
+                additionalProperties: {type: number}
 
     Lives:
       description: |
@@ -1660,7 +1718,7 @@ components:
             required: [age, cause, steps, world, episode, start]
             properties:
               age: {type: integer, minimum: 0}
-              cause: {type: string, enum: [energy, maintenance, brain, max_age]}
+              cause: {$ref: "#/components/schemas/LifeRecord/properties/cause"}
               steps: {$ref: "#/components/schemas/LifeRecord/properties/steps"}
               world: {type: integer, minimum: 0}
               episode: {type: integer, minimum: 0}

@@ -7,7 +7,7 @@
 // The arithmetic follows the core's reference evaluator exactly (doubles; the hidden sum is
 // the bias, then the inputs, then the context, in index order; the output sum is the bias, then
 // the hidden values), so the same genome takes the same actions. Pure functions, no DOM.
-import { worldOf, cellKind, CELL } from './replay-model.js';
+import { worldOf, CELL } from './replay-model.js';
 
 export const ACTIONS = ['stay', 'north', 'east', 'south', 'west'];
 const INPUTS = 5;
@@ -112,7 +112,12 @@ export function simulate(genome, config) {
   let maintenance = world.initialMaintenance;
   let context = g.slice(n.c0, n.c0 + n.C);
   const emptyFor = new Map(); // "r,c" -> steps left until full
-  const kindAt = (r, c) => cellKind(world.layout[r][c]);
+  const kindAt = (r, c) => world.layout[r][c];
+  // Further variables (docs/bodies.md): their levels, sensed after the paper's five inputs.
+  const vars = world.variables;
+  const level = vars.map((v) => v.initial);
+  const wantInputs = INPUTS + vars.reduce((k, v) => k + (v.delay > 0 ? 3 : 2), 0);
+  if (n.I !== wantInputs) throw new Error(`the genome has ${n.I} inputs, the job's agent senses ${wantInputs}`);
   const steps = [];
   let age = 0;
   for (;;) {
@@ -121,6 +126,13 @@ export function simulate(genome, config) {
     const key = `${row},${col}`;
     const full = here === CELL.ENERGY && !(emptyFor.get(key) > 0);
     const x = [here === CELL.HOME ? 1 : 0, here === CELL.ENERGY ? 1 : 0, full ? 1 : 0, energy, maintenance];
+    const hereVar = vars.findIndex((v) => v.cell === here);
+    const fullVar = hereVar >= 0 && !(emptyFor.get(key) > 0);
+    vars.forEach((v, i) => {
+      x.push(hereVar === i ? 1 : 0);
+      if (v.delay > 0) x.push(hereVar === i && fullVar ? 1 : 0);
+      x.push(level[i]);
+    });
     // 2. Think.
     const used = context;
     const { hidden, layers, out } = think(n, g, x, context);
@@ -149,6 +161,7 @@ export function simulate(genome, config) {
     // 5. Pay.
     energy -= energyCost;
     maintenance -= maintCost;
+    vars.forEach((v, i) => { level[i] -= v.cost; });
     // 6. Refill on a stay (the cell is the one sensed: a stay does not move).
     let emptied = null;
     if (action === 'stay') {
@@ -158,15 +171,24 @@ export function simulate(genome, config) {
         emptyFor.set(key, world.delay);
         emptied = key;
       }
+      if (fullVar) {
+        const v = vars[hereVar];
+        level[hereVar] = Math.min(v.max, level[hereVar] + v.refill);
+        emptyFor.set(key, v.delay);
+        emptied = key;
+      }
     }
     // 7. Timers of the cells emptied before this step advance.
     for (const [k2, left] of emptyFor) if (k2 !== emptied && left > 0) emptyFor.set(k2, left - 1);
     // 8. Age.
     age++;
-    steps.push({ t: age, action, row, col, energy, maintenance, inputs: x, context: used, hidden, outputs: out });
-    // 9. Death.
+    const variables = Object.fromEntries(vars.map((v, i) => [v.name, level[i]]));
+    steps.push({ t: age, action, row, col, energy, maintenance, variables, inputs: x, context: used, hidden, outputs: out });
+    // 9. Death: energy, maintenance, then the variables in order.
     if (energy <= EMPTY_LEVEL) return { age, cause: 'energy', steps };
     if (maintenance <= EMPTY_LEVEL) return { age, cause: 'maintenance', steps };
+    const dry = level.findIndex((l) => l <= EMPTY_LEVEL);
+    if (dry >= 0) return { age, cause: vars[dry].name, steps };
     if (age === maxAge) return { age, cause: 'max_age', steps };
   }
 }

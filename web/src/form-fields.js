@@ -30,6 +30,8 @@ export const FIELDS = {
   'agent.energy_cost': { label: 'Energy cost per step', kind: 'number', min: 0, max: LEVEL },
   'agent.maintenance_cost': { label: 'Maintenance cost per step', kind: 'number', min: 0, max: LEVEL },
   'agent.max_age': { label: 'Max age', kind: 'int', min: 1, max: 100000, hint: 'a life this long is solved' },
+  // Not in the defaults (none for the paper's agent): its own editor, rows of VARIABLE_COLUMNS.
+  'agent.variables': { label: 'Further variables', kind: 'variables', maxItems: 8, hint: 'beyond energy and maintenance, e.g. water from W cells (docs/bodies.md); each adds 2 inputs, 3 if its cells regrow' },
   network: { label: 'Network (Elman)', kind: 'section' },
   'network.hidden': { label: 'Hidden neurons', kind: 'layers', min: 1, max: 1000, maxLayers: 8, hint: 'one number, or layer sizes separated by commas (“20, 10”)' },
   'network.context': { label: 'Context neurons', kind: 'int', min: 0, max: 1000, hint: 'at most the (first) hidden layer' },
@@ -118,6 +120,49 @@ export function parseNumber(text, spec) {
 
 const fmt = (v) => String(v);
 
+// The columns of one further variable (core/src/variable_config.cpp), with their ranges.
+export const VARIABLE_COLUMNS = [
+  { key: 'name', label: 'Name', kind: 'text', placeholder: 'water' },
+  { key: 'cell', label: 'Cell', kind: 'letter', placeholder: 'W' },
+  { key: 'initial', label: 'Initial', kind: 'number', min: 0, max: LEVEL, default: 1 },
+  { key: 'max', label: 'Max', kind: 'number', min: 0, max: LEVEL, openLow: true, default: 1 },
+  { key: 'cost', label: 'Cost per step', kind: 'number', min: 0, max: LEVEL, default: 0.1 },
+  { key: 'refill', label: 'Refill', kind: 'number', min: 0, max: LEVEL, default: 1 },
+  { key: 'regrowth_delay', label: 'Regrowth delay', kind: 'int', min: 0, max: 1000000, default: 0 },
+];
+const TAKEN_NAMES = ['energy', 'maintenance', 'brain', 'max_age'];
+
+/**
+ * agent.variables from the editor's rows (each {name, cell, initial, ...} as typed text):
+ * {value: [...]} with only the fields given, {} for no rows, or {error} naming the first bad
+ * row and column, as the daemon would.
+ */
+export function parseVariables(rows) {
+  if (!rows.length) return {};
+  if (rows.length > 8) return { error: `at most 8 variables (got ${rows.length})` };
+  const out = [];
+  for (let i = 0; i < rows.length; i++) {
+    const r = rows[i];
+    const where = `variable ${i + 1}`;
+    const name = String(r.name ?? '').trim();
+    const cell = String(r.cell ?? '').trim().toUpperCase();
+    if (!/^[a-z][a-z0-9_]{0,31}$/.test(name)) return { error: `${where}: the name must be 1 to 32 lower-case letters, digits or _, starting with a letter (got “${name}”)` };
+    if (TAKEN_NAMES.includes(name)) return { error: `${where}: the name “${name}” is a death cause of its own` };
+    if (!/^[A-Z]$/.test(cell)) return { error: `${where}: the cell must be one letter A to Z (got “${cell}”)` };
+    if (cell === 'H' || cell === 'E') return { error: `${where}: the cell ${cell} is taken by ${cell === 'H' ? 'home' : 'energy'} cells` };
+    const clash = out.findIndex((v) => v.name === name || v.cell === cell);
+    if (clash >= 0) return { error: `${where}: the ${out[clash].name === name ? `name “${name}”` : `cell ${cell}`} is already variable ${clash + 1}’s` };
+    const v = { name, cell };
+    for (const col of VARIABLE_COLUMNS.slice(2)) {
+      const p = parseNumber(r[col.key], col);
+      if (p.error) return { error: `${where}: ${col.label.toLowerCase()} ${p.error}` };
+      if (p.value !== undefined) v[col.key] = p.value;
+    }
+    out.push(v);
+  }
+  return { value: out };
+}
+
 /** A value at a dotted path of an object. */
 export function at(obj, path) {
   let o = obj;
@@ -180,6 +225,12 @@ export function worldWarnings(cfg) {
   };
   check('H', 'home', at(cfg, 'agent.initial_maintenance'), at(cfg, 'agent.maintenance_cost'), at(cfg, 'world.maintenance_per_home'));
   check('E', 'energy', at(cfg, 'agent.initial_energy'), at(cfg, 'agent.energy_cost'), at(cfg, 'world.energy_per_cell'));
+  for (const v of at(cfg, 'agent.variables') || []) {
+    if (layout.includes(v.cell) && (v.refill ?? 1) > 0) continue;
+    const n = steps(v.initial ?? 1, v.cost ?? 0.1);
+    if (n === Infinity) continue;
+    out.push({ kind: 'no-variable', message: `No agent can survive this world: ${layout.includes(v.cell) ? `its ${v.name} cells give nothing` : `there is no ${v.name} cell (${v.cell})`}, so ${v.name} only falls and every life ends within ${n} step${n === 1 ? '' : 's'}.` });
+  }
   return out;
 }
 

@@ -4,11 +4,12 @@
 // placeholder ("500 (default)"), and only an empty field means "the default"; text that is not
 // a number is an error, never a silent default. Every error shows at once, beside its field, in
 // plain words; the three operator rates show their live sum; a world no agent can survive in
-// gets a warning. The world layout is a clickable grid.
+// gets a warning. The world layout is a clickable grid; further variables (agent.variables) are
+// rows of a small table, and their letters join the grid's cycle.
 import { api, ApiError } from './api.js';
 import { h } from './dom.js';
 import { cellKind, CELL } from './replay-model.js';
-import { FIELDS, fieldOf, labelOf, rank, parseNumber, parseLayers, optimiserFields, crossChecks, worldWarnings, plainMessage, slotFor, at, ratesSum } from './form-fields.js';
+import { FIELDS, fieldOf, labelOf, rank, parseNumber, parseLayers, parseVariables, VARIABLE_COLUMNS, optimiserFields, crossChecks, worldWarnings, plainMessage, slotFor, at, ratesSum } from './form-fields.js';
 
 function ordered(obj, prefix) {
   const full = (k) => (prefix ? `${prefix}.${k}` : k);
@@ -26,10 +27,13 @@ function kindFits(spec, def) {
   return true;
 }
 
-/** The clickable layout editor; getLayout() returns the rows as strings of 0/H/E. */
-function layoutEditor(initial, getStart, setStart, onChange) {
+/**
+ * The clickable layout editor; getLayout() returns the rows as strings of 0/H/E and the letters
+ * of the declared variables (getLetters(), in their order).
+ */
+function layoutEditor(initial, getStart, setStart, onChange, getLetters = () => '', initialLetters = '') {
   let rows = (initial && initial.length ? initial : ['H000', '0000', '000E', '0E00']).map((r) =>
-    [...r].map(cellKind).join(''));
+    [...r].map((ch) => cellKind(ch, initialLetters)).join(''));
   let mode = 'cell';
   const grid = h('div', { class: 'grid editor', id: 'layout-grid', role: 'grid', 'aria-label': 'World layout' });
   const rowsIn = h('input', { type: 'number', id: 'layout-rows', min: 1, max: 64, value: rows.length, 'aria-label': 'Rows', onchange: resize });
@@ -55,7 +59,7 @@ function layoutEditor(initial, getStart, setStart, onChange) {
     onChange();
   }
   function cycle(i, j) {
-    const order = [CELL.EMPTY, CELL.HOME, CELL.ENERGY];
+    const order = [CELL.EMPTY, CELL.HOME, CELL.ENERGY, ...getLetters()];
     const cur = rows[i][j];
     const nxt = order[(order.indexOf(cur) + 1) % order.length];
     rows[i] = rows[i].slice(0, j) + nxt + rows[i].slice(j + 1);
@@ -65,10 +69,11 @@ function layoutEditor(initial, getStart, setStart, onChange) {
     grid.style.setProperty('--cols', rows[0].length);
     grid.replaceChildren(...rows.flatMap((r, i) => [...r].map((ch, j) => {
       const isStart = start && start[0] === i && start[1] === j;
-      const kind = ch === CELL.HOME ? 'home' : ch === CELL.ENERGY ? 'energy' : 'empty';
+      const vi = getLetters().indexOf(ch);
+      const kind = ch === CELL.HOME ? 'home' : ch === CELL.ENERGY ? 'energy' : ch !== CELL.EMPTY ? 'variable' : 'empty';
       return h('button', {
         type: 'button',
-        class: `cell ${kind}${isStart ? ' start' : ''}`,
+        class: `cell ${kind}${vi >= 0 ? ` v${vi}` : ''}${isStart ? ' start' : ''}`,
         dataset: { row: i, col: j, kind },
         'aria-label': `row ${i} col ${j}: ${kind}${isStart ? ', agent start' : ''}`,
         onclick: () => {
@@ -77,11 +82,11 @@ function layoutEditor(initial, getStart, setStart, onChange) {
           draw();
           onChange();
         },
-      }, ch === CELL.HOME ? 'H' : ch === CELL.ENERGY ? 'E' : '');
+      }, ch === CELL.EMPTY ? '' : ch);
     })));
-    const homes = rows.join('').split(CELL.HOME).length - 1;
-    const energies = rows.join('').split(CELL.ENERGY).length - 1;
-    counts.textContent = `${rows.length}×${rows[0].length} · ${homes} home · ${energies} energy`;
+    const count = (ch) => rows.join('').split(ch).length - 1;
+    const others = [...getLetters()].map((ch) => ` · ${count(ch)} ${ch}`).join('');
+    counts.textContent = `${rows.length}×${rows[0].length} · ${count(CELL.HOME)} home · ${count(CELL.ENERGY)} energy${others}`;
   }
   draw();
   const el = h('div', { class: 'layout-editor' },
@@ -106,6 +111,9 @@ function buildFields(defaults, values, onChange) {
   const readers = []; // [path, () => {value} | {error} | {}]
   let layout = null;
   let startInputs = null;
+  let variables = null; // the further variables' editor
+  const givenVariables = (values && values.agent && Array.isArray(values.agent.variables)) ? values.agent.variables : [];
+  const letters = () => (variables ? variables.letters() : givenVariables.map((v) => v.cell).join(''));
   const startDefault = at(defaults, 'agent.start') || [0, 0];
   const getStart = () => {
     if (!startInputs) return null;
@@ -184,7 +192,7 @@ function buildFields(defaults, values, onChange) {
       const path = prefix ? `${prefix}.${key}` : key;
       const val = given ? given[key] : undefined;
       if (path === 'world.layout' && Array.isArray(def)) {
-        layout = layoutEditor(val || def, getStart, setStart, onChange);
+        layout = layoutEditor(val || def, getStart, setStart, onChange, letters, givenVariables.map((v) => v.cell).join(''));
         readers.push([path, () => ({ value: layout.getLayout() })]);
         items.push(h('div', { class: 'field wide', dataset: { field: path } },
           h('label', {}, labelOf(path), h('small', { class: 'hint' }, ' — ' + FIELDS[path].hint)),
@@ -257,14 +265,59 @@ function buildFields(defaults, values, onChange) {
       h('div', { class: 'fields' }, field('optimiser.kind', kindSel), boxes.mutation, boxes.sigma, boxes.population));
   }
 
+  /**
+   * The further variables (agent.variables, docs/bodies.md): one row each, added and removed
+   * with buttons; an empty table sends none (the paper's agent).
+   */
+  function variablesEditor(given) {
+    const body = h('tbody', {});
+    const rows = [];
+    const changed = () => { if (layout) layout.redraw(); onChange(); };
+    function addRow(v = {}) {
+      const inputs = Object.fromEntries(VARIABLE_COLUMNS.map((col) => [col.key, h('input', {
+        type: 'text', class: col.kind === 'letter' ? 'letter' : '', name: `agent.variables[${rows.length}].${col.key}`,
+        value: v[col.key] !== undefined ? String(v[col.key]) : '', maxlength: col.kind === 'letter' ? 1 : undefined,
+        placeholder: col.placeholder || `${col.default} (default)`, 'aria-label': col.label, autocomplete: 'off', spellcheck: false,
+        oninput: changed,
+      })]));
+      const row = { inputs };
+      const tr = h('tr', { class: 'variable-row' }, VARIABLE_COLUMNS.map((col) => h('td', {}, inputs[col.key])),
+        h('td', {}, h('button', { type: 'button', class: 'remove-variable', 'aria-label': 'Remove variable', onclick: () => {
+          rows.splice(rows.indexOf(row), 1);
+          tr.remove();
+          changed();
+        } }, '×')));
+      rows.push(row);
+      body.append(tr);
+    }
+    for (const v of given) addRow(v);
+    const read = () => parseVariables(rows.map((r) => Object.fromEntries(Object.entries(r.inputs).map(([k, el]) => [k, el.value]))));
+    readers.push(['agent.variables', read]);
+    const add = h('button', { type: 'button', id: 'add-variable', onclick: () => { if (rows.length < 8) { addRow(); changed(); } } }, '+ Add variable');
+    const el = h('div', { class: 'field wide variables-editor', dataset: { field: 'agent.variables' } },
+      h('label', {}, labelOf('agent.variables'), h('small', { class: 'hint' }, ' — ' + FIELDS['agent.variables'].hint)),
+      h('table', { id: 'variables-table' }, h('thead', {}, h('tr', {}, VARIABLE_COLUMNS.map((c) => h('th', {}, c.label)), h('th', {}))), body),
+      add,
+      h('p', { class: 'field-error', id: 'error-agent.variables', role: 'alert' }));
+    return {
+      el,
+      letters: () => rows.map((r) => r.inputs.cell.value.trim().toUpperCase()).filter((c) => /^[A-Z]$/.test(c) && c !== 'H' && c !== 'E').join(''),
+    };
+  }
+
   const top = h('fieldset', { class: 'section', dataset: { section: 'job' } }, h('legend', {}, 'Job'), h('div', { class: 'fields' }, section('', defaults, values)));
   const parts = [top];
   for (const [key, def] of ordered(defaults, '')) {
     if (key === 'optimiser') continue;
     if (def && typeof def === 'object' && !Array.isArray(def)) {
+      const items = section(key, def, values ? values[key] : undefined);
+      if (key === 'agent') {
+        variables = variablesEditor(givenVariables);
+        items.push(variables.el);
+      }
       parts.push(h('fieldset', { class: 'section', dataset: { section: key } },
         h('legend', {}, labelOf(key)),
-        h('div', { class: 'fields' }, section(key, def, values ? values[key] : undefined))));
+        h('div', { class: 'fields' }, items)));
     }
   }
   parts.push(optimiserSection(values ? values.optimiser : undefined));

@@ -1,6 +1,7 @@
 // The replay: a life record animated on the job's world. The agent, home cells, energy cells
 // (full, or regrowing with the steps left), energy and maintenance bars, the action, the step;
-// play, pause, step forward and back, speed. Keys: space plays or pauses, arrows step.
+// play, pause, step forward and back, speed. Keys: space plays or pauses, arrows step. Further
+// variables (agent.variables) get their cells in a colour of their own and a bar each.
 import { h, num } from './dom.js';
 import { buildFrames, CELL } from './replay-model.js';
 import { simulate, compareLives, shapeOf } from './agent-mind.js';
@@ -48,6 +49,7 @@ export class Replay {
       SPEEDS.map((s) => h('option', { value: s, selected: s === this.speed }, `${s} steps/s`)));
     this.title = h('span', { id: 'replay-title' }, '');
     this.causeEl = h('span', { id: 'replay-cause', class: 'muted small' }, '');
+    this.varBars = h('div', { class: 'variable-bars', id: 'replay-variables' });
     this.mind = new MindStrip((step) => { this.pause(); this.show(step); });
     this.el = h('div', { class: 'replay', tabindex: 0, onkeydown: (ev) => this.key(ev) },
       h('div', { class: 'replay-head' }, this.title, this.causeEl),
@@ -58,6 +60,7 @@ export class Replay {
           h('div', { class: 'actionline' }, 'Action: ', this.actionEl, ' ', this.noteEl),
           this.energyBar.el,
           this.maintBar.el,
+          this.varBars,
           h('div', { class: 'legend' },
             h('span', { class: 'cell home mini' }, 'H'), ' home ',
             h('span', { class: 'cell energy mini' }, 'E'), ' full ',
@@ -100,11 +103,13 @@ export class Replay {
     for (let r = 0; r < world.rows; r++) {
       for (let c = 0; c < world.cols; c++) {
         const ch = world.layout[r][c];
-        const kind = ch === CELL.HOME ? 'home' : ch === CELL.ENERGY ? 'energy' : 'empty';
-        // An energy cell holds its letter and, while regrowing, the steps left in a corner
-        // badge that stays readable under the agent.
-        const el = kind === 'energy'
-          ? h('div', { class: 'cell energy', dataset: { row: r, col: c } }, h('span', { class: 'letter' }, 'E'), h('span', { class: 'left' }))
+        const vi = world.variables.findIndex((v) => v.cell === ch);
+        const kind = ch === CELL.HOME ? 'home' : ch === CELL.ENERGY ? 'energy' : vi >= 0 ? 'variable' : 'empty';
+        // An energy or variable cell holds its letter and, while regrowing, the steps left in a
+        // corner badge that stays readable under the agent.
+        const el = kind === 'energy' || kind === 'variable'
+          ? h('div', { class: `cell ${kind}${vi >= 0 ? ` v${vi}` : ''}`, dataset: { row: r, col: c, variable: vi >= 0 ? world.variables[vi].name : undefined } },
+            h('span', { class: 'letter' }, ch), h('span', { class: 'left' }))
           : h('div', { class: `cell ${kind}`, dataset: { row: r, col: c } }, kind === 'home' ? 'H' : '');
         cells.push(el);
       }
@@ -118,6 +123,12 @@ export class Replay {
     this.causeEl.textContent = `lived ${this.model.age} steps · ended by ${this.model.cause}${this.model.cause === 'max_age' ? ' (survived)' : ''}`;
     this.energyBar.setMax(world.maxEnergy);
     this.maintBar.setMax(world.maxMaintenance);
+    this.bars = world.variables.map((v, i) => {
+      const b = bar(v.name, `variable v${i}`);
+      b.setMax(v.max);
+      return b;
+    });
+    this.varBars.replaceChildren(...this.bars.map((b) => b.el));
     this.show(0);
   }
 
@@ -129,13 +140,17 @@ export class Replay {
     for (let r = 0; r < world.rows; r++) {
       for (let c = 0; c < world.cols; c++) {
         const el = this.cells[r * world.cols + c];
-        if (world.layout[r][c] !== CELL.ENERGY) continue;
+        const ch = world.layout[r][c];
+        const v = world.variables.find((x) => x.cell === ch);
+        if (ch !== CELL.ENERGY && !v) continue;
+        const name = v ? v.name : 'energy';
+        const delay = v ? v.delay : world.delay;
         const left = f.empty.get(`${r},${c}`);
         el.classList.toggle('empty-now', left !== undefined);
-        el.style.setProperty('--fill', left === undefined ? 1 : (1 - left / Math.max(1, world.delay)).toFixed(3));
-        el.querySelector('.letter').textContent = left === undefined ? 'E' : '';
+        el.style.setProperty('--fill', left === undefined ? 1 : (1 - left / Math.max(1, delay)).toFixed(3));
+        el.querySelector('.letter').textContent = left === undefined ? ch : '';
         el.querySelector('.left').textContent = left === undefined ? '' : String(left);
-        el.title = left === undefined ? 'energy: full' : `energy: regrowing, empty for ${left} more step${left > 1 ? 's' : ''}`;
+        el.title = left === undefined ? `${name}: full` : `${name}: regrowing, empty for ${left} more step${left > 1 ? 's' : ''}`;
       }
     }
     const idx = f.row * world.cols + f.col;
@@ -144,9 +159,10 @@ export class Replay {
     this.stepEl.textContent = String(f.t);
     this.actionEl.textContent = f.action ? `${ARROWS[f.action] || ''} ${f.action}` : 'start';
     const cell = world.layout[f.row] ? world.layout[f.row][f.col] : '';
-    this.noteEl.textContent = f.ate ? 'took energy' : (f.action === 'stay' && cell === CELL.HOME ? 'maintained at home' : '');
+    this.noteEl.textContent = f.ate ? 'took energy' : f.took ? `took ${f.took}` : (f.action === 'stay' && cell === CELL.HOME ? 'maintained at home' : '');
     this.energyBar.set(f.energy);
     this.maintBar.set(f.maintenance);
+    world.variables.forEach((v, i) => this.bars[i].set(f.variables[v.name]));
     this.slider.value = String(this.k);
     this.mind.show(this.k);
     if (this.k >= this.last()) this.pause();
@@ -182,12 +198,12 @@ export class Replay {
   destroy() { this.pause(); }
 }
 
-function bar(name) {
+function bar(name, kind = name) {
   const fill = h('span', { class: 'fill' });
   const value = h('span', { class: 'mono', id: `replay-${name}` }, '–');
   let max = 1;
   return {
-    el: h('div', { class: `meter ${name}` },
+    el: h('div', { class: `meter ${kind}`, dataset: { meter: name } },
       h('div', { class: 'meter-label' }, name, value),
       h('div', { class: 'meter-track' }, fill)),
     setMax(m) { max = m > 0 ? m : 1; },

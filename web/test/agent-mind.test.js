@@ -11,10 +11,10 @@ import { simulate, compareLives, shapeOf, think } from '../src/agent-mind.js';
 const here = path.dirname(fileURLToPath(import.meta.url));
 const load = (act) => JSON.parse(fs.readFileSync(path.join(here, 'fixtures', `life-${act}.json`), 'utf8'));
 
-for (const act of ['linear', 'tanh', 'sigmoid', 'relu']) {
+for (const act of ['linear', 'tanh', 'sigmoid', 'relu', 'water']) {
   test(`${act}: the same life as the daemon, step by step`, () => {
     const { config, genome, life } = load(act);
-    assert.equal(genome.network.activation, act);
+    assert.equal(genome.network.activation, act === 'water' ? 'linear' : act);
     const mine = simulate(genome, config);
     assert.equal(mine.age, life.age);
     assert.equal(mine.cause, life.cause);
@@ -26,6 +26,8 @@ for (const act of ['linear', 'tanh', 'sigmoid', 'relu']) {
       // Same operations in the same order on doubles: the levels agree to the last bit.
       assert.equal(a.energy, b.energy, `energy at step ${k + 1}`);
       assert.equal(a.maintenance, b.maintenance, `maintenance at step ${k + 1}`);
+      // With further variables (the "water" fixture: water and salt), every level too.
+      assert.deepEqual(a.variables, b.variables || {}, `variables at step ${k + 1}`);
     }
     assert.deepEqual(compareLives(mine, life), { agree: true, steps: life.steps.length, firstDifference: null });
   });
@@ -103,4 +105,11 @@ test('a two-layer network whose second layer is dropped takes other actions (the
   for (let i = n.deeper[0].w; i < n.wOut; i++) genes[i] = 0;
   const other = simulate({ ...genome, genes }, config);
   assert.equal(compareLives(other, life).agree, false);
+});
+
+test('water: the fixture senses 5 + 3 + 2 inputs and refills both variables', () => {
+  const { genome, life } = load('water');
+  assert.equal(genome.network.inputs, 10);
+  const rose = (name) => life.steps.some((s, k) => k > 0 && s.variables[name] > life.steps[k - 1].variables[name]);
+  assert.ok(rose('water') || rose('salt'), 'some variable is refilled');
 });

@@ -90,3 +90,19 @@ test('optimiser fields shown only for the kinds that read them', async () => {
   assert.deepEqual(optimiserFields('ga_plus', 'replace'), ['mutation']);
   for (const k of ['cma_es', 'sep_cma_es', 'snes']) assert.deepEqual(optimiserFields(k, 'gaussian'), ['sigma', 'population']);
 });
+
+test('further variables: rows become agent.variables, bad ones are named', async () => {
+  const { parseVariables, worldWarnings } = await import('../src/form-fields.js');
+  assert.deepEqual(parseVariables([]), {});
+  assert.deepEqual(parseVariables([{ name: 'water', cell: 'w', cost: '0.05', initial: '' }]),
+    { value: [{ name: 'water', cell: 'W', cost: 0.05 }] });
+  assert.match(parseVariables([{ name: 'water', cell: 'E' }]).error, /variable 1: the cell E is taken by energy/);
+  assert.match(parseVariables([{ name: 'water', cell: 'W' }, { name: 'salt', cell: 'W' }]).error, /variable 2: the cell W is already variable 1/);
+  assert.match(parseVariables([{ name: 'energy', cell: 'W' }]).error, /death cause/);
+  assert.match(parseVariables([{ name: 'water', cell: 'W', cost: '-1' }]).error, /variable 1: cost per step must be between 0/);
+  assert.match(parseVariables([{ name: 'water', cell: 'W', regrowth_delay: '1.5' }]).error, /whole number/);
+  const cfg = { world: { layout: ['H000', '000E'] }, agent: { max_age: 500, variables: [{ name: 'water', cell: 'W' }] } };
+  assert.ok(worldWarnings(cfg).some((w) => w.kind === 'no-variable' && /no water cell/.test(w.message)));
+  cfg.world.layout = ['H0W0', '000E'];
+  assert.ok(!worldWarnings(cfg).some((w) => w.kind === 'no-variable'));
+});

@@ -42,3 +42,23 @@ test('delay 0 never empties a cell', () => {
   assert.deepEqual(frames.map((f) => f.ate), [false, true, true]);
   assert.equal(frames[2].empty.size, 0);
 });
+
+test('a variable cell keeps its letter, regrows with its own delay, and frames carry its level', () => {
+  const c = {
+    world: { layout: ['W0', 'E0'], energy_regrowth_delay: 7 },
+    agent: { start: [0, 0], variables: [{ name: 'water', cell: 'W', regrowth_delay: 2, initial: 0.5 }] },
+  };
+  const step = (t, water) => ({ t, action: 'stay', row: 0, col: 0, energy: 1, maintenance: 1, variables: { water } });
+  const { world, frames } = buildFrames({ age: 4, cause: 'energy', steps: [step(1, 1), step(2, 0.9), step(3, 0.8), step(4, 1)] }, c);
+  assert.deepEqual(world.layout, ['W0', 'E0']);
+  assert.equal(frames[0].variables.water, 0.5);
+  // Taken at step 1: empty at steps 2 and 3, full at step 4, taken again.
+  assert.deepEqual(frames.map((f) => f.took), [null, 'water', null, null, 'water']);
+  assert.deepEqual(frames.map((f) => f.empty.get('0,0') || 0), [0, 2, 1, 0, 2]);
+  assert.deepEqual(frames.map((f) => f.variables.water), [0.5, 1, 0.9, 0.8, 1]);
+});
+
+test('an undeclared letter is an empty cell', () => {
+  const { world } = buildFrames({ age: 0, cause: 'energy', steps: [] }, { world: { layout: ['HW'] } });
+  assert.deepEqual(world.layout, ['H0']);
+});
