@@ -161,6 +161,69 @@ class TwoLayerTest(unittest.TestCase):
         self.assertIn("network.hidden[1]", res.stderr)
 
 
+class WaterTest(unittest.TestCase):
+    """agent.variables: train, the genome file's inputs, evaluate's record and its refusals."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.config = os.path.join(cls.tmp.name, "job.json")
+        cls.job = {**SMALL, "runs": 2, "world": {"layout": ["H0W0", "0000", "000E", "0E00"]},
+                   "agent": {"variables": [{"name": "water", "cell": "W", "cost": 0.2}]}}
+        with open(cls.config, "w") as f:
+            json.dump(cls.job, f)
+        cls.out = os.path.join(cls.tmp.name, "out")
+        cls.result = alad("train", "--config", cls.config, "--out", cls.out, "--threads", "2")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_train_records_the_inputs_and_evaluate_names_the_variable(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr)
+        with open(os.path.join(self.out, "summary.json")) as f:
+            summary = json.load(f)
+        self.assertEqual(summary["config"]["agent"]["variables"],
+                         [{"name": "water", "cell": "W", "initial": 1.0, "max": 1.0, "cost": 0.2,
+                           "refill": 1.0, "regrowth_delay": 0}])
+        best_path = os.path.join(self.out, "best.json")
+        with open(best_path) as f:
+            best = json.load(f)
+        self.assertEqual(best["network"]["inputs"], 7)
+        self.assertEqual(len(best["genes"]), 580)  # 540 + 20 hidden x 2 water inputs
+        life = alad("evaluate", "--genome", best_path, "--config", self.config, "--json")
+        self.assertEqual(life.returncode, 0, life.stderr)
+        record = json.loads(life.stdout)
+        self.assertEqual(record["age"], best["fitness"])
+        self.assertIn(record["cause"], ["energy", "maintenance", "brain", "max_age", "water"])
+        self.assertEqual(set(record["steps"][0]["variables"]), {"water"})
+        # Staying put at home: water (cost 0.2) runs out at step 5, before energy.
+        stay = {"format": "ala-genome", "version": 1,
+                "network": {"inputs": 7, "hidden": 20, "context": 15, "outputs": 5,
+                            "activation": "linear"}, "genes": [0.0] * 580}
+        stay["genes"][580 - 15 - 5] = 1.0  # b_out[stay]: b_out (5) and c0 (15) end the genome
+        life = alad("evaluate", "--genome", "-", "--config", self.config, "--json",
+                    stdin=json.dumps(stay))
+        self.assertEqual(life.returncode, 0, life.stderr)
+        record = json.loads(life.stdout)
+        self.assertEqual((record["age"], record["cause"]), (5, "water"))
+        self.assertAlmostEqual(record["steps"][1]["variables"]["water"], 0.6, places=12)
+
+    def test_evaluate_refuses_a_genome_of_other_inputs(self):
+        res = alad("evaluate", "--genome", os.path.join(self.out, "best.json"))
+        self.assertEqual(res.returncode, 2, res.stderr)
+        self.assertIn("agent.variables", res.stderr)
+        self.assertIn("the genome has 7", res.stderr)
+
+    def test_train_refuses_a_bad_variable_naming_it(self):
+        bad = os.path.join(self.tmp.name, "bad.json")
+        with open(bad, "w") as f:
+            json.dump({"agent": {"variables": [{"name": "water", "cell": "H"}]}}, f)
+        res = alad("train", "--config", bad, "--out", os.path.join(self.tmp.name, "x"))
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("agent.variables[0].cell", res.stderr)
+
+
 class OptimiserTest(unittest.TestCase):
     def train(self, tmp, config, threads):
         path = os.path.join(tmp, "job.json")

@@ -311,6 +311,35 @@ TEST_F(server_api, EvaluateChecksGenomeAndConfig) {
   EXPECT_EQ(life["cause"], "energy");
 }
 
+TEST_F(server_api, EvaluateLivesAnAgentWithWaterAndRefusesOtherInputs) {
+  // Water costs 0.25 a step: an agent that always stays at home dies of water at step 4.
+  const json config = {{"world", {{"layout", {"H0W0", "000E"}}}},
+                       {"agent", {{"variables", {{{"name", "water"}, {"cell", "W"}, {"cost", 0.25}}}}}}};
+  GenomeFile g;
+  g.network.inputs = 7;
+  g.genes.assign(g.network.genome_length(), 0.0);
+  g.genes[g.network.b_out()] = 1.0;  // stay
+  const json life = body(call("POST", "/api/v1/evaluate",
+                              json{{"genome", to_json(g)}, {"config", config}}.dump()));
+  EXPECT_EQ(life["age"], 4);
+  EXPECT_EQ(life["cause"], "water");
+  EXPECT_EQ(life["steps"][3]["variables"]["water"], 0.0);
+  EXPECT_EQ(life["steps"][0]["variables"]["water"], 0.75);
+  // The paper's five-input genome cannot live with water, nor this one without it.
+  GenomeFile paper;
+  paper.genes.assign(paper.network.genome_length(), 0.0);
+  expect_error(call("POST", "/api/v1/evaluate",
+                    json{{"genome", to_json(paper)}, {"config", config}}.dump()),
+               400, "invalid_genome", "genome.network.inputs");
+  expect_error(call("POST", "/api/v1/evaluate", json{{"genome", to_json(g)}}.dump()), 400,
+               "invalid_genome", "genome.network.inputs");
+  expect_error(call("POST", "/api/v1/evaluate",
+                    json{{"genome", to_json(g)},
+                         {"config", {{"agent", {{"variables", {{{"name", "water"}, {"cell", "E"}}}}}}}}}
+                        .dump()),
+               400, "invalid_config", "config.agent.variables[0].cell");
+}
+
 TEST_F(server_api, CancelThenDelete) {
   const auto id = std::to_string(submit());
   const json cancelled = body(call("POST", "/api/v1/jobs/" + id + "/cancel"));
