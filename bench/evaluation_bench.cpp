@@ -14,6 +14,9 @@
 //   hidden_1/H  500 random genomes with one hidden layer of H neurons (3H/4 context nodes, the
 //               paper's ratio), H = 5 to 200, on the Table 1 world: how cost grows with size
 //   hidden_2/H  the same with a second hidden layer of H/2 neurons ([H, H/2])
+//   water       500 random genomes with water (agent.variables, docs/bodies.md) in the Table 1
+//               world with a W cell at (1, 1): against random_fast, the cost of the kernel's
+//               body path (7 inputs, a third level)
 // Single-thread figures are per CPU second, so that other load on a shared machine disturbs
 // them less; the thread figures are per wall-clock second, which is what threads buy.
 #include <algorithm>
@@ -183,6 +186,17 @@ void live_network(benchmark::State& state, int layers) {
 }
 void BM_hidden_1(benchmark::State& state) { live_network(state, 1); }
 void BM_hidden_2(benchmark::State& state) { live_network(state, 2); }
+void live_water(benchmark::State& state, Path path) {
+  const JobConfig c = parse_job_config(nlohmann::json::parse(R"({
+      "world": {"layout": ["H000", "0W00", "000E", "0E00"]},
+      "agent": {"variables": [{"name": "water", "cell": "W"}]}})"));
+  Population p(500, genome_length(c.network));
+  Random rng(12345);
+  for (double& g : p.genes) g = rng.gene();
+  live_population(state, p, path, 1, PopulationEvaluator::best_instruction_set(), c);
+}
+void BM_water_fast(benchmark::State& s) { live_water(s, Path::fast); }
+void BM_water_reference(benchmark::State& s) { live_water(s, Path::reference); }
 void BM_ga_300_fast(benchmark::State& s) { ga_300(s, Path::fast); }
 void BM_ga_300_reference(benchmark::State& s) { ga_300(s, Path::reference); }
 
@@ -205,6 +219,8 @@ BENCHMARK(BM_ga_300_fast)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_ga_300_reference)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_hidden_1)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_water_fast)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_water_reference)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_hidden_2)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)
     ->Unit(benchmark::kMillisecond);
 

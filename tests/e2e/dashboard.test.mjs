@@ -656,6 +656,49 @@ async function main() {
     assert((await page.inputValue('#f-optimiser-kind')) === 'snes' && (await page.inputValue('#f-optimiser-sigma')) === '0.3' && (await page.inputValue('#f-optimiser-population')) === '20', 'the preset is not refilled');
   }, page);
 
+  await step('the form offers further variables; the grid cycles their letter; the replay shows a bar for each', async () => {
+    await page.evaluate(() => { location.hash = '#/new'; });
+    await page.locator('#add-variable').waitFor();
+    // A bad variable is refused beside the table, nothing sent.
+    await page.click('#add-variable');
+    const row = page.locator('#variables-table .variable-row').first();
+    await row.locator('input[aria-label="Name"]').fill('water');
+    await row.locator('input[aria-label="Cell"]').fill('E');
+    await page.click('#submit-job');
+    const err = () => page.locator('[data-field="agent.variables"] .field-error').innerText();
+    await until('the variable error', async () => (await err()).length > 0, 5000);
+    assert(/variable 1: the cell E is taken by energy/.test(await err()), `variables: "${await err()}"`);
+    await row.locator('input[aria-label="Cell"]').fill('W');
+    await row.locator('input[aria-label="Cost per step"]').fill('0.05');
+    // Cycling the cell at row 1, col 1: empty -> home -> energy -> W.
+    const cell = page.locator('#layout-grid [data-row="1"][data-col="1"]');
+    for (let k = 0; k < 3; k++) await cell.click();
+    assert((await cell.getAttribute('data-kind')) === 'variable' && (await cell.innerText()) === 'W', `cell ${await cell.getAttribute('data-kind')}`);
+    assert(/1 W/.test(await page.innerText('#layout-counts')), `counts "${await page.innerText('#layout-counts')}"`);
+    await page.fill('[data-field="runs"] input', '1');
+    await page.fill('[data-field="ga.max_generations"] input', '5');
+    await page.fill('[data-field="name"] input', 'e2e-water');
+    await page.click('#submit-job');
+    await page.waitForURL(/#\/jobs\/\d+$/);
+    const id = Number(page.url().match(/#\/jobs\/(\d+)$/)[1]);
+    const job = (await api('GET', `/api/v1/jobs/${id}`)).body;
+    const v = job.config.agent.variables;
+    assert(v && v.length === 1 && v[0].name === 'water' && v[0].cell === 'W' && v[0].cost === 0.05, `variables ${JSON.stringify(v)}`);
+    assert(job.config.world.layout[1][1] === 'W', `layout ${JSON.stringify(job.config.world.layout)}`);
+    await page.locator('#job-status .badge', { hasText: 'completed' }).waitFor({ timeout: 30000 });
+    await page.click('#replay-best');
+    await page.locator('#replay-variables [data-meter="water"]').waitFor();
+    await page.locator('#mind[data-agree]').waitFor();
+    assert(await page.locator('#mind').getAttribute('data-agree') === 'true', `the mind disagrees: ${await page.innerText('#mind-status')}`);
+    assert((await page.locator('#replay-grid .cell.variable').count()) === 1, 'no water cell in the replay');
+    await page.click('#replay-last');
+    const life = (await api('GET', `/api/v1/jobs/${id}/best/life`)).body;
+    const last = life.steps[life.steps.length - 1];
+    const shown = await page.innerText('#replay-water');
+    assert(Math.abs(Number(shown) - last.variables.water) < 0.006, `water bar ${shown} against ${last.variables.water}`);
+    console.log(`  water best agent: ${life.age} steps, ended by ${life.cause}; water bar ${shown}`);
+  }, page);
+
   await step('the jobs list follows a running job live', async () => {
     // No energy cell: no agent lives past initial_energy / energy_cost steps, so no run is ever
     // solved and the job runs until it is cancelled.
