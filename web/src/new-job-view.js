@@ -296,7 +296,9 @@ function buildFields(defaults, values, onChange) {
     const add = h('button', { type: 'button', id: 'add-variable', onclick: () => { if (rows.length < 8) { addRow(); changed(); } } }, '+ Add variable');
     const el = h('div', { class: 'field wide variables-editor', dataset: { field: 'agent.variables' } },
       h('label', {}, labelOf('agent.variables'), h('small', { class: 'hint' }, ' — ' + FIELDS['agent.variables'].hint)),
-      h('table', { id: 'variables-table' }, h('thead', {}, h('tr', {}, VARIABLE_COLUMNS.map((c) => h('th', {}, c.label)), h('th', {}))), body),
+      // Seven columns do not fit a phone: the table scrolls inside its own box.
+      h('div', { class: 'table-scroll' },
+        h('table', { id: 'variables-table' }, h('thead', {}, h('tr', {}, VARIABLE_COLUMNS.map((c) => h('th', {}, c.label)), h('th', {}))), body)),
       add,
       h('p', { class: 'field-error', id: 'error-agent.variables', role: 'alert' }));
     return {
