@@ -549,7 +549,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
-        "501": {$ref: "#/components/responses/NotImplementedStudies"}
     post:
       tags: [studies]
       operationId: submitStudy
@@ -608,7 +607,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
-        "501": {$ref: "#/components/responses/NotImplementedStudies"}
 
   /api/v1/studies/{id}:
     parameters:
@@ -649,7 +647,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
-        "501": {$ref: "#/components/responses/NotImplementedStudies"}
     delete:
       tags: [studies]
       operationId: deleteStudy
@@ -685,7 +682,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
-        "501": {$ref: "#/components/responses/NotImplementedStudies"}
 
   /api/v1/studies/{id}/cancel:
     parameters:
@@ -727,7 +723,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
-        "501": {$ref: "#/components/responses/NotImplementedStudies"}
 
   /api/v1/studies/{id}/result.csv:
     parameters:
@@ -761,7 +756,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
-        "501": {$ref: "#/components/responses/NotImplementedStudies"}
 
   /api/v1/studies/{id}/comparisons.csv:
     parameters:
@@ -795,7 +789,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
-        "501": {$ref: "#/components/responses/NotImplementedStudies"}
 
   /api/v1/studies/{id}/runs.csv:
     parameters:
@@ -829,7 +822,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
-        "501": {$ref: "#/components/responses/NotImplementedStudies"}
 
   /api/v1/evaluate:
     post:
@@ -1124,14 +1116,6 @@ components:
             $ref: "#/components/schemas/Error"
             properties:
               code: {const: storage_unavailable}
-    NotImplementedStudies:
-      description: "`not_implemented`: this daemon's store keeps no studies (PostgreSQL, for now)."
-      content:
-        application/problem+json:
-          schema:
-            $ref: "#/components/schemas/Error"
-            properties:
-              code: {const: not_implemented}
     Internal:
       description: A bug; the log has the details.
       content:

@@ -37,6 +37,8 @@ add_custom_command(
 set(ALA_POSTGRES_MIGRATIONS
   ${PROJECT_SOURCE_DIR}/migrations/postgres/0001_init.sql
   ${PROJECT_SOURCE_DIR}/migrations/postgres/0002_idempotency_responses.sql
+  ${PROJECT_SOURCE_DIR}/migrations/postgres/0003_studies.sql
+  ${PROJECT_SOURCE_DIR}/migrations/postgres/0004_test_stats.sql
 )
 string(REPLACE ";" "|" ala_pg_migrations_arg "${ALA_POSTGRES_MIGRATIONS}")
 add_custom_command(
@@ -88,7 +90,16 @@ add_library(ala_daemon STATIC
   store/postgres/lease_keeper.cpp
   store/postgres/postgres_notifications.cpp
   store/postgres/postgres_schema.cpp
+  store/postgres/postgres_genomes.cpp
+  store/postgres/postgres_idempotency.cpp
+  store/postgres/postgres_jobs.cpp
+  store/postgres/postgres_progress.cpp
+  store/postgres/postgres_queue.cpp
+  store/postgres/postgres_session.cpp
+  store/postgres/postgres_stats_events.cpp
   store/postgres/postgres_store.cpp
+  store/postgres/postgres_study_store.cpp
+  store/postgres/postgres_values.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_migrations.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_postgres_migrations.cpp
 )

@@ -11,17 +11,22 @@ saying why, where PostgreSQL is not installed.
   their runs over, the stalled node cannot write once it wakes, and the job ends with exactly the
   statistics and best genomes of an uninterrupted run.
 - A job submitted on node A streams live from node B.
+- A study submitted on node A: its jobs run on A and B, the result read on B equals the figures
+  computed from the jobs' statistics and the same study's result on one node with SQLite; a
+  cancel sent to B stops the runs on A, and a delete on A removes it for B.
 - The API suite of daemon_test.py, on PostgreSQL.
 """
 
 import argparse
 import os
+import re
 import signal
 import sys
 import time
 import unittest
 
 import daemon_test as dt
+import study_test as st
 from temp_postgres import TempPostgres
 
 PG = None  # the one server of this run, started by setUpModule
@@ -36,6 +41,18 @@ REPAIR_JOB = {"name": "repair", "runs": 3, "seed": 1,
               "ga": {"population": 300, "max_generations": 300}}
 
 LEASE = ["--lease-ms", "2000", "--renew-ms", "300"]
+
+# 2 variants x 4 seeds, one job of 4 runs each: a few seconds on two busy cores. With max_age 40
+# some runs solve and some do not, so every figure of the result is exercised.
+TWO_NODE_STUDY = {
+    "name": "two-nodes",
+    "seed": 11,
+    "seeds": 4,
+    "runs_per_job": 4,
+    "base": {"agent": {"max_age": 40}, "ga": {"population": 100, "max_generations": 150}},
+    "variants": {"torus": {}, "bounded": {"world": {"topology": "bounded"}}},
+    "compare": ["bounded", "torus"],
+}
 
 
 def setUpModule():
@@ -221,6 +238,95 @@ class MultiNodeTest(PostgresTestCase):
         generations = [e for e in events if e[1] == "generation"]
         self.assertEqual(len(generations), a.job(job_id)["runs"][0]["generation"])
         self.assertNotIn("took run", b.output(), "node B should only have streamed")
+
+
+class StudyOnTwoNodesTest(PostgresTestCase):
+    submit_study = st.StudyTest.submit_study
+    wait_study = st.StudyTest.wait_study
+    recomputed = st.StudyTest.recomputed
+    assertSameFigures = st.StudyTest.assertSameFigures
+
+    def jobs_taken(self, d):
+        """The jobs whose runs node d took."""
+        return {int(j) for j in re.findall(r"job (\d+): worker \d+ took run", d.output())}
+
+    def test_study_on_a_runs_on_both_nodes_and_equals_one_sqlite_node(self):
+        a = self.start(self.node(), 1)
+        b = self.start(self.node(), 1)
+        posted = self.submit_study(a, TWO_NODE_STUDY)
+        self.assertEqual([j["arm"] for j in posted["jobs"]], ["torus", "bounded"])
+        study = self.wait_study(b, posted["id"])
+        self.assertEqual(study["status"], "completed")
+        result = study["result"]
+        self.assertTrue(result["complete"])
+        self.assertEqual(result["runs_finished"], 8)
+        job_ids = {j["id"] for j in study["jobs"]}
+        # The study's runs ran on both nodes, each claimed once, every generation stored once.
+        for d in (a, b):
+            self.assertTrue(self.jobs_taken(d) & job_ids, "a node took no run of the study")
+        self.assertEqual(self.sql("SELECT status, count(*), min(attempt), max(attempt) FROM runs "
+                                  "GROUP BY status"), [["completed", "8", "1", "1"]])
+        self.assertEveryGenerationOnce()
+        # Its jobs are tagged, as either node shows them.
+        for k, ref in enumerate(study["jobs"]):
+            for d in (a, b):
+                tag = d.job(ref["id"])["study"]
+                self.assertEqual((tag["id"], tag["study"], tag["arm"], tag["job"]),
+                                 (study["id"], "two-nodes", ref["arm"], k))
+        # The result read on B: the figures computed from the jobs' own statistics.
+        arms, p = self.recomputed(b, study)
+        for served, mine in zip(result["arms"], arms):
+            self.assertSameFigures(served, mine)
+        for c in result["comparisons"]:
+            self.assertAlmostEqual(c["p_value"], p[tuple(c["arms"])], places=12)
+        solved = [arm["solved"] for arm in result["arms"]]
+        self.assertTrue(0 < sum(solved) < 8, "the study should have solved and failed runs")
+        sys.stderr.write("(solved %s of 4 each) " % solved)
+        # Both nodes serve the same result, to the last digit of the wall times.
+        for path in ("/result.csv", "/runs.csv", "/comparisons.csv"):
+            url = "/api/v1/studies/%d%s" % (study["id"], path)
+            self.assertEqual(a.get(url)[2], b.get(url)[2], path)
+        # The same study on one node with SQLite: the same figures, but the wall times.
+        reference = self.daemon("reference.db").start()
+        ref_id = self.submit_study(reference, TWO_NODE_STUDY)["id"]
+        ref = self.wait_study(reference, ref_id)
+        self.assertEqual(st.without_wall_time(result), st.without_wall_time(ref["result"]))
+        for mine, theirs in zip(study["jobs"], ref["jobs"]):
+            self.assertEqual(dt.outcome(b.all_stats(mine["id"])),
+                             dt.outcome(reference.all_stats(theirs["id"])))
+
+    def test_cancel_on_one_node_stops_the_other_then_delete(self):
+        a = self.start(self.node(), 1)
+        b = self.start(self.node(), 1)
+        base = {k: v for k, v in dt.LONG_JOB.items() if k not in ("name", "runs", "seed")}
+        s = self.submit_study(a, {"name": "long", "seeds": 1, "base": base,
+                                  "variants": {"x": {}, "y": {}}})
+        ids = [j["id"] for j in s["jobs"]]
+        # One run on each node: A's worker took the first job, B's the second.
+        self.wait_for("a run on each node", lambda: len(self.sql(
+            "SELECT DISTINCT lease_owner FROM runs WHERE status = 'running' AND generation > 0")) == 2)
+        self.assertError(b.request("DELETE", "/api/v1/studies/%d" % s["id"]), 409, "job_running")
+        status, _, cancelled = b.post("/api/v1/studies/%d/cancel" % s["id"])
+        self.assertEqual(status, 200, cancelled)
+        self.assertTrue(cancelled["cancelled"])
+        # The jobs never end by themselves (100000 generations): A stopped its run on hearing
+        # the cancel B wrote.
+        final = self.wait_study(a, s["id"], timeout=60)
+        self.assertEqual(final["status"], "cancelled")
+        self.assertEqual([j["status"] for j in final["jobs"]], ["cancelled", "cancelled"])
+        self.assertEqual(self.sql("SELECT status, count(*) FROM runs GROUP BY status"),
+                         [["cancelled", "2"]])
+        self.assertEqual(self.jobs_taken(a) | self.jobs_taken(b), set(ids))
+        for job_id in ids:  # what the runs computed before the cancel is kept
+            self.assertGreater(len(b.all_stats(job_id)), 0)
+        status, _, _ = a.request("DELETE", "/api/v1/studies/%d" % s["id"])
+        self.assertEqual(status, 204)
+        self.assertError(b.get("/api/v1/studies/%d" % s["id"]), 404, "not_found")
+        self.assertEqual(b.get("/api/v1/jobs")[2]["jobs"], [])
+        self.assertEqual(b.get("/api/v1/studies")[2]["studies"], [])
+        self.assertEqual(self.sql("SELECT (SELECT count(*) FROM jobs) + (SELECT count(*) FROM runs) "
+                                  "+ (SELECT count(*) FROM stats) + (SELECT count(*) FROM events) "
+                                  "+ (SELECT count(*) FROM studies)"), [["0"]])
 
 
 class PsqlAsSqlite:

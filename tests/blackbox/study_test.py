@@ -109,16 +109,18 @@ class StudyTest(dt.DaemonTestCase):
                     generations.append(rows[-1]["generation"])
                 else:
                     failed_best.append(max(s["best"] for s in rows))
-            self.assertEqual(len(runs), 5)
-            arms.append({"arm": job["arm"], "planned": 5, "finished": 5, "solved": solved,
-                         "rate": solved / 5, "wilson_95": wilson(solved, 5),
+            n = len(d.job(job["id"])["runs"])  # one job per arm here: the arm's runs
+            self.assertEqual(len(runs), n)
+            arms.append({"arm": job["arm"], "planned": n, "finished": n, "solved": solved,
+                         "rate": solved / n, "wilson_95": wilson(solved, n),
                          "generations_to_solution": spread(generations),
                          "failed_best_age": spread(failed_best), "agent_steps": steps})
         p = {}
         for i in range(len(arms)):
             for j in range(i + 1, len(arms)):
                 a, b = arms[i]["solved"], arms[j]["solved"]
-                p[(arms[i]["arm"], arms[j]["arm"])] = fisher(a, 5 - a, b, 5 - b)
+                na, nb = arms[i]["finished"], arms[j]["finished"]
+                p[(arms[i]["arm"], arms[j]["arm"])] = fisher(a, na - a, b, nb - b)
         return arms, p
 
     def assertSameFigures(self, served, recomputed):

@@ -13,3 +13,7 @@ ala_test(server_study_store_test study_store_test.cpp LIBS ala_daemon)
 ala_test(server_postgres_store_test postgres_store_test.cpp LIBS ala_daemon)
 target_compile_definitions(server_postgres_store_test PRIVATE
   ALA_TEMP_POSTGRES="${PROJECT_SOURCE_DIR}/tests/postgres/temp-postgres")
+# Studies in the PostgreSQL store, on one node and shared by two.
+ala_test(server_postgres_study_store_test postgres_study_store_test.cpp LIBS ala_daemon)
+target_compile_definitions(server_postgres_study_store_test PRIVATE
+  ALA_TEMP_POSTGRES="${PROJECT_SOURCE_DIR}/tests/postgres/temp-postgres")

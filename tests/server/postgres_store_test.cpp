@@ -36,14 +36,18 @@ GenerationStats stats(int run, int generation) {
   GenerationStats s;
   s.run = run;
   s.generation = generation;
-  s.best = 10 + generation;
+  s.best = 10 + generation + (generation % 2 ? 0.5 : 0.0);  // a mean over lives need not be whole
   s.mean = 10.0 / 3.0 + generation;
-  s.min = 10;
+  s.min = 10.25;
   s.median = 0.1 + 0.2;
   s.std = 1e-300 * generation;
   s.solved = generation % 2;
   s.agent_steps = 5'000'000'000ull + std::uint64_t(generation);
   s.elapsed_ms = 1.0 / 7.0;
+  if (generation % 2) {  // test-world figures, and generations without them
+    s.test_mean = 1.0 / 3.0 + generation;
+    s.test_survived = 0.1 * generation;
+  }
   return s;
 }
 
@@ -89,8 +93,8 @@ using server_postgres_store = PostgresStoreTest;
 
 TEST_F(server_postgres_store, PreparesOnceAndRefusesOtherDatabases) {
   const PreparedDatabase again = prepare_postgres(url());
-  const int newest = int(embedded_postgres_migrations().size());  // 0002: idempotency responses
-  EXPECT_EQ(newest, 2);
+  const int newest = int(embedded_postgres_migrations().size());  // 0004: test-world statistics
+  EXPECT_EQ(newest, 4);
   EXPECT_EQ(again.version_before, newest);
   EXPECT_EQ(again.version, newest);
 
@@ -230,6 +234,9 @@ TEST_F(server_postgres_store, AnswersAsTheSqliteStoreDoes) {
   ASSERT_EQ(sa.size(), sb.size());
   for (std::size_t i = 0; i < sa.size(); ++i) EXPECT_EQ(to_json(sa[i]).dump(), to_json(sb[i]).dump());
   EXPECT_EQ(sb[0].std, stats(0, 1).std);
+  EXPECT_EQ(sb[0].best, 11.5);
+  EXPECT_EQ(sb[0].test_mean, stats(0, 1).test_mean);
+  EXPECT_FALSE(sb[1].test_mean.has_value());
   EXPECT_EQ(sb[0].agent_steps, stats(0, 1).agent_steps);
   EXPECT_EQ(pg.stats(1, 1, 3, 10)->size(), 2u);
   EXPECT_FALSE(pg.stats(42, std::nullopt, std::nullopt, 10).has_value());

@@ -36,7 +36,7 @@ enum class ErrorCode {
   uri_too_long,            // 414
   unsupported_media_type,  // 415
   headers_too_large,       // 431: the request head is larger than the limit
-  not_implemented,         // 501: a method the daemon does not know, or a feature its store lacks
+  not_implemented,         // 501: a method the daemon does not know
   too_many_streams,        // 503: the event-stream cap is reached
   not_ready,               // 503: starting or stopping, or the database cannot be written
   storage_unavailable,     // 503: a write refused while the database cannot be written

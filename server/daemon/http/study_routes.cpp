@@ -172,30 +172,22 @@ HttpResponse delete_study(ApiContext& c, const RouteParams& params) {
   return r;
 }
 
-// Every study route: a store that keeps no studies (PostgreSQL, for now) answers 501.
-void require_studies(const ApiContext& c) {
-  if (!c.store.keeps_studies())
-    raise(ErrorCode::not_implemented,
-          "studies are kept by the SQLite store only, for now; this daemon's store is PostgreSQL");
-}
-
 }  // namespace
 
 void add_study_routes(Router& router, ApiContext& c) {
   router.add("GET", "/api/v1/studies", Access::token,
-             [&c](const HttpRequest& r, const RouteParams&) { require_studies(c); return list_studies(c, r); });
+             [&c](const HttpRequest& r, const RouteParams&) { return list_studies(c, r); });
   router.add("POST", "/api/v1/studies", Access::token,
-             [&c](const HttpRequest& r, const RouteParams&) { require_studies(c); return post_study(c, r); });
+             [&c](const HttpRequest& r, const RouteParams&) { return post_study(c, r); });
   router.add("GET", "/api/v1/studies/{id}", Access::token,
-             [&c](const HttpRequest& r, const RouteParams& p) { require_studies(c); return get_study(c, r, p); });
+             [&c](const HttpRequest& r, const RouteParams& p) { return get_study(c, r, p); });
   router.add("DELETE", "/api/v1/studies/{id}", Access::token,
-             [&c](const HttpRequest&, const RouteParams& p) { require_studies(c); return delete_study(c, p); });
+             [&c](const HttpRequest&, const RouteParams& p) { return delete_study(c, p); });
   router.add("POST", "/api/v1/studies/{id}/cancel", Access::token,
-             [&c](const HttpRequest& r, const RouteParams& p) { require_studies(c); return post_cancel(c, r, p); });
+             [&c](const HttpRequest& r, const RouteParams& p) { return post_cancel(c, r, p); });
   for (const char* which : {"result", "comparisons", "runs"}) {
     router.add("GET", std::string("/api/v1/studies/{id}/") + which + ".csv", Access::token,
                [&c, which](const HttpRequest& r, const RouteParams& p) {
-                 require_studies(c);
                  return get_csv(c, r, p, which);
                });
   }

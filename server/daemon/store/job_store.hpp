@@ -5,8 +5,8 @@
 // (a configuration never changes). JSON lives only in an implementation's own columns.
 //
 // The store layer (store/) may use the core and model/; it knows nothing of HTTP or of the
-// scheduler. Implementations sit beside this header: sqlite/ (the embedded default); a
-// PostgreSQL one (several nodes on one database) plugs in behind the same calls.
+// scheduler. Implementations sit beside this header: sqlite/ (the embedded default) and
+// postgres/ (several nodes on one database), behind the same calls.
 //
 // Work is handed out as claims: claim() gives a WorkUnit, and every write of its progress
 // (checkpoint(), rewind(), record(), fail()) names that unit, so a store that shares its queue
@@ -182,8 +182,6 @@ class JobStore {
   virtual std::int64_t max_value_bytes() = 0;
 
   // --- Studies (study_records.hpp) ---
-  // Whether this store keeps studies (the PostgreSQL store does not yet: the API answers 501).
-  virtual bool keeps_studies() const { return true; }
   // The study row, then its jobs (with their runs and events) in the study's job order, all in
   // one transaction. `study` came from study::parse_study. Throws IdempotencyConflict.
   virtual StudySubmitResult submit_study(StudyPtr study,

@@ -13,8 +13,11 @@
 //  - Every transaction that adds events to a job holds the job's advisory lock until it commits,
 //    so a job's event ids are committed in order (a stream never misses one), and the schema's
 //    triggers NOTIFY the other nodes (PostgresNotifications).
-// Lock order, the same everywhere so that transactions never deadlock: the job's run rows (in
-// run order), then the job's advisory lock, then the job's row.
+//  - Studies (their jobs ordinary jobs, tagged) are stored as in the SQLite store; a study's jobs
+//    are worked on by every node, and its cancel reaches every node through its jobs' cancels.
+// Lock order, the same everywhere so that transactions never deadlock: a study's row (its
+// cancel and delete only), then per job the job's run rows (in run order), the job's advisory
+// lock, the job's row. The SQL is in files named after what they hold (postgres_session.hpp).
 // Thread-safe: each call borrows one of the store's connections.
 #pragma once
 
@@ -27,6 +30,7 @@
 
 #include "daemon/store/config_cache.hpp"
 #include "daemon/store/job_store.hpp"
+#include "daemon/store/study_cache.hpp"
 
 namespace ala::daemon {
 
@@ -68,9 +72,6 @@ class PostgresStore final : public JobStore {
   // PostgreSQL's bytea holds at most 1 GiB.
   std::int64_t max_value_bytes() override { return std::int64_t{1} << 30; }
 
-  // Studies are not kept here yet: keeps_studies() is false, so the API never calls the rest,
-  // which throw std::logic_error.
-  bool keeps_studies() const override { return false; }
   StudySubmitResult submit_study(StudyPtr study,
                                  const std::optional<std::string>& idempotency_key) override;
   std::optional<StudySummary> study(std::int64_t id) override;
@@ -95,7 +96,7 @@ class PostgresStore final : public JobStore {
   const PostgresNode& node() const { return node_; }
 
  private:
-  class Session;   // one connection and the store's SQL (postgres_store.cpp)
+  class Session;   // one connection and the store's SQL (postgres_session.hpp)
   class Borrowed;  // a session borrowed for one call
 
   Borrowed borrow();
@@ -107,6 +108,7 @@ class PostgresStore final : public JobStore {
 
   const PostgresNode node_;
   ConfigCache configs_;
+  StudyCache studies_;
   std::mutex mutex_;
   std::vector<std::unique_ptr<Session>> idle_;  // guarded by mutex_
 };
