@@ -11,6 +11,7 @@ saying why, where PostgreSQL is not installed.
   their runs over, the stalled node cannot write once it wakes, and the job ends with exactly the
   statistics and best genomes of an uninterrupted run.
 - A job submitted on node A streams live from node B.
+- Issue 13's job (several worlds, held-out test worlds) on two nodes equals `alad train`.
 - A study submitted on node A: its jobs run on A and B, the result read on B equals the figures
   computed from the jobs' statistics and the same study's result on one node with SQLite; a
   cancel sent to B stops the runs on A, and a delete on A removes it for B.
@@ -238,6 +239,24 @@ class MultiNodeTest(PostgresTestCase):
         generations = [e for e in events if e[1] == "generation"]
         self.assertEqual(len(generations), a.job(job_id)["runs"][0]["generation"])
         self.assertNotIn("took run", b.output(), "node B should only have streamed")
+
+
+class WorldsOnTwoNodesTest(PostgresTestCase):
+    def test_several_worlds_and_test_worlds_equal_alad_train(self):
+        """Issue 13's job (4 worlds, so ages are means over 4 lives and need not be whole; 6
+        held-out test worlds) on two nodes: the statistics, test-world figures included, and
+        the best genomes of `alad train`."""
+        reference = dt.train(self.workdir, dt.WORLDS_JOB)
+        a = self.start(self.node(), 1)
+        b = self.start(self.node(), 1)
+        job_id = a.submit(dt.WORLDS_JOB)
+        j = b.wait_job(job_id, timeout=300)
+        self.assertEqual(j["status"], "completed", j)
+        self.assertSameResult(b, job_id, reference)
+        stats = b.all_stats(job_id)
+        self.assertTrue(all(0 <= s["test_survived"] <= 1 and s["test_mean"] >= 1 for s in stats))
+        self.assertTrue(any(s["best"] != int(s["best"]) for s in stats), "no mean age that is not whole")
+        self.assertEveryGenerationOnce()
 
 
 class StudyOnTwoNodesTest(PostgresTestCase):

@@ -163,7 +163,7 @@ TEST_F(server_postgres_study_store, AnswersAsTheSqliteStoreDoes) {
   EXPECT_EQ(pg.cancel_study(b.study.id), CancelResult::not_found);
   EXPECT_FALSE(pg.study(b.study.id));
   EXPECT_FALSE(pg.job(b.study.jobs[0].job_id));
-  EXPECT_EQ(count("SELECT count(*) FROM jobs WHERE study_id IS NOT NULL"), 1);  // the second study's
+  EXPECT_EQ(count("SELECT count(*) FROM jobs WHERE study_id IS NOT NULL"), 2);  // the second study's 2
   EXPECT_EQ(count("SELECT count(*) FROM stats"), 0);
 }
 
