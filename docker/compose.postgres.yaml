@@ -9,7 +9,8 @@
 # live from either. Stop a node (or kill it) and the other takes its runs over once their leases
 # expire (ALA_LEASE_MS, 30 s by default), resuming from the last checkpoint. More nodes: copy a
 # node's service with another host port. The database lives in the ala-pg volume; nothing is
-# kept in the nodes.
+# kept in the nodes. Without an image registry, add `-f docker/compose.postgres.local.yaml`
+# (PostgreSQL built from Debian's packages); scripts/test-container runs that pair.
 name: ala-postgres
 
 x-alad: &alad
