@@ -15,7 +15,7 @@ saying why, where PostgreSQL is not installed.
 - A study submitted on node A: its jobs run on A and B, the result read on B equals the figures
   computed from the jobs' statistics and the same study's result on one node with SQLite; a
   cancel sent to B stops the runs on A, and a delete on A removes it for B.
-- The API suite of daemon_test.py, on PostgreSQL.
+- The API suite of daemon_test.py and the study suite of study_test.py, on PostgreSQL.
 """
 
 import argparse
@@ -392,6 +392,26 @@ class PostgresApiTest(dt.ApiTest):
             super().test_cancel_keeps_stats_and_best_then_delete()
         finally:
             dt.sqlite3 = saved
+
+
+class PostgresStudyApiTest(st.StudyTest):
+    """The study suite of study_test.py, each daemon on a fresh PostgreSQL database, with a 2 s
+    lease: a daemon killed with SIGKILL and started again (a new node to the database) gets its
+    runs back once their lease has expired."""
+
+    def daemon(self, name="ala.db", **kw):
+        db = PG.create_database(("s_%s_%s" % (self._testMethodName, name.replace(".", "_")))[:63].lower())
+        kw["extra"] = list(LEASE) + list(kw.get("extra", ()))
+        d = dt.Daemon(self.workdir, db, **kw)
+        self.daemons.append(d)
+        return d
+
+    def test_bad_studies_refused_with_the_field_before_any_job(self):
+        saved, st.sqlite3 = st.sqlite3, PsqlAsSqlite()
+        try:
+            super().test_bad_studies_refused_with_the_field_before_any_job()
+        finally:
+            st.sqlite3 = saved
 
 
 def main():
