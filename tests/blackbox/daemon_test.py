@@ -9,6 +9,7 @@ checks every response against docs/openapi.yaml).
 import argparse
 import hashlib
 import http.client
+import itertools
 import json
 import os
 import re
@@ -60,7 +61,10 @@ def sha256(path):
 class Daemon:
     """One `alad serve` process on a database that outlives it."""
 
+    numbers = itertools.count(1)  # each Daemon's log files are its own
+
     def __init__(self, workdir, db, token=None, extra=(), env=None):
+        self.number = next(Daemon.numbers)
         self.workdir = workdir
         self.db = db
         self.token = token
@@ -73,7 +77,10 @@ class Daemon:
     def start(self, wait=True):
         self.port = free_port()
         self.starts += 1
-        self.log_path = os.path.join(self.workdir, "alad-%d-%d.log" % (os.getpid(), self.starts))
+        # Per daemon and start: several daemons of one test (the nodes of a PostgreSQL test)
+        # share the work folder, and each must write and read a log of its own.
+        self.log_path = os.path.join(self.workdir, "alad-%d-%d-%d.log" % (
+            os.getpid(), self.number, self.starts))
         args = [ALAD, "serve", "--db", self.db, "--port", str(self.port), "--workers", "2",
                 "--checkpoint-every", "7", "--checkpoint-seconds", "0", "--log-level", "info"] + self.extra
         env = dict(os.environ)
