@@ -163,7 +163,8 @@ TEST_F(server_postgres_study_store, AnswersAsTheSqliteStoreDoes) {
   EXPECT_EQ(pg.cancel_study(b.study.id), CancelResult::not_found);
   EXPECT_FALSE(pg.study(b.study.id));
   EXPECT_FALSE(pg.job(b.study.jobs[0].job_id));
-  EXPECT_EQ(count("SELECT count(*) FROM jobs WHERE study_id IS NOT NULL"), 2);  // the second study's 2
+  // Only the second study's 2 jobs are left.
+  EXPECT_EQ(count("SELECT count(*) FROM jobs WHERE study_id IS NOT NULL"), 2);
   EXPECT_EQ(count("SELECT count(*) FROM stats"), 0);
 }
 
@@ -197,7 +198,8 @@ TEST_F(server_postgres_study_store, TwoNodesShareAStudy) {
   EXPECT_TRUE(after->cancelled);
   for (const StudyJobState& j : after->jobs) EXPECT_EQ(j.status, Status::cancelled) << j.job;
   const auto deadline = std::chrono::steady_clock::now() + 10s;
-  while (cancels < 4 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
+  while (cancels < 4 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(10ms);
   EXPECT_EQ(cancels, 4);  // the 4 jobs
   // B's running run lets go as it would on hearing the cancel; the study then ends cancelled.
   RunProgress release;
