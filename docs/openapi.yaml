@@ -549,7 +549,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
-        "501": {$ref: "#/components/responses/NotImplementedStudies"}
     post:
       tags: [studies]
       operationId: submitStudy
@@ -608,7 +607,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
-        "501": {$ref: "#/components/responses/NotImplementedStudies"}
 
   /api/v1/studies/{id}:
     parameters:
@@ -653,7 +651,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
-        "501": {$ref: "#/components/responses/NotImplementedStudies"}
     delete:
       tags: [studies]
       operationId: deleteStudy
@@ -689,7 +686,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
-        "501": {$ref: "#/components/responses/NotImplementedStudies"}
 
   /api/v1/studies/{id}/cancel:
     parameters:
@@ -731,7 +727,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
-        "501": {$ref: "#/components/responses/NotImplementedStudies"}
 
   /api/v1/studies/{id}/result.csv:
     parameters:
@@ -777,7 +772,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
-        "501": {$ref: "#/components/responses/NotImplementedStudies"}
 
   /api/v1/studies/{id}/comparisons.csv:
     parameters:
@@ -816,7 +810,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
-        "501": {$ref: "#/components/responses/NotImplementedStudies"}
 
   /api/v1/studies/{id}/runs.csv:
     parameters:
@@ -859,7 +852,6 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
-        "501": {$ref: "#/components/responses/NotImplementedStudies"}
 
   /api/v1/evaluate:
     post:
@@ -1164,14 +1156,6 @@ components:
             $ref: "#/components/schemas/Error"
             properties:
               code: {const: storage_unavailable}
-    NotImplementedStudies:
-      description: "`not_implemented`: this daemon's store keeps no studies (PostgreSQL, for now)."
-      content:
-        application/problem+json:
-          schema:
-            $ref: "#/components/schemas/Error"
-            properties:
-              code: {const: not_implemented}
     Internal:
       description: A bug; the log has the details.
       content:
