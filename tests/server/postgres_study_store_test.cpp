@@ -45,6 +45,8 @@ GenerationStats stats(int run, int generation, int solved) {
   s.solved = solved;
   s.agent_steps = 100 + std::uint64_t(generation);
   s.elapsed_ms = 2.0;
+  s.test_mean = 10.25 + generation;  // the outcome takes the last generation's
+  s.test_survived = 0.25 * generation;
   return s;
 }
 
@@ -138,7 +140,11 @@ TEST_F(server_postgres_study_store, AnswersAsTheSqliteStoreDoes) {
   EXPECT_EQ(ob[0].seed, 5u);
   EXPECT_EQ(ob[0].solved, true);
   EXPECT_EQ(ob[0].generations, 2);
-  EXPECT_EQ(ob[0].best, oa[0].best);
+  EXPECT_EQ(ob[0].best_score, oa[0].best_score);
+  EXPECT_EQ(ob[0].test_mean, oa[0].test_mean);
+  EXPECT_EQ(ob[0].test_mean, 12.25);
+  EXPECT_EQ(ob[0].test_survived, 0.5);
+  EXPECT_EQ(ob[0].test_survived, oa[0].test_survived);
   EXPECT_EQ(ob[0].mean, oa[0].mean);
   EXPECT_EQ(ob[0].mean, 12.5 + 1.0 / 3.0);
   EXPECT_EQ(ob[0].agent_steps, 101u + 102u);

@@ -127,12 +127,16 @@ std::optional<std::vector<study::RunOutcome>> PostgresStore::Session::study_outc
   // A run's agent-steps and wall time are the sums over its stored generations (elapsed_ms is
   // each generation's evaluation and breeding), so time a node was down does not count, and
   // generations redone after a take-over are counted once (a rewind forgot the first ones).
+  // Its test figures are those of its last generation (NULL for a job without test worlds).
   const pqxx::result r = tx.exec_params(
       "SELECT j.study_job, r.run, r.seed, r.solved, r.generation, coalesce(r.best_fitness, 0), "
-      "coalesce(r.last_mean, 0), coalesce(t.steps, 0), coalesce(t.wall, 0) "
+      "coalesce(r.last_mean, 0), coalesce(t.steps, 0), coalesce(t.wall, 0), "
+      "last.test_mean, last.test_survived "
       "FROM runs r JOIN jobs j ON j.id = r.job_id "
       "LEFT JOIN LATERAL (SELECT sum(agent_steps)::bigint AS steps, sum(elapsed_ms) AS wall "
       "FROM stats s WHERE s.job_id = r.job_id AND s.run = r.run) t ON true "
+      "LEFT JOIN stats last ON last.job_id = r.job_id AND last.run = r.run AND "
+      "last.generation = r.generation "
       "WHERE j.study_id = $1 AND r.status = 'completed' ORDER BY j.study_job, r.run",
       id);
   std::vector<study::RunOutcome> result;
@@ -144,10 +148,12 @@ std::optional<std::vector<study::RunOutcome>> PostgresStore::Session::study_outc
     o.seed = std::uint64_t(row[2].as<std::int64_t>());
     o.solved = row[3].as<bool>();
     o.generations = row[4].as<int>();
-    o.best = row[5].as<int>();
+    o.best_score = row[5].as<int>();
     o.mean = real(row[6]);
     o.agent_steps = std::uint64_t(row[7].as<std::int64_t>());
     o.wall_ms = real(row[8]);
+    o.test_mean = opt_real(row[9]);
+    o.test_survived = opt_real(row[10]);
     result.push_back(o);
   }
   return result;
