@@ -6,6 +6,10 @@ target_compile_definitions(evaluation_bench PRIVATE
   ALA_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 target_link_libraries(evaluation_bench PRIVATE ala::core benchmark::benchmark ala_warnings)
 
+# The cost of breeding a generation, and of the draws ga_plus makes.
+add_executable(breeding_bench breeding_bench.cpp)
+target_link_libraries(breeding_bench PRIVATE ala::core benchmark::benchmark ala_warnings)
+
 # The optimiser race against pagmo2 (scripts/race): built when Debian's libpagmo-dev is there.
 find_package(pagmo CONFIG QUIET)
 if(pagmo_FOUND)

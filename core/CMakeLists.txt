@@ -7,6 +7,8 @@ add_library(ala_core
   src/config.cpp
   src/generation_stats.cpp
   src/ga_plus.cpp
+  src/mutation_gap_table.cpp
+  src/normal_ziggurat.cpp
   src/genome_file.cpp
   src/job.cpp
   src/life_record.cpp

@@ -14,8 +14,23 @@ bool same_genes(const double* a, const double* b, std::size_t n) {
 
 }  // namespace
 
+int inherited_fitness(const Population& cur, std::size_t a, std::size_t b, const double* child) {
+  if (same_genes(child, cur.genome(a).data(), cur.length)) return cur.fitness[a];
+  if (same_genes(child, cur.genome(b).data(), cur.length)) return cur.fitness[b];
+  return kUnknownFitness;
+}
+
 void cross(const Population& cur, std::size_t a, std::size_t b, CrossoverKind kind, Random& rng,
            Population& next, std::size_t first, bool keep_second) {
+  cross_genes(cur, a, b, kind, rng, next, first, keep_second);
+  // A child identical to a parent keeps that parent's known fitness.
+  next.fitness[first] = inherited_fitness(cur, a, b, next.genome(first).data());
+  if (keep_second)
+    next.fitness[first + 1] = inherited_fitness(cur, a, b, next.genome(first + 1).data());
+}
+
+void cross_genes(const Population& cur, std::size_t a, std::size_t b, CrossoverKind kind,
+                 Random& rng, Population& next, std::size_t first, bool keep_second) {
   const std::size_t L = cur.length;
   const double* pa = cur.genome(a).data();
   const double* pb = cur.genome(b).data();
@@ -54,14 +69,6 @@ void cross(const Population& cur, std::size_t a, std::size_t b, CrossoverKind ki
       }
       break;
   }
-  // A child identical to a parent keeps that parent's known fitness.
-  auto inherit = [&](const double* child, std::size_t slot) {
-    if (same_genes(child, pa, L)) next.fitness[slot] = cur.fitness[a];
-    else if (same_genes(child, pb, L)) next.fitness[slot] = cur.fitness[b];
-    else next.fitness[slot] = kUnknownFitness;
-  };
-  inherit(c1, first);
-  if (c2) inherit(c2, first + 1);
 }
 
 std::size_t tournament(const Population& p, int size, Random& rng) {

@@ -34,6 +34,12 @@ std::size_t tournament(const Population& p, int size, Random& rng);
 // child's is unknown. REQUIRES: genome length >= 2.
 void cross(const Population& cur, std::size_t a, std::size_t b, CrossoverKind kind, Random& rng,
            Population& next, std::size_t first, bool keep_second);
+// cross() without the fitness: only the children's genes are written, from the same draws.
+void cross_genes(const Population& cur, std::size_t a, std::size_t b, CrossoverKind kind,
+                 Random& rng, Population& next, std::size_t first, bool keep_second);
+// The fitness a child inherits: that of parent a or b of `cur` if it is bit-for-bit that parent,
+// else kUnknownFitness.
+int inherited_fitness(const Population& cur, std::size_t a, std::size_t b, const double* child);
 
 // Each gene mutates independently with probability p, so the number of genes skipped before the
 // next mutation is geometric: floor(log(u) / log(1 - p)) for u uniform in (0, 1]. Drawing the

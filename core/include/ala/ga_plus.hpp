@@ -11,11 +11,20 @@
 //     mutate each child: each gene with ga.gene_mutation_probability, either replaced by a
 //     fresh uniform value in [-1, 1] ("replace") or moved by sigma * N(0, 1) ("gaussian")
 //
+// Breeding is kept cheap beside the fast evaluator: the mutated genes are found by geometric
+// gaps looked up in a table (MutationGapTable), the normal numbers come from a ziggurat
+// (NormalZiggurat), and a child is compared with its parents (to inherit a known fitness) only
+// in the rare case that no gene of it mutated.
+//
 // ga.mutation_rate, ga.reproduction_rate and ga.elitism have no role here (every child is
 // mutated; survival is elitist). The first generation is drawn as the paper's GA draws it.
 // Not thread-safe; draws only from the Random it is given.
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
+#include "ala/mutation_gap_table.hpp"
 #include "ala/optimiser.hpp"
 
 namespace ala {
@@ -36,11 +45,16 @@ class GaPlus final : public Optimiser {
 
  private:
   void select_survivors(const Population& children);
-  void mutate(Random& rng, Population& next, std::size_t slot) const;
+  // Mutates the child in `slot`; whether any gene changed.
+  bool mutate(Random& rng, Population& next, std::size_t slot) const;
 
   GaConfig ga_;
   OptimiserConfig opt_;
+  MutationGapTable gaps_;
   Population parents_;
+  // select_survivors()'s scratch, kept to spare an allocation a generation.
+  std::vector<std::uint64_t> ranked_;
+  std::vector<char> parent_survives_;
 };
 
 }  // namespace ala
