@@ -7,7 +7,14 @@
 // agent-steps and the time (wall and CPU of this thread) until the first living agent (age
 // max_age), or until the generation cap when none lived.
 //
-//   optimiser_race [--seeds N] [--first-seed S] [--only NAME[,NAME...]] [--cma-cap G] [--list]
+// With --worlds K, the unseen-worlds setting (docs/generalisation.md) instead of the Table 1
+// world: each seed s trains on K generated worlds of its own (SIZE x SIZE torus, one home, two
+// energy cells, generator seed 1000 x SIZE + s, as scripts/generalisation draws them), fitness
+// the mean age over the K lives, solved when every one of them reaches max_age. pagmo's problem
+// lives each genome in the same K worlds (the same trials) and returns minus the sum of ages.
+//
+//   optimiser_race [--seeds N] [--first-seed S] [--only NAME[,NAME...]] [--cap G]
+//                  [--cma-cap G] [--worlds K] [--world-size SIZE] [--list]
 //
 // Not a test and not part of CI (it takes many minutes); CI only builds it.
 #include <time.h>
@@ -55,11 +62,31 @@ struct Outcome {
   std::uint64_t agent_steps = 0;
   double wall_ms = 0;
   double cpu_ms = 0;
+  double best_age = 0;  // the best mean age over the training lives, at the end
 };
 
-// One of our presets: the Table 1 job with one run, seed `seed`, and this optimiser section.
-Outcome run_ours(const json& optimiser, int max_generations, std::uint64_t seed) {
-  json j = {{"seed", seed}, {"runs", 1}, {"ga", {{"max_generations", max_generations}}}};
+// The problem every contender of a seed faces: the Table 1 world, or `worlds` generated ones.
+struct Setting {
+  int worlds = 0;  // 0: the Table 1 world
+  int world_size = 6;
+
+  // The job of seed `seed` (one run), without its optimiser and generation cap.
+  json job(std::uint64_t seed) const {
+    json j = {{"seed", seed}, {"runs", 1}};
+    if (worlds > 0)
+      j["worlds"] = {{{"generate", {{"rows", world_size}, {"cols", world_size}, {"homes", 1},
+                                    {"energy", 2}, {"count", worlds},
+                                    {"seed", 1000 * std::uint64_t(world_size) + seed}}},
+                      {"topology", "torus"}}};
+    return j;
+  }
+};
+
+// One of our presets: the setting's job for seed `seed` with this optimiser section.
+Outcome run_ours(const Setting& setting, const json& optimiser, int max_generations,
+                 std::uint64_t seed) {
+  json j = setting.job(seed);
+  j["ga"] = {{"max_generations", max_generations}};
   if (!optimiser.is_null()) j["optimiser"] = optimiser;
   const auto config = std::make_shared<const ala::JobConfig>(ala::parse_job_config(j));
   const double wall0 = wall_ms(), cpu0 = cpu_ms();
@@ -74,47 +101,63 @@ Outcome run_ours(const json& optimiser, int max_generations, std::uint64_t seed)
   o.cpu_ms = cpu_ms() - cpu0;
   o.solved = run.solved();
   o.generations = run.generation();
+  o.best_age = run.best_age();
   return o;
 }
 
-// The Table 1 problem for pagmo. Copies share the environment and the step counter.
+// The job's problem for pagmo: each genome lives the job's training trials (one life per
+// training world) with the reference evaluator, fitness minus the sum of the ages (the job's
+// mean age times the number of worlds: the same ranking). Copies share the environment, the
+// trials and the step counter.
 struct AgeProblem {
   std::shared_ptr<const ala::Environment> env;
+  std::shared_ptr<const std::vector<ala::Trial>> trials;
   std::shared_ptr<std::uint64_t> steps;
 
   pagmo::vector_double fitness(const pagmo::vector_double& x) const {
-    const ala::Life life = ala::live(*env, x);
-    *steps += std::uint64_t(life.age);
-    return {-double(life.age)};
+    double sum = 0;
+    for (const ala::Trial& t : *trials) {
+      const ala::Life life = ala::live(*env, x, t);
+      *steps += std::uint64_t(life.age);
+      sum += double(life.age);
+    }
+    return {-sum};
   }
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
     const std::size_t n = ala::genome_length(env->network);
     return {pagmo::vector_double(n, -1.0), pagmo::vector_double(n, 1.0)};
   }
-  std::string get_name() const { return "ALA Table 1 (fitness = -age)"; }
+  std::string get_name() const { return "ALA training worlds (fitness = -sum of ages)"; }
 };
 
 // A pagmo algorithm advanced one generation per evolve() call, so that the first living agent
 // is seen in the generation it appears. The first generation is the initial population.
-Outcome run_pagmo(const std::function<pagmo::algorithm(unsigned)>& make, unsigned population,
-                  int max_generations, std::uint64_t seed) {
-  const ala::JobConfig config;
-  AgeProblem udp{std::make_shared<const ala::Environment>(config),
+Outcome run_pagmo(const Setting& setting, const std::function<pagmo::algorithm(unsigned)>& make,
+                  unsigned population, int max_generations, std::uint64_t seed) {
+  const ala::JobConfig config = ala::parse_job_config(setting.job(seed));
+  const auto env = std::make_shared<const ala::Environment>(config);
+  // Without random starts or slips the trials do not depend on the generation.
+  AgeProblem udp{env,
+                 std::make_shared<const std::vector<ala::Trial>>(
+                     ala::draw_trials(*env, config.seed, 1, ala::TrialStream::training)),
                  std::make_shared<std::uint64_t>(0)};
   const auto steps = udp.steps;
-  const double target = -double(config.agent.max_age);
+  const double target = -double(config.agent.max_age) * double(udp.trials->size());
   const double wall0 = wall_ms(), cpu0 = cpu_ms();
   pagmo::algorithm algo = make(unsigned(seed));
   pagmo::population pop(pagmo::problem(udp), population, unsigned(seed));
   Outcome o;
   o.generations = 1;
-  o.solved = pop.champion_f()[0] <= target;
+  double best = pop.champion_f()[0];
+  o.solved = best <= target;
   while (!o.solved && o.generations < max_generations) {
     pop = algo.evolve(pop);
     ++o.generations;
     // The best of this generation, not the champion of all time: cmaes does not keep the best.
-    for (const auto& f : pop.get_f()) o.solved = o.solved || f[0] <= target;
+    for (const auto& f : pop.get_f()) best = std::min(best, f[0]);
+    o.solved = best <= target;
   }
+  o.best_age = -best / double(udp.trials->size());
   o.wall_ms = wall_ms() - wall0;
   o.cpu_ms = cpu_ms() - cpu0;
   o.agent_steps = *steps;
@@ -130,13 +173,13 @@ struct Contender {
 // `cma_cap`: the generation cap of full CMA-ES (ours and pagmo's). It decomposes a 540 x 540
 // matrix every few generations (ours) and costs seconds a generation (pagmo's, measured: 427 s
 // for 50 generations on this loaded machine), so the race caps it.
-std::vector<Contender> contenders(int cma_cap) {
-  const int cap = 2000;  // the paper's max_generations
+// `cap`: the generation cap of the others (the paper's max_generations, 2000, by default).
+std::vector<Contender> contenders(const Setting& setting, int cap, int cma_cap) {
   const unsigned lambda = 22;  // 4 + floor(3 ln 540), Hansen's default for the 540 genes
   std::vector<Contender> c;
   auto ours = [&](std::string name, json optimiser, int max) {
-    c.push_back({std::move(name), max, [optimiser, max](std::uint64_t seed) {
-                   return run_ours(optimiser, max, seed);
+    c.push_back({std::move(name), max, [setting, optimiser, max](std::uint64_t seed) {
+                   return run_ours(setting, optimiser, max, seed);
                  }});
   };
   ours("ga", nullptr, cap);
@@ -144,7 +187,7 @@ std::vector<Contender> contenders(int cma_cap) {
   ours("sep_cma_es", {{"kind", "sep_cma_es"}}, cap);
   ours("snes", {{"kind", "snes"}}, cap);
   ours("cma_es", {{"kind", "cma_es"}}, cma_cap);
-  c.push_back({"pagmo_sga", cap, [cap](std::uint64_t seed) {
+  c.push_back({"pagmo_sga", cap, [setting, cap](std::uint64_t seed) {
                  // The settings of issue 15: (mu + lambda) "pure elitism" (sga's only
                  // reinsertion), single-point crossover with pagmo's default cr = 0.9, uniform
                  // mutation of each gene with probability 0.02, tournaments of 5.
@@ -152,9 +195,9 @@ std::vector<Contender> contenders(int cma_cap) {
                    return pagmo::algorithm(pagmo::sga(1u, 0.9, 1.0, 0.02, 1.0, 5u, "single",
                                                       "uniform", "tournament", s));
                  };
-                 return run_pagmo(make, 500, cap, seed);
+                 return run_pagmo(setting, make, 500, cap, seed);
                }});
-  c.push_back({"pagmo_cmaes", cma_cap, [cma_cap, lambda](std::uint64_t seed) {
+  c.push_back({"pagmo_cmaes", cma_cap, [setting, cma_cap, lambda](std::uint64_t seed) {
                  // Hansen's defaults (-1 lets pagmo compute them), sigma0 0.5 as ours; memory
                  // keeps the adaptation across the one-generation evolve() calls; the ftol and
                  // xtol stops are off (an age plateau would end the run early).
@@ -162,7 +205,7 @@ std::vector<Contender> contenders(int cma_cap) {
                    return pagmo::algorithm(
                        pagmo::cmaes(1u, -1, -1, -1, -1, 0.5, 0.0, 0.0, true, false, s));
                  };
-                 return run_pagmo(make, lambda, cma_cap, seed);
+                 return run_pagmo(setting, make, lambda, cma_cap, seed);
                }});
   return c;
 }
@@ -186,6 +229,8 @@ int main(int argc, char** argv) {
   std::string only;
   bool list = false;
   int cma_cap = 50;
+  int cap = 2000;
+  Setting setting;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -199,13 +244,22 @@ int main(int argc, char** argv) {
     else if (a == "--first-seed") first = std::strtoull(value().c_str(), nullptr, 10);
     else if (a == "--only") only = value();
     else if (a == "--cma-cap") cma_cap = std::atoi(value().c_str());
+    else if (a == "--cap") cap = std::atoi(value().c_str());
+    else if (a == "--worlds") setting.worlds = std::atoi(value().c_str());
+    else if (a == "--world-size") setting.world_size = std::atoi(value().c_str());
     else if (a == "--list") list = true;
     else {
-      std::fprintf(stderr, "usage: optimiser_race [--seeds N] [--first-seed S] [--only A,B] [--cma-cap G] [--list]\n");
+      std::fprintf(stderr, "usage: optimiser_race [--seeds N] [--first-seed S] [--only A,B] "
+                           "[--cap G] [--cma-cap G] [--worlds K] [--world-size SIZE] [--list]\n");
       return 2;
     }
   }
-  const auto all = contenders(cma_cap);
+  if (setting.worlds < 0 || setting.world_size < 2 || cap < 1 || cma_cap < 1) {
+    std::fprintf(stderr, "optimiser_race: --worlds must be >= 0, --world-size >= 2, the caps "
+                         ">= 1\n");
+    return 2;
+  }
+  const auto all = contenders(setting, cap, cma_cap);
   if (list) {
     for (const auto& c : all) std::printf("%s\n", c.name.c_str());
     return 0;
@@ -220,11 +274,14 @@ int main(int argc, char** argv) {
       std::printf("%s\n", json{{"optimiser", c.name},
                                {"seed", seed},
                                {"max_generations", c.max_generations},
+                               {"worlds", setting.worlds},
+                               {"world_size", setting.world_size},
                                {"solved", o.solved},
                                {"generations", o.generations},
                                {"agent_steps", o.agent_steps},
                                {"wall_ms", o.wall_ms},
-                               {"cpu_ms", o.cpu_ms}}
+                               {"cpu_ms", o.cpu_ms},
+                               {"best_age", o.best_age}}
                               .dump()
                               .c_str());
       std::fflush(stdout);
