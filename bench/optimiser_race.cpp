@@ -12,9 +12,11 @@
 // energy cells, generator seed 1000 x SIZE + s, as scripts/generalisation draws them), fitness
 // the mean age over the K lives, solved when every one of them reaches max_age. pagmo's problem
 // lives each genome in the same K worlds (the same trials) and returns minus the sum of ages.
+// No contender solves that within 2000 generations (6x6, K = 2 or 4, seeds 1 to 4), so
+// --target-age A makes "solved" a mean age of at least A over the K lives instead of max_age.
 //
 //   optimiser_race [--seeds N] [--first-seed S] [--only NAME[,NAME...]] [--cap G]
-//                  [--cma-cap G] [--worlds K] [--world-size SIZE] [--list]
+//                  [--cma-cap G] [--worlds K] [--world-size SIZE] [--target-age A] [--list]
 //
 // Not a test and not part of CI (it takes many minutes); CI only builds it.
 #include <time.h>
@@ -69,6 +71,8 @@ struct Outcome {
 struct Setting {
   int worlds = 0;  // 0: the Table 1 world
   int world_size = 6;
+  // The mean age over the training lives that counts as solved; 0: agent.max_age (500).
+  int target_age = 0;
 
   // The job of seed `seed` (one run), without its optimiser and generation cap.
   json job(std::uint64_t seed) const {
@@ -92,14 +96,15 @@ Outcome run_ours(const Setting& setting, const json& optimiser, int max_generati
   const double wall0 = wall_ms(), cpu0 = cpu_ms();
   ala::Run run(config, 0);
   ala::PopulationEvaluator evaluator(run.environment());
+  const double target = setting.target_age > 0 ? setting.target_age : config->agent.max_age;
   Outcome o;
-  while (!run.finished()) {
+  while (!run.finished() && !o.solved) {
     run.evaluate(evaluator, 0, run.population().size());
     o.agent_steps += run.complete_generation().agent_steps;
+    o.solved = run.best_age() >= target;
   }
   o.wall_ms = wall_ms() - wall0;
   o.cpu_ms = cpu_ms() - cpu0;
-  o.solved = run.solved();
   o.generations = run.generation();
   o.best_age = run.best_age();
   return o;
@@ -142,7 +147,9 @@ Outcome run_pagmo(const Setting& setting, const std::function<pagmo::algorithm(u
                      ala::draw_trials(*env, config.seed, 1, ala::TrialStream::training)),
                  std::make_shared<std::uint64_t>(0)};
   const auto steps = udp.steps;
-  const double target = -double(config.agent.max_age) * double(udp.trials->size());
+  const double target = -double(setting.target_age > 0 ? setting.target_age
+                                                      : config.agent.max_age) *
+                        double(udp.trials->size());
   const double wall0 = wall_ms(), cpu0 = cpu_ms();
   pagmo::algorithm algo = make(unsigned(seed));
   pagmo::population pop(pagmo::problem(udp), population, unsigned(seed));
@@ -247,14 +254,17 @@ int main(int argc, char** argv) {
     else if (a == "--cap") cap = std::atoi(value().c_str());
     else if (a == "--worlds") setting.worlds = std::atoi(value().c_str());
     else if (a == "--world-size") setting.world_size = std::atoi(value().c_str());
+    else if (a == "--target-age") setting.target_age = std::atoi(value().c_str());
     else if (a == "--list") list = true;
     else {
       std::fprintf(stderr, "usage: optimiser_race [--seeds N] [--first-seed S] [--only A,B] "
-                           "[--cap G] [--cma-cap G] [--worlds K] [--world-size SIZE] [--list]\n");
+                           "[--cap G] [--cma-cap G] [--worlds K] [--world-size SIZE] "
+                           "[--target-age A] [--list]\n");
       return 2;
     }
   }
-  if (setting.worlds < 0 || setting.world_size < 2 || cap < 1 || cma_cap < 1) {
+  if (setting.worlds < 0 || setting.world_size < 2 || cap < 1 || cma_cap < 1 ||
+      setting.target_age < 0) {
     std::fprintf(stderr, "optimiser_race: --worlds must be >= 0, --world-size >= 2, the caps "
                          ">= 1\n");
     return 2;
@@ -276,6 +286,7 @@ int main(int argc, char** argv) {
                                {"max_generations", c.max_generations},
                                {"worlds", setting.worlds},
                                {"world_size", setting.world_size},
+                               {"target_age", setting.target_age},
                                {"solved", o.solved},
                                {"generations", o.generations},
                                {"agent_steps", o.agent_steps},
