@@ -7,7 +7,7 @@
 //
 //   w = one 64-bit word: layer i (8 bits), sign (1 bit), u in [0, 1) (53 bits)
 //   x = u * x[i]            (x[0] = v / f(r), so that layer 0 has area v too)
-//   x < x[i+1]              -> +-x: inside the density for sure (about 99% of draws)
+//   x < x[i+1]              -> +-x: inside the density for sure (98.5% of draws)
 //   i = 0                   -> +-(a sample of the tail beyond r, by Marsaglia's method)
 //   f(x) > a uniform height in [f(x[i]), f(x[i+1])]  -> +-x
 //   otherwise               -> start again with a new word
