@@ -16,7 +16,11 @@
 // --target-age A makes "solved" a mean age of at least A over the K lives instead of max_age.
 //
 //   optimiser_race [--seeds N] [--first-seed S] [--only NAME[,NAME...]] [--cap G]
-//                  [--cma-cap G] [--worlds K] [--world-size SIZE] [--target-age A] [--list]
+//                  [--cma-cap G] [--worlds K] [--world-size SIZE] [--target-age A]
+//                  [--preset NAME=JSON ...] [--list]
+//
+// --preset adds a contender: one of our optimisers with that `optimiser` section (for example
+// snes_sigma1='{"kind": "snes", "sigma": 1}'), raced under the generation cap.
 //
 // Not a test and not part of CI (it takes many minutes); CI only builds it.
 #include <time.h>
@@ -238,6 +242,7 @@ int main(int argc, char** argv) {
   int cma_cap = 50;
   int cap = 2000;
   Setting setting;
+  std::vector<std::pair<std::string, json>> presets;  // --preset NAME=JSON
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -255,11 +260,23 @@ int main(int argc, char** argv) {
     else if (a == "--worlds") setting.worlds = std::atoi(value().c_str());
     else if (a == "--world-size") setting.world_size = std::atoi(value().c_str());
     else if (a == "--target-age") setting.target_age = std::atoi(value().c_str());
+    else if (a == "--preset") {
+      const std::string v = value();
+      const std::size_t eq = v.find('=');
+      json optimiser = eq == std::string::npos ? json() : json::parse(v.substr(eq + 1), nullptr,
+                                                                       false);
+      if (eq == 0 || optimiser.is_discarded() || !optimiser.is_object()) {
+        std::fprintf(stderr, "optimiser_race: --preset wants NAME={\"kind\": ...}, got %s\n",
+                     v.c_str());
+        return 2;
+      }
+      presets.emplace_back(v.substr(0, eq), std::move(optimiser));
+    }
     else if (a == "--list") list = true;
     else {
       std::fprintf(stderr, "usage: optimiser_race [--seeds N] [--first-seed S] [--only A,B] "
                            "[--cap G] [--cma-cap G] [--worlds K] [--world-size SIZE] "
-                           "[--target-age A] [--list]\n");
+                           "[--target-age A] [--preset NAME=JSON] [--list]\n");
       return 2;
     }
   }
@@ -269,7 +286,18 @@ int main(int argc, char** argv) {
                          ">= 1\n");
     return 2;
   }
-  const auto all = contenders(setting, cap, cma_cap);
+  auto all = contenders(setting, cap, cma_cap);
+  for (const auto& [name, optimiser] : presets) {
+    try {
+      (void)ala::parse_job_config(json{{"optimiser", optimiser}});
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "optimiser_race: --preset %s: %s\n", name.c_str(), e.what());
+      return 2;
+    }
+    all.push_back({name, cap, [setting, optimiser, cap](std::uint64_t seed) {
+                     return run_ours(setting, optimiser, cap, seed);
+                   }});
+  }
   if (list) {
     for (const auto& c : all) std::printf("%s\n", c.name.c_str());
     return 0;
