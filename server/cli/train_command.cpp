@@ -73,6 +73,19 @@ void print_table(const Job& job, const std::vector<JobOutputObserver::RunFigures
     std::printf("network: hidden %s, context %d, %s; %zu genes\n",
                 job_config_to_json(job.config())["network"]["hidden"].dump().c_str(), n.context,
                 to_string(n.activation), genome_length(n));
+  // So do declared internal variables beyond energy and maintenance (docs/bodies.md).
+  const std::vector<VariableConfig>& vars = job.config().agent.variables;
+  if (!vars.empty()) {
+    std::string line;
+    for (const VariableConfig& v : vars) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    " on %c (initial %g, max %g, cost %g, refill %g, regrowth delay %d)", v.cell,
+                    v.initial, v.max, v.cost, v.refill, v.regrowth_delay);
+      line += (line.empty() ? "" : "; ") + v.name + buf;
+    }
+    std::printf("variables: %s; %d network inputs\n", line.c_str(), n.inputs);
+  }
 }
 
 // What train writes into its folder: anything else there is left alone, even with --force.

@@ -49,6 +49,9 @@ class TrainTest(unittest.TestCase):
         self.assertIn("agent-steps/s", out)
         table = [l for l in out.splitlines() if l[:1].isdigit()]
         self.assertEqual(len(table), 3)
+        # The paper's network and body say nothing more.
+        self.assertNotIn("network:", out)
+        self.assertNotIn("variables:", out)
 
     def test_progress_without_a_terminal_is_plain_lines(self):
         self.assertNotIn("\x1b[", self.result.stderr)
@@ -181,6 +184,9 @@ class WaterTest(unittest.TestCase):
 
     def test_train_records_the_inputs_and_evaluate_names_the_variable(self):
         self.assertEqual(self.result.returncode, 0, self.result.stderr)
+        # Like a non-default network, the declared variables are named under the table.
+        self.assertIn("variables: water on W (initial 1, max 1, cost 0.2, refill 1, regrowth "
+                      "delay 0); 7 network inputs\n", self.result.stdout)
         with open(os.path.join(self.out, "summary.json")) as f:
             summary = json.load(f)
         self.assertEqual(summary["config"]["agent"]["variables"],
@@ -214,6 +220,14 @@ class WaterTest(unittest.TestCase):
         self.assertEqual(res.returncode, 2, res.stderr)
         self.assertIn("agent.variables", res.stderr)
         self.assertIn("the genome has 7", res.stderr)
+
+    def test_train_json_carries_the_variables_in_its_config(self):
+        out = os.path.join(self.tmp.name, "json-out")
+        res = alad("train", "--config", self.config, "--out", out, "--threads", "2", "--json")
+        self.assertEqual(res.returncode, 0, res.stderr)
+        doc = json.loads(res.stdout)
+        self.assertEqual([v["name"] for v in doc["config"]["agent"]["variables"]], ["water"])
+        self.assertEqual(doc["config"]["agent"]["variables"][0]["cost"], 0.2)
 
     def test_train_refuses_a_bad_variable_naming_it(self):
         bad = os.path.join(self.tmp.name, "bad.json")
