@@ -630,6 +630,20 @@ async function main() {
     const at = await page.locator('#replay-grid .agent').evaluate((el) => el.parentElement && [Number(el.parentElement.dataset.row), Number(el.parentElement.dataset.col)]);
     assert(at && at[0] === start[0] && at[1] === start[1], `agent drawn at ${at}, start ${start}`);
     await shot(page, '10c-test-worlds');
+
+    // The summary's per-run replay lives that run's best genome in the picked world too: the
+    // one run's best is the job's best, so it is /best/life's life there, drawn in that layout.
+    await page.click('#replay-play').catch(() => {});
+    await page.locator('#summary-table tbody tr[data-run="0"] button', { hasText: 'replay' }).click();
+    await page.locator('#replay-title', { hasText: 'run 0, test world 1' }).waitFor();
+    assert(Number(await page.textContent('#replay-age')) === life.age, `run 0's replay age ${await page.textContent('#replay-age')} in test world 1, daemon ${life.age}`);
+    const runKinds = await page.locator('#replay-grid .cell').evaluateAll((els) => els.map((e) => (e.classList.contains('home') ? 'H' : e.classList.contains('energy') ? 'E' : '0')).join(''));
+    assert(runKinds === want, `run 0 drawn in layout ${runKinds}, test world 1 is ${want}`);
+    // Picking another world while a run's agent is shown replays that run there.
+    await page.selectOption('#replay-world', 'train-0');
+    await page.locator('#replay-title', { hasText: 'run 0, training world 0' }).waitFor();
+    const trainLife = (await api('GET', `/api/v1/jobs/${id}/best/life?world=0`)).body;
+    assert(Number(await page.textContent('#replay-age')) === trainLife.age, `run 0's replay age ${await page.textContent('#replay-age')} in training world 0, daemon ${trainLife.age}`);
   }, page);
 
   await step('the form sends several hidden layers and an optimiser preset, only its own fields; the replay computes both layers', async () => {

@@ -243,8 +243,9 @@ export const api = {
   /**
    * @param {Schemas['GenomeFile']} genome
    * @param {Schemas['JobConfigInput']} [config]
+   * @param {Schemas['WorldListInput']} [worlds] lived in instead of the configuration's worlds
    */
-  evaluate: (genome, config) => call('post', '/api/v1/evaluate', { body: config ? { genome, config } : { genome } }),
+  evaluate: (genome, config, worlds) => call('post', '/api/v1/evaluate', { body: { genome, ...(config ? { config } : {}), ...(worlds ? { worlds } : {}) } }),
 };
 
 /**

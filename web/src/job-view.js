@@ -10,7 +10,7 @@ import { api, eventsUrl, jobHistory } from './api.js';
 import { h, toDate, ago, duration, num, download, statusBadge } from './dom.js';
 import { ChartGroup, runColor } from './charts.js';
 import { Replay } from './replay-view.js';
-import { worldChoices } from './replay-worlds.js';
+import { evaluateChoice, worldChoices } from './replay-worlds.js';
 import { progressBars, maxGenerations, displayStatus, isRunDone, isSolved } from './progress.js';
 import { SortableTable, solvedSummary } from './table.js';
 import { isDown, onConnection, check as checkConnection } from './connection.js';
@@ -63,7 +63,8 @@ export function mountJob(root, id) {
   const replayBestBtn = h('button', { type: 'button', class: 'primary', id: 'replay-best', onclick: replayBest }, 'Replay best agent');
   // With several worlds (training and held-out test worlds): which one the best agent lives in.
   let worlds = [];
-  const worldSel = h('select', { id: 'replay-world', 'aria-label': 'World to replay in', hidden: true, onchange: () => { if (!replay.el.hidden) replayBest(); } });
+  const worldSel = h('select', { id: 'replay-world', 'aria-label': 'World to replay in', hidden: true, onchange: () => { if (!replay.el.hidden) (shownRun === null ? replayBest() : replayRun(shownRun)); } });
+  let shownRun = null; // the run whose best agent the replay shows (null: the job's best)
   const genomeText = h('textarea', { id: 'genome-text', rows: 4, class: 'mono', placeholder: '{"format": "ala-genome", "version": 1, ...}', spellcheck: false });
   const genomeFile = h('input', { type: 'file', id: 'genome-file', accept: '.json,application/json', onchange: loadFile });
   const genomeErr = h('p', { class: 'field-error', id: 'genome-error', role: 'alert' });
@@ -453,6 +454,7 @@ export function mountJob(root, id) {
   async function replayBest() {
     replayBestBtn.disabled = true;
     replayMsg.textContent = 'Loading the best agent’s life…';
+    shownRun = null;
     try {
       const choice = worlds.find((c) => c.key === worldSel.value) || worlds[0];
       if (!choice || worlds.length < 2) {
@@ -477,13 +479,21 @@ export function mountJob(root, id) {
     }
   }
 
-  /** A run's best agent: its genome from the API, evaluated in the job's world. */
+  /** A run's best agent: its genome from the API, evaluated in the world the picker names. */
   async function replayRun(run) {
     replayMsg.textContent = `Loading run ${run}’s best agent…`;
     try {
       const genome = await api.runBest(id, run);
-      const life = await api.evaluate(genome, job && job.config);
-      showReplay(life, genome, `Best agent of run ${run}`);
+      const choice = worlds.find((c) => c.key === worldSel.value) || worlds[0];
+      if (!choice || worlds.length < 2 || !job) {
+        const life = await api.evaluate(genome, job && job.config);
+        showReplay(life, genome, `Best agent of run ${run}`);
+      } else {
+        const how = evaluateChoice(job.config, choice);
+        const life = how.pick(await api.evaluate(genome, how.config, how.worlds));
+        showReplay(life, genome, `Best agent of run ${run}, ${choice.label}`, choice.config);
+      }
+      shownRun = run;
       document.getElementById('replay-card').scrollIntoView({ block: 'start', behavior: 'smooth' });
     } catch (e) {
       replayMsg.textContent = `Could not replay run ${run}: ${e.message}`;

@@ -26,3 +26,29 @@ export function worldChoices(config) {
   };
   return [...train.map((w, i) => choice(w, i, false)), ...test.map((w, i) => choice(w, i, true))];
 }
+
+/**
+ * How to live a genome in one world choice with POST /api/v1/evaluate so that the life is the
+ * one GET .../best/life?world=W (&test=1) gives for the job's best genome: {config, worlds?} for
+ * the request body, and `pick(answer)` to take that life from the answer. Slips and random
+ * starts draw per life from its index in the whole world list (core's draw_trials), so a
+ * stochastic agent lives every world of the list and the picked one's first episode is taken;
+ * a deterministic agent lives only the picked world, once (the same life, less to send back).
+ */
+export function evaluateChoice(config, choice) {
+  const agent = (config && config.agent) || {};
+  const stochastic = agent.start === 'random' || Number(agent.slip_probability) > 0;
+  const pickFrom = (world) => (answer) => {
+    if (!answer || !Array.isArray(answer.lives)) return answer;
+    const life = answer.lives.find((l) => l.world === world && l.episode === 0);
+    if (!life) throw new Error(`no life in world ${world} in the answer`);
+    return life;
+  };
+  if (!stochastic) {
+    const { worlds: _w, test_worlds: _t, ...one } = choice.config;
+    return { config: { ...one, episodes: 1 }, pick: pickFrom(0) };
+  }
+  const { test_worlds: _t, ...base } = config;
+  if (choice.test) return { config: base, worlds: config.test_worlds, pick: pickFrom(choice.index) };
+  return { config: base, pick: pickFrom(choice.index) };
+}
