@@ -492,7 +492,7 @@ class StorageTest(DaemonTestCase):
         away = d.db + ".away"
         os.rename(d.db, away)
         wait_for(lambda: self.readyz(d)[0] == 503, 5, "/readyz 503")
-        self.assertIn("is gone", self.readyz(d)[1])
+        self.assertIn("is gone (moved away: move it back)", self.readyz(d)[1])
         for _ in range(5):
             self.assertError(d.post("/api/v1/jobs", TINY_JOB), 503, "storage_unavailable")
         self.assertFalse(os.path.exists(d.db), "an empty database was created in its place")
@@ -500,15 +500,22 @@ class StorageTest(DaemonTestCase):
         os.rename(away, d.db)
         wait_for(lambda: self.readyz(d)[0] == 200, 5, "/readyz 200 again")
         self.assertEqual(d.post("/api/v1/jobs", TINY_JOB)[0], 201)
-        # Deleted: noticed, logged once, and no empty file takes its place.
+        # Deleted: noticed as a deletion (the daemon's own handle on the file has no link
+        # left), logged once, never cleared, and no empty file takes its place.
         os.unlink(d.db)
         wait_for(lambda: self.readyz(d)[0] == 503, 5, "/readyz 503 after deletion")
         time.sleep(1.5)
-        self.assertEqual(self.readyz(d)[0], 503)
+        status, reason = self.readyz(d)
+        self.assertEqual(status, 503)
+        self.assertIn("the database file %s was deleted (only the daemon's open handle still "
+                      "holds its data, until it stops): restore the file from a backup and "
+                      "restart the daemon" % d.db, reason)
         self.assertError(d.post("/api/v1/jobs", TINY_JOB), 503, "storage_unavailable")
+        self.assertIn("was deleted", d.post("/api/v1/jobs", TINY_JOB)[2]["detail"])
         self.assertFalse(os.path.exists(d.db))
-        self.assertEqual(d.output().count("is gone (deleted or moved away): /readyz"), 2,
-                         d.output())
+        log = d.output()
+        self.assertEqual(log.count("is gone (moved away: move it back): /readyz"), 1, log)
+        self.assertEqual(log.count("restart the daemon: /readyz"), 1, log)
         self.assertNotIn(" -> 500", d.output())
 
 

@@ -1,11 +1,16 @@
-// StorageHealth on real files: a file moved away and back, deleted, replaced; a failed write.
+// StorageHealth on real files: a file moved away and back, deleted, replaced; a failed write;
+// a real SQLite database deleted under a store that still reads it.
 #include "daemon/store/storage_health.hpp"
 
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include "ala/config.hpp"
+#include "daemon/store/sqlite/schema.hpp"
+#include "daemon/store/sqlite/sqlite_store.hpp"
 #include "temp_dir.hpp"
 
 namespace ala::daemon {
@@ -24,7 +29,7 @@ TEST(server_storage_health, MovedAwayThenBackRecovers) {
   health.on_recovery([&] { ++recoveries; });
   EXPECT_FALSE(health.check().has_value());
   std::filesystem::rename(db, db + ".away");
-  EXPECT_TRUE(contains(health.check(), "is gone"));
+  EXPECT_TRUE(contains(health.check(), "is gone (moved away: move it back)"));
   EXPECT_TRUE(contains(health.problem(), "is gone"));
   std::filesystem::rename(db + ".away", db);
   EXPECT_FALSE(health.check().has_value());
@@ -41,7 +46,36 @@ TEST(server_storage_health, AnotherFileInItsPlaceDoesNotRecover) {
   std::ofstream(db) << "y";
   EXPECT_TRUE(contains(health.check(), "replaced"));
   std::filesystem::remove(db);
-  EXPECT_TRUE(contains(health.check(), "is gone"));
+  // The old file still has a name (ala.db.old): moved away, not deleted.
+  EXPECT_TRUE(contains(health.check(), "is gone (moved away"));
+}
+
+TEST(server_storage_health, ADeletedSqliteDatabaseIsToldFromAMovedOneAndStaysAProblem) {
+  testing::TempDir dir;
+  const std::string db = dir.file("ala.db");
+  prepare_database(db);
+  StorageHealth health(db);
+  SqliteStore store(db, &health);
+  const auto config = std::make_shared<const JobConfig>(parse_job_config(
+      nlohmann::json{{"runs", 1}, {"ga", {{"population", 10}, {"max_generations", 3}}}}));
+  const std::int64_t id = store.submit(config, std::nullopt).job.id;
+  EXPECT_FALSE(health.check().has_value());
+
+  std::filesystem::remove(db);
+  const std::string deleted = "the database file " + db + " was deleted (only the daemon's open "
+                              "handle still holds its data, until it stops): restore the file "
+                              "from a backup and restart the daemon";
+  EXPECT_EQ(health.check(), deleted);
+  EXPECT_EQ(health.problem(), deleted);
+  // What the message says: SQLite still reads the unlinked file, and made no new one.
+  ASSERT_TRUE(store.job(id).has_value());
+  EXPECT_EQ(store.job(id)->id, id);
+  EXPECT_FALSE(std::filesystem::exists(db));
+  EXPECT_EQ(health.check(), deleted);  // it cannot come back: it stays a problem
+
+  // A file of the same name is not the deleted database.
+  std::ofstream(db) << "y";
+  EXPECT_TRUE(contains(health.check(), "was replaced by another file, the old one deleted"));
 }
 
 TEST(server_storage_health, FailedWritesCountOnlyForStorageCodes) {

@@ -1,5 +1,6 @@
 #include "daemon/store/storage_health.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <spdlog/spdlog.h>
@@ -24,20 +25,35 @@ bool is_storage_failure(int code) {
 
 StorageHealth::StorageHealth(std::string path) : path_(std::move(path)) {
   struct stat st {};
-  if (::stat(path_.c_str(), &st) == 0) {
+  fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd_ >= 0 ? ::fstat(fd_, &st) == 0 : ::stat(path_.c_str(), &st) == 0) {
     device_ = st.st_dev;
     inode_ = st.st_ino;
   }
 }
 
-StorageHealth::~StorageHealth() { stop_monitor(); }
+StorageHealth::~StorageHealth() {
+  stop_monitor();
+  if (fd_ >= 0) ::close(fd_);
+}
 
 std::optional<std::string> StorageHealth::inspect_file() const {
+  // Whether the file opened at start-up still has a name anywhere (unknown without the handle).
+  struct stat own {};
+  const bool known = fd_ >= 0 && ::fstat(fd_, &own) == 0;
+  const bool deleted = known && own.st_nlink == 0;
+  const std::string restore =
+      " (only the daemon's open handle still holds its data, until it stops): restore the file "
+      "from a backup and restart the daemon";
   struct stat st {};
-  if (::stat(path_.c_str(), &st) != 0)
+  if (::stat(path_.c_str(), &st) != 0) {
+    if (deleted) return "the database file " + path_ + " was deleted" + restore;
+    if (known) return "the database file " + path_ + " is gone (moved away: move it back)";
     return "the database file " + path_ + " is gone (deleted or moved away)";
+  }
   if (st.st_dev != device_ || st.st_ino != inode_)
-    return "the database file " + path_ + " was replaced by another file";
+    return "the database file " + path_ + " was replaced by another file" +
+           (deleted ? ", the old one deleted" + restore : std::string());
   if (::access(path_.c_str(), W_OK) != 0) return "the database file " + path_ + " is read-only";
   const std::string wal = path_ + "-wal";
   if (::access(wal.c_str(), F_OK) == 0 && ::access(wal.c_str(), W_OK) != 0)

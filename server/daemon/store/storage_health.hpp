@@ -2,7 +2,8 @@
 // file is still the one opened at start-up (same device and inode: not deleted, moved away or
 // replaced) and it and its write-ahead log are writable. SQLite notices neither a deleted file
 // (it keeps writing into the unlinked inode, and a restart finds nothing) nor, on connections
-// already open, a file made read-only. A monitor thread looks every `period`; a write that
+// already open, a file made read-only. A descriptor of its own on the file tells a deleted file
+// (no link left, st_nlink 0: it cannot come back) from one moved away (it can). A monitor thread looks every `period`; a write that
 // fails for a storage reason reports it at once (note_failure). While there is a problem,
 // /readyz and every write answer 503 with the reason, workers hold their results, and the
 // change is logged once; when the file is back and writable, the problem clears by itself.
@@ -24,7 +25,9 @@ namespace ala::daemon {
 
 class StorageHealth {
  public:
-  // Records the identity of `path` now. REQUIRES: the file exists.
+  // Records the identity of `path` now and opens it read-only. REQUIRES: the file exists; this
+  // outlives every SQLite connection to it (closing any descriptor of a file drops the
+  // process's POSIX locks on it, SQLite's too).
   explicit StorageHealth(std::string path);
   ~StorageHealth();
   StorageHealth(const StorageHealth&) = delete;
@@ -54,6 +57,7 @@ class StorageHealth {
   const std::string path_;
   dev_t device_ = 0;
   ino_t inode_ = 0;
+  int fd_ = -1;  // the file opened at start-up, read-only: fstat says whether it still has a name
   mutable std::mutex mutex_;
   std::optional<std::string> problem_;  // guarded by mutex_
   bool from_failure_ = false;           // guarded: the problem came from a failed write
