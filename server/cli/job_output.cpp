@@ -22,6 +22,22 @@ void JobOutputObserver::on_generation(const GenerationStats& s) {
   progress_.update(s);
 }
 
+nlohmann::json run_summary(const Run& r, const JobOutputObserver::RunFigures& f) {
+  nlohmann::json entry = {{"run", r.index()},
+                          {"seed", r.seed()},
+                          {"generations", r.generation()},
+                          {"solved", r.solved()},
+                          {"best", age_to_json(r.best_age())},
+                          {"mean", f.last.mean},
+                          {"agent_steps", f.agent_steps},
+                          {"wall_ms", f.wall_ms}};
+  if (r.best_test()) {
+    entry["test_mean"] = r.best_test()->mean;
+    entry["test_survived"] = r.best_test()->survived;
+  }
+  return entry;
+}
+
 GenomeFile genome_file(const JobConfig& c, const Run& r) {
   GenomeFile g;
   g.network = NetworkShape::from(c.network);

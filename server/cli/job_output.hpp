@@ -7,6 +7,8 @@
 #include <atomic>
 #include <cstdint>
 #include <fstream>
+
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "ala/genome_file.hpp"
@@ -45,6 +47,10 @@ class JobOutputObserver : public JobObserver {
   double start_ms_;
   const std::atomic<bool>& interrupted_;
 };
+
+// Run `r`'s line of summary.json: seed, generations, solved, best age, the last generation's
+// mean, agent-steps, wall time, and the best genome's test-world figures when there are some.
+nlohmann::json run_summary(const Run& r, const JobOutputObserver::RunFigures& f);
 
 // Run `r`'s best genome so far as a genome file (SPEC section 10).
 GenomeFile genome_file(const JobConfig& c, const Run& r);

@@ -178,23 +178,13 @@ void run_job(const Study& s, int index, const fs::path& folder, ThreadPool& pool
   int solved = 0;
   for (const Run& r : job.runs()) {
     const auto& f = observer.figures()[std::size_t(r.index())];
-    json entry = {{"run", r.index()},
-                  {"seed", r.seed()},
-                  {"generations", r.generation()},
-                  {"solved", r.solved()},
-                  {"best", age_to_json(r.best_age())},
-                  {"mean", f.last.mean},
-                  {"agent_steps", f.agent_steps},
-                  {"wall_ms", f.wall_ms}};
-    // As `alad train`'s summary.json: the best genome in the test worlds, when there are some.
+    // As `alad train`'s summary.json.
+    runs.push_back(run_summary(r, f));
     std::optional<double> test_mean, test_survived;
     if (r.best_test()) {
       test_mean = r.best_test()->mean;
       test_survived = r.best_test()->survived;
-      entry["test_mean"] = *test_mean;
-      entry["test_survived"] = *test_survived;
     }
-    runs.push_back(std::move(entry));
     fs::create_directories(folder / "runs" / std::to_string(r.index()));
     write_text(folder / "runs" / std::to_string(r.index()) / "best.json",
                to_json(genome_file(*config, r)));

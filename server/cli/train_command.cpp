@@ -179,19 +179,7 @@ int train_main(const TrainOptions& o) {
   int solved = 0;
   for (const Run& r : job.runs()) {
     const auto& f = observer.figures()[std::size_t(r.index())];
-    json entry = {{"run", r.index()},
-                  {"seed", r.seed()},
-                  {"generations", r.generation()},
-                  {"solved", r.solved()},
-                  {"best", age_to_json(r.best_age())},
-                  {"mean", f.last.mean},
-                  {"agent_steps", f.agent_steps},
-                  {"wall_ms", f.wall_ms}};
-    if (r.best_test()) {
-      entry["test_mean"] = r.best_test()->mean;
-      entry["test_survived"] = r.best_test()->survived;
-    }
-    runs.push_back(std::move(entry));
+    runs.push_back(run_summary(r, f));
     agent_steps += f.agent_steps;
     solved += r.solved() ? 1 : 0;
     fs::create_directories(out / "runs" / std::to_string(r.index()));
