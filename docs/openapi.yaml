@@ -1342,7 +1342,7 @@ components:
       properties:
         hidden: {$ref: "#/components/schemas/Hidden"}
         context: {type: integer, minimum: 0, maximum: 1000}
-        activation: {$ref: "#/components/schemas/Activation"}
+        activation: {$ref: "#/components/schemas/Activations"}
 
     GaConfigInput:
       description: |
@@ -1364,6 +1364,18 @@ components:
     Activation:
       type: string
       enum: [linear, tanh, sigmoid, relu]
+
+    Activations:
+      description: |
+        One activation for every layer, or one per hidden layer and then one for the output
+        layer (so the number of hidden layers plus one; docs/brains.md). A list whose entries
+        are all the same is written back as that one name.
+      oneOf:
+        - {$ref: "#/components/schemas/Activation"}
+        - type: array
+          minItems: 2
+          maxItems: 9
+          items: {$ref: "#/components/schemas/Activation"}
 
     JobConfigInput:
       description: |
@@ -1499,7 +1511,7 @@ components:
       properties:
         hidden: {$ref: "#/components/schemas/Hidden"}
         context: {type: integer, minimum: 0, maximum: 1000}
-        activation: {$ref: "#/components/schemas/Activation"}
+        activation: {$ref: "#/components/schemas/Activations"}
 
     GaConfig:
       description: |
@@ -1657,7 +1669,7 @@ components:
         hidden: {$ref: "#/components/schemas/Hidden"}
         context: {type: integer, minimum: 0, maximum: 1000}
         outputs: {const: 5}
-        activation: {$ref: "#/components/schemas/Activation"}
+        activation: {$ref: "#/components/schemas/Activations"}
 
     GenomeFile:
       description: |

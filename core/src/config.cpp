@@ -384,7 +384,9 @@ void parse_network(const json& j, NetworkConfig& n) {
     r.integer("hidden", n.hidden, 1, 1000);
   }
   r.integer("context", n.context, 0, 1000);
-  r.choice("activation", n.activation, kActivations);
+  if (const json* v = r.member("activation"))
+    parse_activation(*v, "network.activation", 1 + int(n.further.size()), n.activation,
+                     n.activations);
   r.finish();
   if (n.context > n.hidden)
     r.fail("network.context", "must be at most network.hidden (" + std::to_string(n.hidden) +
@@ -541,7 +543,7 @@ json job_config_to_json(const JobConfig& c) {
       {"network",
        {{"hidden", hidden_to_json(c.network)},
         {"context", c.network.context},
-        {"activation", to_string(c.network.activation)}}},
+        {"activation", activation_to_json(c.network.activation, c.network.activations)}}},
       {"ga",
        {{"population", c.ga.population},
         {"max_generations", c.ga.max_generations},
@@ -566,6 +568,43 @@ json job_config_to_json(const JobConfig& c) {
   // Absent for the paper's GA, so that its canonical configuration is what it always was.
   if (json o = optimiser_config_to_json(c.optimiser); !o.is_null()) j["optimiser"] = std::move(o);
   return j;
+}
+
+void parse_activation(const json& v, const std::string& field, int layers, Activation& every,
+                      std::vector<Activation>& per_layer) {
+  std::string names;
+  for (const auto& [name, value] : kActivations)
+    names += std::string(names.empty() ? "" : ", ") + "\"" + name + "\"";
+  auto one = [&](const json& e, const std::string& at) {
+    if (e.is_string())
+      for (const auto& [name, value] : kActivations)
+        if (e.get<std::string>() == name) return value;
+    throw InputError(at, "must be one of " + names + " (got " + shown(e) + ")");
+  };
+  if (!v.is_array()) {
+    every = one(v, field);
+    per_layer.clear();
+    return;
+  }
+  const std::size_t want = std::size_t(layers) + 1;
+  if (v.size() != want)
+    throw InputError(field, "must be one name or a list of " + std::to_string(want) +
+                                " names, one per hidden layer (" + std::to_string(layers) +
+                                ") and one for the output layer (got " +
+                                std::to_string(v.size()) + ")");
+  std::vector<Activation> list;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    list.push_back(one(v[i], field + "[" + std::to_string(i) + "]"));
+  every = list.front();
+  const bool same = std::all_of(list.begin(), list.end(), [&](Activation a) { return a == every; });
+  per_layer = same ? std::vector<Activation>{} : std::move(list);
+}
+
+json activation_to_json(Activation every, const std::vector<Activation>& per_layer) {
+  if (per_layer.empty()) return to_string(every);
+  json list = json::array();
+  for (Activation a : per_layer) list.push_back(to_string(a));
+  return list;
 }
 
 std::vector<WorldConfig> training_worlds(const JobConfig& c) {

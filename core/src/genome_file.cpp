@@ -60,7 +60,7 @@ std::string sizes_of(const NetworkShape& s) { return hidden_of(s).dump(); }
 }  // namespace
 
 NetworkConfig network_config(const NetworkShape& s) {
-  return NetworkConfig{s.hidden, s.context, s.activation, s.further, s.inputs};
+  return NetworkConfig{s.hidden, s.context, s.activation, s.further, s.activations, s.inputs};
 }
 
 json to_json(const GenomeFile& g) {
@@ -71,7 +71,7 @@ json to_json(const GenomeFile& g) {
               {"hidden", hidden_of(g.network)},
               {"context", g.network.context},
               {"outputs", g.network.outputs},
-              {"activation", to_string(g.network.activation)}}},
+              {"activation", activation_to_json(g.network.activation, g.network.activations)}}},
             {"layout", layout_of(g.network)},
             {"genes", g.genes}};
   if (g.fitness) j["fitness"] = age_to_json(*g.fitness);
@@ -126,17 +126,9 @@ GenomeFile genome_file_from_json(const json& j) {
   }
   g.network.context =
       integer(require(n, "context", "network.context"), "network.context", 0, g.network.hidden);
-  const json& act = require(n, "activation", "network.activation");
-  bool known = false;
-  for (Activation a : {Activation::linear, Activation::tanh, Activation::sigmoid, Activation::relu})
-    if (act.is_string() && act.get<std::string>() == to_string(a)) {
-      g.network.activation = a;
-      known = true;
-    }
-  if (!known)
-    throw InputError("network.activation",
-                     "must be one of \"linear\", \"tanh\", \"sigmoid\", \"relu\" (got " +
-                         act.dump() + ")");
+  // One name for every layer, or one per hidden layer and then the output layer.
+  parse_activation(require(n, "activation", "network.activation"), "network.activation",
+                   g.network.layers(), g.network.activation, g.network.activations);
 
   if (auto it = j.find("layout"); it != j.end() && *it != layout_of(g.network))
     throw InputError("layout", "must be " + layout_of(g.network).dump() + " for network.hidden " +

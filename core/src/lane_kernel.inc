@@ -78,10 +78,41 @@ ALA_TARGET inline bool take_next(const KernelArgs& a, Lane* lanes, int l, std::s
   return true;
 }
 
+// One layer's activation, lane by lane. Without mixed activations F is every layer's, compiled
+// in; with them (kMixed) f is this layer's, chosen at run time: the branch goes the same way at
+// every step, and only networks with mixed activations take this instantiation.
+template <Activation F, bool kMixed>
+ALA_TARGET inline void activate_lanes(Vec& s, [[maybe_unused]] Activation f) {
+  if constexpr (kMixed) {
+    switch (f) {
+      case Activation::linear: break;
+      case Activation::tanh:
+        for (int l = 0; l < kLanes; ++l) s[l] = activate<Activation::tanh>(s[l]);
+        break;
+      case Activation::sigmoid:
+        for (int l = 0; l < kLanes; ++l) s[l] = activate<Activation::sigmoid>(s[l]);
+        break;
+      case Activation::relu:
+        for (int l = 0; l < kLanes; ++l) s[l] = activate<Activation::relu>(s[l]);
+        break;
+    }
+  } else if constexpr (F != Activation::linear) {
+    for (int l = 0; l < kLanes; ++l) s[l] = activate<F>(s[l]);
+  }
+}
+
+// Hidden values are checked after the activation where it is not the identity everywhere. With
+// the identity in every layer a non-finite hidden value carries through every later sum to the
+// outputs (a zero weight times infinity is NaN), which are always checked; with mixed
+// activations every layer is checked, as a later tanh or sigmoid can make an infinity finite.
+template <Activation F, bool kMixed>
+constexpr bool kCheckHidden = kMixed || F != Activation::linear;
+
 // Sums of N hidden neurons from i0: bias, inputs, context, in index order.
-template <int N, class Dims, Activation F>
+template <int N, class Dims, Activation F, bool kMixed>
 ALA_TARGET inline void think_block(Dims dims, const Vec* w_in, const Vec* w_ctx, const Vec* b_h,
-                                   const Vec* x, const Vec* ctx, Vec* h, Vec& bad, int i0) {
+                                   const Vec* x, const Vec* ctx, Vec* h, Vec& bad, int i0,
+                                   Activation f) {
   const int I = dims.inputs;
   const int C = dims.context;
   Vec s[N];
@@ -96,8 +127,8 @@ ALA_TARGET inline void think_block(Dims dims, const Vec* w_in, const Vec* w_ctx,
     for (int q = 0; q < N; ++q) s[q] += w_ctx[(i0 + q) * C + k] * ctx[k];
 #pragma GCC unroll 16
   for (int q = 0; q < N; ++q) {
-    if constexpr (F != Activation::linear) {
-      for (int l = 0; l < kLanes; ++l) s[q][l] = activate<F>(s[q][l]);
+    if constexpr (kCheckHidden<F, kMixed>) {
+      activate_lanes<F, kMixed>(s[q], f);
       bad += s[q] - s[q];  // 0 where finite, NaN otherwise
     }
     h[i0 + q] = s[q];
@@ -106,9 +137,9 @@ ALA_TARGET inline void think_block(Dims dims, const Vec* w_in, const Vec* w_ctx,
 
 // Sums of N neurons from i0 of a further hidden layer, which reads `from` values of the layer
 // before: bias, then those values, in index order.
-template <int N, Activation F>
+template <int N, Activation F, bool kMixed>
 ALA_TARGET inline void feed_block(const Vec* w, const Vec* b, const Vec* in, int from, Vec* out,
-                                  Vec& bad, int i0) {
+                                  Vec& bad, int i0, Activation f) {
   Vec s[N];
 #pragma GCC unroll 16
   for (int q = 0; q < N; ++q) s[q] = b[i0 + q];
@@ -117,8 +148,8 @@ ALA_TARGET inline void feed_block(const Vec* w, const Vec* b, const Vec* in, int
     for (int q = 0; q < N; ++q) s[q] += w[(i0 + q) * from + j] * in[j];
 #pragma GCC unroll 16
   for (int q = 0; q < N; ++q) {
-    if constexpr (F != Activation::linear) {
-      for (int l = 0; l < kLanes; ++l) s[q][l] = activate<F>(s[q][l]);
+    if constexpr (kCheckHidden<F, kMixed>) {
+      activate_lanes<F, kMixed>(s[q], f);
       bad += s[q] - s[q];
     }
     out[i0 + q] = s[q];
@@ -132,7 +163,7 @@ ALA_TARGET inline int ran_out(const double* level, int variables) {
   return -1;
 }
 
-template <class Dims, Activation F, bool kTrace>
+template <class Dims, Activation F, bool kMixed, bool kTrace>
 ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
   const int H = dims.hidden, C = dims.context;
   constexpr int O = kOutputs;
@@ -204,9 +235,11 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
     // 2. Think.
     Vec bad{};
     int i0 = 0;
+    const Activation f0 = kMixed ? a.layer_activation[0] : F;
     for (; i0 + kBlock <= H; i0 += kBlock)
-      think_block<kBlock, Dims, F>(dims, w_in, w_ctx, b_h, x, ctx, h, bad, i0);
-    for (; i0 < H; ++i0) think_block<1, Dims, F>(dims, w_in, w_ctx, b_h, x, ctx, h, bad, i0);
+      think_block<kBlock, Dims, F, kMixed>(dims, w_in, w_ctx, b_h, x, ctx, h, bad, i0, f0);
+    for (; i0 < H; ++i0)
+      think_block<1, Dims, F, kMixed>(dims, w_in, w_ctx, b_h, x, ctx, h, bad, i0, f0);
     // Further hidden layers (none in the default network, where this is compiled out), each
     // stored after the one before in the hidden buffer.
     const Vec* last = h;
@@ -219,9 +252,11 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
         const int size = a.layer_size[k];
         const Vec* w = weights + a.layer_w[k];
         const Vec* b = weights + a.layer_b[k];
+        const Activation fk = kMixed ? a.layer_activation[k] : F;
         int n0 = 0;
-        for (; n0 + kBlock <= size; n0 += kBlock) feed_block<kBlock, F>(w, b, in, from, out, bad, n0);
-        for (; n0 < size; ++n0) feed_block<1, F>(w, b, in, from, out, bad, n0);
+        for (; n0 + kBlock <= size; n0 += kBlock)
+          feed_block<kBlock, F, kMixed>(w, b, in, from, out, bad, n0, fk);
+        for (; n0 < size; ++n0) feed_block<1, F, kMixed>(w, b, in, from, out, bad, n0, fk);
         in = out;
         from = size;
       }
@@ -234,13 +269,11 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
     for (int i = 0; i < HL; ++i)
 #pragma GCC unroll 8
       for (int k = 0; k < O; ++k) o[k] += w_out[k * HL + i] * last[i];
+    const Activation f_out = kMixed ? a.layer_activation[dims.layers] : F;
 #pragma GCC unroll 8
     for (int k = 0; k < O; ++k) {
-      if constexpr (F != Activation::linear)
-        for (int l = 0; l < kLanes; ++l) o[k][l] = activate<F>(o[k][l]);
-      // With the identity, a non-finite hidden value makes every later sum non-finite (a zero
-      // weight times infinity is NaN), so checking the outputs checks every hidden layer too.
-      bad += o[k] - o[k];
+      activate_lanes<F, kMixed>(o[k], f_out);
+      bad += o[k] - o[k];  // see kCheckHidden
     }
     for (int k = 0; k < C; ++k) ctx[k] = h[k];
 
@@ -325,19 +358,23 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
   return steps;
 }
 
-// Picks the instantiation for the network's sizes and activation.
+// Picks the instantiation for the network's sizes and activations. Mixed activations take the
+// sizes known at run time only, so that they add no instantiation per activation.
 template <bool kTrace>
 ALA_TARGET std::uint64_t live_all(const KernelArgs& a) {
   const bool fixed = a.hidden == DefaultDims::hidden && a.context == DefaultDims::context &&
                      a.layers == DefaultDims::layers;
   const RuntimeDims dyn{a.hidden, a.context, a.layers};
   const BodyDims body{a.hidden, a.context, a.layers, a.inputs, a.variables};
+  if (a.mixed)
+    return a.variables > 0 ? live_lanes<BodyDims, Activation::linear, true, kTrace>(a, body)
+                           : live_lanes<RuntimeDims, Activation::linear, true, kTrace>(a, dyn);
   switch (a.activation) {
-#define ALA_CASE(F)                                                            \
-  case F:                                                                      \
-    return a.variables > 0 ? live_lanes<BodyDims, F, kTrace>(a, body)          \
-           : fixed         ? live_lanes<DefaultDims, F, kTrace>(a, DefaultDims{}) \
-                           : live_lanes<RuntimeDims, F, kTrace>(a, dyn);
+#define ALA_CASE(F)                                                                   \
+  case F:                                                                             \
+    return a.variables > 0 ? live_lanes<BodyDims, F, false, kTrace>(a, body)          \
+           : fixed         ? live_lanes<DefaultDims, F, false, kTrace>(a, DefaultDims{}) \
+                           : live_lanes<RuntimeDims, F, false, kTrace>(a, dyn);
     ALA_CASE(Activation::linear)
     ALA_CASE(Activation::tanh)
     ALA_CASE(Activation::sigmoid)

@@ -101,6 +101,10 @@ struct KernelArgs {
   int variable_cells;
   double* levels;
   int* var_full_from;
+  // With `mixed`, each layer's own activation: layer_activation[k] for hidden layer k, [layers]
+  // for the outputs (filled in either case). Last, so that the fields before keep their places.
+  bool mixed;
+  const Activation* layer_activation;
 };
 
 namespace baseline {
@@ -158,6 +162,7 @@ struct PopulationEvaluator::Impl {
         weights(aligned_doubles(shape.genome_length() * kMaxLanes)),
         context(aligned_doubles(std::size_t(std::max(shape.context, 1)) * kMaxLanes)),
         hidden(aligned_doubles(std::size_t(shape.hidden_total()) * kMaxLanes)) {
+    for (int k = 0; k <= shape.layers(); ++k) layer_activation.push_back(shape.activation_of(k));
     for (int k = 0; k < shape.layers(); ++k) {
       layer_size.push_back(shape.layer_size(k));
       layer_w.push_back(k == 0 ? shape.w_in() : shape.w_layer(k));
@@ -199,7 +204,8 @@ struct PopulationEvaluator::Impl {
                       genomes, trials.data(), trials.size(), count, lives, trace,
                       weights.get(), context.get(), hidden.get(), full_from.data(),
                       shape.inputs, int(vars.size()), vars.data(), variable_cells,
-                      levels.data(), var_full_from.data()};
+                      levels.data(), var_full_from.data(), !shape.activations.empty(),
+                      layer_activation.data()};
   }
 
   // Lives every genome in every trial: lives[g * trials.size() + t].
@@ -225,6 +231,7 @@ struct PopulationEvaluator::Impl {
   AlignedBuffer hidden;
   std::vector<int> layer_size;
   std::vector<std::size_t> layer_w, layer_b;
+  std::vector<Activation> layer_activation;
   std::vector<KernelWorld> worlds;
   int energy_cells = 1;
   std::vector<int> full_from;

@@ -60,7 +60,7 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
       double s = g[n.b_hidden() + i];
       for (int j = 0; j < n.inputs; ++j) s += g[n.w_in() + i * n.inputs + j] * x[j];
       for (int k = 0; k < n.context; ++k) s += g[n.w_ctx() + i * n.context + k] * context[k];
-      h1[i] = activate(n.activation, s);
+      h1[i] = activate(n.activation_of(0), s);
       finite = finite && std::isfinite(h1[i]);
     }
     // Further hidden layers: bias, then the layer before, in index order.
@@ -71,7 +71,7 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
       for (int i = 0; i < int(out.size()); ++i) {
         double s = g[n.b_layer(layer) + i];
         for (int j = 0; j < from; ++j) s += g[n.w_layer(layer) + i * from + j] * in[j];
-        out[i] = activate(n.activation, s);
+        out[i] = activate(n.activation_of(layer), s);
         finite = finite && std::isfinite(out[i]);
       }
     }
@@ -80,7 +80,7 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
     for (int k = 0; k < n.outputs; ++k) {
       double s = g[n.b_out() + k];
       for (int i = 0; i < H; ++i) s += g[n.w_out() + k * H + i] * last[i];
-      o[k] = activate(n.activation, s);
+      o[k] = activate(n.activation_of(n.layers()), s);
       finite = finite && std::isfinite(o[k]);
     }
     if (!finite) {

@@ -82,7 +82,8 @@ int evaluate_main(const EvaluateOptions& o) {
     if (!config_path) {
       raw["network"]["hidden"] = to_json(genome)["network"]["hidden"];  // an integer or a list
       raw["network"]["context"] = genome.network.context;
-      raw["network"]["activation"] = to_string(genome.network.activation);
+      raw["network"]["activation"] =
+          activation_to_json(genome.network.activation, genome.network.activations);
     }
     config = parse_job_config(raw);
   } catch (const InputError& e) {
@@ -96,14 +97,23 @@ int evaluate_main(const EvaluateOptions& o) {
     for (int h : further) s += ", " + std::to_string(h);
     return s + "]";
   };
+  // One activation reads as its name, one per layer as the list of names.
+  auto activations = [](Activation every, const std::vector<Activation>& per_layer) {
+    if (per_layer.empty()) return std::string(to_string(every));
+    std::string s = "[";
+    for (Activation a : per_layer) s += std::string(s.size() > 1 ? ", " : "") + to_string(a);
+    return s + "]";
+  };
   if (n.hidden != genome.network.hidden || n.further != genome.network.further ||
-      n.context != genome.network.context || n.activation != genome.network.activation)
+      n.context != genome.network.context || n.activation != genome.network.activation ||
+      n.activations != genome.network.activations)
     throw UsageError(config_path.value_or(source) + ": network: the configuration's network (" +
                      sizes(n.hidden, n.further) + " hidden, " + std::to_string(n.context) +
-                     " context, " + to_string(n.activation) + ") is not the genome's (" +
+                     " context, " + activations(n.activation, n.activations) +
+                     ") is not the genome's (" +
                      sizes(genome.network.hidden, genome.network.further) + " hidden, " +
                      std::to_string(genome.network.context) + " context, " +
-                     to_string(genome.network.activation) + ")");
+                     activations(genome.network.activation, genome.network.activations) + ")");
 
   if (n.inputs != genome.network.inputs)
     throw UsageError(config_path.value_or(source) + ": agent.variables: the agent senses " +

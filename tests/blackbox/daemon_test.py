@@ -780,6 +780,15 @@ class HostileRequestTest(DaemonTestCase):
             ("POST", "/api/v1/evaluate",
              json.dumps({"genome": genome, "config": {"network": {"hidden": 30}}}), json_type, 400,
              "invalid_genome", "genome.network"),
+            # The genome's sizes, but activations per layer that are not its "linear".
+            ("POST", "/api/v1/evaluate",
+             json.dumps({"genome": genome, "config": {"network": {
+                 "activation": ["tanh", "linear"]}}}), json_type, 400,
+             "invalid_genome", "genome.network"),
+            ("POST", "/api/v1/evaluate",
+             json.dumps({"genome": genome, "config": {"network": {
+                 "activation": ["tanh", "linear", "relu"]}}}), json_type, 400,
+             "invalid_config", "config.network.activation"),
             ("POST", "/api/v1/evaluate", json.dumps({"genome": genome, "extra": 1}), json_type, 400,
              "invalid_json", "extra"),
             ("GET", "/nothing-here.js", None, {}, 404, "not_found", None),

@@ -152,6 +152,46 @@ class TwoLayerTest(unittest.TestCase):
         self.assertIn("network", res.stderr)
         self.assertIn("[6, 5] hidden", res.stderr)
 
+    def test_activations_per_layer_are_recorded_and_must_match(self):
+        mixed = os.path.join(self.tmp.name, "mixed.json")
+        network = {"hidden": [6, 4], "context": 3, "activation": ["tanh", "relu", "linear"]}
+        with open(mixed, "w") as f:
+            json.dump({**SMALL, "runs": 1, "network": network}, f)
+        out = os.path.join(self.tmp.name, "mixed-out")
+        res = alad("train", "--config", mixed, "--out", out, "--threads", "2")
+        self.assertEqual(res.returncode, 0, res.stderr)
+        best_path = os.path.join(out, "best.json")
+        with open(best_path) as f:
+            best = json.load(f)
+        self.assertEqual(best["network"]["activation"], ["tanh", "relu", "linear"])
+        with open(os.path.join(out, "summary.json")) as f:
+            self.assertEqual(json.load(f)["config"]["network"]["activation"],
+                             ["tanh", "relu", "linear"])
+        for args in (["--genome", best_path], ["--genome", best_path, "--config", mixed]):
+            life = alad("evaluate", *args)
+            self.assertEqual(life.returncode, 0, life.stderr)
+            self.assertEqual(json.loads(life.stdout)["age"], best["fitness"])
+        # The job's layer sizes with one activation everywhere are another network.
+        other = os.path.join(self.tmp.name, "tanh.json")
+        with open(other, "w") as f:
+            json.dump({"network": {**network, "activation": "tanh"}}, f)
+        res = alad("evaluate", "--genome", best_path, "--config", other)
+        self.assertEqual(res.returncode, 2, res.stderr)
+        self.assertIn("network: the configuration's network ([6, 4] hidden, 3 context, tanh) is "
+                      "not the genome's ([6, 4] hidden, 3 context, [tanh, relu, linear])",
+                      res.stderr)
+        # A list of the wrong length, and an unknown name, are refused naming the field.
+        with open(other, "w") as f:
+            json.dump({"network": {**network, "activation": ["tanh", "relu"]}}, f)
+        res = alad("train", "--config", other, "--out", os.path.join(self.tmp.name, "y"))
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("network.activation: must be one name or a list of 3 names", res.stderr)
+        with open(other, "w") as f:
+            json.dump({"network": {**network, "activation": ["tanh", "relu", "gelu"]}}, f)
+        res = alad("train", "--config", other, "--out", os.path.join(self.tmp.name, "y"))
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("network.activation[2]", res.stderr)
+
     def test_train_refuses_a_bad_layer_naming_it(self):
         bad = os.path.join(self.tmp.name, "bad.json")
         with open(bad, "w") as f:

@@ -9,6 +9,7 @@ ala_test(evaluator_agreement_test evaluator_agreement_test.cpp LIBS ala::core al
 ala_test(config_test config_test.cpp LIBS ala::core)
 ala_test(genome_file_test genome_file_test.cpp LIBS ala::core)
 ala_test(deep_network_test deep_network_test.cpp LIBS ala::core)
+ala_test(layer_activation_test layer_activation_test.cpp LIBS ala::core)
 ala_test(breeding_test breeding_test.cpp LIBS ala::core)
 ala_test(run_test run_test.cpp LIBS ala::core)
 ala_test(job_determinism_test job_determinism_test.cpp LIBS ala::core)

@@ -58,7 +58,7 @@ struct Case {
   const char* name;
   json hidden;
   int context;
-  const char* activation;
+  json activation;  // one name, or one per hidden layer and the output layer
   const char* topology;
   json variables;
   std::vector<std::string> layout;
@@ -144,7 +144,12 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"one_small_layer_water", 6, 2, "sigmoid", "bounded", {kSlowWater}, kCrowdedW},
         Case{"four_layers_three", {12, 8, 6, 4}, 6, "linear", "torus", {kWater, kSalt, kShade},
              kCrowdedWSD},
-        Case{"wide_two", {40, 11}, 20, "tanh", "bounded", {kShade, kSlowWater}, kCrowdedDW}),
+        Case{"wide_two", {40, 11}, 20, "tanh", "bounded", {kShade, kSlowWater}, kCrowdedDW},
+        // Mixed activations per layer (hidden layers, then the output layer).
+        Case{"mixed_one_layer_water", 20, 15, {"tanh", "linear"}, "torus", {kSlowWater},
+             kCrowdedW},
+        Case{"mixed_two_layers_two", {7, 3}, 3, {"linear", "relu", "sigmoid"}, "torus",
+             {kWater, kSalt}, kCrowdedWS}),
     [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace

@@ -153,11 +153,14 @@ async function main() {
       assert(await input(f).inputValue() === '', `${f} is prefilled`);
       assert(await input(f).getAttribute('placeholder') === `${def} (default)`, `${f} placeholder "${await input(f).getAttribute('placeholder')}"`);
     }
-    for (const f of ['world.topology', 'network.activation']) {
+    for (const f of ['world.topology']) {
       const def = defaults[f.split('.')[0]][f.split('.')[1]];
       assert(await input(f).inputValue() === '', `${f} does not start at "default"`);
       assert((await input(f).locator('option').first().innerText()) === `${def} (default)`, `${f} default option`);
     }
+    // The activation is typed: one name, or one per layer (docs/brains.md).
+    assert(await input('network.activation').inputValue() === '', 'network.activation is prefilled');
+    assert(await input('network.activation').getAttribute('placeholder') === `${defaults.network.activation} (default)`, 'network.activation placeholder');
     const cells = await page.locator('#layout-grid .cell').count();
     assert(cells === defaults.world.layout.length * defaults.world.layout[0].length, `layout grid has ${cells} cells`);
     assert((await page.innerText('#rates-sum')).startsWith('1 ✓'), `rates sum shows ${await page.innerText('#rates-sum')}`);

@@ -34,8 +34,15 @@ export function shapeOf(network) {
   const O = network.outputs ?? OUTPUTS;
   const H = sizes[0];
   if (!sizes.length || sizes.length > 8 || !sizes.every((x) => Number.isInteger(x) && x >= 1) || !Number.isInteger(C) || C < 0 || C > H) throw new Error(`unsupported network ${JSON.stringify(network)}`);
-  const f = ACTIVATIONS[network.activation || 'linear'];
-  if (!f) throw new Error(`unknown activation "${network.activation}"`);
+  // One activation for every layer, or one per hidden layer and then the output layer.
+  const act = network.activation || 'linear';
+  const names = Array.isArray(act) ? act : new Array(sizes.length + 1).fill(act);
+  if (names.length !== sizes.length + 1) throw new Error(`network.activation: ${names.length} names for ${sizes.length} hidden layers and the outputs`);
+  const fs = names.map((name) => {
+    if (!ACTIVATIONS[name]) throw new Error(`unknown activation "${name}"`);
+    return ACTIVATIONS[name];
+  });
+  const f = fs[0];
   const wIn = 0;
   const wCtx = wIn + H * I;
   const bH = wCtx + H * C;
@@ -49,8 +56,12 @@ export function shapeOf(network) {
   const wOut = p;
   const bOut = wOut + O * last;
   const c0 = bOut + O;
-  return { I, H, C, O, f, activation: network.activation || 'linear', sizes, deeper, last, wIn, wCtx, bH, wOut, bOut, c0, length: c0 + C };
+  const activation = Array.isArray(act) ? act.join(', ') : act;
+  return { I, H, C, O, f, fs, activation, sizes, deeper, last, wIn, wCtx, bH, wOut, bOut, c0, length: c0 + C };
 }
+
+// The activation of hidden layer k (0-based), or of the outputs for k = the number of layers.
+const fOf = (n, k) => (n.fs ? n.fs[k] : n.f);
 
 /**
  * One step of thought: the first hidden layer (`hidden`), every layer (`layers`) and the
@@ -59,30 +70,33 @@ export function shapeOf(network) {
  */
 export function think(n, g, x, c) {
   const hidden = new Array(n.H);
+  const f1 = fOf(n, 0);
   for (let i = 0; i < n.H; i++) {
     let s = g[n.bH + i];
     for (let j = 0; j < n.I; j++) s += g[n.wIn + i * n.I + j] * x[j];
     for (let k = 0; k < n.C; k++) s += g[n.wCtx + i * n.C + k] * c[k];
-    hidden[i] = n.f(s);
+    hidden[i] = f1(s);
   }
   const layers = [hidden];
   let cur = hidden;
   for (const L of n.deeper || []) {
+    const f = fOf(n, layers.length);
     const next = new Array(L.n);
     for (let i = 0; i < L.n; i++) {
       let s = g[L.b + i];
       for (let j = 0; j < L.prev; j++) s += g[L.w + i * L.prev + j] * cur[j];
-      next[i] = n.f(s);
+      next[i] = f(s);
     }
     layers.push(next);
     cur = next;
   }
   const last = n.last ?? n.H;
   const out = new Array(n.O);
+  const fOut = fOf(n, layers.length);
   for (let k = 0; k < n.O; k++) {
     let s = g[n.bOut + k];
     for (let i = 0; i < last; i++) s += g[n.wOut + k * last + i] * cur[i];
-    out[k] = n.f(s);
+    out[k] = fOut(s);
   }
   return { hidden, layers, out };
 }

@@ -10,6 +10,7 @@
 const LEVEL = 1e6; // kMaxLevel in core/src/config.cpp
 
 // kind: 'text' | 'int' | 'number' | 'choice' | 'layout' | 'start' | 'section' | 'rates' | 'layers'
+//       | 'activations'
 export const FIELDS = {
   name: { label: 'Name', kind: 'text', maxLength: 200 },
   seed: { label: 'Seed', kind: 'int', min: 0, max: 2 ** 53 - 1, hint: 'run i is seeded from this and i' },
@@ -35,7 +36,7 @@ export const FIELDS = {
   network: { label: 'Network (Elman)', kind: 'section' },
   'network.hidden': { label: 'Hidden neurons', kind: 'layers', min: 1, max: 1000, maxLayers: 8, hint: 'one number, or layer sizes separated by commas (“20, 10”)' },
   'network.context': { label: 'Context neurons', kind: 'int', min: 0, max: 1000, hint: 'at most the (first) hidden layer' },
-  'network.activation': { label: 'Activation', kind: 'choice', choices: ['linear', 'tanh', 'sigmoid', 'relu'] },
+  'network.activation': { label: 'Activation', kind: 'activations', choices: ['linear', 'tanh', 'sigmoid', 'relu'], hint: 'linear, tanh, sigmoid or relu for every layer; or one per hidden layer, then the outputs (“tanh, relu, linear”)' },
   ga: { label: 'Genetic algorithm', kind: 'section' },
   'ga.population': { label: 'Population', kind: 'int', min: 2, max: 100000 },
   'ga.max_generations': { label: 'Max generations', kind: 'int', min: 1, max: 1000000 },
@@ -85,6 +86,24 @@ export function parseLayers(text, spec = FIELDS['network.hidden']) {
     sizes.push(r.value);
   }
   return { value: sizes.length === 1 ? sizes[0] : sizes };
+}
+
+/**
+ * Activations as typed: "tanh" -> {value: "tanh"} (every layer), "tanh, relu, linear" ->
+ * {value: ["tanh", "relu", "linear"]} (per hidden layer, then the outputs: docs/brains.md),
+ * "" -> {} (the default), an unknown name {error}. The list's length is a cross check.
+ */
+export function parseActivations(text, spec = FIELDS['network.activation']) {
+  const s = String(text ?? '').trim();
+  if (s === '') return {};
+  const names = s.replace(/^\[|\]$/g, '').split(',').map((x) => x.trim().replace(/^"|"$/g, ''));
+  for (const [i, name] of names.entries()) {
+    if (!spec.choices.includes(name)) {
+      const what = name === '' ? 'is empty' : `“${name}” is not one of ${spec.choices.join(', ')}`;
+      return { error: names.length > 1 ? `activation ${i + 1} ${what}` : what };
+    }
+  }
+  return { value: names.length === 1 ? names[0] : names };
 }
 
 export const fieldOf = (path) => FIELDS[path] || null;
@@ -180,6 +199,9 @@ export function crossChecks(cfg) {
   const hidden = Array.isArray(layers) ? layers[0] : layers;
   const context = at(cfg, 'network.context');
   if (Number.isFinite(hidden) && Number.isFinite(context) && context > hidden) out.push({ field: 'network.context', message: Array.isArray(layers) ? `must be at most the first hidden layer (${hidden}), got ${context}` : `must be at most the number of hidden neurons (${hidden}), got ${context}` });
+  const acts = at(cfg, 'network.activation');
+  const count = Array.isArray(layers) ? layers.length : 1;
+  if (Array.isArray(acts) && acts.length !== count + 1) out.push({ field: 'network.activation', message: `needs one name, or ${count + 1}: one per hidden layer (${count}) and one for the outputs; got ${acts.length}` });
   const pop = at(cfg, 'ga.population');
   const tour = at(cfg, 'ga.tournament_size');
   const elit = at(cfg, 'ga.elitism');

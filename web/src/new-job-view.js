@@ -9,7 +9,7 @@
 import { api, ApiError } from './api.js';
 import { h } from './dom.js';
 import { cellKind, CELL } from './replay-model.js';
-import { FIELDS, fieldOf, labelOf, rank, parseNumber, parseLayers, parseVariables, VARIABLE_COLUMNS, optimiserFields, crossChecks, worldWarnings, plainMessage, slotFor, at, ratesSum } from './form-fields.js';
+import { FIELDS, fieldOf, labelOf, rank, parseNumber, parseLayers, parseActivations, parseVariables, VARIABLE_COLUMNS, optimiserFields, crossChecks, worldWarnings, plainMessage, slotFor, at, ratesSum } from './form-fields.js';
 
 function ordered(obj, prefix) {
   const full = (k) => (prefix ? `${prefix}.${k}` : k);
@@ -24,6 +24,7 @@ function kindFits(spec, def) {
   if (spec.kind === 'int' || spec.kind === 'number') return typeof def === 'number';
   if (spec.kind === 'choice' || spec.kind === 'text') return typeof def === 'string';
   if (spec.kind === 'layers') return typeof def === 'number' || Array.isArray(def);
+  if (spec.kind === 'activations') return typeof def === 'string' || Array.isArray(def);
   return true;
 }
 
@@ -146,6 +147,16 @@ function buildFields(defaults, values, onChange) {
         autocomplete: 'off', spellcheck: false });
       readers.push([path, () => parseLayers(inp.value, spec)]);
       return field(path, inp);
+    }
+    if (spec.kind === 'activations') {
+      // One name for every layer, or one per layer: "tanh" or "tanh, relu, linear".
+      const text = (v) => (Array.isArray(v) ? v.join(', ') : String(v));
+      const list = `act-${id}`;
+      const inp = h('input', { type: 'text', id, name: path, value: has ? text(given) : '', placeholder: `${text(def)} (default)`,
+        autocomplete: 'off', spellcheck: false, list });
+      const options = h('datalist', { id: list }, spec.choices.map((c) => h('option', { value: c })));
+      readers.push([path, () => parseActivations(inp.value, spec)]);
+      return field(path, inp, { extra: options });
     }
     if (choices || typeof def === 'boolean') {
       const opts = choices ? [...new Set([...choices, def])] : [true, false];

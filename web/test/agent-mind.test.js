@@ -113,3 +113,30 @@ test('water: the fixture senses 5 + 3 + 2 inputs and refills both variables', ()
   const rose = (name) => life.steps.some((s, k) => k > 0 && s.variables[name] > life.steps[k - 1].variables[name]);
   assert.ok(rose('water') || rose('salt'), 'some variable is refilled');
 });
+
+test('think: one activation per layer, hand-computed (linear hidden, relu outputs)', () => {
+  // The network above with ["linear", "relu"]: the hidden value stays 4.25, the outputs are relu.
+  const n = shapeOf({ hidden: 1, context: 1, activation: ['linear', 'relu'] });
+  const g = [1, 0, 0, 2, 0, 0.5, 0.25, 1, -1, 0, 2, 0, 0, 0, 0, 0, 0.1, 4];
+  assert.deepEqual(think(n, g, [1, 0, 0, 0.5, 1], [4]).out, [4.25, 0, 0, 8.5, 0.1]);
+  // ["relu", "linear"] on a negative hidden sum: relu gives 0, so every output is its bias.
+  const m = shapeOf({ hidden: 1, context: 1, activation: ['relu', 'linear'] });
+  const { hidden, out } = think(m, g, [1, 0, 0, 0.5, 1], [-10]);
+  assert.equal(hidden[0], 0); // 0.25 + 1 + 1 - 5 = -2.75 -> 0
+  assert.deepEqual(out, [0, 0, 0, 0, 0.1]);
+  assert.throws(() => shapeOf({ hidden: [6, 4], context: 3, activation: ['tanh', 'relu'] }), /network.activation/);
+  assert.throws(() => shapeOf({ hidden: 1, context: 1, activation: ['tanh', 'gelu'] }), /unknown activation "gelu"/);
+});
+
+test('mixed activations [6, 4] (tanh, relu, linear): the same life as the daemon, action for action', () => {
+  const { config, genome, life } = load('mixed');
+  assert.deepEqual(genome.network.activation, ['tanh', 'relu', 'linear']);
+  const mine = simulate(genome, config);
+  assert.equal(mine.age, life.age);
+  assert.equal(mine.cause, life.cause);
+  assert.ok(life.steps.length > 20, `a life of ${life.steps.length} steps`);
+  assert.deepEqual(compareLives(mine, life), { agree: true, steps: life.steps.length, firstDifference: null });
+  // The layers' own functions matter: tanh everywhere lives otherwise.
+  const tanh = simulate({ ...genome, network: { ...genome.network, activation: 'tanh' } }, config);
+  assert.equal(compareLives(tanh, life).agree, false);
+});

@@ -76,6 +76,21 @@ test('hidden layers: one number, a comma list, and what is wrong with either', a
   assert.deepEqual(parseLayers('1,1,1,1,1,1,1,1'), { value: [1, 1, 1, 1, 1, 1, 1, 1] });
 });
 
+test('activations: one name, one per layer, and what is wrong with either', async () => {
+  const { parseActivations, crossChecks } = await import('../src/form-fields.js');
+  assert.deepEqual(parseActivations(''), {});
+  assert.deepEqual(parseActivations(' tanh '), { value: 'tanh' });
+  assert.deepEqual(parseActivations('tanh, relu, linear'), { value: ['tanh', 'relu', 'linear'] });
+  assert.deepEqual(parseActivations('["tanh","relu"]'), { value: ['tanh', 'relu'] });
+  assert.match(parseActivations('softmax').error, /“softmax” is not one of linear, tanh, sigmoid, relu/);
+  assert.match(parseActivations('tanh, gelu').error, /^activation 2 “gelu” is not one of/);
+  assert.match(parseActivations('tanh,,linear').error, /^activation 2 is empty/);
+  assert.deepEqual(crossChecks({ network: { hidden: [6, 4], activation: ['tanh', 'relu', 'linear'] } }), []);
+  assert.deepEqual(crossChecks({ network: { hidden: 20, activation: ['tanh', 'linear'] } }), []);
+  assert.deepEqual(crossChecks({ network: { hidden: [6, 4], activation: ['tanh', 'relu'] } }).map((c) => [c.field, c.message]),
+    [['network.activation', 'needs one name, or 3: one per hidden layer (2) and one for the outputs; got 2']]);
+});
+
 test('context is checked against the first hidden layer', async () => {
   const { crossChecks } = await import('../src/form-fields.js');
   assert.deepEqual(crossChecks({ network: { hidden: [6, 4], context: 6 } }), []);

@@ -116,6 +116,15 @@ int fitness_scale(const JobConfig& c);
 // The score of a genome whose every life reached max_age.
 int solved_score(const JobConfig& c);
 
+// network.activation, in a job or a genome file: one name (every layer), or a list of one name
+// per hidden layer and then the output layer (`layers` hidden layers, so layers + 1 names). Sets
+// `every` and `per_layer`, which stays empty when every name is the same (so that "tanh" and
+// ["tanh", "tanh"] are one network). Throws InputError naming `field` or `field[i]`.
+void parse_activation(const nlohmann::json& v, const std::string& field, int layers,
+                      Activation& every, std::vector<Activation>& per_layer);
+// The inverse: one name when `per_layer` is empty (the paper's form), else the list.
+nlohmann::json activation_to_json(Activation every, const std::vector<Activation>& per_layer);
+
 const char* to_string(Topology t);
 const char* to_string(Activation a);
 const char* to_string(CrossoverKind k);

@@ -7,6 +7,10 @@
 //   W_in | W_ctx | b_h | W_2 (H2 x H1) | b_2 (H2) | ... | W_n | b_n | W_out (O x Hn) | b_out | c0
 // so that one layer reduces exactly to the paper's order. The context nodes are always the
 // first C neurons of the first hidden layer.
+// Each hidden layer and the output layer has an activation: `activation` for every layer, unless
+// `activations` lists them one by one (hidden layers first to last, then the output layer).
+// `activations` is left empty when every layer has the same function, so that one network has one
+// form (and the fast evaluator compiles the one function in).
 // NetworkConfig is the network section of a job's configuration (config.hpp holds the whole).
 // Plain value types. This header depends on no other of the core: config.hpp builds on it.
 #pragma once
@@ -25,6 +29,7 @@ struct NetworkConfig {
   int context = 15;
   Activation activation = Activation::linear;
   std::vector<int> further;  // hidden layers after the first; empty for the paper's network
+  std::vector<Activation> activations;  // per layer (hidden..., output); empty: `activation`
   // Not a field of the JSON: the paper's five inputs plus those of the agent's further variables
   // (variable_config.hpp), which parse_job_config() sets from agent.variables.
   int inputs = 5;
@@ -42,9 +47,16 @@ struct NetworkShape {
   int outputs = kOutputs;
   Activation activation = Activation::linear;
   std::vector<int> further;  // sizes of hidden layers 2..n; empty for the paper's network
+  std::vector<Activation> activations;  // per layer (hidden..., output); empty: `activation`
 
   static NetworkShape from(const NetworkConfig& n) {
-    return NetworkShape{n.inputs, n.hidden, n.context, kOutputs, n.activation, n.further};
+    return NetworkShape{n.inputs,     n.hidden,  n.context,
+                        kOutputs,     n.activation, n.further, n.activations};
+  }
+
+  // The activation of hidden layer k (0-based), or of the output layer for k == layers().
+  Activation activation_of(int k) const {
+    return activations.empty() ? activation : activations[std::size_t(k)];
   }
 
   // Hidden layers, and the size of hidden layer k (0-based: layer 0 is the first).
