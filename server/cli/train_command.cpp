@@ -69,10 +69,13 @@ void print_table(const Job& job, const std::vector<JobOutputObserver::RunFigures
               wall_ms > 0 ? double(steps) / (wall_ms / 1000.0) : 0.0);
   // A network other than the paper's one hidden layer says what it was (the paper's stays quiet).
   const NetworkConfig& n = job.config().network;
-  if (!n.further.empty())
-    std::printf("network: hidden %s, context %d, %s; %zu genes\n",
-                job_config_to_json(job.config())["network"]["hidden"].dump().c_str(), n.context,
-                to_string(n.activation), genome_length(n));
+  if (!n.further.empty() || !n.activations.empty()) {
+    const json net = job_config_to_json(job.config())["network"];
+    const json& act = net["activation"];  // one name, or one per layer
+    std::printf("network: hidden %s, context %d, %s; %zu genes\n", net["hidden"].dump().c_str(),
+                n.context, act.is_string() ? act.get<std::string>().c_str() : act.dump().c_str(),
+                genome_length(n));
+  }
   // So do declared internal variables beyond energy and maintenance (docs/bodies.md).
   const std::vector<VariableConfig>& vars = job.config().agent.variables;
   if (!vars.empty()) {

@@ -163,6 +163,8 @@ class TwoLayerTest(unittest.TestCase):
         out = os.path.join(self.tmp.name, "mixed-out")
         res = alad("train", "--config", mixed, "--out", out, "--threads", "2")
         self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertIn('network: hidden [6,4], context 3, ["tanh","relu","linear"]; 110 genes',
+                      res.stdout)
         best_path = os.path.join(out, "best.json")
         with open(best_path) as f:
             best = json.load(f)
