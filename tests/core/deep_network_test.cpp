@@ -17,6 +17,7 @@
 #include "ala/random.hpp"
 #include "ala/run.hpp"
 #include "ala/thread_pool.hpp"
+#include "genome_sample.hpp"
 
 namespace ala {
 namespace {
@@ -159,41 +160,6 @@ TEST(deep_network, the_reference_agrees_with_a_hand_written_forward_pass) {
   EXPECT_GT(moved, 100);  // the sample covers more than one action
 }
 
-// Random genomes (every tenth with huge weights) and the fittest of a short evolving run.
-std::vector<std::vector<double>> sample(const std::shared_ptr<const JobConfig>& config,
-                                        std::size_t count) {
-  std::vector<std::vector<double>> out;
-  Random rng(config->seed * 7919);
-  const std::size_t L = genome_length(config->network);
-  for (std::size_t i = 0; i < count / 2; ++i) {
-    std::vector<double> g(L);
-    const double scale = i % 10 == 0 ? 1e100 : 1.0;
-    for (double& x : g) x = scale * rng.gene();
-    out.push_back(std::move(g));
-  }
-  ala::Run run(config, 0);
-  ThreadPool pool(2);
-  const Environment env(*config);
-  auto take_fittest = [&](const Population& p, std::size_t n) {
-    std::vector<int> ages(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) ages[i] = live(env, p.genome(i)).age;
-    std::vector<std::size_t> order(p.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t x, std::size_t y) { return ages[x] > ages[y]; });
-    for (std::size_t k = 0; k < n && out.size() < count; ++k) {
-      const auto g = p.genome(order[k % p.size()]);
-      out.emplace_back(g.begin(), g.end());
-    }
-  };
-  while (out.size() < count && !run.finished()) {
-    run.step(pool);
-    if (run.generation() % 3 == 0) take_fittest(run.population(), 25);
-  }
-  take_fittest(run.population(), count - out.size());
-  return out;
-}
-
 struct Case {
   std::vector<int> layers;
   int context;
@@ -215,7 +181,7 @@ TEST_P(deep_agreement, fast_path_lives_every_life_as_the_reference) {
   config->ga.population = 100;
   config->ga.max_generations = 40;
   config->seed = 101 + std::uint64_t(k.layers.size()) * 10 + std::uint64_t(k.layers.back());
-  const auto genomes = sample(config, 1250);
+  const auto genomes = testing::sample_genomes(config, 1250, 3, 25);
   ASSERT_EQ(genomes.size(), 1250u);
 
   const Environment env(*config);
