@@ -18,13 +18,16 @@ add_library(ala_core
   src/population_evaluator.cpp
   src/reference_life.cpp
   src/run.cpp
+  src/senses.cpp
   src/snes.cpp
+  src/survival_bound.cpp
   src/thread_pool.cpp
   src/environment.cpp
   src/trial.cpp
   src/variable_config.cpp
   src/world.cpp
   src/world_generator.cpp
+  src/world_resample.cpp
 )
 add_library(ala::core ALIAS ala_core)
 target_include_directories(ala_core PUBLIC include)

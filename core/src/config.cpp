@@ -258,6 +258,12 @@ void parse_world_list(const json& v, const std::string& field, std::vector<World
                 "homes + energy" + std::string(cells.empty() ? "" : " + variables") +
                     " (" + std::to_string(placed) + ") must be at most rows x cols (" +
                     std::to_string(gen.rows * gen.cols) + ")");
+      int every = 0;
+      if (r.member("resample_every")) {
+        if (field != "worlds")
+          r.fail(entry + ".resample_every", "only training worlds (worlds) are redrawn");
+        r.integer("resample_every", every, 1, 1000000);
+      }
       parse_world_rules(r, w);
       r.finish();
       if (out.size() + std::size_t(gen.count) > std::size_t(kMaxWorlds))
@@ -265,6 +271,7 @@ void parse_world_list(const json& v, const std::string& field, std::vector<World
                 "makes more than " + std::to_string(kMaxWorlds) + " worlds in " + field);
       for (int k = 0; k < gen.count; ++k) {
         w.layout = generate_layout(gen, k, cells);
+        if (every > 0) w.resample = WorldResample{gen, cells, k, every, std::nullopt};
         out.push_back(w);
         generated.push_back(true);
       }
@@ -357,6 +364,7 @@ void parse_agent(const json& j, AgentConfig& a, const WorldConfig* single, bool&
   r.number("maintenance_cost", a.maintenance_cost, 0, kMaxLevel);
   r.integer("max_age", a.max_age, 1, 100000);
   r.member("variables");  // read before the worlds (parse_job_config), whose layouts use them
+  a.senses = parse_senses(r.member("senses"));
   r.finish();
 }
 
@@ -460,15 +468,27 @@ JobConfig parse_job_config(const json& j) {
   bool start_given = false;
   if (const json* v = r.member("agent"))
     parse_agent(*v, c.agent, c.worlds.empty() ? &c.world : nullptr, start_given);
+  c.agent.start_given = start_given;
   if (c.worlds.empty() && c.agent.random_start) {
     std::vector<WorldConfig> one{c.world};
     resolve_starts(one, {false}, "world", c.agent, false);
   }
   resolve_starts(c.worlds, generated, "worlds", c.agent, start_given);
   resolve_starts(c.test_worlds, test_generated, "test_worlds", c.agent, start_given);
+  // Redrawn worlds: their first draw, which is no held-out task either (world_resample.hpp).
+  if (resamples(c)) {
+    const std::set<std::string> held_out = held_out_tasks(c);
+    for (WorldConfig& w : c.worlds) {
+      if (!w.resample) continue;
+      if (start_given && !c.agent.random_start)
+        w.resample->start = std::pair{c.agent.start_row, c.agent.start_col};
+      w = draw_world(w, *w.resample, 0, 0, held_out);
+    }
+  }
   if (!c.worlds.empty()) c.world = c.worlds.front();
   if (const json* v = r.member("network")) parse_network(*v, c.network);
-  c.network.inputs = kInputs + variable_inputs(c.agent.variables);
+  c.network.inputs =
+      kInputs + variable_inputs(c.agent.variables) + sense_inputs(c.agent.senses);
   if (const json* v = r.member("ga")) parse_ga(*v, c.ga);
   parse_optimiser_config(r.member("optimiser"), c);  // optimiser_config.cpp
   r.finish();
@@ -511,9 +531,32 @@ json hidden_to_json(const NetworkConfig& n) {
   return list;
 }
 
-json world_list_to_json(const std::vector<WorldConfig>& worlds, bool with_start) {
+// A redrawn world's entry: its generator, as it was given (the worlds of one entry follow each
+// other, the first of them with index 0).
+json resampled_entry(const WorldConfig& w, const Variables& vars) {
+  const WorldResample& r = *w.resample;
+  json gen = {{"rows", r.generator.rows},   {"cols", r.generator.cols},
+              {"homes", r.generator.homes}, {"energy", r.generator.energy},
+              {"count", r.generator.count}, {"seed", r.generator.seed}};
+  if (!r.variables.empty()) {
+    gen["variables"] = json::object();
+    for (const auto& [letter, n] : r.variables)
+      gen["variables"][vars[std::size_t(variable_with_cell(vars, letter))].name] = n;
+  }
+  json j = world_to_json(w, false);
+  j.erase("layout");
+  j["generate"] = std::move(gen);
+  j["resample_every"] = r.every;
+  return j;
+}
+
+json world_list_to_json(const std::vector<WorldConfig>& worlds, bool with_start,
+                        const Variables& vars) {
   json list = json::array();
-  for (const WorldConfig& w : worlds) list.push_back(world_to_json(w, with_start));
+  for (const WorldConfig& w : worlds) {
+    if (!w.resample) list.push_back(world_to_json(w, with_start));
+    else if (w.resample->index == 0) list.push_back(resampled_entry(w, vars));
+  }
   return list;
 }
 
@@ -555,16 +598,21 @@ json job_config_to_json(const JobConfig& c) {
         {"gene_mutation_probability", c.ga.gene_mutation_probability},
         {"elitism", c.ga.elitism}}},
   };
+  // With a list of worlds, each world says where it starts; agent.start only when it was given,
+  // so that the list's generated and redrawn worlds start where they did.
+  if (!c.worlds.empty() && !c.agent.start_given) j["agent"].erase("start");
   if (c.worlds.empty()) j["world"] = world_to_json(c.world, false);
-  else j["worlds"] = world_list_to_json(c.worlds, starts);
+  else j["worlds"] = world_list_to_json(c.worlds, starts, c.agent.variables);
   if (extended) {
     j["agent"]["slip_probability"] = c.agent.slip_probability;
     j["fitness"] = {{"aggregate", to_string(c.aggregate)}};
     j["episodes"] = c.episodes;
   }
-  if (!c.test_worlds.empty()) j["test_worlds"] = world_list_to_json(c.test_worlds, starts);
+  if (!c.test_worlds.empty())
+    j["test_worlds"] = world_list_to_json(c.test_worlds, starts, c.agent.variables);
   // Absent for the paper's agent, as above.
   if (!c.agent.variables.empty()) j["agent"]["variables"] = variables_to_json(c.agent.variables);
+  if (!c.agent.senses.paper()) j["agent"]["senses"] = senses_to_json(c.agent.senses);
   // Absent for the paper's GA, so that its canonical configuration is what it always was.
   if (json o = optimiser_config_to_json(c.optimiser); !o.is_null()) j["optimiser"] = std::move(o);
   return j;

@@ -80,6 +80,12 @@ json to_json(const GenomeFile& g) {
   if (g.job) j["job"] = *g.job;
   if (g.run) j["run"] = *g.run;
   if (g.generation) j["generation"] = *g.generation;
+  if (g.origin) {
+    json job = job_config_to_json(*g.origin);
+    j["agent"] = job["agent"];
+    j["worlds"] = job.contains("worlds") ? job["worlds"] : json::array({job["world"]});
+    if (job.contains("test_worlds")) j["test_worlds"] = job["test_worlds"];
+  }
   return j;
 }
 
@@ -88,7 +94,8 @@ GenomeFile genome_file_from_json(const json& j) {
   for (const auto& [key, value] : j.items()) {
     static const char* const known[] = {"format", "version", "network", "layout", "genes",
                                         "fitness", "job", "run", "generation",
-                                        "test_mean", "test_survived"};
+                                        "test_mean", "test_survived", "agent", "worlds",
+                                        "test_worlds"};
     if (std::find(std::begin(known), std::end(known), key) == std::end(known))
       throw InputError(key, "unknown field of a genome file");
   }
@@ -158,6 +165,21 @@ GenomeFile genome_file_from_json(const json& j) {
   if (auto it = j.find("run"); it != j.end()) g.run = integer(*it, "run", 0, 100000);
   if (auto it = j.find("generation"); it != j.end())
     g.generation = integer(*it, "generation", 0, 1000000000);
+  if (j.contains("agent") || j.contains("worlds") || j.contains("test_worlds")) {
+    // Checked as a job's configuration is, with the genome's network.
+    json job = {{"network", {{"hidden", hidden_of(g.network)},
+                             {"context", g.network.context},
+                             {"activation", activation_to_json(g.network.activation,
+                                                               g.network.activations)}}}};
+    for (const char* key : {"agent", "worlds", "test_worlds"})
+      if (j.contains(key)) job[key] = j[key];
+    g.origin = parse_job_config(job);
+    if (g.origin->network.inputs != g.network.inputs)
+      throw InputError("network.inputs",
+                       "the genome has " + std::to_string(g.network.inputs) +
+                           " inputs, but its agent (agent.variables, agent.senses) senses " +
+                           std::to_string(g.origin->network.inputs));
+  }
   if (auto it = j.find("job"); it != j.end()) {
     if (!it->is_number_integer() || it->get<long long>() < 0)
       throw InputError("job", "must be a non-negative integer (got " + it->dump() + ")");

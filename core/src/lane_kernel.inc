@@ -25,6 +25,7 @@ struct Lane {
   int row = 0, col = 0;
   int age = 0;
   double energy = 0, maintenance = 0;
+  int last = -1;  // the previous step's action (the last_action sense), -1 before the first
 };
 
 // Lane loads and clears write through plain double pointers: a store into one element of a
@@ -156,6 +157,52 @@ ALA_TARGET inline void feed_block(const Vec* w, const Vec* b, const Vec* in, int
   }
 }
 
+// The distance from cell c to the nearest full energy cell of lane l's world, or -1: over the
+// world's energy cells, the topology's distance computed as World::distance computes it.
+ALA_TARGET inline int nearest_full(const KernelWorld& w, const int* full_from, int age, int c) {
+  const int row = c / w.cols, col = c % w.cols;
+  int best = -1;
+  for (int e = 0; e < w.energy_count; ++e) {
+    if (age + 1 < full_from[e]) continue;
+    const int to = w.energy_cell[e];
+    int dr = row - to / w.cols, dc = col - to % w.cols;
+    dr = dr < 0 ? -dr : dr;
+    dc = dc < 0 ? -dc : dc;
+    if (w.torus) {
+      dr = dr < w.rows - dr ? dr : w.rows - dr;
+      dc = dc < w.cols - dc ? dc : w.cols - dc;
+    }
+    const int d = dr + dc;
+    if (best < 0 || d < best) best = d;
+  }
+  return best;
+}
+
+// The further senses of lane l (senses.hpp), from input a.sense_input on, as the reference
+// senses them.
+ALA_TARGET inline void sense_further(const KernelArgs& a, const Lane& s, const KernelWorld& w,
+                                     const int* full_from, int cell, Vec* x, int l) {
+  int j = a.sense_input;
+  const int* p = w.probe + cell * 4;
+  const int probes[5] = {cell, p[0], p[1], p[2], p[3]};
+  if (a.senses.neighbours)
+    for (int d = 1; d < 5; ++d) {
+      const int c = probes[d];
+      const int e = w.energy_index[c];
+      x[j++][l] = w.cells[c] == Cell::home ? 1.0 : 0.0;
+      x[j++][l] = e >= 0 ? 1.0 : 0.0;
+      x[j++][l] = e >= 0 && s.age + 1 >= full_from[e] ? 1.0 : 0.0;
+    }
+  if (a.senses.smell) {
+    for (int d = 0; d < 5; ++d)
+      x[j++][l] = scent(nearest_full(w, full_from, s.age, probes[d]), w.rows, w.cols);
+    for (int d = 0; d < 5; ++d) x[j++][l] = w.energy_scent[probes[d]];
+    for (int d = 0; d < 5; ++d) x[j++][l] = w.home_scent[probes[d]];
+  }
+  if (a.senses.last_action)
+    for (int k = 0; k < 5; ++k) x[j++][l] = s.last == k ? 1.0 : 0.0;
+}
+
 // The first further variable that ran out, or -1.
 ALA_TARGET inline int ran_out(const double* level, int variables) {
   for (int k = 0; k < variables; ++k)
@@ -229,6 +276,7 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
           if (kv.regrowth_delay > 0) x[++j][l] = v == k && on_full_var[l] ? 1.0 : 0.0;
           x[j + 1][l] = level[k];
         }
+        if (a.sensing) sense_further(a, s, w, full_from + l * cells, cell, x, l);
       }
     }
 
@@ -294,6 +342,7 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
           if (forced >= 0) best = forced;
         }
         if constexpr (kTrace) a.trace[s.life].push_back(Action(best));
+        if constexpr (Dims::body) s.last = best;
         switch (Action(best)) {
           case Action::stay: break;
           case Action::north: s.row = s.row > 0 ? s.row - 1 : w.torus ? w.rows - 1 : 0; break;
@@ -366,13 +415,15 @@ ALA_TARGET std::uint64_t live_all(const KernelArgs& a) {
                      a.layers == DefaultDims::layers;
   const RuntimeDims dyn{a.hidden, a.context, a.layers};
   const BodyDims body{a.hidden, a.context, a.layers, a.inputs, a.variables};
+  // Further variables or senses take the instantiation with more inputs.
+  const bool more = a.variables > 0 || a.sensing;
   if (a.mixed)
-    return a.variables > 0 ? live_lanes<BodyDims, Activation::linear, true, kTrace>(a, body)
+    return more ? live_lanes<BodyDims, Activation::linear, true, kTrace>(a, body)
                            : live_lanes<RuntimeDims, Activation::linear, true, kTrace>(a, dyn);
   switch (a.activation) {
 #define ALA_CASE(F)                                                                   \
   case F:                                                                             \
-    return a.variables > 0 ? live_lanes<BodyDims, F, false, kTrace>(a, body)          \
+    return more            ? live_lanes<BodyDims, F, false, kTrace>(a, body)          \
            : fixed         ? live_lanes<DefaultDims, F, false, kTrace>(a, DefaultDims{}) \
                            : live_lanes<RuntimeDims, F, false, kTrace>(a, dyn);
     ALA_CASE(Activation::linear)

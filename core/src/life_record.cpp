@@ -20,8 +20,12 @@ nlohmann::json to_json(const LifeRecord& r) {
         levels[r.variable_names[v]] = s.variables[v];
       steps.back()["variables"] = std::move(levels);
     }
+    // Only an agent with further senses: what it sensed, named by the record's "inputs".
+    if (!r.input_names.empty()) steps.back()["inputs"] = s.inputs;
   }
-  return {{"age", r.life.age}, {"cause", r.cause}, {"steps", std::move(steps)}};
+  nlohmann::json j = {{"age", r.life.age}, {"cause", r.cause}, {"steps", std::move(steps)}};
+  if (!r.input_names.empty()) j["inputs"] = r.input_names;
+  return j;
 }
 
 nlohmann::json evaluation_to_json(const Environment& env, std::span<const double> genes,

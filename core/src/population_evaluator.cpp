@@ -10,13 +10,14 @@
 
 #include "activation.hpp"
 #include "ala/network_shape.hpp"
+#include "ala/senses.hpp"
 
 namespace ala {
 namespace {
 
 // Network sizes known at compile time (the defaults) or only at run time; `body`: the agent has
-// further variables (agent.variables), and so more inputs than the paper's five. Without them
-// the kernel compiles exactly as it did before they existed.
+// further variables (agent.variables) or senses (agent.senses), and so more inputs than the
+// paper's five. Without them the kernel compiles exactly as it did before they existed.
 struct DefaultDims {
   static constexpr int hidden = 20;
   static constexpr int context = 15;
@@ -59,6 +60,14 @@ struct KernelWorld {
   int regrowth_delay;
   const int* variable;       // per cell: its further variable, or -1
   const int* variable_slot;  // per cell: its index among the variables' cells, or -1
+  // With further senses only (else null): per cell, the cells a move north, east, south, west
+  // reaches (probe[cell * 4 + d]); the scents of all energy cells and of home on each cell; and
+  // the cell of each energy cell, in energy_index order.
+  const int* probe = nullptr;
+  const double* energy_scent = nullptr;
+  const double* home_scent = nullptr;
+  const int* energy_cell = nullptr;
+  int energy_count = 0;
 };
 
 // Everything the step loop reads, as plain data.
@@ -105,6 +114,59 @@ struct KernelArgs {
   // for the outputs (filled in either case). Last, so that the fields before keep their places.
   bool mixed;
   const Activation* layer_activation;
+  // The further senses (agent.senses; senses.hpp), their inputs from sense_input on.
+  bool sensing;
+  Senses senses;
+  int sense_input;
+};
+
+// What the senses of one world read that never changes during a life: where each move leads,
+// and the scents of all energy cells and of home on every cell, found by a breadth-first search
+// over the topology's moves from every such cell at once (so that the distances are the
+// topology's, as World::distance gives them).
+struct SenseTables {
+  std::vector<int> probe;
+  std::vector<double> energy_scent, home_scent;
+  std::vector<int> energy_cell;
+
+  SenseTables() = default;
+  explicit SenseTables(const World& w) {
+    const int n = w.rows() * w.cols();
+    probe.resize(std::size_t(n) * 4);
+    for (int c = 0; c < n; ++c)
+      for (int d = 0; d < 4; ++d) {
+        int r = c / w.cols(), col = c % w.cols();
+        w.move(Action(d + 1), r, col);
+        probe[std::size_t(c) * 4 + std::size_t(d)] = r * w.cols() + col;
+      }
+    energy_cell.resize(std::size_t(w.energy_cells()));
+    for (int c = 0; c < n; ++c)
+      if (w.cells()[c] == Cell::energy) energy_cell[std::size_t(w.energy_indices()[c])] = c;
+    energy_scent = scents(w, Cell::energy);
+    home_scent = scents(w, Cell::home);
+  }
+
+ private:
+  std::vector<double> scents(const World& w, Cell kind) const {
+    const int n = w.rows() * w.cols();
+    std::vector<int> d(std::size_t(n), -1), queue;
+    for (int c = 0; c < n; ++c)
+      if (w.cells()[c] == kind) {
+        d[std::size_t(c)] = 0;
+        queue.push_back(c);
+      }
+    for (std::size_t q = 0; q < queue.size(); ++q)
+      for (int k = 0; k < 4; ++k) {
+        const int to = probe[std::size_t(queue[q]) * 4 + std::size_t(k)];
+        if (d[std::size_t(to)] < 0) {
+          d[std::size_t(to)] = d[std::size_t(queue[q])] + 1;
+          queue.push_back(to);
+        }
+      }
+    std::vector<double> s(static_cast<std::size_t>(n));
+    for (int c = 0; c < n; ++c) s[std::size_t(c)] = scent(d[std::size_t(c)], w.rows(), w.cols());
+    return s;
+  }
 };
 
 namespace baseline {
@@ -169,13 +231,25 @@ struct PopulationEvaluator::Impl {
       layer_b.push_back(k == 0 ? shape.b_hidden() : shape.b_layer(k));
     }
     int cells = 1;
+    const bool sensing = !e.agent.senses.paper();
+    if (sensing) sense_tables.resize(e.worlds.size());
     for (std::size_t i = 0; i < e.worlds.size(); ++i) {
       const World& w = e.worlds[i];
       const WorldConfig& wc = e.world_configs[i];
-      worlds.push_back(KernelWorld{w.rows(), w.cols(), w.topology() == Topology::torus,
-                                   w.cells(), w.energy_indices(), wc.energy_per_cell,
-                                   wc.maintenance_per_home, wc.energy_regrowth_delay,
-                                   w.variables(), w.variable_slots()});
+      KernelWorld k{w.rows(), w.cols(), w.topology() == Topology::torus,
+                    w.cells(), w.energy_indices(), wc.energy_per_cell,
+                    wc.maintenance_per_home, wc.energy_regrowth_delay,
+                    w.variables(), w.variable_slots()};
+      if (sensing) {
+        SenseTables& t = sense_tables[i];
+        t = SenseTables(w);
+        k.probe = t.probe.data();
+        k.energy_scent = t.energy_scent.data();
+        k.home_scent = t.home_scent.data();
+        k.energy_cell = t.energy_cell.data();
+        k.energy_count = int(t.energy_cell.size());
+      }
+      worlds.push_back(k);
       cells = std::max(cells, w.energy_cells());
       variable_cells = std::max(variable_cells, w.variable_cells());
     }
@@ -205,7 +279,8 @@ struct PopulationEvaluator::Impl {
                       weights.get(), context.get(), hidden.get(), full_from.data(),
                       shape.inputs, int(vars.size()), vars.data(), variable_cells,
                       levels.data(), var_full_from.data(), !shape.activations.empty(),
-                      layer_activation.data()};
+                      layer_activation.data(), !a.senses.paper(), a.senses,
+                      kInputs + variable_inputs(a.variables)};
   }
 
   // Lives every genome in every trial: lives[g * trials.size() + t].
@@ -233,6 +308,7 @@ struct PopulationEvaluator::Impl {
   std::vector<std::size_t> layer_w, layer_b;
   std::vector<Activation> layer_activation;
   std::vector<KernelWorld> worlds;
+  std::vector<SenseTables> sense_tables;  // per world, with further senses only
   int energy_cells = 1;
   std::vector<int> full_from;
   std::vector<KernelVariable> vars;

@@ -11,6 +11,58 @@
 namespace ala {
 namespace {
 
+// The distance from (row, col) to the nearest cell of the world for which `is` holds, or -1:
+// every cell looked at, as plainly as the sense reads.
+template <class Is>
+int nearest(const World& world, int row, int col, Is is) {
+  int best = -1;
+  for (int r = 0; r < world.rows(); ++r)
+    for (int c = 0; c < world.cols(); ++c)
+      if (is(r, c)) {
+        const int d = world.distance(row, col, r, c);
+        if (best < 0 || d < best) best = d;
+      }
+  return best;
+}
+
+// The further senses (senses.hpp), from input j on. `full(e)` says whether energy cell e is full
+// now; `last` is the previous step's action, or -1 on the first step.
+template <class Full>
+void sense_further(const World& world, const Senses& senses, int row, int col, int last,
+                   Full full, std::vector<double>& x, int j) {
+  // Here, then north, east, south, west: the cells a move would reach (a wall: here).
+  int probe_row[5], probe_col[5];
+  for (int d = 0; d < 5; ++d) {
+    probe_row[d] = row;
+    probe_col[d] = col;
+    world.move(Action(d), probe_row[d], probe_col[d]);
+  }
+  auto full_energy = [&](int r, int c) {
+    return world.cell(r, c) == Cell::energy && full(world.energy_index(r, c));
+  };
+  if (senses.neighbours)
+    for (int d = 1; d < 5; ++d) {
+      const int r = probe_row[d], c = probe_col[d];
+      x[j++] = world.cell(r, c) == Cell::home ? 1.0 : 0.0;
+      x[j++] = world.cell(r, c) == Cell::energy ? 1.0 : 0.0;
+      x[j++] = full_energy(r, c) ? 1.0 : 0.0;
+    }
+  if (senses.smell) {
+    auto any_energy = [&](int r, int c) { return world.cell(r, c) == Cell::energy; };
+    auto home = [&](int r, int c) { return world.cell(r, c) == Cell::home; };
+    for (int d = 0; d < 5; ++d)
+      x[j++] = scent(nearest(world, probe_row[d], probe_col[d], full_energy), world.rows(),
+                     world.cols());
+    for (int d = 0; d < 5; ++d)
+      x[j++] = scent(nearest(world, probe_row[d], probe_col[d], any_energy), world.rows(),
+                     world.cols());
+    for (int d = 0; d < 5; ++d)
+      x[j++] = scent(nearest(world, probe_row[d], probe_col[d], home), world.rows(), world.cols());
+  }
+  if (senses.last_action)
+    for (int k = 0; k < 5; ++k) x[j++] = last == k ? 1.0 : 0.0;
+}
+
 template <bool kRecord>
 LifeRecord live_impl(const Environment& env, std::span<const double> g, const Trial& trial) {
   const NetworkShape n = NetworkShape::from(env.network);
@@ -34,6 +86,7 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
 
   LifeRecord record;
   int age = 0;
+  int last_action = -1;  // the previous step's action (the last_action sense)
   while (true) {
     // 1. Sense.
     const Cell here = world.cell(row, col);
@@ -47,11 +100,16 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
     const int here_var = world.variable(row, col);
     const int slot = world.variable_slot(row, col);
     const bool on_full_var = here_var >= 0 && var_empty_for[slot] == 0;
-    for (int v = 0, j = kInputs; v < int(vars.size()); ++v) {
+    int j = kInputs;
+    for (int v = 0; v < int(vars.size()); ++v) {
       x[j++] = here_var == v ? 1.0 : 0.0;
       if (vars[v].regrowth_delay > 0) x[j++] = here_var == v && on_full_var ? 1.0 : 0.0;
       x[j++] = level[v];
     }
+    // Then the further senses.
+    if (!a.senses.paper())
+      sense_further(world, a.senses, row, col, last_action,
+                    [&](int cell) { return empty_for[std::size_t(cell)] == 0; }, x, j);
 
     // 2. Think: bias, then inputs, then context, in index order.
     bool finite = true;
@@ -98,6 +156,7 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
       if (forced >= 0) best = forced;
     }
     const auto action = Action(best);
+    last_action = best;
     for (int k = 0; k < n.context; ++k) context[k] = h1[k];
 
     // 4. Move.
@@ -136,7 +195,7 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
     // 8. Age.
     ++age;
     if constexpr (kRecord)
-      record.steps.push_back({age, action, row, col, energy, maintenance, level});
+      record.steps.push_back({age, action, row, col, energy, maintenance, level, x});
 
     // 9. Death.
     if (energy <= kEmptyLevel) {
@@ -176,6 +235,7 @@ LifeRecord live_recorded(const Environment& env, std::span<const double> genes,
   LifeRecord r = live_impl<true>(env, genes, trial);
   r.cause = cause_name(r.life, env.agent);
   for (const VariableConfig& v : env.agent.variables) r.variable_names.push_back(v.name);
+  if (!env.agent.senses.paper()) r.input_names = input_names(env.agent.variables, env.agent.senses);
   return r;
 }
 

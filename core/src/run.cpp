@@ -8,6 +8,7 @@
 #include "ala/optimiser.hpp"
 #include "ala/population_evaluator.hpp"
 #include "ala/thread_pool.hpp"
+#include "ala/world_resample.hpp"
 
 namespace ala {
 namespace {
@@ -27,7 +28,8 @@ std::uint64_t hash_genes(std::span<const double> g) {
 
 Run::Run(std::shared_ptr<const JobConfig> config, int index)
     : config_(std::move(config)),
-      env_(std::make_shared<const Environment>(*config_)),
+      env_(std::make_shared<const Environment>(
+          *config_, training_worlds_at(*config_, run_seed(*config_, index), 1))),
       test_env_(config_->test_worlds.empty()
                     ? nullptr
                     : std::make_shared<const Environment>(*config_, config_->test_worlds)),
@@ -89,8 +91,11 @@ TestResult Run::test(int generation) const {
 }
 
 void Run::restored() {
+  if (resamples(*config_))
+    env_ = std::make_shared<const Environment>(
+        *config_, training_worlds_at(*config_, seed_, generation_ + 1));
   trials_ = draw_trials(*env_, seed_, generation_ + 1, TrialStream::training);
-  if (stochastic_ && !finished_) mark_copies();
+  if ((stochastic_ || redraws_at(*config_, generation_ + 1)) && !finished_) mark_copies();
   best_test_.reset();
   if (test_env_ && generation_ > 0 && best_.fitness != kUnknownFitness)
     best_test_ = test(generation_);
@@ -161,7 +166,12 @@ GenerationStats Run::complete_generation() {
   if (!finished_) {
     optimiser_->next_generation(population_, rng_, next_);
     std::swap(population_, next_);
-    if (stochastic_) {
+    // Fresh worlds (world_resample.hpp) for the next generation.
+    const bool redrawn = redraws_at(*config_, generation_ + 1);
+    if (redrawn)
+      env_ = std::make_shared<const Environment>(
+          *config_, training_worlds_at(*config_, seed_, generation_ + 1));
+    if (stochastic_ || redrawn) {
       // New draws: what a genome scored last generation says nothing certain about this one.
       std::fill(population_.fitness.begin(), population_.fitness.end(), kUnknownFitness);
       mark_copies();

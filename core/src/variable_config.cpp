@@ -141,4 +141,26 @@ json variables_to_json(const std::vector<VariableConfig>& vs) {
   return list;
 }
 
+std::vector<std::string> input_names(const std::vector<VariableConfig>& vs, const Senses& s) {
+  std::vector<std::string> n = {"home", "energy_cell", "full_energy_cell", "energy",
+                                "maintenance"};
+  for (const VariableConfig& v : vs) {
+    n.push_back(v.name + "_cell");
+    if (v.regrowth_delay > 0) n.push_back("full_" + v.name + "_cell");
+    n.push_back(v.name);
+  }
+  static const char* const kWays[] = {"here", "north", "east", "south", "west"};
+  if (s.neighbours)
+    for (int d = 1; d < 5; ++d)
+      for (const char* what : {"_home", "_energy_cell", "_full_energy_cell"})
+        n.push_back(kWays[d] + std::string(what));
+  if (s.smell)
+    for (const char* what : {"scent_full_energy_", "scent_energy_", "scent_home_"})
+      for (const char* way : kWays) n.push_back(what + std::string(way));
+  if (s.last_action)
+    for (const char* a : {"stay", "north", "east", "south", "west"})
+      n.push_back("last_" + std::string(a));
+  return n;
+}
+
 }  // namespace ala

@@ -41,6 +41,16 @@ void World::move(Action a, int& row, int& col) const {
   }
 }
 
+int World::distance(int row, int col, int to_row, int to_col) const {
+  int dr = row > to_row ? row - to_row : to_row - row;
+  int dc = col > to_col ? col - to_col : to_col - col;
+  if (topology_ == Topology::torus) {
+    dr = dr < rows_ - dr ? dr : rows_ - dr;
+    dc = dc < cols_ - dc ? dc : cols_ - dc;
+  }
+  return dr + dc;
+}
+
 const char* to_string(Action a) {
   static constexpr const char* kNames[] = {"stay", "north", "east", "south", "west"};
   return kNames[int(a)];

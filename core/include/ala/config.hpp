@@ -17,6 +17,8 @@
 
 #include "ala/network_shape.hpp"
 #include "ala/optimiser_config.hpp"
+#include "ala/senses.hpp"
+#include "ala/world_resample.hpp"
 #include "ala/variable_config.hpp"
 
 namespace ala {
@@ -37,6 +39,9 @@ struct WorldConfig {
   // `test_worlds`): its own "start", else agent.start when given, else the first home cell of a
   // generated world, else [0, 0]. Unset for the single `world`: agent.start applies.
   std::optional<std::pair<int, int>> start;
+  // Set for a world of a generator entry with "resample_every" (world_resample.hpp): redrawn
+  // during training. The layout above is its draw 0.
+  std::optional<WorldResample> resample;
 };
 
 struct AgentConfig {
@@ -51,11 +56,15 @@ struct AgentConfig {
   int max_age = 500;
   // agent.start = "random": every life starts on a uniformly drawn empty cell.
   bool random_start = false;
+  // agent.start was given (else each generated world of a list starts on its first home cell).
+  bool start_given = false;
   // With this probability the chosen action is replaced by a uniformly random one (of 5).
   double slip_probability = 0.0;
   // Further internal variables (water, ...), in the order the network senses them and their
   // deaths are checked: after energy and maintenance. Empty for the paper's agent.
   std::vector<VariableConfig> variables;
+  // What the agent senses beyond its own cell (senses.hpp); the paper's agent: only its cell.
+  Senses senses;
 };
 
 // A life is stochastic when it draws random numbers (slips or a random start).

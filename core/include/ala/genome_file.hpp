@@ -1,7 +1,10 @@
 // GenomeFile is the exchange format of one genome (SPEC section 10): its network, its genes in
 // the layout of SPEC section 4, and where it was found: its fitness as an age (the mean age over
 // its training lives, a whole number with one life) and, for a job with test worlds, its
-// test_mean and test_survived. Genes are written as JSON numbers that
+// test_mean and test_survived; and what it needs to live again where it was found (SPEC section
+// 13): the job's agent (its senses and further variables among it) and its training and test
+// worlds, absent from a genome written by hand (the defaults then apply). Genes are written as
+// JSON numbers that
 // read back as the same double. Reading checks everything and throws InputError naming the field.
 #pragma once
 
@@ -11,6 +14,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "ala/config.hpp"
 #include "ala/network_shape.hpp"
 
 namespace ala {
@@ -24,6 +28,9 @@ struct GenomeFile {
   std::optional<std::int64_t> job;
   std::optional<int> run;
   std::optional<int> generation;
+  // The job it was found in: its agent, worlds and test worlds (the rest of it is not written),
+  // with the genome's network. Fields "agent", "worlds", "test_worlds" of the file.
+  std::optional<JobConfig> origin;
 };
 
 nlohmann::json to_json(const GenomeFile& g);

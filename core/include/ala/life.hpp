@@ -45,6 +45,7 @@ struct LifeStep {
   double energy;
   double maintenance;
   std::vector<double> variables;  // the further variables' levels, in agent.variables' order
+  std::vector<double> inputs;     // what the network sensed at this step, before it acted
 };
 
 struct LifeRecord {
@@ -52,6 +53,9 @@ struct LifeRecord {
   std::vector<LifeStep> steps;  // steps[k] is the state after step k+1
   std::string cause;            // cause_name(life, agent)
   std::vector<std::string> variable_names;  // of LifeStep::variables
+  // With further senses (agent.senses), the names of LifeStep::inputs (input_names()); empty
+  // for the paper's senses, whose record leaves the inputs out.
+  std::vector<std::string> input_names;
 };
 
 // Everything a life depends on besides the genome and its trial: the worlds a genome lives in

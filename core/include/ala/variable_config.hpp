@@ -16,6 +16,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "ala/network_shape.hpp"
+#include "ala/senses.hpp"
 
 namespace ala {
 
@@ -32,11 +33,18 @@ struct VariableConfig {
 
 // Most further variables an agent may have.
 inline constexpr int kMaxVariables = 8;
-static_assert(kMaxInputs == kInputs + 3 * kMaxVariables);
+static_assert(kMaxInputs == kInputs + 3 * kMaxVariables + kMaxSenseInputs);
 
 // The network inputs of one variable (2 or 3), and of all of them.
 inline int variable_inputs(const VariableConfig& v) { return v.regrowth_delay > 0 ? 3 : 2; }
 int variable_inputs(const std::vector<VariableConfig>& vs);
+
+// The names of a network's inputs in order, for records and charts: "home", "energy_cell",
+// "full_energy_cell", "energy", "maintenance"; per variable "<name>_cell", "full_<name>_cell"
+// (if it regrows), "<name>"; then the senses': "north_home", "north_energy_cell",
+// "north_full_energy_cell", ... ; "scent_full_energy_here", "scent_full_energy_north", ...,
+// "scent_energy_*", "scent_home_*"; "last_stay", "last_north", ...
+std::vector<std::string> input_names(const std::vector<VariableConfig>& vs, const Senses& s);
 
 // Index of the variable whose cell letter is `c`, or -1.
 int variable_with_cell(const std::vector<VariableConfig>& vs, char c);

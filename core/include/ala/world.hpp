@@ -44,6 +44,9 @@ class World {
   // Where a move from (row, col) lands under the topology. A stay returns the same cell; a move
   // into a bounded edge leaves the agent where it is.
   void move(Action a, int& row, int& col) const;
+  // The number of steps between two cells under the topology (moves only, no walls inside):
+  // the Manhattan distance, on a torus the shorter way round in each direction.
+  int distance(int row, int col, int to_row, int to_col) const;
 
  private:
   int index(int row, int col) const { return row * cols_ + col; }

@@ -1,0 +1,73 @@
+// Parsing of agent.senses; the senses themselves are computed by the two evaluators.
+#include "ala/senses.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "ala/input_error.hpp"
+
+namespace ala {
+namespace {
+
+using nlohmann::json;
+
+constexpr std::pair<const char*, Sense> kSenses[] = {{"cell", Sense::cell},
+                                                     {"neighbours", Sense::neighbours},
+                                                     {"smell", Sense::smell},
+                                                     {"last_action", Sense::last_action}};
+
+std::string names() {
+  std::string s;
+  for (const auto& [name, sense] : kSenses) s += std::string(s.empty() ? "" : ", ") + '"' + name + '"';
+  return s;
+}
+
+std::string shown(const json& v) {
+  std::string s = v.dump();
+  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+}
+
+}  // namespace
+
+int sense_inputs(const Senses& s) {
+  return (s.neighbours ? kNeighbourInputs : 0) + (s.smell ? kSmellInputs : 0) +
+         (s.last_action ? kLastActionInputs : 0);
+}
+
+Senses parse_senses(const json* j) {
+  Senses s;
+  if (!j) return s;
+  const std::string field = "agent.senses";
+  if (!j->is_array() || j->empty())
+    throw InputError(field, "must be a non-empty list of senses, of " + names() + " (got " +
+                                shown(*j) + ")");
+  bool seen[std::size(kSenses)] = {};
+  for (std::size_t i = 0; i < j->size(); ++i) {
+    const json& v = (*j)[i];
+    const std::string at = field + "[" + std::to_string(i) + "]";
+    int which = -1;
+    for (std::size_t k = 0; k < std::size(kSenses); ++k)
+      if (v.is_string() && v.get<std::string>() == kSenses[k].first) which = int(k);
+    if (which < 0) throw InputError(at, "must be one of " + names() + " (got " + shown(v) + ")");
+    if (seen[which]) throw InputError(at, "names " + shown(v) + " twice");
+    seen[which] = true;
+  }
+  if (!seen[int(Sense::cell)])
+    throw InputError(field, "must hold \"cell\" (the paper's five inputs come first; got " +
+                                shown(*j) + ")");
+  s.neighbours = seen[int(Sense::neighbours)];
+  s.smell = seen[int(Sense::smell)];
+  s.last_action = seen[int(Sense::last_action)];
+  return s;
+}
+
+json senses_to_json(const Senses& s) {
+  json list = json::array({"cell"});
+  if (s.neighbours) list.push_back("neighbours");
+  if (s.smell) list.push_back("smell");
+  if (s.last_action) list.push_back("last_action");
+  return list;
+}
+
+const char* to_string(Sense s) { return kSenses[int(s)].first; }
+
+}  // namespace ala
