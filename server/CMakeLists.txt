@@ -15,6 +15,7 @@ add_library(ala_cli STATIC
   cli/train_command.cpp
   cli/evaluate_command.cpp
   cli/study_command.cpp
+  cli/worlds_command.cpp
 )
 target_include_directories(ala_cli PUBLIC .)
 target_link_libraries(ala_cli PUBLIC ala::core CLI11::CLI11 PRIVATE ala_study ala_warnings)

@@ -1,4 +1,4 @@
-// alad: the ALA command line and daemon. Subcommands: train, evaluate, study, serve. One CLI11 parser:
+// alad: the ALA command line and daemon. Subcommands: train, evaluate, worlds, study, serve. One CLI11 parser:
 // the subcommands declare their own options (add_train_options, add_evaluate_options,
 // add_serve_flags); serve's and study's arguments are handed on to their own parsers (parse_serve_options,
 // which reads them with the same declarations and adds the environment; study_main).
@@ -16,6 +16,7 @@
 #include "cli/study_command.hpp"
 #include "cli/train_command.hpp"
 #include "cli/usage_error.hpp"
+#include "cli/worlds_command.hpp"
 #include "daemon/serve_command.hpp"
 
 namespace {
@@ -50,6 +51,11 @@ int main(int argc, char** argv) {
   CLI::App* evaluate_cmd =
       app.add_subcommand("evaluate", "live one genome once and print its life record");
   ala::cli::add_evaluate_options(*evaluate_cmd, evaluate);
+
+  ala::cli::WorldsOptions worlds;
+  CLI::App* worlds_cmd = app.add_subcommand(
+      "worlds", "list a job's worlds; with --bound, how many any agent could live in");
+  ala::cli::add_worlds_options(*worlds_cmd, worlds);
 
   // serve's own parser (daemon/serve_options) reads its arguments, so that its flags, help and
   // environment are checked in one place: here they are only passed on, unparsed.
@@ -106,6 +112,10 @@ int main(int argc, char** argv) {
     if (train_cmd->parsed()) {
       command = "alad train";
       return ala::cli::train_main(train);
+    }
+    if (worlds_cmd->parsed()) {
+      command = "alad worlds";
+      return ala::cli::worlds_main(worlds);
     }
     if (evaluate_cmd->parsed()) {
       command = "alad evaluate";

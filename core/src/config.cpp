@@ -115,7 +115,8 @@ constexpr std::pair<const char*, CrossoverKind> kCrossovers[] = {
     {"one_point", CrossoverKind::one_point}, {"two_point", CrossoverKind::two_point},
     {"uniform", CrossoverKind::uniform}};
 constexpr std::pair<const char*, StopWhenSolved> kStops[] = {{"run", StopWhenSolved::run},
-                                                             {"job", StopWhenSolved::job}};
+                                                             {"job", StopWhenSolved::job},
+                                                             {"never", StopWhenSolved::never}};
 constexpr std::pair<const char*, Aggregate> kAggregates[] = {{"mean", Aggregate::mean},
                                                              {"min", Aggregate::min}};
 

@@ -145,8 +145,10 @@ GenerationStats Run::complete_generation() {
 
   // The best of this generation is its first genome of the highest age; it replaces the run's
   // best only when strictly better, so the earliest find is kept.
+  // With worlds redrawn during training, scores of different generations are of different
+  // worlds: the run's best is then the best of its last generation.
   const auto top = std::max_element(population_.fitness.begin(), population_.fitness.end());
-  if (*top > best_.fitness) {
+  if (*top > best_.fitness || resamples(*config_)) {
     const auto i = std::size_t(top - population_.fitness.begin());
     const auto genes = population_.genome(i);
     best_.genes.assign(genes.begin(), genes.end());
@@ -161,7 +163,8 @@ GenerationStats Run::complete_generation() {
   }
 
   solved_ = *top == solved_at;
-  finished_ = solved_ || generation_ >= config_->ga.max_generations;
+  finished_ = (solved_ && config_->stop_when_solved != StopWhenSolved::never) ||
+              generation_ >= config_->ga.max_generations;
   copy_of_.clear();
   if (!finished_) {
     optimiser_->next_generation(population_, rng_, next_);

@@ -34,7 +34,9 @@ void add_evaluate_options(CLI::App& evaluate, EvaluateOptions& o) {
   evaluate.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   evaluate.add_option("--genome", o.genome, "the genome file (SPEC.md section 10); - reads stdin")
       ->type_name("G.json");
-  evaluate.add_option("--config", o.config, "the job configuration whose world and agent to use")
+  evaluate.add_option("--config", o.config,
+                      "the job configuration whose world and agent to use (default: those the\n"
+                      "genome file names, else Table 1)")
       ->type_name("JOB.json");
   evaluate
       .add_option("--world", o.world,
@@ -58,6 +60,13 @@ int evaluate_main(const EvaluateOptions& o) {
   if (config_path) {
     read_job_config(*config_path);  // checks it, naming the file
     raw = read_json(*config_path);
+  }
+  // Without a configuration, the genome lives where it was found (its agent and worlds), when
+  // its file says.
+  if (!config_path && genome.origin) {
+    const json found = to_json(genome);
+    for (const char* key : {"agent", "worlds", "test_worlds"})
+      if (found.contains(key)) raw[key] = found[key];
   }
   std::string source = config_path ? *config_path : "configuration";
   if (!o.world.empty()) {
@@ -115,6 +124,11 @@ int evaluate_main(const EvaluateOptions& o) {
                      std::to_string(genome.network.context) + " context, " +
                      activations(genome.network.activation, genome.network.activations) + ")");
 
+  if (genome.origin && !(config.agent.senses == genome.origin->agent.senses))
+    throw UsageError(config_path.value_or(source) + ": agent.senses: the configuration's agent "
+                     "senses " + senses_to_json(config.agent.senses).dump() +
+                     ", but the genome was found by an agent that senses " +
+                     senses_to_json(genome.origin->agent.senses).dump());
   if (n.inputs != genome.network.inputs)
     throw UsageError(config_path.value_or(source) + ": agent.variables: the agent senses " +
                      std::to_string(n.inputs) + " inputs (5 and those of agent.variables), but "

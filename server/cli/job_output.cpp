@@ -49,6 +49,7 @@ GenomeFile genome_file(const JobConfig& c, const Run& r) {
   }
   g.run = r.index();
   g.generation = r.best().generation;
+  g.origin = c;
   return g;
 }
 

@@ -25,7 +25,14 @@ namespace ala {
 
 enum class Topology { torus, bounded };
 enum class CrossoverKind { one_point, two_point, uniform };
-enum class StopWhenSolved { run, job };
+// When a solved run stops: by itself ("run"), with every run of its job ("job"), or never: it
+// lives its max_generations (for worlds redrawn each generation, where solving a draw is luck).
+enum class StopWhenSolved { run, job, never };
+// How the runs of a job are scheduled: each on its own ("run"; also for "never"), or in lockstep
+// ("job"). What the stores keep in their stop_when_solved column.
+inline const char* scheduling_unit(StopWhenSolved s) {
+  return s == StopWhenSolved::job ? "job" : "run";
+}
 // How a genome's lives (worlds x episodes) make its fitness: their mean age, or the lowest.
 enum class Aggregate { mean, min };
 

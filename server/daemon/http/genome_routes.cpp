@@ -75,6 +75,12 @@ HttpResponse post_evaluate(ApiContext& c, const HttpRequest& request) {
     return genome_file_from_json(body["genome"]);
   });
   json config_json = json::object();
+  // Without a configuration, the genome lives where it was found, when its file says.
+  if (!body.contains("config") && genome.origin) {
+    const json found = to_json(genome);
+    for (const char* key : {"agent", "worlds", "test_worlds"})
+      if (found.contains(key)) config_json[key] = found[key];
+  }
   if (body.contains("config")) {
     if (!body["config"].is_object())
       raise(ErrorCode::invalid_config, "config: must be an object", "config");
@@ -90,12 +96,19 @@ HttpResponse post_evaluate(ApiContext& c, const HttpRequest& request) {
   const bool own_network = !config_json.contains("network");
   JobConfig config = parse_with(ErrorCode::invalid_config, "config",
                                 [&] { return parse_job_config(config_json); });
+  if (genome.origin && !(config.agent.senses == genome.origin->agent.senses))
+    raise(ErrorCode::invalid_genome,
+          "genome.agent.senses: the genome was found by an agent that senses " +
+              senses_to_json(genome.origin->agent.senses).dump() +
+              ", but the configuration's agent senses " +
+              senses_to_json(config.agent.senses).dump(),
+          "genome.agent.senses");
   // The inputs follow from agent.variables; a genome made for other variables cannot live here.
   if (genome.network.inputs != config.network.inputs)
     raise(ErrorCode::invalid_genome,
           "genome.network.inputs: the genome has " + std::to_string(genome.network.inputs) +
               " inputs, but the configuration's agent senses " +
-              std::to_string(config.network.inputs) + " (5 and those of agent.variables)",
+              std::to_string(config.network.inputs) + " (5 and those of agent.variables and agent.senses)",
           "genome.network.inputs");
   if (own_network) {
     config.network = network_config(genome.network);

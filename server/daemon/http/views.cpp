@@ -87,6 +87,7 @@ json genome_view(const StoredGenome& g, std::int64_t job) {
   file.job = job;
   file.run = g.run;
   file.generation = g.generation;
+  file.origin = *g.config;
   return to_json(file);
 }
 

@@ -30,7 +30,7 @@ std::int64_t PostgresStore::Session::insert_job(pqxx::transaction_base& tx,
   const std::int64_t id =
       tx.exec_params1("INSERT INTO jobs (name, status, config, stop_when_solved, study_id, "
                       "study_job) VALUES ($1, 'queued', $2, $3, $4, $5) RETURNING id",
-                      config.name, canonical, to_string(config.stop_when_solved),
+                      config.name, canonical, scheduling_unit(config.stop_when_solved),
                       Nullable(study_id).get(), Nullable(study_job).get())[0]
           .as<std::int64_t>();
   tx.exec_params("INSERT INTO runs (job_id, run, seed, status) "

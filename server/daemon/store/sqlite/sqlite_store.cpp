@@ -165,7 +165,7 @@ std::int64_t SqliteStore::Connection::insert_job(const JobConfig& config,
   db_.prepare("INSERT INTO jobs (name, status, config, stop_when_solved) VALUES (?, 'queued', ?, ?)")
       .bind(1, config.name)
       .bind(2, canonical)
-      .bind(3, to_string(config.stop_when_solved))
+      .bind(3, scheduling_unit(config.stop_when_solved))
       .run();
   const std::int64_t id = db_.last_insert_rowid();
   Statement insert_run =
