@@ -1262,6 +1262,15 @@ components:
                       placed after the homes and energy cells.
                     type: object
                     additionalProperties: {type: integer, minimum: 0, maximum: 4096}
+              resample_every:
+                description: |
+                  Training worlds only: the entry's worlds are drawn anew every this many
+                  generations (docs/generalisation.md), each draw a pure function of the
+                  generator, the run's seed and the draw; a draw never repeats a test world's
+                  task. The run's best genome is then the best of its last generation.
+                type: integer
+                minimum: 1
+                maximum: 1000000
               topology: {type: string, enum: [torus, bounded]}
               energy_per_cell: {type: number, minimum: 0, maximum: 1000000}
               maintenance_per_home: {type: number, minimum: 0, maximum: 1000000}
@@ -1301,6 +1310,20 @@ components:
         maintenance_cost: {type: number, minimum: 0, maximum: 1000000}
         max_age: {type: integer, minimum: 1, maximum: 100000}
         variables: {$ref: "#/components/schemas/Variables"}
+        senses: {$ref: "#/components/schemas/Senses"}
+
+    Senses:
+      description: |
+        What the agent senses (docs/generalisation.md): `cell` (the paper's five inputs, always
+        first and required), `neighbours` (12 inputs: home, energy cell, full energy cell for
+        north, east, south, west), `smell` (15: the scents of full energy cells, of all energy
+        cells and of homes, 1 - d / (rows + cols) for the nearest at distance d, here and at
+        each neighbour), `last_action` (5: the previous action, one-hot). Inputs follow the
+        variables' in that order, whatever the order of the list. Default `["cell"]`.
+      type: array
+      minItems: 1
+      uniqueItems: true
+      items: {type: string, enum: [cell, neighbours, smell, last_action]}
 
     Variables:
       description: |
@@ -1388,7 +1411,10 @@ components:
         name: {type: string, maxLength: 200}
         seed: {type: integer, minimum: 0, maximum: 9007199254740991}
         runs: {type: integer, minimum: 1, maximum: 100}
-        stop_when_solved: {type: string, enum: [run, job]}
+        stop_when_solved:
+          description: "`never`: a run lives its max_generations even when it solves (for worlds redrawn during training)."
+          type: string
+          enum: [run, job, never]
         world: {$ref: "#/components/schemas/WorldConfigInput"}
         worlds:
           description: Training worlds instead of `world` (not both).
@@ -1419,13 +1445,35 @@ components:
         name: {type: string, maxLength: 200}
         seed: {type: integer, minimum: 0, maximum: 9007199254740991}
         runs: {type: integer, minimum: 1, maximum: 100}
-        stop_when_solved: {type: string, enum: [run, job]}
+        stop_when_solved:
+          description: "`never`: a run lives its max_generations even when it solves (for worlds redrawn during training)."
+          type: string
+          enum: [run, job, never]
         world: {$ref: "#/components/schemas/WorldConfig"}
         worlds:
-          description: The training worlds, generated ones as the layouts used, each with its start.
+          description: |
+            The training worlds, generated ones as the layouts used, each with its start; an
+            entry redrawn during training (`resample_every`) stays its generator entry.
           type: array
           minItems: 1
-          items: {$ref: "#/components/schemas/WorldConfig"}
+          items:
+            oneOf:
+              - $ref: "#/components/schemas/WorldConfig"
+              - $ref: "#/components/schemas/ResampledWorlds"
+
+    ResampledWorlds:
+      description: A generator entry of training worlds redrawn every `resample_every` generations.
+      type: object
+      additionalProperties: false
+      required: [generate, resample_every, topology, energy_per_cell, maintenance_per_home,
+                 energy_regrowth_delay]
+      properties:
+        generate: {$ref: "#/components/schemas/WorldListInput/items/oneOf/1/properties/generate"}
+        resample_every: {type: integer, minimum: 1, maximum: 1000000}
+        topology: {type: string, enum: [torus, bounded]}
+        energy_per_cell: {type: number, minimum: 0}
+        maintenance_per_home: {type: number, minimum: 0}
+        energy_regrowth_delay: {type: integer, minimum: 0}
         test_worlds:
           type: array
           minItems: 1
@@ -1480,7 +1528,7 @@ components:
       description: SPEC.md section 2, every field present.
       type: object
       additionalProperties: false
-      required: [start, initial_energy, initial_maintenance, max_energy, max_maintenance,
+      required: [initial_energy, initial_maintenance, max_energy, max_maintenance,
                  energy_cost, maintenance_cost, max_age]
       properties:
         start:
@@ -1502,6 +1550,9 @@ components:
         variables:
           description: Present only when the job declares further variables; every field given.
           allOf: [{$ref: "#/components/schemas/Variables"}]
+        senses:
+          description: Present only when the agent senses more than its cell.
+          allOf: [{$ref: "#/components/schemas/Senses"}]
 
     NetworkConfig:
       description: SPEC.md section 3, every field present; `context` at most `hidden`.
@@ -1697,6 +1748,22 @@ components:
         job: {type: integer, minimum: 0}
         run: {type: integer, minimum: 0, maximum: 100000}
         generation: {type: integer, minimum: 0, maximum: 1000000000}
+        agent:
+          description: Where it was found (SPEC.md section 13) - the job's agent, senses among it.
+            A genome without it lives with the defaults.
+          $ref: "#/components/schemas/AgentConfig"
+        worlds:
+          description: The job's training worlds (as its configuration lists them).
+          type: array
+          minItems: 1
+          items:
+            oneOf:
+              - $ref: "#/components/schemas/WorldConfig"
+              - $ref: "#/components/schemas/ResampledWorlds"
+        test_worlds:
+          type: array
+          minItems: 1
+          items: {$ref: "#/components/schemas/WorldConfig"}
 
     StoredGenome:
       description: A genome file as the daemon serves it, saying where it was found.
@@ -1719,6 +1786,10 @@ components:
       additionalProperties: false
       required: [age, cause, steps]
       properties:
+        inputs:
+          description: Only with agent.senses beyond `cell` - the names of each step's `inputs`.
+          type: array
+          items: {type: string}
         age: {type: integer, minimum: 0}
         cause:
           description: energy, maintenance, brain, max_age, or the name of a variable of
@@ -1741,6 +1812,11 @@ components:
                 description: Only with agent.variables; each variable's level, by name.
                 type: object
                 additionalProperties: {type: number}
+              inputs:
+                description: Only with agent.senses beyond `cell` - what the network sensed at
+                  this step, before it acted, named by the record's `inputs`.
+                type: array
+                items: {type: number}
 
     Lives:
       description: |
@@ -1758,6 +1834,7 @@ components:
             additionalProperties: false
             required: [age, cause, steps, world, episode, start]
             properties:
+              inputs: {$ref: "#/components/schemas/LifeRecord/properties/inputs"}
               age: {type: integer, minimum: 0}
               cause: {$ref: "#/components/schemas/LifeRecord/properties/cause"}
               steps: {$ref: "#/components/schemas/LifeRecord/properties/steps"}
