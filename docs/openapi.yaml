@@ -1323,7 +1323,7 @@ components:
       type: array
       minItems: 1
       uniqueItems: true
-      items: {type: string, enum: [cell, neighbours, smell, last_action]}
+      items: {type: string, enum: [cell, neighbours, smell, drive, last_action]}
 
     Variables:
       description: |
@@ -1460,20 +1460,6 @@ components:
             oneOf:
               - $ref: "#/components/schemas/WorldConfig"
               - $ref: "#/components/schemas/ResampledWorlds"
-
-    ResampledWorlds:
-      description: A generator entry of training worlds redrawn every `resample_every` generations.
-      type: object
-      additionalProperties: false
-      required: [generate, resample_every, topology, energy_per_cell, maintenance_per_home,
-                 energy_regrowth_delay]
-      properties:
-        generate: {$ref: "#/components/schemas/WorldListInput/items/oneOf/1/properties/generate"}
-        resample_every: {type: integer, minimum: 1, maximum: 1000000}
-        topology: {type: string, enum: [torus, bounded]}
-        energy_per_cell: {type: number, minimum: 0}
-        maintenance_per_home: {type: number, minimum: 0}
-        energy_regrowth_delay: {type: integer, minimum: 0}
         test_worlds:
           type: array
           minItems: 1
@@ -1489,6 +1475,20 @@ components:
         agent: {$ref: "#/components/schemas/AgentConfig"}
         network: {$ref: "#/components/schemas/NetworkConfig"}
         ga: {$ref: "#/components/schemas/GaConfig"}
+
+    ResampledWorlds:
+      description: A generator entry of training worlds redrawn every `resample_every` generations.
+      type: object
+      additionalProperties: false
+      required: [generate, resample_every, topology, energy_per_cell, maintenance_per_home,
+                 energy_regrowth_delay]
+      properties:
+        generate: {$ref: "#/components/schemas/WorldListInput/items/oneOf/1/properties/generate"}
+        resample_every: {type: integer, minimum: 1, maximum: 1000000}
+        topology: {type: string, enum: [torus, bounded]}
+        energy_per_cell: {type: number, minimum: 0}
+        maintenance_per_home: {type: number, minimum: 0}
+        energy_regrowth_delay: {type: integer, minimum: 0}
 
     OptimiserConfig:
       description: |

@@ -182,6 +182,7 @@ ALA_TARGET inline int nearest_full(const KernelWorld& w, const int* full_from, i
 // senses them.
 ALA_TARGET inline void sense_further(const KernelArgs& a, const Lane& s, const KernelWorld& w,
                                      const int* full_from, int cell, Vec* x, int l) {
+  static_assert(kMaxVariables <= 8);
   int j = a.sense_input;
   const int* p = w.probe + cell * 4;
   const int probes[5] = {cell, p[0], p[1], p[2], p[3]};
@@ -198,6 +199,16 @@ ALA_TARGET inline void sense_further(const KernelArgs& a, const Lane& s, const K
       x[j++][l] = scent(nearest_full(w, full_from, s.age, probes[d]), w.rows, w.cols);
     for (int d = 0; d < 5; ++d) x[j++][l] = w.energy_scent[probes[d]];
     for (int d = 0; d < 5; ++d) x[j++][l] = w.home_scent[probes[d]];
+  }
+  if (a.senses.drive) {
+    double maxima[kMaxVariables];
+    for (int v = 0; v < a.variables; ++v) maxima[v] = a.vars[v].max;
+    const int drive = driving_level(s.energy, a.max_energy, s.maintenance, a.max_maintenance,
+                                    a.levels + l * kMaxVariables, maxima, a.variables);
+    const double* table = drive == 0   ? w.energy_scent
+                          : drive == 1 ? w.home_scent
+                                       : w.variable_scent + (drive - 2) * w.rows * w.cols;
+    for (int d = 0; d < 5; ++d) x[j++][l] = table[probes[d]];
   }
   if (a.senses.last_action)
     for (int k = 0; k < 5; ++k) x[j++][l] = s.last == k ? 1.0 : 0.0;

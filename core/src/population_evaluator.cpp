@@ -68,6 +68,7 @@ struct KernelWorld {
   const double* home_scent = nullptr;
   const int* energy_cell = nullptr;
   int energy_count = 0;
+  const double* variable_scent = nullptr;  // [v * cells + cell], for the drive sense
 };
 
 // Everything the step loop reads, as plain data.
@@ -127,10 +128,11 @@ struct KernelArgs {
 struct SenseTables {
   std::vector<int> probe;
   std::vector<double> energy_scent, home_scent;
+  std::vector<double> variable_scent;  // [v * cells + cell]: the scent of variable v's cells
   std::vector<int> energy_cell;
 
   SenseTables() = default;
-  explicit SenseTables(const World& w) {
+  SenseTables(const World& w, int variables) {
     const int n = w.rows() * w.cols();
     probe.resize(std::size_t(n) * 4);
     for (int c = 0; c < n; ++c)
@@ -142,16 +144,21 @@ struct SenseTables {
     energy_cell.resize(std::size_t(w.energy_cells()));
     for (int c = 0; c < n; ++c)
       if (w.cells()[c] == Cell::energy) energy_cell[std::size_t(w.energy_indices()[c])] = c;
-    energy_scent = scents(w, Cell::energy);
-    home_scent = scents(w, Cell::home);
+    energy_scent = scents(w, [&](int c) { return w.cells()[c] == Cell::energy; });
+    home_scent = scents(w, [&](int c) { return w.cells()[c] == Cell::home; });
+    for (int v = 0; v < variables; ++v) {
+      const std::vector<double> one = scents(w, [&](int c) { return w.variables()[c] == v; });
+      variable_scent.insert(variable_scent.end(), one.begin(), one.end());
+    }
   }
 
  private:
-  std::vector<double> scents(const World& w, Cell kind) const {
+  template <class Is>
+  std::vector<double> scents(const World& w, Is is) const {
     const int n = w.rows() * w.cols();
     std::vector<int> d(std::size_t(n), -1), queue;
     for (int c = 0; c < n; ++c)
-      if (w.cells()[c] == kind) {
+      if (is(c)) {
         d[std::size_t(c)] = 0;
         queue.push_back(c);
       }
@@ -242,11 +249,12 @@ struct PopulationEvaluator::Impl {
                     w.variables(), w.variable_slots()};
       if (sensing) {
         SenseTables& t = sense_tables[i];
-        t = SenseTables(w);
+        t = SenseTables(w, int(e.agent.variables.size()));
         k.probe = t.probe.data();
         k.energy_scent = t.energy_scent.data();
         k.home_scent = t.home_scent.data();
         k.energy_cell = t.energy_cell.data();
+        k.variable_scent = t.variable_scent.data();
         k.energy_count = int(t.energy_cell.size());
       }
       worlds.push_back(k);

@@ -26,10 +26,11 @@ int nearest(const World& world, int row, int col, Is is) {
 }
 
 // The further senses (senses.hpp), from input j on. `full(e)` says whether energy cell e is full
-// now; `last` is the previous step's action, or -1 on the first step.
+// now; `last` is the previous step's action, or -1 on the first step; `drive` the level that
+// drives the agent (driving_level).
 template <class Full>
 void sense_further(const World& world, const Senses& senses, int row, int col, int last,
-                   Full full, std::vector<double>& x, int j) {
+                   int drive, Full full, std::vector<double>& x, int j) {
   // Here, then north, east, south, west: the cells a move would reach (a wall: here).
   int probe_row[5], probe_col[5];
   for (int d = 0; d < 5; ++d) {
@@ -58,6 +59,16 @@ void sense_further(const World& world, const Senses& senses, int row, int col, i
                      world.cols());
     for (int d = 0; d < 5; ++d)
       x[j++] = scent(nearest(world, probe_row[d], probe_col[d], home), world.rows(), world.cols());
+  }
+  if (senses.drive) {
+    auto needed = [&](int r, int c) {
+      return drive == 0   ? world.cell(r, c) == Cell::energy
+             : drive == 1 ? world.cell(r, c) == Cell::home
+                          : world.variable(r, c) == drive - 2;
+    };
+    for (int d = 0; d < 5; ++d)
+      x[j++] = scent(nearest(world, probe_row[d], probe_col[d], needed), world.rows(),
+                     world.cols());
   }
   if (senses.last_action)
     for (int k = 0; k < 5; ++k) x[j++] = last == k ? 1.0 : 0.0;
@@ -107,9 +118,17 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
       x[j++] = level[v];
     }
     // Then the further senses.
-    if (!a.senses.paper())
-      sense_further(world, a.senses, row, col, last_action,
+    if (!a.senses.paper()) {
+      int drive = 0;
+      if (a.senses.drive) {
+        std::vector<double> maxima;
+        for (const VariableConfig& v : vars) maxima.push_back(v.max);
+        drive = driving_level(energy, a.max_energy, maintenance, a.max_maintenance, level.data(),
+                              maxima.data(), int(vars.size()));
+      }
+      sense_further(world, a.senses, row, col, last_action, drive,
                     [&](int cell) { return empty_for[std::size_t(cell)] == 0; }, x, j);
+    }
 
     // 2. Think: bias, then inputs, then context, in index order.
     bool finite = true;

@@ -13,6 +13,7 @@ using nlohmann::json;
 constexpr std::pair<const char*, Sense> kSenses[] = {{"cell", Sense::cell},
                                                      {"neighbours", Sense::neighbours},
                                                      {"smell", Sense::smell},
+                                                     {"drive", Sense::drive},
                                                      {"last_action", Sense::last_action}};
 
 std::string names() {
@@ -30,7 +31,7 @@ std::string shown(const json& v) {
 
 int sense_inputs(const Senses& s) {
   return (s.neighbours ? kNeighbourInputs : 0) + (s.smell ? kSmellInputs : 0) +
-         (s.last_action ? kLastActionInputs : 0);
+         (s.drive ? kDriveInputs : 0) + (s.last_action ? kLastActionInputs : 0);
 }
 
 Senses parse_senses(const json* j) {
@@ -56,6 +57,7 @@ Senses parse_senses(const json* j) {
                                 shown(*j) + ")");
   s.neighbours = seen[int(Sense::neighbours)];
   s.smell = seen[int(Sense::smell)];
+  s.drive = seen[int(Sense::drive)];
   s.last_action = seen[int(Sense::last_action)];
   return s;
 }
@@ -64,6 +66,7 @@ json senses_to_json(const Senses& s) {
   json list = json::array({"cell"});
   if (s.neighbours) list.push_back("neighbours");
   if (s.smell) list.push_back("smell");
+  if (s.drive) list.push_back("drive");
   if (s.last_action) list.push_back("last_action");
   return list;
 }

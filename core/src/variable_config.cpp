@@ -157,6 +157,8 @@ std::vector<std::string> input_names(const std::vector<VariableConfig>& vs, cons
   if (s.smell)
     for (const char* what : {"scent_full_energy_", "scent_energy_", "scent_home_"})
       for (const char* way : kWays) n.push_back(what + std::string(way));
+  if (s.drive)
+    for (const char* way : kWays) n.push_back("drive_" + std::string(way));
   if (s.last_action)
     for (const char* a : {"stay", "north", "east", "south", "west"})
       n.push_back("last_" + std::string(a));

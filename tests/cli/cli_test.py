@@ -257,8 +257,21 @@ class WaterTest(unittest.TestCase):
         self.assertEqual((record["age"], record["cause"]), (5, "water"))
         self.assertAlmostEqual(record["steps"][1]["variables"]["water"], 0.6, places=12)
 
-    def test_evaluate_refuses_a_genome_of_other_inputs(self):
-        res = alad("evaluate", "--genome", os.path.join(self.out, "best.json"))
+    def test_evaluate_lives_a_genome_where_it_was_found_and_refuses_one_of_other_inputs(self):
+        # The genome file names its agent (water among it) and worlds: it lives there.
+        best = os.path.join(self.out, "best.json")
+        res = alad("evaluate", "--genome", best, "--json")
+        self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertIn("water", json.loads(res.stdout)["steps"][0]["variables"])
+        # Written by hand without them, it would live in Table 1's world with the paper's agent.
+        with open(best) as f:
+            bare = json.load(f)
+        for key in ("agent", "worlds", "test_worlds"):
+            bare.pop(key, None)
+        path = os.path.join(self.tmp.name, "bare.json")
+        with open(path, "w") as f:
+            json.dump(bare, f)
+        res = alad("evaluate", "--genome", path)
         self.assertEqual(res.returncode, 2, res.stderr)
         self.assertIn("agent.variables", res.stderr)
         self.assertIn("the genome has 7", res.stderr)
@@ -545,7 +558,16 @@ class WorldsTest(unittest.TestCase):
         r = alad("evaluate", "--genome", path, "--world", worlds)
         self.assertEqual(r.returncode, 2)
         self.assertIn("worlds[0].generate.energy", r.stderr)
+        # The genome file carries its job's test worlds: --test lives in them.
         r = alad("evaluate", "--genome", path, "--test")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(len(json.loads(r.stdout)["lives"]), 4)
+        with open(path) as f:
+            bare = json.load(f)
+        del bare["test_worlds"]
+        with open(one, "w") as f:
+            json.dump(bare, f)
+        r = alad("evaluate", "--genome", one, "--test")
         self.assertEqual(r.returncode, 2)
         self.assertIn("test_worlds", r.stderr)
 

@@ -17,13 +17,13 @@ namespace {
 using nlohmann::json;
 
 JobConfig job(std::vector<std::string> layout, const char* topology, json senses,
-              json agent_extra = json::object()) {
+              json agent_extra = json::object(), int hidden = 4) {
   json agent = {{"senses", std::move(senses)}};
   agent.update(agent_extra);
   return parse_job_config(
       {{"world", {{"layout", layout}, {"topology", topology}}},
        {"agent", agent},
-       {"network", {{"hidden", 4}, {"context", 0}}}});
+       {"network", {{"hidden", hidden}, {"context", 0}}}});
 }
 
 // The fast evaluator's life and actions of one genome.
@@ -50,6 +50,7 @@ TEST(senses, the_default_is_the_papers_five_inputs) {
   EXPECT_EQ(job({"H0"}, "torus", {"cell", "last_action"}).network.inputs, 10);
   EXPECT_EQ(job({"H0"}, "torus", {"cell", "neighbours", "smell", "last_action"}).network.inputs,
             37);
+  EXPECT_EQ(job({"H0"}, "torus", {"cell", "drive"}).network.inputs, 10);
 }
 
 TEST(senses, a_list_is_checked_naming_the_entry) {
@@ -160,6 +161,38 @@ TEST(senses, smell_falls_with_the_distance_of_the_nearest_cell) {
   EXPECT_EQ(r.steps[9].inputs[5], 1.0);
   EXPECT_EQ(r.life.age, 10);
   EXPECT_EQ(r.cause, "maintenance");
+  expect_fast_agrees(env, genes, r);
+}
+
+// The drive sense smells what the agent needs most: energy (all energy cells) while energy is
+// the lower level or as low, else home. A network that goes where the drive is strongest (the
+// five drive inputs straight to the five actions) lives for ever in this 1x5 torus: west to the
+// energy, eat; maintenance is now lower, so home is smelt: east, stay; energy again: west, and it
+// waits on the emptied cell (still an energy cell) until it is full at step 10, eats, goes home.
+TEST(senses, drive_smells_what_the_agent_needs_most) {
+  const JobConfig c = job({"H000E"}, "torus", {"cell", "drive"}, json::object(), 5);
+  ASSERT_EQ(c.network.inputs, 10);
+  const Environment env(c);
+  testing::GenomeBuilder b(c.network);
+  for (int p = 0; p < 5; ++p) b.w_in(p, 5 + p, 1.0).w_out(p, p, 1.0);
+  const auto genes = b.genes();
+  const LifeRecord r = live_recorded(env, genes);
+  const double d1 = 1 - 1.0 / 6, d2 = 1 - 2.0 / 6;
+  auto drive = [&](int step) {
+    return std::vector<double>(r.steps[std::size_t(step - 1)].inputs.begin() + 5,
+                               r.steps[std::size_t(step - 1)].inputs.end());
+  };
+  EXPECT_EQ(drive(1), (std::vector<double>{d1, d1, d2, d1, 1}));  // a tie: energy
+  EXPECT_EQ(drive(3), (std::vector<double>{d1, d1, 1, d1, d2}));  // on the energy cell: home
+  EXPECT_EQ(drive(4), (std::vector<double>{1, 1, d1, 1, d1}));    // at home, still home
+  EXPECT_EQ(drive(5), (std::vector<double>{d1, d1, d2, d1, 1}));  // energy again
+  std::string actions;
+  for (std::size_t k = 0; k < 10; ++k) actions += to_string(r.steps[k].action)[0];
+  EXPECT_EQ(actions, "wseswsssss");
+  EXPECT_EQ(r.steps[9].energy, 1.0);  // eaten at step 10, when the cell is full again
+  EXPECT_EQ(r.life.age, 500);
+  EXPECT_EQ(r.cause, "max_age");
+  EXPECT_EQ(r.input_names[5], "drive_here");
   expect_fast_agrees(env, genes, r);
 }
 

@@ -38,8 +38,8 @@ struct NetworkConfig {
 inline constexpr int kInputs = 5;   // home, energy cell, full energy cell, energy, maintenance
 inline constexpr int kOutputs = 5;  // stay, north, east, south, west
 // The most inputs: the paper's five, three for each of at most 8 further variables, and the
-// 32 of every further sense (senses.hpp).
-inline constexpr int kMaxInputs = kInputs + 3 * 8 + 32;
+// 37 of every further sense (senses.hpp).
+inline constexpr int kMaxInputs = kInputs + 3 * 8 + 37;
 
 struct NetworkShape {
   int inputs = kInputs;

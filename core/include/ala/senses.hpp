@@ -14,10 +14,36 @@
 //                     shorter way round on a torus), and 0 when the world has none. So a step
 //                     towards the nearest cell raises it by 1 / (rows + cols), and the direction
 //                     can be read from one step's inputs.
+//   drive (5)         the scent (as smell's) of what the agent needs most, here and at each
+//                     neighbour: of all energy cells while energy is its lowest level, of homes
+//                     while maintenance is, of a further variable's cells while that variable
+//                     is; a level's height is its share of its maximum, and ties go to energy,
+//                     then maintenance, then the variables in order. A sense modulated by the
+//                     body's state, as hunger sharpens a smell: it tells where to go, not what
+//                     to do there.
 //   last_action (5)   1 for the action taken on the previous step (stay, north, east, south,
 //                     west), all 0 on the first step.
 //
 // With ["cell"], the default, a network has the paper's five inputs, exactly.
+//
+// Which level drives the agent: 0 energy, 1 maintenance, 2 + v further variable v (the lowest
+// share of its maximum, ties to the first). Both evaluators call this one function.
+inline int driving_level(double energy, double max_energy, double maintenance,
+                         double max_maintenance, const double* levels, const double* maxima,
+                         int variables) {
+  int which = 0;
+  double low = energy / max_energy;
+  if (maintenance / max_maintenance < low) {
+    which = 1;
+    low = maintenance / max_maintenance;
+  }
+  for (int v = 0; v < variables; ++v)
+    if (levels[v] / maxima[v] < low) {
+      which = 2 + v;
+      low = levels[v] / maxima[v];
+    }
+  return which;
+}
 // Plain values; thread-safe to share.
 #pragma once
 
@@ -28,21 +54,24 @@
 
 namespace ala {
 
-enum class Sense { cell, neighbours, smell, last_action };
+enum class Sense { cell, neighbours, smell, drive, last_action };
 
 struct Senses {
   bool neighbours = false;
   bool smell = false;
+  bool drive = false;
   bool last_action = false;
   bool operator==(const Senses&) const = default;
   // Only "cell": the paper's agent.
-  bool paper() const { return !neighbours && !smell && !last_action; }
+  bool paper() const { return !neighbours && !smell && !drive && !last_action; }
 };
 
 inline constexpr int kNeighbourInputs = 12;
 inline constexpr int kSmellInputs = 15;
+inline constexpr int kDriveInputs = 5;
 inline constexpr int kLastActionInputs = 5;
-inline constexpr int kMaxSenseInputs = kNeighbourInputs + kSmellInputs + kLastActionInputs;
+inline constexpr int kMaxSenseInputs =
+    kNeighbourInputs + kSmellInputs + kDriveInputs + kLastActionInputs;
 
 // The inputs the senses add beyond the paper's five.
 int sense_inputs(const Senses& s);

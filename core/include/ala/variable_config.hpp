@@ -43,7 +43,7 @@ int variable_inputs(const std::vector<VariableConfig>& vs);
 // "full_energy_cell", "energy", "maintenance"; per variable "<name>_cell", "full_<name>_cell"
 // (if it regrows), "<name>"; then the senses': "north_home", "north_energy_cell",
 // "north_full_energy_cell", ... ; "scent_full_energy_here", "scent_full_energy_north", ...,
-// "scent_energy_*", "scent_home_*"; "last_stay", "last_north", ...
+// "scent_energy_*", "scent_home_*"; "drive_here", "drive_north", ...; "last_stay", ...
 std::vector<std::string> input_names(const std::vector<VariableConfig>& vs, const Senses& s);
 
 // Index of the variable whose cell letter is `c`, or -1.
