@@ -17,6 +17,11 @@
 //   water       500 random genomes with water (agent.variables, docs/bodies.md) in the Table 1
 //               world with a W cell at (1, 1): against random_fast, the cost of the kernel's
 //               body path (7 inputs, a third level)
+//   senses/K    the cost of agent.senses (docs/generalisation.md): 500 genomes in 16 generated
+//               6x6 torus worlds (1 home, 2 energy cells), the paper's network (20 hidden, 15
+//               context), K = 0 the paper's senses (["cell"]), 1 ["cell", "drive"], 2 ["cell",
+//               "smell"], 3 ["cell", "neighbours"], 4 all four; random genomes, and
+//               senses_trained/K: the population after 60 generations of the paper's GA there
 // Single-thread figures are per CPU second, so that other load on a shared machine disturbs
 // them less; the thread figures are per wall-clock second, which is what threads buy.
 #include <algorithm>
@@ -195,6 +200,37 @@ void live_water(benchmark::State& state, Path path) {
   for (double& g : p.genes) g = rng.gene();
   live_population(state, p, path, 1, PopulationEvaluator::best_instruction_set(), c);
 }
+JobConfig sensing_job(int k) {
+  static const char* const kSenses[][5] = {{"cell"},
+                                           {"cell", "drive"},
+                                           {"cell", "smell"},
+                                           {"cell", "neighbours"},
+                                           {"cell", "neighbours", "smell", "drive", "last_action"}};
+  nlohmann::json senses = nlohmann::json::array();
+  for (const char* s : kSenses[k])
+    if (s) senses.push_back(s);
+  return parse_job_config(
+      {{"worlds", {{{"generate", {{"rows", 6}, {"cols", 6}, {"count", 16}, {"seed", 7}}}}}},
+       {"agent", {{"senses", senses}}},
+       {"ga", {{"population", 500}, {"max_generations", 61}}}});
+}
+void live_senses(benchmark::State& state, bool trained) {
+  const int k = int(state.range(0));
+  const JobConfig c = sensing_job(k);
+  Population p(500, genome_length(c.network));
+  if (trained) {
+    Run run(std::make_shared<JobConfig>(c), 0);
+    ThreadPool pool(2);
+    for (int g = 0; g < 60; ++g) run.step(pool);
+    p = run.population();
+  } else {
+    Random rng(12345);
+    for (double& g : p.genes) g = rng.gene();
+  }
+  live_population(state, p, Path::fast, 1, PopulationEvaluator::best_instruction_set(), c);
+}
+void BM_senses(benchmark::State& s) { live_senses(s, false); }
+void BM_senses_trained(benchmark::State& s) { live_senses(s, true); }
 void BM_water_fast(benchmark::State& s) { live_water(s, Path::fast); }
 void BM_water_reference(benchmark::State& s) { live_water(s, Path::reference); }
 void BM_ga_300_fast(benchmark::State& s) { ga_300(s, Path::fast); }
@@ -220,6 +256,8 @@ BENCHMARK(BM_ga_300_reference)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_hidden_1)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_water_fast)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_senses)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_senses_trained)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_water_reference)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_hidden_2)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)
     ->Unit(benchmark::kMillisecond);

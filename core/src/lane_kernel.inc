@@ -205,10 +205,15 @@ ALA_TARGET inline void sense_further(const KernelArgs& a, const Lane& s, const K
     for (int v = 0; v < a.variables; ++v) maxima[v] = a.vars[v].max;
     const int drive = driving_level(s.energy, a.max_energy, s.maintenance, a.max_maintenance,
                                     a.levels + l * kMaxVariables, maxima, a.variables);
-    const double* table = drive == 0   ? w.energy_scent
-                          : drive == 1 ? w.home_scent
-                                       : w.variable_scent + (drive - 2) * w.rows * w.cols;
-    for (int d = 0; d < 5; ++d) x[j++][l] = table[probes[d]];
+    const int* table = drive == 0   ? w.energy_distance
+                       : drive == 1 ? w.home_distance
+                                    : w.variable_distance + (drive - 2) * w.rows * w.cols;
+    int least = -1;
+    for (int d = 0; d < 5; ++d) {
+      const int at = table[probes[d]];
+      if (at >= 0 && (least < 0 || at < least)) least = at;
+    }
+    for (int d = 0; d < 5; ++d) x[j++][l] = least >= 0 && table[probes[d]] == least ? 1.0 : 0.0;
   }
   if (a.senses.last_action)
     for (int k = 0; k < 5; ++k) x[j++][l] = s.last == k ? 1.0 : 0.0;

@@ -68,7 +68,11 @@ struct KernelWorld {
   const double* home_scent = nullptr;
   const int* energy_cell = nullptr;
   int energy_count = 0;
-  const double* variable_scent = nullptr;  // [v * cells + cell], for the drive sense
+  // For the drive sense: per cell the distance to the nearest energy cell, home, cell of
+  // variable v ([v * cells + cell]); -1 for none.
+  const int* energy_distance = nullptr;
+  const int* home_distance = nullptr;
+  const int* variable_distance = nullptr;
 };
 
 // Everything the step loop reads, as plain data.
@@ -128,7 +132,9 @@ struct KernelArgs {
 struct SenseTables {
   std::vector<int> probe;
   std::vector<double> energy_scent, home_scent;
-  std::vector<double> variable_scent;  // [v * cells + cell]: the scent of variable v's cells
+  // Per cell the distance (-1: none) to the nearest energy cell, home, and cell of variable v
+  // ([v * cells + cell]), for the drive sense.
+  std::vector<int> energy_distance, home_distance, variable_distance;
   std::vector<int> energy_cell;
 
   SenseTables() = default;
@@ -144,17 +150,19 @@ struct SenseTables {
     energy_cell.resize(std::size_t(w.energy_cells()));
     for (int c = 0; c < n; ++c)
       if (w.cells()[c] == Cell::energy) energy_cell[std::size_t(w.energy_indices()[c])] = c;
-    energy_scent = scents(w, [&](int c) { return w.cells()[c] == Cell::energy; });
-    home_scent = scents(w, [&](int c) { return w.cells()[c] == Cell::home; });
+    energy_distance = distances(w, [&](int c) { return w.cells()[c] == Cell::energy; });
+    home_distance = distances(w, [&](int c) { return w.cells()[c] == Cell::home; });
     for (int v = 0; v < variables; ++v) {
-      const std::vector<double> one = scents(w, [&](int c) { return w.variables()[c] == v; });
-      variable_scent.insert(variable_scent.end(), one.begin(), one.end());
+      const std::vector<int> one = distances(w, [&](int c) { return w.variables()[c] == v; });
+      variable_distance.insert(variable_distance.end(), one.begin(), one.end());
     }
+    for (int d : energy_distance) energy_scent.push_back(scent(d, w.rows(), w.cols()));
+    for (int d : home_distance) home_scent.push_back(scent(d, w.rows(), w.cols()));
   }
 
  private:
   template <class Is>
-  std::vector<double> scents(const World& w, Is is) const {
+  std::vector<int> distances(const World& w, Is is) const {
     const int n = w.rows() * w.cols();
     std::vector<int> d(std::size_t(n), -1), queue;
     for (int c = 0; c < n; ++c)
@@ -170,9 +178,7 @@ struct SenseTables {
           queue.push_back(to);
         }
       }
-    std::vector<double> s(static_cast<std::size_t>(n));
-    for (int c = 0; c < n; ++c) s[std::size_t(c)] = scent(d[std::size_t(c)], w.rows(), w.cols());
-    return s;
+    return d;
   }
 };
 
@@ -254,7 +260,9 @@ struct PopulationEvaluator::Impl {
         k.energy_scent = t.energy_scent.data();
         k.home_scent = t.home_scent.data();
         k.energy_cell = t.energy_cell.data();
-        k.variable_scent = t.variable_scent.data();
+        k.energy_distance = t.energy_distance.data();
+        k.home_distance = t.home_distance.data();
+        k.variable_distance = t.variable_distance.data();
         k.energy_count = int(t.energy_cell.size());
       }
       worlds.push_back(k);

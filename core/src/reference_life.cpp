@@ -66,9 +66,12 @@ void sense_further(const World& world, const Senses& senses, int row, int col, i
              : drive == 1 ? world.cell(r, c) == Cell::home
                           : world.variable(r, c) == drive - 2;
     };
-    for (int d = 0; d < 5; ++d)
-      x[j++] = scent(nearest(world, probe_row[d], probe_col[d], needed), world.rows(),
-                     world.cols());
+    int distance[5], least = -1;
+    for (int d = 0; d < 5; ++d) {
+      distance[d] = nearest(world, probe_row[d], probe_col[d], needed);
+      if (distance[d] >= 0 && (least < 0 || distance[d] < least)) least = distance[d];
+    }
+    for (int d = 0; d < 5; ++d) x[j++] = least >= 0 && distance[d] == least ? 1.0 : 0.0;
   }
   if (senses.last_action)
     for (int k = 0; k < 5; ++k) x[j++] = last == k ? 1.0 : 0.0;

@@ -164,9 +164,9 @@ TEST(senses, smell_falls_with_the_distance_of_the_nearest_cell) {
   expect_fast_agrees(env, genes, r);
 }
 
-// The drive sense smells what the agent needs most: energy (all energy cells) while energy is
-// the lower level or as low, else home. A network that goes where the drive is strongest (the
-// five drive inputs straight to the five actions) lives for ever in this 1x5 torus: west to the
+// The drive sense points to what the agent needs most: energy (all energy cells) while energy
+// is the lower level or as low, else home. A network that goes where the drive points (the five
+// drive inputs straight to the five actions, ties to the first) lives for ever in this 1x5 torus: west to the
 // energy, eat; maintenance is now lower, so home is smelt: east, stay; energy again: west, and it
 // waits on the emptied cell (still an energy cell) until it is full at step 10, eats, goes home.
 TEST(senses, drive_smells_what_the_agent_needs_most) {
@@ -177,15 +177,16 @@ TEST(senses, drive_smells_what_the_agent_needs_most) {
   for (int p = 0; p < 5; ++p) b.w_in(p, 5 + p, 1.0).w_out(p, p, 1.0);
   const auto genes = b.genes();
   const LifeRecord r = live_recorded(env, genes);
-  const double d1 = 1 - 1.0 / 6, d2 = 1 - 2.0 / 6;
   auto drive = [&](int step) {
     return std::vector<double>(r.steps[std::size_t(step - 1)].inputs.begin() + 5,
                                r.steps[std::size_t(step - 1)].inputs.end());
   };
-  EXPECT_EQ(drive(1), (std::vector<double>{d1, d1, d2, d1, 1}));  // a tie: energy
-  EXPECT_EQ(drive(3), (std::vector<double>{d1, d1, 1, d1, d2}));  // on the energy cell: home
-  EXPECT_EQ(drive(4), (std::vector<double>{1, 1, d1, 1, d1}));    // at home, still home
-  EXPECT_EQ(drive(5), (std::vector<double>{d1, d1, d2, d1, 1}));  // energy again
+  // Here, north, east, south, west: which are nearest to what is needed.
+  EXPECT_EQ(drive(1), (std::vector<double>{0, 0, 0, 0, 1}));  // a tie: energy, to the west
+  EXPECT_EQ(drive(2), (std::vector<double>{1, 1, 0, 1, 0}));  // on it (north, south: itself)
+  EXPECT_EQ(drive(3), (std::vector<double>{0, 0, 1, 0, 0}));  // fed: home, to the east
+  EXPECT_EQ(drive(4), (std::vector<double>{1, 1, 0, 1, 0}));  // at home, still home
+  EXPECT_EQ(drive(5), (std::vector<double>{0, 0, 0, 0, 1}));  // energy again
   std::string actions;
   for (std::size_t k = 0; k < 10; ++k) actions += to_string(r.steps[k].action)[0];
   EXPECT_EQ(actions, "wseswsssss");

@@ -14,13 +14,14 @@
 //                     shorter way round on a torus), and 0 when the world has none. So a step
 //                     towards the nearest cell raises it by 1 / (rows + cols), and the direction
 //                     can be read from one step's inputs.
-//   drive (5)         the scent (as smell's) of what the agent needs most, here and at each
-//                     neighbour: of all energy cells while energy is its lowest level, of homes
-//                     while maintenance is, of a further variable's cells while that variable
-//                     is; a level's height is its share of its maximum, and ties go to energy,
-//                     then maintenance, then the variables in order. A sense modulated by the
-//                     body's state, as hunger sharpens a smell: it tells where to go, not what
-//                     to do there.
+//   drive (5)         where to go for what the agent needs most: 1 for each of its cell and
+//                     its four neighbours (as above) that is nearest, among the five, to a cell
+//                     of it (0 for the others; all 0 when the world has none): all energy cells
+//                     while energy is its lowest level, homes while maintenance is, a further
+//                     variable's cells while that variable is. A level's height is its share of
+//                     its maximum; ties go to energy, then maintenance, then the variables in
+//                     order. A sense modulated by the body's state, as hunger sharpens a smell:
+//                     it tells which way, not what to do there.
 //   last_action (5)   1 for the action taken on the previous step (stay, north, east, south,
 //                     west), all 0 on the first step.
 //
