@@ -126,7 +126,8 @@ paths:
       summary: List jobs, newest first
       description: |
         Pages by id: pass the `next_before` of a page as `before` to get the next one;
-        `next_before` is null on the last page (even when it is full).
+        `next_before` is null on the last page (even when it is full). A query parameter this
+        route does not take (`?stauts=failed`) is `400 invalid_parameter` naming it in `field`.
       parameters:
         - name: status
           in: query
@@ -310,6 +311,11 @@ paths:
         null on the last page. To page through one run, pass `run` and the last generation seen
         as `after` (then there is no `next`); `after` without `run` applies to every run. A `run`
         the job does not have is `404 not_found` (`field`: `run`), as for `runs/{run}/best`.
+        With `format=csv`, every record that `run` and `after` select, as one CSV download
+        (`text/csv; charset=utf-8`, RFC 4180 with CRLF line ends, streamed chunked): a header
+        line `run,generation,best,mean,min,median,std,solved,agent_steps,elapsed_ms` (plus
+        `test_mean,test_survived` for a job with test worlds), then a line a record, numbers as
+        in the JSON (whole ages as integers); `limit` and `cursor` are refused with it.
       parameters:
         - name: run
           in: query
@@ -327,10 +333,25 @@ paths:
           in: query
           description: The `next` of an earlier page (opaque); not with `run` or `after`.
           schema: {type: string}
+        - name: format
+          in: query
+          description: "`json` (default), or `csv`: every selected record as CSV."
+          schema: {type: string, enum: [json, csv], default: json}
       responses:
         "200":
-          description: The records.
+          description: The records (as CSV with `format=csv`).
+          headers:
+            Content-Disposition:
+              description: |
+                With `format=csv`: `attachment; filename="job-ID-stats.csv"` (with `run`:
+                `job-ID-run-R-stats.csv`).
+              schema:
+                type: string
+                pattern: "^attachment; filename=\"job-[1-9][0-9]*(-run-[0-9]+)?-stats\\.csv\"$"
           content:
+            text/csv:
+              schema: {type: string}
+              example: "run,generation,best,mean,min,median,std,solved,agent_steps,elapsed_ms\r\n0,1,31,14.2,10,12,4.1,0,7100,12.5\r\n"
             application/json:
               schema:
                 type: object
@@ -556,7 +577,8 @@ paths:
       description: |
         Checks the whole study (within `--max-study-jobs` and `--max-study-runs`), then queues
         its jobs, ordinary jobs tagged with the study. With an `Idempotency-Key`, a repeated
-        request creates nothing and is answered `200` with the study and `Idempotent-Replayed`.
+        request creates nothing and is answered `201`, as a job's is, with the study as it is
+        now (not the first answer's body, as a job's replay is) and `Idempotent-Replayed: true`.
       parameters:
         - $ref: "#/components/parameters/IdempotencyKey"
       requestBody:
@@ -566,19 +588,13 @@ paths:
             schema: {$ref: "#/components/schemas/StudyInput"}
       responses:
         "201":
-          description: The study was created and its jobs queued.
-          headers:
-            Location: {$ref: "#/components/headers/StudyLocation"}
-          content:
-            application/json:
-              schema: {$ref: "#/components/schemas/Study"}
-        "200":
-          description: "A repeated request with the same `Idempotency-Key`: the study it made."
+          description: |
+            The study was created and its jobs queued; or a repeated request with the same
+            `Idempotency-Key` (with `Idempotent-Replayed: true`): the study it made.
           headers:
             Location: {$ref: "#/components/headers/StudyLocation"}
             Idempotent-Replayed:
-              description: Always `true`.
-              required: true
+              description: "`true` on a replay; absent otherwise."
               schema: {type: string, const: "true"}
           content:
             application/json:
@@ -627,6 +643,8 @@ paths:
       responses:
         "200":
           description: The study; or its result as CSV.
+          headers:
+            Content-Disposition: {$ref: "#/components/headers/StudyCsvDisposition"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Study"}
@@ -750,6 +768,8 @@ paths:
       responses:
         "200":
           description: CSV with a header row.
+          headers:
+            Content-Disposition: {$ref: "#/components/headers/StudyCsvDisposition"}
           content:
             text/csv:
               schema: {type: string}
@@ -788,6 +808,8 @@ paths:
       responses:
         "200":
           description: CSV with a header row.
+          headers:
+            Content-Disposition: {$ref: "#/components/headers/StudyCsvDisposition"}
           content:
             text/csv:
               schema: {type: string}
@@ -830,6 +852,8 @@ paths:
       responses:
         "200":
           description: CSV with a header row.
+          headers:
+            Content-Disposition: {$ref: "#/components/headers/StudyCsvDisposition"}
           content:
             text/csv:
               schema: {type: string}
@@ -1044,6 +1068,12 @@ components:
       description: The study's URL, `/api/v1/studies/{id}`.
       required: true
       schema: {type: string, pattern: "^/api/v1/studies/[1-9][0-9]*$"}
+    StudyCsvDisposition:
+      description: |
+        A download's name: `attachment; filename="study-ID-TABLE.csv"`, TABLE `result`,
+        `comparisons` or `runs` (`result` for `?format=csv`). The body is UTF-8
+        (`Content-Type: text/csv; charset=utf-8`).
+      schema: {type: string, pattern: "^attachment; filename=\"study-[1-9][0-9]*-(result|comparisons|runs)\\.csv\"$"}
 
   responses:
     BadRequest:

@@ -3,6 +3,8 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # Studies (variants x seeds): pure code shared by the command line and the daemon.
 add_subdirectory(study)
+# The generation records as CSV: also shared by both.
+add_subdirectory(csv)
 
 # The command line: subcommands that drive the core without a server.
 find_package(CLI11 2 CONFIG REQUIRED)  # the command-line parser (Debian: libcli11-dev)
@@ -17,7 +19,7 @@ add_library(ala_cli STATIC
   cli/study_command.cpp
 )
 target_include_directories(ala_cli PUBLIC .)
-target_link_libraries(ala_cli PUBLIC ala::core CLI11::CLI11 PRIVATE ala_study ala_warnings)
+target_link_libraries(ala_cli PUBLIC ala::core CLI11::CLI11 PRIVATE ala_study ala_csv ala_warnings)
 
 # docs/openapi.yaml compiled in as JSON, which the daemon serves: see openapi/CMakeLists.txt.
 add_subdirectory(openapi)

@@ -48,6 +48,9 @@ void add_evaluate_options(CLI::App& evaluate, EvaluateOptions& o) {
 
 int evaluate_main(const EvaluateOptions& o) {
   if (o.genome.empty()) throw UsageError("--genome is required (a genome file, or - for stdin)");
+  // Standard input can be read once: only one of the files may be "-".
+  if (int(o.genome == "-") + int(o.config == "-") + int(o.world == "-") > 1)
+    throw UsageError("only one of --genome, --config and --world can be - (standard input)");
   const GenomeFile genome = read_genome(o.genome);
   if (o.test && !o.world.empty()) throw UsageError("--test and --world cannot be given together");
 
@@ -56,8 +59,8 @@ int evaluate_main(const EvaluateOptions& o) {
   const std::optional<std::string> config_path =
       o.config.empty() ? std::nullopt : std::optional<std::string>(o.config);
   if (config_path) {
-    read_job_config(*config_path);  // checks it, naming the file
-    raw = read_json(*config_path);
+    raw = read_json(*config_path);  // once: "-" is standard input
+    job_config_from_json(raw, *config_path);  // checks it, naming the file
   }
   std::string source = config_path ? *config_path : "configuration";
   if (!o.world.empty()) {

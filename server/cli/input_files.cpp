@@ -35,7 +35,10 @@ nlohmann::json read_json(const std::string& path) {
 }
 
 JobConfig read_job_config(const std::string& path) {
-  const nlohmann::json j = read_json(path);
+  return job_config_from_json(read_json(path), path);
+}
+
+JobConfig job_config_from_json(const nlohmann::json& j, const std::string& path) {
   try {
     if (!j.is_object()) throw InputError("", "a job configuration must be a JSON object");
     return parse_job_config(j);

@@ -15,6 +15,9 @@ namespace ala::cli {
 std::string read_file(const std::string& path);
 nlohmann::json read_json(const std::string& path);
 JobConfig read_job_config(const std::string& path);
+// A job configuration already read from `path` (read_json), checked, the errors naming `path`:
+// for standard input, which can be read only once.
+JobConfig job_config_from_json(const nlohmann::json& j, const std::string& path);
 GenomeFile read_genome(const std::string& path);
 
 }  // namespace ala::cli

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ala/network_shape.hpp"
+#include "csv/generation_csv.hpp"
 
 namespace ala::cli {
 
@@ -13,8 +14,15 @@ double now_ms() {
   return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
 }
 
+void JobOutputObserver::also_csv(std::ostream& csv, bool tests) {
+  csv_ = &csv;
+  csv_tests_ = tests;
+  csv << generation_csv_header(tests);
+}
+
 void JobOutputObserver::on_generation(const GenerationStats& s) {
   stats_ << to_json(s).dump() << '\n';
+  if (csv_) *csv_ << generation_csv_row(s, csv_tests_);
   RunFigures& f = figures_[std::size_t(s.run)];
   f.last = s;
   f.agent_steps += s.agent_steps;

@@ -1,5 +1,6 @@
 // What `alad train` and `alad study` keep of a job while it runs and write when it ends: the
-// observer that streams every generation to stats.jsonl and the progress display and keeps each
+// observer that streams every generation to stats.jsonl (and stats.csv, when asked) and the
+// progress display and keeps each
 // run's figures, and a run's best genome as a genome file (its fitness as an age, with its test
 // results when the job has test worlds). Not thread-safe: the one thread driving the Job uses it.
 #pragma once
@@ -34,6 +35,10 @@ class JobOutputObserver : public JobObserver {
       : stats_(stats), progress_(progress), figures_(std::size_t(runs)), start_ms_(start_ms),
         interrupted_(interrupted) {}
 
+  // Writes every generation to `csv` too (generation_csv.hpp; the header line at once), with
+  // the test columns when `tests`.
+  void also_csv(std::ostream& csv, bool tests);
+
   void on_generation(const GenerationStats& s) override;
   void on_run_finished(const Run& r) override { progress_.run_finished(r.index(), r.solved()); }
   bool stop_requested() override { return interrupted_; }
@@ -42,6 +47,8 @@ class JobOutputObserver : public JobObserver {
 
  private:
   std::ofstream& stats_;
+  std::ostream* csv_ = nullptr;
+  bool csv_tests_ = false;
   Progress& progress_;
   std::vector<RunFigures> figures_;
   double start_ms_;

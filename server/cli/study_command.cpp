@@ -21,6 +21,7 @@
 #include "ala/job.hpp"
 #include "ala/network_shape.hpp"
 #include "ala/thread_pool.hpp"
+#include "cli/counted.hpp"
 #include "cli/input_files.hpp"
 #include "cli/job_output.hpp"
 #include "cli/progress.hpp"
@@ -160,11 +161,12 @@ void run_job(const Study& s, int index, const fs::path& folder, ThreadPool& pool
 
   const auto& arm = s.arms[std::size_t(sj.arm)];
   std::fprintf(stderr,
-               "job %d/%zu: %s, seeds %llu-%llu (%d runs, population %d, up to %d "
-               "generations, %d threads)\n",
+               "job %d/%zu: %s, seeds %llu-%llu (%s, population %d, up to %s, %s)\n",
                index + 1, s.jobs.size(), arm.label.c_str(), (unsigned long long)config->seed,
-               (unsigned long long)(config->seed + std::uint64_t(config->runs) - 1), config->runs,
-               config->ga.population, config->ga.max_generations, threads);
+               (unsigned long long)(config->seed + std::uint64_t(config->runs) - 1),
+               counted(config->runs, "run").c_str(), config->ga.population,
+               counted(config->ga.max_generations, "generation").c_str(),
+               counted(threads, "thread").c_str());
   Progress progress(std::cerr, isatty(STDERR_FILENO) != 0, config->runs, config->ga.max_generations,
                     250);
   const double start = now_ms();
@@ -308,8 +310,9 @@ int study_main(const std::vector<std::string>& args) {
   std::signal(SIGINT, on_study_interrupt);
   std::signal(SIGTERM, on_study_interrupt);
   ThreadPool pool(threads);
-  std::fprintf(stderr, "study \"%s\": %zu arms, %d runs in %zu jobs, %d threads\n", s.name.c_str(),
-               s.arms.size(), s.total_runs(), s.jobs.size(), threads);
+  std::fprintf(stderr, "study \"%s\": %s, %s in %s, %s\n", s.name.c_str(),
+               counted((long long)s.arms.size(), "arm").c_str(), counted(s.total_runs(), "run").c_str(),
+               counted((long long)s.jobs.size(), "job").c_str(), counted(threads, "thread").c_str());
   const double start = now_ms();
   std::vector<RunOutcome> outcomes;
   for (int j = 0; j < int(s.jobs.size()) && !g_interrupted; ++j)

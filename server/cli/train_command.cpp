@@ -19,6 +19,7 @@
 #include "ala/job.hpp"
 #include "ala/network_shape.hpp"
 #include "ala/thread_pool.hpp"
+#include "cli/counted.hpp"
 #include "cli/usage_error.hpp"
 #include "cli/input_files.hpp"
 #include "cli/job_output.hpp"
@@ -31,7 +32,11 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_interrupt(int) { g_interrupted = true; }
+std::atomic<int> g_signal{0};  // the signal that interrupted the job
+extern "C" void on_interrupt(int signal) {
+  g_signal = signal;
+  g_interrupted = true;
+}
 
 std::string clock_time(double ms) {
   const auto total = static_cast<long long>(ms);
@@ -93,7 +98,8 @@ void print_table(const Job& job, const std::vector<JobOutputObserver::RunFigures
 
 // What train writes into its folder: anything else there is left alone, even with --force.
 bool is_result_entry(const fs::path& name) {
-  return name == "stats.jsonl" || name == "summary.json" || name == "best.json" || name == "runs";
+  return name == "stats.jsonl" || name == "stats.csv" || name == "summary.json" ||
+         name == "best.json" || name == "runs";
 }
 
 // Creates `out`, or checks that it is empty; with `force`, removes an earlier job's results from
@@ -120,7 +126,9 @@ void add_train_options(CLI::App& train, TrainOptions& o) {
   const std::string about =
       "Runs a training job (SPEC.md section 9; every field optional) on this machine and writes\n"
       "  DIR/stats.jsonl        every generation of every run, one JSON record a line\n"
-      "  DIR/summary.json       the configuration with defaults filled in, one entry per run\n"
+      "  DIR/stats.csv          the same as CSV, with --csv\n"
+      "  DIR/summary.json       the configuration with defaults filled in, one entry per run,\n"
+      "                         and whether the job was interrupted\n"
       "  DIR/best.json          the job's best genome\n"
       "  DIR/runs/R/best.json   each run's best genome\n"
       "then prints a summary like the paper's Table 2 (with test worlds: the best genome's mean\n"
@@ -140,21 +148,35 @@ void add_train_options(CLI::App& train, TrainOptions& o) {
   train.add_flag("-q,--quiet", o.quiet, "no progress on stderr and no table (errors only)");
   train.add_flag("--force", o.force,
                  "replace the results of an earlier job in --out (other files stay)");
+  train.add_flag("--csv", o.csv, "also write the statistics as CSV, DIR/stats.csv");
   train.footer(about +
                "\nCtrl-C stops between generations and still writes the results so far (exit "
-               "code 1).");
+               "code 130; SIGTERM 143).");
 }
 
 int train_main(const TrainOptions& o) {
   const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = o.threads.empty() ? cores : integer_option("--threads", o.threads, 1, 1024);
+  // The file is read once ("-" is standard input), and its JSON kept to see whether it names
+  // the job: without a name, the job is called after its file rather than Table 1's default.
+  const json raw = o.config.empty() ? json::object() : read_json(o.config);
   auto config = std::make_shared<const JobConfig>(
-      o.config.empty() ? JobConfig{} : read_job_config(o.config));
+      o.config.empty() ? JobConfig{} : job_config_from_json(raw, o.config));
+  const std::string title =
+      o.config.empty() || raw.contains("name")
+          ? "\"" + config->name + "\""
+          : (o.config == "-" ? std::string("standard input") : o.config) +
+                                   " (no name)";
   if (o.out.empty()) throw UsageError("--out needs a folder");
   const fs::path out = o.out;
   prepare_out(out, o.force);
   std::ofstream stats(out / "stats.jsonl");
   if (!stats) throw UsageError((out / "stats.jsonl").string() + ": cannot be written");
+  std::ofstream csv;
+  if (o.csv) {
+    csv.open(out / "stats.csv", std::ios::binary);
+    if (!csv) throw UsageError((out / "stats.csv").string() + ": cannot be written");
+  }
 
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
@@ -165,17 +187,23 @@ int train_main(const TrainOptions& o) {
                     config->ga.max_generations);
   const double start = now_ms();
   JobOutputObserver observer(stats, progress, config->runs, start, g_interrupted);
+  if (o.csv) observer.also_csv(csv, !config->test_worlds.empty());
   Job job(config);
   if (!o.quiet)
     std::fprintf(stderr,
-                 "training \"%s\": %d runs, population %zu, up to %d generations, %d threads\n"
+                 "training %s: %s, population %zu, up to %s, %s\n"
                  "optimiser: %s\n",
-                 config->name.c_str(), config->runs, population_size(*config),
-                 config->ga.max_generations, threads, describe_optimiser(*config).c_str());
+                 title.c_str(), counted(config->runs, "run").c_str(), population_size(*config),
+                 counted(config->ga.max_generations, "generation").c_str(),
+                 counted(threads, "thread").c_str(), describe_optimiser(*config).c_str());
   job.run_to_end(pool, observer, now_ms);
   const double wall_ms = now_ms() - start;
   progress.finish();
   stats.flush();
+  if (o.csv) {
+    csv.flush();
+    if (!csv) throw std::runtime_error((out / "stats.csv").string() + ": cannot be written");
+  }
 
   json runs = json::array();
   std::uint64_t agent_steps = 0;
@@ -189,7 +217,9 @@ int train_main(const TrainOptions& o) {
     write_json(out / "runs" / std::to_string(r.index()) / "best.json",
                to_json(genome_file(*config, r)));
   }
-  const json summary = {{"config", job_config_to_json(*config)}, {"runs", runs}};
+  const json summary = {{"config", job_config_to_json(*config)},
+                        {"runs", runs},
+                        {"interrupted", g_interrupted.load()}};
   write_json(out / "summary.json", summary);
   if (const int best = job.best_run(); best >= 0)
     write_json(out / "best.json", to_json(genome_file(*config, job.runs()[std::size_t(best)])));
@@ -204,7 +234,6 @@ int train_main(const TrainOptions& o) {
     doc["solved"] = solved;
     doc["agent_steps"] = agent_steps;
     doc["wall_ms"] = wall_ms;
-    doc["interrupted"] = g_interrupted.load();
     std::cout << doc.dump() << std::endl;
   } else if (!o.quiet) {
     print_table(job, observer.figures(), wall_ms);
@@ -212,7 +241,7 @@ int train_main(const TrainOptions& o) {
   }
   if (g_interrupted) {
     std::fprintf(stderr, "interrupted: the results so far are in %s\n", out.string().c_str());
-    return 1;
+    return 128 + g_signal.load();  // the shell's convention: 130 for SIGINT
   }
   return 0;
 }

@@ -22,7 +22,8 @@ struct TrainOptions {
 // Declares train's options on its subcommand; parsing fills `options`.
 void add_train_options(CLI::App& train, TrainOptions& options);
 
-// Returns the exit code: 0 done, 1 interrupted or failed; throws UsageError for bad input.
+// Returns the exit code: 0 done, 128 + the signal when interrupted (130 for Ctrl-C), 1 failed;
+// throws UsageError for bad input.
 int train_main(const TrainOptions& options);
 
 }  // namespace ala::cli

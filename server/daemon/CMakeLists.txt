@@ -112,5 +112,5 @@ target_compile_definitions(ala_daemon PRIVATE
 # Public: the daemon's headers speak nlohmann::json and the core's types.
 target_link_libraries(ala_daemon
   PUBLIC ala::core ala_study nlohmann_json::nlohmann_json PkgConfig::PQXX
-  PRIVATE spdlog::spdlog SQLite::SQLite3 PkgConfig::HTTPLIB CLI11::CLI11 ala_openapi
+  PRIVATE spdlog::spdlog SQLite::SQLite3 PkgConfig::HTTPLIB CLI11::CLI11 ala_openapi ala_csv
           ala_warnings)

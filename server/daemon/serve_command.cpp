@@ -210,8 +210,9 @@ int serve(const ServeOptions& options) {
   }
   http.start();
   if (auto warning = exposure_warning(options)) spdlog::warn("{}", *warning);
-  spdlog::info("listening on http://{}:{} (database {}, {} workers{}{})", options.bind,
-               http.port(), db_name, options.workers, options.token ? ", token required" : "",
+  spdlog::info("listening on http://{}:{} (database {}, {} worker{}{}{})", options.bind,
+               http.port(), db_name, options.workers, options.workers == 1 ? "" : "s",
+               options.token ? ", token required" : "",
                web.root() ? ", dashboard " + web.root()->string() : "");
 
   try {

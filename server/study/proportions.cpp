@@ -15,7 +15,10 @@ Interval wilson_interval(int successes, int trials, double z) {
   const double scale = 1 + z2 / n;
   const double centre = (p + z2 / (2 * n)) / scale;
   const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / scale;
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // At the ends the bounds are exactly 0 and 1 (centre - half is 0 only up to rounding there:
+  // 5.55e-17 for 0 of 3).
+  return {successes == 0 ? 0.0 : std::max(0.0, centre - half),
+          successes == trials ? 1.0 : std::min(1.0, centre + half)};
 }
 
 namespace {

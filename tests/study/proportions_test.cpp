@@ -17,6 +17,16 @@ TEST(WilsonInterval, NoSuccessesOfFiveByHand) {
   EXPECT_NEAR(i.high, 0.43448246478317476, 1e-12);
 }
 
+TEST(WilsonInterval, NoneOrAllSucceededAreExactlyZeroAndOne) {
+  // centre - half is 0 only up to rounding: 5.55e-17 for 0 of 3 before this was pinned.
+  for (int n = 1; n <= 200; ++n) {
+    EXPECT_EQ(wilson_interval(0, n).low, 0.0) << "0 of " << n;
+    EXPECT_EQ(wilson_interval(n, n).high, 1.0) << n << " of " << n;
+    EXPECT_GT(wilson_interval(0, n).high, 0.0);
+    EXPECT_LT(wilson_interval(n, n).low, 1.0);
+  }
+}
+
 TEST(WilsonInterval, KnownValues) {
   EXPECT_NEAR(wilson_interval(4, 5).low, 0.37553462976252533, 1e-12);
   EXPECT_NEAR(wilson_interval(4, 5).high, 0.9637758913675698, 1e-12);

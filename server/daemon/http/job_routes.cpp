@@ -84,6 +84,7 @@ HttpResponse post_job(ApiContext& c, const HttpRequest& request) {
 }
 
 HttpResponse list_jobs(ApiContext& c, const HttpRequest& request) {
+  require_known_params(request, {"status", "limit", "before"});
   std::optional<Status> status;
   if (auto s = request.param("status")) {
     status = status_from_string(*s);

@@ -95,6 +95,17 @@ void require_json_body(const HttpRequest& r) {
 
 }  // namespace
 
+void require_known_params(const HttpRequest& r, std::initializer_list<std::string_view> known) {
+  for (const auto& [name, value] : r.query) {
+    if (std::find(known.begin(), known.end(), name) != known.end()) continue;
+    std::string expected;
+    for (std::string_view k : known) expected += (expected.empty() ? "" : ", ") + std::string(k);
+    raise(ErrorCode::invalid_parameter,
+          shown(name) + ": not a query parameter of this route (expected " + expected + ")",
+          name);
+  }
+}
+
 void require_json_if_body(const HttpRequest& r) {
   if (!r.body.empty() || r.header("Content-Type")) require_json_body(r);
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -36,6 +37,9 @@ std::int64_t job_id_param(const std::vector<std::string>& params);
 // The query parameter `name` as an integer in [min, max], if present; invalid_parameter if not.
 std::optional<std::int64_t> int_param(const HttpRequest& r, const char* name, std::int64_t min,
                                       std::int64_t max);
+// Refuses a query parameter not in `known` (invalid_parameter naming it), so that a misspelt
+// filter (`?stauts=failed`) is an error rather than ignored.
+void require_known_params(const HttpRequest& r, std::initializer_list<std::string_view> known);
 // The body as a JSON object: Content-Type application/json, at most `max_depth` levels deep.
 nlohmann::json parse_body(const HttpRequest& r, int max_depth);
 // For routes that take no body: one that is sent anyway must still say application/json (415).

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "csv/generation_csv.hpp"
 #include "daemon/http/request_parsing.hpp"
 #include "daemon/http/routes.hpp"
 #include "daemon/http/views.hpp"
@@ -57,10 +58,57 @@ HttpResponse get_stats_pages(ApiContext& c, std::int64_t id, const HttpRequest& 
   return json_response(200, body);
 }
 
+// ?format=csv: every record that `run` and `after` select, as CSV, streamed a page of the
+// store at a time (a whole job may be millions of records), for download.
+HttpResponse get_stats_csv(ApiContext& c, std::int64_t id, const HttpRequest& request,
+                           std::optional<std::int64_t> run, std::optional<std::int64_t> after) {
+  for (const char* name : {"limit", "cursor"})
+    if (request.param(name))
+      raise(ErrorCode::invalid_parameter,
+            std::string(name) + ": not with format=csv (the CSV holds every record)", name);
+  auto job = c.store.job(id);
+  if (!job) raise_no_such_job(id);
+  if (run && *run >= std::int64_t(job->runs.size()))
+    raise(ErrorCode::not_found,
+          "job " + std::to_string(id) + " has no run " + std::to_string(*run), "run");
+  const bool tests = !job->config->test_worlds.empty();
+  const int first = run ? int(*run) : 0;
+  const int last = run ? int(*run) : int(job->runs.size()) - 1;
+  const std::optional<int> from = after ? std::optional<int>(int(*after)) : std::nullopt;
+  HttpResponse r;
+  r.content_type = "text/csv; charset=utf-8";
+  r.headers.emplace_back(
+      "Content-Disposition",
+      "attachment; filename=\"job-" + std::to_string(id) +
+          (run ? "-run-" + std::to_string(*run) : std::string()) + "-stats.csv\"");
+  JobStore* store = &c.store;
+  r.stream = [store, id, first, last, from, tests](const ChunkWriter& write) {
+    if (!write(generation_csv_header(tests))) return;
+    for (int run = first; run <= last; ++run) {
+      std::optional<int> after = from;
+      while (true) {
+        const auto page = store->stats(id, run, after, kMaxStatsLimit);
+        if (!page || page->empty()) break;  // done, or the job deleted meanwhile
+        std::string chunk;
+        for (const GenerationStats& s : *page) chunk += generation_csv_row(s, tests);
+        if (!write(chunk)) return;
+        if (int(page->size()) < kMaxStatsLimit) break;
+        after = page->back().generation;
+      }
+    }
+  };
+  return r;
+}
+
 HttpResponse get_stats(ApiContext& c, const HttpRequest& request, const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
   const auto run = int_param(request, "run", 0, 1'000'000);
   const auto after = int_param(request, "after", 0, 1'000'000'000);
+  if (const auto format = request.param("format"); format && *format != "json") {
+    if (*format == "csv") return get_stats_csv(c, id, request, run, after);
+    raise(ErrorCode::invalid_parameter,
+          "format: must be json or csv (got " + shown(*format) + ")", "format");
+  }
   const int limit =
       int(int_param(request, "limit", 1, kMaxStatsLimit).value_or(kDefaultStatsLimit));
   if (request.param("cursor") && (run || after))

@@ -37,9 +37,12 @@ HttpResponse ordered_response(int status, const nlohmann::ordered_json& body) {
   return r;
 }
 
-HttpResponse text_response(std::string content_type, std::string body) {
+// A CSV table of study `id` for download, named study-ID-TABLE.csv.
+HttpResponse csv_response(std::int64_t id, const std::string& table, std::string body) {
   HttpResponse r;
-  r.content_type = std::move(content_type);
+  r.content_type = "text/csv; charset=utf-8";
+  r.headers.emplace_back("Content-Disposition", "attachment; filename=\"study-" +
+                                                    std::to_string(id) + "-" + table + ".csv\"");
   r.body = std::move(body);
   return r;
 }
@@ -99,8 +102,9 @@ HttpResponse post_study(ApiContext& c, const HttpRequest& request) {
   }
   const auto outcomes =
       c.store.study_outcomes(result.study.id).value_or(std::vector<study::RunOutcome>{});
-  HttpResponse r = ordered_response(result.created ? 201 : 200,
-                                 study_view(result.study, study::study_result(*parsed, outcomes)));
+  // A replay is 201 too, as a job's is (with the study as it is now: no answer is kept).
+  HttpResponse r =
+      ordered_response(201, study_view(result.study, study::study_result(*parsed, outcomes)));
   r.headers.emplace_back("Location", "/api/v1/studies/" + std::to_string(result.study.id));
   if (!result.created) r.headers.emplace_back("Idempotent-Replayed", "true");
   return r;
@@ -114,10 +118,11 @@ HttpResponse list_studies(ApiContext& c, const HttpRequest& request) {
 }
 
 HttpResponse get_study(ApiContext& c, const HttpRequest& request, const RouteParams& params) {
-  const LiveStudy s = load(c, request, study_id_param(params));
+  const std::int64_t id = study_id_param(params);
+  const LiveStudy s = load(c, request, id);
   const auto format = request.param("format");
   if (format && *format == "csv")
-    return text_response("text/csv", study::arms_csv(*s.summary.study, s.result));
+    return csv_response(id, "result", study::arms_csv(*s.summary.study, s.result));
   if (format && *format != "json")
     raise(ErrorCode::invalid_parameter, "format: must be json or csv (got " + shown(*format) + ")",
           "format");
@@ -127,11 +132,12 @@ HttpResponse get_study(ApiContext& c, const HttpRequest& request, const RoutePar
 // /result.csv, /comparisons.csv, /runs.csv
 HttpResponse get_csv(ApiContext& c, const HttpRequest& request, const RouteParams& params,
                      const std::string& which) {
-  const LiveStudy s = load(c, request, study_id_param(params));
-  if (which == "comparisons") return text_response("text/csv", study::comparisons_csv(s.result));
-  if (which == "runs")
-    return text_response("text/csv", study::runs_csv(*s.summary.study, s.outcomes));
-  return text_response("text/csv", study::arms_csv(*s.summary.study, s.result));
+  const std::int64_t id = study_id_param(params);
+  const LiveStudy s = load(c, request, id);
+  if (which == "comparisons")
+    return csv_response(id, which, study::comparisons_csv(s.result));
+  if (which == "runs") return csv_response(id, which, study::runs_csv(*s.summary.study, s.outcomes));
+  return csv_response(id, which, study::arms_csv(*s.summary.study, s.result));
 }
 
 HttpResponse post_cancel(ApiContext& c, const HttpRequest& request, const RouteParams& params) {
