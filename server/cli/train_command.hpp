@@ -17,6 +17,7 @@ struct TrainOptions {
   bool json = false;           // stdout: one JSON document instead of the table
   bool quiet = false;          // no progress, no table
   bool force = false;          // replace the results of an earlier job in `out`
+  bool csv = false;            // also write stats.csv
 };
 
 // Declares train's options on its subcommand; parsing fills `options`.

@@ -753,6 +753,9 @@ class HostileRequestTest(DaemonTestCase):
             ("GET", "/api/v1/jobs?limit=101", None, {}, 400, "invalid_parameter", "limit"),
             ("GET", "/api/v1/jobs?status=bogus", None, {}, 400, "invalid_parameter", "status"),
             ("GET", "/api/v1/jobs?before=-5", None, {}, 400, "invalid_parameter", "before"),
+            # Issue 26: a query parameter the list does not take is named, not ignored.
+            ("GET", "/api/v1/jobs?stauts=failed", None, {}, 400, "invalid_parameter", "stauts"),
+            ("GET", "/api/v1/jobs?limit=5&tag=x", None, {}, 400, "invalid_parameter", "tag"),
             ("GET", j + "/stats?run=x", None, {}, 400, "invalid_parameter", "run"),
             ("GET", j + "/stats?after=1.5", None, {}, 400, "invalid_parameter", "after"),
             ("GET", j + "/runs/99/best", None, {}, 404, "not_found", "run"),
@@ -1173,6 +1176,93 @@ class StatsCursorTest(DaemonTestCase):
                          "invalid_parameter", "cursor")
         self.assertError(d.get("/api/v1/jobs/%d/stats?cursor=0.1&run=0" % job_id), 400,
                          "invalid_parameter", "cursor")
+
+
+def csv_rows(body):
+    """A CSV body: (header, rows), each row a dict; checks its CRLF line ends."""
+    text = body.decode("utf-8")
+    lines = text.split("\r\n")
+    assert lines[-1] == "" and all("\n" not in l for l in lines), repr(text[:200])
+    header = lines[0].split(",")
+    return header, [dict(zip(header, l.split(","))) for l in lines[1:-1]]
+
+
+class StatsCsvTest(DaemonTestCase):
+    """Issue 26: the statistics as CSV from the API, the same as `alad train --csv` writes."""
+
+    COLUMNS = ["run", "generation", "best", "mean", "min", "median", "std", "solved",
+               "agent_steps", "elapsed_ms"]
+
+    def assertSameNumbers(self, rows, records):
+        self.assertEqual(len(rows), len(records))
+        for row, record in zip(rows, records):
+            for k, v in record.items():
+                # Numbers as in the JSON: a whole age is an integer there too.
+                self.assertEqual(row[k], json.dumps(v) if k != "median" or v != int(v)
+                                 else str(int(v)), (k, row, record))
+
+    def test_a_job_as_csv(self):
+        d = self.daemon().start()
+        job_id = d.submit(SMALL_JOB)
+        d.wait_job(job_id)
+        records = d.all_stats(job_id)
+        status, headers, body = d.get("/api/v1/jobs/%d/stats?format=csv" % job_id)
+        self.assertEqual(status, 200, body)
+        self.assertEqual(headers["Content-Type"], "text/csv; charset=utf-8")
+        self.assertEqual(headers["Content-Disposition"],
+                         'attachment; filename="job-%d-stats.csv"' % job_id)
+        header, rows = csv_rows(body)
+        self.assertEqual(header, self.COLUMNS)
+        self.assertSameNumbers(rows, records)
+        for column in ("best", "min", "median"):  # whole ages are integers, the median too
+            self.assertFalse([r for r in rows if r[column].endswith(".0")], column)
+        # One run, after a generation.
+        status, headers, body = d.get("/api/v1/jobs/%d/stats?format=csv&run=1&after=37" % job_id)
+        self.assertEqual(headers["Content-Disposition"],
+                         'attachment; filename="job-%d-run-1-stats.csv"' % job_id)
+        _, rows = csv_rows(body)
+        self.assertEqual([(r["run"], r["generation"]) for r in rows],
+                         [("1", "38"), ("1", "39"), ("1", "40")])
+        # `format=json` is the default; the rest is refused, naming the parameter.
+        self.assertEqual(d.get("/api/v1/jobs/%d/stats?format=json&limit=10000" % job_id)[2],
+                         {"stats": records, "next": None})
+        stats = "/api/v1/jobs/%d/stats?format=" % job_id
+        self.assertError(d.get(stats + "xml"), 400, "invalid_parameter", "format")
+        self.assertError(d.get(stats + "csv&limit=5"), 400, "invalid_parameter", "limit")
+        self.assertError(d.get(stats + "csv&cursor=0.1"), 400, "invalid_parameter", "cursor")
+        self.assertError(d.get(stats + "csv&run=2"), 404, "not_found", "run")
+        self.assertError(d.get("/api/v1/jobs/999/stats?format=csv"), 404, "not_found")
+
+        # `alad train --csv` on the same job writes the same table (but the wall-clock column).
+        out = os.path.join(self.workdir, "train")
+        config = os.path.join(self.workdir, "job.json")
+        with open(config, "w") as f:
+            json.dump(SMALL_JOB, f)
+        result = subprocess.run([ALAD, "train", "--config", config, "--out", out, "--csv", "-q"],
+                                capture_output=True)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        with open(os.path.join(out, "stats.csv"), "rb") as f:
+            trained_header, trained = csv_rows(f.read())
+        self.assertEqual(trained_header, self.COLUMNS)
+        _, served = csv_rows(d.get("/api/v1/jobs/%d/stats?format=csv" % job_id)[2])
+
+        def key(r):
+            return int(r["run"]), int(r["generation"])
+
+        def without_time(rows):
+            return sorted(({k: v for k, v in r.items() if k != "elapsed_ms"} for r in rows),
+                          key=key)
+        self.assertEqual(without_time(trained), without_time(served))
+
+    def test_a_job_with_test_worlds_has_their_columns(self):
+        d = self.daemon().start()
+        job = {"runs": 1, "seed": 2, "ga": {"population": 30, "max_generations": 8},
+               "test_worlds": [{"generate": {"count": 2, "seed": 4}}]}
+        job_id = d.submit(job)
+        d.wait_job(job_id)
+        header, rows = csv_rows(d.get("/api/v1/jobs/%d/stats?format=csv" % job_id)[2])
+        self.assertEqual(header, self.COLUMNS + ["test_mean", "test_survived"])
+        self.assertSameNumbers(rows, d.all_stats(job_id))
 
 
 def main():

@@ -353,6 +353,42 @@ class StudyTest(dt.DaemonTestCase):
         self.assertError(d.get("/api/v1/studies/%d" % s["id"]), 404, "not_found")
         self.assertError(d.get("/api/v1/studies/abc"), 400, "invalid_id")
 
+    def test_csv_downloads_replays_and_an_arm_that_never_solves(self):
+        # Issue 26: CSVs say their charset and a file name; a replay is 201 as a job's is; an
+        # arm of 0 solved of 3 has a Wilson lower bound of exactly 0 (it was 5.55e-17).
+        d = self.daemon().start()
+        study = {"name": "small", "seed": 2, "seeds": 3, "runs_per_job": 3,
+                 "base": {"ga": {"population": 30, "max_generations": 10}},
+                 "variants": {"starved": {"world": {"layout": ["H0", "00"]}}, "plain": {}}}
+        headers = {"Idempotency-Key": "study-replay-1"}
+        status, first_headers, first = d.post("/api/v1/studies", study, headers=headers)
+        self.assertEqual(status, 201, first)
+        self.assertNotIn("Idempotent-Replayed", first_headers)
+        status, again_headers, again = d.post("/api/v1/studies", study, headers=headers)
+        self.assertEqual(status, 201, again)
+        self.assertEqual(again["id"], first["id"])
+        self.assertEqual(again_headers["Idempotent-Replayed"], "true")
+        self.assertEqual(again_headers["Location"], "/api/v1/studies/%d" % first["id"])
+        self.assertEqual(len(d.get("/api/v1/studies")[2]["studies"]), 1)
+        done = self.wait_study(d, first["id"])
+        starved = done["result"]["arms"][0]
+        self.assertEqual((starved["arm"], starved["solved"], starved["finished"]),
+                         ("starved", 0, 3))
+        self.assertEqual(starved["wilson_95"][0], 0)
+        self.assertGreater(starved["wilson_95"][1], 0)
+        for path, table in (("result.csv", "result"), ("comparisons.csv", "comparisons"),
+                            ("runs.csv", "runs"), ("?format=csv", "result")):
+            url = "/api/v1/studies/%d%s" % (first["id"], ("/" if "." in path else "") + path)
+            status, got, body = d.get(url)
+            self.assertEqual(status, 200, url)
+            self.assertEqual(got["Content-Type"], "text/csv; charset=utf-8", url)
+            self.assertEqual(got["Content-Disposition"],
+                             'attachment; filename="study-%d-%s.csv"' % (first["id"], table))
+            self.assertTrue(body.decode("utf-8").endswith("\r\n"))
+        rows = list(csv.DictReader(io.StringIO(d.get("/api/v1/studies/%d/result.csv" %
+                                                     first["id"])[2].decode())))
+        self.assertEqual(rows[0]["wilson_low"], "0")
+
 
 def main():
     parser = argparse.ArgumentParser()

@@ -6,9 +6,11 @@ Usage: cli_test.py PATH_TO_ALAD
 import json
 import os
 import re
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 ALAD = None
@@ -598,6 +600,111 @@ class CommandLineTest(unittest.TestCase):
             res = alad("train", "--out", os.path.join(blocker, "sub"))
             self.assertEqual(res.returncode, 2, res.stderr)
             self.assertIn("cannot create", res.stderr)
+
+
+class Issue26Test(unittest.TestCase):
+    """Issue 26: --csv, stdin read once, exit 130 on Ctrl-C, counts in words, unnamed jobs."""
+
+    TINY = {"runs": 2, "seed": 9, "ga": {"population": 20, "max_generations": 6}}
+
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.config = self.write("job.json", self.TINY)
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def write(self, name, doc):
+        path = os.path.join(self.tmp.name, name)
+        with open(path, "w") as f:
+            json.dump(doc, f)
+        return path
+
+    def test_csv_holds_what_stats_jsonl_holds(self):
+        out = os.path.join(self.tmp.name, "out")
+        res = alad("train", "--config", self.config, "--out", out, "--csv", "--threads", "2")
+        self.assertEqual(res.returncode, 0, res.stderr)
+        with open(os.path.join(out, "stats.csv"), newline="") as f:
+            text = f.read()
+        lines = text.split("\r\n")
+        self.assertEqual(lines[0], "run,generation,best,mean,min,median,std,solved,agent_steps,"
+                                   "elapsed_ms")
+        self.assertEqual(lines[-1], "")
+        with open(os.path.join(out, "stats.jsonl")) as f:
+            records = [json.loads(l) for l in f]
+        self.assertEqual(len(lines) - 2, len(records))
+        header = lines[0].split(",")
+        for line, record in zip(lines[1:], records):  # the same order as stats.jsonl
+            row = dict(zip(header, line.split(",")))
+            self.assertEqual({k: float(v) for k, v in row.items()},
+                             {k: float(v) for k, v in record.items()})
+        self.assertIn("stats.csv", alad("train", "--help").stdout)
+        # Without --csv there is none; --force replaces an earlier one.
+        res = alad("train", "--config", self.config, "--out", out, "--force", "-q")
+        self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertFalse(os.path.exists(os.path.join(out, "stats.csv")))
+
+    def test_evaluate_reads_a_config_from_stdin_once(self):
+        genome = EvaluateTest().genome()
+        gpath = os.path.join(self.tmp.name, "g.json")
+        with open(gpath, "w") as f:
+            f.write(genome)
+        config = json.dumps({"agent": {"max_age": 4}})
+        res = alad("evaluate", "--genome", gpath, "--config", "-", stdin=config)
+        self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertEqual((json.loads(res.stdout)["age"], json.loads(res.stdout)["cause"]),
+                         (4, "max_age"))
+        # A bad configuration on stdin is named as such.
+        res = alad("evaluate", "--genome", gpath, "--config", "-", stdin='{"agent": 1}')
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("<stdin>: agent", res.stderr)
+        # Two files from one standard input cannot be.
+        res = alad("evaluate", "--genome", "-", "--config", "-", stdin=genome)
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("only one of --genome, --config and --world can be -", res.stderr)
+
+    def test_train_reads_a_config_from_stdin_and_names_an_unnamed_job_by_its_file(self):
+        out = os.path.join(self.tmp.name, "out")
+        res = alad("train", "--config", self.config, "--out", out, "--threads", "1")
+        self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertIn("training %s (no name): 2 runs, population 20, up to 6 generations, "
+                      "1 thread\n" % self.config, res.stderr)
+        one = self.write("one.json", dict(self.TINY, name="quick", runs=1,
+                                          ga={"population": 20, "max_generations": 1}))
+        res = alad("train", "--config", one, "--out", out + "-1", "--threads", "3")
+        self.assertIn('training "quick": 1 run, population 20, up to 1 generation, 3 threads\n',
+                      res.stderr)
+        res = alad("train", "--config", "-", "--out", out + "-stdin", "--threads", "1",
+                   stdin=json.dumps(self.TINY))
+        self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertIn("training standard input (no name):", res.stderr)
+
+    def test_ctrl_c_exits_130_and_the_summary_says_interrupted(self):
+        long_job = self.write("long.json", {"runs": 1, "world": {"layout": ["H0", "00"]},
+                                            "ga": {"population": 100, "max_generations": 100000}})
+        out = os.path.join(self.tmp.name, "out")
+        proc = subprocess.Popen([ALAD, "train", "--config", long_job, "--out", out, "--threads",
+                                 "1", "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                text=True)
+        stats = os.path.join(out, "stats.jsonl")
+        deadline = time.time() + 30
+        while not (os.path.exists(stats) and os.path.getsize(stats) > 0):
+            self.assertLess(time.time(), deadline, "no generation written")
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGINT)
+        stdout, stderr = proc.communicate(timeout=30)
+        self.assertEqual(proc.returncode, 130, stderr)
+        self.assertIn("interrupted", stderr)
+        with open(os.path.join(out, "summary.json")) as f:
+            summary = json.load(f)
+        self.assertIs(summary["interrupted"], True)
+        self.assertIs(json.loads(stdout)["interrupted"], True)
+        self.assertLess(summary["runs"][0]["generations"], 100000)
+        # A job that ran to its end says so too.
+        done = os.path.join(self.tmp.name, "done")
+        self.assertEqual(alad("train", "--config", self.config, "--out", done, "-q").returncode, 0)
+        with open(os.path.join(done, "summary.json")) as f:
+            self.assertIs(json.load(f)["interrupted"], False)
 
 
 if __name__ == "__main__":

@@ -47,13 +47,15 @@ class AladProcess:
             if self.proc.poll() is not None:
                 raise RuntimeError("alad exited with %d: %s" % (self.proc.returncode,
                                                                 self.output()))
+            conn = http.client.HTTPConnection("127.0.0.1", self.port, timeout=2)
             try:
-                conn = http.client.HTTPConnection("127.0.0.1", self.port, timeout=2)
                 conn.request("GET", "/readyz")
                 if conn.getresponse().status == 200:
                     return
             except OSError:
                 pass
+            finally:
+                conn.close()
             time.sleep(0.05)
         raise RuntimeError("alad not ready after %ds: %s" % (timeout, self.output()))
 

@@ -102,7 +102,10 @@ class CuttingProxy:
                 client.sendall(chunk)
                 sent += len(chunk)
         finally:
-            client.shutdown(socket.SHUT_RDWR)
+            try:
+                client.shutdown(socket.SHUT_RDWR)
+            except OSError:
+                pass  # the client hung up first
             client.close()
             server.close()
 
@@ -295,7 +298,9 @@ class EventsTest(ClientTestCase):
         ids = [e.id for e in self.events]
         self.assertEqual(ids, sorted(set(ids)))
         generations = [e.data for e in self.events if e.kind == "generation"]
-        self.assertEqual([g.record() for g in generations],
+        # Each generation once (the runs' generations interleave in the stream).
+        self.assertEqual(sorted((g.record() for g in generations),
+                                key=lambda r: (r["run"], r["generation"])),
                          [g.record() for g in self.client.stats(self.job.id)])
 
     def test_generations_follow_a_running_job_live(self):

@@ -30,9 +30,10 @@ class NotebookTest(unittest.TestCase):
                 AladProcess(ARGS.alad) as daemon:
             notebook = os.path.join(tmp, "notebook.ipynb")
             shutil.copy(ARGS.notebook, notebook)
-            env = dict(os.environ, ALA_URL=daemon.url, MPLBACKEND="Agg",
+            env = dict(os.environ, ALA_URL=daemon.url,
                        PYTHONPATH=PACKAGE + os.pathsep + os.environ.get("PYTHONPATH", ""))
             env.pop("ALA_TOKEN", None)
+            env.pop("MPLBACKEND", None)  # the kernel's inline backend, which keeps the figures
             run = subprocess.run(
                 [ARGS.jupyter, "nbconvert", "--to", "notebook", "--execute",
                  "--ExecutePreprocessor.timeout=180", "--output", "executed.ipynb", notebook],
