@@ -1178,6 +1178,42 @@ class StatsCursorTest(DaemonTestCase):
                          "invalid_parameter", "cursor")
 
 
+def raw_head(port, data, timeout=10):
+    """Sends one request as bytes; returns the response head's header lines, as sent."""
+    with socket.create_connection(("127.0.0.1", port), timeout=timeout) as s:
+        s.sendall(data)
+        got = b""
+        while b"\r\n\r\n" not in got:
+            chunk = s.recv(65536)
+            if not chunk:
+                break
+            got += chunk
+    return got.partition(b"\r\n\r\n")[0].decode("latin-1").split("\r\n")[1:]
+
+
+class ConnectionHeaderTest(DaemonTestCase):
+    def test_an_error_says_connection_close_once_and_no_keep_alive(self):
+        # Issue 26: route errors carried "Connection: close" twice and a "Keep-Alive" header.
+        d = self.daemon().start()
+        requests = [b"GET /api/v1/jobs/999 HTTP/1.1\r\nHost: x\r\n\r\n",  # the route's 404
+                    b"GET /api/v1/jobs?limit=0 HTTP/1.1\r\nHost: x\r\n\r\n",  # a 400
+                    b"DELETE /api/v1/defaults HTTP/1.1\r\nHost: x\r\n\r\n",  # the router's 405
+                    b"GET /nothing/here HTTP/1.1\r\nHost: x\r\n\r\n",  # no such file
+                    b"GET /api/v1/jobs/999 HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"]
+        for data in requests:
+            with self.subTest(request=data.split(b"\r\n")[0]):
+                names = [h.split(":")[0].lower() for h in raw_head(d.port, data)]
+                self.assertEqual(names.count("connection"), 1, names)
+                self.assertNotIn("keep-alive", names)
+                self.assertIn("Connection: close", raw_head(d.port, data))
+        # A success keeps the connection, and says nothing of closing it.
+        head = raw_head(d.port, b"GET /api/v1/jobs HTTP/1.1\r\nHost: x\r\n\r\n")
+        self.assertEqual([h for h in head if h.lower().startswith("connection")], [])
+        head = raw_head(d.port, b"GET /api/v1/jobs HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+        self.assertEqual([h for h in head if h.lower().startswith(("connection", "keep-alive"))],
+                         ["Connection: close"])
+
+
 def csv_rows(body):
     """A CSV body: (header, rows), each row a dict; checks its CRLF line ends."""
     text = body.decode("utf-8")

@@ -255,8 +255,16 @@ HttpServer::HttpServer(Api& api, HttpServerOptions options)
   // RFC 9110 (section 8.6): a server MUST NOT send Content-Length in a 204. cpp-httplib (0.11.4,
   // Server::write_response_core) gives every empty response "Content-Length: 0" just before it
   // calls this handler and writes the head, so this is the one place to take it out again.
+  // The same place also leaves one "Connection: close" on a response after which the connection
+  // closes: cpp-httplib adds its own (when it closes anyway) or a "Keep-Alive" (when it does
+  // not know the gate will close it) to the one the error paths set.
   s.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
     if (res.status == 204) res.headers.erase("Content-Length");
+    if (res.get_header_value("Connection") == "close") {
+      res.headers.erase("Connection");
+      res.headers.erase("Keep-Alive");
+      res.set_header("Connection", "close");
+    }
   });
 
   // Statuses raised by cpp-httplib itself (no body yet): the API answers them (error shape,
