@@ -12,6 +12,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -41,7 +42,7 @@ using study::StudyResult;
 
 constexpr const char* kUsage =
     R"(usage: alad study --config STUDY.json [--out DIR] [--threads N] [--compare A,B]
-                  [--max-runs N] [--max-jobs N]
+                  [--max-runs N] [--max-jobs N] [--json] [-q | --quiet] [--force]
 
 Runs a study (docs/studies.md): a base job, named variants laid over it, an optional grid of
 values, and seeds per variant, every run with its own seed. The whole study is checked first;
@@ -62,13 +63,21 @@ then prints a table of the arms and the verdict for the compared pair.
                        first two arms)
   --max-runs N         refuse a study of more runs (default 10000)
   --max-jobs N         refuse a study of more jobs (default 1000)
-Ctrl-C stops between generations and still writes the result so far (exit code 1).
+  --json               print study.json (with out, wall_ms, interrupted) on stdout instead of
+                       the table
+  -q, --quiet          no progress on stderr and no table (errors only)
+  --force              replace the results of an earlier study in --out (other files stay)
+Ctrl-C stops between generations and still writes the result so far (exit code 130; SIGTERM
+143).
 )";
 
 // study's own arguments, which main hands on unparsed: "--name value" or "--name=value", the
-// last one given wins; --help alone takes no value.
+// last one given wins; --help and the flags take no value.
 struct StudyArguments {
   bool help = false;
+  bool json = false;
+  bool quiet = false;
+  bool force = false;
   std::map<std::string, std::string> values;
 
   std::optional<std::string> value(const std::string& name) const {
@@ -93,6 +102,10 @@ StudyArguments parse_study_arguments(const std::vector<std::string>& args) {
       out.help = true;
       continue;
     }
+    if (arg == "--json" || arg == "--quiet" || arg == "-q" || arg == "--force") {
+      (arg == "--json" ? out.json : arg == "--force" ? out.force : out.quiet) = true;
+      continue;
+    }
     if (!arg.starts_with("--") || arg.size() == 2)
       throw UsageError("unexpected argument '" + arg + "' (see alad study --help)");
     std::string name = arg.substr(2);
@@ -115,7 +128,17 @@ StudyArguments parse_study_arguments(const std::vector<std::string>& args) {
 }
 
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_study_interrupt(int) { g_interrupted = true; }
+std::atomic<int> g_signal{0};  // the signal that interrupted the study
+extern "C" void on_study_interrupt(int signal) {
+  g_signal = signal;
+  g_interrupted = true;
+}
+
+// What a study writes into its folder: anything else there is left alone, even with --force.
+bool is_result_entry(const fs::path& name) {
+  return name == "study.json" || name == "study.csv" || name == "comparisons.csv" ||
+         name == "runs.csv" || name == "jobs";
+}
 
 template <class Json>
 void write_text(const fs::path& path, const Json& j) {
@@ -151,8 +174,9 @@ bool ended_by_its_rules(const Job& job, const Run& r) {
 }
 
 // Runs job `index` of the study into DIR/jobs/index and adds its runs' outcomes.
+// With `quiet`, nothing goes to stderr.
 void run_job(const Study& s, int index, const fs::path& folder, ThreadPool& pool, int threads,
-             std::vector<RunOutcome>& outcomes) {
+             bool quiet, std::vector<RunOutcome>& outcomes) {
   const study::StudyJob& sj = s.jobs[std::size_t(index)];
   auto config = std::make_shared<const JobConfig>(sj.config);
   fs::create_directories(folder / "runs");
@@ -160,15 +184,18 @@ void run_job(const Study& s, int index, const fs::path& folder, ThreadPool& pool
   if (!stats) throw std::runtime_error((folder / "stats.jsonl").string() + ": cannot be written");
 
   const auto& arm = s.arms[std::size_t(sj.arm)];
-  std::fprintf(stderr,
+  std::ostringstream discarded;  // --quiet: progress goes nowhere
+  std::ostream& log = quiet ? static_cast<std::ostream&>(discarded) : std::cerr;
+  if (!quiet)
+    std::fprintf(stderr,
                "job %d/%zu: %s, seeds %llu-%llu (%s, population %d, up to %s, %s)\n",
                index + 1, s.jobs.size(), arm.label.c_str(), (unsigned long long)config->seed,
                (unsigned long long)(config->seed + std::uint64_t(config->runs) - 1),
                counted(config->runs, "run").c_str(), config->ga.population,
                counted(config->ga.max_generations, "generation").c_str(),
                counted(threads, "thread").c_str());
-  Progress progress(std::cerr, isatty(STDERR_FILENO) != 0, config->runs, config->ga.max_generations,
-                    250);
+  Progress progress(log, !quiet && isatty(STDERR_FILENO) != 0, config->runs,
+                    config->ga.max_generations, 250);
   const double start = now_ms();
   JobOutputObserver observer(stats, progress, config->runs, start, g_interrupted);
   Job job(config);
@@ -201,9 +228,10 @@ void run_job(const Study& s, int index, const fs::path& folder, ThreadPool& pool
   write_text(folder / "summary.json", summary);
   if (const int best = job.best_run(); best >= 0)
     write_text(folder / "best.json", to_json(genome_file(*config, job.runs()[std::size_t(best)])));
-  std::fprintf(stderr, "job %d/%zu: %s: %d of %d solved in %.1f s%s\n", index + 1, s.jobs.size(),
-               arm.label.c_str(), solved, config->runs, (now_ms() - start) / 1000.0,
-               g_interrupted ? " (interrupted)" : "");
+  if (!quiet)
+    std::fprintf(stderr, "job %d/%zu: %s: %d of %d solved in %.1f s%s\n", index + 1,
+                 s.jobs.size(), arm.label.c_str(), solved, config->runs,
+                 (now_ms() - start) / 1000.0, g_interrupted ? " (interrupted)" : "");
 }
 
 std::string spread_text(const std::optional<study::Spread>& s, const char* format = "%g / %g / %g",
@@ -297,10 +325,17 @@ int study_main(const std::vector<std::string>& args) {
 
   const fs::path out = opts.value("out").value_or("ala-study");
   std::error_code ec;
-  if (fs::exists(out, ec) && !(fs::is_directory(out, ec) && fs::is_empty(out, ec)))
-    throw UsageError(out.string() +
-                     ": exists and is not an empty folder (a study writes a "
-                     "fresh one)");
+  if (fs::exists(out, ec) && !(fs::is_directory(out, ec) && fs::is_empty(out, ec))) {
+    if (!opts.force || !fs::is_directory(out, ec))
+      throw UsageError(out.string() +
+                       ": exists and is not an empty folder (a study writes a fresh one; "
+                       "--force replaces the results of an earlier study there)");
+    for (const auto& entry : fs::directory_iterator(out, ec))
+      if (is_result_entry(entry.path().filename())) fs::remove_all(entry.path(), ec);
+    if (ec)
+      throw UsageError(out.string() + ": cannot remove the earlier results (" + ec.message() +
+                       ")");
+  }
   fs::create_directories(out / "jobs", ec);
   if (ec) throw UsageError(out.string() + ": cannot create the folder (" + ec.message() + ")");
   write_text(out / "study.json", ordered_json{{"study", study::study_to_json(s)},
@@ -310,27 +345,39 @@ int study_main(const std::vector<std::string>& args) {
   std::signal(SIGINT, on_study_interrupt);
   std::signal(SIGTERM, on_study_interrupt);
   ThreadPool pool(threads);
-  std::fprintf(stderr, "study \"%s\": %s, %s in %s, %s\n", s.name.c_str(),
-               counted((long long)s.arms.size(), "arm").c_str(), counted(s.total_runs(), "run").c_str(),
-               counted((long long)s.jobs.size(), "job").c_str(), counted(threads, "thread").c_str());
+  if (!opts.quiet)
+    std::fprintf(stderr, "study \"%s\": %s, %s in %s, %s\n", s.name.c_str(),
+                 counted((long long)s.arms.size(), "arm").c_str(),
+                 counted(s.total_runs(), "run").c_str(),
+                 counted((long long)s.jobs.size(), "job").c_str(),
+                 counted(threads, "thread").c_str());
   const double start = now_ms();
   std::vector<RunOutcome> outcomes;
   for (int j = 0; j < int(s.jobs.size()) && !g_interrupted; ++j)
-    run_job(s, j, out / "jobs" / std::to_string(j), pool, threads, outcomes);
+    run_job(s, j, out / "jobs" / std::to_string(j), pool, threads, opts.quiet, outcomes);
 
   const StudyResult result = study::study_result(s, outcomes, compare);
-  write_text(out / "study.json", ordered_json{{"study", study::study_to_json(s)},
-                                              {"plan", study::study_plan_to_json(s)},
-                                              {"result", study::to_json(result)}});
+  const ordered_json document{{"study", study::study_to_json(s)},
+                              {"plan", study::study_plan_to_json(s)},
+                              {"result", study::to_json(result)},
+                              {"interrupted", g_interrupted.load()}};
+  write_text(out / "study.json", document);
   write_text(out / "study.csv", study::arms_csv(s, result));
   write_text(out / "comparisons.csv", study::comparisons_csv(result));
   write_text(out / "runs.csv", study::runs_csv(s, outcomes));
-  print_result(s, result);
-  std::printf("wall time %.1f s; results in %s\n", (now_ms() - start) / 1000.0,
-              out.string().c_str());
+  const double wall_ms = now_ms() - start;
+  if (opts.json) {
+    ordered_json doc = document;
+    doc["out"] = out.string();
+    doc["wall_ms"] = wall_ms;
+    std::cout << doc.dump() << std::endl;
+  } else if (!opts.quiet) {
+    print_result(s, result);
+    std::printf("wall time %.1f s; results in %s\n", wall_ms / 1000.0, out.string().c_str());
+  }
   if (g_interrupted) {
     std::fprintf(stderr, "interrupted: the result so far is in %s\n", out.string().c_str());
-    return 1;
+    return 128 + g_signal.load();  // the shell's convention: 130 for SIGINT
   }
   return 0;
 }

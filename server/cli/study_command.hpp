@@ -7,8 +7,8 @@
 
 namespace ala::cli {
 
-// Returns the exit code: 0 done, 2 bad input (nothing written), 1 any other failure (or
-// interrupted: the result so far is written).
+// Returns the exit code: 0 done, 2 bad input (nothing written), 128 + the signal when
+// interrupted (130 for Ctrl-C; the result so far is written), 1 any other failure.
 int study_main(const std::vector<std::string>& args);
 
 }  // namespace ala::cli

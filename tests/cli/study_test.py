@@ -8,10 +8,12 @@ import csv
 import json
 import math
 import os
+import signal
 import statistics
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 ALAD = None
@@ -316,6 +318,69 @@ class TestWorldsStudyTest(unittest.TestCase):
             self.assertEqual([float(r["test_mean"]) for r in runs if r["arm"] == "held-out"],
                              means)
             self.assertEqual({r["test_mean"] for r in runs if r["arm"] == "plain"}, {""})
+
+
+class StudyOptionsTest(unittest.TestCase):
+    """Issue 26: --json, -q and --force as `alad train` has them; Ctrl-C exits 130."""
+
+    SMALL = {"name": "opts", "seed": 3, "seeds": 2, "runs_per_job": 2,
+             "base": {"ga": {"population": 20, "max_generations": 5}},
+             "variants": {"a": {}, "b": {"world": {"topology": "bounded"}}}}
+
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.config = write_study(self.tmp.name, "s.json", self.SMALL)
+        self.out = os.path.join(self.tmp.name, "out")
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_json_prints_the_study_json_with_its_totals(self):
+        res = alad("study", "--config", self.config, "--out", self.out, "--json", "--threads", "1")
+        self.assertEqual(res.returncode, 0, res.stderr)
+        doc = json.loads(res.stdout)  # the whole of stdout is one JSON document
+        with open(os.path.join(self.out, "study.json")) as f:
+            written = json.load(f)
+        self.assertEqual({k: doc[k] for k in written}, written)
+        self.assertEqual(doc["out"], self.out)
+        self.assertIs(doc["interrupted"], False)
+        self.assertGreater(doc["wall_ms"], 0)
+        self.assertEqual(doc["result"]["runs_finished"], 4)
+        self.assertIn('study "opts": 2 arms, 4 runs in 2 jobs, 1 thread\n', res.stderr)
+
+    def test_quiet_prints_nothing_and_force_replaces_an_earlier_study(self):
+        res = alad("study", "--config", self.config, "--out", self.out, "-q")
+        self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertEqual((res.stdout, res.stderr), ("", ""))
+        with open(os.path.join(self.out, "notes.txt"), "w") as f:
+            f.write("mine")
+        res = alad("study", "--config", self.config, "--out", self.out, "--quiet")
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("--force", res.stderr)
+        one_arm = write_study(self.tmp.name, "one.json", dict(self.SMALL, variants={"a": {}}))
+        res = alad("study", "--config", one_arm, "--out", self.out, "--quiet", "--force")
+        self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertEqual(sorted(os.listdir(os.path.join(self.out, "jobs"))), ["0"])  # not 0, 1
+        with open(os.path.join(self.out, "notes.txt")) as f:
+            self.assertEqual(f.read(), "mine")  # not the study's: left alone
+
+    def test_ctrl_c_exits_130_and_the_study_json_says_interrupted(self):
+        long_study = write_study(self.tmp.name, "long.json", {
+            "seeds": 1, "base": {"world": {"layout": ["H0", "00"]},
+                                 "ga": {"population": 100, "max_generations": 100000}}})
+        proc = subprocess.Popen([ALAD, "study", "--config", long_study, "--out", self.out,
+                                 "--threads", "1", "-q"], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+        stats = os.path.join(self.out, "jobs", "0", "stats.jsonl")
+        deadline = time.time() + 30
+        while not (os.path.exists(stats) and os.path.getsize(stats) > 0):
+            self.assertLess(time.time(), deadline, "no generation written")
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGINT)
+        _, stderr = proc.communicate(timeout=30)
+        self.assertEqual(proc.returncode, 130, stderr)
+        with open(os.path.join(self.out, "study.json")) as f:
+            self.assertIs(json.load(f)["interrupted"], True)
 
 
 if __name__ == "__main__":
