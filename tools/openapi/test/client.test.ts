@@ -23,7 +23,10 @@ const JOB = { name: "client", runs: 2, seed: 3, ga: { population: 50, max_genera
 
 let daemon: ChildProcess;
 let workdir: string;
-let client: ReturnType<typeof createClient<paths>>;
+// A JSON client: answers as JSON and errors as problem details (routes that also answer CSV,
+// `?format=csv`, are read as JSON here).
+type Media = "application/json" | "application/problem+json";
+let client: ReturnType<typeof createClient<paths, Media>>;
 
 // Starts alad serve on any free port; resolves with the port its log announces.
 function startDaemon(): Promise<number> {
@@ -57,7 +60,7 @@ before(async () => {
   assert.ok(ALAD, "set ALAD to the alad binary");
   workdir = mkdtempSync(join(tmpdir(), "ala-client-"));
   const port = await startDaemon();
-  client = createClient<paths>({
+  client = createClient<paths, Media>({
     baseUrl: `http://127.0.0.1:${port}`,
     headers: { Authorization: `Bearer ${TOKEN}` },
   });
