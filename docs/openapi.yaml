@@ -15,7 +15,8 @@ info:
 
     Conventions:
     - Request bodies are JSON (`Content-Type: application/json`, else 415), at most 1 MiB (413)
-      and 32 levels deep (400), sent with a `Content-Length` (a chunked body is 411).
+      and 32 levels deep (400), sent with a `Content-Length` (a chunked body is 411). A key
+      given twice in one object is `400 invalid_json` with `field` its path (`ga.population`).
     - Ids in paths and integers in query strings are ASCII digits without sign or leading zeros.
     - Timestamps are UTC ISO-8601 strings with milliseconds (`2026-01-31T12:00:00.123Z`).
     - Every error has the shape of `Error`, with the status its `code` maps to.

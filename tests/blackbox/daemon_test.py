@@ -1214,6 +1214,33 @@ class ConnectionHeaderTest(DaemonTestCase):
                          ["Connection: close"])
 
 
+class DuplicateKeysTest(DaemonTestCase):
+    def test_a_key_given_twice_in_one_object_is_refused_naming_it(self):
+        # Issue 26: JSON lets the last of two equal keys win; a body with one is refused.
+        d = self.daemon().start()
+        json_type = {"Content-Type": "application/json"}
+        cases = [
+            ("/api/v1/jobs", '{"runs": 1, "runs": 50}', "runs"),
+            ("/api/v1/jobs", '{"ga": {"population": 50, "max_generations": 3, "population": 9}}',
+             "ga.population"),
+            ("/api/v1/jobs", '{"worlds": [{"layout": ["HE"]}, {"layout": ["HE"], "layout": ["EH"]}]}',
+             "worlds[1].layout"),
+            ("/api/v1/evaluate", '{"genome": {}, "genome": {}}', "genome"),
+            ("/api/v1/studies", '{"seeds": 2, "variants": {"a": {}, "a": {"runs": 1}}}',
+             "variants.a"),
+        ]
+        for path, body, field in cases:
+            with self.subTest(body=body):
+                self.assertError(d.post(path, body, headers=json_type), 400, "invalid_json", field)
+        self.assertEqual(d.get("/api/v1/jobs")[2]["jobs"], [])  # nothing was stored
+        # The same key in two objects is no repetition.
+        job = '{"runs": 1, "ga": {"population": 20, "max_generations": 2}, ' \
+              '"worlds": [{"layout": ["HE"]}, {"layout": ["EH"]}]}'
+        status, _, created = d.post("/api/v1/jobs", job, headers=json_type)
+        self.assertEqual(status, 201, created)
+        self.assertEqual(len(created["config"]["worlds"]), 2)
+
+
 def csv_rows(body):
     """A CSV body: (header, rows), each row a dict; checks its CRLF line ends."""
     text = body.decode("utf-8")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <set>
 
 namespace ala::daemon {
 
@@ -110,6 +111,62 @@ void require_json_if_body(const HttpRequest& r) {
   if (!r.body.empty() || r.header("Content-Type")) require_json_body(r);
 }
 
+namespace {
+
+// JSON allows a key twice in one object and the last one wins, so that {"runs": 1, "runs": 50}
+// would quietly be 50 runs: the body's parse refuses it instead, naming the key's path.
+class UniqueKeys {
+ public:
+  bool operator()(int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    switch (event) {
+      case E::object_start: element(); frames_.push_back({true}); break;
+      case E::array_start: element(); frames_.push_back({false}); break;
+      case E::object_end:
+      case E::array_end: frames_.pop_back(); break;
+      case E::value: element(); break;
+      case E::key: {
+        Frame& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second)
+          raise(ErrorCode::invalid_json,
+                path() + ": given twice in one object (each key may appear once)", path());
+        break;
+      }
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys = {};
+    std::string key = {};
+    long index = -1;
+  };
+
+  void element() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+  }
+  // "ga.population", "worlds[0].layout": the place of the key being read.
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_) {
+      if (!f.object) {
+        p.append("[").append(std::to_string(f.index)).append("]");
+        continue;
+      }
+      if (!p.empty()) p.append(".");
+      p.append(f.key);
+    }
+    return p;
+  }
+
+  std::vector<Frame> frames_;
+};
+
+}  // namespace
+
 nlohmann::json parse_body(const HttpRequest& r, int max_depth) {
   require_json_body(r);
   if (r.body.empty()) raise(ErrorCode::invalid_json, "the request body is empty");
@@ -118,7 +175,7 @@ nlohmann::json parse_body(const HttpRequest& r, int max_depth) {
           "the request body nests deeper than " + std::to_string(max_depth) + " levels");
   nlohmann::json body;
   try {
-    body = nlohmann::json::parse(r.body);
+    body = nlohmann::json::parse(r.body, UniqueKeys());
   } catch (const nlohmann::json::exception& e) {
     raise(ErrorCode::invalid_json, std::string("the request body is not valid JSON: ") + e.what());
   }
