@@ -77,10 +77,15 @@ paths:
       tags: [service]
       operationId: getOpenApi
       summary: This description, as JSON
-      description: docs/openapi.yaml converted to JSON when alad was built.
+      description: docs/openapi.yaml converted to JSON when alad was built, with an `ETag`.
+      parameters:
+        - $ref: "#/components/parameters/IfNoneMatch"
       responses:
         "200":
           description: The OpenAPI document.
+          headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControl"}
           content:
             application/json:
               schema:
@@ -90,6 +95,7 @@ paths:
                   openapi: {type: string, pattern: "^3\\.1\\."}
                   info: {type: object}
                   paths: {type: object}
+        "304": {$ref: "#/components/responses/NotModified"}
         "400": {$ref: "#/components/responses/BadRequest"}
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
@@ -450,13 +456,22 @@ paths:
       tags: [genomes]
       operationId: getBestGenome
       summary: The job's best genome
-      description: The best over its runs (ties to the lower run), as a genome file (SPEC.md section 10).
+      description: |
+        The best over its runs (ties to the lower run), as a genome file (SPEC.md section 10),
+        with an `ETag`: a client that keeps it asks again with `If-None-Match` and gets `304`
+        while it holds.
+      parameters:
+        - $ref: "#/components/parameters/IfNoneMatch"
       responses:
         "200":
           description: The genome, with `fitness`, `job`, `run` and `generation`.
+          headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControl"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/StoredGenome"}
+        "304": {$ref: "#/components/responses/NotModified"}
         "400": {$ref: "#/components/responses/InvalidId"}
         "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotYet"}
@@ -513,12 +528,19 @@ paths:
       tags: [genomes]
       operationId: getRunBestGenome
       summary: One run's best genome
+      description: As the job's best genome, `ETag` and `If-None-Match` included.
+      parameters:
+        - $ref: "#/components/parameters/IfNoneMatch"
       responses:
         "200":
           description: The genome, with `fitness`, `job`, `run` and `generation`.
+          headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControl"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/StoredGenome"}
+        "304": {$ref: "#/components/responses/NotModified"}
         "400":
           description: "`invalid_id` (field `id` or `run`), or `bad_request`."
           content:
@@ -1059,8 +1081,26 @@ components:
       in: header
       description: Makes a retried submission safe; 1 to 200 visible ASCII characters.
       schema: {type: string, minLength: 1, maxLength: 200, pattern: "^[!-~]+$"}
+    IfNoneMatch:
+      name: If-None-Match
+      in: header
+      description: |
+        The `ETag` of an answer kept from before (a list of them, or `*`): when it still holds,
+        the answer is `304 Not Modified` without a body.
+      schema: {type: string}
 
   headers:
+    ETag:
+      description: |
+        A strong validator of the body (its FNV-1a 64 hash), to send back as `If-None-Match`.
+      required: true
+      schema: {type: string, pattern: "^\"[0-9a-f]{16}\"$"}
+    CacheControl:
+      description: |
+        Always `no-cache`, since the answer may change (a running job's best genome): keep it,
+        but ask again.
+      required: true
+      schema: {type: string, const: no-cache}
     Location:
       description: The job's URL, `/api/v1/jobs/{id}`.
       required: true
@@ -1077,6 +1117,11 @@ components:
       schema: {type: string, pattern: "^attachment; filename=\"study-[1-9][0-9]*-(result|comparisons|runs)\\.csv\"$"}
 
   responses:
+    NotModified:
+      description: The answer kept under the `If-None-Match` tag still holds; no body.
+      headers:
+        ETag: {$ref: "#/components/headers/ETag"}
+        Cache-Control: {$ref: "#/components/headers/CacheControl"}
     BadRequest:
       description: The HTTP request itself is malformed (`bad_request`).
       content:

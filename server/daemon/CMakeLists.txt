@@ -55,6 +55,7 @@ add_library(ala_daemon STATIC
   http/api.cpp
   http/api_error.cpp
   http/connection_gate.cpp
+  http/etag.cpp
   http/genome_routes.cpp
   http/health_routes.cpp
   http/http_server.cpp

@@ -1214,6 +1214,34 @@ class ConnectionHeaderTest(DaemonTestCase):
                          ["Connection: close"])
 
 
+class EtagTest(DaemonTestCase):
+    def test_genomes_and_the_spec_answer_304_while_their_etag_holds(self):
+        # Issue 26: finished genomes and the spec had neither ETag nor Cache-Control.
+        d = self.daemon().start()
+        job_id = d.submit(SMALL_JOB)
+        d.wait_job(job_id)
+        for path in ("/api/v1/jobs/%d/best" % job_id, "/api/v1/jobs/%d/runs/1/best" % job_id,
+                     "/api/v1/openapi.json"):
+            with self.subTest(path=path):
+                status, headers, body = d.get(path)
+                self.assertEqual(status, 200)
+                tag = headers["ETag"]
+                self.assertRegex(tag, r'^"[0-9a-f]{16}"$')
+                self.assertEqual(headers["Cache-Control"], "no-cache")
+                self.assertEqual(d.get(path)[1]["ETag"], tag)  # the same body, the same tag
+                for condition in (tag, "W/" + tag, '"0000000000000000", ' + tag, "*"):
+                    status, headers, body = d.get(path, headers={"If-None-Match": condition})
+                    self.assertEqual(status, 304, condition)
+                    self.assertEqual(body, b"")
+                    self.assertEqual(headers["ETag"], tag)
+                    self.assertNotIn("Content-Length", headers)
+                status, _, again = d.get(path, headers={"If-None-Match": '"0000000000000000"'})
+                self.assertEqual(status, 200)
+        # Two runs' genomes differ, and so do their tags.
+        tags = {d.get("/api/v1/jobs/%d/runs/%d/best" % (job_id, r))[1]["ETag"] for r in (0, 1)}
+        self.assertEqual(len(tags), 2)
+
+
 class DuplicateKeysTest(DaemonTestCase):
     def test_a_key_given_twice_in_one_object_is_refused_naming_it(self):
         # Issue 26: JSON lets the last of two equal keys win; a body with one is refused.

@@ -3,7 +3,7 @@
 Each entry is (method, path, parameters): the query and header parameters the client may send.
 tests/spec_test.py holds this table against the spec, both ways: an operation, path, method or
 parameter here that the spec lacks fails, and so does one the spec has that is neither here nor
-in NOT_WRAPPED.
+in NOT_WRAPPED (or a parameter in NOT_SENT).
 """
 
 ROUTES = {
@@ -42,4 +42,9 @@ ROUTES = {
 # Operations of the spec the client leaves alone, and why.
 NOT_WRAPPED = {
     "getStaticFile": "the dashboard's files, for browsers",
+}
+
+# Parameters of the spec the client never sends, and why.
+NOT_SENT = {
+    "If-None-Match": "conditional GETs: the client keeps no answers to ask about again",
 }

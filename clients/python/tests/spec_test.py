@@ -19,7 +19,7 @@ sys.path.insert(0, os.path.dirname(HERE))
 
 from ala import models  # noqa: E402
 from ala.errors import ApiError  # noqa: E402
-from ala.routes import NOT_WRAPPED, ROUTES  # noqa: E402
+from ala.routes import NOT_SENT, NOT_WRAPPED, ROUTES  # noqa: E402
 
 SPEC_PATH = os.path.join(HERE, "..", "..", "..", "docs", "openapi.yaml")
 SPEC = None
@@ -74,7 +74,7 @@ class RoutesTest(unittest.TestCase):
             with self.subTest(operation=op):
                 self.assertIn(op, spec, "the spec has no operation %s" % op)
                 self.assertEqual((method, path), spec[op][:2])
-                self.assertEqual(set(params), spec[op][2],
+                self.assertEqual(set(params), spec[op][2] - set(NOT_SENT),
                                  "%s: the client's parameters are not the spec's" % op)
 
     def test_every_operation_of_the_spec_is_wrapped_or_left_out_on_purpose(self):
@@ -82,6 +82,8 @@ class RoutesTest(unittest.TestCase):
         self.assertEqual(missing, set(), "operations of the spec the client does not know")
         self.assertEqual(set(NOT_WRAPPED) & set(ROUTES), set())
         self.assertEqual(set(NOT_WRAPPED) - set(operations()), set())
+        every_parameter = set().union(*(names for _, _, names in operations().values()))
+        self.assertEqual(set(NOT_SENT) - every_parameter, set(), "NOT_SENT names no parameter")
 
 
 class ModelsTest(unittest.TestCase):

@@ -7,6 +7,7 @@
 #include "ala/life_record.hpp"
 #include "ala/network_shape.hpp"
 #include "ala/trial.hpp"
+#include "daemon/http/etag.hpp"
 #include "daemon/http/request_parsing.hpp"
 #include "daemon/http/routes.hpp"
 #include "daemon/http/views.hpp"
@@ -113,14 +114,17 @@ HttpResponse post_evaluate(ApiContext& c, const HttpRequest& request) {
 }  // namespace
 
 void add_genome_routes(Router& router, ApiContext& c) {
+  // Genome files carry an ETag: a client that keeps one asks again with If-None-Match.
   router.add("GET", "/api/v1/jobs/{id}/best", Access::token,
-             [&c](const HttpRequest&, const RouteParams& p) {
-               return best_genome(c, job_id_param(p), std::nullopt);
+             [&c](const HttpRequest& r, const RouteParams& p) {
+               return with_etag(r, best_genome(c, job_id_param(p), std::nullopt));
              });
   router.add("GET", "/api/v1/jobs/{id}/best/life", Access::token,
              [&c](const HttpRequest& r, const RouteParams& p) { return get_best_life(c, r, p); });
   router.add("GET", "/api/v1/jobs/{id}/runs/{run}/best", Access::token,
-             [&c](const HttpRequest&, const RouteParams& p) { return get_run_best(c, p); });
+             [&c](const HttpRequest& r, const RouteParams& p) {
+               return with_etag(r, get_run_best(c, p));
+             });
   router.add("POST", "/api/v1/evaluate", Access::token,
              [&c](const HttpRequest& r, const RouteParams&) { return post_evaluate(c, r); });
 }

@@ -252,14 +252,15 @@ HttpServer::HttpServer(Api& api, HttpServerOptions options)
     return httplib::Server::HandlerResponse::Handled;
   });
 
-  // RFC 9110 (section 8.6): a server MUST NOT send Content-Length in a 204. cpp-httplib (0.11.4,
+  // RFC 9110 (section 8.6): a server MUST NOT send Content-Length in a 204 (nor a 0 one in a 304,
+  // which would say the representation is empty). cpp-httplib (0.11.4,
   // Server::write_response_core) gives every empty response "Content-Length: 0" just before it
   // calls this handler and writes the head, so this is the one place to take it out again.
   // The same place also leaves one "Connection: close" on a response after which the connection
   // closes: cpp-httplib adds its own (when it closes anyway) or a "Keep-Alive" (when it does
   // not know the gate will close it) to the one the error paths set.
   s.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
-    if (res.status == 204) res.headers.erase("Content-Length");
+    if (res.status == 204 || res.status == 304) res.headers.erase("Content-Length");
     if (res.get_header_value("Connection") == "close") {
       res.headers.erase("Connection");
       res.headers.erase("Keep-Alive");

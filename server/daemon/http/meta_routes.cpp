@@ -2,6 +2,7 @@
 // as JSON at build time (server/openapi); GET /api/v1/version the version and git commit alad
 // was built from. Routes like any other under /api/: a set token guards them.
 #include "ala_version.hpp"
+#include "daemon/http/etag.hpp"
 #include "daemon/http/routes.hpp"
 #include "daemon/http/views.hpp"
 #include "openapi/openapi_document.hpp"
@@ -10,10 +11,10 @@ namespace ala::daemon {
 
 void add_meta_routes(Router& router, ApiContext&) {
   router.add("GET", "/api/v1/openapi.json", Access::token,
-             [](const HttpRequest&, const RouteParams&) {
+             [](const HttpRequest& request, const RouteParams&) {
                HttpResponse r;
                r.body = std::string(openapi::document_json());
-               return r;  // 200, application/json
+               return with_etag(request, r);  // 200, application/json; or 304
              });
   router.add("GET", "/api/v1/version", Access::token, [](const HttpRequest&, const RouteParams&) {
     return json_response(200, {{"version", kVersion}, {"commit", kGitCommit}});
