@@ -27,7 +27,11 @@ info:
       request line over 8 KiB `414 uri_too_long`, a method HTTP does not define `501
       not_implemented`, by the transport, before any route. A request that has not arrived
       whole (head and body) within `--request-timeout` seconds of its first byte is answered
-      `408 request_timeout` and closed; a head over 64 KiB is `431 headers_too_large`.
+      `408 request_timeout` and closed; a head over 16 KiB is `431 headers_too_large`. These
+      answers, which no operation lists since any request may get them, are declared under
+      `components/responses` as `MethodNotAllowed` (405), `RequestTimeout` (408), `UriTooLong`
+      (414), `HeadersTooLarge` (431) and `NotImplemented` (501); the connection is closed after
+      each.
     - Any /api/v1 route may answer `503 storage_unavailable` when the database cannot be
       reached or written (read-only, gone, replaced; PostgreSQL down); the daemon recovers by
       itself once it can again.
@@ -1189,6 +1193,53 @@ components:
             $ref: "#/components/schemas/Error"
             properties:
               code: {enum: [not_found, not_available]}
+    MethodNotAllowed:
+      description: The path exists, not with this method (`method_not_allowed`).
+      headers:
+        Allow:
+          description: The methods the path takes (`HEAD` wherever `GET`), comma-separated.
+          required: true
+          schema: {type: string}
+      content:
+        application/problem+json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              code: {const: method_not_allowed}
+    RequestTimeout:
+      description: |
+        The request (head and body) did not arrive whole within `--request-timeout` seconds of
+        its first byte (`request_timeout`); the connection is closed.
+      content:
+        application/problem+json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              code: {const: request_timeout}
+    UriTooLong:
+      description: The request line is over 8 KiB (`uri_too_long`), answered by the transport.
+      content:
+        application/problem+json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              code: {const: uri_too_long}
+    HeadersTooLarge:
+      description: The request head is over 16 KiB (`headers_too_large`), answered by the transport.
+      content:
+        application/problem+json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              code: {const: headers_too_large}
+    NotImplemented:
+      description: A method HTTP does not define (`BREW`; `not_implemented`), answered by the transport.
+      content:
+        application/problem+json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              code: {const: not_implemented}
     LengthRequired:
       description: "The body was sent chunked (`field`: `Transfer-Encoding`); send a `Content-Length`."
       content:

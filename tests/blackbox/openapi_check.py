@@ -141,6 +141,7 @@ class OpenApiChecker:
                         raise AssertionError("%s: Allow says %s, the spec lists %s" % (
                             where, allow, ", ".join(m.upper() for m in documented)))
                     self._check_error_body(where, lower, body)
+                    self._validate(json.loads(body), self.declared(405), where)
                     self._count(method, template, status)
                     return
         if status == 204 and ("content-length" in lower or "transfer-encoding" in lower):
@@ -189,9 +190,22 @@ class OpenApiChecker:
             self._validate(value, "%s/content/%s/schema" % (pointer, _escape(media)), where)
         self._count(method, template, status)
 
-    # Statuses the transport answers before any route, with the code each stands for.
-    TRANSPORT = {400: "bad_request", 411: "length_required", 413: "body_too_large",
-                 414: "uri_too_long", 501: "not_implemented"}
+    # Statuses the transport answers before any route, with the code each stands for and the
+    # response of components/responses that declares it (no operation lists them: any request
+    # may get them).
+    TRANSPORT = {400: "bad_request", 408: "request_timeout", 411: "length_required",
+                 413: "body_too_large", 414: "uri_too_long", 431: "headers_too_large",
+                 501: "not_implemented"}
+    DECLARED = {400: "BadRequest", 405: "MethodNotAllowed", 408: "RequestTimeout",
+                411: "LengthRequired", 413: "BodyTooLarge", 414: "UriTooLong",
+                431: "HeadersTooLarge", 501: "NotImplemented"}
+
+    def declared(self, status):
+        """The pointer of the schema that components/responses gives an error status."""
+        name = self.DECLARED[status]
+        if name not in self.spec["components"]["responses"]:
+            raise AssertionError("components/responses/%s (for %d) is missing" % (name, status))
+        return "/components/responses/%s/content/application~1problem+json/schema" % name
 
     def check_raw(self, request, status, head, body):
         """Checks a response to bytes written to the socket as they are (`request`), given the
@@ -216,6 +230,7 @@ class OpenApiChecker:
         code = json.loads(body)["code"]
         if code != self.TRANSPORT[status]:
             raise AssertionError("%s: code %s, expected %s" % (where, code, self.TRANSPORT[status]))
+        self._validate(json.loads(body), self.declared(status), where)
         self._count("(raw)", "(transport)", status)
 
     def _check_error_body(self, where, lower, body):

@@ -78,9 +78,29 @@ class CheckerTest(unittest.TestCase):
                 todo.extend(node.values())
             elif isinstance(node, list):
                 todo.extend(node)
+        # The answers any request may get (405, 408, 414, 431, 501) are listed by no operation;
+        # the checker holds the daemon's against them.
+        reached |= {"#/components/responses/" + n for n in OpenApiChecker.DECLARED.values()}
         for kind in ("schemas", "responses", "parameters", "headers"):
             for name in spec["components"].get(kind, {}):
                 self.assertIn("#/components/%s/%s" % (kind, name), reached)
+
+    def test_the_answers_of_any_request_are_declared(self):
+        # Issue 26: the spec declared no 405, 408, 414, 431 or 501 though the daemon answers them.
+        for status in set(OpenApiChecker.TRANSPORT) | {405}:
+            pointer = self.c.declared(status)
+            code = OpenApiChecker.TRANSPORT.get(status, "method_not_allowed")
+
+            def problem(c):
+                p = {"type": "https://ala.invalid/problems/" + c, "title": "t",
+                     "status": status, "detail": "d", "code": c}
+                fields = {411: "Transfer-Encoding", 413: "Content-Length"}
+                return dict(p, field=fields[status]) if status in fields else p
+            self.c._validate(problem(code), pointer, str(status))
+            with self.assertRaises(AssertionError):
+                self.c._validate(problem("internal"), pointer, str(status))
+        allow = self.c.spec["components"]["responses"]["MethodNotAllowed"]["headers"]["Allow"]
+        self.assertTrue(allow["required"])
 
     def test_routes(self):
         self.assertEqual(self.c.route("/api/v1/jobs/5/best/life"), "/api/v1/jobs/{id}/best/life")
