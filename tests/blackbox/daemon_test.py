@@ -1151,6 +1151,13 @@ class LogTest(DaemonTestCase):
         self.assertRegex(first, r"^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z info ")
         self.assertNotIn("424242", out)  # at info, a 404 is not logged
 
+    def test_the_start_line_counts_its_workers_in_words(self):
+        # Issue 26: "1 workers".
+        for threads, words in (("1", "1 worker)"), ("3", "3 workers)")):
+            d = self.daemon(name="ala-%s.db" % threads, extra=["--threads", threads]).start()
+            d.stop()
+            self.assertIn(words, [l for l in d.output().splitlines() if "listening on" in l][0])
+
 
 class StatsCursorTest(DaemonTestCase):
     def test_a_cursor_pages_through_a_whole_job(self):
