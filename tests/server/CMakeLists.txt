@@ -8,6 +8,8 @@ ala_test(server_serve_options_test serve_options_test.cpp LIBS ala_daemon)
 ala_test(server_request_head_test request_head_test.cpp LIBS ala_daemon)
 ala_test(server_storage_health_test storage_health_test.cpp LIBS ala_daemon)
 ala_test(server_study_store_test study_store_test.cpp LIBS ala_daemon)
+ala_test(server_etag_test etag_test.cpp LIBS ala_daemon)
+ala_test(server_generation_csv_test generation_csv_test.cpp LIBS ala_csv)
 # The PostgreSQL store on a real server that the test starts itself (skipped, saying why, where
 # PostgreSQL is not installed).
 ala_test(server_postgres_store_test postgres_store_test.cpp LIBS ala_daemon)
