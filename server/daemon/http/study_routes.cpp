@@ -136,7 +136,8 @@ HttpResponse get_csv(ApiContext& c, const HttpRequest& request, const RouteParam
   const LiveStudy s = load(c, request, id);
   if (which == "comparisons")
     return csv_response(id, which, study::comparisons_csv(s.result));
-  if (which == "runs") return csv_response(id, which, study::runs_csv(*s.summary.study, s.outcomes));
+  if (which == "runs")
+    return csv_response(id, which, study::runs_csv(*s.summary.study, s.outcomes));
   return csv_response(id, which, study::arms_csv(*s.summary.study, s.result));
 }
 
