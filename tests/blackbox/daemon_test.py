@@ -753,6 +753,9 @@ class HostileRequestTest(DaemonTestCase):
             ("GET", "/api/v1/jobs?limit=101", None, {}, 400, "invalid_parameter", "limit"),
             ("GET", "/api/v1/jobs?status=bogus", None, {}, 400, "invalid_parameter", "status"),
             ("GET", "/api/v1/jobs?before=-5", None, {}, 400, "invalid_parameter", "before"),
+            # Issue 26: a query parameter the list does not take is named, not ignored.
+            ("GET", "/api/v1/jobs?stauts=failed", None, {}, 400, "invalid_parameter", "stauts"),
+            ("GET", "/api/v1/jobs?limit=5&tag=x", None, {}, 400, "invalid_parameter", "tag"),
             ("GET", j + "/stats?run=x", None, {}, 400, "invalid_parameter", "run"),
             ("GET", j + "/stats?after=1.5", None, {}, 400, "invalid_parameter", "after"),
             ("GET", j + "/runs/99/best", None, {}, 404, "not_found", "run"),
@@ -1148,6 +1151,13 @@ class LogTest(DaemonTestCase):
         self.assertRegex(first, r"^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z info ")
         self.assertNotIn("424242", out)  # at info, a 404 is not logged
 
+    def test_the_start_line_counts_its_workers_in_words(self):
+        # Issue 26: "1 workers".
+        for threads, words in (("1", "1 worker)"), ("3", "3 workers)")):
+            d = self.daemon(name="ala-%s.db" % threads, extra=["--threads", threads]).start()
+            d.stop()
+            self.assertIn(words, [l for l in d.output().splitlines() if "listening on" in l][0])
+
 
 class StatsCursorTest(DaemonTestCase):
     def test_a_cursor_pages_through_a_whole_job(self):
@@ -1173,6 +1183,184 @@ class StatsCursorTest(DaemonTestCase):
                          "invalid_parameter", "cursor")
         self.assertError(d.get("/api/v1/jobs/%d/stats?cursor=0.1&run=0" % job_id), 400,
                          "invalid_parameter", "cursor")
+
+
+def raw_head(port, data, timeout=10):
+    """Sends one request as bytes; returns the response head's header lines, as sent."""
+    with socket.create_connection(("127.0.0.1", port), timeout=timeout) as s:
+        s.sendall(data)
+        got = b""
+        while b"\r\n\r\n" not in got:
+            chunk = s.recv(65536)
+            if not chunk:
+                break
+            got += chunk
+    return got.partition(b"\r\n\r\n")[0].decode("latin-1").split("\r\n")[1:]
+
+
+class ConnectionHeaderTest(DaemonTestCase):
+    def test_an_error_says_connection_close_once_and_no_keep_alive(self):
+        # Issue 26: route errors carried "Connection: close" twice and a "Keep-Alive" header.
+        d = self.daemon().start()
+        requests = [b"GET /api/v1/jobs/999 HTTP/1.1\r\nHost: x\r\n\r\n",  # the route's 404
+                    b"GET /api/v1/jobs?limit=0 HTTP/1.1\r\nHost: x\r\n\r\n",  # a 400
+                    b"DELETE /api/v1/defaults HTTP/1.1\r\nHost: x\r\n\r\n",  # the router's 405
+                    b"GET /nothing/here HTTP/1.1\r\nHost: x\r\n\r\n",  # no such file
+                    b"GET /api/v1/jobs/999 HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"]
+        for data in requests:
+            with self.subTest(request=data.split(b"\r\n")[0]):
+                names = [h.split(":")[0].lower() for h in raw_head(d.port, data)]
+                self.assertEqual(names.count("connection"), 1, names)
+                self.assertNotIn("keep-alive", names)
+                self.assertIn("Connection: close", raw_head(d.port, data))
+        # A success keeps the connection, and says nothing of closing it.
+        head = raw_head(d.port, b"GET /api/v1/jobs HTTP/1.1\r\nHost: x\r\n\r\n")
+        self.assertEqual([h for h in head if h.lower().startswith("connection")], [])
+        head = raw_head(d.port, b"GET /api/v1/jobs HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+        self.assertEqual([h for h in head if h.lower().startswith(("connection", "keep-alive"))],
+                         ["Connection: close"])
+
+
+class EtagTest(DaemonTestCase):
+    def test_genomes_and_the_spec_answer_304_while_their_etag_holds(self):
+        # Issue 26: finished genomes and the spec had neither ETag nor Cache-Control.
+        d = self.daemon().start()
+        job_id = d.submit(SMALL_JOB)
+        d.wait_job(job_id)
+        for path in ("/api/v1/jobs/%d/best" % job_id, "/api/v1/jobs/%d/runs/1/best" % job_id,
+                     "/api/v1/openapi.json"):
+            with self.subTest(path=path):
+                status, headers, body = d.get(path)
+                self.assertEqual(status, 200)
+                tag = headers["ETag"]
+                self.assertRegex(tag, r'^"[0-9a-f]{16}"$')
+                self.assertEqual(headers["Cache-Control"], "no-cache")
+                self.assertEqual(d.get(path)[1]["ETag"], tag)  # the same body, the same tag
+                for condition in (tag, "W/" + tag, '"0000000000000000", ' + tag, "*"):
+                    status, headers, body = d.get(path, headers={"If-None-Match": condition})
+                    self.assertEqual(status, 304, condition)
+                    self.assertEqual(body, b"")
+                    self.assertEqual(headers["ETag"], tag)
+                    self.assertNotIn("Content-Length", headers)
+                status, _, again = d.get(path, headers={"If-None-Match": '"0000000000000000"'})
+                self.assertEqual(status, 200)
+        # Two runs' genomes differ, and so do their tags.
+        tags = {d.get("/api/v1/jobs/%d/runs/%d/best" % (job_id, r))[1]["ETag"] for r in (0, 1)}
+        self.assertEqual(len(tags), 2)
+
+
+class DuplicateKeysTest(DaemonTestCase):
+    def test_a_key_given_twice_in_one_object_is_refused_naming_it(self):
+        # Issue 26: JSON lets the last of two equal keys win; a body with one is refused.
+        d = self.daemon().start()
+        json_type = {"Content-Type": "application/json"}
+        cases = [
+            ("/api/v1/jobs", '{"runs": 1, "runs": 50}', "runs"),
+            ("/api/v1/jobs", '{"ga": {"population": 50, "max_generations": 3, "population": 9}}',
+             "ga.population"),
+            ("/api/v1/jobs", '{"worlds": [{"layout": ["HE"]}, {"layout": ["HE"], "layout": ["EH"]}]}',
+             "worlds[1].layout"),
+            ("/api/v1/evaluate", '{"genome": {}, "genome": {}}', "genome"),
+            ("/api/v1/studies", '{"seeds": 2, "variants": {"a": {}, "a": {"runs": 1}}}',
+             "variants.a"),
+        ]
+        for path, body, field in cases:
+            with self.subTest(body=body):
+                self.assertError(d.post(path, body, headers=json_type), 400, "invalid_json", field)
+        self.assertEqual(d.get("/api/v1/jobs")[2]["jobs"], [])  # nothing was stored
+        # The same key in two objects is no repetition.
+        job = '{"runs": 1, "ga": {"population": 20, "max_generations": 2}, ' \
+              '"worlds": [{"layout": ["HE"]}, {"layout": ["EH"]}]}'
+        status, _, created = d.post("/api/v1/jobs", job, headers=json_type)
+        self.assertEqual(status, 201, created)
+        self.assertEqual(len(created["config"]["worlds"]), 2)
+
+
+def csv_rows(body):
+    """A CSV body: (header, rows), each row a dict; checks its CRLF line ends."""
+    text = body.decode("utf-8")
+    lines = text.split("\r\n")
+    assert lines[-1] == "" and all("\n" not in l for l in lines), repr(text[:200])
+    header = lines[0].split(",")
+    return header, [dict(zip(header, l.split(","))) for l in lines[1:-1]]
+
+
+class StatsCsvTest(DaemonTestCase):
+    """Issue 26: the statistics as CSV from the API, the same as `alad train --csv` writes."""
+
+    COLUMNS = ["run", "generation", "best", "mean", "min", "median", "std", "solved",
+               "agent_steps", "elapsed_ms"]
+
+    def assertSameNumbers(self, rows, records):
+        self.assertEqual(len(rows), len(records))
+        for row, record in zip(rows, records):
+            for k, v in record.items():
+                # Numbers as in the JSON: a whole age is an integer there too.
+                self.assertEqual(row[k], json.dumps(v) if k != "median" or v != int(v)
+                                 else str(int(v)), (k, row, record))
+
+    def test_a_job_as_csv(self):
+        d = self.daemon().start()
+        job_id = d.submit(SMALL_JOB)
+        d.wait_job(job_id)
+        records = d.all_stats(job_id)
+        status, headers, body = d.get("/api/v1/jobs/%d/stats?format=csv" % job_id)
+        self.assertEqual(status, 200, body)
+        self.assertEqual(headers["Content-Type"], "text/csv; charset=utf-8")
+        self.assertEqual(headers["Content-Disposition"],
+                         'attachment; filename="job-%d-stats.csv"' % job_id)
+        header, rows = csv_rows(body)
+        self.assertEqual(header, self.COLUMNS)
+        self.assertSameNumbers(rows, records)
+        for column in ("best", "min", "median"):  # whole ages are integers, the median too
+            self.assertFalse([r for r in rows if r[column].endswith(".0")], column)
+        # One run, after a generation.
+        status, headers, body = d.get("/api/v1/jobs/%d/stats?format=csv&run=1&after=37" % job_id)
+        self.assertEqual(headers["Content-Disposition"],
+                         'attachment; filename="job-%d-run-1-stats.csv"' % job_id)
+        _, rows = csv_rows(body)
+        self.assertEqual([(r["run"], r["generation"]) for r in rows],
+                         [("1", "38"), ("1", "39"), ("1", "40")])
+        # `format=json` is the default; the rest is refused, naming the parameter.
+        self.assertEqual(d.get("/api/v1/jobs/%d/stats?format=json&limit=10000" % job_id)[2],
+                         {"stats": records, "next": None})
+        stats = "/api/v1/jobs/%d/stats?format=" % job_id
+        self.assertError(d.get(stats + "xml"), 400, "invalid_parameter", "format")
+        self.assertError(d.get(stats + "csv&limit=5"), 400, "invalid_parameter", "limit")
+        self.assertError(d.get(stats + "csv&cursor=0.1"), 400, "invalid_parameter", "cursor")
+        self.assertError(d.get(stats + "csv&run=2"), 404, "not_found", "run")
+        self.assertError(d.get("/api/v1/jobs/999/stats?format=csv"), 404, "not_found")
+
+        # `alad train --csv` on the same job writes the same table (but the wall-clock column).
+        out = os.path.join(self.workdir, "train")
+        config = os.path.join(self.workdir, "job.json")
+        with open(config, "w") as f:
+            json.dump(SMALL_JOB, f)
+        result = subprocess.run([ALAD, "train", "--config", config, "--out", out, "--csv", "-q"],
+                                capture_output=True)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        with open(os.path.join(out, "stats.csv"), "rb") as f:
+            trained_header, trained = csv_rows(f.read())
+        self.assertEqual(trained_header, self.COLUMNS)
+        _, served = csv_rows(d.get("/api/v1/jobs/%d/stats?format=csv" % job_id)[2])
+
+        def key(r):
+            return int(r["run"]), int(r["generation"])
+
+        def without_time(rows):
+            return sorted(({k: v for k, v in r.items() if k != "elapsed_ms"} for r in rows),
+                          key=key)
+        self.assertEqual(without_time(trained), without_time(served))
+
+    def test_a_job_with_test_worlds_has_their_columns(self):
+        d = self.daemon().start()
+        job = {"runs": 1, "seed": 2, "ga": {"population": 30, "max_generations": 8},
+               "test_worlds": [{"generate": {"count": 2, "seed": 4}}]}
+        job_id = d.submit(job)
+        d.wait_job(job_id)
+        header, rows = csv_rows(d.get("/api/v1/jobs/%d/stats?format=csv" % job_id)[2])
+        self.assertEqual(header, self.COLUMNS + ["test_mean", "test_survived"])
+        self.assertSameNumbers(rows, d.all_stats(job_id))
 
 
 def main():
