@@ -194,13 +194,24 @@ class BlindSearch {
     for (const WorldConfig& w : worlds) known_.emplace_back(w, a, 2'000'000);
   }
 
-  // Worlds of `group` that the best path from `s` (common to them, after `age` steps) survives.
-  int best(const State& s, const std::vector<int>& group, int age, std::vector<int>& path) {
+  // Each world of a group in its own state (a bounded world's walls, a different start: the
+  // same actions may lead to different cells), all having sensed the same so far.
+  using Group = std::vector<std::pair<int, State>>;
+
+  // Worlds of `group` (after `age` steps) that the best path from here survives.
+  int best(const Group& group, int age, std::vector<int>& path) {
     if (group.empty()) return 0;
     if (age >= a_.max_age) return int(group.size());
-    std::string key = key_of(s);
-    for (int w : group) key.append(reinterpret_cast<const char*>(&w), sizeof w);
-    if (auto it = memo_.find(key); it != memo_.end() && it->second.first >= 0) {
+    std::string key;
+    for (const auto& [w, s] : group) {
+      key.append(reinterpret_cast<const char*>(&w), sizeof w);
+      key += key_of(s);
+    }
+    // Groups are memoised by two 64-bit hashes of their states, not the states themselves,
+    // which would take kilobytes a path.
+    const std::pair<std::size_t, std::size_t> id{std::hash<std::string>{}(key),
+                                                 std::hash<std::string>{}(key + "#")};
+    if (auto it = memo_.find(id); it != memo_.end()) {
       path = paths_[std::size_t(it->second.second)];
       return it->second.first;
     }
@@ -210,23 +221,24 @@ class BlindSearch {
     }
     int best_value = 0;
     std::vector<int> best_path;
-    const Body& body = known_[std::size_t(group.front())].body();
     for (int action = 0; action < 5; ++action) {
-      State next = s;
-      // The group has sensed the same so far, so it steps the same: one body stands for all.
-      if (!body.step(next, Action(action))) continue;
-      std::map<int, std::vector<int>> parts;
-      for (int w : group) parts[known_[std::size_t(w)].body().sensed(next)].push_back(w);
+      std::map<int, Group> parts;
+      for (const auto& [w, s] : group) {
+        State next = s;
+        if (known_[std::size_t(w)].body().step(next, Action(action)))
+          parts[known_[std::size_t(w)].body().sensed(next)].emplace_back(w, std::move(next));
+      }
+      if (parts.empty()) continue;
       auto largest = parts.begin();
       for (auto it = parts.begin(); it != parts.end(); ++it)
         if (it->second.size() > largest->second.size()) largest = it;
       int value = 0;
       for (auto it = parts.begin(); it != parts.end(); ++it) {
         if (it == largest) continue;
-        for (int w : it->second) value += survives(w, next, age + 1) ? 1 : 0;
+        for (const auto& [w, s] : it->second) value += survives(w, s, age + 1) ? 1 : 0;
       }
       std::vector<int> rest;
-      value += best(next, largest->second, age + 1, rest);
+      value += best(largest->second, age + 1, rest);
       if (value > best_value || best_path.empty()) {
         best_value = value;
         best_path = {action};
@@ -234,7 +246,7 @@ class BlindSearch {
       }
     }
     paths_.push_back(best_path);
-    memo_[key] = {best_value, int(paths_.size() - 1)};
+    memo_[id] = {best_value, int(paths_.size() - 1)};
     path = best_path;
     return best_value;
   }
@@ -255,7 +267,12 @@ class BlindSearch {
   const AgentConfig& a_;
   std::uint64_t max_nodes_;
   std::vector<FullKnowledge> known_;
-  std::unordered_map<std::string, std::pair<int, int>> memo_;
+  struct PairHash {
+    std::size_t operator()(const std::pair<std::size_t, std::size_t>& p) const {
+      return p.first ^ (p.second * 0x9e3779b97f4a7c15ull);
+    }
+  };
+  std::unordered_map<std::pair<std::size_t, std::size_t>, std::pair<int, int>, PairHash> memo_;
   std::vector<std::vector<int>> paths_;
   std::uint64_t nodes_ = 0;
   bool decided_ = true;
@@ -280,21 +297,21 @@ BlindBound blind_bound(const std::vector<WorldConfig>& worlds, const AgentConfig
   b.worlds = int(worlds.size());
   if (worlds.empty()) return b;
   BlindSearch search(worlds, a, max_nodes);
-  // The worlds split first by where the agent starts and what it senses there; as at every
-  // split, the largest group goes on blind and the others know their world from the start.
-  std::map<std::pair<std::string, int>, std::vector<int>> groups;
+  // The worlds split first by what the agent senses where it starts; as at every split, the
+  // largest group goes on blind and the others know their world from the start.
+  std::map<int, BlindSearch::Group> groups;
   for (int w = 0; w < int(worlds.size()); ++w) {
     const State s = search.start(w);
-    groups[{key_of(s), search.sensed(w, s)}].push_back(w);
+    groups[search.sensed(w, s)].emplace_back(w, s);
   }
   auto largest = groups.begin();
   for (auto it = groups.begin(); it != groups.end(); ++it)
     if (it->second.size() > largest->second.size()) largest = it;
   for (auto it = groups.begin(); it != groups.end(); ++it) {
     if (it == largest) continue;
-    for (int w : it->second) b.survivable += search.survives(w, search.start(w), 0) ? 1 : 0;
+    for (const auto& [w, s] : it->second) b.survivable += search.survives(w, s, 0) ? 1 : 0;
   }
-  b.survivable += search.best(search.start(largest->second.front()), largest->second, 0, b.path);
+  b.survivable += search.best(largest->second, 0, b.path);
   b.decided = search.decided();
   b.nodes = search.nodes();
   return b;

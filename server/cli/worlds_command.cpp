@@ -31,7 +31,7 @@ void add_worlds_options(CLI::App& worlds, WorldsOptions& o) {
   worlds.footer(
       "Without --bound it lists the worlds. The blind bound follows the worlds where nothing was\n"
       "sensed yet through every fixed path and grants the rest full knowledge once they differ\n"
-      "(docs/generalisation.md); it needs worlds of one size and topology.");
+      "(docs/generalisation.md).");
 }
 
 int worlds_main(const WorldsOptions& o) {
@@ -94,11 +94,7 @@ int worlds_main(const WorldsOptions& o) {
   out["survivable_fraction"] = double(survivable) / double(worlds.size());
   out["states"] = states;
   out["each"] = std::move(each);
-  bool same = true;
-  for (const WorldConfig& w : worlds)
-    same = same && w.topology == worlds[0].topology && w.layout.size() == worlds[0].layout.size() &&
-           w.layout[0].size() == worlds[0].layout[0].size();
-  if (same) {
+  {
     const BlindBound b = blind_bound(worlds, c.agent);
     out["blind"] = {{"survivable", b.survivable},
                     {"fraction", double(b.survivable) / double(worlds.size())},
@@ -117,7 +113,7 @@ int worlds_main(const WorldsOptions& o) {
   std::printf("known world (full knowledge): %d survivable (%.1f%%), %d for ever%s\n", survivable,
               100.0 * survivable / n, for_ever,
               undecided ? (", " + std::to_string(undecided) + " undecided").c_str() : "");
-  if (same) {
+  {
     std::printf("paper's senses (blind bound): at most %d (%.1f%%)%s\n",
                 out["blind"]["survivable"].get<int>(), 100.0 * out["blind"]["fraction"].get<double>(),
                 out["blind"]["decided"].get<bool>() ? "" : " (search cut short: an upper bound)");
@@ -127,8 +123,6 @@ int worlds_main(const WorldsOptions& o) {
       path += (path.empty() ? "" : " ") + actions[i].get<std::string>();
     if (actions.size() > 30) path += " ... (" + std::to_string(actions.size()) + " actions)";
     std::printf("  best path until found: %s\n", path.c_str());
-  } else {
-    std::printf("paper's senses (blind bound): needs worlds of one size and topology\n");
   }
   return 0;
 }

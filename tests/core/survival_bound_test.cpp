@@ -1,4 +1,6 @@
 // The ceiling searches (survival_bound.hpp) on worlds whose answer is known by hand.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -84,6 +86,19 @@ TEST(survival_bound, the_blind_bound_follows_one_path_and_knows_what_it_found) {
   EXPECT_LT(b.survivable, 8);
   EXPECT_GE(b.survivable, 4);  // east four cells: found in time, home in time
   ASSERT_FALSE(b.path.empty());
+  // Where the world lies on the torus does not matter: the agent cannot sense it. The same
+  // worlds rolled so that home and start sit elsewhere give the same bound.
+  std::vector<WorldConfig> rolled;
+  for (std::size_t i = 0; i < worlds.size(); ++i) {
+    WorldConfig w = worlds[i];
+    const int by = int(i % 9);
+    std::string& row = w.layout[0];
+    std::rotate(row.begin(), row.begin() + (9 - by) % 9, row.end());
+    w.start = std::pair{0, by};
+    ASSERT_EQ(row[std::size_t(by)], 'H');
+    rolled.push_back(w);
+  }
+  EXPECT_EQ(blind_bound(rolled, a).survivable, b.survivable);
   // One world alone: the agent knows it from the start.
   const BlindBound one = blind_bound({worlds[4]}, a);
   EXPECT_EQ(one.survivable, 1);

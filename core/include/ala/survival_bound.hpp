@@ -8,7 +8,8 @@
 //
 // blind_bound() is the ceiling for the paper's senses over a set of worlds. An agent that senses
 // only its own cell takes the same actions in every world until what it senses differs; so the
-// worlds split, step by step, into groups that have sensed the same. The bound follows one
+// worlds split, step by step, into groups that have sensed the same (each world in its own state:
+// where the agent starts, or a wall, may differ unseen). The bound follows one
 // group, the largest after every split (the worlds where nothing was found yet), through every
 // sequence of actions (a search over fixed paths), and grants every world that splits off full
 // knowledge from that moment on (can_survive from the state it is in). No agent with the
@@ -44,7 +45,8 @@ struct BlindBound {
   std::uint64_t nodes = 0;    // paths looked at
 };
 
-// REQUIRES: every world has the same size and topology, as `a` is valid for each.
+// REQUIRES: `a` is valid for every world. Worlds of other sizes, topologies or starts are
+// fine: the agent does not sense them.
 BlindBound blind_bound(const std::vector<WorldConfig>& worlds, const AgentConfig& a,
                        std::uint64_t max_nodes = 50'000'000);
 
