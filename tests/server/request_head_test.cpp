@@ -68,7 +68,8 @@ TEST(server_request_head, ExpectationAndEmptyHeaders) {
   EXPECT_TRUE(s.head.expects_continue);
   EXPECT_EQ(text.substr(s.head.expect_begin, s.head.expect_end - s.head.expect_begin),
             "Expect: 100-continue\r\n");
-  EXPECT_EQ(s.head.empty_headers, std::vector<std::string>{"Idempotency-Key"});
+  ASSERT_EQ(s.head.headers.size(), 3u);
+  EXPECT_EQ(s.head.headers[1], (std::pair<std::string, std::string>{"Idempotency-Key", ""}));
 }
 
 TEST(server_request_head, LanesFollowTheDecodedPath) {

@@ -19,6 +19,23 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
+// RFC 9110 section 5.6.2: tchar.
+bool token_char(char c) {
+  const auto u = static_cast<unsigned char>(c);
+  if ((u >= '0' && u <= '9') || (u >= 'a' && u <= 'z') || (u >= 'A' && u <= 'Z')) return true;
+  return std::string_view("!#$%&'*+-.^_`|~").find(c) != std::string_view::npos;
+}
+
+// RFC 9110 section 5.5: a field value is visible characters, spaces, tabs and obs-text; never
+// NUL, CR, LF or another control character.
+bool value_char(char c) {
+  const auto u = static_cast<unsigned char>(c);
+  return u == '\t' || (u >= 0x20 && u != 0x7f);
+}
+
+// A head of 16 KiB holds at most a few thousand lines; this many are kept for cpp-httplib.
+constexpr std::size_t kMaxHeaders = 256;
+
 int hex(char c) {
   if (c >= '0' && c <= '9') return c - '0';
   if (c >= 'a' && c <= 'f') return c - 'a' + 10;
@@ -89,12 +106,16 @@ HeadScan scan_request_head(std::string_view buffer, const HeadLimits& limits) {
       request_line.find(' ', sp2 + 1) != std::string_view::npos ||
       !request_line.substr(sp2 + 1).starts_with("HTTP/"))
     return refused(400, "the request line is malformed (expected METHOD TARGET HTTP/1.1)");
+  if (!std::all_of(request_line.begin(), request_line.end(),
+                   [](char c) { return c != ' ' ? value_char(c) && c != '\t' : true; }))
+    return refused(400, "the request line holds a control character (NUL, CR, TAB, ...)");
 
   HeadScan scan;
   RequestHead& head = scan.head;
   head.method = std::string(request_line.substr(0, sp1));
   head.path = decoded_path(request_line.substr(sp1 + 1, sp2 - sp1 - 1));
   bool has_length = false;
+  bool has_encoding = false;
   std::size_t from = line.next;
   for (;;) {
     if (!next_line(buffer, from, line)) {
@@ -108,43 +129,63 @@ HeadScan scan_request_head(std::string_view buffer, const HeadLimits& limits) {
                               " bytes");
     if (line.begin == line.end) break;
     const std::string_view text = buffer.substr(line.begin, line.end - line.begin);
+    if (text.find('\r') != std::string_view::npos)
+      return refused(400, "a header line holds a bare CR (RFC 9112 section 2.2)");
+    if (text.front() == ' ' || text.front() == '\t')
+      return refused(400, "a header line starts with whitespace (obsolete line folding, RFC "
+                          "9112 section 5.2)");
     const std::size_t colon = text.find(':');
-    if (colon != std::string_view::npos) {
-      const std::string_view name = text.substr(0, colon);
-      const std::string_view value = trim(text.substr(colon + 1));
-      if (value.empty() && head.empty_headers.size() < 16) head.empty_headers.emplace_back(name);
-      if (iequal(name, "Content-Length")) {
-        const bool digits = !value.empty() && value.size() <= 18 &&
-                            std::all_of(value.begin(), value.end(),
-                                        [](char c) { return c >= '0' && c <= '9'; });
-        if (!digits)
-          return refused(400,
-                         "Content-Length: must be a non-negative integer (got \"" +
-                             std::string(value.substr(0, 40)) + "\")",
-                         "Content-Length");
-        const std::size_t length = std::stoull(std::string(value));
-        if (has_length && length != head.body_bytes)
-          return refused(400, "Content-Length: given twice with different values",
-                         "Content-Length");
-        if (length > limits.max_body)
-          return refused(413,
-                         "the request body is larger than the limit (" +
-                             std::to_string(limits.max_body) + " bytes)",
-                         "Content-Length");
-        head.body_bytes = length;
-        has_length = true;
-      } else if (iequal(name, "Transfer-Encoding")) {
-        // cpp-httplib 0.11 does not hold chunked bodies to the size limit.
-        return refused(411, "send the body with a Content-Length, not chunked",
-                       "Transfer-Encoding");
-      } else if (iequal(name, "Expect") && iequal(value, "100-continue")) {
-        head.expects_continue = true;
-        head.expect_begin = line.begin;
-        head.expect_end = line.next;
-      }
+    if (colon == std::string_view::npos)
+      return refused(400, "a header line has no colon (RFC 9112 section 5)");
+    const std::string_view name = text.substr(0, colon);
+    if (name.empty()) return refused(400, "a header line has no name before its colon");
+    if (name.back() == ' ' || name.back() == '\t')
+      return refused(400, "whitespace between a header's name and its colon (RFC 9112 section "
+                          "5.1)");
+    if (!std::all_of(name.begin(), name.end(), token_char))
+      return refused(400, "a header's name holds a character a name may not (RFC 9110 section "
+                          "5.1)");
+    const std::string_view value = trim(text.substr(colon + 1));
+    if (!std::all_of(value.begin(), value.end(), value_char))
+      return refused(400, "the " + std::string(name) +
+                              " header holds a control character (NUL, CR, ...)",
+                     std::string(name));
+    if (head.headers.size() < kMaxHeaders) head.headers.emplace_back(name, value);
+    if (iequal(name, "Content-Length")) {
+      const bool digits = !value.empty() && value.size() <= 18 &&
+                          std::all_of(value.begin(), value.end(),
+                                      [](char c) { return c >= '0' && c <= '9'; });
+      if (!digits)
+        return refused(400,
+                       "Content-Length: must be a non-negative integer (got \"" +
+                           std::string(value.substr(0, 40)) + "\")",
+                       "Content-Length");
+      const std::size_t length = std::stoull(std::string(value));
+      if (has_length && length != head.body_bytes)
+        return refused(400, "Content-Length: given twice with different values",
+                       "Content-Length");
+      if (length > limits.max_body)
+        return refused(413,
+                       "the request body is larger than the limit (" +
+                           std::to_string(limits.max_body) + " bytes)",
+                       "Content-Length");
+      head.body_bytes = length;
+      has_length = true;
+    } else if (iequal(name, "Transfer-Encoding")) {
+      has_encoding = true;
+    } else if (iequal(name, "Expect") && iequal(value, "100-continue")) {
+      head.expects_continue = true;
+      head.expect_begin = line.begin;
+      head.expect_end = line.next;
     }
     from = line.next;
   }
+  // RFC 9112 section 6.1: a request with both may be an attempt at smuggling; refused whole.
+  if (has_encoding && has_length)
+    return refused(400, "Transfer-Encoding and Content-Length in one request", "Transfer-Encoding");
+  // cpp-httplib 0.11 does not hold chunked bodies to the size limit.
+  if (has_encoding)
+    return refused(411, "send the body with a Content-Length, not chunked", "Transfer-Encoding");
   head.head_bytes = line.next;
   scan.state = HeadScan::State::complete;
   return scan;

@@ -3,13 +3,17 @@
 // body). scan_request_head() reads a buffer that starts at a request (the transport drops blank
 // lines between requests first) and says whether the head
 // is complete, still arriving, or refused (with the status and message to answer). It checks
-// only what decides the request's size and its lane; cpp-httplib parses the request again, in
-// full, once every byte of it is buffered. A pure function of its input: thread-safe.
+// what decides the request's size and its lane, and the syntax of every header line strictly
+// (RFC 9112 section 5: no whitespace before a colon, no line without one, no bare CR, no control
+// character in a value; never both Transfer-Encoding and Content-Length), so that the gate and
+// cpp-httplib, which parses the request again once every byte of it is buffered, cannot
+// disagree on where a request ends. A pure function of its input: thread-safe.
 #pragma once
 
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace ala::daemon {
@@ -30,9 +34,11 @@ struct RequestHead {
   bool expects_continue = false;
   std::size_t expect_begin = 0;
   std::size_t expect_end = 0;
-  // Headers sent with an empty value, which cpp-httplib drops; the transport puts them back so
-  // that the API can refuse, say, an empty Idempotency-Key rather than take it as absent.
-  std::vector<std::string> empty_headers;
+  // Every header line (the first 256), name and value as sent, trimmed. cpp-httplib 0.11
+  // percent-decodes header values and drops empty ones; the transport gives the API these
+  // instead, so that "Bearer %74oken" is not the token "token", and an empty Idempotency-Key is
+  // refused rather than taken as absent.
+  std::vector<std::pair<std::string, std::string>> headers;
 
   std::size_t total_bytes() const { return head_bytes + body_bytes; }
 };
