@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <string_view>
+#include <utility>
 
 #include <fcntl.h>
 #include <pthread.h>
@@ -18,6 +19,7 @@
 
 #include "daemon/http/api.hpp"
 #include "daemon/http/http_server.hpp"
+#include "daemon/http/listener.hpp"
 #include "daemon/http/static_files.hpp"
 #include "daemon/jobs/event_hub.hpp"
 #include "daemon/jobs/metrics.hpp"
@@ -36,6 +38,8 @@ namespace ala {
 namespace {
 
 using namespace ala::daemon;
+
+constexpr int kBacklog = 1024;
 
 // Holds an exclusive lock on DB.lock for the life of the process, so that two daemons never work
 // on one database (each would put the other's running runs back in the queue).
@@ -125,6 +129,23 @@ int serve(const ServeOptions& options) {
   sigaddset(&stop_signals, SIGINT);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
+  // The port first: a second daemon on a taken port fails before it touches the database
+  // (migrates it, takes its lock, requeues its runs). Connections wait in the backlog until the
+  // gate starts.
+  Listener listener;
+  try {
+    listener = open_listener(options.bind, options.port, kBacklog);
+  } catch (const std::exception& e) {
+    std::cerr << "alad serve: " << e.what() << "\n";
+    return 1;
+  }
+  struct CloseUnlessTaken {
+    Listener& l;
+    ~CloseUnlessTaken() {
+      if (l.fd >= 0) ::close(l.fd);
+    }
+  } close_unless_taken{listener};
+
   // A postgresql:// URL: the store shared by any number of nodes, which need no lock file.
   const bool shared = is_postgres_url(options.db);
   const std::string db_name = shared ? redacted_url(options.db) : options.db;
@@ -197,17 +218,13 @@ int serve(const ServeOptions& options) {
   Api api(store, scheduler, hub, metrics, web, api_options);
   HttpServerOptions http_options;
   http_options.bind = options.bind;
-  http_options.port = options.port;
+  http_options.port = listener.port;
+  http_options.backlog = kBacklog;
   http_options.stream_threads = options.max_streams + 2;  // two to answer 503 past the cap
   http_options.request_timeout = std::chrono::seconds(options.request_timeout);
   http_options.max_connections = connection_limit();
   HttpServer http(api, http_options);
-  try {
-    http.bind();
-  } catch (const std::exception& e) {
-    std::cerr << "alad serve: " << e.what() << "\n";
-    return 1;
-  }
+  http.bind(std::exchange(listener, Listener{}));
   http.start();
   if (auto warning = exposure_warning(options)) spdlog::warn("{}", *warning);
   spdlog::info("listening on http://{}:{} (database {}, {} workers{}{})", options.bind,
@@ -229,7 +246,7 @@ int serve(const ServeOptions& options) {
   if (postgres) {
     spdlog::info("node {}: leases of {} ms, renewed every {} ms", postgres->node().id,
                  options.lease_ms, options.renew_ms);
-    leases.emplace(postgres->node(), std::chrono::milliseconds(options.renew_ms));
+    leases.emplace(*postgres, std::chrono::milliseconds(options.renew_ms));
     leases->start();
     notifications.emplace(
         options.db,

@@ -75,7 +75,51 @@ struct ConnectionGate::Held {
   Phase phase = Phase::idle;
   Clock::time_point since;     // entered this phase
   Clock::time_point deadline;  // when the phase ends the connection
+  std::size_t charged = 0;     // the bytes of conn->in counted in held_bytes_
+  bool paused = false;         // not read from (not watched for EPOLLIN) until memory frees
 };
+
+void ConnectionGate::charge(Held& h) {
+  const std::size_t now = h.conn->in.capacity();
+  held_bytes_ = held_bytes_ - h.charged + now;
+  h.charged = now;
+  held_bytes_shown_ = held_bytes_;
+}
+
+void ConnectionGate::uncharge(Held& h) {
+  held_bytes_ -= h.charged;
+  h.charged = 0;
+  held_bytes_shown_ = held_bytes_;
+}
+
+bool ConnectionGate::over_budget(const Held& h) const {
+  return h.phase != Held::Phase::draining && h.conn->in.size() >= options_.always_read &&
+         held_bytes_ >= options_.max_held_bytes;
+}
+
+void ConnectionGate::pause(Held& h) {
+  if (h.paused) return;
+  h.paused = true;
+  epoll_event ev{};
+  ev.events = 0;  // errors and hang-ups are reported all the same
+  ev.data.fd = h.conn->fd;
+  ::epoll_ctl(epoll_fd_, EPOLL_CTL_MOD, h.conn->fd, &ev);
+  paused_.push_back(h.conn->fd);
+}
+
+void ConnectionGate::resume_paused() {
+  while (!paused_.empty() && held_bytes_ < options_.max_held_bytes) {
+    const int fd = paused_.front();
+    paused_.pop_front();
+    Held* h = std::size_t(fd) < by_fd_.size() ? by_fd_[std::size_t(fd)].get() : nullptr;
+    if (!h || !h->paused) continue;  // gone, or its descriptor reused since
+    h->paused = false;
+    epoll_event ev{};
+    ev.events = EPOLLIN | EPOLLRDHUP;  // level-triggered: bytes waiting are reported at once
+    ev.data.fd = fd;
+    ::epoll_ctl(epoll_fd_, EPOLL_CTL_MOD, fd, &ev);
+  }
+}
 
 ConnectionGate::ConnectionGate(int listen_fd, GateOptions options, Dispatch dispatch)
     : options_(std::move(options)), dispatch_(std::move(dispatch)), listen_fd_(listen_fd) {
@@ -139,7 +183,11 @@ void ConnectionGate::loop() {
         [[maybe_unused]] auto r = ::read(wake_fd_, &count, sizeof count);
         take_returns();
       } else if (std::size_t(fd) < by_fd_.size() && by_fd_[std::size_t(fd)]) {
-        on_readable(*by_fd_[std::size_t(fd)]);
+        Held& h = *by_fd_[std::size_t(fd)];
+        if (!h.paused)
+          on_readable(h);
+        else if (events[std::size_t(i)].events & (EPOLLHUP | EPOLLERR))
+          forget(fd);
       }
     }
     if (Clock::now() >= next_sweep) {
@@ -151,6 +199,9 @@ void ConnectionGate::loop() {
   listen_fd_ = -1;
   for (auto& h : by_fd_) h.reset();
   held_ = 0;
+  held_bytes_ = 0;
+  held_bytes_shown_ = 0;
+  paused_.clear();
 }
 
 void ConnectionGate::accept_all() {
@@ -187,6 +238,13 @@ void ConnectionGate::accept_all() {
 void ConnectionGate::hold(std::shared_ptr<Connection> c, bool idle) {
   const int fd = c->fd;
   if (std::size_t(fd) >= by_fd_.size()) by_fd_.resize(std::size_t(fd) + 64);
+  // A buffer that held a large request keeps its capacity after the request is erased; an idle
+  // keep-alive connection must not hold a megabyte.
+  if (c->in.empty())
+    std::string().swap(c->in);
+  else
+    c->in.shrink_to_fit();
+  if (by_fd_[std::size_t(fd)]) uncharge(*by_fd_[std::size_t(fd)]);
   auto h = std::make_unique<Held>();
   h->conn = std::move(c);
   h->since = Clock::now();
@@ -196,6 +254,7 @@ void ConnectionGate::hold(std::shared_ptr<Connection> c, bool idle) {
   const bool known = by_fd_[std::size_t(fd)] != nullptr;
   by_fd_[std::size_t(fd)] = std::move(h);
   if (!known) ++held_;
+  charge(held);
   epoll_event ev{};
   ev.events = EPOLLIN | EPOLLRDHUP;
   ev.data.fd = fd;
@@ -208,8 +267,10 @@ void ConnectionGate::hold(std::shared_ptr<Connection> c, bool idle) {
 void ConnectionGate::forget(int fd) {
   if (std::size_t(fd) >= by_fd_.size() || !by_fd_[std::size_t(fd)]) return;
   ::epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, fd, nullptr);
+  uncharge(*by_fd_[std::size_t(fd)]);
   by_fd_[std::size_t(fd)].reset();  // closes the socket unless a task still holds it
   --held_;
+  resume_paused();
 }
 
 void ConnectionGate::on_readable(Held& h) {
@@ -217,10 +278,19 @@ void ConnectionGate::on_readable(Held& h) {
   const std::size_t limit = options_.limits.max_head + options_.limits.max_body + kReadChunk;
   char buffer[kReadChunk];
   for (;;) {
+    if (over_budget(h)) {
+      // What is buffered may already be a whole request: look at it before waiting.
+      const int fd = c.fd;
+      examine(h);  // may dispatch it, and h is gone then
+      Held* still = std::size_t(fd) < by_fd_.size() ? by_fd_[std::size_t(fd)].get() : nullptr;
+      if (still == &h && h.phase == Held::Phase::request) pause(h);
+      return;
+    }
     const ssize_t n = ::recv(c.fd, buffer, sizeof buffer, 0);
     if (n > 0) {
       if (h.phase == Held::Phase::draining) continue;
       c.in.append(buffer, std::size_t(n));
+      charge(h);
       if (c.in.size() >= limit) break;
       continue;
     }
@@ -276,10 +346,12 @@ void ConnectionGate::examine(Held& h) {
   const int fd = c.fd;
   // Not watched while a task answers it: the task reads nothing more, and writes itself.
   ::epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, fd, nullptr);
+  uncharge(h);
   by_fd_[std::size_t(fd)].reset();
   --held_;
   ++busy_;
   dispatch_(std::move(conn));
+  resume_paused();
 }
 
 void ConnectionGate::refuse(Held& h, int status, const std::string& message,
@@ -308,7 +380,16 @@ void ConnectionGate::start_draining(Held& h) {
   // Closing with unread bytes would reset the connection and could destroy the response
   // before the client reads it: stop writing, read and discard for a moment, then close.
   ::shutdown(h.conn->fd, SHUT_WR);
-  h.conn->in.clear();
+  std::string().swap(h.conn->in);
+  uncharge(h);
+  if (h.paused) {
+    h.paused = false;
+    epoll_event ev{};
+    ev.events = EPOLLIN | EPOLLRDHUP;
+    ev.data.fd = h.conn->fd;
+    ::epoll_ctl(epoll_fd_, EPOLL_CTL_MOD, h.conn->fd, &ev);
+  }
+  resume_paused();
   h.phase = Held::Phase::draining;
   h.since = Clock::now();
   h.deadline = h.since + kDrainTime;

@@ -11,12 +11,17 @@
 //    the oldest unfinished request; with none of those, the new connection gets a 503.
 //  - Bytes after a request (pipelining) stay buffered: the next request is dispatched when the
 //    previous one has been answered, so responses go out in order.
+//  - The bytes held for unfinished requests are bounded in total (`max_held_bytes`): once it is
+//    spent, a connection that holds more than `always_read` bytes is not read from until others
+//    free theirs (their request answered, refused or timed out). Its client waits, held back by
+//    TCP's flow control, within its request deadline; heads and small requests are read always.
 // Thread-safe: give_back() from the tasks; start() and stop() from one controlling thread.
 #pragma once
 
 #include <atomic>
 #include <chrono>
 #include <cstddef>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -46,6 +51,10 @@ struct GateOptions {
   std::chrono::milliseconds request_timeout{10000};
   std::chrono::milliseconds idle_timeout{5000};
   std::size_t max_connections = 1024;
+  // The memory of request buffers the gate holds, in total (their capacity, not only their
+  // bytes), and what any one connection may always hold (a whole head and a small body).
+  std::size_t max_held_bytes = std::size_t{64} << 20;
+  std::size_t always_read = std::size_t{32} << 10;
   HeadLimits limits;
   // Told of every request the gate answers itself (400, 408, 411, 413, 414, 431), with the
   // request line's method and target as far as they arrived; called on the gate's thread.
@@ -74,6 +83,8 @@ class ConnectionGate {
   void give_back(std::shared_ptr<Connection> c, bool keep);
 
   std::size_t connections() const { return held_.load() + busy_.load(); }
+  // The bytes held for unfinished requests now (see max_held_bytes).
+  std::size_t held_bytes() const { return held_bytes_shown_.load(); }
 
  private:
   struct Held;
@@ -89,6 +100,13 @@ class ConnectionGate {
   bool make_room();
   void sweep();
   void take_returns();
+  // The memory budget: `h`'s buffer counted at its capacity now; not counted any more; whether
+  // `h` must wait before it reads; waiting and its end.
+  void charge(Held& h);
+  void uncharge(Held& h);
+  bool over_budget(const Held& h) const;
+  void pause(Held& h);
+  void resume_paused();
 
   const GateOptions options_;
   const Dispatch dispatch_;
@@ -102,6 +120,9 @@ class ConnectionGate {
   std::chrono::steady_clock::time_point accept_paused_until_{};
 
   std::vector<std::unique_ptr<Held>> by_fd_;  // the gate thread's: index = fd
+  std::size_t held_bytes_ = 0;                // the gate thread's: the sum of the charges
+  std::atomic<std::size_t> held_bytes_shown_{0};
+  std::deque<int> paused_;                    // the gate thread's: fds, in the order paused
 
   std::mutex returns_mutex_;
   std::vector<std::pair<std::shared_ptr<Connection>, bool>> returns_;  // guarded

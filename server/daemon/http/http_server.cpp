@@ -186,8 +186,12 @@ class Processor : public httplib::Server {
               bool& connection_closed) {
     return process_request(stream, close_connection, connection_closed,
                            [&head](httplib::Request& req) {
-                             for (const std::string& name : head.empty_headers)
-                               if (!req.has_header(name)) req.headers.emplace(name, "");
+                             // The values as sent (request_head.hpp), not percent-decoded.
+                             // (REMOTE_ADDR and the like, cpp-httplib's own, are kept.)
+                             for (const auto& [name, value] : head.headers)
+                               req.headers.erase(name);
+                             for (const auto& [name, value] : head.headers)
+                               req.headers.emplace(name, value);
                            });
   }
 
@@ -277,13 +281,15 @@ HttpServer::HttpServer(Api& api, HttpServerOptions options)
 
 HttpServer::~HttpServer() { stop(); }
 
-void HttpServer::bind() {
-  const Listener l = open_listener(options_.bind, options_.port, options_.backlog);
+void HttpServer::bind() { bind(open_listener(options_.bind, options_.port, options_.backlog)); }
+
+void HttpServer::bind(Listener l) {
   port_ = l.port;
   GateOptions gate;
   gate.request_timeout = options_.request_timeout;
   gate.idle_timeout = options_.idle_timeout;
   gate.max_connections = options_.max_connections;
+  gate.max_held_bytes = options_.max_held_bytes;
   gate.limits.max_body = options_.max_body;
   Impl* impl = impl_.get();
   // The gate answers these itself; the API counts them as the transport's refusals.

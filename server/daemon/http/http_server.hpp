@@ -14,6 +14,8 @@
 #include <memory>
 #include <string>
 
+#include "daemon/http/listener.hpp"
+
 namespace ala::daemon {
 
 class Api;
@@ -29,6 +31,8 @@ struct HttpServerOptions {
   int background_nice = 10;
   std::size_t max_body = 1 << 20;
   std::size_t max_connections = 1024;
+  // The request buffers held for unfinished requests, in total (connection_gate.hpp).
+  std::size_t max_held_bytes = std::size_t{64} << 20;
   std::chrono::milliseconds request_timeout{10000};  // a whole request, from its first byte
   std::chrono::milliseconds idle_timeout{5000};      // a keep-alive connection between requests
   std::chrono::milliseconds write_timeout{5000};     // each write to a client that does not read
@@ -44,6 +48,9 @@ class HttpServer {
   // Binds the listening socket. Throws std::runtime_error naming the address and the reason
   // (a port in use among them) if it cannot.
   void bind();
+  // Takes a socket open_listener() has bound already (serve_command binds before it opens the
+  // database, so that a taken port fails before anything is written).
+  void bind(Listener listener);
   int port() const { return port_; }
   // Serves on threads of its own. REQUIRES: bind() succeeded.
   void start();
