@@ -104,7 +104,9 @@ HttpResponse Api::refuse(const std::string& method, const std::string& target, i
   metrics_.count_refusal(to_string(code));
   metrics_.count_request(unknown_method ? "(other)" : method.empty() ? "(none)" : method,
                          r.route, r.status, 0.0);
-  spdlog::debug("{} {} -> {} (transport)", method, target.substr(0, 200), r.status);
+  // The path only: the query may hold the token (?token=...), which never reaches the log.
+  spdlog::debug("{} {} -> {} (transport)", method, target.substr(0, target.find('?')).substr(0, 200),
+                r.status);
   return r;
 }
 
@@ -118,6 +120,9 @@ HttpResponse Api::handle(const HttpRequest& request) {
     response = error_response(e);
   } catch (const StorageUnavailable& e) {
     // Logged once where it was noticed (StorageHealth), not once per request.
+    response = error_response({ErrorCode::storage_unavailable, e.what()});
+  } catch (const StoreUnavailable& e) {
+    // The database server went away (logged once by the store); retry after it.
     response = error_response({ErrorCode::storage_unavailable, e.what()});
   } catch (const std::exception& e) {
     spdlog::error("{} {}: {}", request.method, request.path, e.what());

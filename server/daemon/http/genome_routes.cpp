@@ -1,5 +1,7 @@
 // Genomes and their lives: a job's (or a run's) best genome, the life it lives, and any genome
 // posted for evaluation.
+#include <cstdint>
+
 #include "ala/config.hpp"
 #include "ala/genome_file.hpp"
 #include "ala/input_error.hpp"
@@ -15,6 +17,10 @@ namespace ala::daemon {
 namespace {
 
 using nlohmann::json;
+
+// The most agent-steps one POST /api/v1/evaluate may record (docs/api.md): as many as one life
+// of the largest max_age, so that whatever a single life can show can still be evaluated.
+constexpr std::uint64_t kMaxEvaluationSteps = 100'000;
 
 HttpResponse best_genome(ApiContext& c, std::int64_t id, std::optional<int> run) {
   auto job = c.store.job(id);
@@ -44,7 +50,7 @@ HttpResponse get_best_life(ApiContext& c, const HttpRequest& request,
   if (!best) raise_no_generation_yet();
   const JobConfig& config = *best->config;
   // ?world=W picks one training world (default 0), or with ?test=1 one test world.
-  const bool test = request.param("test").value_or("0") == "1";
+  const bool test = int_param(request, "test", 0, 1).value_or(0) == 1;
   if (test && config.test_worlds.empty())
     raise(ErrorCode::invalid_parameter, "test: the job has no test worlds", "test");
   const Environment env(config, test ? config.test_worlds : training_worlds(config));
@@ -61,6 +67,26 @@ HttpResponse get_best_life(ApiContext& c, const HttpRequest& request,
   const std::vector<Trial> trials = draw_trials(env, config.seed, 0, TrialStream::evaluation);
   return json_response(200, to_json(live_recorded(env, best->genes,
                                                   trials[std::size_t(world * env.episodes)])));
+}
+
+// An evaluation's answer records every step of every life: lives (worlds x episodes) x max_age
+// steps at most, about 80 bytes each in the answer and some 600 while it is built. Past the
+// limit it is refused before any world is built, naming the field that multiplies it most.
+void refuse_costly_evaluation(const JobConfig& config, bool worlds_in_body) {
+  const std::uint64_t worlds = training_worlds(config).size();
+  const std::uint64_t lives = worlds * std::uint64_t(config.episodes);
+  const std::uint64_t steps = lives * std::uint64_t(config.agent.max_age);
+  if (steps <= kMaxEvaluationSteps) return;
+  std::string field = "config.agent.max_age";
+  if (worlds > 1) field = worlds_in_body ? "worlds" : "config.worlds";
+  else if (config.episodes > 1) field = "config.episodes";
+  raise(ErrorCode::invalid_config,
+        field + ": the evaluation would record up to " + std::to_string(steps) +
+            " agent-steps (" + std::to_string(worlds) + " worlds x " +
+            std::to_string(config.episodes) + " episodes x max_age " +
+            std::to_string(config.agent.max_age) + "); the limit is " +
+            std::to_string(kMaxEvaluationSteps) + ": fewer worlds or episodes, or a lower max_age",
+        field);
 }
 
 HttpResponse post_evaluate(ApiContext& c, const HttpRequest& request) {
@@ -105,6 +131,7 @@ HttpResponse post_evaluate(ApiContext& c, const HttpRequest& request) {
           "activation must agree)",
           "genome.network");
   }
+  refuse_costly_evaluation(config, body.contains("worlds"));
   const Environment env(config);
   const std::vector<Trial> trials = draw_trials(env, config.seed, 0, TrialStream::evaluation);
   return json_response(200, evaluation_to_json(env, genome.genes, trials));

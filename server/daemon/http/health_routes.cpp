@@ -19,6 +19,7 @@ void add_health_routes(Router& router, ApiContext& c) {
     if (c.options.health)
       if (auto problem = c.options.health->problem())
         return error_response({ErrorCode::not_ready, *problem});
+    if (auto outage = c.store.outage()) return error_response({ErrorCode::not_ready, *outage});
     return json_response(200, {{"status", "ready"}});
   });
   router.add("GET", "/metrics", Access::token, [&c](const HttpRequest&, const RouteParams&) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
+#include <set>
 
 namespace ala::daemon {
 
@@ -93,6 +95,102 @@ void require_json_body(const HttpRequest& r) {
           "Content-Type");
 }
 
+// What nlohmann::json::parse lets pass and a body must not hold, found in one SAX pass before
+// the DOM is built: a key given twice in one object (the parser keeps the last, silently), a
+// number too small or too large for a double (1e-400 would be taken as 0, 1e400 as infinity),
+// and NUL in a string (no field means it, and PostgreSQL cannot store it). The field of the
+// first offence is named as a path: "ga.population", "worlds[2].layout[0]".
+class StrictJson : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  std::optional<ApiError> error;
+
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t v, const string_t& text) override {
+    if (!value()) return false;
+    const bool nonzero_digits =
+        text.substr(0, text.find_first_of("eE")).find_first_of("123456789") != string_t::npos;
+    if (!std::isfinite(v) || (v == 0 && nonzero_digits))
+      return fail(path() + ": " + shown(text) + " is outside the range of a double");
+    return true;
+  }
+  bool binary(binary_t&) override { return value(); }
+  bool string(string_t& s) override {
+    if (!value()) return false;
+    return no_nul(s, path());
+  }
+  bool start_object(std::size_t) override {
+    if (!value()) return false;
+    frames_.push_back({});
+    return true;
+  }
+  bool key(string_t& k) override {
+    Frame& f = frames_.back();
+    f.key = k;
+    if (!no_nul(k, path())) return false;
+    if (!f.keys.insert(k).second) return fail(path() + ": the key is given twice in one object");
+    return true;
+  }
+  bool end_object() override {
+    frames_.pop_back();
+    return true;
+  }
+  bool start_array(std::size_t) override {
+    if (!value()) return false;
+    frames_.push_back({});
+    frames_.back().array = true;
+    return true;
+  }
+  bool end_array() override {
+    frames_.pop_back();
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;  // json::parse says what is wrong, after this pass
+  }
+
+ private:
+  struct Frame {
+    bool array = false;
+    long index = -1;
+    std::string key;
+    std::set<std::string> keys;
+  };
+
+  // Every value: its place in an enclosing array.
+  bool value() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return true;
+  }
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_) {
+      if (f.array) {
+        p += '[';
+        p += std::to_string(f.index);
+        p += ']';
+      } else {
+        if (!p.empty()) p += '.';
+        p += f.key;
+      }
+    }
+    return p.empty() ? "(body)" : p;
+  }
+  bool no_nul(const std::string& s, const std::string& where) {
+    if (s.find('\0') == std::string::npos) return true;
+    return fail(where + ": holds NUL (\\u0000)");
+  }
+  bool fail(std::string message) {
+    const std::string field = message.substr(0, message.find(": "));
+    error = ApiError(ErrorCode::invalid_json, std::move(message), field == "(body)" ? "" : field);
+    return false;
+  }
+
+  std::vector<Frame> frames_;
+};
+
 }  // namespace
 
 void require_json_if_body(const HttpRequest& r) {
@@ -105,6 +203,9 @@ nlohmann::json parse_body(const HttpRequest& r, int max_depth) {
   if (json_depth(r.body) > max_depth)
     raise(ErrorCode::invalid_json,
           "the request body nests deeper than " + std::to_string(max_depth) + " levels");
+  StrictJson strict;
+  nlohmann::json::sax_parse(r.body, &strict);
+  if (strict.error) throw *strict.error;
   nlohmann::json body;
   try {
     body = nlohmann::json::parse(r.body);
