@@ -211,6 +211,10 @@ class JobStore {
   virtual bool record(const WorkUnit& unit, std::span<const RunProgress> progress) = 0;
   // Releases the unit's runs as failed and records why.
   virtual void fail(const WorkUnit& unit, const std::string& message) = 0;
+
+  // A store on a server: why it cannot be reached now (the last call failed with
+  // StoreUnavailable and none has succeeded since), or nothing. /readyz answers 503 with it.
+  virtual std::optional<std::string> outage() const { return std::nullopt; }
 };
 
 }  // namespace ala::daemon

@@ -1,7 +1,9 @@
-// LeaseKeeper renews the leases of every run this node holds in a shared (PostgreSQL) store,
-// every `interval`, from a thread with a connection of its own, so that a lease outlives a long
-// generation and expires only when the node is gone, stalled or cut off from the database.
-// (A unit's own writes extend its lease too; this covers the time between them.)
+// LeaseKeeper renews the leases of the runs this node's workers hold in a shared (PostgreSQL)
+// store (PostgresStore::renew_leases), every `interval`, from a thread of its own, so that a
+// lease outlives a long generation and expires only when the node is gone, stalled, cut off
+// from the database, or its worker dropped the unit. (A unit's own writes extend its lease too;
+// this covers the time between them.) It also keeps the store's outage() current while no call
+// of the API or the workers does.
 // Thread-safe: start() and stop() from one thread.
 #pragma once
 
@@ -17,7 +19,8 @@ namespace ala::daemon {
 class LeaseKeeper {
  public:
   // REQUIRES: interval < node.lease.
-  LeaseKeeper(PostgresNode node, std::chrono::milliseconds interval);
+  // REQUIRES: `store` outlives this.
+  LeaseKeeper(PostgresStore& store, std::chrono::milliseconds interval);
   ~LeaseKeeper();
   LeaseKeeper(const LeaseKeeper&) = delete;
   LeaseKeeper& operator=(const LeaseKeeper&) = delete;
@@ -28,7 +31,7 @@ class LeaseKeeper {
  private:
   void loop();
 
-  const PostgresNode node_;
+  PostgresStore& store_;
   const std::chrono::milliseconds interval_;
   std::mutex mutex_;
   std::condition_variable wake_;

@@ -55,6 +55,7 @@ void PostgresNotifications::stop() {
 
 void PostgresNotifications::listen_loop(std::promise<void>* started) {
   bool first = true;
+  bool retrying = false;
   while (!stopping_) {
     try {
       pqxx::connection c(url_);
@@ -70,6 +71,7 @@ void PostgresNotifications::listen_loop(std::promise<void>* started) {
         started->set_value();
       } else {
         spdlog::info("listening to the database again");
+        retrying = false;
         handlers_.events(0);
         handlers_.work();
       }
@@ -81,7 +83,9 @@ void PostgresNotifications::listen_loop(std::promise<void>* started) {
         return;
       }
       if (stopping_) break;
-      spdlog::warn("database notifications: {}; connecting again in 1 s", e.what());
+      // Once an outage: the attempts every second after it are not news.
+      if (!retrying) spdlog::warn("database notifications: {}; connecting again every second", e.what());
+      retrying = true;
       for (int i = 0; i < 10 && !stopping_; ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }

@@ -91,16 +91,29 @@ void PostgresStore::Session::fence(pqxx::transaction_base& tx, const WorkUnit& u
                     std::to_string(unit.attempt) + " no longer holds its runs (lease lost)");
 }
 
-int PostgresStore::Session::renew_leases() {
+int PostgresStore::Session::renew_leases(std::span<const HeldRun> held) {
+  std::vector<std::int64_t> jobs;
+  std::vector<int> runs, attempts;
+  for (const HeldRun& h : held) {
+    jobs.push_back(h.job_id);
+    runs.push_back(h.run);
+    attempts.push_back(h.attempt);
+  }
   pqxx::work tx(conn_);
+  // Only the runs a worker of this node holds now, under the attempt it holds them with: a run
+  // whose unit was dropped (its worker met an error of the store) must see its lease expire.
   // SKIP LOCKED: a row locked now is being written by this node's own worker, whose write
   // extends the lease anyway; waiting for it could only deadlock with a cancel.
   const pqxx::result r = tx.exec_params(
-      "WITH mine AS (SELECT job_id, run FROM runs WHERE lease_owner = $1 AND status = 'running' "
-      "ORDER BY job_id, run FOR UPDATE SKIP LOCKED) "
+      "WITH held AS (SELECT * FROM unnest($3::bigint[], $4::int[], $5::int[]) "
+      "AS h(job_id, run, attempt)), "
+      "mine AS (SELECT r.job_id, r.run FROM runs r JOIN held h ON r.job_id = h.job_id AND "
+      "r.run = h.run AND r.attempt = h.attempt WHERE r.lease_owner = $1 AND "
+      "r.status = 'running' ORDER BY r.job_id, r.run FOR UPDATE OF r SKIP LOCKED) "
       "UPDATE runs r SET lease_expires_at = now() + $2 * interval '1 millisecond' FROM mine "
       "WHERE r.job_id = mine.job_id AND r.run = mine.run",
-      node_.id, std::int64_t(node_.lease.count()));
+      node_.id, std::int64_t(node_.lease.count()), int_array(jobs), int_array(runs),
+      int_array(attempts));
   tx.commit();
   return int(r.affected_rows());
 }

@@ -59,7 +59,7 @@ class PostgresStore::Session {
   // The queue (postgres_queue.cpp)
   int requeue_interrupted();
   std::optional<WorkUnit> claim();
-  int renew_leases();
+  int renew_leases(std::span<const HeldRun> held);
   // A unit's writes (postgres_progress.cpp)
   void rewind(const WorkUnit& unit, int run, int generation, const BestGenome& best);
   bool record(const WorkUnit& unit, std::span<const RunProgress> progress);

@@ -5,8 +5,10 @@
 #include <cstdio>
 #include <cstring>
 #include <random>
+#include <type_traits>
 
 #include <pqxx/pqxx>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include "daemon/store/postgres/postgres_session.hpp"
@@ -21,6 +23,17 @@ std::string make_node_id() {
   std::snprintf(suffix, sizeof suffix, "%08x", unsigned(random()));
   return std::string(host) + ":" + std::to_string(::getpid()) + ":" + suffix;
 }
+
+namespace {
+
+// Class 08: connection exceptions; 57P: the server is shutting down or restarting; 25P03: ended
+// by idle_in_transaction_session_timeout (this node stalled mid-transaction).
+bool is_connection_error(const pqxx::sql_error& e) {
+  const std::string state = e.sqlstate();
+  return state.starts_with("08") || state.starts_with("57P") || state == "25P03";
+}
+
+}  // namespace
 
 class PostgresStore::Borrowed {
  public:
@@ -67,20 +80,89 @@ void PostgresStore::put_back(std::unique_ptr<Session> s) {
 
 template <class Call>
 auto PostgresStore::with_session(Call call) {
-  Borrowed session = borrow();
+  std::string lost;
   try {
-    return call(*session);
-  } catch (const pqxx::broken_connection& e) {
-    session.discard();
-    throw StoreUnavailable(std::string("the database connection broke: ") + e.what());
-  } catch (const pqxx::sql_error& e) {
-    // Class 08: connection exceptions; 57P: the server is shutting down or restarting;
-    // 25P03: ended by idle_in_transaction_session_timeout (this node stalled mid-transaction).
-    const std::string state = e.sqlstate();
-    if (state.starts_with("08") || state.starts_with("57P") || state == "25P03") {
+    Borrowed session = borrow();  // may connect, and fail to
+    try {
+      if constexpr (std::is_void_v<decltype(call(*session))>) {
+        call(*session);
+        note_up();
+        return;
+      } else {
+        auto result = call(*session);
+        note_up();
+        return result;
+      }
+    } catch (const pqxx::broken_connection&) {
       session.discard();
-      throw StoreUnavailable(std::string("the database is unavailable: ") + e.what());
+      throw;
+    } catch (const pqxx::sql_error& e) {
+      if (is_connection_error(e)) session.discard();
+      throw;
     }
+  } catch (const pqxx::broken_connection& e) {
+    lost = std::string("the database connection broke: ") + e.what();
+  } catch (const pqxx::sql_error& e) {
+    if (!is_connection_error(e)) throw;
+    lost = std::string("the database is unavailable: ") + e.what();
+  }
+  // libpqxx's messages end in a line break.
+  while (!lost.empty() && (lost.back() == '\n' || lost.back() == ' ')) lost.pop_back();
+  note_down(lost);
+  throw StoreUnavailable(lost);
+}
+
+void PostgresStore::note_down(const std::string& reason) {
+  bool first = false;
+  {
+    std::lock_guard lock(mutex_);
+    // The idle sessions are from before the outage: each would fail once more.
+    idle_.clear();
+    first = !outage_;
+    if (first) outage_ = reason;
+    down_ = true;
+  }
+  if (first)
+    spdlog::warn("database unavailable: {}; /readyz answers 503 and the runs of this node wait "
+                 "until it is back", reason);
+}
+
+void PostgresStore::note_up() {
+  if (!down_.load()) return;
+  {
+    std::lock_guard lock(mutex_);
+    if (!outage_) return;
+    outage_.reset();
+    down_ = false;
+  }
+  spdlog::info("database available again");
+}
+
+std::optional<std::string> PostgresStore::outage() const {
+  if (!down_.load()) return std::nullopt;
+  std::lock_guard lock(mutex_);
+  return outage_;
+}
+
+void PostgresStore::hold(const WorkUnit& unit) {
+  std::lock_guard lock(mutex_);
+  for (int run : unit.runs) held_[{unit.job_id, run}] = unit.attempt;
+}
+
+void PostgresStore::let_go(const WorkUnit& unit, std::span<const int> runs) {
+  std::lock_guard lock(mutex_);
+  for (int run : runs) {
+    auto it = held_.find({unit.job_id, run});
+    if (it != held_.end() && it->second == unit.attempt) held_.erase(it);
+  }
+}
+
+template <class Call>
+auto PostgresStore::unit_call(const WorkUnit& unit, Call call) {
+  try {
+    return with_session(call);
+  } catch (...) {
+    let_go(unit, unit.runs);
     throw;
   }
 }
@@ -127,22 +209,41 @@ int PostgresStore::requeue_interrupted() {
   return with_session([&](Session& s) { return s.requeue_interrupted(); });
 }
 std::optional<WorkUnit> PostgresStore::claim() {
-  return with_session([&](Session& s) { return s.claim(); });
+  std::optional<WorkUnit> unit;
+  try {
+    unit = with_session([&](Session& s) { return s.claim(); });
+  } catch (const StoreUnavailable&) {
+    return std::nullopt;  // logged once (note_down); the workers look again as they would
+  }
+  if (unit) hold(*unit);
+  return unit;
 }
 std::optional<Checkpoint> PostgresStore::checkpoint(const WorkUnit& unit, int run) {
-  return with_session([&](Session& s) { return s.checkpoint(unit.job_id, run); });
+  return unit_call(unit, [&](Session& s) { return s.checkpoint(unit.job_id, run); });
 }
 void PostgresStore::rewind(const WorkUnit& unit, int run, int generation, const BestGenome& best) {
-  with_session([&](Session& s) { s.rewind(unit, run, generation, best); });
+  unit_call(unit, [&](Session& s) { s.rewind(unit, run, generation, best); });
 }
 bool PostgresStore::record(const WorkUnit& unit, std::span<const RunProgress> progress) {
-  return with_session([&](Session& s) { return s.record(unit, progress); });
+  const bool finished = unit_call(unit, [&](Session& s) { return s.record(unit, progress); });
+  std::vector<int> released;
+  for (const RunProgress& p : progress)
+    if (p.release_as) released.push_back(p.run);
+  let_go(unit, released);
+  return finished;
 }
 void PostgresStore::fail(const WorkUnit& unit, const std::string& message) {
-  with_session([&](Session& s) { s.fail(unit, message); });
+  unit_call(unit, [&](Session& s) { s.fail(unit, message); });
+  let_go(unit, unit.runs);
 }
 int PostgresStore::renew_leases() {
-  return with_session([&](Session& s) { return s.renew_leases(); });
+  std::vector<HeldRun> held;
+  {
+    std::lock_guard lock(mutex_);
+    for (const auto& [key, attempt] : held_) held.push_back({key.first, key.second, attempt});
+  }
+  // Also with nothing held: the call tells whether the server answers (outage()).
+  return with_session([&](Session& s) { return s.renew_leases(held); });
 }
 
 StudySubmitResult PostgresStore::submit_study(StudyPtr study,

@@ -18,14 +18,21 @@
 // Lock order, the same everywhere so that transactions never deadlock: a study's row (its
 // cancel and delete only), then per job the job's run rows (in run order), the job's advisory
 // lock, the job's row. The SQL is in files named after what they hold (postgres_session.hpp).
+//  - While the server cannot be reached, outage() says why (readiness), claim() finds no work
+//    rather than failing, and the outage and its end are logged once each.
 // Thread-safe: each call borrows one of the store's connections.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "daemon/store/config_cache.hpp"
@@ -41,6 +48,13 @@ struct PostgresNode {
   std::chrono::milliseconds lease{30000};
   // Wait for the server's disk flush on every commit (synchronous_commit on).
   bool durable_commits = false;
+};
+
+// A run a worker of this node holds, under the attempt it claimed it with.
+struct HeldRun {
+  std::int64_t job_id = 0;
+  int run = 0;
+  int attempt = 0;
 };
 
 // A fresh node id, unique across hosts and restarts.
@@ -91,9 +105,13 @@ class PostgresStore final : public JobStore {
   bool record(const WorkUnit& unit, std::span<const RunProgress> progress) override;
   void fail(const WorkUnit& unit, const std::string& message) override;
 
-  // Extends the lease of every run this node holds. Returns how many.
+  // Extends the lease of every run a worker of this node holds now: a unit from its claim until
+  // its runs are released or one of its calls fails (the worker then drops the unit, and its
+  // runs must pass to whichever node claims them once the lease expires). Returns how many.
   int renew_leases();
   const PostgresNode& node() const { return node_; }
+
+  std::optional<std::string> outage() const override;
 
  private:
   class Session;   // one connection and the store's SQL (postgres_session.hpp)
@@ -106,11 +124,26 @@ class PostgresStore final : public JobStore {
   template <class Call>
   auto with_session(Call call);
 
+  // A unit's runs are held from claim() until released (record, fail) or until a call of the
+  // unit throws: the scheduler drops a unit on any error of its store.
+  void hold(const WorkUnit& unit);
+  void let_go(const WorkUnit& unit, std::span<const int> runs);
+  template <class Call>
+  auto unit_call(const WorkUnit& unit, Call call);
+  // The server's availability, logged once a change: down at a StoreUnavailable, up again at
+  // the next call that succeeds.
+  void note_down(const std::string& reason);
+  void note_up();
+
   const PostgresNode node_;
   ConfigCache configs_;
   StudyCache studies_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::vector<std::unique_ptr<Session>> idle_;  // guarded by mutex_
+  // (job, run) -> the attempt this node's worker holds it under.
+  std::map<std::pair<std::int64_t, int>, int> held_;  // guarded by mutex_
+  std::optional<std::string> outage_;                 // guarded by mutex_
+  std::atomic<bool> down_{false};                     // outage_ is set
 };
 
 }  // namespace ala::daemon

@@ -60,14 +60,23 @@ std::vector<double> genes_from(const pqxx::field& f) {
   return genes;
 }
 
-std::string int_array(std::span<const int> values) {
+namespace {
+
+template <class T>
+std::string array_literal(std::span<const T> values) {
   std::string s = "{";
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (i) s += ',';
     s += std::to_string(values[i]);
   }
-  return s + "}";
+  s += '}';
+  return s;
 }
+
+}  // namespace
+
+std::string int_array(std::span<const int> values) { return array_literal(values); }
+std::string int_array(std::span<const std::int64_t> values) { return array_literal(values); }
 
 GenerationStats stats_from(const pqxx::row& row, int first) {
   GenerationStats g;

@@ -57,6 +57,7 @@ std::vector<double> genes_from(const pqxx::field& f);
 
 // A PostgreSQL array literal of integers: {1,2,3}.
 std::string int_array(std::span<const int> values);
+std::string int_array(std::span<const std::int64_t> values);
 
 // The stats table's columns after (job_id), in the order stats_from() reads them.
 #define ALA_PG_STATS_COLUMNS \
