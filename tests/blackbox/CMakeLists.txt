@@ -21,6 +21,12 @@ add_test(NAME blackbox_postgres
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/postgres_test.py
           --alad $<TARGET_FILE:alad> -v)
 set_tests_properties(blackbox_postgres PROPERTIES TIMEOUT 600 LABELS blackbox)
+# The faults of issue 24: smuggling, the token in the log, a taken port, parsing, the cost of an
+# evaluation, held bodies in total, a PostgreSQL restart mid-run (skipped without PostgreSQL).
+add_test(NAME blackbox_faults
+  COMMAND ${ALA_PYTHON_CHECK} ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.py
+          --alad $<TARGET_FILE:alad> -v)
+set_tests_properties(blackbox_faults PROPERTIES TIMEOUT 300 LABELS blackbox)
 
 # The checker that daemon_test.py runs on every response, tested on hand-made responses.
 add_test(NAME openapi_response_checker

@@ -7,7 +7,9 @@ psql for looking into it. Python 3 standard library only.
         pg.query(url, "SELECT count(*) FROM stats")
 """
 
+import glob
 import os
+import pwd
 import shutil
 import subprocess
 import tempfile
@@ -42,6 +44,29 @@ class TempPostgres:
         if self.dir:
             subprocess.run([SCRIPT, "stop", self.dir], capture_output=True, timeout=120)
             self.dir = None
+
+    def pg_ctl(self, *args):
+        """Runs the server's pg_ctl on its data folder (as the user the server runs as)."""
+        bins = sorted(glob.glob("/usr/lib/postgresql/*/bin/pg_ctl"))
+        pg_ctl = os.environ.get("TEMP_PG_BIN", "") and os.path.join(os.environ["TEMP_PG_BIN"], "pg_ctl")
+        pg_ctl = pg_ctl or (bins[-1] if bins else shutil.which("pg_ctl"))
+        prefix = []
+        if os.getuid() == 0:
+            owner = pwd.getpwuid(os.stat(self.dir).st_uid).pw_name
+            prefix = ["runuser", "-u", owner, "--"]
+        r = subprocess.run(prefix + [pg_ctl, "-D", os.path.join(self.dir, "data")] + list(args),
+                           capture_output=True, text=True, timeout=120)
+        if r.returncode != 0:
+            raise RuntimeError("pg_ctl %s: %s%s" % (" ".join(args), r.stdout, r.stderr))
+
+    def server_stop(self):
+        """Stops the server as an administrator would (fast shutdown), keeping its data."""
+        self.pg_ctl("-m", "fast", "-w", "stop")
+
+    def server_start(self):
+        """Starts the stopped server again, on the same port with the same settings (pg_ctl
+        restart takes them from postmaster.opts)."""
+        self.pg_ctl("-w", "-t", "60", "-l", os.path.join(self.dir, "server.log"), "restart")
 
     def __enter__(self):
         return self.start()
