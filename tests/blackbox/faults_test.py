@@ -222,6 +222,149 @@ class EvaluateCostTest(DaemonTestCase):
                          % (time.time() - t0, len(json.dumps(body))))
 
 
+def memory_kb(pid, field):
+    """A field of /proc/PID/status in kB: VmRSS (resident now), VmHWM (its peak)."""
+    with open("/proc/%d/status" % pid) as f:
+        for line in f:
+            if line.startswith(field + ":"):
+                return int(line.split()[1])
+    raise AssertionError("no %s in /proc/%d/status" % (field, pid))
+
+
+class HeldBodiesTest(DaemonTestCase):
+    """Issue 24, point 4: the request bytes held for unfinished requests, in total."""
+
+    def test_2000_connections_each_holding_a_megabyte_less_one_byte(self):
+        n, length, budget_mb = 2000, 1000000, 256
+        soft, hard = __import__("resource").getrlimit(__import__("resource").RLIMIT_NOFILE)
+        if hard < n + 200:
+            self.skipTest("the file limit (%d) is below %d connections" % (hard, n))
+        __import__("resource").setrlimit(__import__("resource").RLIMIT_NOFILE, (hard, hard))
+        d = self.daemon(extra=["--request-timeout", "60"]).start()
+        head = (b"POST /api/v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                b"Content-Length: %d\r\n\r\n" % length)
+        socks, left = [], {}
+        try:
+            for _ in range(n):
+                s = socket.create_connection(("127.0.0.1", d.port), timeout=10)
+                s.sendall(head)
+                s.setblocking(False)
+                socks.append(s)
+                left[s] = length - 1  # never the last byte
+            chunk = b"x" * 65536
+            sent, t0 = 0, time.time()
+            # Until no socket takes more for a second (the daemon stopped reading them all).
+            idle_since = time.time()
+            while time.time() - idle_since < 1.0 and time.time() - t0 < 40:
+                progressed = False
+                for s in socks:
+                    if left[s]:
+                        try:
+                            k = s.send(chunk[:min(left[s], len(chunk))])
+                            left[s] -= k
+                            sent += k
+                            progressed = True
+                        except (BlockingIOError, InterruptedError):
+                            pass
+                if progressed:
+                    idle_since = time.time()
+            rss_now = memory_kb(d.proc.pid, "VmRSS") / 1024.0
+            latencies = []
+            for _ in range(200):
+                t = time.perf_counter()
+                status = d.get("/livez", timeout=5)[0]
+                latencies.append(time.perf_counter() - t)
+                self.assertEqual(status, 200)
+            latencies.sort()
+            p99 = latencies[int(len(latencies) * 0.99) - 1]
+            peak = memory_kb(d.proc.pid, "VmHWM") / 1024.0
+            sys.stderr.write("\n  %d connections, %.0f MB sent in %.1f s; daemon resident %.0f MB "
+                             "(peak %.0f MB); /livez p50 %.1f ms, p99 %.1f ms\n" % (
+                                 n, sent / 1e6, time.time() - t0, rss_now, peak,
+                                 latencies[len(latencies) // 2] * 1000, p99 * 1000))
+            self.assertGreater(sent, 64 * 1000000)  # the budget was spent, and then some
+            self.assertLess(peak, budget_mb)
+            self.assertLess(p99, 0.1)
+            # A client whose body fits still gets its job through while the others wait.
+            self.assertEqual(d.post("/api/v1/jobs", SMALL_JOB)[0], 201)
+        finally:
+            for s in socks:
+                s.close()
+        self.assertEqual(d.get("/readyz")[0], 200)
+
+
+# Seconds per run on two shared cores: long enough to be cut off by a restart mid-run.
+RESTART_JOB = {"name": "restart", "runs": 3, "seed": 1,
+               "ga": {"population": 300, "max_generations": 300}}
+
+
+class PostgresRestartTest(DaemonTestCase):
+    """Issue 24, points 1 and 2: a PostgreSQL server stopped for a few seconds mid-run and
+    started again."""
+
+    @classmethod
+    def setUpClass(cls):
+        from temp_postgres import TempPostgres
+        cls.pg = TempPostgres().start()  # unittest.SkipTest, saying why, without PostgreSQL
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.pg.stop()
+
+    def wait_for(self, what, predicate, timeout):
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            value = predicate()
+            if value:
+                return value
+            time.sleep(0.05)
+        raise AssertionError("timed out after %ds waiting for %s" % (timeout, what))
+
+    def readyz(self, d):
+        try:
+            return d.get("/readyz", timeout=5)
+        except OSError as e:
+            return (0, {}, str(e))
+
+    def test_runs_finish_once_after_the_server_restarts_mid_run(self):
+        url = self.pg.create_database("faults_restart")
+        d = base.Daemon(self.workdir, url, extra=["--lease-ms", "2000", "--renew-ms", "500"])
+        self.daemons.append(d)
+        d.start()
+        job_id = d.submit(RESTART_JOB)
+        # Mid-run: both workers have written generations, and no run has ended.
+        self.wait_for("two runs under way", lambda: sum(
+            1 for r in d.job(job_id)["runs"] if r["generation"] >= 10) >= 2, 60)
+        self.pg.server_stop()
+        down_at = time.time()
+        try:
+            status, headers, body = self.wait_for(
+                "/readyz to answer 503", lambda: (lambda r: r if r[0] == 503 else None)(
+                    self.readyz(d)), 5)
+            self.assertEqual(headers.get("Retry-After"), "1", headers)
+            self.assertEqual(body["code"], "not_ready", body)
+            self.assertIn("database", body["detail"])
+            # The database's routes answer 503 too, never 500.
+            self.assertError(d.get("/api/v1/jobs/%d" % job_id), 503, "storage_unavailable")
+            self.assertError(d.get("/api/v1/jobs"), 503, "storage_unavailable")
+            time.sleep(max(0.0, 4 - (time.time() - down_at)))  # down for 4 s in all
+        finally:
+            self.pg.server_start()
+        self.wait_for("/readyz to answer 200 again", lambda: self.readyz(d)[0] == 200, 15)
+        j = d.wait_job(job_id, timeout=90)
+        self.assertEqual(j["status"], "completed", j)
+        # Each run finished once, its generations stored once, equal to an uninterrupted run.
+        self.assertSameResult(d, job_id, base.train(self.workdir, RESTART_JOB))
+        attempts = self.pg.query(url, "SELECT max(attempt) FROM runs WHERE job_id = %d" % job_id)
+        self.assertGreaterEqual(int(attempts[0][0]), 2)  # a run was taken again after the outage
+        d.stop()
+        log = d.output()
+        self.assertEqual(log.count("database unavailable"), 1, log)
+        self.assertEqual(log.count("database available again"), 1, log)
+        self.assertNotIn(" -> 500", log)
+        self.assertNotIn("cannot claim work", log)
+
+
 def main():
     import argparse
     parser = argparse.ArgumentParser()
