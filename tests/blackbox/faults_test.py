@@ -293,6 +293,61 @@ class HeldBodiesTest(DaemonTestCase):
         self.assertEqual(d.get("/readyz")[0], 200)
 
 
+class FullDiskTest(DaemonTestCase):
+    """Issue 24, point 6: on a full disk readiness changes when the state does, not at every
+    retry of a write."""
+
+    def small_disk(self, size):
+        where = __import__("tempfile").mkdtemp(prefix="ala-full-disk-")
+        r = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=" + size, "tmpfs", where],
+                           capture_output=True, text=True)
+        if r.returncode != 0:
+            os.rmdir(where)
+            self.skipTest("cannot mount a small file system here (%s)" % r.stderr.strip())
+        self.addCleanup(os.rmdir, where)
+        self.addCleanup(subprocess.run, ["umount", "-l", where], capture_output=True)
+        return where
+
+    def test_readiness_on_a_full_disk_changes_only_when_the_state_does(self):
+        disk = self.small_disk("16m")
+        d = base.Daemon(self.workdir, os.path.join(disk, "ala.db"))
+        self.daemons.append(d)
+        d.start()
+        st = os.statvfs(disk)
+        filler = os.path.join(disk, "filler")
+        with open(filler, "wb") as f:
+            f.write(b"\0" * max(0, st.f_bavail * st.f_frsize - 400 * 1024))
+        job_id = d.submit(base.LONG_JOB)  # writes every generation, never ends by itself
+        deadline = time.time() + 60
+        while d.get("/readyz")[0] != 503:
+            self.assertLess(time.time(), deadline, "the disk never filled")
+            time.sleep(0.05)
+        # Full: 503 with the reason, every time, for 3 s of retries.
+        statuses, t0 = [], time.time()
+        while time.time() - t0 < 3:
+            status, headers, body = d.get("/readyz")
+            statuses.append(status)
+            time.sleep(0.05)
+        self.assertEqual(set(statuses), {503}, "readiness flapped on a full disk")
+        self.assertIn("full", body["detail"])
+        self.assertEqual(headers.get("Retry-After"), "1")
+        self.assertEqual(d.output().count("can be written again"), 0, d.output())
+        generation = max(r["generation"] for r in d.job(job_id)["runs"])
+        # Room again: ready, and the job goes on.
+        os.remove(filler)
+        deadline = time.time() + 10
+        while d.get("/readyz")[0] != 200:
+            self.assertLess(time.time(), deadline, "not ready after the disk was freed")
+            time.sleep(0.05)
+        deadline = time.time() + 20
+        while max(r["generation"] for r in d.job(job_id)["runs"]) <= generation:
+            self.assertLess(time.time(), deadline, "the job did not resume")
+            time.sleep(0.1)
+        log = d.output()
+        self.assertEqual(log.count("the disk holding the database"), 1, log)
+        self.assertEqual(log.count("can be written again"), 1, log)
+
+
 # Seconds per run on two shared cores: long enough to be cut off by a restart mid-run.
 RESTART_JOB = {"name": "restart", "runs": 3, "seed": 1,
                "ga": {"population": 300, "max_generations": 300}}

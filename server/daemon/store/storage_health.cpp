@@ -2,13 +2,35 @@
 
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 #include <spdlog/spdlog.h>
 
 namespace ala::daemon {
 namespace {
 const std::string kFailurePrefix = "the database cannot be written: ";
+constexpr int kSqliteFull = 13;
+constexpr std::uint64_t kMiB = 1 << 20;
+
+std::string folder_of(const std::string& path) {
+  const std::size_t slash = path.rfind('/');
+  if (slash == std::string::npos) return ".";
+  return slash == 0 ? "/" : path.substr(0, slash);
+}
+
 }  // namespace
+
+std::optional<std::uint64_t> StorageHealth::free_bytes() const {
+  struct statvfs fs {};
+  if (::statvfs(folder_of(path_).c_str(), &fs) != 0) return std::nullopt;
+  return std::uint64_t(fs.f_bavail) * fs.f_frsize;
+}
+
+std::uint64_t StorageHealth::space_to_resume() const {
+  // Room for the checkpoint that follows a recovery (the store's renew()) and a few writes;
+  // less would fill the disk again at once.
+  return kMiB;
+}
 
 bool is_storage_failure(int code) {
   switch (code & 0xff) {
@@ -65,6 +87,14 @@ std::optional<std::string> StorageHealth::check() {
   const std::optional<std::string> found = inspect_file();
   {
     std::lock_guard lock(mutex_);
+    // A full disk is full until there is room to resume: retrying sooner would fail again and
+    // readiness would flap.
+    if (!found && disk_full_) {
+      const std::optional<std::uint64_t> free = free_bytes();
+      if (!free || *free < space_to_resume()) return problem_;
+      disk_full_ = false;
+      from_failure_ = false;
+    }
     // A failed write is believed until the file has looked fine for one whole check after it:
     // the file may look writable while the disk is full.
     if (!found && from_failure_) {
@@ -88,11 +118,19 @@ bool StorageHealth::note_failure(int code, const std::string& message) {
     set_problem(seen);
     return true;
   }
+  const std::optional<std::uint64_t> free = free_bytes();
+  const bool full = code == kSqliteFull || (free && *free < space_to_resume());
   {
     std::lock_guard lock(mutex_);
     from_failure_ = true;
+    disk_full_ = disk_full_ || full;
   }
-  set_problem(kFailurePrefix + message);
+  if (full)
+    set_problem("the disk holding the database " + path_ + " is full (" + message +
+                "): free some space (the daemon resumes with " +
+                std::to_string(space_to_resume() / kMiB) + " MiB free)");
+  else
+    set_problem(kFailurePrefix + message);
   return true;
 }
 

@@ -6,12 +6,15 @@
 // (no link left, st_nlink 0: it cannot come back) from one moved away (it can). A monitor thread looks every `period`; a write that
 // fails for a storage reason reports it at once (note_failure). While there is a problem,
 // /readyz and every write answer 503 with the reason, workers hold their results, and the
-// change is logged once; when the file is back and writable, the problem clears by itself.
+// change is logged once; when the file is back and writable, the problem clears by itself. A
+// full disk clears only once there is room to resume (space_to_resume: a mebibyte and the
+// write-ahead log's size), so that readiness changes when the state does, not at every retry.
 // Thread-safe.
 #pragma once
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <condition_variable>
 #include <functional>
 #include <mutex>
@@ -53,6 +56,10 @@ class StorageHealth {
   void set_problem(std::optional<std::string> p);
   // What stat() and access() say of the file and its log, without recording it.
   std::optional<std::string> inspect_file() const;
+  // The bytes free to an ordinary user on the database's file system; how many must be free
+  // before writes resume after the disk was full.
+  std::optional<std::uint64_t> free_bytes() const;
+  std::uint64_t space_to_resume() const;
 
   const std::string path_;
   dev_t device_ = 0;
@@ -61,6 +68,7 @@ class StorageHealth {
   mutable std::mutex mutex_;
   std::optional<std::string> problem_;  // guarded by mutex_
   bool from_failure_ = false;           // guarded: the problem came from a failed write
+  bool disk_full_ = false;              // guarded: ... because the disk was full
   std::string last_logged_;             // guarded: a problem flapping is logged once
   std::atomic<bool> has_problem_{false};
   std::function<void()> on_recovery_;

@@ -1,5 +1,7 @@
 #include "daemon/store/sqlite/sqlite_store.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <cstring>
 
 #include <nlohmann/json.hpp>
@@ -718,9 +720,21 @@ void SqliteStore::put_back(std::unique_ptr<Connection> c, std::uint64_t generati
 
 void SqliteStore::renew() {
   std::vector<std::unique_ptr<Connection>> old;
-  std::lock_guard lock(mutex_);
-  ++generation_;
-  old.swap(idle_);
+  {
+    std::lock_guard lock(mutex_);
+    ++generation_;
+    old.swap(idle_);
+  }
+  old.clear();
+  // After a full disk: the write-ahead log grew until it filled the disk (it is checkpointed
+  // only at 1000 pages); copy it into the database and truncate it now, or the next writes fill
+  // the space just freed again.
+  try {
+    Database db(path_, Database::Mode::read_write);
+    db.exec("PRAGMA wal_checkpoint(TRUNCATE)");
+  } catch (const std::exception& e) {
+    spdlog::warn("cannot checkpoint the write-ahead log: {}", e.what());
+  }
 }
 
 template <class F>
