@@ -53,6 +53,19 @@ TEST(server_request_head, Refusals) {
   EXPECT_EQ(status("POST / HTTP/1.1\r\nContent-Length: 5\r\nContent-Length: 6\r\n\r\n"), 400);
   EXPECT_EQ(status("POST / HTTP/1.1\r\nContent-Length: 101\r\n\r\n"), 413);
   EXPECT_EQ(status("POST / HTTP/1.1\r\nTransfer-Encoding: chunked\r\n\r\n"), 411);
+  // RFC 9112 section 5: strict header syntax, so that no two parsers disagree on the framing.
+  EXPECT_EQ(status("GET / HTTP/1.1\r\nContent-Length : 5\r\n\r\n"), 400);
+  EXPECT_EQ(status("GET / HTTP/1.1\r\nHost\t: x\r\n\r\n"), 400);
+  EXPECT_EQ(status("GET / HTTP/1.1\r\nno colon\r\n\r\n"), 400);
+  EXPECT_EQ(status("GET / HTTP/1.1\r\n: x\r\n\r\n"), 400);
+  EXPECT_EQ(status("GET / HTTP/1.1\r\nA: b\r\n c\r\n\r\n"), 400);
+  EXPECT_EQ(status("GET / HTTP/1.1\r\nA: b\rB: c\r\n\r\n"), 400);
+  EXPECT_EQ(status(std::string("GET / HTTP/1.1\r\nA: b\0c\r\n\r\n", 25)), 400);
+  EXPECT_EQ(status("GET /\x01 HTTP/1.1\r\n\r\n"), 400);
+  EXPECT_EQ(status("POST / HTTP/1.1\r\nTransfer-Encoding: chunked\r\nContent-Length: 2\r\n\r\n"),
+            400);
+  EXPECT_EQ(status("POST / HTTP/1.1\r\nContent-Length: 2\r\nTransfer-Encoding: chunked\r\n\r\n"),
+            400);
   EXPECT_EQ(status("GET /" + std::string(9000, 'a')), 414);
   EXPECT_EQ(status("GET / HTTP/1.1\r\nX: " + std::string(17000, 'a')), 431);
   EXPECT_EQ(status("GET / HTTP/1.1\r\nX: " + std::string(9000, 'a') + "\r\nY: " +
@@ -69,6 +82,9 @@ TEST(server_request_head, ExpectationAndEmptyHeaders) {
   EXPECT_EQ(text.substr(s.head.expect_begin, s.head.expect_end - s.head.expect_begin),
             "Expect: 100-continue\r\n");
   ASSERT_EQ(s.head.headers.size(), 3u);
+  const HeadScan raw = scan("GET / HTTP/1.1\r\nAuthorization:  Bearer %61bc \r\n\r\n");
+  ASSERT_EQ(raw.state, HeadScan::State::complete);
+  EXPECT_EQ(raw.head.headers.at(0).second, "Bearer %61bc");  // as sent, trimmed
   EXPECT_EQ(s.head.headers[1], (std::pair<std::string, std::string>{"Idempotency-Key", ""}));
 }
 

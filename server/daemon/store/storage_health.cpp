@@ -92,8 +92,7 @@ std::optional<std::string> StorageHealth::check() {
     if (!found && disk_full_) {
       const std::optional<std::uint64_t> free = free_bytes();
       if (!free || *free < space_to_resume()) return problem_;
-      disk_full_ = false;
-      from_failure_ = false;
+      disk_full_ = false;  // and, as for any failed write, believed for one more check
     }
     // A failed write is believed until the file has looked fine for one whole check after it:
     // the file may look writable while the disk is full.
