@@ -60,7 +60,7 @@ TEST(server_request_head, Refusals) {
   EXPECT_EQ(status("GET / HTTP/1.1\r\n: x\r\n\r\n"), 400);
   EXPECT_EQ(status("GET / HTTP/1.1\r\nA: b\r\n c\r\n\r\n"), 400);
   EXPECT_EQ(status("GET / HTTP/1.1\r\nA: b\rB: c\r\n\r\n"), 400);
-  EXPECT_EQ(status(std::string("GET / HTTP/1.1\r\nA: b\0c\r\n\r\n", 25)), 400);
+  EXPECT_EQ(status(std::string("GET / HTTP/1.1\r\nA: b\0c\r\n\r\n", 26)), 400);
   EXPECT_EQ(status("GET /\x01 HTTP/1.1\r\n\r\n"), 400);
   EXPECT_EQ(status("POST / HTTP/1.1\r\nTransfer-Encoding: chunked\r\nContent-Length: 2\r\n\r\n"),
             400);
