@@ -194,7 +194,9 @@ paths:
               schema: {$ref: "#/components/schemas/Job"}
         "400":
           description: |
-            `invalid_json` (body empty, not JSON, not an object, too deep), `invalid_config`
+            `invalid_json` (body empty, not JSON, not an object, too deep; a key given twice in
+            one object, a number outside a double's range such as `1e-400`, or NUL in a string:
+            `field` names it, e.g. `ga.population`), `invalid_config`
             (a field breaks a rule, or is unknown, at the top level too: `field` names it),
             `invalid_parameter`
             (`Idempotency-Key`), `bad_request`.
@@ -458,7 +460,9 @@ paths:
           schema: {type: integer, minimum: 0}
         - name: test
           in: query
-          description: "`1`: a test world of the job (`invalid_parameter` if it has none)."
+          description: |
+            `1`: a test world of the job (`invalid_parameter` if it has none); `0` (the default) a
+            training world. Anything else is `invalid_parameter`.
           schema: {type: string, enum: ["0", "1"]}
       responses:
         "200":
@@ -863,7 +867,11 @@ paths:
         genome's own unless `config` has a `network`, which must then match the genome's
         (`invalid_genome`, field `genome.network`). Errors in the genome are `invalid_genome`
         with fields like `genome.genes`; in the configuration, `invalid_config` with fields like
-        `config.ga.population`; an unknown top-level field is `invalid_json`.
+        `config.ga.population`; an unknown top-level field is `invalid_json`. The answer records
+        every step of every life, so an evaluation is limited to 100,000 agent-steps (worlds x
+        episodes x `max_age`; about 8 MB of answer at most): past it, `invalid_config` naming
+        the factor to reduce (`worlds`, `config.worlds`, `config.episodes` or
+        `config.agent.max_age`), before any world is built.
       requestBody:
         required: true
         content:
@@ -939,7 +947,9 @@ paths:
         "503":
           description: |
             Starting or stopping (`detail` is `starting` or `stopping`), or the database cannot
-            be written (`detail` says why: read-only, gone, replaced, unreachable).
+            be written (`detail` says why: read-only, gone, replaced, its disk full until a
+            mebibyte is free again), or a PostgreSQL server cannot be reached (`detail` gives
+            the connection's error). Carries `Retry-After`.
           content:
             application/problem+json:
               schema:
@@ -1047,7 +1057,10 @@ components:
 
   responses:
     BadRequest:
-      description: The HTTP request itself is malformed (`bad_request`).
+      description: |
+        The HTTP request itself is malformed (`bad_request`): among others a header line with
+        whitespace before its colon, without a colon, with a bare CR or a control character
+        (NUL...), or a request with both `Transfer-Encoding` and `Content-Length`.
       content:
         application/problem+json:
           schema:
