@@ -83,13 +83,11 @@ void ConnectionGate::charge(Held& h) {
   const std::size_t now = h.conn->in.capacity();
   held_bytes_ = held_bytes_ - h.charged + now;
   h.charged = now;
-  held_bytes_shown_ = held_bytes_;
 }
 
 void ConnectionGate::uncharge(Held& h) {
   held_bytes_ -= h.charged;
   h.charged = 0;
-  held_bytes_shown_ = held_bytes_;
 }
 
 bool ConnectionGate::over_budget(const Held& h) const {
@@ -200,7 +198,6 @@ void ConnectionGate::loop() {
   for (auto& h : by_fd_) h.reset();
   held_ = 0;
   held_bytes_ = 0;
-  held_bytes_shown_ = 0;
   paused_.clear();
 }
 

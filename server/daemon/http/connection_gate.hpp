@@ -83,8 +83,6 @@ class ConnectionGate {
   void give_back(std::shared_ptr<Connection> c, bool keep);
 
   std::size_t connections() const { return held_.load() + busy_.load(); }
-  // The bytes held for unfinished requests now (see max_held_bytes).
-  std::size_t held_bytes() const { return held_bytes_shown_.load(); }
 
  private:
   struct Held;
@@ -121,7 +119,6 @@ class ConnectionGate {
 
   std::vector<std::unique_ptr<Held>> by_fd_;  // the gate thread's: index = fd
   std::size_t held_bytes_ = 0;                // the gate thread's: the sum of the charges
-  std::atomic<std::size_t> held_bytes_shown_{0};
   std::deque<int> paused_;                    // the gate thread's: fds, in the order paused
 
   std::mutex returns_mutex_;
