@@ -108,10 +108,11 @@ class TokenLogTest(DaemonTestCase):
             b"POST /api/v1/jobs" + q + b" HTTP/1.1\r\nContent-Length: 9999999999\r\n\r\n",  # 413
             b"BREW /api/v1/jobs" + q + b" HTTP/1.1\r\nHost: x\r\n\r\n",                     # 501
         ]
-        for data, status in zip(raw, (b"400", b"431", b"411", b"413", b"501")):
+        answers = []
+        for data in raw:
             with socket.create_connection(("127.0.0.1", d.port), timeout=10) as s:
                 s.sendall(data)
-                self.assertTrue(read_all(s, 3).startswith(b"HTTP/1.1 " + status), data[:40])
+                answers.append(read_all(s, 3)[:12])
         # Routes that take the token in the query, answered and refused.
         self.assertEqual(d.get("/api/v1/jobs/424242/events?token=" + token, auth=False)[0], 404)
         self.assertEqual(d.get("/api/v1/jobs/x/events?token=" + token, auth=False)[0], 400)
@@ -119,6 +120,8 @@ class TokenLogTest(DaemonTestCase):
         out = d.output()
         self.assertIn("(transport)", out)  # the refusals were logged, at debug
         self.assertNotIn(token, out)
+        self.assertEqual(answers, [b"HTTP/1.1 " + s for s in (b"400", b"431", b"411", b"413",
+                                                              b"501")])
 
 
 class StartupTest(DaemonTestCase):
