@@ -8,7 +8,7 @@ why, where PostgreSQL is not installed). Python 3 standard library only; every w
     python3 faults_test.py --alad build/server/alad [-v] [TestName ...]
 """
 
-import glob
+import http.client
 import json
 import os
 import socket
@@ -393,6 +393,12 @@ class PostgresRestartTest(DaemonTestCase):
         # Mid-run: both workers have written generations, and no run has ended.
         self.wait_for("two runs under way", lambda: sum(
             1 for r in d.job(job_id)["runs"] if r["generation"] >= 10) >= 2, 60)
+        # An event stream open through the outage: it may end, the daemon must not.
+        stream = http.client.HTTPConnection("127.0.0.1", d.port, timeout=30)
+        stream.request("GET", "/api/v1/jobs/%d/events" % job_id)
+        streamed = stream.getresponse()
+        self.assertEqual(streamed.status, 200)
+        streamed.readline()
         self.pg.server_stop()
         down_at = time.time()
         try:
@@ -409,6 +415,8 @@ class PostgresRestartTest(DaemonTestCase):
         finally:
             self.pg.server_start()
         self.wait_for("/readyz to answer 200 again", lambda: self.readyz(d)[0] == 200, 15)
+        self.assertIsNone(d.proc.poll(), "alad died during the outage")
+        stream.close()
         j = d.wait_job(job_id, timeout=90)
         self.assertEqual(j["status"], "completed", j)
         # Each run finished once, its generations stored once, equal to an uninterrupted run.

@@ -46,9 +46,16 @@ void write_back(HttpResponse in, httplib::Response& out) {
     auto stream = std::move(in.stream);
     out.set_chunked_content_provider(
         in.content_type, [stream](std::size_t, httplib::DataSink& sink) {
-          stream([&sink](std::string_view chunk) {
-            return sink.is_writable() && sink.write(chunk.data(), chunk.size());
-          });
+          try {
+            stream([&sink](std::string_view chunk) {
+              return sink.is_writable() && sink.write(chunk.data(), chunk.size());
+            });
+          } catch (const std::exception& e) {
+            // The store went away mid-stream (a PostgreSQL restart): the stream ends, and the
+            // client comes back with Last-Event-ID (SSE's retry) and misses nothing. Nothing
+            // here may throw: this runs on a lane's thread, after the API's own handlers.
+            spdlog::debug("event stream ended: {}", e.what());
+          }
           sink.done();
           return true;
         });
