@@ -376,6 +376,23 @@ TEST_F(server_postgres_store, RenewedLeasesAreNotTaken) {
   EXPECT_THROW(a.record(*unit, batch), LeaseLost);
 }
 
+// Issue 24: a worker drops its unit when a call of it fails (the server restarted); the node
+// must stop renewing that unit's runs, or their lease never expires and no node takes them.
+TEST_F(server_postgres_store, AUnitWhoseCallFailedIsNoLongerRenewed) {
+  PostgresStore a(node("a", 400ms)), b(node("b"));
+  a.submit(small_config(1), std::nullopt);
+  auto unit = a.claim();
+  ASSERT_TRUE(unit);
+  EXPECT_EQ(a.renew_leases(), 1);
+  // A call of the unit that fails: a rewind of a run the unit does not hold.
+  EXPECT_THROW(a.rewind(*unit, 7, 0, BestGenome{}), LeaseLost);
+  EXPECT_EQ(a.renew_leases(), 0);
+  std::this_thread::sleep_for(600ms);
+  auto taken = b.claim();
+  ASSERT_TRUE(taken);
+  EXPECT_EQ(taken->attempt, unit->attempt + 1);
+}
+
 TEST_F(server_postgres_store, LockstepJobIsClaimedWholeOrNotAtAll) {
   PostgresStore a(node("a", 300ms)), b(node("b"));
   a.submit(small_config(3, StopWhenSolved::job), std::nullopt);
