@@ -105,8 +105,8 @@ HttpResponse Api::refuse(const std::string& method, const std::string& target, i
   metrics_.count_request(unknown_method ? "(other)" : method.empty() ? "(none)" : method,
                          r.route, r.status, 0.0);
   // The path only: the query may hold the token (?token=...), which never reaches the log.
-  spdlog::debug("{} {} -> {} (transport)", method, target.substr(0, target.find('?')).substr(0, 200),
-                r.status);
+  const std::string path = target.substr(0, target.find('?')).substr(0, 200);
+  spdlog::debug("{} {} -> {} (transport)", method, path, r.status);
   return r;
 }
 

@@ -84,7 +84,8 @@ void PostgresNotifications::listen_loop(std::promise<void>* started) {
       }
       if (stopping_) break;
       // Once an outage: the attempts every second after it are not news.
-      if (!retrying) spdlog::warn("database notifications: {}; connecting again every second", e.what());
+      if (!retrying)
+        spdlog::warn("database notifications: {}; connecting again every second", e.what());
       retrying = true;
       for (int i = 0; i < 10 && !stopping_; ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
