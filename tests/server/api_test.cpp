@@ -182,6 +182,27 @@ TEST_F(server_api, BodiesMustBeJsonObjects) {
                "unknown");
 }
 
+// What json::parse lets pass silently, named by its path (issue 24).
+TEST_F(server_api, BodiesRefuseDuplicateKeysOutOfRangeNumbersAndNul) {
+  expect_error(call("POST", "/api/v1/jobs", R"({"runs": 1, "runs": 2})"), 400, "invalid_json",
+               "runs");
+  expect_error(call("POST", "/api/v1/jobs", R"({"ga": {"elitism": 1, "elitism": 1}})"), 400,
+               "invalid_json", "ga.elitism");
+  expect_error(call("POST", "/api/v1/jobs", R"({"agent": {"slip_probability": 1e-400}})"), 400,
+               "invalid_json", "agent.slip_probability");
+  expect_error(call("POST", "/api/v1/jobs", R"({"worlds": [{}, {"layout": ["H0", -2e-999]}]})"),
+               400, "invalid_json", "worlds[1].layout[1]");
+  expect_error(call("POST", "/api/v1/jobs", R"({"name": "a\u0000"})"), 400, "invalid_json",
+               "name");
+  expect_error(call("POST", "/api/v1/jobs", R"({"a\u0000": 1})"), 400, "invalid_json");
+  // Keys may repeat in different objects, and zero is a number however it is written.
+  EXPECT_EQ(call("POST", "/api/v1/jobs",
+                 R"({"worlds": [{"layout": ["H0", "00"]}, {"layout": ["H0", "00"]}],
+                     "agent": {"slip_probability": 0e-999}})")
+                .status,
+            201);
+}
+
 TEST_F(server_api, BodiesOverTheLimitAreRefused) {
   expect_error(call("POST", "/api/v1/jobs", std::string((1 << 20) + 1, ' ')), 413,
                "body_too_large");
