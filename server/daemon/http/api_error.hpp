@@ -39,7 +39,8 @@ enum class ErrorCode {
   not_implemented,         // 501: a method the daemon does not know
   too_many_streams,        // 503: the event-stream cap is reached
   not_ready,               // 503: starting or stopping, or the database cannot be written
-  storage_unavailable,     // 503: a write refused while the database cannot be written
+  storage_unavailable,     // 503: a write refused while the database cannot be written, or any
+                           //      call while a database server cannot be reached
   internal,                // 500
 };
 

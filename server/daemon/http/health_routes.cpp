@@ -1,5 +1,5 @@
 // Health and metrics, outside /api: /livez (the process answers), /readyz (it takes work: not
-// while starting, stopping, or while the database cannot be written) and
+// while starting, stopping, or while the database cannot be written or, PostgreSQL, reached) and
 // /metrics (Prometheus text; needs the token when one is set).
 #include "daemon/http/api_error.hpp"
 #include "daemon/http/routes.hpp"

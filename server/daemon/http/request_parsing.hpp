@@ -36,7 +36,9 @@ std::int64_t job_id_param(const std::vector<std::string>& params);
 // The query parameter `name` as an integer in [min, max], if present; invalid_parameter if not.
 std::optional<std::int64_t> int_param(const HttpRequest& r, const char* name, std::int64_t min,
                                       std::int64_t max);
-// The body as a JSON object: Content-Type application/json, at most `max_depth` levels deep.
+// The body as a JSON object: Content-Type application/json, at most `max_depth` levels deep, no
+// key twice in one object, no number outside a double's range, no NUL in a string (each refused
+// as invalid_json naming its path, e.g. "worlds[1].layout[0]").
 nlohmann::json parse_body(const HttpRequest& r, int max_depth);
 // For routes that take no body: one that is sent anyway must still say application/json (415).
 void require_json_if_body(const HttpRequest& r);
