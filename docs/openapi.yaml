@@ -26,7 +26,10 @@ info:
       request line over 8 KiB `414 uri_too_long`, a method HTTP does not define `501
       not_implemented`, by the transport, before any route. A request that has not arrived
       whole (head and body) within `--request-timeout` seconds of its first byte is answered
-      `408 request_timeout` and closed; a head over 64 KiB is `431 headers_too_large`.
+      `408 request_timeout` and closed; a head over 16 KiB or 256 header lines is `431
+      headers_too_large`. Header syntax is strict (RFC 9112 section 5): whitespace before a
+      colon, a line without one, a bare CR or a control character, or `Transfer-Encoding` with
+      `Content-Length`, is `400 bad_request`, and the connection closed.
     - Any /api/v1 route may answer `503 storage_unavailable` when the database cannot be
       reached or written (read-only, gone, replaced; PostgreSQL down); the daemon recovers by
       itself once it can again.

@@ -183,6 +183,13 @@ class SmallFaultsTest(DaemonTestCase):
             with self.subTest(header=header):
                 self.assertError(d.get("/api/v1/jobs", headers={"Authorization": header}), 401,
                                  "unauthorized", "Authorization")
+        # Nor behind many header lines: every one is taken as sent, or the request refused.
+        junk = b"".join(b"X-%d: y\r\n" % i for i in range(300))
+        with socket.create_connection(("127.0.0.1", d.port), timeout=10) as s:
+            s.sendall(b"GET /api/v1/jobs HTTP/1.1\r\nHost: x\r\n" + junk +
+                      b"Authorization: Bearer %61bc\r\n\r\n")
+            answer = read_all(s, 3)
+        self.assertTrue(answer.startswith(b"HTTP/1.1 431 "), answer[:300])
         # An Idempotency-Key is taken as sent too: "%41" and "A" are two keys.
         a = d.post("/api/v1/jobs", SMALL_JOB, headers={"Idempotency-Key": "%41"})
         b = d.post("/api/v1/jobs", SMALL_JOB, headers={"Idempotency-Key": "A"})

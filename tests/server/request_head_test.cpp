@@ -53,6 +53,9 @@ TEST(server_request_head, Refusals) {
   EXPECT_EQ(status("POST / HTTP/1.1\r\nContent-Length: 5\r\nContent-Length: 6\r\n\r\n"), 400);
   EXPECT_EQ(status("POST / HTTP/1.1\r\nContent-Length: 101\r\n\r\n"), 413);
   EXPECT_EQ(status("POST / HTTP/1.1\r\nTransfer-Encoding: chunked\r\n\r\n"), 411);
+  std::string many = "GET / HTTP/1.1\r\n";
+  for (int i = 0; i < 257; ++i) many += "a:\r\n";
+  EXPECT_EQ(status(many + "\r\n"), 431);
   // RFC 9112 section 5: strict header syntax, so that no two parsers disagree on the framing.
   EXPECT_EQ(status("GET / HTTP/1.1\r\nContent-Length : 5\r\n\r\n"), 400);
   EXPECT_EQ(status("GET / HTTP/1.1\r\nHost\t: x\r\n\r\n"), 400);

@@ -33,7 +33,7 @@ bool value_char(char c) {
   return u == '\t' || (u >= 0x20 && u != 0x7f);
 }
 
-// A head of 16 KiB holds at most a few thousand lines; this many are kept for cpp-httplib.
+// The most header lines a request may have (a browser sends about 20).
 constexpr std::size_t kMaxHeaders = 256;
 
 int hex(char c) {
@@ -150,7 +150,12 @@ HeadScan scan_request_head(std::string_view buffer, const HeadLimits& limits) {
       return refused(400, "the " + std::string(name) +
                               " header holds a control character (NUL, CR, ...)",
                      std::string(name));
-    if (head.headers.size() < kMaxHeaders) head.headers.emplace_back(name, value);
+    // Every value the API sees must be the one sent (request_head.hpp): none may be left to
+    // cpp-httplib's percent-decoding, so past the count the request is refused, not cut.
+    if (head.headers.size() == kMaxHeaders)
+      return refused(431, "the request has more than " + std::to_string(kMaxHeaders) +
+                              " header lines");
+    head.headers.emplace_back(name, value);
     if (iequal(name, "Content-Length")) {
       const bool digits = !value.empty() && value.size() <= 18 &&
                           std::all_of(value.begin(), value.end(),

@@ -34,10 +34,10 @@ struct RequestHead {
   bool expects_continue = false;
   std::size_t expect_begin = 0;
   std::size_t expect_end = 0;
-  // Every header line (the first 256), name and value as sent, trimmed. cpp-httplib 0.11
-  // percent-decodes header values and drops empty ones; the transport gives the API these
-  // instead, so that "Bearer %74oken" is not the token "token", and an empty Idempotency-Key is
-  // refused rather than taken as absent.
+  // Every header line (at most 256: 431 past them), name and value as sent, trimmed.
+  // cpp-httplib 0.11 percent-decodes header values and drops empty ones; the transport gives
+  // the API these instead, so that "Bearer %61bc" is not the token "abc", and an empty
+  // Idempotency-Key is refused rather than taken as absent.
   std::vector<std::pair<std::string, std::string>> headers;
 
   std::size_t total_bytes() const { return head_bytes + body_bytes; }
