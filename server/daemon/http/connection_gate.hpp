@@ -2,7 +2,7 @@
 // and holds every connection that is not being answered, until a whole request (head and body)
 // has arrived. Only then does the request get a thread, through `dispatch`. So a client that
 // sends slowly, or not at all, or keeps an idle keep-alive connection, holds a file descriptor
-// and a few bytes, never a thread that others need.
+// and the bytes it sent (within a budget for all, below), never a thread that others need.
 //  - A request must arrive whole within `request_timeout` of its first byte (408 after that);
 //    an idle connection is closed after `idle_timeout`.
 //  - A head the gate refuses (malformed, too long, chunked, a body over the limit) is answered
