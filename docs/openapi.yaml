@@ -27,7 +27,10 @@ info:
       request line over 8 KiB `414 uri_too_long`, a method HTTP does not define `501
       not_implemented`, by the transport, before any route. A request that has not arrived
       whole (head and body) within `--request-timeout` seconds of its first byte is answered
-      `408 request_timeout` and closed; a head over 16 KiB is `431 headers_too_large`. These
+      `408 request_timeout` and closed; a head over 16 KiB or 256 header lines is `431
+      headers_too_large`. Header syntax is strict (RFC 9112 section 5): whitespace before a
+      colon, a line without one, a bare CR or a control character, or `Transfer-Encoding` with
+      `Content-Length`, is `400 bad_request`, and the connection closed. These
       answers, which no operation lists since any request may get them, are declared under
       `components/responses` as `MethodNotAllowed` (405), `RequestTimeout` (408), `UriTooLong`
       (414), `HeadersTooLarge` (431) and `NotImplemented` (501); the connection is closed after
@@ -206,7 +209,9 @@ paths:
               schema: {$ref: "#/components/schemas/Job"}
         "400":
           description: |
-            `invalid_json` (body empty, not JSON, not an object, too deep), `invalid_config`
+            `invalid_json` (body empty, not JSON, not an object, too deep; a key given twice in
+            one object, a number outside a double's range such as `1e-400`, or NUL in a string:
+            `field` names it, e.g. `ga.population`), `invalid_config`
             (a field breaks a rule, or is unknown, at the top level too: `field` names it),
             `invalid_parameter`
             (`Idempotency-Key`), `bad_request`.
@@ -499,7 +504,9 @@ paths:
           schema: {type: integer, minimum: 0}
         - name: test
           in: query
-          description: "`1`: a test world of the job (`invalid_parameter` if it has none)."
+          description: |
+            `1`: a test world of the job (`invalid_parameter` if it has none); `0` (the default) a
+            training world. Anything else is `invalid_parameter`.
           schema: {type: string, enum: ["0", "1"]}
       responses:
         "200":
@@ -914,7 +921,11 @@ paths:
         genome's own unless `config` has a `network`, which must then match the genome's
         (`invalid_genome`, field `genome.network`). Errors in the genome are `invalid_genome`
         with fields like `genome.genes`; in the configuration, `invalid_config` with fields like
-        `config.ga.population`; an unknown top-level field is `invalid_json`.
+        `config.ga.population`; an unknown top-level field is `invalid_json`. The answer records
+        every step of every life, so an evaluation is limited to 100,000 agent-steps (worlds x
+        episodes x `max_age`; about 8 MB of answer at most): past it, `invalid_config` naming
+        the factor to reduce (`worlds`, `config.worlds`, `config.episodes` or
+        `config.agent.max_age`), before any world is built.
       requestBody:
         required: true
         content:
@@ -990,7 +1001,9 @@ paths:
         "503":
           description: |
             Starting or stopping (`detail` is `starting` or `stopping`), or the database cannot
-            be written (`detail` says why: read-only, gone, replaced, unreachable).
+            be written (`detail` says why: read-only, gone, replaced, its disk full until a
+            mebibyte is free again), or a PostgreSQL server cannot be reached (`detail` gives
+            the connection's error). Carries `Retry-After`.
           content:
             application/problem+json:
               schema:
@@ -1127,7 +1140,10 @@ components:
         ETag: {$ref: "#/components/headers/ETag"}
         Cache-Control: {$ref: "#/components/headers/CacheControl"}
     BadRequest:
-      description: The HTTP request itself is malformed (`bad_request`).
+      description: |
+        The HTTP request itself is malformed (`bad_request`): among others a header line with
+        whitespace before its colon, without a colon, with a bare CR or a control character
+        (NUL...), or a request with both `Transfer-Encoding` and `Content-Length`.
       content:
         application/problem+json:
           schema:

@@ -1,5 +1,5 @@
 // Health and metrics, outside /api: /livez (the process answers), /readyz (it takes work: not
-// while starting, stopping, or while the database cannot be written) and
+// while starting, stopping, or while the database cannot be written or, PostgreSQL, reached) and
 // /metrics (Prometheus text; needs the token when one is set).
 #include "daemon/http/api_error.hpp"
 #include "daemon/http/routes.hpp"
@@ -19,6 +19,7 @@ void add_health_routes(Router& router, ApiContext& c) {
     if (c.options.health)
       if (auto problem = c.options.health->problem())
         return error_response({ErrorCode::not_ready, *problem});
+    if (auto outage = c.store.outage()) return error_response({ErrorCode::not_ready, *outage});
     return json_response(200, {{"status", "ready"}});
   });
   router.add("GET", "/metrics", Access::token, [&c](const HttpRequest&, const RouteParams&) {

@@ -46,9 +46,16 @@ void write_back(HttpResponse in, httplib::Response& out) {
     auto stream = std::move(in.stream);
     out.set_chunked_content_provider(
         in.content_type, [stream](std::size_t, httplib::DataSink& sink) {
-          stream([&sink](std::string_view chunk) {
-            return sink.is_writable() && sink.write(chunk.data(), chunk.size());
-          });
+          try {
+            stream([&sink](std::string_view chunk) {
+              return sink.is_writable() && sink.write(chunk.data(), chunk.size());
+            });
+          } catch (const std::exception& e) {
+            // The store went away mid-stream (a PostgreSQL restart): the stream ends, and the
+            // client comes back with Last-Event-ID (SSE's retry) and misses nothing. Nothing
+            // here may throw: this runs on a lane's thread, after the API's own handlers.
+            spdlog::debug("event stream ended: {}", e.what());
+          }
           sink.done();
           return true;
         });
@@ -186,8 +193,12 @@ class Processor : public httplib::Server {
               bool& connection_closed) {
     return process_request(stream, close_connection, connection_closed,
                            [&head](httplib::Request& req) {
-                             for (const std::string& name : head.empty_headers)
-                               if (!req.has_header(name)) req.headers.emplace(name, "");
+                             // The values as sent (request_head.hpp), not percent-decoded.
+                             // (REMOTE_ADDR and the like, cpp-httplib's own, are kept.)
+                             for (const auto& [name, value] : head.headers)
+                               req.headers.erase(name);
+                             for (const auto& [name, value] : head.headers)
+                               req.headers.emplace(name, value);
                            });
   }
 
@@ -286,13 +297,15 @@ HttpServer::HttpServer(Api& api, HttpServerOptions options)
 
 HttpServer::~HttpServer() { stop(); }
 
-void HttpServer::bind() {
-  const Listener l = open_listener(options_.bind, options_.port, options_.backlog);
+void HttpServer::bind() { bind(open_listener(options_.bind, options_.port, options_.backlog)); }
+
+void HttpServer::bind(Listener l) {
   port_ = l.port;
   GateOptions gate;
   gate.request_timeout = options_.request_timeout;
   gate.idle_timeout = options_.idle_timeout;
   gate.max_connections = options_.max_connections;
+  gate.max_held_bytes = options_.max_held_bytes;
   gate.limits.max_body = options_.max_body;
   Impl* impl = impl_.get();
   // The gate answers these itself; the API counts them as the transport's refusals.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <set>
 
 namespace ala::daemon {
@@ -94,6 +95,102 @@ void require_json_body(const HttpRequest& r) {
           "Content-Type");
 }
 
+// What nlohmann::json::parse lets pass and a body must not hold, found in one SAX pass before
+// the DOM is built: a key given twice in one object (the parser keeps the last, silently), a
+// number too small or too large for a double (1e-400 would be taken as 0, 1e400 as infinity),
+// and NUL in a string (no field means it, and PostgreSQL cannot store it). The field of the
+// first offence is named as a path: "ga.population", "worlds[2].layout[0]".
+class StrictJson : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  std::optional<ApiError> error;
+
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t v, const string_t& text) override {
+    if (!value()) return false;
+    const bool nonzero_digits =
+        text.substr(0, text.find_first_of("eE")).find_first_of("123456789") != string_t::npos;
+    if (!std::isfinite(v) || (v == 0 && nonzero_digits))
+      return fail(path() + ": " + shown(text) + " is outside the range of a double");
+    return true;
+  }
+  bool binary(binary_t&) override { return value(); }
+  bool string(string_t& s) override {
+    if (!value()) return false;
+    return no_nul(s, path());
+  }
+  bool start_object(std::size_t) override {
+    if (!value()) return false;
+    frames_.push_back({});
+    return true;
+  }
+  bool key(string_t& k) override {
+    Frame& f = frames_.back();
+    f.key = k;
+    if (!no_nul(k, path())) return false;
+    if (!f.keys.insert(k).second) return fail(path() + ": the key is given twice in one object");
+    return true;
+  }
+  bool end_object() override {
+    frames_.pop_back();
+    return true;
+  }
+  bool start_array(std::size_t) override {
+    if (!value()) return false;
+    frames_.push_back({});
+    frames_.back().array = true;
+    return true;
+  }
+  bool end_array() override {
+    frames_.pop_back();
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;  // json::parse says what is wrong, after this pass
+  }
+
+ private:
+  struct Frame {
+    bool array = false;
+    long index = -1;
+    std::string key;
+    std::set<std::string> keys;
+  };
+
+  // Every value: its place in an enclosing array.
+  bool value() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return true;
+  }
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_) {
+      if (f.array) {
+        p += '[';
+        p += std::to_string(f.index);
+        p += ']';
+      } else {
+        if (!p.empty()) p += '.';
+        p += f.key;
+      }
+    }
+    return p.empty() ? "(body)" : p;
+  }
+  bool no_nul(const std::string& s, const std::string& where) {
+    if (s.find('\0') == std::string::npos) return true;
+    return fail(where + ": holds NUL (\\u0000)");
+  }
+  bool fail(std::string message) {
+    const std::string field = message.substr(0, message.find(": "));
+    error = ApiError(ErrorCode::invalid_json, std::move(message), field == "(body)" ? "" : field);
+    return false;
+  }
+
+  std::vector<Frame> frames_;
+};
+
 }  // namespace
 
 void require_known_params(const HttpRequest& r, std::initializer_list<std::string_view> known) {
@@ -111,71 +208,18 @@ void require_json_if_body(const HttpRequest& r) {
   if (!r.body.empty() || r.header("Content-Type")) require_json_body(r);
 }
 
-namespace {
-
-// JSON allows a key twice in one object and the last one wins, so that {"runs": 1, "runs": 50}
-// would quietly be 50 runs: the body's parse refuses it instead, naming the key's path.
-class UniqueKeys {
- public:
-  bool operator()(int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
-    using E = nlohmann::json::parse_event_t;
-    switch (event) {
-      case E::object_start: element(); frames_.push_back({true}); break;
-      case E::array_start: element(); frames_.push_back({false}); break;
-      case E::object_end:
-      case E::array_end: frames_.pop_back(); break;
-      case E::value: element(); break;
-      case E::key: {
-        Frame& f = frames_.back();
-        f.key = parsed.get<std::string>();
-        if (!f.keys.insert(f.key).second)
-          raise(ErrorCode::invalid_json,
-                path() + ": given twice in one object (each key may appear once)", path());
-        break;
-      }
-    }
-    return true;
-  }
-
- private:
-  struct Frame {
-    bool object;
-    std::set<std::string> keys = {};
-    std::string key = {};
-    long index = -1;
-  };
-
-  void element() {
-    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
-  }
-  // "ga.population", "worlds[0].layout": the place of the key being read.
-  std::string path() const {
-    std::string p;
-    for (const Frame& f : frames_) {
-      if (!f.object) {
-        p.append("[").append(std::to_string(f.index)).append("]");
-        continue;
-      }
-      if (!p.empty()) p.append(".");
-      p.append(f.key);
-    }
-    return p;
-  }
-
-  std::vector<Frame> frames_;
-};
-
-}  // namespace
-
 nlohmann::json parse_body(const HttpRequest& r, int max_depth) {
   require_json_body(r);
   if (r.body.empty()) raise(ErrorCode::invalid_json, "the request body is empty");
   if (json_depth(r.body) > max_depth)
     raise(ErrorCode::invalid_json,
           "the request body nests deeper than " + std::to_string(max_depth) + " levels");
+  StrictJson strict;
+  nlohmann::json::sax_parse(r.body, &strict);
+  if (strict.error) throw *strict.error;
   nlohmann::json body;
   try {
-    body = nlohmann::json::parse(r.body, UniqueKeys());
+    body = nlohmann::json::parse(r.body);
   } catch (const nlohmann::json::exception& e) {
     raise(ErrorCode::invalid_json, std::string("the request body is not valid JSON: ") + e.what());
   }

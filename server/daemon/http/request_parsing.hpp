@@ -40,7 +40,9 @@ std::optional<std::int64_t> int_param(const HttpRequest& r, const char* name, st
 // Refuses a query parameter not in `known` (invalid_parameter naming it), so that a misspelt
 // filter (`?stauts=failed`) is an error rather than ignored.
 void require_known_params(const HttpRequest& r, std::initializer_list<std::string_view> known);
-// The body as a JSON object: Content-Type application/json, at most `max_depth` levels deep.
+// The body as a JSON object: Content-Type application/json, at most `max_depth` levels deep, no
+// key twice in one object, no number outside a double's range, no NUL in a string (each refused
+// as invalid_json naming its path, e.g. "worlds[1].layout[0]").
 nlohmann::json parse_body(const HttpRequest& r, int max_depth);
 // For routes that take no body: one that is sent anyway must still say application/json (415).
 void require_json_if_body(const HttpRequest& r);
