@@ -54,6 +54,7 @@ add_custom_command(
 add_library(ala_daemon STATIC
   http/api.cpp
   http/api_error.cpp
+  http/ceiling_routes.cpp
   http/connection_gate.cpp
   http/genome_routes.cpp
   http/health_routes.cpp

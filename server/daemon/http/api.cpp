@@ -37,6 +37,7 @@ Api::Api(JobStore& store, Scheduler& scheduler, EventHub& hub, Metrics& metrics,
   add_job_routes(router_, context_);
   add_stats_routes(router_, context_);
   add_genome_routes(router_, context_);
+  add_ceiling_routes(router_, context_);
   add_study_routes(router_, context_);
   add_health_routes(router_, context_);
   add_meta_routes(router_, context_);

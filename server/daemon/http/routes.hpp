@@ -55,6 +55,8 @@ void add_job_routes(Router& router, ApiContext& context);
 void add_stats_routes(Router& router, ApiContext& context);
 // /api/v1/jobs/{id}/best, .../best/life, .../runs/{run}/best, /api/v1/evaluate
 void add_genome_routes(Router& router, ApiContext& context);
+// /api/v1/jobs/{id}/ceiling: the most of a job's worlds any agent could live in
+void add_ceiling_routes(Router& router, ApiContext& context);
 // /api/v1/studies (list, submit), /api/v1/studies/{id} (get, delete), .../cancel, .../*.csv
 void add_study_routes(Router& router, ApiContext& context);
 // /livez, /readyz, /metrics
