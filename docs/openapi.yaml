@@ -479,6 +479,44 @@ paths:
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
 
+  /api/v1/jobs/{id}/ceiling:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    get:
+      tags: [genomes]
+      operationId: getCeiling
+      summary: How many of the job's worlds any agent could live in
+      description: |
+        For the job's test worlds (or with `worlds=training` its training worlds): how many an
+        agent that knew each world could live in to `max_age` (an exact search), and how many
+        an agent with only the paper's senses could at most (the blind bound; `null` unless
+        every world has one size and topology). Computed once per job, then kept in memory.
+      parameters:
+        - name: worlds
+          in: query
+          description: "`test` (the default) or `training` (redrawn worlds: their first draw)."
+          schema: {type: string, enum: [test, training]}
+      responses:
+        "200":
+          description: The ceiling.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Ceiling"}
+        "400":
+          description: |
+            `invalid_id`, `invalid_parameter` (`worlds`: not `test` or `training`, or the job
+            has no test worlds and none were asked for) or `bad_request`.
+          content:
+            application/problem+json:
+              schema:
+                $ref: "#/components/schemas/Error"
+                properties:
+                  code: {enum: [invalid_id, invalid_parameter, bad_request]}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "500": {$ref: "#/components/responses/Internal"}
+        "503": {$ref: "#/components/responses/StorageUnavailable"}
+
   /api/v1/jobs/{id}/runs/{run}/best:
     parameters:
       - $ref: "#/components/parameters/JobId"
@@ -1461,19 +1499,6 @@ components:
               - $ref: "#/components/schemas/WorldConfig"
               - $ref: "#/components/schemas/ResampledWorlds"
 
-    ResampledWorlds:
-      description: A generator entry of training worlds redrawn every `resample_every` generations.
-      type: object
-      additionalProperties: false
-      required: [generate, resample_every, topology, energy_per_cell, maintenance_per_home,
-                 energy_regrowth_delay]
-      properties:
-        generate: {$ref: "#/components/schemas/WorldListInput/items/oneOf/1/properties/generate"}
-        resample_every: {type: integer, minimum: 1, maximum: 1000000}
-        topology: {type: string, enum: [torus, bounded]}
-        energy_per_cell: {type: number, minimum: 0}
-        maintenance_per_home: {type: number, minimum: 0}
-        energy_regrowth_delay: {type: integer, minimum: 0}
         test_worlds:
           type: array
           minItems: 1
@@ -1490,6 +1515,19 @@ components:
         network: {$ref: "#/components/schemas/NetworkConfig"}
         ga: {$ref: "#/components/schemas/GaConfig"}
 
+    ResampledWorlds:
+      description: A generator entry of training worlds redrawn every `resample_every` generations.
+      type: object
+      additionalProperties: false
+      required: [generate, resample_every, topology, energy_per_cell, maintenance_per_home,
+                 energy_regrowth_delay]
+      properties:
+        generate: {$ref: "#/components/schemas/WorldListInput/items/oneOf/1/properties/generate"}
+        resample_every: {type: integer, minimum: 1, maximum: 1000000}
+        topology: {type: string, enum: [torus, bounded]}
+        energy_per_cell: {type: number, minimum: 0}
+        maintenance_per_home: {type: number, minimum: 0}
+        energy_regrowth_delay: {type: integer, minimum: 0}
     OptimiserConfig:
       description: |
         Absent for the paper's GA. Otherwise `kind` and that kind's settings (docs/api.md); a
@@ -1779,6 +1817,45 @@ components:
             job: {$ref: "#/components/schemas/Id"}
             run: {type: integer, minimum: 0, maximum: 100000}
             generation: {type: integer, minimum: 1, maximum: 1000000000}
+
+    Ceiling:
+      description: |
+        The most of a job's worlds any agent could live in to max_age (GET .../ceiling).
+      type: object
+      additionalProperties: false
+      required: [set, worlds, max_age, survivable, fraction, for_ever, undecided, blind]
+      properties:
+        set: {type: string, enum: [test, training]}
+        worlds: {type: integer, minimum: 1}
+        max_age: {type: integer, minimum: 1}
+        survivable:
+          description: Worlds an agent that knew the world could live in to max_age.
+          type: integer
+          minimum: 0
+        fraction: {type: number, minimum: 0, maximum: 1}
+        for_ever:
+          description: Of those, the worlds it could live in for ever.
+          type: integer
+          minimum: 0
+        undecided:
+          description: Worlds whose search met its state limit (counted as not survivable).
+          type: integer
+          minimum: 0
+        blind:
+          description: |
+            The blind bound: the most of the worlds an agent with only the paper's senses
+            (`cell`) could survive; null unless every world has one size and topology.
+          oneOf:
+            - type: "null"
+            - type: object
+              additionalProperties: false
+              required: [survivable, fraction, decided]
+              properties:
+                survivable: {type: integer, minimum: 0}
+                fraction: {type: number, minimum: 0, maximum: 1}
+                decided:
+                  description: false when the search was cut short (still an upper bound).
+                  type: boolean
 
     LifeRecord:
       description: SPEC.md section 11; `steps` has `age` entries.

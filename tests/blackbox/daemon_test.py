@@ -970,6 +970,86 @@ class WorldsTest(DaemonTestCase):
             "config.worlds[0].generate.homes")
 
 
+class CeilingTest(DaemonTestCase):
+    """GET /api/v1/jobs/{id}/ceiling: worlds whose ceiling is known by hand, and a big set."""
+
+    # The paper's costs: both levels last 10 steps, and the only energy cell is 4 or 5 steps
+    # from home on a ring. At 4 (a ring of 9) the agent eats at step 4 and is home at step 8; at
+    # 5 (a ring of 11, 5 steps either way) it would come home at step 10, its maintenance gone.
+    CEILING_JOB = {"name": "ceiling", "runs": 1, "ga": {"population": 10, "max_generations": 2},
+                   "worlds": [{"layout": ["H000E000000"]}, {"layout": ["H000000E000"]}],
+                   "test_worlds": [{"layout": ["H000E0000"]}, {"layout": ["H0000E00000"]}]}
+
+    def test_known_worlds_errors_and_a_kept_answer(self):
+        d = self.daemon().start()
+        job_id = d.submit(self.CEILING_JOB)
+        status, _, ceiling = d.get("/api/v1/jobs/%d/ceiling" % job_id)
+        self.assertEqual(status, 200, ceiling)
+        # Rings of two sizes: no blind bound.
+        self.assertEqual(ceiling, {"set": "test", "worlds": 2, "max_age": 500, "survivable": 1,
+                                   "fraction": 0.5, "for_ever": 1, "undecided": 0,
+                                   "blind": None})
+        self.assertEqual(d.get("/api/v1/jobs/%d/ceiling?worlds=test" % job_id)[2], ceiling)
+        # Training: energy 4 steps east of home, or 4 steps west, on one ring of 11. Knowing the
+        # world, both live. A blind agent takes one path in both until it finds energy: once it
+        # finds one (step 4 at the soonest, or after resting at home), the other cell is 7 steps
+        # further round and its energy is gone before it gets there.
+        status, _, training = d.get("/api/v1/jobs/%d/ceiling?worlds=training" % job_id)
+        self.assertEqual(status, 200, training)
+        self.assertEqual(training, {"set": "training", "worlds": 2, "max_age": 500,
+                                    "survivable": 2, "fraction": 1.0, "for_ever": 2,
+                                    "undecided": 0,
+                                    "blind": {"survivable": 1, "fraction": 0.5, "decided": True}})
+        self.assertError(d.get("/api/v1/jobs/%d/ceiling?worlds=held-out" % job_id), 400,
+                         "invalid_parameter", "worlds")
+        self.assertError(d.get("/api/v1/jobs/%d/ceiling?worlds=" % job_id), 400,
+                         "invalid_parameter", "worlds")
+        self.assertError(d.get("/api/v1/jobs/%d/ceiling" % (job_id + 100)), 404, "not_found")
+        self.assertError(d.get("/api/v1/jobs/0/ceiling"), 400, "invalid_id")
+        # A job without test worlds: its test ceiling is refused, its training one answered.
+        plain = d.submit({"runs": 1, "ga": {"population": 10, "max_generations": 2}})
+        self.assertError(d.get("/api/v1/jobs/%d/ceiling" % plain), 400, "invalid_parameter",
+                         "worlds")
+        status, _, table1 = d.get("/api/v1/jobs/%d/ceiling?worlds=training" % plain)
+        self.assertEqual(status, 200, table1)
+        self.assertEqual((table1["worlds"], table1["survivable"], table1["for_ever"]), (1, 1, 1))
+        self.assertEqual(table1["blind"]["survivable"], 1)  # one world: its path is known
+
+        # 200 random 10x10 worlds: the same figures as `alad worlds --bound`, searched once.
+        big = {"runs": 1, "ga": {"population": 10, "max_generations": 2},
+               "test_worlds": [{"generate": {"rows": 10, "cols": 10, "homes": 1, "energy": 2,
+                                             "count": 200, "seed": 99}}]}
+        path = os.path.join(self.workdir, "big.json")
+        with open(path, "w") as f:
+            json.dump(big, f)
+        cli = subprocess.run([ALAD, "worlds", "--config", path, "--test", "--bound", "--json"],
+                             capture_output=True, text=True, check=True)
+        expected = json.loads(cli.stdout)
+        big_id = d.submit(big)
+        t0 = time.perf_counter()
+        status, _, first = d.get("/api/v1/jobs/%d/ceiling" % big_id)
+        searched = time.perf_counter() - t0
+        self.assertEqual(status, 200, first)
+        self.assertEqual((first["worlds"], first["survivable"], first["for_ever"],
+                          first["undecided"], first["fraction"]),
+                         (200, expected["survivable"], expected["for_ever"],
+                          expected["undecided"], expected["survivable_fraction"]))
+        self.assertEqual(first["blind"], {k: expected["blind"][k]
+                                          for k in ("survivable", "fraction", "decided")})
+        self.assertGreater(first["survivable"], 0)
+        self.assertLess(first["survivable"], 200)
+        # Kept: five more answers, the same, take less time together than the one search.
+        t0 = time.perf_counter()
+        for _ in range(5):
+            self.assertEqual(d.get("/api/v1/jobs/%d/ceiling" % big_id)[2], first)
+        self.assertLess(time.perf_counter() - t0, searched)
+        # A deleted job's answer is not served from memory.
+        d.wait_job(big_id)
+        status, _, _ = d.request("DELETE", "/api/v1/jobs/%d" % big_id)
+        self.assertEqual(status, 204)
+        self.assertError(d.get("/api/v1/jobs/%d/ceiling" % big_id), 404, "not_found")
+
+
 class DatabaseTest(DaemonTestCase):
     def refused(self, path, word):
         before = sha256(path)
