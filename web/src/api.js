@@ -187,6 +187,7 @@ export const callRaw = (method, path, options) => send(method, path, { .../** @t
  * @typedef {import('./api-types').Query<'/api/v1/jobs', 'get'>} JobsQuery
  * @typedef {import('./api-types').Query<'/api/v1/jobs/{id}/stats', 'get'>} StatsQuery
  * @typedef {import('./api-types').Query<'/api/v1/jobs/{id}/best/life', 'get'>} LifeQuery
+ * @typedef {import('./api-types').Query<'/api/v1/jobs/{id}/ceiling', 'get'>} CeilingQuery
  * @typedef {import('./api-types').Query<'/api/v1/studies', 'get'>} StudiesQuery
  * @typedef {import('./api-types').Query<'/api/v1/studies/{id}', 'get'>} StudyQuery
  */
@@ -218,6 +219,8 @@ export const api = {
   runBest: (id, run) => call('get', '/api/v1/jobs/{id}/runs/{run}/best', { params: { id: n(id), run } }),
   /** @param {Id} id @param {LifeQuery} [query] a world of the job (training, or test) */
   bestLife: (id, query = {}) => call('get', '/api/v1/jobs/{id}/best/life', { params: { id: n(id) }, query }),
+  /** @param {Id} id @param {CeilingQuery} [query] the job's test worlds (default) or training worlds */
+  ceiling: (id, query = {}) => call('get', '/api/v1/jobs/{id}/ceiling', { params: { id: n(id) }, query }),
   /** @param {StudiesQuery} [query] */
   studies: (query = {}) => call('get', '/api/v1/studies', { query }),
   /** @param {Id} id @param {StudyQuery} [query] */

@@ -50,6 +50,7 @@ export class ChartGroup {
     this.seriesIds = '';
     this.lastCursor = null;
     this.cache = new Map(); // chart key -> {cols, smoothed, band} of the last draw, for the readout
+    this.lines = new Map(); // chart key -> [{value, label, dash}]: dashed lines across the chart
 
     const toggle = (id, label, title, onchange, checked = false) => h('label', { class: 'inline toggle', title },
       h('input', { type: 'checkbox', id, checked, onchange }), label);
@@ -83,6 +84,48 @@ export class ChartGroup {
   }
 
   setConfig(config) { this.config = config; }
+
+  /**
+   * Horizontal dashed lines across one chart, each with its label at the right end (the ceiling
+   * of test survival, say): [{value, label, dash: [on, off], color: a CSS variable (--ok)}]; an
+   * empty list removes them. They
+   * are drawn on the canvas, so the PNG has them; the chart's element lists their values in
+   * data-lines.
+   */
+  setLines(key, lines) {
+    const list = (lines || []).filter((l) => Number.isFinite(l.value));
+    if (list.length) this.lines.set(key, list); else this.lines.delete(key);
+    const i = this.boxes.findIndex((b) => b.def.key === key);
+    if (i < 0) return;
+    this.boxes[i].el.dataset.lines = list.map((l) => l.value).join(',');
+    if (this.plots[i]) this.plots[i].redraw(false, false);
+  }
+
+  drawLines(u, def) {
+    const lines = this.lines.get(def.key);
+    if (!lines) return;
+    const ctx = u.ctx;
+    const ratio = uPlot.pxRatio || 1;
+    const { left, top, width, height } = u.bbox;
+    ctx.save();
+    ctx.font = `${Math.round(11 * ratio)}px system-ui, sans-serif`;
+    ctx.textAlign = 'right';
+    ctx.textBaseline = 'bottom';
+    for (const l of lines) {
+      const y = Math.round(u.valToPos(l.value, 'y', true));
+      if (y < top - 1 || y > top + height + 1) continue;
+      ctx.strokeStyle = css(l.color || '--ok', '#1e8e57');
+      ctx.fillStyle = ctx.strokeStyle;
+      ctx.lineWidth = 1.5 * ratio;
+      ctx.setLineDash((l.dash || [7, 4]).map((d) => d * ratio));
+      ctx.beginPath();
+      ctx.moveTo(left, y);
+      ctx.lineTo(left + width, y);
+      ctx.stroke();
+      if (l.label) ctx.fillText(l.label, left + width - 4 * ratio, y - 2 * ratio);
+    }
+    ctx.restore();
+  }
 
   /** An empty-state line above the charts (null hides it). */
   setEmpty(text) {
@@ -158,6 +201,7 @@ export class ChartGroup {
       bands: [{ series: [n + 3, n + 2], fill: bandFill }],
       hooks: {
         setCursor: [(u) => self.onCursor(u)],
+        draw: [(u) => self.drawLines(u, def)],
         setSeries: [(u, i, opts) => { if (i === n + 1 && opts && opts.show !== undefined) self.syncBandEdges(u, opts.show); }],
         setScale: [(u, key) => { if (key === 'x') { el.dataset.xmin = String(u.scales.x.min); el.dataset.xmax = String(u.scales.x.max); } }],
       },

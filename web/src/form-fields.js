@@ -15,7 +15,7 @@ export const FIELDS = {
   name: { label: 'Name', kind: 'text', maxLength: 200 },
   seed: { label: 'Seed', kind: 'int', min: 0, max: 2 ** 53 - 1, hint: 'run i is seeded from this and i' },
   runs: { label: 'Runs', kind: 'int', min: 1, max: 100, hint: 'independent runs' },
-  stop_when_solved: { label: 'Stop when solved', kind: 'choice', choices: ['run', 'job'], hint: '“run”: each run on its own; “job”: the first solved run stops all' },
+  stop_when_solved: { label: 'Stop when solved', kind: 'choice', choices: ['run', 'job', 'never'], hint: '“run”: each run on its own; “job”: the first solved run stops all; “never”: every run lives all its generations' },
   world: { label: 'World', kind: 'section' },
   'world.layout': { label: 'Layout', kind: 'layout', hint: 'click a cell: empty → home → energy' },
   'world.topology': { label: 'Topology', kind: 'choice', choices: ['torus', 'bounded'], hint: 'torus wraps around the edges' },
@@ -33,6 +33,8 @@ export const FIELDS = {
   'agent.max_age': { label: 'Max age', kind: 'int', min: 1, max: 100000, hint: 'a life this long is solved' },
   // Not in the defaults (none for the paper's agent): its own editor, rows of VARIABLE_COLUMNS.
   'agent.variables': { label: 'Further variables', kind: 'variables', maxItems: 8, hint: 'beyond energy and maintenance, e.g. water from W cells (docs/bodies.md); each adds 2 inputs, 3 if its cells regrow' },
+  // Not in the defaults (["cell"], the paper's agent): checkboxes, web/src/senses.js.
+  'agent.senses': { label: 'Senses', kind: 'senses', hint: 'what the network senses beyond its own cell and levels (the paper’s five inputs, always on); each sense adds inputs after those of the variables' },
   network: { label: 'Network (Elman)', kind: 'section' },
   'network.hidden': { label: 'Hidden neurons', kind: 'layers', min: 1, max: 1000, maxLayers: 8, hint: 'one number, or layer sizes separated by commas (“20, 10”)' },
   'network.context': { label: 'Context neurons', kind: 'int', min: 0, max: 1000, hint: 'at most the (first) hidden layer' },

@@ -6,7 +6,8 @@
 // States it shows as they are: queued (position, no "live" over an empty chart), running with
 // no generation yet, done, deleted (no actions, no downloads), and "daemon unreachable" (the
 // status is then unknown: the last known one is kept in the badge's title).
-import { api, eventsUrl, jobHistory } from './api.js';
+import { api, ApiError, eventsUrl, jobHistory } from './api.js';
+import { bestTestSurvived, ceilingParts } from './senses.js';
 import { h, toDate, ago, duration, num, download, statusBadge } from './dom.js';
 import { ChartGroup, runColor } from './charts.js';
 import { Replay } from './replay-view.js';
@@ -47,6 +48,10 @@ export function mountJob(root, id) {
   const badge = h('span', { id: 'job-status' });
   const meta = h('p', { class: 'muted small', id: 'job-meta' });
   const progress = h('div', { id: 'job-progress' });
+  // A job with test worlds: its best genome's held-out survival against the ceiling.
+  const ceilingLine = h('p', { class: 'small ceiling-line', id: 'job-ceiling', hidden: true });
+  let ceiling = null;
+  let ceilingAsked = false;
   const message = h('p', { class: 'form-error', id: 'job-message', role: 'alert' });
   const cancelBtn = h('button', { type: 'button', id: 'job-cancel', class: 'danger', onclick: cancel, hidden: true }, 'Cancel');
   const deleteBtn = h('button', { type: 'button', id: 'job-delete', class: 'danger', onclick: remove, hidden: true }, 'Delete');
@@ -90,7 +95,7 @@ export function mountJob(root, id) {
     h('div', { class: 'card-head' },
       h('div', { class: 'title-line' }, title, badge),
       h('div', { class: 'actions' }, cancelBtn, deleteBtn, compareLink, againLink)),
-    meta, progress, message, downloads);
+    meta, progress, ceilingLine, message, downloads);
   const body = [
     h('section', { class: 'card', id: 'charts-card' },
       h('div', { class: 'card-head' }, h('h2', {}, 'Age per generation'), liveNote),
@@ -150,6 +155,39 @@ export function mountJob(root, id) {
       progress.replaceChildren(progressBars(job));
     }
     renderSummary();
+    renderCeiling();
+  }
+
+  const hasTestWorlds = () => Array.isArray(job?.config?.test_worlds) && job.config.test_worlds.length > 0;
+
+  /** Asks the ceiling of the test worlds once (the daemon keeps it: a job never changes). */
+  async function askCeiling() {
+    if (ceilingAsked || deleted || !hasTestWorlds()) return;
+    ceilingAsked = true;
+    try {
+      ceiling = await api.ceiling(id);
+    } catch (e) {
+      // Unanswered (the daemon is down): ask again on a later render; a refusal stays.
+      if (!(e instanceof ApiError) || e.status === 0) ceilingAsked = false;
+      return;
+    }
+    if (!alive || deleted) return;
+    const lines = [{ value: ceiling.fraction, label: `ceiling ${Math.round(ceiling.fraction * 100)}%` }];
+    if (ceiling.blind) lines.push({ value: ceiling.blind.fraction, label: `paper’s senses at most ${Math.round(ceiling.blind.fraction * 100)}%`, dash: [2, 3], color: '--muted' });
+    group.setLines('test_survived', lines);
+    renderCeiling();
+  }
+
+  function renderCeiling() {
+    if (!hasTestWorlds() || deleted) { ceilingLine.hidden = true; return; }
+    const best = bestTestSurvived(job.best_run, (run) => stats.lastOf(run));
+    const parts = ceilingParts(best ? best.value : null, ceiling);
+    ceilingLine.hidden = parts.length === 0;
+    ceilingLine.replaceChildren(...parts.flatMap((p, i) => [i ? ' · ' : null, h('span', { dataset: { part: p.key } }, p.text)]));
+    if (best) ceilingLine.firstChild.title = `the test worlds survived by run ${best.run}’s best genome at generation ${best.generation} (the job’s best run)`;
+    ceilingLine.dataset.survived = best ? String(best.value) : '';
+    ceilingLine.dataset.ceiling = ceiling ? String(ceiling.fraction) : '';
+    ceilingLine.dataset.blind = ceiling && ceiling.blind ? String(ceiling.blind.fraction) : '';
   }
 
   function renderEmpty() {
@@ -256,6 +294,8 @@ export function mountJob(root, id) {
     renderSummary();
     renderEmpty();
     renderLive();
+    askCeiling();
+    renderCeiling();
   }
 
   /** The job is gone (deleted here or elsewhere): say so, offer nothing that needs it. */

@@ -5,10 +5,12 @@
 // a number is an error, never a silent default. Every error shows at once, beside its field, in
 // plain words; the three operator rates show their live sum; a world no agent can survive in
 // gets a warning. The world layout is a clickable grid; further variables (agent.variables) are
-// rows of a small table, and their letters join the grid's cycle.
+// rows of a small table, and their letters join the grid's cycle; the senses (agent.senses) are
+// checkboxes.
 import { api, ApiError } from './api.js';
 import { h } from './dom.js';
 import { cellKind, CELL } from './replay-model.js';
+import { SENSES, sensesOf, sensesValue } from './senses.js';
 import { FIELDS, fieldOf, labelOf, rank, parseNumber, parseLayers, parseActivations, parseVariables, VARIABLE_COLUMNS, optimiserFields, crossChecks, worldWarnings, plainMessage, slotFor, at, ratesSum } from './form-fields.js';
 
 function ordered(obj, prefix) {
@@ -224,6 +226,8 @@ function buildFields(defaults, values, onChange) {
           return { value: parsed.map((p) => p.value) };
         }]);
         items.push(field(path, h('div', { class: 'pair', id: idFor(path) }, startInputs)));
+      } else if (path === 'agent.senses' || path === 'agent.variables') {
+        // their own editors, placed after the agent's scalars
       } else if (def && typeof def === 'object' && !Array.isArray(def)) {
         // sections are placed after the scalars
       } else {
@@ -318,6 +322,23 @@ function buildFields(defaults, values, onChange) {
     };
   }
 
+  /**
+   * The senses (agent.senses, web/src/senses.js): "cell" always on, one checkbox for each other
+   * sense; none ticked sends no agent.senses (the paper's agent).
+   */
+  function sensesEditor(given) {
+    const boxes = SENSES.map((s) => h('label', { class: 'inline toggle', title: s.hint },
+      h('input', { type: 'checkbox', id: `sense-${s.key}`, name: 'agent.senses', value: s.key, checked: given.has(s.key) }), ` ${s.label}`));
+    readers.push(['agent.senses', () => sensesValue(boxes.map((b) => b.querySelector('input')).filter((i) => i.checked).map((i) => i.value))]);
+    return h('div', { class: 'field wide senses-editor', dataset: { field: 'agent.senses' } },
+      h('span', { class: 'label', id: 'senses-label' }, labelOf('agent.senses'), h('small', { class: 'hint' }, ' — ' + FIELDS['agent.senses'].hint)),
+      h('div', { class: 'senses-boxes', role: 'group', 'aria-labelledby': 'senses-label', id: 'senses' },
+        h('label', { class: 'inline toggle', title: 'its own cell (home? energy? full?) and its levels: the paper’s five inputs' },
+          h('input', { type: 'checkbox', id: 'sense-cell', checked: true, disabled: true }), ' cell'),
+        boxes),
+      h('p', { class: 'field-error', id: 'error-agent.senses', role: 'alert' }));
+  }
+
   const top = h('fieldset', { class: 'section', dataset: { section: 'job' } }, h('legend', {}, 'Job'), h('div', { class: 'fields' }, section('', defaults, values)));
   const parts = [top];
   for (const [key, def] of ordered(defaults, '')) {
@@ -325,6 +346,7 @@ function buildFields(defaults, values, onChange) {
     if (def && typeof def === 'object' && !Array.isArray(def)) {
       const items = section(key, def, values ? values[key] : undefined);
       if (key === 'agent') {
+        items.push(sensesEditor(sensesOf(values)));
         variables = variablesEditor(givenVariables);
         items.push(variables.el);
       }

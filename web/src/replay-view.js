@@ -1,8 +1,11 @@
 // The replay: a life record animated on the job's world. The agent, home cells, energy cells
 // (full, or regrowing with the steps left), energy and maintenance bars, the action, the step;
 // play, pause, step forward and back, speed. Keys: space plays or pauses, arrows step. Further
-// variables (agent.variables) get their cells in a colour of their own and a bar each.
+// variables (agent.variables) get their cells in a colour of their own and a bar each. A life
+// whose record carries `inputs` (agent.senses beyond "cell") gets a readout of what the agent
+// senses in each frame: its neighbours, the scents here and around it, its last action.
 import { h, num } from './dom.js';
+import { inputsAt, sensedGroups, WAYS } from './senses.js';
 import { buildFrames, CELL } from './replay-model.js';
 import { simulate, compareLives, shapeOf } from './agent-mind.js';
 import { MindStrip } from './mind-strip.js';
@@ -50,6 +53,7 @@ export class Replay {
     this.title = h('span', { id: 'replay-title' }, '');
     this.causeEl = h('span', { id: 'replay-cause', class: 'muted small' }, '');
     this.varBars = h('div', { class: 'variable-bars', id: 'replay-variables' });
+    this.sensesEl = h('div', { class: 'senses-readout', id: 'replay-senses', role: 'group', 'aria-label': 'What the agent senses', hidden: true });
     this.mind = new MindStrip((step) => { this.pause(); this.show(step); });
     this.el = h('div', { class: 'replay', tabindex: 0, onkeydown: (ev) => this.key(ev) },
       h('div', { class: 'replay-head' }, this.title, this.causeEl),
@@ -61,6 +65,7 @@ export class Replay {
           this.energyBar.el,
           this.maintBar.el,
           this.varBars,
+          this.sensesEl,
           h('div', { class: 'legend' },
             h('span', { class: 'cell home mini' }, 'H'), ' home ',
             h('span', { class: 'cell energy mini' }, 'E'), ' full ',
@@ -86,6 +91,8 @@ export class Replay {
   load(life, config, title, genome) {
     this.pause();
     this.model = buildFrames(life, config);
+    this.life = life;
+    this.sensesEl.hidden = !(life && Array.isArray(life.inputs));
     this.mind.hide();
     if (genome && Array.isArray(genome.genes) && genome.network) {
       try {
@@ -164,8 +171,26 @@ export class Replay {
     this.maintBar.set(f.maintenance);
     world.variables.forEach((v, i) => this.bars[i].set(f.variables[v.name]));
     this.slider.value = String(this.k);
+    if (!this.sensesEl.hidden) this.showSenses(this.k);
     this.mind.show(this.k);
     if (this.k >= this.last()) this.pause();
+  }
+
+  /** What the agent senses in frame k: the inputs of step k + 1 (none after the last step). */
+  showSenses(k) {
+    const x = inputsAt(this.life, k);
+    this.sensesEl.dataset.step = String(k + 1);
+    const head = h('div', { class: 'senses-head' }, x ? `Senses now (the inputs of step ${k + 1})` : 'Senses now: nothing (the life has ended)');
+    if (!x) { this.sensesEl.replaceChildren(head); return; }
+    const g = sensedGroups(this.life.inputs, x);
+    const parts = [head];
+    if (g.neighbours) parts.push(compass(g));
+    if (g.scents) parts.push(scentTable(g.scents));
+    if (g.lastAction !== null) {
+      parts.push(h('div', { class: 'senses-last', id: 'senses-last', dataset: { action: g.lastAction } }, 'Last action: ',
+        h('span', { class: 'action' }, g.lastAction === 'none' ? 'none (first step)' : `${ARROWS[g.lastAction] || ''} ${g.lastAction}`)));
+    }
+    this.sensesEl.replaceChildren(...parts);
   }
 
   play() {
@@ -196,6 +221,54 @@ export class Replay {
   }
 
   destroy() { this.pause(); }
+}
+
+/** What a cell reads as in the senses: home, full energy, regrowing energy, or nothing. */
+function sensedCell(c) {
+  if (c.home === 1) return { kind: 'home', text: 'H', words: 'home' };
+  if (c.full_energy_cell === 1) return { kind: 'energy', text: 'E', words: 'energy cell, full' };
+  if (c.energy_cell === 1) return { kind: 'energy empty-now', text: '', words: 'energy cell, regrowing' };
+  return { kind: 'empty', text: '', words: 'nothing' };
+}
+
+/** The agent's cell and its four neighbours as it senses them, as a compass. */
+function compass(g) {
+  const at = { north: [0, 1], west: [1, 0], east: [1, 2], south: [2, 1] };
+  const cells = [];
+  const put = (r, c, el) => { cells[r * 3 + c] = el; };
+  const here = sensedCell(g.cell);
+  put(1, 1, h('div', { class: `sense-cell here ${here.kind}`, title: `here: ${here.words}`, dataset: { way: 'here' } }, here.text));
+  for (const n of g.neighbours) {
+    const s = sensedCell(n);
+    const [r, c] = at[n.way];
+    put(r, c, h('div', {
+      class: `sense-cell ${s.kind}`, title: `${n.way}: ${s.words}`, 'aria-label': `${n.way}: ${s.words}`,
+      dataset: { way: n.way, home: n.home, energy: n.energy_cell, full: n.full_energy_cell },
+    }, s.text));
+  }
+  for (let i = 0; i < 9; i++) if (!cells[i]) cells[i] = h('div', { class: 'sense-gap', 'aria-hidden': 'true' });
+  return h('div', { class: 'senses-block' }, h('div', { class: 'senses-label' }, 'Neighbours'),
+    h('div', { class: 'sense-compass', id: 'senses-neighbours', role: 'img',
+      'aria-label': `neighbours: ${g.neighbours.map((n) => `${n.way} ${sensedCell(n).words}`).join(', ')}` }, cells));
+}
+
+/** The three scents, here and on each neighbour: a bar and its value each; the strongest way bold. */
+function scentTable(scents) {
+  const ways = ['here', ...WAYS];
+  const short = { here: 'here', north: 'N', east: 'E', south: 'S', west: 'W' };
+  return h('div', { class: 'senses-block' }, h('div', { class: 'senses-label' }, 'Scents'),
+    h('table', { class: 'scent-table', id: 'senses-scents' },
+      h('thead', {}, h('tr', {}, h('th', {}, ''), ways.map((w) => h('th', { scope: 'col', title: w }, short[w])))),
+      h('tbody', {}, scents.map((s) => {
+        const best = Math.max(...WAYS.map((w) => s[w]));
+        return h('tr', { dataset: { scent: s.kind } }, h('th', { scope: 'row' }, s.label),
+          ways.map((w) => h('td', {
+            class: `num${w !== 'here' && s[w] === best && best > s.here ? ' top' : ''}`,
+            style: `--v:${Math.max(0, Math.min(1, s[w])).toFixed(3)}`,
+            title: `scent of ${s.label} ${w === 'here' ? 'here' : `to the ${w}`}: ${s[w]}`,
+            dataset: { way: w, value: s[w] },
+          }, num(s[w], 2))));
+      }))));
 }
 
 function bar(name, kind = name) {
