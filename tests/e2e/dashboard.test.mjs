@@ -751,6 +751,114 @@ async function main() {
     console.log(`  water best agent: ${life.age} steps, ended by ${life.cause}; water bar ${shown}`);
   }, page);
 
+  await step('the form sends the senses and "Run again" keeps them; the replay shows what the agent sensed each step', async () => {
+    await page.evaluate(() => { location.hash = '#/new'; });
+    await page.locator('#senses').waitFor();
+    // "cell" (the paper's five inputs) is always on; the others start off.
+    assert(await page.isChecked('#sense-cell') && await page.isDisabled('#sense-cell'), 'cell is not always on');
+    for (const s of ['neighbours', 'smell', 'last_action']) assert(!(await page.isChecked(`#sense-${s}`)), `${s} starts ticked`);
+    await page.check('#sense-last_action');
+    await page.check('#sense-neighbours');
+    await page.check('#sense-smell');
+    await page.fill('[data-field="runs"] input', '1');
+    await page.fill('[data-field="ga.max_generations"] input', '5');
+    await page.fill('[data-field="name"] input', 'e2e-senses');
+    await page.click('#submit-job');
+    await page.waitForURL(/#\/jobs\/\d+$/);
+    const id = Number(page.url().match(/#\/jobs\/(\d+)$/)[1]);
+    const job = (await api('GET', `/api/v1/jobs/${id}`)).body;
+    assert(JSON.stringify(job.config.agent.senses) === '["cell","neighbours","smell","last_action"]', `senses ${JSON.stringify(job.config.agent.senses)}`);
+    await page.locator('#job-status .badge', { hasText: 'completed' }).waitFor({ timeout: 30000 });
+    // A job without test worlds has no ceiling line.
+    assert(await page.locator('#job-ceiling').isHidden(), 'a job without test worlds shows a ceiling');
+
+    await page.click('#replay-best');
+    await page.locator('#replay-senses').waitFor();
+    await page.click('#replay-play').catch(() => {});
+    const life = (await api('GET', `/api/v1/jobs/${id}/best/life`)).body;
+    assert(Array.isArray(life.inputs) && life.inputs.length === 5 + 12 + 15 + 5, `inputs ${JSON.stringify(life.inputs)}`);
+    const sensed = (k, name) => life.steps[k].inputs[life.inputs.indexOf(name)];
+    // Frame k shows the inputs of step k + 1, each read off the page against the record.
+    const check = async (k) => {
+      await until(`the readout of step ${k + 1}`, async () => (await page.getAttribute('#replay-senses', 'data-step')) === String(k + 1), 5000);
+      const ways = await page.locator('#senses-neighbours [data-way]:not([data-way="here"])').evaluateAll((els) => els.map((e) => ({ way: e.dataset.way, home: Number(e.dataset.home), energy: Number(e.dataset.energy), full: Number(e.dataset.full) })));
+      assert(ways.length === 4, `${ways.length} neighbours drawn`);
+      for (const w of ways) {
+        const want = { way: w.way, home: sensed(k, `${w.way}_home`), energy: sensed(k, `${w.way}_energy_cell`), full: sensed(k, `${w.way}_full_energy_cell`) };
+        assert(JSON.stringify(w) === JSON.stringify(want), `step ${k + 1}: drawn ${JSON.stringify(w)}, sensed ${JSON.stringify(want)}`);
+      }
+      const scents = await page.locator('#senses-scents td').evaluateAll((els) => els.map((e) => [e.closest('tr').dataset.scent, e.dataset.way, Number(e.dataset.value)]));
+      assert(scents.length === 15, `${scents.length} scents shown`);
+      for (const [kind, way, v] of scents) assert(v === sensed(k, `scent_${kind}_${way}`), `step ${k + 1}: scent ${kind} ${way} shown ${v}, sensed ${sensed(k, `scent_${kind}_${way}`)}`);
+      const last = await page.getAttribute('#senses-last', 'data-action');
+      const wantLast = k === 0 ? 'none' : life.steps[k - 1].action;
+      assert(last === wantLast && ['stay', 'north', 'east', 'south', 'west'].filter((a) => sensed(k, `last_${a}`) === 1).join() === (k === 0 ? '' : wantLast), `step ${k + 1}: last action shown ${last}, sensed ${wantLast}`);
+    };
+    await page.click('#replay-first');
+    await check(0);
+    if (life.age > 1) {
+      await page.click('#replay-forward');
+      await check(1);
+    }
+    // The page's forward pass senses what the daemon's agent sensed: it takes the same actions.
+    await page.locator('#mind[data-agree]').waitFor();
+    assert(await page.locator('#mind').getAttribute('data-agree') === 'true', `the mind disagrees: ${await page.innerText('#mind-status')}`);
+    const mine = simulate((await api('GET', `/api/v1/jobs/${id}/best`)).body, job.config);
+    assert(mine.steps.every((st, k) => JSON.stringify(st.inputs) === JSON.stringify(life.steps[k].inputs)), 'node\'s forward pass senses other inputs than /best/life records');
+    await page.click('#replay-last');
+    await until('the readout after the last step', async () => /nothing \(the life has ended\)/.test(await page.innerText('#replay-senses')), 5000);
+    await shot(page, '10f-senses');
+    console.log(`  senses best agent: ${life.age} steps, ${life.inputs.length} inputs; first sensed ${life.steps[0].inputs.slice(5, 17).join('')}`);
+
+    // "Run again" ticks the job's senses.
+    await page.evaluate((jid) => { location.hash = `#/new?from=${jid}`; }, id);
+    await until('the refilled senses', async () => (await page.inputValue('[data-field="name"] input')) === 'e2e-senses', 10000);
+    for (const s of ['neighbours', 'smell', 'last_action']) assert(await page.isChecked(`#sense-${s}`), `Run again lost ${s}`);
+    // A job of the paper's senses: nothing ticked, no senses readout in its replay.
+    await page.evaluate((jid) => { location.hash = `#/new?from=${jid}`; }, state.smallId);
+    await until('the small job\'s form', async () => (await page.locator('#senses').count()) === 1 && (await page.inputValue('[data-field="runs"] input')) !== '', 10000);
+    for (const s of ['neighbours', 'smell', 'last_action']) assert(!(await page.isChecked(`#sense-${s}`)), `the paper's agent has ${s}`);
+  }, page);
+
+  await step('a job with test worlds shows held-out survival against the ceiling, dashed on the test chart', async () => {
+    // Energy 4 steps east or 4 steps west of home on one ring of 11: an agent that knows its
+    // world lives in both, one with the paper's senses in at most one (the black-box test).
+    const cfg = { runs: 1, name: 'e2e-ceiling', ga: { population: 50, max_generations: 5 },
+      test_worlds: [{ layout: ['H000E000000'] }, { layout: ['H000000E000'] }] };
+    const made = await api('POST', '/api/v1/jobs', cfg);
+    assert(made.status === 201, `create: ${made.status} ${JSON.stringify(made.body)}`);
+    const id = made.body.id;
+    await until('the ceiling job to complete', async () => (await api('GET', `/api/v1/jobs/${id}`)).body.status === 'completed', 30000, 200);
+    const ceiling = (await api('GET', `/api/v1/jobs/${id}/ceiling`)).body;
+    assert(ceiling.fraction === 1 && ceiling.blind && ceiling.blind.fraction === 0.5, `ceiling ${JSON.stringify(ceiling)}`);
+    const recs = (await api('GET', `/api/v1/jobs/${id}/stats`)).body.stats;
+    const survived = recs[recs.length - 1].test_survived;
+    await page.evaluate((jid) => { location.hash = `#/jobs/${jid}`; }, id);
+    await page.locator('#job-title', { hasText: 'e2e-ceiling' }).waitFor();
+    await until('the ceiling line', async () => (await page.getAttribute('#job-ceiling', 'data-ceiling')) === '1' && (await page.getAttribute('#job-ceiling', 'data-survived')) !== '', 10000);
+    const text = await page.innerText('#job-ceiling');
+    const want = `held-out survival ${Math.round(survived * 1000) / 10}% · ceiling 100% (an agent that knew each world) · paper’s senses at most 50%`;
+    assert(text === want, `ceiling line "${text}", want "${want}"`);
+    assert(Number(await page.getAttribute('#job-ceiling', 'data-survived')) === survived, 'the survival shown is not the last record\'s');
+    // The dashed lines on the test-survival chart: listed, and drawn on its canvas.
+    await until('the chart\'s lines', async () => (await page.getAttribute('#chart-test_survived', 'data-lines')) === '1,0.5', 10000);
+    const green = await page.evaluate(() => {
+      const u = document.getElementById('chart-test_survived').__uplot;
+      const ok = getComputedStyle(document.documentElement).getPropertyValue('--ok').trim();
+      const m = ok.match(/^#(..)(..)(..)$/);
+      const [r, g, b] = m.slice(1).map((x) => parseInt(x, 16));
+      const y = Math.round(u.valToPos(1, 'y', true));
+      const { left, width } = u.bbox;
+      const px = u.ctx.getImageData(left, y - 1, width, 3).data;
+      let n = 0;
+      for (let i = 0; i < px.length; i += 4) if (Math.abs(px[i] - r) < 40 && Math.abs(px[i + 1] - g) < 40 && Math.abs(px[i + 2] - b) < 40 && px[i + 3] > 100) n++;
+      return n;
+    });
+    assert(green > 50, `the ceiling line is not drawn (${green} pixels of its colour)`);
+    await shot(page, '10g-ceiling');
+    console.log(`  ceiling job: "${text}"`);
+  }, page);
+
   await step('the jobs list follows a running job live', async () => {
     // No energy cell: no agent lives past initial_energy / energy_cost steps, so no run is ever
     // solved and the job runs until it is cancelled.

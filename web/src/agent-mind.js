@@ -6,7 +6,9 @@
 //
 // The arithmetic follows the core's reference evaluator exactly (doubles; the hidden sum is
 // the bias, then the inputs, then the context, in index order; the output sum is the bias, then
-// the hidden values), so the same genome takes the same actions. Pure functions, no DOM.
+// the hidden values), so the same genome takes the same actions. An agent with further senses
+// (agent.senses: neighbours, smell, last_action; core/include/ala/senses.hpp) senses them after
+// the variables, in that order, as the core does. Pure functions, no DOM.
 import { worldOf, CELL } from './replay-model.js';
 
 export const ACTIONS = ['stay', 'north', 'east', 'south', 'west'];
@@ -130,10 +132,38 @@ export function simulate(genome, config) {
   // Further variables (docs/bodies.md): their levels, sensed after the paper's five inputs.
   const vars = world.variables;
   const level = vars.map((v) => v.initial);
-  const wantInputs = INPUTS + vars.reduce((k, v) => k + (v.delay > 0 ? 3 : 2), 0);
+  // Further senses (agent.senses, core/include/ala/senses.hpp), after the variables' inputs.
+  const senses = new Set(Array.isArray(a.senses) ? a.senses : []);
+  const wantInputs = INPUTS + vars.reduce((k, v) => k + (v.delay > 0 ? 3 : 2), 0) +
+    (senses.has('neighbours') ? 12 : 0) + (senses.has('smell') ? 15 : 0) + (senses.has('last_action') ? 5 : 0);
   if (n.I !== wantInputs) throw new Error(`the genome has ${n.I} inputs, the job's agent senses ${wantInputs}`);
   const steps = [];
   let age = 0;
+  let lastAction = null;
+  // The cell a move that way reaches: across the edge on a torus, else a wall keeps the agent.
+  const DELTA = { north: [-1, 0], east: [0, 1], south: [1, 0], west: [0, -1] };
+  const toward = (r0, c0, way) => {
+    let r = r0 + DELTA[way][0];
+    let c = c0 + DELTA[way][1];
+    if (topology === 'torus') return [(r + world.rows) % world.rows, (c + world.cols) % world.cols];
+    return r < 0 || r >= world.rows || c < 0 || c >= world.cols ? [r0, c0] : [r, c];
+  };
+  const isFull = (r, c) => kindAt(r, c) === CELL.ENERGY && !(emptyFor.get(`${r},${c}`) > 0);
+  // The scent of the nearest cell that `want` accepts: 1 - d / (rows + cols), 0 without one.
+  const scentAt = (r0, c0, want) => {
+    let best = -1;
+    for (let r = 0; r < world.rows; r++) {
+      for (let c = 0; c < world.cols; c++) {
+        if (!want(r, c)) continue;
+        let dr = Math.abs(r - r0);
+        let dc = Math.abs(c - c0);
+        if (topology === 'torus') { dr = Math.min(dr, world.rows - dr); dc = Math.min(dc, world.cols - dc); }
+        if (best < 0 || dr + dc < best) best = dr + dc;
+      }
+    }
+    return best < 0 ? 0 : 1 - best / (world.rows + world.cols);
+  };
+  const WAYS = ['north', 'east', 'south', 'west'];
   for (;;) {
     // 1. Sense.
     const here = kindAt(row, col);
@@ -147,6 +177,19 @@ export function simulate(genome, config) {
       if (v.delay > 0) x.push(hereVar === i && fullVar ? 1 : 0);
       x.push(level[i]);
     });
+    if (senses.has('neighbours')) {
+      for (const way of WAYS) {
+        const [r, c] = toward(row, col, way);
+        x.push(kindAt(r, c) === CELL.HOME ? 1 : 0, kindAt(r, c) === CELL.ENERGY ? 1 : 0, isFull(r, c) ? 1 : 0);
+      }
+    }
+    if (senses.has('smell')) {
+      const places = [[row, col], ...WAYS.map((way) => toward(row, col, way))];
+      for (const want of [isFull, (r, c) => kindAt(r, c) === CELL.ENERGY, (r, c) => kindAt(r, c) === CELL.HOME]) {
+        for (const [r, c] of places) x.push(scentAt(r, c, want));
+      }
+    }
+    if (senses.has('last_action')) for (const act of ACTIONS) x.push(act === lastAction ? 1 : 0);
     // 2. Think.
     const used = context;
     const { hidden, layers, out } = think(n, g, x, context);
@@ -155,6 +198,7 @@ export function simulate(genome, config) {
     let best = 0;
     for (let k = 1; k < n.O; k++) if (out[k] > out[best]) best = k;
     const action = ACTIONS[best];
+    lastAction = action;
     context = hidden.slice(0, n.C);
     // 4. Move.
     let r = row;

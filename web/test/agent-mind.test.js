@@ -11,10 +11,10 @@ import { simulate, compareLives, shapeOf, think } from '../src/agent-mind.js';
 const here = path.dirname(fileURLToPath(import.meta.url));
 const load = (act) => JSON.parse(fs.readFileSync(path.join(here, 'fixtures', `life-${act}.json`), 'utf8'));
 
-for (const act of ['linear', 'tanh', 'sigmoid', 'relu', 'water']) {
+for (const act of ['linear', 'tanh', 'sigmoid', 'relu', 'water', 'senses', 'senses-bounded']) {
   test(`${act}: the same life as the daemon, step by step`, () => {
     const { config, genome, life } = load(act);
-    assert.equal(genome.network.activation, act === 'water' ? 'linear' : act);
+    assert.equal(genome.network.activation, act === 'water' ? 'linear' : act.startsWith('senses') ? 'tanh' : act);
     const mine = simulate(genome, config);
     assert.equal(mine.age, life.age);
     assert.equal(mine.cause, life.cause);
@@ -28,6 +28,9 @@ for (const act of ['linear', 'tanh', 'sigmoid', 'relu', 'water']) {
       assert.equal(a.maintenance, b.maintenance, `maintenance at step ${k + 1}`);
       // With further variables (the "water" fixture: water and salt), every level too.
       assert.deepEqual(a.variables, b.variables || {}, `variables at step ${k + 1}`);
+      // With further senses (agent.senses), the record says what the network sensed: every
+      // input, neighbours, scents and the last action among them, to the last bit.
+      if (b.inputs) assert.deepEqual(a.inputs, b.inputs, `inputs at step ${k + 1}`);
     }
     assert.deepEqual(compareLives(mine, life), { agree: true, steps: life.steps.length, firstDifference: null });
   });
