@@ -183,7 +183,7 @@ export function mountJob(root, id) {
     const best = bestTestSurvived(job.best_run, (run) => stats.lastOf(run));
     const parts = ceilingParts(best ? best.value : null, ceiling);
     ceilingLine.hidden = parts.length === 0;
-    ceilingLine.replaceChildren(...parts.flatMap((p, i) => [i ? ' · ' : null, h('span', { dataset: { part: p.key } }, p.text)]));
+    ceilingLine.replaceChildren(...parts.flatMap((p, i) => [...(i ? [' · '] : []), h('span', { dataset: { part: p.key } }, p.text)]));
     if (best) ceilingLine.firstChild.title = `the test worlds survived by run ${best.run}’s best genome at generation ${best.generation} (the job’s best run)`;
     ceilingLine.dataset.survived = best ? String(best.value) : '';
     ceilingLine.dataset.ceiling = ceiling ? String(ceiling.fraction) : '';
