@@ -800,6 +800,7 @@ async function main() {
       await page.click('#replay-forward');
       await check(1);
     }
+    await shot(page, '10f-senses');
     // The page's forward pass senses what the daemon's agent sensed: it takes the same actions.
     await page.locator('#mind[data-agree]').waitFor();
     assert(await page.locator('#mind').getAttribute('data-agree') === 'true', `the mind disagrees: ${await page.innerText('#mind-status')}`);
@@ -807,7 +808,6 @@ async function main() {
     assert(mine.steps.every((st, k) => JSON.stringify(st.inputs) === JSON.stringify(life.steps[k].inputs)), 'node\'s forward pass senses other inputs than /best/life records');
     await page.click('#replay-last');
     await until('the readout after the last step', async () => /nothing \(the life has ended\)/.test(await page.innerText('#replay-senses')), 5000);
-    await shot(page, '10f-senses');
     console.log(`  senses best agent: ${life.age} steps, ${life.inputs.length} inputs; first sensed ${life.steps[0].inputs.slice(5, 17).join('')}`);
 
     // "Run again" ticks the job's senses.
