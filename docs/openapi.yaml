@@ -1271,6 +1271,24 @@ components:
           maxItems: 2
           items: {type: integer, minimum: 0}
 
+    WorldGenerator:
+      description: "`count` layouts, each a pure function of these numbers."
+      type: object
+      additionalProperties: false
+      properties:
+        rows: {type: integer, minimum: 1, maximum: 64}
+        cols: {type: integer, minimum: 1, maximum: 64}
+        homes: {type: integer, minimum: 1}
+        energy: {type: integer, minimum: 1}
+        count: {type: integer, minimum: 1, maximum: 1000}
+        seed: {type: integer, minimum: 0}
+        variables:
+          description: |
+            Cells of each variable of `agent.variables`, by name (e.g. `{"water": 1}`),
+            placed after the homes and energy cells.
+          type: object
+          additionalProperties: {type: integer, minimum: 0, maximum: 4096}
+
     WorldListInput:
       description: |
         A list of worlds (a job's `worlds` and `test_worlds`, docs/api.md "Several worlds"): world
@@ -1283,23 +1301,7 @@ components:
           - type: object
             required: [generate]
             properties:
-              generate:
-                description: "`count` layouts, each a pure function of these numbers."
-                type: object
-                additionalProperties: false
-                properties:
-                  rows: {type: integer, minimum: 1, maximum: 64}
-                  cols: {type: integer, minimum: 1, maximum: 64}
-                  homes: {type: integer, minimum: 1}
-                  energy: {type: integer, minimum: 1}
-                  count: {type: integer, minimum: 1, maximum: 1000}
-                  seed: {type: integer, minimum: 0}
-                  variables:
-                    description: |
-                      Cells of each variable of `agent.variables`, by name (e.g. `{"water": 1}`),
-                      placed after the homes and energy cells.
-                    type: object
-                    additionalProperties: {type: integer, minimum: 0, maximum: 4096}
+              generate: {$ref: "#/components/schemas/WorldGenerator"}
               resample_every:
                 description: |
                   Training worlds only: the entry's worlds are drawn anew every this many
@@ -1522,7 +1524,7 @@ components:
       required: [generate, resample_every, topology, energy_per_cell, maintenance_per_home,
                  energy_regrowth_delay]
       properties:
-        generate: {$ref: "#/components/schemas/WorldListInput/items/oneOf/1/properties/generate"}
+        generate: {$ref: "#/components/schemas/WorldGenerator"}
         resample_every: {type: integer, minimum: 1, maximum: 1000000}
         topology: {type: string, enum: [torus, bounded]}
         energy_per_cell: {type: number, minimum: 0}

@@ -72,8 +72,8 @@ class CheckerTest(unittest.TestCase):
                 if isinstance(ref, str) and ref not in reached:
                     reached.add(ref)
                     target = spec
-                    for part in ref[2:].split("/"):
-                        target = target[part]
+                    for part in ref[2:].split("/"):  # a JSON pointer: lists by index
+                        target = target[int(part)] if isinstance(target, list) else target[part]
                     todo.append(target)
                 todo.extend(node.values())
             elif isinstance(node, list):
