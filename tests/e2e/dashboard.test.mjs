@@ -766,6 +766,7 @@ async function main() {
     await page.click('#submit-job');
     await page.waitForURL(/#\/jobs\/\d+$/);
     const id = Number(page.url().match(/#\/jobs\/(\d+)$/)[1]);
+    state.sensesId = id;
     const job = (await api('GET', `/api/v1/jobs/${id}`)).body;
     assert(JSON.stringify(job.config.agent.senses) === '["cell","neighbours","smell","last_action"]', `senses ${JSON.stringify(job.config.agent.senses)}`);
     await page.locator('#job-status .badge', { hasText: 'completed' }).waitFor({ timeout: 30000 });
@@ -1200,6 +1201,16 @@ async function main() {
     await page.locator('#layout-grid').waitFor();
     assert(await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth) <= 1, 'the form is wider than a phone');
     await page.screenshot({ path: path.join(ART, '12-phone-form.png') });
+    if (state.sensesId) {
+      // The senses readout beside the replay fits a phone too.
+      await page.goto(`${BASE}/#/jobs/${state.sensesId}`);
+      await page.locator('#job-status .badge', { hasText: 'completed' }).waitFor();
+      await page.click('#replay-best');
+      await page.locator('#senses-scents').waitFor();
+      await page.click('#replay-play').catch(() => {});
+      assert(await wide() <= 1, `the senses job's replay is ${await wide()}px wider than a phone`);
+      await shot(page, '12b-phone-senses');
+    }
     await page.emulateMedia({ colorScheme: 'dark' });
     await page.setViewportSize({ width: 1280, height: 900 });
     await page.goto(`${BASE}/#/jobs/${state.jobId}`);
