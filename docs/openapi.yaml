@@ -1363,7 +1363,7 @@ components:
       type: array
       minItems: 1
       uniqueItems: true
-      items: {type: string, enum: [cell, neighbours, smell, last_action]}
+      items: {type: string, enum: [cell, neighbours, smell, drive, last_action]}
 
     Variables:
       description: |
@@ -1500,7 +1500,6 @@ components:
             oneOf:
               - $ref: "#/components/schemas/WorldConfig"
               - $ref: "#/components/schemas/ResampledWorlds"
-
         test_worlds:
           type: array
           minItems: 1
@@ -1530,6 +1529,7 @@ components:
         energy_per_cell: {type: number, minimum: 0}
         maintenance_per_home: {type: number, minimum: 0}
         energy_regrowth_delay: {type: integer, minimum: 0}
+
     OptimiserConfig:
       description: |
         Absent for the paper's GA. Otherwise `kind` and that kind's settings (docs/api.md); a
