@@ -756,8 +756,9 @@ async function main() {
     await page.locator('#senses').waitFor();
     // "cell" (the paper's five inputs) is always on; the others start off.
     assert(await page.isChecked('#sense-cell') && await page.isDisabled('#sense-cell'), 'cell is not always on');
-    for (const s of ['neighbours', 'smell', 'last_action']) assert(!(await page.isChecked(`#sense-${s}`)), `${s} starts ticked`);
+    for (const s of ['neighbours', 'smell', 'drive', 'last_action']) assert(!(await page.isChecked(`#sense-${s}`)), `${s} starts ticked`);
     await page.check('#sense-last_action');
+    await page.check('#sense-drive');
     await page.check('#sense-neighbours');
     await page.check('#sense-smell');
     await page.fill('[data-field="runs"] input', '1');
@@ -768,7 +769,7 @@ async function main() {
     const id = Number(page.url().match(/#\/jobs\/(\d+)$/)[1]);
     state.sensesId = id;
     const job = (await api('GET', `/api/v1/jobs/${id}`)).body;
-    assert(JSON.stringify(job.config.agent.senses) === '["cell","neighbours","smell","last_action"]', `senses ${JSON.stringify(job.config.agent.senses)}`);
+    assert(JSON.stringify(job.config.agent.senses) === '["cell","neighbours","smell","drive","last_action"]', `senses ${JSON.stringify(job.config.agent.senses)}`);
     await page.locator('#job-status .badge', { hasText: 'completed' }).waitFor({ timeout: 30000 });
     // A job without test worlds has no ceiling line.
     assert(await page.locator('#job-ceiling').isHidden(), 'a job without test worlds shows a ceiling');
@@ -777,7 +778,7 @@ async function main() {
     await page.locator('#replay-senses').waitFor();
     await page.click('#replay-play').catch(() => {});
     const life = (await api('GET', `/api/v1/jobs/${id}/best/life`)).body;
-    assert(Array.isArray(life.inputs) && life.inputs.length === 5 + 12 + 15 + 5, `inputs ${JSON.stringify(life.inputs)}`);
+    assert(Array.isArray(life.inputs) && life.inputs.length === 5 + 12 + 15 + 5 + 5, `inputs ${JSON.stringify(life.inputs)}`);
     const sensed = (k, name) => life.steps[k].inputs[life.inputs.indexOf(name)];
     // Frame k shows the inputs of step k + 1, each read off the page against the record.
     const check = async (k) => {
@@ -789,8 +790,9 @@ async function main() {
         assert(JSON.stringify(w) === JSON.stringify(want), `step ${k + 1}: drawn ${JSON.stringify(w)}, sensed ${JSON.stringify(want)}`);
       }
       const scents = await page.locator('#senses-scents td').evaluateAll((els) => els.map((e) => [e.closest('tr').dataset.scent, e.dataset.way, Number(e.dataset.value)]));
-      assert(scents.length === 15, `${scents.length} scents shown`);
-      for (const [kind, way, v] of scents) assert(v === sensed(k, `scent_${kind}_${way}`), `step ${k + 1}: scent ${kind} ${way} shown ${v}, sensed ${sensed(k, `scent_${kind}_${way}`)}`);
+      assert(scents.length === 20, `${scents.length} scents shown (smell's 15 and drive's 5)`);
+      const name = (kind, way) => (kind === 'drive' ? `drive_${way}` : `scent_${kind}_${way}`);
+      for (const [kind, way, v] of scents) assert(v === sensed(k, name(kind, way)), `step ${k + 1}: scent ${kind} ${way} shown ${v}, sensed ${sensed(k, name(kind, way))}`);
       const last = await page.getAttribute('#senses-last', 'data-action');
       const wantLast = k === 0 ? 'none' : life.steps[k - 1].action;
       assert(last === wantLast && ['stay', 'north', 'east', 'south', 'west'].filter((a) => sensed(k, `last_${a}`) === 1).join() === (k === 0 ? '' : wantLast), `step ${k + 1}: last action shown ${last}, sensed ${wantLast}`);
@@ -814,11 +816,11 @@ async function main() {
     // "Run again" ticks the job's senses.
     await page.evaluate((jid) => { location.hash = `#/new?from=${jid}`; }, id);
     await until('the refilled senses', async () => (await page.inputValue('[data-field="name"] input')) === 'e2e-senses', 10000);
-    for (const s of ['neighbours', 'smell', 'last_action']) assert(await page.isChecked(`#sense-${s}`), `Run again lost ${s}`);
+    for (const s of ['neighbours', 'smell', 'drive', 'last_action']) assert(await page.isChecked(`#sense-${s}`), `Run again lost ${s}`);
     // A job of the paper's senses: nothing ticked, no senses readout in its replay.
     await page.evaluate((jid) => { location.hash = `#/new?from=${jid}`; }, state.smallId);
     await until('the small job\'s form', async () => (await page.locator('#senses').count()) === 1 && (await page.inputValue('[data-field="runs"] input')) !== '', 10000);
-    for (const s of ['neighbours', 'smell', 'last_action']) assert(!(await page.isChecked(`#sense-${s}`)), `the paper's agent has ${s}`);
+    for (const s of ['neighbours', 'smell', 'drive', 'last_action']) assert(!(await page.isChecked(`#sense-${s}`)), `the paper's agent has ${s}`);
   }, page);
 
   await step('a job with test worlds shows held-out survival against the ceiling, dashed on the test chart', async () => {

@@ -7,7 +7,7 @@
 // The arithmetic follows the core's reference evaluator exactly (doubles; the hidden sum is
 // the bias, then the inputs, then the context, in index order; the output sum is the bias, then
 // the hidden values), so the same genome takes the same actions. An agent with further senses
-// (agent.senses: neighbours, smell, last_action; core/include/ala/senses.hpp) senses them after
+// (agent.senses: neighbours, smell, drive, last_action; core/include/ala/senses.hpp) senses them after
 // the variables, in that order, as the core does. Pure functions, no DOM.
 import { worldOf, CELL } from './replay-model.js';
 
@@ -135,7 +135,8 @@ export function simulate(genome, config) {
   // Further senses (agent.senses, core/include/ala/senses.hpp), after the variables' inputs.
   const senses = new Set(Array.isArray(a.senses) ? a.senses : []);
   const wantInputs = INPUTS + vars.reduce((k, v) => k + (v.delay > 0 ? 3 : 2), 0) +
-    (senses.has('neighbours') ? 12 : 0) + (senses.has('smell') ? 15 : 0) + (senses.has('last_action') ? 5 : 0);
+    (senses.has('neighbours') ? 12 : 0) + (senses.has('smell') ? 15 : 0) + (senses.has('drive') ? 5 : 0) +
+    (senses.has('last_action') ? 5 : 0);
   if (n.I !== wantInputs) throw new Error(`the genome has ${n.I} inputs, the job's agent senses ${wantInputs}`);
   const steps = [];
   let age = 0;
@@ -188,6 +189,18 @@ export function simulate(genome, config) {
       for (const want of [isFull, (r, c) => kindAt(r, c) === CELL.ENERGY, (r, c) => kindAt(r, c) === CELL.HOME]) {
         for (const [r, c] of places) x.push(scentAt(r, c, want));
       }
+    }
+    if (senses.has('drive')) {
+      // What the agent needs most: its lowest level as a share of its maximum, ties to energy,
+      // then maintenance, then the variables in order (the core's driving_level).
+      let which = 0;
+      let low = energy / world.maxEnergy;
+      if (maintenance / world.maxMaintenance < low) { which = 1; low = maintenance / world.maxMaintenance; }
+      vars.forEach((v, i) => { if (level[i] / v.max < low) { which = 2 + i; low = level[i] / v.max; } });
+      const needed = which === 0 ? (r, c) => kindAt(r, c) === CELL.ENERGY
+        : which === 1 ? (r, c) => kindAt(r, c) === CELL.HOME
+          : (r, c) => kindAt(r, c) === vars[which - 2].cell;
+      for (const [r, c] of [[row, col], ...WAYS.map((way) => toward(row, col, way))]) x.push(scentAt(r, c, needed));
     }
     if (senses.has('last_action')) for (const act of ACTIONS) x.push(act === lastAction ? 1 : 0);
     // 2. Think.

@@ -252,7 +252,7 @@ function compass(g) {
       'aria-label': `neighbours: ${g.neighbours.map((n) => `${n.way} ${sensedCell(n).words}`).join(', ')}` }, cells));
 }
 
-/** The three scents, here and on each neighbour: a bar and its value each; the strongest way bold. */
+/** The scents (smell's three, drive's), here and on each neighbour: a bar and its value each; the strongest way bold. */
 function scentTable(scents) {
   const ways = ['here', ...WAYS];
   const short = { here: 'here', north: 'N', east: 'E', south: 'S', west: 'W' };

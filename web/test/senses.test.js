@@ -59,13 +59,21 @@ function expected(config, frame, world, topology) {
     return best < 0 ? 0 : 1 - best / (rows + cols);
   };
   const at = (way) => (way === 'here' ? [frame.row, frame.col] : move(frame.row, frame.col, way));
+  // Drive: the scent of the cells of the lowest level (a share of its maximum; ties to energy,
+  // then maintenance, then the variables).
+  const levels = [[frame.energy / world.maxEnergy, 'E'], [frame.maintenance / world.maxMaintenance, 'H'],
+    ...world.variables.map((v) => [frame.variables[v.name] / v.max, v.cell])];
+  let need = levels[0];
+  for (const l of levels) if (l[0] < need[0]) need = l;
   return {
+    drive: Object.fromEntries(['here', ...WAYS].map((w) => [w, scent(...at(w), (i, j) => layout[i][j] === need[1])])),
     neighbours: WAYS.map((way) => {
       const [r, c] = at(way);
       return { way, home: layout[r][c] === 'H' ? 1 : 0, energy_cell: layout[r][c] === 'E' ? 1 : 0, full_energy_cell: full(r, c) ? 1 : 0 };
     }),
     scents: [['full_energy', full], ['energy', (i, j) => layout[i][j] === 'E'], ['home', (i, j) => layout[i][j] === 'H']].map(([kind, want]) =>
       Object.fromEntries(['here', ...WAYS].map((w) => [w, scent(...at(w), want)]).concat([['kind', kind]]))),
+    need: need[1],
   };
 }
 
@@ -76,6 +84,7 @@ for (const name of ['life-senses.json', 'life-senses-bounded.json']) {
     const topology = config.world.topology || 'torus';
     const { frames } = buildFrames(life, config);
     assert.ok(life.age > 5);
+    const needs = new Set();
     for (let k = 0; k < life.age; k++) {
       const g = sensedGroups(life.inputs, inputsAt(life, k));
       const f = frames[k];
@@ -84,16 +93,20 @@ for (const name of ['life-senses.json', 'life-senses-bounded.json']) {
       assert.equal(g.cell.energy_cell, here === 'E' ? 1 : 0, `step ${k + 1}`);
       const want = expected(config, f, world, topology);
       assert.deepEqual(g.neighbours, want.neighbours, `step ${k + 1}`);
+      assert.deepEqual(g.scents.map((s) => s.kind), ['full_energy', 'energy', 'home', 'drive']);
       for (const [i, s] of g.scents.entries()) {
-        assert.equal(s.kind, want.scents[i].kind);
-        for (const w of ['here', ...WAYS]) assert.ok(Math.abs(s[w] - want.scents[i][w]) < 1e-12, `step ${k + 1} ${s.kind} ${w}: ${s[w]} vs ${want.scents[i][w]}`);
+        const w0 = s.kind === 'drive' ? want.drive : want.scents[i];
+        for (const w of ['here', ...WAYS]) assert.ok(Math.abs(s[w] - w0[w]) < 1e-12, `step ${k + 1} ${s.kind} ${w}: ${s[w]} vs ${w0[w]}`);
       }
-      // The levels are the other inputs: the frame's, before the step.
-      assert.deepEqual(g.other.map((o) => o.name), ['energy', 'maintenance']);
+      needs.add(want.need);
+      // The levels (and a variable's inputs) are the other inputs: the frame's, before the step.
+      assert.deepEqual(g.other.map((o) => o.name).slice(0, 2), ['energy', 'maintenance']);
       assert.ok(Math.abs(g.other[0].value - f.energy) < 1e-12);
       if (config.agent.senses.includes('last_action')) assert.equal(g.lastAction, k === 0 ? 'none' : life.steps[k - 1].action);
       else assert.equal(g.lastAction, null);
     }
+    // The drive followed more than one need in the life.
+    assert.ok(needs.size >= 2, `drive followed only ${[...needs]}`);
   });
 }
 
