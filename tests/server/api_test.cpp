@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <thread>
+#include <vector>
 
 #include "ala/genome_file.hpp"
 #include "ala/network_shape.hpp"
@@ -289,6 +290,56 @@ TEST_F(server_api, BestGenomeAndItsLifeOnceStored) {
   const json stats = body(call("GET", base + "/stats"));
   ASSERT_EQ(stats["stats"].size(), 1u);
   EXPECT_EQ(stats["stats"][0]["run"], 1);
+}
+
+// The paper's costs, a ring of 9 (energy 4 steps from home: survivable) and one of 11 (5 steps
+// either way: both levels are gone when the agent is home again) as test worlds; one ring of 11
+// with energy 4 steps east or west as training worlds (both survivable; a blind path finds one).
+TEST_F(server_api, CeilingOfTestAndTrainingWorlds) {
+  json job = kSmallJob;
+  job["worlds"] = json::array({{{"layout", {"H000E000000"}}}, {{"layout", {"H000000E000"}}}});
+  job["test_worlds"] = json::array({{{"layout", {"H000E0000"}}}, {{"layout", {"H0000E00000"}}}});
+  const std::string base = "/api/v1/jobs/" + std::to_string(submit(job));
+  const HttpResponse test = call("GET", base + "/ceiling");
+  ASSERT_EQ(test.status, 200) << test.body;
+  EXPECT_EQ(body(test), json::parse(R"({"set": "test", "worlds": 2, "max_age": 500,
+      "survivable": 1, "fraction": 0.5, "for_ever": 1, "undecided": 0, "blind": null})"));
+  EXPECT_EQ(body(call("GET", base + "/ceiling", "", {}, {{"worlds", "test"}})), body(test));
+  EXPECT_EQ(body(call("GET", base + "/ceiling", "", {}, {{"worlds", "training"}})),
+            json::parse(R"({"set": "training", "worlds": 2, "max_age": 500, "survivable": 2,
+      "fraction": 1.0, "for_ever": 2, "undecided": 0,
+      "blind": {"survivable": 1, "fraction": 0.5, "decided": true}})"));
+  expect_error(call("GET", base + "/ceiling", "", {}, {{"worlds", "all"}}), 400,
+               "invalid_parameter", "worlds");
+  // Many first requests at once get the one answer.
+  std::vector<std::thread> threads;
+  std::vector<HttpResponse> answers(8);
+  for (int i = 0; i < 8; ++i)
+    threads.emplace_back([&, i] {
+      answers[std::size_t(i)] = call("GET", base + "/ceiling", "", {}, {{"worlds", "training"}});
+    });
+  for (std::thread& t : threads) t.join();
+  for (const HttpResponse& r : answers) EXPECT_EQ(r.body, answers[0].body);
+}
+
+TEST_F(server_api, CeilingRefusals) {
+  const std::string plain = "/api/v1/jobs/" + std::to_string(submit());
+  // No test worlds: refused naming the parameter, again and again (a refusal is not kept).
+  for (int i = 0; i < 2; ++i)
+    expect_error(call("GET", plain + "/ceiling"), 400, "invalid_parameter", "worlds");
+  EXPECT_EQ(body(call("GET", plain + "/ceiling", "", {}, {{"worlds", "training"}}))["survivable"],
+            1);  // Table 1's world
+  expect_error(call("GET", "/api/v1/jobs/999/ceiling"), 404, "not_found");
+  expect_error(call("GET", "/api/v1/jobs/abc/ceiling"), 400, "invalid_id");
+  // A deleted job's answer is not served from memory.
+  json job = kSmallJob;
+  job["test_worlds"] = json::array({{{"layout", {"H000E0000"}}}});
+  const auto id = submit(job);
+  const std::string base = "/api/v1/jobs/" + std::to_string(id);
+  EXPECT_EQ(call("GET", base + "/ceiling").status, 200);
+  EXPECT_EQ(call("POST", base + "/cancel").status, 200);
+  EXPECT_EQ(call("DELETE", base).status, 204);
+  expect_error(call("GET", base + "/ceiling"), 404, "not_found");
 }
 
 TEST_F(server_api, EvaluateChecksGenomeAndConfig) {
