@@ -15,7 +15,8 @@ info:
 
     Conventions:
     - Request bodies are JSON (`Content-Type: application/json`, else 415), at most 1 MiB (413)
-      and 32 levels deep (400), sent with a `Content-Length` (a chunked body is 411).
+      and 32 levels deep (400), sent with a `Content-Length` (a chunked body is 411). A key
+      given twice in one object is `400 invalid_json` with `field` its path (`ga.population`).
     - Ids in paths and integers in query strings are ASCII digits without sign or leading zeros.
     - Timestamps are UTC ISO-8601 strings with milliseconds (`2026-01-31T12:00:00.123Z`).
     - Every error has the shape of `Error`, with the status its `code` maps to.
@@ -26,7 +27,11 @@ info:
       request line over 8 KiB `414 uri_too_long`, a method HTTP does not define `501
       not_implemented`, by the transport, before any route. A request that has not arrived
       whole (head and body) within `--request-timeout` seconds of its first byte is answered
-      `408 request_timeout` and closed; a head over 64 KiB is `431 headers_too_large`.
+      `408 request_timeout` and closed; a head over 16 KiB is `431 headers_too_large`. These
+      answers, which no operation lists since any request may get them, are declared under
+      `components/responses` as `MethodNotAllowed` (405), `RequestTimeout` (408), `UriTooLong`
+      (414), `HeadersTooLarge` (431) and `NotImplemented` (501); the connection is closed after
+      each.
     - Any /api/v1 route may answer `503 storage_unavailable` when the database cannot be
       reached or written (read-only, gone, replaced; PostgreSQL down); the daemon recovers by
       itself once it can again.
@@ -76,10 +81,15 @@ paths:
       tags: [service]
       operationId: getOpenApi
       summary: This description, as JSON
-      description: docs/openapi.yaml converted to JSON when alad was built.
+      description: docs/openapi.yaml converted to JSON when alad was built, with an `ETag`.
+      parameters:
+        - $ref: "#/components/parameters/IfNoneMatch"
       responses:
         "200":
           description: The OpenAPI document.
+          headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControl"}
           content:
             application/json:
               schema:
@@ -89,6 +99,7 @@ paths:
                   openapi: {type: string, pattern: "^3\\.1\\."}
                   info: {type: object}
                   paths: {type: object}
+        "304": {$ref: "#/components/responses/NotModified"}
         "400": {$ref: "#/components/responses/BadRequest"}
         "401": {$ref: "#/components/responses/Unauthorized"}
         "500": {$ref: "#/components/responses/Internal"}
@@ -126,7 +137,8 @@ paths:
       summary: List jobs, newest first
       description: |
         Pages by id: pass the `next_before` of a page as `before` to get the next one;
-        `next_before` is null on the last page (even when it is full).
+        `next_before` is null on the last page (even when it is full). A query parameter this
+        route does not take (`?stauts=failed`) is `400 invalid_parameter` naming it in `field`.
       parameters:
         - name: status
           in: query
@@ -310,6 +322,11 @@ paths:
         null on the last page. To page through one run, pass `run` and the last generation seen
         as `after` (then there is no `next`); `after` without `run` applies to every run. A `run`
         the job does not have is `404 not_found` (`field`: `run`), as for `runs/{run}/best`.
+        With `format=csv`, every record that `run` and `after` select, as one CSV download
+        (`text/csv; charset=utf-8`, RFC 4180 with CRLF line ends, streamed chunked): a header
+        line `run,generation,best,mean,min,median,std,solved,agent_steps,elapsed_ms` (plus
+        `test_mean,test_survived` for a job with test worlds), then a line a record, numbers as
+        in the JSON (whole ages as integers); `limit` and `cursor` are refused with it.
       parameters:
         - name: run
           in: query
@@ -327,10 +344,25 @@ paths:
           in: query
           description: The `next` of an earlier page (opaque); not with `run` or `after`.
           schema: {type: string}
+        - name: format
+          in: query
+          description: "`json` (default), or `csv`: every selected record as CSV."
+          schema: {type: string, enum: [json, csv], default: json}
       responses:
         "200":
-          description: The records.
+          description: The records (as CSV with `format=csv`).
+          headers:
+            Content-Disposition:
+              description: |
+                With `format=csv`: `attachment; filename="job-ID-stats.csv"` (with `run`:
+                `job-ID-run-R-stats.csv`).
+              schema:
+                type: string
+                pattern: "^attachment; filename=\"job-[1-9][0-9]*(-run-[0-9]+)?-stats\\.csv\"$"
           content:
+            text/csv:
+              schema: {type: string}
+              example: "run,generation,best,mean,min,median,std,solved,agent_steps,elapsed_ms\r\n0,1,31,14.2,10,12,4.1,0,7100,12.5\r\n"
             application/json:
               schema:
                 type: object
@@ -428,13 +460,22 @@ paths:
       tags: [genomes]
       operationId: getBestGenome
       summary: The job's best genome
-      description: The best over its runs (ties to the lower run), as a genome file (SPEC.md section 10).
+      description: |
+        The best over its runs (ties to the lower run), as a genome file (SPEC.md section 10),
+        with an `ETag`: a client that keeps it asks again with `If-None-Match` and gets `304`
+        while it holds.
+      parameters:
+        - $ref: "#/components/parameters/IfNoneMatch"
       responses:
         "200":
           description: The genome, with `fitness`, `job`, `run` and `generation`.
+          headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControl"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/StoredGenome"}
+        "304": {$ref: "#/components/responses/NotModified"}
         "400": {$ref: "#/components/responses/InvalidId"}
         "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotYet"}
@@ -529,12 +570,19 @@ paths:
       tags: [genomes]
       operationId: getRunBestGenome
       summary: One run's best genome
+      description: As the job's best genome, `ETag` and `If-None-Match` included.
+      parameters:
+        - $ref: "#/components/parameters/IfNoneMatch"
       responses:
         "200":
           description: The genome, with `fitness`, `job`, `run` and `generation`.
+          headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControl"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/StoredGenome"}
+        "304": {$ref: "#/components/responses/NotModified"}
         "400":
           description: "`invalid_id` (field `id` or `run`), or `bad_request`."
           content:
@@ -594,7 +642,8 @@ paths:
       description: |
         Checks the whole study (within `--max-study-jobs` and `--max-study-runs`), then queues
         its jobs, ordinary jobs tagged with the study. With an `Idempotency-Key`, a repeated
-        request creates nothing and is answered `200` with the study and `Idempotent-Replayed`.
+        request creates nothing and is answered `201`, as a job's is, with the study as it is
+        now (not the first answer's body, as a job's replay is) and `Idempotent-Replayed: true`.
       parameters:
         - $ref: "#/components/parameters/IdempotencyKey"
       requestBody:
@@ -604,19 +653,13 @@ paths:
             schema: {$ref: "#/components/schemas/StudyInput"}
       responses:
         "201":
-          description: The study was created and its jobs queued.
-          headers:
-            Location: {$ref: "#/components/headers/StudyLocation"}
-          content:
-            application/json:
-              schema: {$ref: "#/components/schemas/Study"}
-        "200":
-          description: "A repeated request with the same `Idempotency-Key`: the study it made."
+          description: |
+            The study was created and its jobs queued; or a repeated request with the same
+            `Idempotency-Key` (with `Idempotent-Replayed: true`): the study it made.
           headers:
             Location: {$ref: "#/components/headers/StudyLocation"}
             Idempotent-Replayed:
-              description: Always `true`.
-              required: true
+              description: "`true` on a replay; absent otherwise."
               schema: {type: string, const: "true"}
           content:
             application/json:
@@ -665,6 +708,8 @@ paths:
       responses:
         "200":
           description: The study; or its result as CSV.
+          headers:
+            Content-Disposition: {$ref: "#/components/headers/StudyCsvDisposition"}
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Study"}
@@ -788,6 +833,8 @@ paths:
       responses:
         "200":
           description: CSV with a header row.
+          headers:
+            Content-Disposition: {$ref: "#/components/headers/StudyCsvDisposition"}
           content:
             text/csv:
               schema: {type: string}
@@ -826,6 +873,8 @@ paths:
       responses:
         "200":
           description: CSV with a header row.
+          headers:
+            Content-Disposition: {$ref: "#/components/headers/StudyCsvDisposition"}
           content:
             text/csv:
               schema: {type: string}
@@ -868,6 +917,8 @@ paths:
       responses:
         "200":
           description: CSV with a header row.
+          headers:
+            Content-Disposition: {$ref: "#/components/headers/StudyCsvDisposition"}
           content:
             text/csv:
               schema: {type: string}
@@ -1072,8 +1123,26 @@ components:
       in: header
       description: Makes a retried submission safe; 1 to 200 visible ASCII characters.
       schema: {type: string, minLength: 1, maxLength: 200, pattern: "^[!-~]+$"}
+    IfNoneMatch:
+      name: If-None-Match
+      in: header
+      description: |
+        The `ETag` of an answer kept from before (a list of them, or `*`): when it still holds,
+        the answer is `304 Not Modified` without a body.
+      schema: {type: string}
 
   headers:
+    ETag:
+      description: |
+        A strong validator of the body (its FNV-1a 64 hash), to send back as `If-None-Match`.
+      required: true
+      schema: {type: string, pattern: "^\"[0-9a-f]{16}\"$"}
+    CacheControl:
+      description: |
+        Always `no-cache`, since the answer may change (a running job's best genome): keep it,
+        but ask again.
+      required: true
+      schema: {type: string, const: no-cache}
     Location:
       description: The job's URL, `/api/v1/jobs/{id}`.
       required: true
@@ -1082,8 +1151,19 @@ components:
       description: The study's URL, `/api/v1/studies/{id}`.
       required: true
       schema: {type: string, pattern: "^/api/v1/studies/[1-9][0-9]*$"}
+    StudyCsvDisposition:
+      description: |
+        A download's name: `attachment; filename="study-ID-TABLE.csv"`, TABLE `result`,
+        `comparisons` or `runs` (`result` for `?format=csv`). The body is UTF-8
+        (`Content-Type: text/csv; charset=utf-8`).
+      schema: {type: string, pattern: "^attachment; filename=\"study-[1-9][0-9]*-(result|comparisons|runs)\\.csv\"$"}
 
   responses:
+    NotModified:
+      description: The answer kept under the `If-None-Match` tag still holds; no body.
+      headers:
+        ETag: {$ref: "#/components/headers/ETag"}
+        Cache-Control: {$ref: "#/components/headers/CacheControl"}
     BadRequest:
       description: The HTTP request itself is malformed (`bad_request`).
       content:
@@ -1151,6 +1231,53 @@ components:
             $ref: "#/components/schemas/Error"
             properties:
               code: {enum: [not_found, not_available]}
+    MethodNotAllowed:
+      description: The path exists, not with this method (`method_not_allowed`).
+      headers:
+        Allow:
+          description: The methods the path takes (`HEAD` wherever `GET`), comma-separated.
+          required: true
+          schema: {type: string}
+      content:
+        application/problem+json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              code: {const: method_not_allowed}
+    RequestTimeout:
+      description: |
+        The request (head and body) did not arrive whole within `--request-timeout` seconds of
+        its first byte (`request_timeout`); the connection is closed.
+      content:
+        application/problem+json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              code: {const: request_timeout}
+    UriTooLong:
+      description: The request line is over 8 KiB (`uri_too_long`), answered by the transport.
+      content:
+        application/problem+json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              code: {const: uri_too_long}
+    HeadersTooLarge:
+      description: The request head is over 16 KiB (`headers_too_large`), answered by the transport.
+      content:
+        application/problem+json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              code: {const: headers_too_large}
+    NotImplemented:
+      description: A method HTTP does not define (`BREW`; `not_implemented`), answered by the transport.
+      content:
+        application/problem+json:
+          schema:
+            $ref: "#/components/schemas/Error"
+            properties:
+              code: {const: not_implemented}
     LengthRequired:
       description: "The body was sent chunked (`field`: `Transfer-Encoding`); send a `Content-Length`."
       content:
