@@ -317,6 +317,14 @@ class Client:
         return self._json("getBestLife", path_params={"id": job_id},
                           query={"world": world, "test": 1 if test else None})
 
+    def ceiling(self, job_id, worlds=None):
+        """How many of the job's test worlds (worlds="training": its training worlds) any agent
+        could live in to max_age: {"worlds", "survivable", "fraction", "for_ever", "undecided",
+        "blind"} (a dict; "blind", the most an agent with the paper's senses could, is None
+        unless the worlds share one size and topology). A job without test worlds asked for
+        them is a 400 naming `worlds`."""
+        return self._json("getCeiling", path_params={"id": job_id}, query={"worlds": worlds})
+
     def evaluate(self, genome, config=None, worlds=None):
         """Lives `genome` (a genome file) once: its life record, or with several lives
         {"lives", "mean_age", "survived"}. `config` supplies the world and agent (defaults

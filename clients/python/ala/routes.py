@@ -27,6 +27,7 @@ ROUTES = {
     "getBestGenome": ("GET", "/api/v1/jobs/{id}/best", ()),
     "getBestLife": ("GET", "/api/v1/jobs/{id}/best/life", ("world", "test")),
     "getRunBestGenome": ("GET", "/api/v1/jobs/{id}/runs/{run}/best", ()),
+    "getCeiling": ("GET", "/api/v1/jobs/{id}/ceiling", ("worlds",)),
     "evaluateGenome": ("POST", "/api/v1/evaluate", ()),
     # studies
     "listStudies": ("GET", "/api/v1/studies", ("limit", "before")),

@@ -372,6 +372,14 @@ class GenomeTest(ClientTestCase):
                                "invalid_genome")
         self.assertTrue(e.field.startswith("genome"), e.field)
 
+    def test_ceiling_of_the_training_world_and_no_test_worlds(self):
+        # Table 1's world: an agent that knows it lives for ever; the one world's path is known.
+        c = self.client.ceiling(self.job.id, worlds="training")
+        self.assertEqual((c["set"], c["worlds"], c["survivable"], c["for_ever"]),
+                         ("training", 1, 1, 1))
+        self.assertEqual(c["blind"]["survivable"], 1)
+        self.assertProblem(lambda: self.client.ceiling(self.job.id), 400, "invalid_parameter")
+
     def test_evaluate_in_several_worlds(self):
         best = self.client.best(self.job.id)
         lives = self.client.evaluate(best, worlds=[{"generate": {"count": 3, "seed": 5}}])
