@@ -1233,10 +1233,12 @@ class LogTest(DaemonTestCase):
 
     def test_the_start_line_counts_its_workers_in_words(self):
         # Issue 26: "1 workers".
-        for threads, words in (("1", "1 worker)"), ("3", "3 workers)")):
+        # The count ends the parenthesis, or is followed by the dashboard's folder when the
+        # source tree has a built web/dist.
+        for threads, words in (("1", r"\(.*\b1 worker[,)]"), ("3", r"\(.*\b3 workers[,)]")):
             d = self.daemon(name="ala-%s.db" % threads, extra=["--threads", threads]).start()
             d.stop()
-            self.assertIn(words, [l for l in d.output().splitlines() if "listening on" in l][0])
+            self.assertRegex([l for l in d.output().splitlines() if "listening on" in l][0], words)
 
 
 class StatsCursorTest(DaemonTestCase):
