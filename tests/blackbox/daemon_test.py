@@ -1377,9 +1377,12 @@ class StatsCsvTest(DaemonTestCase):
         self.assertEqual(len(rows), len(records))
         for row, record in zip(rows, records):
             for k, v in record.items():
-                # Numbers as in the JSON: a whole age is an integer there too.
-                self.assertEqual(row[k], json.dumps(v) if k != "median" or v != int(v)
-                                 else str(int(v)), (k, row, record))
+                # Numbers as in the JSON: a whole age is an integer there too. The same double,
+                # not the same digits: the daemon's writer (Grisu2) may print one digit more
+                # than Python's shortest repr (0.032527999952435493 for 0.03252799995243549).
+                want = json.loads(json.dumps(v) if k != "median" or v != int(v) else str(int(v)))
+                got = json.loads(row[k])
+                self.assertEqual((got, type(got)), (want, type(want)), (k, row, record))
 
     def test_a_job_as_csv(self):
         d = self.daemon().start()
