@@ -790,9 +790,11 @@ async function main() {
         assert(JSON.stringify(w) === JSON.stringify(want), `step ${k + 1}: drawn ${JSON.stringify(w)}, sensed ${JSON.stringify(want)}`);
       }
       const scents = await page.locator('#senses-scents td').evaluateAll((els) => els.map((e) => [e.closest('tr').dataset.scent, e.dataset.way, Number(e.dataset.value)]));
-      assert(scents.length === 20, `${scents.length} scents shown (smell's 15 and drive's 5)`);
-      const name = (kind, way) => (kind === 'drive' ? `drive_${way}` : `scent_${kind}_${way}`);
-      for (const [kind, way, v] of scents) assert(v === sensed(k, name(kind, way)), `step ${k + 1}: scent ${kind} ${way} shown ${v}, sensed ${sensed(k, name(kind, way))}`);
+      assert(scents.length === 15, `${scents.length} scents shown`);
+      for (const [kind, way, v] of scents) assert(v === sensed(k, `scent_${kind}_${way}`), `step ${k + 1}: scent ${kind} ${way} shown ${v}, sensed ${sensed(k, `scent_${kind}_${way}`)}`);
+      const drive = await page.getAttribute('#senses-drive', 'data-ways');
+      const wantDrive = ['here', 'north', 'east', 'south', 'west'].filter((w) => sensed(k, `drive_${w}`) === 1).join(',');
+      assert(drive === wantDrive, `step ${k + 1}: drive shown toward "${drive}", sensed "${wantDrive}"`);
       const last = await page.getAttribute('#senses-last', 'data-action');
       const wantLast = k === 0 ? 'none' : life.steps[k - 1].action;
       assert(last === wantLast && ['stay', 'north', 'east', 'south', 'west'].filter((a) => sensed(k, `last_${a}`) === 1).join() === (k === 0 ? '' : wantLast), `step ${k + 1}: last action shown ${last}, sensed ${wantLast}`);

@@ -150,8 +150,9 @@ export function simulate(genome, config) {
     return r < 0 || r >= world.rows || c < 0 || c >= world.cols ? [r0, c0] : [r, c];
   };
   const isFull = (r, c) => kindAt(r, c) === CELL.ENERGY && !(emptyFor.get(`${r},${c}`) > 0);
-  // The scent of the nearest cell that `want` accepts: 1 - d / (rows + cols), 0 without one.
-  const scentAt = (r0, c0, want) => {
+  // The distance to the nearest cell that `want` accepts (-1: none), and its scent:
+  // 1 - d / (rows + cols), 0 without one.
+  const nearestAt = (r0, c0, want) => {
     let best = -1;
     for (let r = 0; r < world.rows; r++) {
       for (let c = 0; c < world.cols; c++) {
@@ -162,7 +163,11 @@ export function simulate(genome, config) {
         if (best < 0 || dr + dc < best) best = dr + dc;
       }
     }
-    return best < 0 ? 0 : 1 - best / (world.rows + world.cols);
+    return best;
+  };
+  const scentAt = (r0, c0, want) => {
+    const d = nearestAt(r0, c0, want);
+    return d < 0 ? 0 : 1 - d / (world.rows + world.cols);
   };
   const WAYS = ['north', 'east', 'south', 'west'];
   for (;;) {
@@ -200,7 +205,10 @@ export function simulate(genome, config) {
       const needed = which === 0 ? (r, c) => kindAt(r, c) === CELL.ENERGY
         : which === 1 ? (r, c) => kindAt(r, c) === CELL.HOME
           : (r, c) => kindAt(r, c) === vars[which - 2].cell;
-      for (const [r, c] of [[row, col], ...WAYS.map((way) => toward(row, col, way))]) x.push(scentAt(r, c, needed));
+      // 1 for each of the five places nearest (among them) to a needed cell; all 0 without one.
+      const d = [[row, col], ...WAYS.map((way) => toward(row, col, way))].map(([r, c]) => nearestAt(r, c, needed));
+      const least = Math.min(...d.filter((x0) => x0 >= 0));
+      for (const x0 of d) x.push(x0 >= 0 && x0 === least ? 1 : 0);
     }
     if (senses.has('last_action')) for (const act of ACTIONS) x.push(act === lastAction ? 1 : 0);
     // 2. Think.

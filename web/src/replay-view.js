@@ -186,6 +186,12 @@ export class Replay {
     const parts = [head];
     if (g.neighbours) parts.push(compass(g));
     if (g.scents) parts.push(scentTable(g.scents));
+    if (g.drive !== null) {
+      const shown = g.drive.map((w) => (w === 'here' ? 'here' : `${ARROWS[w]} ${w}`)).join(', ');
+      parts.push(h('div', { class: 'senses-last', id: 'senses-drive', dataset: { ways: g.drive.join(',') },
+        title: 'the places nearest to what the agent needs most (its lowest level)' }, 'Drive: ',
+      h('span', { class: 'action' }, shown || 'nothing to go for (none in the world)')));
+    }
     if (g.lastAction !== null) {
       parts.push(h('div', { class: 'senses-last', id: 'senses-last', dataset: { action: g.lastAction } }, 'Last action: ',
         h('span', { class: 'action' }, g.lastAction === 'none' ? 'none (first step)' : `${ARROWS[g.lastAction] || ''} ${g.lastAction}`)));
@@ -252,7 +258,7 @@ function compass(g) {
       'aria-label': `neighbours: ${g.neighbours.map((n) => `${n.way} ${sensedCell(n).words}`).join(', ')}` }, cells));
 }
 
-/** The scents (smell's three, drive's), here and on each neighbour: a bar and its value each; the strongest way bold. */
+/** The three scents, here and on each neighbour: a bar and its value each; the strongest way bold. */
 function scentTable(scents) {
   const ways = ['here', ...WAYS];
   const short = { here: 'here', north: 'N', east: 'E', south: 'S', west: 'W' };

@@ -8,7 +8,7 @@
 export const SENSES = [
   { key: 'neighbours', label: 'neighbours', hint: 'for each of the 4 neighbouring cells: home? energy cell? full now? (12 inputs)' },
   { key: 'smell', label: 'smell', hint: 'scents of full energy, of any energy and of home, falling with distance, here and on each neighbour (15 inputs)' },
-  { key: 'drive', label: 'drive', hint: 'the scent of what the agent needs most (its lowest level: energy cells, homes or a variable’s cells), here and on each neighbour (5 inputs)' },
+  { key: 'drive', label: 'drive', hint: 'which way to what the agent needs most (its lowest level: energy cells, homes or a variable’s cells): its cell or the neighbours nearest to one (5 inputs)' },
   { key: 'last_action', label: 'last action', hint: 'the action taken on the previous step (5 inputs)' },
 ];
 
@@ -43,8 +43,9 @@ const ACTIONS = ['stay', 'north', 'east', 'south', 'west'];
  * One step's inputs, grouped by the names of the record's `inputs`:
  *   cell:       {home, energy_cell, full_energy_cell} of the agent's own cell (0 or 1)
  *   neighbours: [{way, home, energy_cell, full_energy_cell}] north, east, south, west, or null
- *   scents:     [{kind, label, here, north, east, south, west}] full energy, energy, home, then
- *               drive (the scent of what the agent needs most), each present with its sense, or null
+ *   scents:     [{kind, label, here, north, east, south, west}] full energy, energy, home, or null
+ *   drive:      the places ('here', 'north', ...) nearest to what the agent needs most ([] when
+ *               the world has none of it), or null without the sense
  *   lastAction: the previous step's action, 'none' on the first step, or null without the sense
  *   other:      [{name, value}] every other input (the levels, further variables)
  */
@@ -60,17 +61,15 @@ export function sensedGroups(names, values) {
     : null;
   const row = (kind, label, name) => Object.fromEntries([['kind', kind], ['label', label],
     ...['here', ...WAYS].map((w) => [w, take(name(w))])]);
-  const scents = [
-    ...(v.has('scent_home_here') ? SCENTS.map(([kind, label]) => row(kind, label, (w) => `scent_${kind}_${w}`)) : []),
-    ...(v.has('drive_here') ? [row('drive', 'drive', (w) => `drive_${w}`)] : []),
-  ];
+  const scents = v.has('scent_home_here') ? SCENTS.map(([kind, label]) => row(kind, label, (w) => `scent_${kind}_${w}`)) : [];
+  const drive = v.has('drive_here') ? ['here', ...WAYS].filter((w) => take(`drive_${w}`) === 1) : null;
   let lastAction = null;
   if (v.has('last_stay')) {
     const on = ACTIONS.filter((a) => take(`last_${a}`) === 1);
     lastAction = on.length ? on[0] : 'none';
   }
   const other = names.filter((n) => !used.has(n)).map((name) => ({ name, value: v.get(name) }));
-  return { cell, neighbours, scents: scents.length ? scents : null, lastAction, other };
+  return { cell, neighbours, scents: scents.length ? scents : null, drive, lastAction, other };
 }
 
 const pct = (f) => `${Math.round(f * 1000) / 10}%`;

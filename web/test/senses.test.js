@@ -59,14 +59,18 @@ function expected(config, frame, world, topology) {
     return best < 0 ? 0 : 1 - best / (rows + cols);
   };
   const at = (way) => (way === 'here' ? [frame.row, frame.col] : move(frame.row, frame.col, way));
-  // Drive: the scent of the cells of the lowest level (a share of its maximum; ties to energy,
-  // then maintenance, then the variables).
+  // Drive: the places (here and the neighbours) nearest to a cell of the lowest level (a share
+  // of its maximum; ties to energy, then maintenance, then the variables).
   const levels = [[frame.energy / world.maxEnergy, 'E'], [frame.maintenance / world.maxMaintenance, 'H'],
     ...world.variables.map((v) => [frame.variables[v.name] / v.max, v.cell])];
   let need = levels[0];
   for (const l of levels) if (l[0] < need[0]) need = l;
   return {
-    drive: Object.fromEntries(['here', ...WAYS].map((w) => [w, scent(...at(w), (i, j) => layout[i][j] === need[1])])),
+    drive: (() => {
+      const d = ['here', ...WAYS].map((w) => [w, scent(...at(w), (i, j) => layout[i][j] === need[1])]);
+      const top = Math.max(...d.map(([, x]) => x));
+      return d.filter(([, x]) => top > 0 && x === top).map(([w]) => w);
+    })(),
     neighbours: WAYS.map((way) => {
       const [r, c] = at(way);
       return { way, home: layout[r][c] === 'H' ? 1 : 0, energy_cell: layout[r][c] === 'E' ? 1 : 0, full_energy_cell: full(r, c) ? 1 : 0 };
@@ -93,11 +97,12 @@ for (const name of ['life-senses.json', 'life-senses-bounded.json']) {
       assert.equal(g.cell.energy_cell, here === 'E' ? 1 : 0, `step ${k + 1}`);
       const want = expected(config, f, world, topology);
       assert.deepEqual(g.neighbours, want.neighbours, `step ${k + 1}`);
-      assert.deepEqual(g.scents.map((s) => s.kind), ['full_energy', 'energy', 'home', 'drive']);
+      assert.deepEqual(g.scents.map((s) => s.kind), ['full_energy', 'energy', 'home']);
       for (const [i, s] of g.scents.entries()) {
-        const w0 = s.kind === 'drive' ? want.drive : want.scents[i];
-        for (const w of ['here', ...WAYS]) assert.ok(Math.abs(s[w] - w0[w]) < 1e-12, `step ${k + 1} ${s.kind} ${w}: ${s[w]} vs ${w0[w]}`);
+        for (const w of ['here', ...WAYS]) assert.ok(Math.abs(s[w] - want.scents[i][w]) < 1e-12, `step ${k + 1} ${s.kind} ${w}: ${s[w]} vs ${want.scents[i][w]}`);
       }
+      assert.deepEqual(g.drive, want.drive, `step ${k + 1}: drive`);
+      assert.ok(g.drive.length >= 1);
       needs.add(want.need);
       // The levels (and a variable's inputs) are the other inputs: the frame's, before the step.
       assert.deepEqual(g.other.map((o) => o.name).slice(0, 2), ['energy', 'maintenance']);
