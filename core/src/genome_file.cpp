@@ -83,10 +83,13 @@ json to_json(const GenomeFile& g) {
   if (g.origin) {
     json job = job_config_to_json(*g.origin);
     j["agent"] = job["agent"];
-    // Only a start the job was given: else each world of a list starts where it says, or on
-    // its first home when generated (so that a genome lives in generated worlds as it was
-    // trained, whatever world it is given).
-    if (!g.origin->agent.start_given) j["agent"].erase("start");
+    // Only a start other than the default [0, 0]: else each world of a list starts where it
+    // says, or on its first home when generated (so that a genome lives in generated worlds as
+    // it was trained, whatever world it is given), and a job's canonical form, which always
+    // names the start of its one world, writes the same file as the job it came from.
+    const AgentConfig& a = g.origin->agent;
+    if (!a.start_given || (!a.random_start && a.start_row == 0 && a.start_col == 0))
+      j["agent"].erase("start");
     j["worlds"] = job.contains("worlds") ? job["worlds"] : json::array({job["world"]});
     if (job.contains("test_worlds")) j["test_worlds"] = job["test_worlds"];
   }

@@ -87,7 +87,7 @@ const Refusal kRefusals[] = {
     {"runs_zero", R"({"runs": 0})", "runs"},
     {"runs_too_many", R"({"runs": 101})", "runs"},
     {"runs_string", R"({"runs": "10"})", "runs"},
-    {"stop_when_solved_unknown", R"({"stop_when_solved": "never"})", "stop_when_solved"},
+    {"stop_when_solved_unknown", R"({"stop_when_solved": "always"})", "stop_when_solved"},
     {"world_not_object", R"({"world": []})", "world"},
     {"layout_empty", R"({"world": {"layout": []}})", "world.layout"},
     {"layout_not_array", R"({"world": {"layout": "H000"}})", "world.layout"},
