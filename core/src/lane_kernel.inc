@@ -262,7 +262,9 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
     // 1. Sense, every lane.
     // Zeroed, then filled lane by lane: GCC cannot see that the loop below writes every lane,
     // and a partial write into an uninitialised vector is a read of it (-Wmaybe-uninitialized).
-    Vec x[XN]{};
+    // Only the inputs the network has are cleared (with senses, a few dozen of kMaxInputs).
+    Vec x[XN];
+    for (int k = 0; k < (Dims::body ? int(dims.inputs) : XN); ++k) x[k] = Vec{};
     bool on_full_energy[kLanes];
     Cell here[kLanes];
     int here_slot[kLanes];  // with further variables: the cell's slot, or -1; and full or not
@@ -439,7 +441,9 @@ ALA_TARGET std::uint64_t live_all(const KernelArgs& a) {
   switch (a.activation) {
 #define ALA_CASE(F)                                                                   \
   case F:                                                                             \
-    return more            ? live_lanes<BodyDims, F, false, kTrace>(a, body)          \
+    return more && fixed   ? live_lanes<DefaultBodyDims, F, false, kTrace>(            \
+                                 a, DefaultBodyDims{a.inputs, a.variables})               \
+           : more          ? live_lanes<BodyDims, F, false, kTrace>(a, body)          \
            : fixed         ? live_lanes<DefaultDims, F, false, kTrace>(a, DefaultDims{}) \
                            : live_lanes<RuntimeDims, F, false, kTrace>(a, dyn);
     ALA_CASE(Activation::linear)

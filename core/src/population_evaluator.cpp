@@ -42,6 +42,16 @@ struct BodyDims {
   int inputs;
   int variables;
 };
+// The paper's network sizes with further variables or senses: sizes known at compile time,
+// inputs at run time.
+struct DefaultBodyDims {
+  static constexpr int hidden = 20;
+  static constexpr int context = 15;
+  static constexpr int layers = 1;
+  static constexpr bool body = true;
+  int inputs;
+  int variables;
+};
 
 // One further variable, as plain data; `input` is the index of its first input.
 struct KernelVariable {
