@@ -94,6 +94,18 @@ void print_table(const Job& job, const std::vector<JobOutputObserver::RunFigures
     }
     std::printf("variables: %s; %d network inputs\n", line.c_str(), n.inputs);
   }
+  // And senses beyond the paper's (docs/generalisation.md), and worlds redrawn in training.
+  const Senses& senses = job.config().agent.senses;
+  if (!senses.paper())
+    std::printf("senses: %s; %d network inputs\n", senses_to_json(senses).dump().c_str(),
+                n.inputs);
+  for (const WorldConfig& w : job.config().worlds)
+    if (w.resample && w.resample->index == 0)
+      std::printf("worlds: %d of %dx%d drawn anew every %s\n", w.resample->generator.count,
+                  w.resample->generator.rows, w.resample->generator.cols,
+                  w.resample->every == 1
+                      ? "generation"
+                      : (std::to_string(w.resample->every) + " generations").c_str());
 }
 
 // What train writes into its folder: anything else there is left alone, even with --force.

@@ -973,6 +973,56 @@ class WorldsTest(DaemonTestCase):
             "config.worlds[0].generate.homes")
 
 
+class GenomeWhereFoundTest(DaemonTestCase):
+    """A genome file carries its agent (senses among it) and worlds: saved from /best, it lives
+    with `alad evaluate --genome` alone and with POST /api/v1/evaluate {"genome"} alone exactly
+    as /best/life lives it, in a bounded job with several worlds and senses."""
+
+    JOB = {"name": "where-found", "runs": 1, "seed": 5,
+           "ga": {"population": 60, "max_generations": 15},
+           "agent": {"senses": ["cell", "drive", "neighbours"]},
+           "network": {"hidden": 8, "context": 2},
+           "worlds": [{"layout": ["H0E0", "0000", "E00H"], "topology": "bounded"},
+                      {"generate": {"rows": 5, "cols": 5, "count": 2, "seed": 9},
+                       "topology": "bounded"}]}
+
+    def test_best_saved_to_a_file_lives_where_it_was_found(self):
+        d = self.daemon().start()
+        job_id = d.submit(self.JOB)
+        self.assertEqual(d.wait_job(job_id)["status"], "completed")
+        status, _, best = d.get("/api/v1/jobs/%d/best" % job_id)
+        self.assertEqual(status, 200, best)
+        self.assertEqual(best["agent"]["senses"], ["cell", "neighbours", "drive"])
+        self.assertEqual(len(best["worlds"]), 3)  # the listed world and the two generated
+        ages = []
+        for w in range(3):
+            status, _, life = d.get("/api/v1/jobs/%d/best/life?world=%d" % (job_id, w))
+            self.assertEqual(status, 200, life)
+            ages.append(life["age"])
+        path = os.path.join(self.workdir, "best.json")
+        with open(path, "w") as f:
+            json.dump(best, f)
+        cli = subprocess.run([ALAD, "evaluate", "--genome", path, "--json"], capture_output=True,
+                             text=True, timeout=60)
+        self.assertEqual(cli.returncode, 0, cli.stderr)
+        self.assertEqual([l["age"] for l in json.loads(cli.stdout)["lives"]], ages)
+        status, _, lives = d.post("/api/v1/evaluate", {"genome": best})
+        self.assertEqual(status, 200, lives)
+        self.assertEqual([l["age"] for l in lives["lives"]], ages)
+        self.assertEqual(lives["lives"][0]["inputs"][5], "north_home")
+        # Lived in the Table 1 world instead (a genome written without its world), a life
+        # would be another: the bounded worlds are what made these ages.
+        bare = {k: v for k, v in best.items() if k not in ("worlds", "test_worlds")}
+        status, _, other = d.post("/api/v1/evaluate", {"genome": bare})
+        self.assertEqual(status, 200, other)
+        self.assertIn("age", other)
+        # A configuration whose agent senses otherwise is refused, naming the field.
+        self.assertError(d.post("/api/v1/evaluate", {"genome": best, "config": {
+            "agent": {"senses": ["cell", "drive", "neighbours", "smell"]},
+            "network": {"hidden": 8, "context": 2}}}), 400, "invalid_genome",
+            "genome.agent.senses")
+
+
 class CeilingTest(DaemonTestCase):
     """GET /api/v1/jobs/{id}/ceiling: worlds whose ceiling is known by hand, and a big set."""
 

@@ -574,6 +574,77 @@ class WorldsTest(unittest.TestCase):
         self.assertIn("test_worlds", r.stderr)
 
 
+class SensesTest(unittest.TestCase):
+    """Issue 22 on the command line: the recipe, its genome in unseen worlds, the ceiling."""
+
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_the_recipe_trains_and_its_genome_lives_in_any_world_given(self):
+        with open(os.path.join(SOURCE_DIR, "examples", "generalise-6x6.json")) as f:
+            recipe = json.load(f)
+        recipe["ga"]["max_generations"] = 8  # the recipe as it is, but short
+        config = os.path.join(self.tmp.name, "recipe.json")
+        with open(config, "w") as f:
+            json.dump(recipe, f)
+        out = os.path.join(self.tmp.name, "out")
+        res = alad("train", "--config", config, "--out", out, "--threads", "2")
+        self.assertEqual(res.returncode, 0, res.stderr)
+        self.assertIn('senses: ["cell","drive"]; 10 network inputs', res.stdout + res.stderr)
+        self.assertIn("worlds: 16 of 6x6 drawn anew every generation", res.stdout + res.stderr)
+        with open(os.path.join(out, "best.json")) as f:
+            best = json.load(f)
+        self.assertEqual(best["agent"]["senses"], ["cell", "drive"])
+        self.assertEqual(best["worlds"][0]["resample_every"], 1)
+        worlds = os.path.join(self.tmp.name, "unseen.json")
+        with open(worlds, "w") as f:
+            json.dump([{"generate": {"rows": 9, "cols": 7, "count": 5, "seed": 77}},
+                       {"layout": ["H00E", "0000"], "topology": "bounded"}], f)
+        r = alad("evaluate", "--genome", os.path.join(out, "best.json"), "--world", worlds)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        lives = json.loads(r.stdout)["lives"]
+        self.assertEqual(len(lives), 6)
+        self.assertEqual(lives[0]["inputs"][5:], ["drive_here", "drive_north", "drive_east",
+                                                  "drive_south", "drive_west"])
+        # Every step says what was sensed; each drive input is 0 or 1.
+        for life in lives:
+            for step in life["steps"]:
+                self.assertEqual(len(step["inputs"]), 10)
+                self.assertTrue(all(x in (0, 1) for x in step["inputs"][5:]))
+        # A configuration whose agent senses otherwise is refused, naming the field.
+        other = os.path.join(self.tmp.name, "other.json")
+        with open(other, "w") as f:
+            json.dump({"agent": {"senses": ["cell", "smell"]},
+                       "network": recipe["network"]}, f)
+        r = alad("evaluate", "--genome", os.path.join(out, "best.json"), "--config", other)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("agent.senses", r.stderr)
+
+    def test_worlds_bound_knows_what_any_agent_could_do(self):
+        worlds = os.path.join(self.tmp.name, "rings.json")
+        with open(worlds, "w") as f:
+            json.dump([{"layout": ["H000E0000"]}, {"layout": ["H0000E00000"]},
+                       {"layout": ["H000"]}], f)
+        r = alad("worlds", "--bound", "--world", worlds, "--json")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        b = json.loads(r.stdout)
+        # Energy 4 steps from home is enough, 5 is not, none is not.
+        self.assertEqual(b["each"], [True, False, False])
+        self.assertEqual(b["survivable"], 1)
+        self.assertEqual(b["blind"]["survivable"], 1)
+        r = alad("worlds", "--bound", "--world", worlds)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("1 survivable (33.3%)", r.stdout)
+        r = alad("worlds", "--world", worlds)
+        self.assertIn("world 2 (torus, start [0, 0])", r.stdout)
+        r = alad("worlds", "--test")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("--test needs --config with test_worlds", r.stderr)
+
+
 class CommandLineTest(unittest.TestCase):
     def test_help_on_every_subcommand(self):
         for args in (["--help"], ["train", "--help"], ["evaluate", "--help"], ["serve", "--help"],
