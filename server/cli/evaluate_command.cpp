@@ -146,7 +146,9 @@ int evaluate_main(const EvaluateOptions& o) {
     return 0;
   }
   // For reading: still JSON, one step a line.
-  std::cout << "{\"age\": " << record["age"] << ", \"cause\": " << record["cause"]
+  std::cout << "{";
+  if (record.contains("inputs")) std::cout << "\"inputs\": " << record["inputs"].dump() << ",\n ";
+  std::cout << "\"age\": " << record["age"] << ", \"cause\": " << record["cause"]
             << ", \"steps\": [";
   const auto& steps = record["steps"];
   for (std::size_t i = 0; i < steps.size(); ++i)
