@@ -1080,7 +1080,8 @@ class CeilingTest(DaemonTestCase):
         expected = json.loads(cli.stdout)
         big_id = d.submit(big)
         t0 = time.perf_counter()
-        status, _, first = d.get("/api/v1/jobs/%d/ceiling" % big_id)
+        # The first answer is the search (seconds for 200 10x10 worlds, more on a loaded machine).
+        status, _, first = d.get("/api/v1/jobs/%d/ceiling" % big_id, timeout=180)
         searched = time.perf_counter() - t0
         self.assertEqual(status, 200, first)
         self.assertEqual((first["worlds"], first["survivable"], first["for_ever"],

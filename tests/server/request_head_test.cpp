@@ -101,7 +101,6 @@ TEST(server_request_head, LanesFollowTheDecodedPath) {
   EXPECT_EQ(lane("GET /api/v1/jobs/1/event%73?token=x HTTP/1.1\r\n\r\n"), Lane::stream);
   EXPECT_EQ(lane("GET /api/v1/jobs/1/stats?run=0 HTTP/1.1\r\n\r\n"), Lane::heavy);
   EXPECT_EQ(lane("GET /api/v1/jobs/1/best/life HTTP/1.1\r\n\r\n"), Lane::heavy);
-  EXPECT_EQ(lane("GET /api/v1/jobs/1/ceiling?worlds=test HTTP/1.1\r\n\r\n"), Lane::heavy);
   EXPECT_EQ(lane("POST /api/v1/evaluate HTTP/1.1\r\n\r\n"), Lane::heavy);
   EXPECT_EQ(lane("GET /api/v1/jobs HTTP/1.1\r\n\r\n"), Lane::api);
   EXPECT_EQ(lane("GET /api/v1/jobs/1 HTTP/1.1\r\n\r\n"), Lane::api);

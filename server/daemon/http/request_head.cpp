@@ -201,8 +201,7 @@ HeadScan scan_request_head(std::string_view buffer, const HeadLimits& limits) {
 namespace ala::daemon {
 
 Lane lane_of(const RequestHead& head) {
-  // The routes of api.cpp: /api/v1/jobs/{id}/events, /stats, /best/life, /ceiling (a search
-  // on its first request); /api/v1/evaluate.
+  // The routes of api.cpp: /api/v1/jobs/{id}/events, /stats, /best/life; /api/v1/evaluate.
   constexpr std::string_view kJobs = "/api/v1/jobs/";
   const std::string_view path = head.path;
   if (head.method == "POST" && path == "/api/v1/evaluate") return Lane::heavy;
@@ -212,7 +211,7 @@ Lane lane_of(const RequestHead& head) {
   if (slash == std::string_view::npos) return Lane::api;
   const std::string_view tail = rest.substr(slash);
   if (tail == "/events") return Lane::stream;
-  if (tail == "/stats" || tail == "/best/life" || tail == "/ceiling") return Lane::heavy;
+  if (tail == "/stats" || tail == "/best/life") return Lane::heavy;
   return Lane::api;
 }
 
