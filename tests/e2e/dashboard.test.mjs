@@ -1175,6 +1175,9 @@ async function main() {
       await shot(page, '33-daemon-back');
       await api('POST', `/api/v1/jobs/${a}/cancel`, undefined, OWN);
       await page.locator('#job-status .badge', { hasText: 'cancelled' }).waitFor({ timeout: 15000 });
+      // Leave the page before the daemon goes: a poll still in flight would otherwise fail in
+      // the next step, whose console must stay clean.
+      await page.goto('about:blank');
       await stopOwn();
     }, page);
   }
