@@ -82,13 +82,23 @@ add_library(ala_daemon STATIC
   serve_command.cpp
   serve_options.cpp
   store/config_cache.cpp
-  store/sqlite/database.cpp
-  store/sqlite/schema.cpp
-  store/sqlite/sqlite_store.cpp
-  store/sqlite/study_store.cpp
+  store/job_lifecycle.cpp
   store/study_cache.cpp
   store/study_records.cpp
-  store/storage_health.cpp
+  store/sqlite/database.cpp
+  store/sqlite/schema.cpp
+  store/sqlite/sqlite_genomes.cpp
+  store/sqlite/sqlite_idempotency.cpp
+  store/sqlite/sqlite_jobs.cpp
+  store/sqlite/sqlite_progress.cpp
+  store/sqlite/sqlite_queue.cpp
+  store/sqlite/sqlite_session.cpp
+  store/sqlite/sqlite_stats_events.cpp
+  store/sqlite/sqlite_store.cpp
+  store/sqlite/sqlite_studies.cpp
+  store/sqlite/sqlite_values.cpp
+  store/sqlite/storage_health.cpp
+  store/sqlite/study_sql.cpp
   store/postgres/lease_keeper.cpp
   store/postgres/postgres_notifications.cpp
   store/postgres/postgres_schema.cpp

@@ -32,7 +32,7 @@
 #include "daemon/store/sqlite/database.hpp"
 #include "daemon/store/sqlite/schema.hpp"
 #include "daemon/store/sqlite/sqlite_store.hpp"
-#include "daemon/store/storage_health.hpp"
+#include "daemon/store/sqlite/storage_health.hpp"
 
 namespace ala {
 namespace {

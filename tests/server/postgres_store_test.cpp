@@ -1,6 +1,7 @@
-// PostgresStore on a real PostgreSQL server (TempPostgres): the schema's preparation and
-// refusals, the same answers as the SQLite store for the same calls, claims that skip what
-// another node holds, leases that expire and are renewed, and fencing by attempt.
+// What only the PostgreSQL store does, on a real server (TempPostgres): the schema's preparation
+// and refusals, claims that skip what another node holds, leases that expire and are renewed,
+// and fencing by attempt. The answers both stores give are the JobStore contract's
+// (job_store_contract_test.cpp).
 #include "daemon/store/postgres/postgres_store.hpp"
 
 #include <thread>
@@ -9,9 +10,6 @@
 #include <nlohmann/json.hpp>
 #include <pqxx/pqxx>
 
-#include "daemon/http/views.hpp"
-#include "daemon/store/sqlite/schema.hpp"
-#include "daemon/store/sqlite/sqlite_store.hpp"
 #include "daemon/store/postgres/postgres_schema.hpp"
 #include "temp_dir.hpp"
 #include "temp_postgres.hpp"
@@ -21,7 +19,6 @@ namespace {
 
 using namespace std::chrono_literals;
 using testing::PostgresTest;
-using testing::TempDir;
 
 JobConfigPtr small_config(int runs = 2, StopWhenSolved mode = StopWhenSolved::run) {
   nlohmann::json j = {{"runs", runs},
@@ -56,14 +53,6 @@ RunProgress generations(int run, int from, int to) {
   p.run = run;
   for (int g = from; g <= to; ++g) p.stats.push_back(stats(run, g));
   return p;
-}
-
-BestGenome genome(int fitness, int generation) {
-  BestGenome b;
-  b.fitness = fitness;
-  b.generation = generation;
-  for (int i = 0; i < 40; ++i) b.genes.push_back(std::sin(i + fitness) / 3.0);
-  return b;
 }
 
 std::vector<std::uint8_t> checkpoint_bytes(int seed) {
@@ -142,131 +131,6 @@ TEST_F(server_postgres_store, RedactsPasswords) {
   EXPECT_EQ(redacted_url("postgresql://ala@db/ala"), "postgresql://ala@db/ala");
   EXPECT_TRUE(is_postgres_url("postgres://x"));
   EXPECT_FALSE(is_postgres_url("./ala.db"));
-}
-
-// The same calls on the SQLite store and on this one give the same answers (timestamps and
-// wall times aside, which depend on the clock).
-TEST_F(server_postgres_store, AnswersAsTheSqliteStoreDoes) {
-  TempDir dir;
-  const std::string path = dir.file("twin.db");
-  prepare_database(path);
-  SqliteStore lite(path);
-  PostgresStore pg(node("n1"));
-
-  auto same_job = [&](std::int64_t id) {
-    auto a = lite.job(id);
-    auto b = pg.job(id);
-    ASSERT_EQ(a.has_value(), b.has_value());
-    if (!a) return;
-    nlohmann::json ja = to_json(*a), jb = to_json(*b);
-    for (auto* j : {&ja, &jb}) {
-      for (const char* k : {"created_at", "started_at", "finished_at"}) (*j)[k] = j->contains(k) && !(*j)[k].is_null();
-      for (auto& r : (*j)["runs"])
-        for (const char* k : {"started_at", "finished_at", "wall_ms"}) r[k] = !r[k].is_null();
-    }
-    EXPECT_EQ(ja.dump(), jb.dump());
-  };
-  auto same_events = [&](std::int64_t id) {
-    auto a = lite.events(id, 0, 10000);
-    auto b = pg.events(id, 0, 10000);
-    ASSERT_EQ(a.size(), b.size());
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      EXPECT_EQ(a[i].kind, b[i].kind);
-      EXPECT_EQ(a[i].run, b[i].run);
-      EXPECT_EQ(a[i].generation, b[i].generation);
-      EXPECT_EQ(a[i].data, b[i].data);
-    }
-  };
-
-  const std::vector<std::pair<JobConfigPtr, std::optional<std::string>>> submissions = {
-      {small_config(3), "key"}, {small_config(2, StopWhenSolved::job), std::nullopt}};
-  for (const auto& [config, key] : submissions) {
-    const auto ra = lite.submit(config, key);
-    const auto rb = pg.submit(config, key);
-    EXPECT_EQ(ra.job.id, rb.job.id);
-  }
-  EXPECT_THROW(pg.submit(small_config(5), std::string("key")), IdempotencyConflict);
-  EXPECT_FALSE(pg.submit(small_config(3), std::string("key")).created);
-
-  // Job 1: run 0 improves and checkpoints, run 1 completes, run 2 is cancelled while queued.
-  auto ua = lite.claim();
-  auto ub = pg.claim();
-  ASSERT_TRUE(ua && ub);
-  EXPECT_EQ(ua->runs, ub->runs);
-  EXPECT_EQ(ub->attempt, 1);
-  EXPECT_EQ(job_config_to_json(*ub->config), job_config_to_json(*ua->config));
-  RunProgress p0 = generations(0, 1, 3);
-  p0.best = genome(14, 2);
-  p0.checkpoint = checkpoint_bytes(1);
-  std::vector<RunProgress> batch{p0};
-  EXPECT_FALSE(lite.record(*ua, batch));
-  EXPECT_FALSE(pg.record(*ub, batch));
-  auto ua1 = lite.claim();
-  auto ub1 = pg.claim();
-  ASSERT_TRUE(ua1 && ub1);
-  EXPECT_EQ(ua1->runs, ub1->runs);
-  RunProgress p1 = generations(1, 1, 5);
-  p1.best = genome(20, 5);
-  p1.solved = true;
-  p1.release_as = Status::completed;
-  batch = {p1};
-  lite.record(*ua1, batch);
-  pg.record(*ub1, batch);
-  same_job(1);
-  EXPECT_EQ(lite.cancel(1), CancelResult::cancelled);
-  EXPECT_EQ(pg.cancel(1), CancelResult::cancelled);
-  EXPECT_EQ(pg.cancel(1), CancelResult::already_cancelled);
-  same_job(1);
-  // Run 0 rewinds to generation 2, then lets go: the job ends cancelled.
-  lite.rewind(*ua, 0, 2, genome(14, 2));
-  pg.rewind(*ub, 0, 2, genome(14, 2));
-  RunProgress release;
-  release.run = 0;
-  release.release_as = Status::queued;
-  batch = {release};
-  EXPECT_TRUE(lite.record(*ua, batch));
-  EXPECT_TRUE(pg.record(*ub, batch));
-  same_job(1);
-  same_events(1);
-  EXPECT_EQ(lite.stats(1, std::nullopt, std::nullopt, 100)->size(), 7u);
-  auto sa = *lite.stats(1, std::nullopt, std::nullopt, 100);
-  auto sb = *pg.stats(1, std::nullopt, std::nullopt, 100);
-  ASSERT_EQ(sa.size(), sb.size());
-  for (std::size_t i = 0; i < sa.size(); ++i) EXPECT_EQ(to_json(sa[i]).dump(), to_json(sb[i]).dump());
-  EXPECT_EQ(sb[0].std, stats(0, 1).std);
-  EXPECT_EQ(sb[0].best, 11.5);
-  EXPECT_EQ(sb[0].test_mean, stats(0, 1).test_mean);
-  EXPECT_FALSE(sb[1].test_mean.has_value());
-  EXPECT_EQ(sb[0].agent_steps, stats(0, 1).agent_steps);
-  EXPECT_EQ(pg.stats(1, 1, 3, 10)->size(), 2u);
-  EXPECT_FALSE(pg.stats(42, std::nullopt, std::nullopt, 10).has_value());
-  auto ba = lite.best(1, std::nullopt);
-  auto bb = pg.best(1, std::nullopt);
-  ASSERT_TRUE(ba && bb);
-  EXPECT_EQ(bb->genes, ba->genes);
-  EXPECT_EQ(bb->run, 1);
-  EXPECT_EQ(pg.best(1, 0)->generation, 2);
-
-  // Job 2, lockstep: claimed whole; a failure fails it.
-  auto la = lite.claim();
-  auto lb = pg.claim();
-  ASSERT_TRUE(la && lb);
-  EXPECT_EQ(lb->runs, (std::vector<int>{0, 1}));
-  lite.fail(*la, "boom");
-  pg.fail(*lb, "boom");
-  same_job(2);
-  same_events(2);
-  EXPECT_FALSE(pg.claim().has_value());
-
-  EXPECT_EQ(lite.remove(2), DeleteResult::deleted);
-  EXPECT_EQ(pg.remove(2), DeleteResult::deleted);
-  EXPECT_EQ(pg.remove(2), DeleteResult::not_found);
-  EXPECT_FALSE(pg.job_exists(2));
-  const StoreCounts ca = lite.counts(), cb = pg.counts();
-  EXPECT_EQ(ca.jobs_by_status, cb.jobs_by_status);
-  EXPECT_EQ(pg.jobs(std::nullopt, 10, std::nullopt).size(), 1u);
-  EXPECT_EQ(pg.jobs(Status::cancelled, 10, std::nullopt).size(), 1u);
-  EXPECT_EQ(pg.jobs(std::nullopt, 10, 1).size(), 0u);
 }
 
 TEST_F(server_postgres_store, CheckpointsRoundTrip) {

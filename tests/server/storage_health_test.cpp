@@ -1,6 +1,6 @@
 // StorageHealth on real files: a file moved away and back, deleted, replaced; a failed write;
 // a real SQLite database deleted under a store that still reads it.
-#include "daemon/store/storage_health.hpp"
+#include "daemon/store/sqlite/storage_health.hpp"
 
 #include <filesystem>
 #include <fstream>

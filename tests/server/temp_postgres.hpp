@@ -31,7 +31,14 @@ class TempPostgres {
   }
   static const std::string& skip_reason() { return skip_reason_storage(); }
 
-  ~TempPostgres() { std::system(("'" + script() + "' stop '" + dir_ + "' >/dev/null 2>&1").c_str()); }
+  ~TempPostgres() {
+    std::string command = "'";  // appended, not concatenated: GCC 12 warns (-Wrestrict) wrongly
+    command += script();
+    command += "' stop '";
+    command += dir_;
+    command += "' >/dev/null 2>&1";
+    std::system(command.c_str());
+  }
   TempPostgres(const TempPostgres&) = delete;
   TempPostgres& operator=(const TempPostgres&) = delete;
 

@@ -18,7 +18,7 @@
 #include "daemon/jobs/metrics.hpp"
 #include "daemon/jobs/scheduler.hpp"
 #include "daemon/store/job_store.hpp"
-#include "daemon/store/storage_health.hpp"
+#include "daemon/store/sqlite/storage_health.hpp"
 #include "study/study.hpp"
 
 namespace ala::daemon {

@@ -28,7 +28,7 @@
 #include "daemon/jobs/event_hub.hpp"
 #include "daemon/jobs/metrics.hpp"
 #include "daemon/store/job_store.hpp"
-#include "daemon/store/storage_health.hpp"
+#include "daemon/store/sqlite/storage_health.hpp"
 
 namespace ala::daemon {
 

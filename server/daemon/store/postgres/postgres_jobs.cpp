@@ -1,6 +1,7 @@
 // Jobs: submitting (with an idempotency key), reading, listing, cancelling, deleting, counting.
 #include <nlohmann/json.hpp>
 
+#include "daemon/store/job_lifecycle.hpp"
 #include "daemon/store/postgres/postgres_session.hpp"
 #include "daemon/store/postgres/postgres_values.hpp"
 
@@ -38,7 +39,7 @@ std::int64_t PostgresStore::Session::insert_job(pqxx::transaction_base& tx,
                  "FROM unnest($2::bigint[]) WITH ORDINALITY AS t(s, n)",
                  id, seed_array);
   // A new job: no other transaction sees it yet, so no event lock is needed.
-  add_event(tx, id, job_status_event(id, Status::queued));
+  for (const JobEvent& e : lifecycle::submitted(id)) add_event(tx, id, e);
   return id;
 }
 
@@ -97,12 +98,7 @@ JobSummary PostgresStore::Session::load_job(pqxx::transaction_base& tx, std::int
               "SELECT count(DISTINCT job_id) FROM runs WHERE status = 'queued' AND job_id < $1", id)[0]
             .as<std::int64_t>() +
         1;
-  for (const RunSummary& run : j.runs) {
-    if (run.best && (!j.best || *run.best > *j.best)) {
-      j.best = run.best;
-      j.best_run = run.run;
-    }
-  }
+  lifecycle::summarise_best(j);
   return j;
 }
 
@@ -163,20 +159,18 @@ CancelResult PostgresStore::Session::cancel_in_transaction(pqxx::transaction_bas
   lock_all_runs(tx, job);
   lock_job_events(tx, job);
   const pqxx::result s = tx.exec_params("SELECT status FROM jobs WHERE id = $1 FOR UPDATE", job);
-  if (s.empty()) return CancelResult::not_found;
-  const Status status = status_field(s[0][0]);
-  if (status == Status::cancelled) return CancelResult::already_cancelled;
-  if (is_terminal(status)) return CancelResult::finished;
+  if (auto refused = lifecycle::cancel_refused(s.empty() ? std::nullopt
+                                                         : std::optional(status_field(s[0][0]))))
+    return *refused;
   // The schema's trigger tells every node (ala_cancel), whose workers stop the job's runs.
   tx.exec_params("UPDATE jobs SET status = 'cancelled' WHERE id = $1", job);
   const pqxx::result queued = tx.exec_params(
       "SELECT run, generation FROM runs WHERE job_id = $1 AND status = 'queued' ORDER BY run", job);
-  for (const pqxx::row& row : queued) {
-    const int run = row[0].as<int>();
-    set_run_status(tx, job, run, Status::cancelled);
-    add_event(tx, job, run_status_event(job, run, Status::cancelled, row[1].as<int>()));
-  }
-  if (!finish_job_if_done(tx, job)) add_event(tx, job, job_status_event(job, Status::cancelled));
+  std::vector<lifecycle::RunAt> runs;
+  for (const pqxx::row& row : queued) runs.push_back({row[0].as<int>(), row[1].as<int>()});
+  for (const lifecycle::RunAt& r : runs) set_run_status(tx, job, r.run, Status::cancelled);
+  for (const JobEvent& e : lifecycle::cancelled(job, runs)) add_event(tx, job, e);
+  if (!finish_job_if_done(tx, job)) add_event(tx, job, lifecycle::cancel_without_end(job));
   return CancelResult::cancelled;
 }
 
@@ -188,9 +182,10 @@ DeleteResult PostgresStore::Session::remove(std::int64_t job) {
       "SELECT j.status, (SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status = "
       "'running') FROM jobs j WHERE j.id = $1 FOR UPDATE",
       job);
-  if (s.empty()) return DeleteResult::not_found;
-  if (status_field(s[0][0]) == Status::running || s[0][1].as<std::int64_t>() > 0)
-    return DeleteResult::running;
+  if (auto refused = lifecycle::delete_refused(
+          s.empty() ? std::nullopt : std::optional(status_field(s[0][0])),
+          s.empty() ? 0 : s[0][1].as<std::int64_t>()))
+    return *refused;
   tx.exec_params("DELETE FROM jobs WHERE id = $1", job);
   tx.commit();
   configs_.forget(job);

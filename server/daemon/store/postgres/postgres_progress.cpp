@@ -3,6 +3,7 @@
 // so a unit whose lease was taken over writes nothing.
 #include <algorithm>
 
+#include "daemon/store/job_lifecycle.hpp"
 #include "daemon/store/postgres/postgres_session.hpp"
 #include "daemon/store/postgres/postgres_values.hpp"
 
@@ -61,17 +62,14 @@ bool PostgresStore::Session::record(const WorkUnit& unit, std::span<const RunPro
                      job, p.run, Nullable(last).get(), Nullable(last_mean).get(), p.solved);
     if (p.checkpoint) write_checkpoint(tx, job, p.run, *p.checkpoint);
     if (p.release_as) {
-      Status release = *p.release_as;
-      if (release == Status::queued &&
-          status_field(tx.exec_params1("SELECT status FROM jobs WHERE id = $1", job)[0]) ==
-              Status::cancelled)
-        release = Status::cancelled;  // a job cancelled meanwhile keeps no queued runs
+      const Status release = lifecycle::released_as(
+          *p.release_as, status_field(tx.exec_params1("SELECT status FROM jobs WHERE id = $1", job)[0]));
       set_run_status(tx, job, p.run, release);
       const int generation =
           tx.exec_params1("SELECT generation FROM runs WHERE job_id = $1 AND run = $2", job,
                           p.run)[0]
               .as<int>();
-      add_event(tx, job, run_status_event(job, p.run, release, generation));
+      add_event(tx, job, lifecycle::released(job, p.run, release, generation));
       released_terminal = released_terminal || is_terminal(release);
     }
   }

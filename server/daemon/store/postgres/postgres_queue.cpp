@@ -2,6 +2,7 @@
 // whose lease expired, and the fencing that every write of a unit starts with.
 #include <algorithm>
 
+#include "daemon/store/job_lifecycle.hpp"
 #include "daemon/store/postgres/postgres_session.hpp"
 #include "daemon/store/postgres/postgres_values.hpp"
 
@@ -32,8 +33,7 @@ std::optional<WorkUnit> PostgresStore::Session::claim() {
   WorkUnit unit;
   unit.job_id = next[0][0].as<std::int64_t>();
   unit.config = configs_.get(unit.job_id, next[0][3].as<std::string>());
-  // The one place that decides how a job's runs are worked on.
-  if (unit.config->stop_when_solved == StopWhenSolved::job) {
+  if (lifecycle::claims_whole_job(*unit.config)) {
     // A lockstep job is claimed whole: every open run, each free, or none.
     const pqxx::result open = tx.exec_params(
         "SELECT run, status = 'queued' OR lease_expires_at < now() FROM runs "
@@ -61,17 +61,18 @@ std::optional<WorkUnit> PostgresStore::Session::claim() {
       "attempt = $3, lease_owner = $4, lease_expires_at = now() + $5 * interval '1 millisecond' "
       "WHERE job_id = $1 AND run = ANY($2::int[]) RETURNING run, generation",
       unit.job_id, runs, unit.attempt, node_.id, std::int64_t(node_.lease.count()));
-  std::vector<std::pair<int, int>> generations;
-  for (const pqxx::row& row : claimed) generations.emplace_back(row[0].as<int>(), row[1].as<int>());
-  std::sort(generations.begin(), generations.end());
-  for (auto [run, generation] : generations)
-    add_event(tx, unit.job_id, run_status_event(unit.job_id, run, Status::running, generation));
-  const pqxx::result started = tx.exec_params(
-      "UPDATE jobs SET status = 'running', started_at = " ALA_PG_NOW
-      " WHERE id = $1 AND status = 'queued' RETURNING id",
-      unit.job_id);
-  if (!started.empty())
-    add_event(tx, unit.job_id, job_status_event(unit.job_id, Status::running));
+  std::vector<lifecycle::RunAt> started;
+  for (const pqxx::row& row : claimed) started.push_back({row[0].as<int>(), row[1].as<int>()});
+  std::sort(started.begin(), started.end(),
+            [](const lifecycle::RunAt& a, const lifecycle::RunAt& b) { return a.run < b.run; });
+  // Two nodes may claim runs of one queued job at once: the job starts (lifecycle's
+  // claim_starts_job) for the one whose update finds it still queued.
+  const bool starts = !tx.exec_params("UPDATE jobs SET status = 'running', started_at = " ALA_PG_NOW
+                                      " WHERE id = $1 AND status = 'queued' RETURNING id",
+                                      unit.job_id)
+                           .empty();
+  for (const JobEvent& e : lifecycle::claimed(unit.job_id, starts, started))
+    add_event(tx, unit.job_id, e);
   tx.commit();
   return unit;
 }

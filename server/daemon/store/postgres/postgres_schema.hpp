@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "daemon/store/sqlite/schema.hpp"
+#include "daemon/store/migration.hpp"
 
 namespace ala::daemon {
 

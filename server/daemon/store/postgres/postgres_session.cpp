@@ -1,5 +1,6 @@
 #include "daemon/store/postgres/postgres_session.hpp"
 
+#include "daemon/store/job_lifecycle.hpp"
 #include "daemon/store/postgres/postgres_values.hpp"
 
 namespace ala::daemon {
@@ -51,8 +52,7 @@ void PostgresStore::Session::set_run_status(pqxx::transaction_base& tx, std::int
                  "finished_at = CASE WHEN $4 THEN " ALA_PG_NOW " ELSE NULL END "
                  "WHERE job_id = $1 AND run = $2",
                  job, run, to_string(s), is_terminal(s));
-  // A finished run is never resumed: its checkpoint is dead weight.
-  if (is_terminal(s))
+  if (!lifecycle::keeps_checkpoint(s))
     tx.exec_params("DELETE FROM checkpoints WHERE job_id = $1 AND run = $2", job, run);
 }
 
@@ -62,20 +62,20 @@ bool PostgresStore::Session::finish_job_if_done(pqxx::transaction_base& tx, std:
       "(SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status IN ('queued', 'running')), "
       "(SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status = 'cancelled'), "
       "(SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status = 'failed'), "
-      "(SELECT max(best_fitness) FROM runs r WHERE r.job_id = j.id) "
+      "(SELECT max(best_fitness) FROM runs r WHERE r.job_id = j.id), j.config "
       "FROM jobs j WHERE j.id = $1",
       job);
-  if (s.empty() || s[0][1].as<bool>() || s[0][2].as<std::int64_t>() != 0) return false;
-  Status final = Status::completed;
-  if (status_field(s[0][0]) == Status::cancelled || s[0][3].as<std::int64_t>() > 0)
-    final = Status::cancelled;
-  else if (s[0][4].as<std::int64_t>() > 0)
-    final = Status::failed;
+  if (s.empty()) return false;
+  const lifecycle::RunTally runs{s[0][2].as<std::int64_t>(), s[0][3].as<std::int64_t>(),
+                                 s[0][4].as<std::int64_t>()};
+  const std::optional<Status> final =
+      lifecycle::job_end(status_field(s[0][0]), s[0][1].as<bool>(), runs);
+  if (!final) return false;
   const std::optional<std::int64_t> best = opt_int64(s[0][5]);
+  const JobConfigPtr config = configs_.get(job, s[0][6].as<std::string>());
   tx.exec_params("UPDATE jobs SET status = $2, finished_at = " ALA_PG_NOW " WHERE id = $1", job,
-                 to_string(final));
-  add_event(tx, job, job_status_event(job, final));
-  add_event(tx, job, end_event(job, final, best ? std::optional<int>(int(*best)) : std::nullopt));
+                 to_string(*final));
+  for (const JobEvent& e : lifecycle::ended(job, *final, best, *config)) add_event(tx, job, e);
   return true;
 }
 

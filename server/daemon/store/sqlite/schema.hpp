@@ -6,33 +6,16 @@
 
 #include <cstdint>
 #include <span>
-#include <stdexcept>
 #include <string>
 
-namespace ala::daemon {
+#include "daemon/store/migration.hpp"
 
-struct Migration {
-  int version;       // the schema version after it is applied
-  const char* name;  // its file name
-  const char* sql;
-};
+namespace ala::daemon {
 
 // Defined in the file generated from migrations/ at build time.
 std::span<const Migration> embedded_migrations();
 
 inline constexpr std::int32_t kApplicationId = 0x414C4144;  // "ALAD"
-
-// The database was refused: not SQLite, not ALA's, damaged, or of a newer schema. The file was
-// not modified.
-class SchemaRefused : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-struct PreparedDatabase {
-  int version_before = 0;  // 0 for a new database
-  int version = 0;
-};
 
 // Creates the database if `path` does not exist (or is empty), refuses it with SchemaRefused if
 // it is not a usable ALA database, and applies the migrations it lacks, each in its own

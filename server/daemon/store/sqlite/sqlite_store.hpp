@@ -15,7 +15,7 @@
 
 #include "daemon/store/config_cache.hpp"
 #include "daemon/store/job_store.hpp"
-#include "daemon/store/storage_health.hpp"
+#include "daemon/store/sqlite/storage_health.hpp"
 #include "daemon/store/study_cache.hpp"
 
 namespace ala::daemon {
@@ -61,16 +61,16 @@ class SqliteStore final : public JobStore {
   bool record(const WorkUnit& unit, std::span<const RunProgress> progress) override;
   void fail(const WorkUnit& unit, const std::string& message) override;
 
-  // Connections opened so far are closed rather than lent again: after the file was read-only
+  // Sessions opened so far are closed rather than lent again: after the file was read-only
   // SQLite had opened them read-only, and they would stay so.
   void renew();
 
  private:
-  class Connection;  // one SQLite connection and the store's SQL (sqlite_store.cpp)
-  class Lease;       // a connection borrowed for one call
+  class Session;  // one SQLite connection and the store's SQL (sqlite_session.hpp)
+  class Lease;    // a session borrowed for one call
 
   Lease lease();
-  void put_back(std::unique_ptr<Connection> c, std::uint64_t generation);
+  void put_back(std::unique_ptr<Session> c, std::uint64_t generation);
   template <class F>
   auto guarded(F&& call);
 
@@ -79,7 +79,7 @@ class SqliteStore final : public JobStore {
   ConfigCache configs_;
   StudyCache studies_;
   std::mutex mutex_;
-  std::vector<std::unique_ptr<Connection>> idle_;  // guarded by mutex_
+  std::vector<std::unique_ptr<Session>> idle_;  // guarded by mutex_
   std::uint64_t generation_ = 0;                   // guarded by mutex_: of renew()
 };
 

@@ -3,16 +3,13 @@
 #include <nlohmann/json.hpp>
 
 #include "daemon/store/job_store.hpp"
+#include "daemon/store/sqlite/sqlite_values.hpp"
 #include "daemon/store/sqlite/study_sql.hpp"
 
 namespace ala::daemon::sqlite_studies {
 namespace {
 
-Status status_column(const Statement& s, int col) {
-  auto status = status_from_string(s.text(col));
-  if (!status) throw DatabaseError(0, "unknown status in the database: " + s.text(col));
-  return *status;
-}
+using sqlite_values::status_column;
 
 #define ALA_STUDY_COLUMNS "id, name, definition, status, created_at"
 

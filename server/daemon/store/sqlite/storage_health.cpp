@@ -1,4 +1,4 @@
-#include "daemon/store/storage_health.hpp"
+#include "daemon/store/sqlite/storage_health.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
