@@ -164,6 +164,21 @@ struct CheckpointCodec {
 
 std::vector<std::uint8_t> Run::checkpoint() const { return CheckpointCodec::encode(*this); }
 
+bool Run::at_limit() const {
+  return finished_ && generation_ >= config_->ga.max_generations &&
+         !(solved_ && config_->stop_when_solved != StopWhenSolved::never);
+}
+
+std::vector<std::uint8_t> Run::continuation() const {
+  // A copy through the codec (a run holds its optimiser by pointer), bred as the last generation
+  // would have been: the random, optimiser and population state are the ones it left.
+  Run next = CheckpointCodec::decode(config_, index_, CheckpointCodec::encode(*this));
+  next.restored();
+  next.finished_ = false;
+  next.breed();
+  return CheckpointCodec::encode(next);
+}
+
 std::uint64_t Run::checkpoint_size(const JobConfig& config) {
   // The layout at the top of this file, field by field.
   constexpr std::uint64_t kHeader = sizeof kMagic + sizeof(std::uint32_t) +

@@ -166,22 +166,24 @@ GenerationStats Run::complete_generation() {
   finished_ = (solved_ && config_->stop_when_solved != StopWhenSolved::never) ||
               generation_ >= config_->ga.max_generations;
   copy_of_.clear();
-  if (!finished_) {
-    optimiser_->next_generation(population_, rng_, next_);
-    std::swap(population_, next_);
-    // Fresh worlds (world_resample.hpp) for the next generation.
-    const bool redrawn = redraws_at(*config_, generation_ + 1);
-    if (redrawn)
-      env_ = std::make_shared<const Environment>(
-          *config_, training_worlds_at(*config_, seed_, generation_ + 1));
-    if (stochastic_ || redrawn) {
-      // New draws: what a genome scored last generation says nothing certain about this one.
-      std::fill(population_.fitness.begin(), population_.fitness.end(), kUnknownFitness);
-      mark_copies();
-      trials_ = draw_trials(*env_, seed_, generation_ + 1, TrialStream::training);
-    }
-  }
+  if (!finished_) breed();
   return s;
+}
+
+void Run::breed() {
+  optimiser_->next_generation(population_, rng_, next_);
+  std::swap(population_, next_);
+  // Fresh worlds (world_resample.hpp) for the next generation.
+  const bool redrawn = redraws_at(*config_, generation_ + 1);
+  if (redrawn)
+    env_ = std::make_shared<const Environment>(
+        *config_, training_worlds_at(*config_, seed_, generation_ + 1));
+  if (stochastic_ || redrawn) {
+    // New draws: what a genome scored last generation says nothing certain about this one.
+    std::fill(population_.fitness.begin(), population_.fitness.end(), kUnknownFitness);
+    mark_copies();
+    trials_ = draw_trials(*env_, seed_, generation_ + 1, TrialStream::training);
+  }
 }
 
 GenerationStats Run::step(ThreadPool& pool, const Clock& clock) {

@@ -14,6 +14,7 @@ ala_test(breeding_test breeding_test.cpp LIBS ala::core)
 ala_test(run_test run_test.cpp LIBS ala::core)
 ala_test(job_determinism_test job_determinism_test.cpp LIBS ala::core)
 ala_test(checkpoint_test checkpoint_test.cpp LIBS ala::core)
+ala_test(extend_test extend_test.cpp LIBS ala::core)
 ala_test(thread_pool_test thread_pool_test.cpp LIBS ala::core)
 
 # Not a test: regenerates tests/data/evolved_population.bin (see the file's header).

@@ -65,6 +65,14 @@ class Run {
   static Run restore(std::shared_ptr<const JobConfig> config, int index,
                      std::span<const std::uint8_t> checkpoint);
   std::vector<std::uint8_t> checkpoint() const;
+  // For extending a job: the checkpoint of this run as it would stand had its generation limit
+  // been higher, the next population bred. Restored under a configuration that differs only in
+  // a higher ga.max_generations, the run equals, bit for bit, the run that had that limit from
+  // the start. Costs a restore and a breeding.
+  // REQUIRES: at_limit().
+  std::vector<std::uint8_t> continuation() const;
+  // Finished at its generation limit: neither solved (where solving stops it) nor stopped early.
+  bool at_limit() const;
   // The exact size in bytes of checkpoint() for any run of `config`, known before the run
   // exists, so that a store can refuse a job whose checkpoints it could not hold.
   // REQUIRES: `config` came from parse_job_config.
@@ -107,6 +115,8 @@ class Run {
   TestResult test(int generation) const;
   // What a checkpoint does not hold, derived again after restoring one.
   void restored();
+  // After the last generation: the next population, bred from this one.
+  void breed();
 
   std::shared_ptr<const JobConfig> config_;
   std::shared_ptr<const Environment> env_;
