@@ -314,6 +314,65 @@ paths:
         "500": {$ref: "#/components/responses/Internal"}
         "503": {$ref: "#/components/responses/StorageUnavailable"}
 
+  /api/v1/jobs/{id}/extend:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    post:
+      tags: [jobs]
+      operationId: extendJob
+      summary: Extend a finished job to more generations
+      description: |
+        A completed or cancelled job goes on to a higher `max_generations`, continuing from its
+        checkpoints: its runs that stopped at their limit (or were cancelled) are queued again,
+        and the result equals, bit for bit, a job that had the higher `max_generations` from
+        the start. Solved runs stay as they are (a lockstep job is extended whole or not at
+        all). The job's configuration shows the new limit; its event log goes on after its
+        first `end` event, and ends with another.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              additionalProperties: false
+              required: [max_generations]
+              properties:
+                max_generations:
+                  type: integer
+                  maximum: 1000000
+                  description: Above the job's own.
+      responses:
+        "200":
+          description: The job, queued again.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Job"}
+        "400":
+          description: |
+            The body is not an object (`invalid_json`), or `max_generations` is missing, not an
+            integer, not above the job's, or another member is given (`invalid_parameter`,
+            `field` names it).
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Error"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409":
+          description: |
+            The job has not finished (`job_running`), or it failed or has no run that stopped at
+            its limit (`job_finished`).
+          content:
+            application/problem+json:
+              schema:
+                $ref: "#/components/schemas/Error"
+                properties:
+                  code: {enum: [job_running, job_finished]}
+        "411": {$ref: "#/components/responses/LengthRequired"}
+        "413": {$ref: "#/components/responses/BodyTooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "500": {$ref: "#/components/responses/Internal"}
+        "503": {$ref: "#/components/responses/StorageUnavailable"}
+
   /api/v1/jobs/{id}/stats:
     parameters:
       - $ref: "#/components/parameters/JobId"

@@ -27,6 +27,11 @@ add_test(NAME blackbox_faults
   COMMAND ${ALA_PYTHON_CHECK} ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.py
           --alad $<TARGET_FILE:alad> -v)
 set_tests_properties(blackbox_faults PROPERTIES TIMEOUT 300 LABELS blackbox)
+# Extending a finished job: 100 generations extended to 300 equal 300 from the start.
+add_test(NAME blackbox_extend
+  COMMAND ${ALA_PYTHON_CHECK} ${CMAKE_CURRENT_SOURCE_DIR}/extend_test.py
+          --alad $<TARGET_FILE:alad> -v)
+set_tests_properties(blackbox_extend PROPERTIES TIMEOUT 600 LABELS blackbox)
 
 # The checker that daemon_test.py runs on every response, tested on hand-made responses.
 add_test(NAME openapi_response_checker

@@ -496,6 +496,64 @@ TYPED_TEST(JobStoreContract, FailedRunsFailTheJobWithTheFirstReason) {
   EXPECT_EQ(this->store().cancel(1), CancelResult::finished);
 }
 
+// A finished job goes on under a higher limit: the runs that stopped at it (and cancelled ones)
+// are queued again with their checkpoints, a solved run stays; the log says so.
+TYPED_TEST(JobStoreContract, ExtendQueuesTheRunsThatStoppedAtTheirLimit) {
+  this->store().submit(small_config(3), std::nullopt);  // max_generations 5
+  EXPECT_EQ(this->store().extend(1, small_config(3)), ExtendResult::not_finished);
+  EXPECT_EQ(this->store().extend(2, small_config(3)), ExtendResult::not_found);
+  const WorkUnit u0 = this->claim(1, {0});
+  const WorkUnit u1 = this->claim(1, {1});
+  RunProgress at_limit = generations(0, 1, 5);
+  at_limit.release_as = Status::completed;
+  at_limit.checkpoint = std::vector<std::uint8_t>{7, 7};  // the continuation
+  record(this->store(), u0, {at_limit});
+  RunProgress solved = generations(1, 1, 3);
+  solved.solved = true;
+  solved.release_as = Status::completed;
+  record(this->store(), u1, {solved});
+  EXPECT_EQ(this->store().cancel(1), CancelResult::cancelled);  // run 2, still queued
+  ASSERT_EQ(this->store().job(1)->status, Status::cancelled);
+  EXPECT_EQ(this->store().checkpoint(u0, 0)->data, (std::vector<std::uint8_t>{7, 7}));
+  const std::size_t logged = log_of(this->store(), 1).size();
+
+  json longer = job_config_to_json(*small_config(3));
+  longer["ga"]["max_generations"] = 9;
+  const JobConfigPtr extended = config_of(longer);
+  EXPECT_EQ(this->store().extend(1, extended), ExtendResult::extended);
+  const JobSummary j = *this->store().job(1);
+  EXPECT_EQ(j.status, Status::queued);
+  EXPECT_FALSE(j.finished_at.has_value());
+  EXPECT_EQ(j.config->ga.max_generations, 9);
+  EXPECT_EQ(this->another_store()->job(1)->config->ga.max_generations, 9);
+  EXPECT_EQ(j.runs[0].status, Status::queued);
+  EXPECT_EQ(j.runs[1].status, Status::completed);  // solved
+  EXPECT_EQ(j.runs[2].status, Status::queued);
+  auto log = log_of(this->store(), 1);
+  ASSERT_EQ(log.size(), logged + 3);
+  EXPECT_EQ(log[logged], run_line(1, 0, "queued", 5));
+  EXPECT_EQ(log[logged + 1], run_line(1, 2, "queued", 0));
+  EXPECT_EQ(log[logged + 2], status_line(1, "queued"));
+  const WorkUnit again = this->claim(1, {0});
+  EXPECT_EQ(again.config->ga.max_generations, 9);
+  EXPECT_EQ(this->store().checkpoint(again, 0)->generation, 5);
+  EXPECT_EQ(this->store().extend(1, extended), ExtendResult::not_finished);
+}
+
+TYPED_TEST(JobStoreContract, ExtendRefusesFailedAndSolvedJobs) {
+  this->store().submit(small_config(1), std::nullopt);
+  this->store().fail(this->claim(1, {0}), "boom");
+  EXPECT_EQ(this->store().extend(1, small_config(1)), ExtendResult::failed);
+  this->store().submit(small_config(2, "job"), std::nullopt);
+  const WorkUnit u = this->claim(2, {0, 1});
+  RunProgress a = generations(0, 1, 2), b = generations(1, 1, 2);
+  a.solved = true;  // the lockstep job stopped when run 0 solved: nothing stopped at its limit
+  a.release_as = b.release_as = Status::completed;
+  record(this->store(), u, {a, b});
+  EXPECT_EQ(this->store().extend(2, small_config(2, "job")), ExtendResult::solved);
+  EXPECT_EQ(this->store().job(2)->status, Status::completed);
+}
+
 TYPED_TEST(JobStoreContract, JobsListNewestFirstByPagesAndCounts) {
   for (int i = 0; i < 5; ++i) this->store().submit(small_config(1), std::nullopt);
   const auto page1 = this->store().jobs(std::nullopt, 2, std::nullopt);

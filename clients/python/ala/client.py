@@ -184,6 +184,12 @@ class Client:
         """Cancels a job (its running runs stop after their generation): the Job."""
         return Job.from_json(self._json("cancelJob", path_params={"id": job_id}))
 
+    def extend(self, job_id, max_generations):
+        """Takes a finished job on to `max_generations` from its checkpoints (the result equals
+        a job that had that many from the start): the Job, queued again."""
+        return Job.from_json(self._json("extendJob", path_params={"id": job_id},
+                                        body={"max_generations": max_generations}))
+
     def delete(self, job_id):
         """Deletes a job that is not running, with everything it stored."""
         self._send("deleteJob", path_params={"id": job_id})

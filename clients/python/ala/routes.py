@@ -20,6 +20,7 @@ ROUTES = {
     "getJob": ("GET", "/api/v1/jobs/{id}", ()),
     "deleteJob": ("DELETE", "/api/v1/jobs/{id}", ()),
     "cancelJob": ("POST", "/api/v1/jobs/{id}/cancel", ()),
+    "extendJob": ("POST", "/api/v1/jobs/{id}/extend", ()),
     "getStats": ("GET", "/api/v1/jobs/{id}/stats",
                  ("run", "after", "limit", "cursor", "format")),
     "streamEvents": ("GET", "/api/v1/jobs/{id}/events", ("Last-Event-ID", "last_event_id")),

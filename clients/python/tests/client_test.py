@@ -220,6 +220,17 @@ class JobTest(ClientTestCase):
         self.client.delete(job.id)
         self.assertProblem(lambda: self.client.job(job.id), 404, "not_found")
 
+    def test_extend(self):
+        job = self.client.submit({"runs": 1, "seed": 2, "ga": {"population": 20, "max_generations": 5}})
+        self.client.wait(job.id, timeout=60)
+        extended = self.client.extend(job.id, 12)
+        self.assertEqual(extended.config["ga"]["max_generations"], 12)
+        done = self.client.wait(job.id, timeout=60)
+        self.assertEqual(done.status, "completed")
+        self.assertEqual(done.runs[0].generation, 12)
+        self.assertProblem(lambda: self.client.extend(job.id, 12), 400, "invalid_parameter",
+                           "max_generations")
+
     def test_service_routes(self):
         self.assertTrue(self.client.live())
         self.assertTrue(self.client.ready())

@@ -1,4 +1,5 @@
-// Jobs: the default configuration, submitting, listing, reading, cancelling and deleting jobs.
+// Jobs: the default configuration, submitting, listing, reading, cancelling, extending and
+// deleting jobs.
 #include <algorithm>
 #include <cstdint>
 #include <memory>
@@ -127,6 +128,57 @@ HttpResponse post_cancel(ApiContext& c, const HttpRequest& request, const RouteP
   return json_response(200, to_json(*job));
 }
 
+// The job's configuration with a higher ga.max_generations, from the body
+// {"max_generations": N}: the one field an extension changes.
+JobConfigPtr extended_config(const JobConfig& before, const json& body) {
+  if (!body.is_object()) raise(ErrorCode::invalid_json, "the body must be a JSON object");
+  for (const auto& [key, value] : body.items())
+    if (key != "max_generations")
+      raise(ErrorCode::invalid_parameter,
+            key + ": unknown member (an extension takes only max_generations)", key);
+  const auto it = body.find("max_generations");
+  if (it == body.end() || !it->is_number_integer())
+    raise(ErrorCode::invalid_parameter, "max_generations: must be an integer", "max_generations");
+  const std::int64_t n = it->get<std::int64_t>();
+  if (n <= before.ga.max_generations || n > 1000000)
+    raise(ErrorCode::invalid_parameter,
+          "max_generations: must be above the job's " +
+              std::to_string(before.ga.max_generations) + " and at most 1000000 (got " +
+              std::to_string(n) + ")",
+          "max_generations");
+  json j = job_config_to_json(before);
+  j["ga"]["max_generations"] = n;
+  return std::make_shared<const JobConfig>(parse_job_config(j));
+}
+
+HttpResponse post_extend(ApiContext& api, const HttpRequest& request, const RouteParams& params) {
+  const std::int64_t id = job_id_param(params);
+  const json body = parse_body(request, api.options.max_json_depth);
+  auto job = api.store.job(id);
+  if (!job) raise_no_such_job(id);
+  const JobConfigPtr config = extended_config(*job->config, body);
+  require_writable(api);
+  const std::string name = "job " + std::to_string(id);
+  switch (api.store.extend(id, config)) {
+    case ExtendResult::not_found: raise_no_such_job(id);
+    case ExtendResult::not_finished:
+      raise(ErrorCode::job_running, name + " has not finished; extend it once it has");
+    case ExtendResult::failed:
+      raise(ErrorCode::job_finished, name + " failed; a failed job is not extended");
+    case ExtendResult::solved:
+      raise(ErrorCode::job_finished,
+            name + " has no run that stopped at its limit (each was solved, or its job "
+                   "stopped when one was): extending it would change nothing");
+    case ExtendResult::extended: break;
+  }
+  spdlog::info("job {}: extended to {} generations", id, config->ga.max_generations);
+  api.hub.publish();
+  api.scheduler.wake();
+  job = api.store.job(id);
+  if (!job) raise_no_such_job(id);
+  return json_response(200, to_json(*job));
+}
+
 HttpResponse delete_job(ApiContext& c, const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
   require_writable(c);
@@ -158,6 +210,8 @@ void add_job_routes(Router& router, ApiContext& c) {
              [&c](const HttpRequest&, const RouteParams& p) { return delete_job(c, p); });
   router.add("POST", "/api/v1/jobs/{id}/cancel", Access::token,
              [&c](const HttpRequest& r, const RouteParams& p) { return post_cancel(c, r, p); });
+  router.add("POST", "/api/v1/jobs/{id}/extend", Access::token,
+             [&c](const HttpRequest& r, const RouteParams& p) { return post_extend(c, r, p); });
 }
 
 }  // namespace ala::daemon

@@ -18,11 +18,14 @@ void stream_job_events(JobStore& store, EventHub& hub, std::int64_t job,
     const std::uint64_t seen = hub.sequence();
     const std::vector<JobEvent> batch = store.events(job, last, kBatch);
     const bool exists = !batch.empty() || store.job_exists(job);
-    for (const JobEvent& e : batch) {
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      const JobEvent& e = batch[i];
       if (!write(format_sse(e))) return;
       last = e.id;
       last_write = Clock::now();
-      if (e.kind == EventKind::end) return;
+      // The stream ends with the job; a job extended since it ended goes on in the log.
+      if (e.kind == EventKind::end && i + 1 == batch.size() && store.events(job, e.id, 1).empty())
+        return;
     }
     if (!exists || hub.closed()) return;
     if (int(batch.size()) == kBatch) continue;

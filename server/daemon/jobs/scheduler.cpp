@@ -338,7 +338,11 @@ bool Scheduler::drive(const WorkUnit& unit) {
       generation = std::max(generation, run.generation());
     }
     if (!more) {
-      for (RunProgress& p : progress) p.release_as = Status::completed;
+      // A run that stopped at its limit leaves the checkpoint a job extension resumes from.
+      for (std::size_t k = 0; k < unit.runs.size(); ++k) {
+        progress[k].release_as = Status::completed;
+        if (job.runs()[k].at_limit()) progress[k].checkpoint = job.runs()[k].continuation();
+      }
       return flush(unit, progress);
     }
     const bool checkpoint_due = checkpoints.due(generation);

@@ -1,7 +1,8 @@
 // ConfigCache keeps each job's parsed configuration, so that a store parses a job's JSON at most
 // once per process: at submission (where it was validated), or the first time a job stored by
-// an earlier process is read. A configuration never changes, so entries are only ever added,
-// and dropped when their job is deleted. Thread-safe.
+// an earlier process is read. An entry keeps the canonical text it was parsed from: a job
+// extended (its ga.max_generations raised, perhaps by another process) reads back a new text and
+// is parsed again. Entries are dropped when their job is deleted. Thread-safe.
 #pragma once
 
 #include <cstdint>
@@ -24,7 +25,11 @@ class ConfigCache {
 
  private:
   std::mutex mutex_;
-  std::unordered_map<std::int64_t, std::shared_ptr<const JobConfig>> configs_;  // guarded
+  struct Entry {
+    std::string json;  // canonical: job_config_to_json(*config).dump()
+    std::shared_ptr<const JobConfig> config;
+  };
+  std::unordered_map<std::int64_t, Entry> configs_;  // guarded
 };
 
 }  // namespace ala::daemon

@@ -22,7 +22,9 @@ Status released_as(Status requested, Status job_status) {
   return requested;
 }
 
-bool keeps_checkpoint(Status run_status) { return !is_terminal(run_status); }
+bool keeps_checkpoint(Status run_status) {
+  return !is_terminal(run_status) || run_status == Status::cancelled;
+}
 
 JobEvent released(std::int64_t job, int run, Status status, int generation) {
   return run_status_event(job, run, status, generation);
@@ -49,6 +51,31 @@ std::optional<DeleteResult> delete_refused(std::optional<Status> job_status,
   if (!job_status) return DeleteResult::not_found;
   if (*job_status == Status::running || runs_running > 0) return DeleteResult::running;
   return std::nullopt;
+}
+
+std::optional<ExtendResult> extend_refused(std::optional<Status> job_status, std::int64_t open_runs) {
+  if (!job_status) return ExtendResult::not_found;
+  if (!is_terminal(*job_status) || open_runs > 0) return ExtendResult::not_finished;
+  if (*job_status == Status::failed) return ExtendResult::failed;
+  return std::nullopt;
+}
+
+bool extends_run(Status run_status, int generation, bool solved, const JobConfig& before) {
+  if (run_status == Status::cancelled) return true;
+  if (run_status != Status::completed || generation < before.ga.max_generations) return false;
+  return !(solved && before.stop_when_solved != StopWhenSolved::never);
+}
+
+bool extends_job(const JobConfig& before, std::size_t extending, std::size_t runs) {
+  if (extending == 0) return false;
+  return !claims_whole_job(before) || extending == runs;
+}
+
+std::vector<JobEvent> extended(std::int64_t job, std::span<const RunAt> runs) {
+  std::vector<JobEvent> events;
+  for (const RunAt& r : runs) events.push_back(run_status_event(job, r.run, Status::queued, r.generation));
+  events.push_back(job_status_event(job, Status::queued));
+  return events;
 }
 
 std::optional<Status> job_end(Status job_status, bool already_finished, const RunTally& runs) {

@@ -43,7 +43,9 @@ std::vector<JobEvent> claimed(std::int64_t job, bool starts_job, std::span<const
 // The status a run let go as `requested` is stored with: a job cancelled meanwhile keeps no
 // queued runs.
 Status released_as(Status requested, Status job_status);
-// A run stored in a terminal status keeps no checkpoint: it is never resumed.
+// Whether a run keeps its checkpoint in `run_status`: an open run resumes from it, a cancelled one
+// when its job is extended; a completed run keeps only the continuation written as it completes
+// at its limit (after its status), a failed one nothing.
 bool keeps_checkpoint(Status run_status);
 JobEvent released(std::int64_t job, int run, Status status, int generation);
 
@@ -56,6 +58,20 @@ JobEvent cancel_without_end(std::int64_t job);
 // What remove() answers without deleting, or nothing when the job is to be deleted.
 std::optional<DeleteResult> delete_refused(std::optional<Status> job_status,
                                            std::int64_t runs_running);
+
+// --- Extension ---
+// What extend() answers without writing, or nothing when the job may go on. A cancelled job
+// whose running runs are still being let go (`open_runs`) has not finished.
+std::optional<ExtendResult> extend_refused(std::optional<Status> job_status, std::int64_t open_runs);
+// Whether a run of a job being extended from `before` goes on: a cancelled run, or a completed
+// one that stopped at its limit (neither solved where solving stops it, nor stopped with a
+// solved sibling of a lockstep job).
+bool extends_run(Status run_status, int generation, bool solved, const JobConfig& before);
+// Whether the job goes on with `extending` of its `runs` runs: at least one, and all of them for
+// a lockstep job (whose runs are claimed together).
+bool extends_job(const JobConfig& before, std::size_t extending, std::size_t runs);
+// The events of an extension: each run's return to the queue, then the job's.
+std::vector<JobEvent> extended(std::int64_t job, std::span<const RunAt> runs);
 
 // --- A job's end ---
 // How a job's runs stand, counted by status.

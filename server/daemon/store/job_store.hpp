@@ -99,6 +99,9 @@ class StorageUnavailable : public std::runtime_error {
 
 enum class CancelResult { not_found, cancelled, already_cancelled, finished };
 enum class DeleteResult { not_found, running, deleted };
+// not_finished: queued or running; failed: a failed job is not extended; solved: no run stopped
+// at its limit (each was solved, or its job stopped when one was).
+enum class ExtendResult { not_found, not_finished, failed, solved, extended };
 
 struct StoreCounts {
   std::vector<std::pair<Status, std::int64_t>> jobs_by_status;
@@ -174,6 +177,11 @@ class JobStore {
   // Queued runs are cancelled at once; running ones are the scheduler's to stop.
   virtual CancelResult cancel(std::int64_t job) = 0;
   virtual DeleteResult remove(std::int64_t job) = 0;
+  // A finished job (completed or cancelled) goes on under `config`, which differs from the one it
+  // has only in a higher ga.max_generations (the caller made it so): the stored configuration
+  // becomes `config`, the runs that stopped at their limit or were cancelled are queued again
+  // (to resume from their checkpoints), and so is the job. job_lifecycle decides which.
+  virtual ExtendResult extend(std::int64_t job, JobConfigPtr config) = 0;
   virtual bool job_exists(std::int64_t job) = 0;
   // The job's events with ids above `after_id`, in id order.
   virtual std::vector<JobEvent> events(std::int64_t job, std::int64_t after_id, int limit) = 0;

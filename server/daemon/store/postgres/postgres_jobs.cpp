@@ -192,6 +192,35 @@ DeleteResult PostgresStore::Session::remove(std::int64_t job) {
   return DeleteResult::deleted;
 }
 
+ExtendResult PostgresStore::Session::extend(std::int64_t job, const JobConfigPtr& config) {
+  pqxx::work tx(conn_);
+  lock_all_runs(tx, job);
+  lock_job_events(tx, job);
+  const pqxx::result row = tx.exec_params("SELECT status, config FROM jobs WHERE id = $1 FOR UPDATE", job);
+  if (row.empty()) return *lifecycle::extend_refused(std::nullopt, 0);
+  const Status status = status_field(row[0][0]);
+  const JobConfigPtr before = configs_.get(job, row[0][1].as<std::string>());
+  const pqxx::result runs = tx.exec_params(
+      "SELECT run, status, generation, solved FROM runs WHERE job_id = $1 ORDER BY run", job);
+  std::vector<lifecycle::RunAt> going_on;
+  std::int64_t open = 0;
+  for (const pqxx::row& r : runs) {
+    const Status run_status = status_field(r[1]);
+    open += !is_terminal(run_status);
+    if (lifecycle::extends_run(run_status, r[2].as<int>(), r[3].as<bool>(), *before))
+      going_on.push_back({r[0].as<int>(), r[2].as<int>()});
+  }
+  if (auto refused = lifecycle::extend_refused(status, open)) return *refused;
+  if (!lifecycle::extends_job(*before, going_on.size(), runs.size())) return ExtendResult::solved;
+  tx.exec_params("UPDATE jobs SET status = 'queued', config = $2, finished_at = NULL WHERE id = $1",
+                 job, job_config_to_json(*config).dump());
+  for (const lifecycle::RunAt& r : going_on) set_run_status(tx, job, r.run, Status::queued);
+  for (const JobEvent& e : lifecycle::extended(job, going_on)) add_event(tx, job, e);
+  tx.commit();
+  configs_.put(job, config);
+  return ExtendResult::extended;
+}
+
 bool PostgresStore::Session::job_exists(std::int64_t id) {
   pqxx::nontransaction tx(conn_);
   return !tx.exec_params("SELECT 1 FROM jobs WHERE id = $1", id).empty();

@@ -60,7 +60,6 @@ bool PostgresStore::Session::record(const WorkUnit& unit, std::span<const RunPro
                      "last_mean = coalesce($4, last_mean), solved = $5 "
                      "WHERE job_id = $1 AND run = $2",
                      job, p.run, Nullable(last).get(), Nullable(last_mean).get(), p.solved);
-    if (p.checkpoint) write_checkpoint(tx, job, p.run, *p.checkpoint);
     if (p.release_as) {
       const Status release = lifecycle::released_as(
           *p.release_as, status_field(tx.exec_params1("SELECT status FROM jobs WHERE id = $1", job)[0]));
@@ -72,6 +71,9 @@ bool PostgresStore::Session::record(const WorkUnit& unit, std::span<const RunPro
       add_event(tx, job, lifecycle::released(job, p.run, release, generation));
       released_terminal = released_terminal || is_terminal(release);
     }
+    // After the release: a run completing at its limit leaves the continuation it is extended
+    // from (lifecycle::keeps_checkpoint).
+    if (p.checkpoint) write_checkpoint(tx, job, p.run, *p.checkpoint);
   }
   const bool finished = released_terminal && finish_job_if_done(tx, job);
   tx.commit();

@@ -38,6 +38,7 @@ class PostgresStore::Session {
                                std::optional<std::int64_t> before);
   CancelResult cancel(std::int64_t job);
   DeleteResult remove(std::int64_t job);
+  ExtendResult extend(std::int64_t job, const JobConfigPtr& config);
   bool job_exists(std::int64_t job);
   StoreCounts counts();
   // Idempotency (postgres_idempotency.cpp)

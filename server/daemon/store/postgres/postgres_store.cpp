@@ -193,6 +193,9 @@ CancelResult PostgresStore::cancel(std::int64_t job) {
 DeleteResult PostgresStore::remove(std::int64_t job) {
   return with_session([&](Session& s) { return s.remove(job); });
 }
+ExtendResult PostgresStore::extend(std::int64_t job, JobConfigPtr config) {
+  return with_session([&](Session& s) { return s.extend(job, config); });
+}
 void PostgresStore::keep_response(const std::string& idempotency_key, const std::string& body) {
   with_session([&](Session& s) { s.keep_response(idempotency_key, body); });
 }

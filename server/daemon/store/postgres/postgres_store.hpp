@@ -79,6 +79,7 @@ class PostgresStore final : public JobStore {
   std::optional<StoredGenome> best(std::int64_t job, std::optional<int> run) override;
   CancelResult cancel(std::int64_t job) override;
   DeleteResult remove(std::int64_t job) override;
+  ExtendResult extend(std::int64_t job, JobConfigPtr config) override;
   void keep_response(const std::string& idempotency_key, const std::string& body) override;
   bool job_exists(std::int64_t job) override;
   std::vector<JobEvent> events(std::int64_t job, std::int64_t after_id, int limit) override;

@@ -158,6 +158,38 @@ DeleteResult SqliteStore::Session::remove(std::int64_t job) {
   return DeleteResult::deleted;
 }
 
+ExtendResult SqliteStore::Session::extend(std::int64_t job, const JobConfigPtr& config) {
+  Transaction tx(db_);
+  Statement row = db_.prepare("SELECT status, config FROM jobs WHERE id = ?");
+  row.bind(1, job);
+  if (!row.step()) return *lifecycle::extend_refused(std::nullopt, 0);
+  const Status status = status_column(row, 0);
+  const JobConfigPtr before = configs_.get(job, row.text(1));
+  Statement runs = db_.prepare("SELECT run, status, generation, solved FROM runs WHERE job_id = ? ORDER BY run");
+  runs.bind(1, job);
+  std::vector<lifecycle::RunAt> going_on;
+  std::size_t all = 0;
+  std::int64_t open = 0;
+  while (runs.step()) {
+    ++all;
+    open += !is_terminal(status_column(runs, 1));
+    if (lifecycle::extends_run(status_column(runs, 1), int(runs.int64(2)), runs.int64(3) != 0, *before))
+      going_on.push_back({int(runs.int64(0)), int(runs.int64(2))});
+  }
+  if (auto refused = lifecycle::extend_refused(status, open)) return *refused;
+  if (!lifecycle::extends_job(*before, going_on.size(), all)) return ExtendResult::solved;
+  const std::string canonical = job_config_to_json(*config).dump();
+  db_.prepare("UPDATE jobs SET status = 'queued', config = ?, finished_at = NULL WHERE id = ?")
+      .bind(1, canonical)
+      .bind(2, job)
+      .run();
+  for (const lifecycle::RunAt& r : going_on) set_run_status(job, r.run, Status::queued);
+  add_events(job, lifecycle::extended(job, going_on));
+  tx.commit();
+  configs_.put(job, config);
+  return ExtendResult::extended;
+}
+
 StoreCounts SqliteStore::Session::counts() {
   StoreCounts c;
   for (int i = 0; i < 5; ++i) c.jobs_by_status.emplace_back(Status(i), 0);

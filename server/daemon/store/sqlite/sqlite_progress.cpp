@@ -40,13 +40,15 @@ bool SqliteStore::Session::record(std::int64_t job, std::span<const RunProgress>
         .bind(2, job)
         .bind(3, p.run)
         .run();
-    if (p.checkpoint) write_checkpoint(job, p.run, *p.checkpoint);
     if (p.release_as) {
       const Status release = lifecycle::released_as(*p.release_as, *job_status(job));
       set_run_status(job, p.run, release);
       add_event(job, lifecycle::released(job, p.run, release, run_generation(job, p.run)));
       released_terminal = released_terminal || is_terminal(release);
     }
+    // After the release: a run completing at its limit leaves the continuation it is extended
+    // from (lifecycle::keeps_checkpoint).
+    if (p.checkpoint) write_checkpoint(job, p.run, *p.checkpoint);
   }
   const bool finished = released_terminal && finish_job_if_done(job);
   tx.commit();

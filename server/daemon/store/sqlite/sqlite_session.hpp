@@ -36,6 +36,7 @@ class SqliteStore::Session {
                                std::optional<std::int64_t> before);
   CancelResult cancel(std::int64_t job);
   DeleteResult remove(std::int64_t job);
+  ExtendResult extend(std::int64_t job, const JobConfigPtr& config);
   bool job_exists(std::int64_t job);
   StoreCounts counts();
   std::int64_t max_value_bytes() { return db_.max_value_bytes(); }

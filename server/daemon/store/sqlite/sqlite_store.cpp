@@ -110,6 +110,9 @@ CancelResult SqliteStore::cancel(std::int64_t job) {
 DeleteResult SqliteStore::remove(std::int64_t job) {
   return guarded([&](Lease c) { return c->remove(job); });
 }
+ExtendResult SqliteStore::extend(std::int64_t job, JobConfigPtr config) {
+  return guarded([&](Lease c) { return c->extend(job, config); });
+}
 bool SqliteStore::job_exists(std::int64_t job) {
   return guarded([&](Lease c) { return c->job_exists(job); });
 }

@@ -41,6 +41,7 @@ class SqliteStore final : public JobStore {
   std::optional<StoredGenome> best(std::int64_t job, std::optional<int> run) override;
   CancelResult cancel(std::int64_t job) override;
   DeleteResult remove(std::int64_t job) override;
+  ExtendResult extend(std::int64_t job, JobConfigPtr config) override;
   bool job_exists(std::int64_t job) override;
   std::vector<JobEvent> events(std::int64_t job, std::int64_t after_id, int limit) override;
   StoreCounts counts() override;
