@@ -8,11 +8,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/breeding.hpp"
-#include "ala/ga_plus.hpp"
-#include "ala/mutation_gap_table.hpp"
-#include "ala/network_shape.hpp"
-#include "ala/normal_ziggurat.hpp"
+#include "ala/evolve/breeding.hpp"
+#include "ala/evolve/ga_plus.hpp"
+#include "ala/evolve/mutation_gap_table.hpp"
+#include "ala/network/network_shape.hpp"
+#include "ala/random/normal_ziggurat.hpp"
 
 namespace ala {
 namespace {

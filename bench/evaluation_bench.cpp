@@ -30,9 +30,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/population_evaluator.hpp"
-#include "ala/run.hpp"
-#include "ala/thread_pool.hpp"
+#include "ala/life/population_evaluator.hpp"
+#include "ala/run/run.hpp"
+#include "ala/run/thread_pool.hpp"
 #include "evolved_population.hpp"
 
 namespace ala {

@@ -41,11 +41,11 @@
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 
-#include "ala/config.hpp"
-#include "ala/life.hpp"
-#include "ala/network_shape.hpp"
-#include "ala/population_evaluator.hpp"
-#include "ala/run.hpp"
+#include "ala/config/config.hpp"
+#include "ala/life/life.hpp"
+#include "ala/life/population_evaluator.hpp"
+#include "ala/network/network_shape.hpp"
+#include "ala/run/run.hpp"
 
 namespace {
 

@@ -19,7 +19,7 @@
 #include <pqxx/pqxx>
 #include <unistd.h>
 
-#include "ala/run.hpp"
+#include "ala/run/run.hpp"
 #include "daemon/store/sqlite/schema.hpp"
 #include "daemon/store/sqlite/sqlite_store.hpp"
 #include "daemon/store/postgres/postgres_schema.hpp"

@@ -1,36 +1,41 @@
 find_package(nlohmann_json 3 REQUIRED)
 
 add_library(ala_core
-  src/breeding.cpp
-  src/checkpoint.cpp
-  src/cma_es.cpp
-  src/config.cpp
-  src/generation_stats.cpp
-  src/ga_plus.cpp
-  src/mutation_gap_table.cpp
-  src/normal_ziggurat.cpp
-  src/genome_file.cpp
-  src/job.cpp
-  src/life_record.cpp
-  src/network_shape.cpp
-  src/optimiser.cpp
-  src/optimiser_config.cpp
-  src/population_evaluator.cpp
-  src/reference_life.cpp
-  src/run.cpp
-  src/senses.cpp
-  src/snes.cpp
-  src/survival_bound.cpp
-  src/thread_pool.cpp
-  src/environment.cpp
-  src/trial.cpp
-  src/variable_config.cpp
-  src/world.cpp
-  src/world_generator.cpp
-  src/world_resample.cpp
+  src/agent/senses.cpp
+  src/agent/variable_config.cpp
+  src/config/config.cpp
+  src/config/job_optimiser.cpp
+  src/config/training_worlds.cpp
+  src/evolve/breeding.cpp
+  src/evolve/cma_es.cpp
+  src/evolve/ga_plus.cpp
+  src/evolve/mutation_gap_table.cpp
+  src/evolve/optimiser.cpp
+  src/evolve/optimiser_config.cpp
+  src/evolve/snes.cpp
+  src/input/json_fields.cpp
+  src/life/environment.cpp
+  src/life/life_record.cpp
+  src/life/population_evaluator.cpp
+  src/life/reference_life.cpp
+  src/life/survival_bound.cpp
+  src/life/trial.cpp
+  src/network/network_shape.cpp
+  src/random/normal_ziggurat.cpp
+  src/run/checkpoint.cpp
+  src/run/generation_stats.cpp
+  src/run/genome_file.cpp
+  src/run/job.cpp
+  src/run/run.cpp
+  src/run/thread_pool.cpp
+  src/world/world.cpp
+  src/world/world_generator.cpp
+  src/world/world_resample.cpp
 )
 add_library(ala::core ALIAS ala_core)
 target_include_directories(ala_core PUBLIC include)
+# Private: the core's internal headers (network/activation.hpp), named from src/ by concern.
+target_include_directories(ala_core PRIVATE src)
 # Public: the configuration, genome and statistics headers speak nlohmann::json.
 target_link_libraries(ala_core PUBLIC nlohmann_json::nlohmann_json PRIVATE ala_warnings)
 # Public: the core's headers hold inline arithmetic, and every target that lives agents (tests,

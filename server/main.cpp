@@ -10,7 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "ala/input_error.hpp"
+#include "ala/input/input_error.hpp"
 #include "ala_version.hpp"
 #include "cli/evaluate_command.hpp"
 #include "cli/study_command.hpp"

@@ -8,11 +8,11 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "ala/genome_file.hpp"
-#include "ala/input_error.hpp"
-#include "ala/life.hpp"
-#include "ala/life_record.hpp"
-#include "ala/trial.hpp"
+#include "ala/input/input_error.hpp"
+#include "ala/life/life.hpp"
+#include "ala/life/life_record.hpp"
+#include "ala/life/trial.hpp"
+#include "ala/run/genome_file.hpp"
 #include "cli/input_files.hpp"
 #include "cli/usage_error.hpp"
 

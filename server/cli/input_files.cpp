@@ -4,7 +4,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "ala/input_error.hpp"
+#include "ala/input/input_error.hpp"
 #include "cli/usage_error.hpp"
 
 namespace ala::cli {

@@ -6,8 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/config.hpp"
-#include "ala/genome_file.hpp"
+#include "ala/config/config.hpp"
+#include "ala/run/genome_file.hpp"
 
 namespace ala::cli {
 

@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/network_shape.hpp"
+#include "ala/network/network_shape.hpp"
 #include "csv/generation_csv.hpp"
 
 namespace ala::cli {

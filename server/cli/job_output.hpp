@@ -12,8 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "ala/genome_file.hpp"
-#include "ala/job.hpp"
+#include "ala/run/genome_file.hpp"
+#include "ala/run/job.hpp"
 #include "cli/progress.hpp"
 
 namespace ala::cli {

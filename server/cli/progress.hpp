@@ -7,7 +7,7 @@
 #include <ostream>
 #include <vector>
 
-#include "ala/generation_stats.hpp"
+#include "ala/run/generation_stats.hpp"
 
 namespace ala::cli {
 

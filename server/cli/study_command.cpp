@@ -17,11 +17,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/genome_file.hpp"
-#include "ala/input_error.hpp"
-#include "ala/job.hpp"
-#include "ala/network_shape.hpp"
-#include "ala/thread_pool.hpp"
+#include "ala/input/input_error.hpp"
+#include "ala/network/network_shape.hpp"
+#include "ala/run/genome_file.hpp"
+#include "ala/run/job.hpp"
+#include "ala/run/thread_pool.hpp"
 #include "cli/counted.hpp"
 #include "cli/input_files.hpp"
 #include "cli/job_output.hpp"

@@ -15,10 +15,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "ala/genome_file.hpp"
-#include "ala/job.hpp"
-#include "ala/network_shape.hpp"
-#include "ala/thread_pool.hpp"
+#include "ala/network/network_shape.hpp"
+#include "ala/run/genome_file.hpp"
+#include "ala/run/job.hpp"
+#include "ala/run/thread_pool.hpp"
 #include "cli/counted.hpp"
 #include "cli/usage_error.hpp"
 #include "cli/input_files.hpp"

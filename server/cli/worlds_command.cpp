@@ -6,9 +6,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "ala/input_error.hpp"
-#include "ala/survival_bound.hpp"
-#include "ala/world.hpp"
+#include "ala/input/input_error.hpp"
+#include "ala/life/survival_bound.hpp"
+#include "ala/world/world.hpp"
 #include "cli/input_files.hpp"
 #include "cli/usage_error.hpp"
 

@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "ala/generation_stats.hpp"
+#include "ala/run/generation_stats.hpp"
 
 namespace ala {
 

@@ -1,6 +1,6 @@
 #include "study/config_merge.hpp"
 
-#include "ala/input_error.hpp"
+#include "ala/input/input_error.hpp"
 
 namespace ala::study {
 

@@ -5,7 +5,7 @@
 #include <cctype>
 #include <set>
 
-#include "ala/input_error.hpp"
+#include "ala/input/json_fields.hpp"
 #include "study/config_merge.hpp"
 
 namespace ala::study {
@@ -28,14 +28,8 @@ constexpr std::pair<const char*, const char*> kStudyOwned[] = {
     {"seed", "set by the study's seeding rule (use the study's seed)"},
     {"runs", "set by the study (use seeds)"}};
 
-std::string shown(const ordered_json& v) {
-  std::string s = v.dump();
-  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
-}
-
-[[noreturn]] void fail(const std::string& field, const std::string& what) {
-  throw InputError(field, what);
-}
+using input::fail;
+using input::shown;
 
 // Re-raises a job configuration's error under the study field it came from.
 [[noreturn]] void fail_within(const std::string& prefix, const InputError& e) {

@@ -27,7 +27,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/config.hpp"
+#include "ala/config/config.hpp"
 
 namespace ala::study {
 

@@ -10,10 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/life.hpp"
-#include "ala/population_evaluator.hpp"
-#include "ala/run.hpp"
-#include "ala/thread_pool.hpp"
+#include "ala/life/life.hpp"
+#include "ala/life/population_evaluator.hpp"
+#include "ala/run/run.hpp"
+#include "ala/run/thread_pool.hpp"
 #include "genome_sample.hpp"
 
 namespace ala {

@@ -5,9 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/life.hpp"
-#include "ala/life_record.hpp"
-#include "ala/population_evaluator.hpp"
+#include "ala/life/life.hpp"
+#include "ala/life/life_record.hpp"
+#include "ala/life/population_evaluator.hpp"
 #include "genome_builder.hpp"
 
 namespace ala {

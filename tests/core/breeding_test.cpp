@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ala/breeding.hpp"
+#include "ala/evolve/breeding.hpp"
 
 namespace ala {
 namespace {

@@ -2,7 +2,7 @@
 // never stopped: same later statistics, same best genome.
 #include <gtest/gtest.h>
 
-#include "ala/input_error.hpp"
+#include "ala/input/input_error.hpp"
 #include "job_outcome.hpp"
 
 namespace ala {

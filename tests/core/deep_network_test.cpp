@@ -8,15 +8,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "ala/config.hpp"
-#include "ala/genome_file.hpp"
-#include "ala/input_error.hpp"
-#include "ala/life.hpp"
-#include "ala/network_shape.hpp"
-#include "ala/population_evaluator.hpp"
-#include "ala/random.hpp"
-#include "ala/run.hpp"
-#include "ala/thread_pool.hpp"
+#include "ala/config/config.hpp"
+#include "ala/input/input_error.hpp"
+#include "ala/life/life.hpp"
+#include "ala/life/population_evaluator.hpp"
+#include "ala/network/network_shape.hpp"
+#include "ala/random/random.hpp"
+#include "ala/run/genome_file.hpp"
+#include "ala/run/run.hpp"
+#include "ala/run/thread_pool.hpp"
 #include "genome_sample.hpp"
 
 namespace ala {

@@ -7,11 +7,11 @@
 
 #include <gtest/gtest.h>
 
-#include "ala/life.hpp"
-#include "ala/network_shape.hpp"
-#include "ala/population_evaluator.hpp"
-#include "ala/run.hpp"
-#include "ala/thread_pool.hpp"
+#include "ala/life/life.hpp"
+#include "ala/life/population_evaluator.hpp"
+#include "ala/network/network_shape.hpp"
+#include "ala/run/run.hpp"
+#include "ala/run/thread_pool.hpp"
 #include "evolved_population.hpp"
 
 namespace ala {

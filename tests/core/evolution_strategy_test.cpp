@@ -9,8 +9,8 @@
 #include <memory>
 #include <numeric>
 
-#include "ala/cma_es.hpp"
-#include "ala/snes.hpp"
+#include "ala/evolve/cma_es.hpp"
+#include "ala/evolve/snes.hpp"
 
 namespace ala {
 namespace {

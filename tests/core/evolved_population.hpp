@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "ala/network_shape.hpp"
-#include "ala/population.hpp"
+#include "ala/evolve/population.hpp"
+#include "ala/network/network_shape.hpp"
 
 namespace ala::testing {
 

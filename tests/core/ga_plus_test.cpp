@@ -5,8 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/ga_plus.hpp"
-#include "ala/network_shape.hpp"
+#include "ala/evolve/ga_plus.hpp"
+#include "ala/network/network_shape.hpp"
 
 namespace ala {
 namespace {

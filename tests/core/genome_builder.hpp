@@ -4,8 +4,8 @@
 
 #include <vector>
 
-#include "ala/config.hpp"
-#include "ala/network_shape.hpp"
+#include "ala/config/config.hpp"
+#include "ala/network/network_shape.hpp"
 
 namespace ala::testing {
 

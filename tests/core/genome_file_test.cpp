@@ -6,9 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/genome_file.hpp"
-#include "ala/input_error.hpp"
-#include "ala/random.hpp"
+#include "ala/input/input_error.hpp"
+#include "ala/random/random.hpp"
+#include "ala/run/genome_file.hpp"
 
 namespace ala {
 namespace {

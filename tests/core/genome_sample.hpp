@@ -10,12 +10,12 @@
 #include <numeric>
 #include <vector>
 
-#include "ala/config.hpp"
-#include "ala/life.hpp"
-#include "ala/network_shape.hpp"
-#include "ala/random.hpp"
-#include "ala/run.hpp"
-#include "ala/thread_pool.hpp"
+#include "ala/config/config.hpp"
+#include "ala/life/life.hpp"
+#include "ala/network/network_shape.hpp"
+#include "ala/random/random.hpp"
+#include "ala/run/run.hpp"
+#include "ala/run/thread_pool.hpp"
 
 namespace ala::testing {
 

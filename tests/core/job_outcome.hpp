@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "ala/job.hpp"
-#include "ala/thread_pool.hpp"
+#include "ala/run/job.hpp"
+#include "ala/run/thread_pool.hpp"
 
 namespace ala::testing {
 

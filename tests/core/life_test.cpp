@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "ala/life.hpp"
-#include "ala/population_evaluator.hpp"
+#include "ala/life/life.hpp"
+#include "ala/life/population_evaluator.hpp"
 #include "genome_builder.hpp"
 
 namespace ala {

@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <fstream>
 
-#include "ala/life.hpp"
-#include "ala/run.hpp"
-#include "ala/thread_pool.hpp"
+#include "ala/life/life.hpp"
+#include "ala/run/run.hpp"
+#include "ala/run/thread_pool.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "ala/breeding.hpp"
-#include "ala/mutation_gap_table.hpp"
+#include "ala/evolve/breeding.hpp"
+#include "ala/evolve/mutation_gap_table.hpp"
 
 namespace ala {
 namespace {

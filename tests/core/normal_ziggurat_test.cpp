@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "ala/normal_ziggurat.hpp"
+#include "ala/random/normal_ziggurat.hpp"
 
 namespace ala {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/config.hpp"
-#include "ala/input_error.hpp"
+#include "ala/config/config.hpp"
+#include "ala/input/input_error.hpp"
 
 namespace ala {
 namespace {

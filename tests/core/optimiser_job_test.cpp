@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/input_error.hpp"
+#include "ala/input/input_error.hpp"
 #include "job_outcome.hpp"
 
 namespace ala {

@@ -7,8 +7,9 @@
 
 #include <set>
 
-#include "ala/input_error.hpp"
-#include "ala/world_resample.hpp"
+#include "ala/config/training_worlds.hpp"
+#include "ala/input/input_error.hpp"
+#include "ala/world/world_resample.hpp"
 #include "job_outcome.hpp"
 
 namespace ala {

@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
-#include "ala/life.hpp"
-#include "ala/run.hpp"
-#include "ala/thread_pool.hpp"
+#include "ala/life/life.hpp"
+#include "ala/run/run.hpp"
+#include "ala/run/thread_pool.hpp"
 
 namespace ala {
 namespace {

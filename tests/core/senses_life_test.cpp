@@ -5,10 +5,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/config.hpp"
-#include "ala/input_error.hpp"
-#include "ala/life.hpp"
-#include "ala/population_evaluator.hpp"
+#include "ala/config/config.hpp"
+#include "ala/input/input_error.hpp"
+#include "ala/life/life.hpp"
+#include "ala/life/population_evaluator.hpp"
 #include "genome_builder.hpp"
 
 namespace ala {

@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "ala/life.hpp"
-#include "ala/population_evaluator.hpp"
-#include "ala/trial.hpp"
+#include "ala/life/life.hpp"
+#include "ala/life/population_evaluator.hpp"
+#include "ala/life/trial.hpp"
 #include "genome_builder.hpp"
 
 namespace ala {

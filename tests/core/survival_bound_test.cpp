@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/survival_bound.hpp"
+#include "ala/life/survival_bound.hpp"
 
 namespace ala {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ala/thread_pool.hpp"
+#include "ala/run/thread_pool.hpp"
 
 namespace ala {
 namespace {

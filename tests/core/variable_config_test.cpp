@@ -5,11 +5,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/config.hpp"
-#include "ala/genome_file.hpp"
-#include "ala/input_error.hpp"
-#include "ala/world.hpp"
-#include "ala/world_generator.hpp"
+#include "ala/config/config.hpp"
+#include "ala/input/input_error.hpp"
+#include "ala/run/genome_file.hpp"
+#include "ala/world/world.hpp"
+#include "ala/world/world_generator.hpp"
 
 namespace ala {
 namespace {

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "ala/world.hpp"
+#include "ala/world/world.hpp"
 
 namespace ala {
 namespace {

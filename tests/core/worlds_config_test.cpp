@@ -7,9 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/config.hpp"
-#include "ala/input_error.hpp"
-#include "ala/world_generator.hpp"
+#include "ala/config/config.hpp"
+#include "ala/input/input_error.hpp"
+#include "ala/world/world_generator.hpp"
 
 namespace ala {
 namespace {

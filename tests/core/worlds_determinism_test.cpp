@@ -6,7 +6,7 @@
 
 #include <set>
 
-#include "ala/population_evaluator.hpp"
+#include "ala/life/population_evaluator.hpp"
 #include "job_outcome.hpp"
 
 namespace ala {

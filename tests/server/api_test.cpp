@@ -9,10 +9,10 @@
 #include <thread>
 #include <vector>
 
-#include "ala/genome_file.hpp"
-#include "ala/network_shape.hpp"
-#include "ala/run.hpp"
-#include "ala/thread_pool.hpp"
+#include "ala/network/network_shape.hpp"
+#include "ala/run/genome_file.hpp"
+#include "ala/run/run.hpp"
+#include "ala/run/thread_pool.hpp"
 #include "daemon/http/request_parsing.hpp"
 #include "daemon/http/views.hpp"
 #include "daemon/store/sqlite/database.hpp"

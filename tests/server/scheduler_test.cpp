@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "ala/job.hpp"
-#include "ala/thread_pool.hpp"
+#include "ala/run/job.hpp"
+#include "ala/run/thread_pool.hpp"
 #include "daemon/store/sqlite/database.hpp"
 #include "daemon/store/sqlite/schema.hpp"
 #include "daemon/store/sqlite/sqlite_store.hpp"

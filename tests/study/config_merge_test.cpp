@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ala/input_error.hpp"
+#include "ala/input/input_error.hpp"
 
 namespace ala::study {
 namespace {

@@ -7,8 +7,8 @@
 #include <set>
 #include <string>
 
-#include "ala/input_error.hpp"
-#include "ala/random.hpp"
+#include "ala/input/input_error.hpp"
+#include "ala/random/random.hpp"
 
 namespace ala::study {
 namespace {

@@ -7,7 +7,7 @@
 // The arithmetic follows the core's reference evaluator exactly (doubles; the hidden sum is
 // the bias, then the inputs, then the context, in index order; the output sum is the bias, then
 // the hidden values), so the same genome takes the same actions. An agent with further senses
-// (agent.senses: neighbours, smell, drive, last_action; core/include/ala/senses.hpp) senses them after
+// (agent.senses: neighbours, smell, drive, last_action; core/include/ala/agent/senses.hpp) senses them after
 // the variables, in that order, as the core does. Pure functions, no DOM.
 import { worldOf, CELL } from './replay-model.js';
 
@@ -132,7 +132,7 @@ export function simulate(genome, config) {
   // Further variables (docs/bodies.md): their levels, sensed after the paper's five inputs.
   const vars = world.variables;
   const level = vars.map((v) => v.initial);
-  // Further senses (agent.senses, core/include/ala/senses.hpp), after the variables' inputs.
+  // Further senses (agent.senses, core/include/ala/agent/senses.hpp), after the variables' inputs.
   const senses = new Set(Array.isArray(a.senses) ? a.senses : []);
   const wantInputs = INPUTS + vars.reduce((k, v) => k + (v.delay > 0 ? 3 : 2), 0) +
     (senses.has('neighbours') ? 12 : 0) + (senses.has('smell') ? 15 : 0) + (senses.has('drive') ? 5 : 0) +

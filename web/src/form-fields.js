@@ -1,13 +1,13 @@
 // The fields of the new-job form, as a table: one entry per configuration leaf (SPEC section
 // 9), in the order the form shows them, with the label, a hint, the kind of input and the
-// range the daemon accepts (core/src/config.cpp), so the page can say what is wrong with every
+// range the daemon accepts (core/src/config/config.cpp), so the page can say what is wrong with every
 // field at once, before the daemon says it about the first one. A new setting is one entry
 // here; a leaf of GET /api/v1/defaults that has no entry still gets an input (its kind guessed
 // from its default) and is checked by the daemon only.
 //
 // Pure: no DOM. Tested in web/test/form-fields.test.js.
 
-const LEVEL = 1e6; // kMaxLevel in core/src/config.cpp
+const LEVEL = 1e6; // kMaxLevel in core/src/config/config.cpp
 
 // kind: 'text' | 'int' | 'number' | 'choice' | 'layout' | 'start' | 'section' | 'rates' | 'layers'
 //       | 'activations'
@@ -141,7 +141,7 @@ export function parseNumber(text, spec) {
 
 const fmt = (v) => String(v);
 
-// The columns of one further variable (core/src/variable_config.cpp), with their ranges.
+// The columns of one further variable (core/src/agent/variable_config.cpp), with their ranges.
 export const VARIABLE_COLUMNS = [
   { key: 'name', label: 'Name', kind: 'text', placeholder: 'water' },
   { key: 'cell', label: 'Cell', kind: 'letter', placeholder: 'W' },

@@ -1,4 +1,4 @@
-// What the agent senses (agent.senses, issue 22; core/include/ala/senses.hpp) as the dashboard
+// What the agent senses (agent.senses, issue 22; core/include/ala/agent/senses.hpp) as the dashboard
 // shows it: the form's choice of senses, what a life record says the network sensed at each
 // step (its `inputs`, named by the record's `inputs`), grouped for the replay's readout, and the
 // job page's line of held-out survival against the ceiling (GET /api/v1/jobs/{id}/ceiling).

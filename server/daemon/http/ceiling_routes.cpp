@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/survival_bound.hpp"
+#include "ala/life/survival_bound.hpp"
 #include "daemon/http/request_parsing.hpp"
 #include "daemon/http/routes.hpp"
 #include "daemon/http/views.hpp"

@@ -2,13 +2,13 @@
 // posted for evaluation.
 #include <cstdint>
 
-#include "ala/config.hpp"
-#include "ala/genome_file.hpp"
-#include "ala/input_error.hpp"
-#include "ala/life.hpp"
-#include "ala/life_record.hpp"
-#include "ala/network_shape.hpp"
-#include "ala/trial.hpp"
+#include "ala/config/config.hpp"
+#include "ala/input/input_error.hpp"
+#include "ala/life/life.hpp"
+#include "ala/life/life_record.hpp"
+#include "ala/life/trial.hpp"
+#include "ala/network/network_shape.hpp"
+#include "ala/run/genome_file.hpp"
 #include "daemon/http/etag.hpp"
 #include "daemon/http/request_parsing.hpp"
 #include "daemon/http/routes.hpp"

@@ -5,9 +5,9 @@
 
 #include <spdlog/spdlog.h>
 
-#include "ala/config.hpp"
-#include "ala/network_shape.hpp"
-#include "ala/run.hpp"
+#include "ala/config/config.hpp"
+#include "ala/network/network_shape.hpp"
+#include "ala/run/run.hpp"
 #include "daemon/http/request_parsing.hpp"
 #include "daemon/http/routes.hpp"
 #include "daemon/http/views.hpp"

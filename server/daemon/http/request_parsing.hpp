@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/input_error.hpp"
+#include "ala/input/input_error.hpp"
 #include "daemon/http/api_error.hpp"
 #include "daemon/http/http_message.hpp"
 

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <optional>
 
-#include "ala/config.hpp"
-#include "ala/generation_stats.hpp"
-#include "ala/genome_file.hpp"
-#include "ala/network_shape.hpp"
+#include "ala/config/config.hpp"
+#include "ala/network/network_shape.hpp"
+#include "ala/run/generation_stats.hpp"
+#include "ala/run/genome_file.hpp"
 #include "daemon/http/study_views.hpp"
 
 namespace ala::daemon {

@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/generation_stats.hpp"
+#include "ala/run/generation_stats.hpp"
 #include "daemon/http/http_message.hpp"
 #include "daemon/store/job_store.hpp"
 

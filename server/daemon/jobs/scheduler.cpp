@@ -5,9 +5,9 @@
 
 #include <spdlog/spdlog.h>
 
-#include "ala/job.hpp"
-#include "ala/run.hpp"
-#include "ala/thread_pool.hpp"
+#include "ala/run/job.hpp"
+#include "ala/run/run.hpp"
+#include "ala/run/thread_pool.hpp"
 
 namespace ala::daemon {
 namespace {

@@ -13,7 +13,7 @@
 #include <string>
 #include <string_view>
 
-#include "ala/generation_stats.hpp"
+#include "ala/run/generation_stats.hpp"
 #include "daemon/model/status.hpp"
 
 namespace ala::daemon {

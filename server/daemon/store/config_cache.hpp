@@ -10,7 +10,7 @@
 #include <string>
 #include <unordered_map>
 
-#include "ala/config.hpp"
+#include "ala/config/config.hpp"
 
 namespace ala::daemon {
 

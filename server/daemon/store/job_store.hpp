@@ -24,9 +24,9 @@
 #include <utility>
 #include <vector>
 
-#include "ala/config.hpp"
-#include "ala/generation_stats.hpp"
-#include "ala/run.hpp"
+#include "ala/config/config.hpp"
+#include "ala/run/generation_stats.hpp"
+#include "ala/run/run.hpp"
 #include "daemon/model/job_event.hpp"
 #include "daemon/model/status.hpp"
 #include "daemon/store/study_records.hpp"

@@ -3,7 +3,7 @@
 #include <climits>
 #include <stdexcept>
 
-#include "ala/input_error.hpp"
+#include "ala/input/input_error.hpp"
 
 namespace ala::daemon {
 

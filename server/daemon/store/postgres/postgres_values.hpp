@@ -14,7 +14,7 @@
 
 #include <pqxx/pqxx>
 
-#include "ala/generation_stats.hpp"
+#include "ala/run/generation_stats.hpp"
 #include "daemon/model/status.hpp"
 
 // The database's clock, to the millisecond, and a timestamp column read as the SQLite store

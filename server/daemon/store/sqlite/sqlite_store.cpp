@@ -6,8 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/config.hpp"
-#include "ala/generation_stats.hpp"
+#include "ala/config/config.hpp"
+#include "ala/run/generation_stats.hpp"
 #include "daemon/store/sqlite/database.hpp"
 #include "daemon/store/sqlite/study_sql.hpp"
 
