@@ -11,6 +11,12 @@ function(ala_test name)
 endfunction()
 include(GoogleTest)
 
+# The #include graph: no cycle, each concern of the core within what it may use, no I/O in the
+# core (docs/architecture.md, "What may include what"). It reads the sources, so it needs no build.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME include_graph
+  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-includes ${PROJECT_SOURCE_DIR})
+
 add_subdirectory(core)
 if(ALA_BUILD_SERVER)
   add_subdirectory(cli)
