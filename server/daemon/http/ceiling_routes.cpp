@@ -90,7 +90,7 @@ class CeilingCache {
   std::map<std::pair<std::int64_t, bool>, std::shared_future<json>> answers_;  // guarded by mu_
 };
 
-HttpResponse get_ceiling(ApiContext& c, CeilingCache& cache, const HttpRequest& request,
+HttpResponse get_ceiling(ApiContext& api, CeilingCache& cache, const HttpRequest& request,
                          const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
   bool test = true;
@@ -101,9 +101,9 @@ HttpResponse get_ceiling(ApiContext& c, CeilingCache& cache, const HttpRequest& 
     test = *w == "test";
   }
   // Asked every time: a deleted job's answer is still in the cache.
-  if (!c.store.job_exists(id)) raise_no_such_job(id);
+  if (!api.store.job_exists(id)) raise_no_such_job(id);
   json answer = cache.get(id, test, [&] {
-    auto job = c.store.job(id);
+    auto job = api.store.job(id);
     if (!job) raise_no_such_job(id);
     const JobConfig& config = *job->config;
     if (test && config.test_worlds.empty())
@@ -121,11 +121,11 @@ HttpResponse get_ceiling(ApiContext& c, CeilingCache& cache, const HttpRequest& 
 
 }  // namespace
 
-void add_ceiling_routes(Router& router, ApiContext& c) {
+void add_ceiling_routes(Router& router, ApiContext& api) {
   auto cache = std::make_shared<CeilingCache>();
   router.add("GET", "/api/v1/jobs/{id}/ceiling", Access::token,
-             [&c, cache](const HttpRequest& r, const RouteParams& p) {
-               return get_ceiling(c, *cache, r, p);
+             [&api, cache](const HttpRequest& r, const RouteParams& p) {
+               return get_ceiling(api, *cache, r, p);
              });
 }
 

@@ -65,13 +65,13 @@ void drop_blank_lines(std::string& in) {
 
 }  // namespace
 
-Connection::~Connection() {
+ClientConnection::~ClientConnection() {
   if (fd >= 0) ::close(fd);
 }
 
 struct ConnectionGate::Held {
   enum class Phase { idle, request, draining };
-  std::shared_ptr<Connection> conn;
+  std::shared_ptr<ClientConnection> conn;
   Phase phase = Phase::idle;
   Clock::time_point since;     // entered this phase
   Clock::time_point deadline;  // when the phase ends the connection
@@ -146,7 +146,7 @@ void ConnectionGate::stop() {
   const std::uint64_t one = 1;
   [[maybe_unused]] auto n = ::write(wake_fd_, &one, sizeof one);
   if (thread_.joinable()) thread_.join();
-  std::vector<std::pair<std::shared_ptr<Connection>, bool>> late;
+  std::vector<std::pair<std::shared_ptr<ClientConnection>, bool>> late;
   {
     std::lock_guard lock(returns_mutex_);
     closed_ = true;
@@ -154,7 +154,7 @@ void ConnectionGate::stop() {
   }
 }
 
-void ConnectionGate::give_back(std::shared_ptr<Connection> c, bool keep) {
+void ConnectionGate::give_back(std::shared_ptr<ClientConnection> c, bool keep) {
   {
     std::lock_guard lock(returns_mutex_);
     --busy_;
@@ -228,11 +228,11 @@ void ConnectionGate::accept_all() {
     // until the client's delayed ACK (about 40 ms) on a keep-alive connection.
     const int on = 1;
     ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &on, sizeof on);
-    hold(std::make_shared<Connection>(fd), true);
+    hold(std::make_shared<ClientConnection>(fd), true);
   }
 }
 
-void ConnectionGate::hold(std::shared_ptr<Connection> c, bool idle) {
+void ConnectionGate::hold(std::shared_ptr<ClientConnection> c, bool idle) {
   const int fd = c->fd;
   if (std::size_t(fd) >= by_fd_.size()) by_fd_.resize(std::size_t(fd) + 64);
   // A buffer that held a large request keeps its capacity after the request is erased; an idle
@@ -271,7 +271,7 @@ void ConnectionGate::forget(int fd) {
 }
 
 void ConnectionGate::on_readable(Held& h) {
-  Connection& c = *h.conn;
+  ClientConnection& c = *h.conn;
   const std::size_t limit = options_.limits.max_head + options_.limits.max_body + kReadChunk;
   char buffer[kReadChunk];
   for (;;) {
@@ -295,7 +295,7 @@ void ConnectionGate::on_readable(Held& h) {
       // The client sent its request and closed its side (shutdown(SHUT_WR)): answer what is
       // whole, then close.
       const int fd = c.fd;
-      const Connection* before = &c;
+      const ClientConnection* before = &c;
       examine(h);  // may dispatch it, and h is gone then
       Held* still = std::size_t(fd) < by_fd_.size() ? by_fd_[std::size_t(fd)].get() : nullptr;
       if (still && still->conn.get() == before) forget(fd);
@@ -312,7 +312,7 @@ void ConnectionGate::on_readable(Held& h) {
 }
 
 void ConnectionGate::examine(Held& h) {
-  Connection& c = *h.conn;
+  ClientConnection& c = *h.conn;
   drop_blank_lines(c.in);
   if (c.in.empty()) return;
   if (h.phase == Held::Phase::idle) {
@@ -339,7 +339,7 @@ void ConnectionGate::examine(Held& h) {
   }
   c.head = std::move(scan.head);
   c.deadline = h.deadline;
-  std::shared_ptr<Connection> conn = h.conn;
+  std::shared_ptr<ClientConnection> conn = h.conn;
   const int fd = c.fd;
   // Not watched while a task answers it: the task reads nothing more, and writes itself.
   ::epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, fd, nullptr);
@@ -430,7 +430,7 @@ void ConnectionGate::sweep() {
 }
 
 void ConnectionGate::take_returns() {
-  std::vector<std::pair<std::shared_ptr<Connection>, bool>> returned;
+  std::vector<std::pair<std::shared_ptr<ClientConnection>, bool>> returned;
   {
     std::lock_guard lock(returns_mutex_);
     returned.swap(returns_);

@@ -35,11 +35,11 @@ namespace ala::daemon {
 
 // One client connection. While it waits it belongs to the gate's thread; from dispatch to
 // give_back() it belongs to the task answering it alone.
-struct Connection {
-  explicit Connection(int socket) : fd(socket) {}
-  ~Connection();
-  Connection(const Connection&) = delete;
-  Connection& operator=(const Connection&) = delete;
+struct ClientConnection {
+  explicit ClientConnection(int socket) : fd(socket) {}
+  ~ClientConnection();
+  ClientConnection(const ClientConnection&) = delete;
+  ClientConnection& operator=(const ClientConnection&) = delete;
 
   int fd;
   std::string in;    // received bytes, from the start of the current request
@@ -65,7 +65,7 @@ struct GateOptions {
 class ConnectionGate {
  public:
   // Called on the gate's thread; must not block.
-  using Dispatch = std::function<void(std::shared_ptr<Connection>)>;
+  using Dispatch = std::function<void(std::shared_ptr<ClientConnection>)>;
 
   // Takes `listen_fd` (a listening, non-blocking socket).
   ConnectionGate(int listen_fd, GateOptions options, Dispatch dispatch);
@@ -80,7 +80,7 @@ class ConnectionGate {
 
   // The request of `c` has been answered: keep the connection for its next request, or close
   // it (after an error response, a failed write, "Connection: close", shutdown).
-  void give_back(std::shared_ptr<Connection> c, bool keep);
+  void give_back(std::shared_ptr<ClientConnection> c, bool keep);
 
   std::size_t connections() const { return held_.load() + busy_.load(); }
 
@@ -93,7 +93,7 @@ class ConnectionGate {
   // `field`: the header to blame (the problem's `field`), or empty.
   void refuse(Held& h, int status, const std::string& message, const std::string& field = {});
   void start_draining(Held& h);
-  void hold(std::shared_ptr<Connection> c, bool idle);
+  void hold(std::shared_ptr<ClientConnection> c, bool idle);
   void forget(int fd);
   bool make_room();
   void sweep();
@@ -122,7 +122,7 @@ class ConnectionGate {
   std::deque<int> paused_;                    // the gate thread's: fds, in the order paused
 
   std::mutex returns_mutex_;
-  std::vector<std::pair<std::shared_ptr<Connection>, bool>> returns_;  // guarded
+  std::vector<std::pair<std::shared_ptr<ClientConnection>, bool>> returns_;  // guarded
   bool closed_ = false;                                                // guarded
 };
 

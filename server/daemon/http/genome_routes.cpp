@@ -23,31 +23,31 @@ using nlohmann::json;
 // of the largest max_age, so that whatever a single life can show can still be evaluated.
 constexpr std::uint64_t kMaxEvaluationSteps = 100'000;
 
-HttpResponse best_genome(ApiContext& c, std::int64_t id, std::optional<int> run) {
-  auto job = c.store.job(id);
+HttpResponse best_genome(ApiContext& api, std::int64_t id, std::optional<int> run) {
+  auto job = api.store.job(id);
   if (!job) raise_no_such_job(id);
   if (run && *run >= int(job->runs.size()))
     raise(ErrorCode::not_found, "job " + std::to_string(id) + " has no run " +
                                     std::to_string(*run), "run");
-  auto best = c.store.best(id, run);
+  auto best = api.store.best(id, run);
   if (!best) raise_no_generation_yet();
   return json_response(200, genome_view(*best, id));
 }
 
-HttpResponse get_run_best(ApiContext& c, const RouteParams& params) {
+HttpResponse get_run_best(ApiContext& api, const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
   auto run = parse_integer(params.at(1), 0, 1'000'000);
   if (!run)
     raise(ErrorCode::invalid_id,
           "run: must be a non-negative integer (got " + shown(params.at(1)) + ")", "run");
-  return best_genome(c, id, int(*run));
+  return best_genome(api, id, int(*run));
 }
 
-HttpResponse get_best_life(ApiContext& c, const HttpRequest& request,
+HttpResponse get_best_life(ApiContext& api, const HttpRequest& request,
                            const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
-  if (!c.store.job_exists(id)) raise_no_such_job(id);
-  auto best = c.store.best(id, std::nullopt);
+  if (!api.store.job_exists(id)) raise_no_such_job(id);
+  auto best = api.store.best(id, std::nullopt);
   if (!best) raise_no_generation_yet();
   const JobConfig& config = *best->config;
   // ?world=W picks one training world (default 0), or with ?test=1 one test world.
@@ -90,8 +90,8 @@ void refuse_costly_evaluation(const JobConfig& config, bool worlds_in_body) {
         field);
 }
 
-HttpResponse post_evaluate(ApiContext& c, const HttpRequest& request) {
-  const json body = parse_body(request, c.options.max_json_depth);
+HttpResponse post_evaluate(ApiContext& api, const HttpRequest& request) {
+  const json body = parse_body(request, api.options.max_json_depth);
   for (const auto& [key, value] : body.items())
     if (key != "genome" && key != "config" && key != "worlds")
       raise(ErrorCode::invalid_json, key + ": unknown field (expected genome, config, worlds)",
@@ -153,20 +153,22 @@ HttpResponse post_evaluate(ApiContext& c, const HttpRequest& request) {
 
 }  // namespace
 
-void add_genome_routes(Router& router, ApiContext& c) {
+void add_genome_routes(Router& router, ApiContext& api) {
   // Genome files carry an ETag: a client that keeps one asks again with If-None-Match.
   router.add("GET", "/api/v1/jobs/{id}/best", Access::token,
-             [&c](const HttpRequest& r, const RouteParams& p) {
-               return with_etag(r, best_genome(c, job_id_param(p), std::nullopt));
+             [&api](const HttpRequest& r, const RouteParams& p) {
+               return with_etag(r, best_genome(api, job_id_param(p), std::nullopt));
              });
   router.add("GET", "/api/v1/jobs/{id}/best/life", Access::token,
-             [&c](const HttpRequest& r, const RouteParams& p) { return get_best_life(c, r, p); });
+             [&api](const HttpRequest& r, const RouteParams& p) {
+               return get_best_life(api, r, p);
+             });
   router.add("GET", "/api/v1/jobs/{id}/runs/{run}/best", Access::token,
-             [&c](const HttpRequest& r, const RouteParams& p) {
-               return with_etag(r, get_run_best(c, p));
+             [&api](const HttpRequest& r, const RouteParams& p) {
+               return with_etag(r, get_run_best(api, p));
              });
   router.add("POST", "/api/v1/evaluate", Access::token,
-             [&c](const HttpRequest& r, const RouteParams&) { return post_evaluate(c, r); });
+             [&api](const HttpRequest& r, const RouteParams&) { return post_evaluate(api, r); });
 }
 
 }  // namespace ala::daemon

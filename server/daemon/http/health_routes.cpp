@@ -7,25 +7,25 @@
 
 namespace ala::daemon {
 
-void add_health_routes(Router& router, ApiContext& c) {
+void add_health_routes(Router& router, ApiContext& api) {
   router.add("GET", "/livez", Access::open, [](const HttpRequest&, const RouteParams&) {
     return json_response(200, {{"status", "alive"}});
   });
-  router.add("GET", "/readyz", Access::open, [&c](const HttpRequest&, const RouteParams&) {
-    const Readiness state = c.readiness.load();
+  router.add("GET", "/readyz", Access::open, [&api](const HttpRequest&, const RouteParams&) {
+    const Readiness state = api.readiness.load();
     if (state != Readiness::ready)
       return error_response(
           {ErrorCode::not_ready, state == Readiness::starting ? "starting" : "stopping"});
-    if (c.options.health)
-      if (auto problem = c.options.health->problem())
+    if (api.options.health)
+      if (auto problem = api.options.health->problem())
         return error_response({ErrorCode::not_ready, *problem});
-    if (auto outage = c.store.outage()) return error_response({ErrorCode::not_ready, *outage});
+    if (auto outage = api.store.outage()) return error_response({ErrorCode::not_ready, *outage});
     return json_response(200, {{"status", "ready"}});
   });
-  router.add("GET", "/metrics", Access::token, [&c](const HttpRequest&, const RouteParams&) {
+  router.add("GET", "/metrics", Access::token, [&api](const HttpRequest&, const RouteParams&) {
     HttpResponse r;
     r.content_type = "text/plain; version=0.0.4";
-    r.body = c.metrics.render(c.store.counts(), c.scheduler.runs_active());
+    r.body = api.metrics.render(api.store.counts(), api.scheduler.runs_active());
     return r;
   });
 }

@@ -89,7 +89,7 @@ void address_of(int fd, bool peer, std::string& ip, int& port) {
 // head is held until the body follows, so that a response leaves in one segment.
 class ConnectionStream : public httplib::Stream {
  public:
-  ConnectionStream(Connection& c, std::chrono::milliseconds write_timeout)
+  ConnectionStream(ClientConnection& c, std::chrono::milliseconds write_timeout)
       : c_(c), end_(std::min(c.in.size(), c.head.total_bytes())), write_timeout_(write_timeout) {}
 
   bool is_readable() const override { return pos_ < end_; }
@@ -162,7 +162,7 @@ class ConnectionStream : public httplib::Stream {
     return false;
   }
 
-  Connection& c_;
+  ClientConnection& c_;
   std::size_t pos_ = 0;
   const std::size_t end_;
   const std::chrono::milliseconds write_timeout_;
@@ -218,7 +218,7 @@ struct HttpServer::Impl {
   std::atomic<bool> stopping{false};
   std::chrono::milliseconds write_timeout{5000};
 
-  void answer(std::shared_ptr<Connection> c) {
+  void answer(std::shared_ptr<ClientConnection> c) {
     ConnectionStream stream(*c, write_timeout);
     bool closed = false;
     const bool stopping_now = stopping.load();
@@ -312,7 +312,7 @@ void HttpServer::bind(Listener l) {
   gate.on_refusal = [impl](const std::string& method, const std::string& target, int status) {
     impl->refusals->refuse(method, target, status);
   };
-  impl_->gate = std::make_unique<ConnectionGate>(l.fd, gate, [impl](std::shared_ptr<Connection> c) {
+  impl_->gate = std::make_unique<ConnectionGate>(l.fd, gate, [impl](std::shared_ptr<ClientConnection> c) {
     TaskPool* pool = nullptr;
     switch (lane_of(c->head)) {
       case Lane::api: pool = impl->api.get(); break;

@@ -25,17 +25,17 @@ HttpResponse get_defaults(const HttpRequest&, const RouteParams&) {
 }
 
 // A write while the database cannot be written is refused before it is tried.
-void require_writable(const ApiContext& c) {
-  if (!c.options.health) return;
-  if (auto problem = c.options.health->problem())
+void require_writable(const ApiContext& api) {
+  if (!api.options.health) return;
+  if (auto problem = api.options.health->problem())
     raise(ErrorCode::storage_unavailable, *problem + "; try again later");
 }
 
 // Admission: a run whose checkpoint the store cannot hold would grow to that size and fail
 // only when it first checkpoints. (A few kilobytes are left for the rest of the row.)
-void require_storable_checkpoint(ApiContext& c, const JobConfig& config) {
+void require_storable_checkpoint(ApiContext& api, const JobConfig& config) {
   const std::uint64_t checkpoint = Run::checkpoint_size(config);
-  const std::int64_t limit = c.store.max_value_bytes() - 4096;
+  const std::int64_t limit = api.store.max_value_bytes() - 4096;
   if (std::int64_t(std::min<std::uint64_t>(checkpoint, INT64_MAX)) <= limit) return;
   raise(ErrorCode::invalid_config,
         "ga.population: a run's checkpoint (" + std::to_string(config.ga.population) +
@@ -47,17 +47,17 @@ void require_storable_checkpoint(ApiContext& c, const JobConfig& config) {
         "ga.population");
 }
 
-HttpResponse post_job(ApiContext& c, const HttpRequest& request) {
+HttpResponse post_job(ApiContext& api, const HttpRequest& request) {
   const std::optional<std::string> key = idempotency_key(request);
-  const json body = parse_body(request, c.options.max_json_depth);
+  const json body = parse_body(request, api.options.max_json_depth);
   // The one parse and validation of this configuration: the store keeps the result.
   const auto config = std::make_shared<const JobConfig>(
       parse_with(ErrorCode::invalid_config, "", [&] { return parse_job_config(body); }));
-  require_storable_checkpoint(c, *config);
-  require_writable(c);
+  require_storable_checkpoint(api, *config);
+  require_writable(api);
   SubmitResult result;
   try {
-    result = c.store.submit(config, key);
+    result = api.store.submit(config, key);
   } catch (const IdempotencyConflict& e) {
     raise(ErrorCode::idempotency_conflict, e.what(), "Idempotency-Key");
   }
@@ -65,8 +65,8 @@ HttpResponse post_job(ApiContext& c, const HttpRequest& request) {
     spdlog::info("job {}: queued ({} runs, population {}, {} generations, optimiser {})",
                  result.job.id, config->runs, population_size(*config),
                  config->ga.max_generations, describe_optimiser(*config));
-    c.hub.publish();
-    c.scheduler.wake();
+    api.hub.publish();
+    api.scheduler.wake();
   }
   HttpResponse r;
   if (!result.created && result.original_response) {
@@ -76,14 +76,14 @@ HttpResponse post_job(ApiContext& c, const HttpRequest& request) {
   } else {
     // (A key kept before responses were, schema version 2, answers the job as it is now.)
     r = json_response(result.created ? 201 : 200, to_json(result.job));
-    if (result.created && key) c.store.keep_response(*key, r.body);
+    if (result.created && key) api.store.keep_response(*key, r.body);
   }
   r.headers.emplace_back("Location", "/api/v1/jobs/" + std::to_string(result.job.id));
   if (!result.created) r.headers.emplace_back("Idempotent-Replayed", "true");
   return r;
 }
 
-HttpResponse list_jobs(ApiContext& c, const HttpRequest& request) {
+HttpResponse list_jobs(ApiContext& api, const HttpRequest& request) {
   require_known_params(request, {"status", "limit", "before"});
   std::optional<Status> status;
   if (auto s = request.param("status")) {
@@ -97,47 +97,47 @@ HttpResponse list_jobs(ApiContext& c, const HttpRequest& request) {
   const int limit = int(int_param(request, "limit", 1, kMaxJobsLimit).value_or(kDefaultJobsLimit));
   const auto before = int_param(request, "before", 1, kMaxId);
   // One more than the page: next_before is set only when there is a next page.
-  return json_response(200, job_list_view(c.store.jobs(status, limit + 1, before), limit));
+  return json_response(200, job_list_view(api.store.jobs(status, limit + 1, before), limit));
 }
 
-HttpResponse get_job(ApiContext& c, const RouteParams& params) {
+HttpResponse get_job(ApiContext& api, const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
-  auto job = c.store.job(id);
+  auto job = api.store.job(id);
   if (!job) raise_no_such_job(id);
   return json_response(200, to_json(*job));
 }
 
-HttpResponse post_cancel(ApiContext& c, const HttpRequest& request, const RouteParams& params) {
+HttpResponse post_cancel(ApiContext& api, const HttpRequest& request, const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
   require_json_if_body(request);
-  require_writable(c);
-  switch (c.store.cancel(id)) {
+  require_writable(api);
+  switch (api.store.cancel(id)) {
     case CancelResult::not_found: raise_no_such_job(id);
     case CancelResult::finished:
       raise(ErrorCode::job_finished, "job " + std::to_string(id) + " has already finished");
     case CancelResult::cancelled:
       spdlog::info("job {}: cancel requested", id);
-      c.hub.publish();
+      api.hub.publish();
       break;
     case CancelResult::already_cancelled: break;
   }
-  c.scheduler.cancel(id, c.options.cancel_wait);
-  auto job = c.store.job(id);
+  api.scheduler.cancel(id, api.options.cancel_wait);
+  auto job = api.store.job(id);
   if (!job) raise_no_such_job(id);
   return json_response(200, to_json(*job));
 }
 
-HttpResponse delete_job(ApiContext& c, const RouteParams& params) {
+HttpResponse delete_job(ApiContext& api, const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
-  require_writable(c);
-  switch (c.store.remove(id)) {
+  require_writable(api);
+  switch (api.store.remove(id)) {
     case DeleteResult::not_found: raise_no_such_job(id);
     case DeleteResult::running:
       raise(ErrorCode::job_running, "job " + std::to_string(id) + " is running; cancel it first");
     case DeleteResult::deleted: break;
   }
   spdlog::info("job {}: deleted", id);
-  c.hub.publish();  // streams of the job notice it is gone
+  api.hub.publish();  // streams of the job notice it is gone
   HttpResponse r;
   r.status = 204;
   r.content_type.clear();
@@ -146,18 +146,18 @@ HttpResponse delete_job(ApiContext& c, const RouteParams& params) {
 
 }  // namespace
 
-void add_job_routes(Router& router, ApiContext& c) {
+void add_job_routes(Router& router, ApiContext& api) {
   router.add("GET", "/api/v1/defaults", Access::token, get_defaults);
   router.add("GET", "/api/v1/jobs", Access::token,
-             [&c](const HttpRequest& r, const RouteParams&) { return list_jobs(c, r); });
+             [&api](const HttpRequest& r, const RouteParams&) { return list_jobs(api, r); });
   router.add("POST", "/api/v1/jobs", Access::token,
-             [&c](const HttpRequest& r, const RouteParams&) { return post_job(c, r); });
+             [&api](const HttpRequest& r, const RouteParams&) { return post_job(api, r); });
   router.add("GET", "/api/v1/jobs/{id}", Access::token,
-             [&c](const HttpRequest&, const RouteParams& p) { return get_job(c, p); });
+             [&api](const HttpRequest&, const RouteParams& p) { return get_job(api, p); });
   router.add("DELETE", "/api/v1/jobs/{id}", Access::token,
-             [&c](const HttpRequest&, const RouteParams& p) { return delete_job(c, p); });
+             [&api](const HttpRequest&, const RouteParams& p) { return delete_job(api, p); });
   router.add("POST", "/api/v1/jobs/{id}/cancel", Access::token,
-             [&c](const HttpRequest& r, const RouteParams& p) { return post_cancel(c, r, p); });
+             [&api](const HttpRequest& r, const RouteParams& p) { return post_cancel(api, r, p); });
 }
 
 }  // namespace ala::daemon

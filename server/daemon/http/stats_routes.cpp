@@ -34,9 +34,9 @@ StatsCursor parse_cursor(const std::string& text) {
 
 // Pages through a whole job in (run, generation) order: the runs one after the other, from the
 // cursor on. One record more than the page is read, so that `next` is null on the last page.
-HttpResponse get_stats_pages(ApiContext& c, std::int64_t id, const HttpRequest& request,
+HttpResponse get_stats_pages(ApiContext& api, std::int64_t id, const HttpRequest& request,
                              int limit) {
-  auto job = c.store.job(id);
+  auto job = api.store.job(id);
   if (!job) raise_no_such_job(id);
   StatsCursor at;
   if (auto text = request.param("cursor")) at = parse_cursor(*text);
@@ -44,7 +44,7 @@ HttpResponse get_stats_pages(ApiContext& c, std::int64_t id, const HttpRequest& 
   const std::size_t wanted = std::size_t(limit) + 1;
   for (int run = at.run; run < int(job->runs.size()) && page.size() < wanted; ++run) {
     const auto after = run == at.run ? at.generation : std::nullopt;
-    auto part = c.store.stats(id, run, after, int(wanted - page.size()));
+    auto part = api.store.stats(id, run, after, int(wanted - page.size()));
     if (!part) raise_no_such_job(id);
     page.insert(page.end(), part->begin(), part->end());
   }
@@ -60,13 +60,13 @@ HttpResponse get_stats_pages(ApiContext& c, std::int64_t id, const HttpRequest& 
 
 // ?format=csv: every record that `run` and `after` select, as CSV, streamed a page of the
 // store at a time (a whole job may be millions of records), for download.
-HttpResponse get_stats_csv(ApiContext& c, std::int64_t id, const HttpRequest& request,
+HttpResponse get_stats_csv(ApiContext& api, std::int64_t id, const HttpRequest& request,
                            std::optional<std::int64_t> run, std::optional<std::int64_t> after) {
   for (const char* name : {"limit", "cursor"})
     if (request.param(name))
       raise(ErrorCode::invalid_parameter,
             std::string(name) + ": not with format=csv (the CSV holds every record)", name);
-  auto job = c.store.job(id);
+  auto job = api.store.job(id);
   if (!job) raise_no_such_job(id);
   if (run && *run >= std::int64_t(job->runs.size()))
     raise(ErrorCode::not_found,
@@ -81,7 +81,7 @@ HttpResponse get_stats_csv(ApiContext& c, std::int64_t id, const HttpRequest& re
       "Content-Disposition",
       "attachment; filename=\"job-" + std::to_string(id) +
           (run ? "-run-" + std::to_string(*run) : std::string()) + "-stats.csv\"");
-  JobStore* store = &c.store;
+  JobStore* store = &api.store;
   r.stream = [store, id, first, last, from, tests](const ChunkWriter& write) {
     if (!write(generation_csv_header(tests))) return;
     for (int run = first; run <= last; ++run) {
@@ -100,12 +100,12 @@ HttpResponse get_stats_csv(ApiContext& c, std::int64_t id, const HttpRequest& re
   return r;
 }
 
-HttpResponse get_stats(ApiContext& c, const HttpRequest& request, const RouteParams& params) {
+HttpResponse get_stats(ApiContext& api, const HttpRequest& request, const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
   const auto run = int_param(request, "run", 0, 1'000'000);
   const auto after = int_param(request, "after", 0, 1'000'000'000);
   if (const auto format = request.param("format"); format && *format != "json") {
-    if (*format == "csv") return get_stats_csv(c, id, request, run, after);
+    if (*format == "csv") return get_stats_csv(api, id, request, run, after);
     raise(ErrorCode::invalid_parameter,
           "format: must be json or csv (got " + shown(*format) + ")", "format");
   }
@@ -113,16 +113,16 @@ HttpResponse get_stats(ApiContext& c, const HttpRequest& request, const RoutePar
       int(int_param(request, "limit", 1, kMaxStatsLimit).value_or(kDefaultStatsLimit));
   if (request.param("cursor") && (run || after))
     raise(ErrorCode::invalid_parameter, "cursor: not with run or after", "cursor");
-  if (!run && !after) return get_stats_pages(c, id, request, limit);
+  if (!run && !after) return get_stats_pages(api, id, request, limit);
   if (run) {
     // A run the job does not have is a 404, as for runs/{run}/best, not an empty page.
-    auto job = c.store.job(id);
+    auto job = api.store.job(id);
     if (!job) raise_no_such_job(id);
     if (*run >= std::int64_t(job->runs.size()))
       raise(ErrorCode::not_found,
             "job " + std::to_string(id) + " has no run " + std::to_string(*run), "run");
   }
-  auto stats = c.store.stats(id, run ? std::optional<int>(int(*run)) : std::nullopt,
+  auto stats = api.store.stats(id, run ? std::optional<int>(int(*run)) : std::nullopt,
                              after ? std::optional<int>(int(*after)) : std::nullopt, limit);
   if (!stats) raise_no_such_job(id);
   return json_response(200, stats_view(*stats));
@@ -140,7 +140,7 @@ class StreamSlot {
   std::shared_ptr<std::atomic<int>> count_;
 };
 
-HttpResponse get_events(ApiContext& c, const HttpRequest& request, const RouteParams& params) {
+HttpResponse get_events(ApiContext& api, const HttpRequest& request, const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
   std::int64_t last = 0;
   const auto header = request.header("Last-Event-ID");
@@ -154,21 +154,21 @@ HttpResponse get_events(ApiContext& c, const HttpRequest& request, const RoutePa
             "Last-Event-ID");
     last = *n;
   }
-  if (!c.store.job_exists(id)) raise_no_such_job(id);
+  if (!api.store.job_exists(id)) raise_no_such_job(id);
   // Each open stream holds one transport thread: past the cap, refuse rather than starve the API.
-  if (c.streams->fetch_add(1) >= c.options.max_streams) {
-    c.streams->fetch_sub(1);
+  if (api.streams->fetch_add(1) >= api.options.max_streams) {
+    api.streams->fetch_sub(1);
     raise(ErrorCode::too_many_streams,
-          "too many event streams open (" + std::to_string(c.options.max_streams) + ")");
+          "too many event streams open (" + std::to_string(api.options.max_streams) + ")");
   }
-  auto slot = std::make_shared<StreamSlot>(c.streams);
+  auto slot = std::make_shared<StreamSlot>(api.streams);
   HttpResponse r;
   r.content_type = "text/event-stream";
   r.headers.emplace_back("Cache-Control", "no-cache");
   r.headers.emplace_back("X-Accel-Buffering", "no");
-  JobStore* store = &c.store;
-  EventHub* hub = &c.hub;
-  const EventStreamOptions options = c.options.events;
+  JobStore* store = &api.store;
+  EventHub* hub = &api.hub;
+  const EventStreamOptions options = api.options.events;
   r.stream = [slot, store, hub, id, last, options](const ChunkWriter& write) {
     stream_job_events(*store, *hub, id, last, write, options);
   };
@@ -177,11 +177,11 @@ HttpResponse get_events(ApiContext& c, const HttpRequest& request, const RoutePa
 
 }  // namespace
 
-void add_stats_routes(Router& router, ApiContext& c) {
+void add_stats_routes(Router& router, ApiContext& api) {
   router.add("GET", "/api/v1/jobs/{id}/stats", Access::token,
-             [&c](const HttpRequest& r, const RouteParams& p) { return get_stats(c, r, p); });
+             [&api](const HttpRequest& r, const RouteParams& p) { return get_stats(api, r, p); });
   router.add("GET", "/api/v1/jobs/{id}/events", Access::token_or_query,
-             [&c](const HttpRequest& r, const RouteParams& p) { return get_events(c, r, p); });
+             [&api](const HttpRequest& r, const RouteParams& p) { return get_events(api, r, p); });
 }
 
 }  // namespace ala::daemon

@@ -69,39 +69,39 @@ struct LiveStudy {
   study::StudyResult result;
 };
 
-LiveStudy load(ApiContext& c, const HttpRequest& request, std::int64_t id) {
-  auto summary = c.store.study(id);
+LiveStudy load(ApiContext& api, const HttpRequest& request, std::int64_t id) {
+  auto summary = api.store.study(id);
   if (!summary) raise_no_such_study(id);
-  auto outcomes = c.store.study_outcomes(id);
+  auto outcomes = api.store.study_outcomes(id);
   if (!outcomes) raise_no_such_study(id);  // deleted in between
   const auto pair = compare_param(request, *summary->study);
   study::StudyResult result = study::study_result(*summary->study, *outcomes, pair);
   return {std::move(*summary), std::move(*outcomes), std::move(result)};
 }
 
-HttpResponse post_study(ApiContext& c, const HttpRequest& request) {
+HttpResponse post_study(ApiContext& api, const HttpRequest& request) {
   const std::optional<std::string> key = idempotency_key(request);
-  parse_body(request, c.options.max_json_depth);  // content type, depth, an object
+  parse_body(request, api.options.max_json_depth);  // content type, depth, an object
   // Again as ordered_json: the order of the variants fixes their seeds.
   const auto body = nlohmann::ordered_json::parse(request.body);
   // The one parse and validation: every arm's job through parse_job_config, the limits on jobs
   // and runs. Nothing is stored unless all of it passes.
   const auto parsed = std::make_shared<const study::Study>(parse_with(
-      ErrorCode::invalid_study, "", [&] { return study::parse_study(body, c.options.studies); }));
+      ErrorCode::invalid_study, "", [&] { return study::parse_study(body, api.options.studies); }));
   StudySubmitResult result;
   try {
-    result = c.store.submit_study(parsed, key);
+    result = api.store.submit_study(parsed, key);
   } catch (const IdempotencyConflict& e) {
     raise(ErrorCode::idempotency_conflict, e.what(), "Idempotency-Key");
   }
   if (result.created) {
     spdlog::info("study {}: queued ({} jobs, {} runs)", result.study.id, parsed->jobs.size(),
                  parsed->total_runs());
-    c.hub.publish();
-    c.scheduler.wake();
+    api.hub.publish();
+    api.scheduler.wake();
   }
   const auto outcomes =
-      c.store.study_outcomes(result.study.id).value_or(std::vector<study::RunOutcome>{});
+      api.store.study_outcomes(result.study.id).value_or(std::vector<study::RunOutcome>{});
   // A replay is 201 too, as a job's is (with the study as it is now: no answer is kept).
   HttpResponse r =
       ordered_response(201, study_view(result.study, study::study_result(*parsed, outcomes)));
@@ -110,16 +110,16 @@ HttpResponse post_study(ApiContext& c, const HttpRequest& request) {
   return r;
 }
 
-HttpResponse list_studies(ApiContext& c, const HttpRequest& request) {
+HttpResponse list_studies(ApiContext& api, const HttpRequest& request) {
   const int limit =
       int(int_param(request, "limit", 1, kMaxStudiesLimit).value_or(kDefaultStudiesLimit));
   const auto before = int_param(request, "before", 1, kMaxId);
-  return ordered_response(200, study_list_view(c.store.studies(limit, before), limit));
+  return ordered_response(200, study_list_view(api.store.studies(limit, before), limit));
 }
 
-HttpResponse get_study(ApiContext& c, const HttpRequest& request, const RouteParams& params) {
+HttpResponse get_study(ApiContext& api, const HttpRequest& request, const RouteParams& params) {
   const std::int64_t id = study_id_param(params);
-  const LiveStudy s = load(c, request, id);
+  const LiveStudy s = load(api, request, id);
   const auto format = request.param("format");
   if (format && *format == "csv")
     return csv_response(id, "result", study::arms_csv(*s.summary.study, s.result));
@@ -130,10 +130,10 @@ HttpResponse get_study(ApiContext& c, const HttpRequest& request, const RoutePar
 }
 
 // /result.csv, /comparisons.csv, /runs.csv
-HttpResponse get_csv(ApiContext& c, const HttpRequest& request, const RouteParams& params,
+HttpResponse get_csv(ApiContext& api, const HttpRequest& request, const RouteParams& params,
                      const std::string& which) {
   const std::int64_t id = study_id_param(params);
-  const LiveStudy s = load(c, request, id);
+  const LiveStudy s = load(api, request, id);
   if (which == "comparisons")
     return csv_response(id, which, study::comparisons_csv(s.result));
   if (which == "runs")
@@ -141,30 +141,30 @@ HttpResponse get_csv(ApiContext& c, const HttpRequest& request, const RouteParam
   return csv_response(id, which, study::arms_csv(*s.summary.study, s.result));
 }
 
-HttpResponse post_cancel(ApiContext& c, const HttpRequest& request, const RouteParams& params) {
+HttpResponse post_cancel(ApiContext& api, const HttpRequest& request, const RouteParams& params) {
   const std::int64_t id = study_id_param(params);
-  const auto before = c.store.study(id);
+  const auto before = api.store.study(id);
   if (!before) raise_no_such_study(id);
-  switch (c.store.cancel_study(id)) {
+  switch (api.store.cancel_study(id)) {
     case CancelResult::not_found: raise_no_such_study(id);
     case CancelResult::finished:
       raise(ErrorCode::job_finished, "study " + std::to_string(id) + " has already finished");
     case CancelResult::cancelled:
       spdlog::info("study {}: cancel requested", id);
-      c.hub.publish();
+      api.hub.publish();
       break;
     case CancelResult::already_cancelled: break;
   }
   // Running runs are the scheduler's to stop.
   for (const StudyJobState& j : before->jobs)
-    if (!is_terminal(j.status)) c.scheduler.cancel(j.job_id, c.options.cancel_wait);
-  const LiveStudy after = load(c, request, id);
+    if (!is_terminal(j.status)) api.scheduler.cancel(j.job_id, api.options.cancel_wait);
+  const LiveStudy after = load(api, request, id);
   return ordered_response(200, study_view(after.summary, after.result));
 }
 
-HttpResponse delete_study(ApiContext& c, const RouteParams& params) {
+HttpResponse delete_study(ApiContext& api, const RouteParams& params) {
   const std::int64_t id = study_id_param(params);
-  switch (c.store.delete_study(id)) {
+  switch (api.store.delete_study(id)) {
     case DeleteResult::not_found: raise_no_such_study(id);
     case DeleteResult::running:
       raise(ErrorCode::job_running,
@@ -172,7 +172,7 @@ HttpResponse delete_study(ApiContext& c, const RouteParams& params) {
     case DeleteResult::deleted: break;
   }
   spdlog::info("study {}: deleted with its jobs", id);
-  c.hub.publish();  // streams of its jobs notice they are gone
+  api.hub.publish();  // streams of its jobs notice they are gone
   HttpResponse r;
   r.status = 204;
   r.content_type.clear();
@@ -181,21 +181,21 @@ HttpResponse delete_study(ApiContext& c, const RouteParams& params) {
 
 }  // namespace
 
-void add_study_routes(Router& router, ApiContext& c) {
+void add_study_routes(Router& router, ApiContext& api) {
   router.add("GET", "/api/v1/studies", Access::token,
-             [&c](const HttpRequest& r, const RouteParams&) { return list_studies(c, r); });
+             [&api](const HttpRequest& r, const RouteParams&) { return list_studies(api, r); });
   router.add("POST", "/api/v1/studies", Access::token,
-             [&c](const HttpRequest& r, const RouteParams&) { return post_study(c, r); });
+             [&api](const HttpRequest& r, const RouteParams&) { return post_study(api, r); });
   router.add("GET", "/api/v1/studies/{id}", Access::token,
-             [&c](const HttpRequest& r, const RouteParams& p) { return get_study(c, r, p); });
+             [&api](const HttpRequest& r, const RouteParams& p) { return get_study(api, r, p); });
   router.add("DELETE", "/api/v1/studies/{id}", Access::token,
-             [&c](const HttpRequest&, const RouteParams& p) { return delete_study(c, p); });
+             [&api](const HttpRequest&, const RouteParams& p) { return delete_study(api, p); });
   router.add("POST", "/api/v1/studies/{id}/cancel", Access::token,
-             [&c](const HttpRequest& r, const RouteParams& p) { return post_cancel(c, r, p); });
+             [&api](const HttpRequest& r, const RouteParams& p) { return post_cancel(api, r, p); });
   for (const char* which : {"result", "comparisons", "runs"}) {
     router.add("GET", std::string("/api/v1/studies/{id}/") + which + ".csv", Access::token,
-               [&c, which](const HttpRequest& r, const RouteParams& p) {
-                 return get_csv(c, r, p, which);
+               [&api, which](const HttpRequest& r, const RouteParams& p) {
+                 return get_csv(api, r, p, which);
                });
   }
 }
