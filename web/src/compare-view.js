@@ -3,7 +3,8 @@
 // summary table and its "solved x of n" row. The pick lives in the URL
 // (#/compare?runs=7.0,7.1,9 : runs 0 and 1 of job 7, every run of job 9), so a comparison can
 // be bookmarked or shared. Jobs still running are followed every few seconds.
-import { api, eventsUrl, jobHistory } from './api.js';
+import { api, jobHistory } from './api.js';
+import { followJob } from './job-stream.js';
 import { h, num, statusBadge } from './dom.js';
 import { ChartGroup } from './charts.js';
 import { SortableTable, solvedSummary } from './table.js';
@@ -123,22 +124,22 @@ export function mountCompare(root, params) {
           if (events.some((e) => e.event === 'end')) { resolve(); return; }
         } catch { /* the EventSource below */ }
       }
-      const source = new EventSource(eventsUrl(jid));
-      entry.source = source;
       let replayed = false;
-      source.addEventListener('generation', (ev) => {
-        // While the history replays, draw nothing: the caller draws once it is all in.
-        try { if (store.add(JSON.parse(ev.data)) && replayed) scheduleDraw(); } catch { /* skipped */ }
-        // A running job's stream never ends: consider it loaded once it has what the job said.
-        const job = jobs.get(jid);
-        if (!replayed && job && (job.runs || []).every((r) => (store.lastOf(r.run)?.generation || 0) >= (r.generation || 0))) { replayed = true; resolve(); }
-      });
-      source.addEventListener('end', () => { source.close(); resolve(); });
-      source.addEventListener('error', async () => {
-        if (source.readyState !== EventSource.CLOSED) return; // EventSource retries by itself
-        try { await restStats(jid); } catch { /* the next refresh tries again */ }
-        streams.delete(jid);
-        resolve();
+      entry.source = followJob(jid, {
+        onRecord(record) {
+          // While the history replays, draw nothing: the caller draws once it is all in.
+          if (store.add(record) && replayed) scheduleDraw();
+          // A running job's stream never ends: consider it loaded once it has what the job said.
+          const job = jobs.get(jid);
+          if (!replayed && job && (job.runs || []).every((r) => (store.lastOf(r.run)?.generation || 0) >= (r.generation || 0))) { replayed = true; resolve(); }
+        },
+        onEnd: resolve,
+        async onError(closed) {
+          if (!closed) return; // EventSource retries by itself
+          try { await restStats(jid); } catch { /* the next refresh tries again */ }
+          streams.delete(jid);
+          resolve();
+        },
       });
       const job = jobs.get(jid);
       if (job && (job.runs || []).every((r) => !r.generation)) { replayed = true; resolve(); }

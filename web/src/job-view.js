@@ -6,7 +6,8 @@
 // States it shows as they are: queued (position, no "live" over an empty chart), running with
 // no generation yet, done, deleted (no actions, no downloads), and "daemon unreachable" (the
 // status is then unknown: the last known one is kept in the badge's title).
-import { api, ApiError, eventsUrl, jobHistory } from './api.js';
+import { api, ApiError, jobHistory } from './api.js';
+import { followJob } from './job-stream.js';
 import { bestTestSurvived, ceilingParts } from './senses.js';
 import { h, toDate, ago, duration, num, download, statusBadge } from './dom.js';
 import { ChartGroup, runColor } from './charts.js';
@@ -366,53 +367,50 @@ export function mountJob(root, id) {
 
   function openStream() {
     if (!alive || ended || deleted) return;
-    source = new EventSource(eventsUrl(id));
     // A finished job's stream is only its history: draw once, at its end, not at every 250 ms
     // of the replay (each intermediate draw of a long job costs as much as the last one).
     const historyOnly = Boolean(job && !ACTIVE.includes(job.status));
     const load = (window.__alaJobLoad = { job: performance.now(), first: null, end: null, records: 0, via: 'EventSource' });
-    renderLive();
-    source.addEventListener('open', () => {
-      streamOpen = true;
-      refreshJob();
-      renderLive();
-    });
-    source.addEventListener('generation', (ev) => {
-      try {
+    source = followJob(id, {
+      onOpen() {
+        streamOpen = true;
+        refreshJob();
+        renderLive();
+      },
+      onRecord(record) {
         if (load.first === null) load.first = performance.now();
         load.records++;
-        if (stats.add(JSON.parse(ev.data)) && !historyOnly) scheduleRender();
-      } catch { /* a malformed record is skipped */ }
+        if (stats.add(record) && !historyOnly) scheduleRender();
+      },
+      // Status events come in bursts (every run's, and all of them when a finished job
+      // replays): one refresh of the job per burst.
+      onStatus() {
+        clearTimeout(statusTimer);
+        statusTimer = setTimeout(() => { if (alive) refreshJob(); }, 300);
+      },
+      async onEnd() {
+        ended = true;
+        streamOpen = false;
+        load.end = performance.now();
+        if (historyOnly) renderStats();
+        await refreshJob();
+        renderStats();
+        renderLive();
+      },
+      onError(closed) {
+        streamOpen = false;
+        renderLive();
+        // The daemon may have gone away: ask /livez, so the banner and the badge say so.
+        checkConnection();
+        if (closed && !ended && alive) {
+          poll();
+          setTimeout(async () => { if (alive && !ended && !deleted) { await refreshJob(); openStream(); } }, 3000);
+        } else if (!ended) {
+          poll();
+        }
+      },
     });
-    // Status events come in bursts (every run's, and all of them when a finished job replays):
-    // one refresh of the job per burst.
-    source.addEventListener('status', () => {
-      clearTimeout(statusTimer);
-      statusTimer = setTimeout(() => { if (alive) refreshJob(); }, 300);
-    });
-    source.addEventListener('end', async () => {
-      ended = true;
-      streamOpen = false;
-      source.close();
-      load.end = performance.now();
-      if (historyOnly) renderStats();
-      await refreshJob();
-      renderStats();
-      renderLive();
-    });
-    source.addEventListener('error', () => {
-      streamOpen = false;
-      renderLive();
-      // The daemon may have gone away: ask /livez, so the banner and the badge say so.
-      checkConnection();
-      // EventSource retries by itself (with Last-Event-ID) unless the answer was an HTTP error.
-      if (source.readyState === EventSource.CLOSED && !ended && alive) {
-        poll();
-        setTimeout(async () => { if (alive && !ended && !deleted) { await refreshJob(); openStream(); } }, 3000);
-      } else if (!ended) {
-        poll();
-      }
-    });
+    renderLive();
   }
 
   function stop() {
