@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ala/config/config.hpp"
 #include "ala/evolve/breeding.hpp"
 #include "ala/evolve/ga_plus.hpp"
 #include "ala/evolve/mutation_gap_table.hpp"

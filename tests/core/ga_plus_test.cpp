@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ala/config/config.hpp"
 #include "ala/evolve/ga_plus.hpp"
 #include "ala/network/network_shape.hpp"
 

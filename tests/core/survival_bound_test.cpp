@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ala/config/config.hpp"
 #include "ala/life/survival_bound.hpp"
 
 namespace ala {
