@@ -312,7 +312,7 @@ void HttpServer::bind(Listener l) {
   gate.on_refusal = [impl](const std::string& method, const std::string& target, int status) {
     impl->refusals->refuse(method, target, status);
   };
-  impl_->gate = std::make_unique<ConnectionGate>(l.fd, gate, [impl](std::shared_ptr<ClientConnection> c) {
+  auto dispatch = [impl](std::shared_ptr<ClientConnection> c) {
     TaskPool* pool = nullptr;
     switch (lane_of(c->head)) {
       case Lane::api: pool = impl->api.get(); break;
@@ -320,7 +320,8 @@ void HttpServer::bind(Listener l) {
       case Lane::stream: pool = impl->streams.get(); break;
     }
     pool->post([impl, c = std::move(c)]() mutable { impl->answer(std::move(c)); });
-  });
+  };
+  impl_->gate = std::make_unique<ConnectionGate>(l.fd, gate, std::move(dispatch));
 }
 
 void HttpServer::start() {

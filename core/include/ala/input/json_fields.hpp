@@ -24,7 +24,8 @@ std::string shown(const nlohmann::ordered_json& v);
 template <class E, std::size_t N>
 std::string quoted_names(const NameTable<E, N>& names) {
   std::string s;
-  for (const auto& [name, value] : names) s += std::string(s.empty() ? "" : ", ") + "\"" + name + "\"";
+  for (const auto& [name, value] : names)
+    s += std::string(s.empty() ? "" : ", ") + "\"" + name + "\"";
   return s;
 }
 
