@@ -493,7 +493,7 @@ paths:
 
                 id: 41
                 event: generation
-                data: {"agent_steps":53057,"best":31,"elapsed_ms":12.5,"generation":12,"mean":14.2,"median":12.0,"min":10,"run":0,"solved":0,"std":4.1}
+                data: {"agent_steps":53057,"best":31,"elapsed_ms":12.5,"generation":12,"mean":14.2,"median":12,"min":10,"run":0,"solved":0,"std":4.1}
 
                 id: 57
                 event: end

@@ -11,7 +11,7 @@
 #include <string>
 #include <unordered_map>
 
-#include "ala/config.hpp"
+#include "ala/config/config.hpp"
 
 namespace ala::daemon {
 

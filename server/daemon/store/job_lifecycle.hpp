@@ -15,7 +15,7 @@
 #include <span>
 #include <vector>
 
-#include "ala/config.hpp"
+#include "ala/config/config.hpp"
 #include "daemon/model/job_event.hpp"
 #include "daemon/model/status.hpp"
 #include "daemon/store/job_store.hpp"

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "ala/generation_stats.hpp"
+#include "ala/run/generation_stats.hpp"
 #include "daemon/model/status.hpp"
 #include "daemon/store/sqlite/database.hpp"
 
