@@ -14,10 +14,19 @@ double now_ms() {
   return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
 }
 
-void JobOutputObserver::also_csv(std::ostream& csv, bool tests) {
+void JobOutputObserver::also_csv(std::ostream& csv, bool tests, bool header) {
   csv_ = &csv;
   csv_tests_ = tests;
-  csv << generation_csv_header(tests);
+  if (header) csv << generation_csv_header(tests);
+}
+
+void JobOutputObserver::continue_from(int run, double mean, std::uint64_t agent_steps,
+                                      double wall_ms) {
+  RunFigures& f = figures_[std::size_t(run)];
+  f.last.mean = mean;
+  f.agent_steps = agent_steps;
+  f.wall_ms = wall_ms;
+  wall_before_[std::size_t(run)] = wall_ms;
 }
 
 void JobOutputObserver::on_generation(const GenerationStats& s) {
@@ -26,7 +35,7 @@ void JobOutputObserver::on_generation(const GenerationStats& s) {
   RunFigures& f = figures_[std::size_t(s.run)];
   f.last = s;
   f.agent_steps += s.agent_steps;
-  f.wall_ms = now_ms() - start_ms_;
+  f.wall_ms = wall_before_[std::size_t(s.run)] + now_ms() - start_ms_;
   progress_.update(s);
 }
 

@@ -33,11 +33,13 @@ class JobOutputObserver : public JobObserver {
   JobOutputObserver(std::ofstream& stats, Progress& progress, int runs, double start_ms,
                     const std::atomic<bool>& interrupted)
       : stats_(stats), progress_(progress), figures_(std::size_t(runs)), start_ms_(start_ms),
-        interrupted_(interrupted) {}
+        wall_before_(std::size_t(runs), 0.0), interrupted_(interrupted) {}
 
   // Writes every generation to `csv` too (generation_csv.hpp; the header line at once), with
   // the test columns when `tests`.
-  void also_csv(std::ostream& csv, bool tests);
+  void also_csv(std::ostream& csv, bool tests, bool header = true);
+  // A run resumed from a job's folder: its figures go on from what the folder's summary says.
+  void continue_from(int run, double mean, std::uint64_t agent_steps, double wall_ms);
 
   void on_generation(const GenerationStats& s) override;
   void on_run_finished(const Run& r) override { progress_.run_finished(r.index(), r.solved()); }
@@ -52,6 +54,7 @@ class JobOutputObserver : public JobObserver {
   Progress& progress_;
   std::vector<RunFigures> figures_;
   double start_ms_;
+  std::vector<double> wall_before_;  // per run: the wall time of the job it goes on from
   const std::atomic<bool>& interrupted_;
 };
 

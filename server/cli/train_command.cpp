@@ -9,12 +9,15 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "ala/input/input_error.hpp"
 #include "ala/network/network_shape.hpp"
 #include "ala/run/genome_file.hpp"
 #include "ala/run/job.hpp"
@@ -132,6 +135,56 @@ void prepare_out(const fs::path& out, bool force) {
   if (ec) throw UsageError(out.string() + ": cannot create the folder (" + ec.message() + ")");
 }
 
+std::vector<std::uint8_t> read_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UsageError(path.string() + ": cannot be read");
+  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
+
+void write_bytes(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  if (!out) throw std::runtime_error(path.string() + ": cannot be written");
+}
+
+// --resume DIR: the configuration of the job in DIR with the new limit, and its runs restored
+// from their checkpoints (runs/R/checkpoint.bin). Figures go on from DIR/summary.json.
+struct Resumed {
+  std::shared_ptr<const JobConfig> config;
+  std::vector<Run> runs;
+  json previous_runs;
+};
+
+Resumed resume_from(const fs::path& dir, const std::string& max_generations) {
+  const fs::path summary_path = dir / "summary.json";
+  if (!fs::exists(summary_path))
+    throw UsageError("--resume " + dir.string() + ": no summary.json there (not a job's folder?)");
+  const json summary = read_json(summary_path.string());
+  if (summary.value("interrupted", false))
+    throw UsageError("--resume " + dir.string() +
+                     ": the job there was interrupted; --resume takes a finished job further");
+  if (max_generations.empty())
+    throw UsageError("--resume needs --max-generations N, above the job's own");
+  json raw = summary.at("config");
+  const int before = raw.at("ga").at("max_generations").get<int>();
+  const int n = integer_option("--max-generations", max_generations, before + 1, 1000000);
+  raw["ga"]["max_generations"] = n;
+  Resumed r;
+  r.config = std::make_shared<const JobConfig>(job_config_from_json(raw, summary_path.string()));
+  for (int k = 0; k < r.config->runs; ++k) {
+    const fs::path file = dir / "runs" / std::to_string(k) / "checkpoint.bin";
+    if (!fs::exists(file))
+      throw UsageError(file.string() + ": missing (written by alad train since it can resume)");
+    try {
+      r.runs.push_back(Run::restore(r.config, k, read_bytes(file)));
+    } catch (const InputError& e) {
+      throw UsageError(file.string() + ": " + e.what());
+    }
+  }
+  r.previous_runs = summary.at("runs");
+  return r;
+}
+
 }  // namespace
 
 void add_train_options(CLI::App& train, TrainOptions& o) {
@@ -143,6 +196,7 @@ void add_train_options(CLI::App& train, TrainOptions& o) {
       "                         and whether the job was interrupted\n"
       "  DIR/best.json          the job's best genome\n"
       "  DIR/runs/R/best.json   each run's best genome\n"
+      "  DIR/runs/R/checkpoint.bin  each run's end, for --resume\n"
       "then prints a summary like the paper's Table 2 (with test worlds: the best genome's mean\n"
       "test age and the fraction of test lives that reached max_age; or, with --json, the\n"
       "summary as JSON).";
@@ -161,6 +215,13 @@ void add_train_options(CLI::App& train, TrainOptions& o) {
   train.add_flag("--force", o.force,
                  "replace the results of an earlier job in --out (other files stay)");
   train.add_flag("--csv", o.csv, "also write the statistics as CSV, DIR/stats.csv");
+  train.add_option("--resume", o.resume,
+                   "take the finished job in DIR on to --max-generations, from its checkpoints "
+                   "(the result equals a job that had that many from the start)")
+      ->type_name("DIR");
+  train.add_option("--max-generations", o.max_generations,
+                   "with --resume: the new ga.max_generations, above the job's own")
+      ->type_name("N");
   train.footer(about +
                "\nCtrl-C stops between generations and still writes the results so far (exit "
                "code 130; SIGTERM 143).");
@@ -171,22 +232,33 @@ int train_main(const TrainOptions& o) {
   const int threads = o.threads.empty() ? cores : integer_option("--threads", o.threads, 1, 1024);
   // The file is read once ("-" is standard input), and its JSON kept to see whether it names
   // the job: without a name, the job is called after its file rather than Table 1's default.
+  std::optional<Resumed> resumed;
+  if (!o.resume.empty()) {
+    if (!o.config.empty()) throw UsageError("--resume takes the job's own configuration: no --config");
+    resumed = resume_from(o.resume, o.max_generations);
+  } else if (!o.max_generations.empty()) {
+    throw UsageError("--max-generations goes with --resume (a new job sets ga.max_generations)");
+  }
   const json raw = o.config.empty() ? json::object() : read_json(o.config);
-  auto config = std::make_shared<const JobConfig>(
-      o.config.empty() ? JobConfig{} : job_config_from_json(raw, o.config));
+  auto config = resumed ? resumed->config
+                        : std::make_shared<const JobConfig>(
+                              o.config.empty() ? JobConfig{} : job_config_from_json(raw, o.config));
   const std::string title =
-      o.config.empty() || raw.contains("name")
+      resumed ? "\"" + config->name + "\" from " + o.resume
+      : o.config.empty() || raw.contains("name")
           ? "\"" + config->name + "\""
-          : (o.config == "-" ? std::string("standard input") : o.config) +
-                                   " (no name)";
-  if (o.out.empty()) throw UsageError("--out needs a folder");
-  const fs::path out = o.out;
-  prepare_out(out, o.force);
-  std::ofstream stats(out / "stats.jsonl");
+          : (o.config == "-" ? std::string("standard input") : o.config) + " (no name)";
+  const fs::path out = resumed ? fs::path(o.resume) : fs::path(o.out);
+  if (out.empty()) throw UsageError("--out needs a folder");
+  if (!resumed) prepare_out(out, o.force);
+  // A resumed job appends to its statistics (and to its CSV, if it has one).
+  const auto mode = resumed ? std::ios::app : std::ios::trunc;
+  std::ofstream stats(out / "stats.jsonl", std::ios::out | mode);
   if (!stats) throw UsageError((out / "stats.jsonl").string() + ": cannot be written");
+  const bool with_csv = resumed ? fs::exists(out / "stats.csv") : o.csv;
   std::ofstream csv;
-  if (o.csv) {
-    csv.open(out / "stats.csv", std::ios::binary);
+  if (with_csv) {
+    csv.open(out / "stats.csv", std::ios::binary | std::ios::out | mode);
     if (!csv) throw UsageError((out / "stats.csv").string() + ": cannot be written");
   }
 
@@ -199,8 +271,12 @@ int train_main(const TrainOptions& o) {
                     config->ga.max_generations);
   const double start = now_ms();
   JobOutputObserver observer(stats, progress, config->runs, start, g_interrupted);
-  if (o.csv) observer.also_csv(csv, !config->test_worlds.empty());
-  Job job(config);
+  if (with_csv) observer.also_csv(csv, !config->test_worlds.empty(), !resumed);
+  if (resumed)
+    for (const json& r : resumed->previous_runs)
+      observer.continue_from(r.at("run").get<int>(), r.at("mean").get<double>(),
+                             r.at("agent_steps").get<std::uint64_t>(), r.at("wall_ms").get<double>());
+  Job job = resumed ? Job(config, std::move(resumed->runs)) : Job(config);
   if (!o.quiet)
     std::fprintf(stderr,
                  "training %s: %s, population %zu, up to %s, %s\n"
@@ -212,7 +288,7 @@ int train_main(const TrainOptions& o) {
   const double wall_ms = now_ms() - start;
   progress.finish();
   stats.flush();
-  if (o.csv) {
+  if (with_csv) {
     csv.flush();
     if (!csv) throw std::runtime_error((out / "stats.csv").string() + ": cannot be written");
   }
@@ -228,6 +304,10 @@ int train_main(const TrainOptions& o) {
     fs::create_directories(out / "runs" / std::to_string(r.index()));
     write_json(out / "runs" / std::to_string(r.index()) / "best.json",
                to_json(genome_file(*config, r)));
+    // What --resume goes on from: a run that stopped at its limit, as it would stand with a
+    // higher one (Run::continuation); any other as it ended.
+    write_bytes(out / "runs" / std::to_string(r.index()) / "checkpoint.bin",
+                r.at_limit() ? r.continuation() : r.checkpoint());
   }
   const json summary = {{"config", job_config_to_json(*config)},
                         {"runs", runs},

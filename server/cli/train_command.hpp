@@ -18,6 +18,8 @@ struct TrainOptions {
   bool quiet = false;          // no progress, no table
   bool force = false;          // replace the results of an earlier job in `out`
   bool csv = false;            // also write stats.csv
+  std::string resume;          // a finished job's folder, taken on to `max_generations`
+  std::string max_generations;  // with `resume`: the new ga.max_generations
 };
 
 // Declares train's options on its subcommand; parsing fills `options`.

@@ -412,6 +412,80 @@ class TrainOptionsTest(unittest.TestCase):
         self.assertEqual(self.train().returncode, 0)
 
 
+class ResumeTest(unittest.TestCase):
+    """`alad train --resume DIR --max-generations N` takes a finished job on from its
+    checkpoints: 100 generations resumed to 300 equal 300 from the start, record for record."""
+
+    JOB = {"runs": 2, "seed": 3, "ga": {"population": 60, "max_generations": 100}}
+
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def path(self, *parts):
+        return os.path.join(self.tmp.name, *parts)
+
+    def train(self, job, out, *extra):
+        config = self.path(out + ".json")
+        with open(config, "w") as f:
+            json.dump(job, f)
+        return alad("train", "--config", config, "--out", self.path(out), "--threads", "2", *extra)
+
+    @staticmethod
+    def records(folder):
+        with open(os.path.join(folder, "stats.jsonl")) as f:
+            rows = [json.loads(line) for line in f]
+        for r in rows:
+            r.pop("elapsed_ms")
+        return sorted(rows, key=lambda r: (r["run"], r["generation"]))
+
+    def test_resumed_to_300_equals_300_from_the_start(self):
+        res = self.train(self.JOB, "short", "--csv", "-q")
+        self.assertEqual(res.returncode, 0, res.stderr)
+        res = alad("train", "--resume", self.path("short"), "--max-generations", "300", "-q",
+                   "--threads", "2")
+        self.assertEqual(res.returncode, 0, res.stderr)
+        full = dict(self.JOB, ga=dict(self.JOB["ga"], max_generations=300))
+        self.assertEqual(self.train(full, "long", "-q").returncode, 0)
+        self.assertEqual(self.records(self.path("short")), self.records(self.path("long")))
+        self.assertEqual(len(self.records(self.path("short"))), 600)
+        for name in ("best.json", os.path.join("runs", "1", "best.json")):
+            with open(self.path("short", name)) as a, open(self.path("long", name)) as b:
+                self.assertEqual(json.load(a)["genes"], json.load(b)["genes"], name)
+        with open(self.path("short", "summary.json")) as a, open(self.path("long", "summary.json")) as b:
+            sa, sb = json.load(a), json.load(b)
+        self.assertEqual(sa["config"], sb["config"])
+        for ra, rb in zip(sa["runs"], sb["runs"]):
+            for k in ("generations", "best", "mean", "agent_steps", "solved"):
+                self.assertEqual(ra[k], rb[k], k)
+        with open(self.path("short", "stats.csv")) as f:
+            lines = f.read().splitlines()
+        self.assertEqual(len(lines), 601)  # one header, then every generation
+        # Resumed again to the same limit: nothing to do, refused naming the option.
+        res = alad("train", "--resume", self.path("short"), "--max-generations", "300")
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("--max-generations", res.stderr)
+
+    def test_refusals_name_what_is_wrong(self):
+        res = alad("train", "--resume", self.path("nothing"), "--max-generations", "300")
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("summary.json", res.stderr)
+        tiny = {"runs": 1, "ga": {"population": 10, "max_generations": 3}}
+        self.assertEqual(self.train(tiny, "tiny", "-q").returncode, 0)
+        res = alad("train", "--resume", self.path("tiny"))
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("--max-generations", res.stderr)
+        res = alad("train", "--max-generations", "9", "--out", self.path("x"))
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("--resume", res.stderr)
+        os.remove(self.path("tiny", "runs", "0", "checkpoint.bin"))
+        res = alad("train", "--resume", self.path("tiny"), "--max-generations", "5")
+        self.assertEqual(res.returncode, 2)
+        self.assertIn("checkpoint.bin", res.stderr)
+
+
 class EvaluateTest(unittest.TestCase):
     def genome(self, **changes):
         g = {"format": "ala-genome", "version": 1,
