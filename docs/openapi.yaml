@@ -155,6 +155,24 @@ paths:
           in: query
           description: Only jobs with a smaller id.
           schema: {$ref: "#/components/schemas/Id"}
+        - name: tag
+          in: query
+          description: Only jobs whose configuration's `tags` hold this tag.
+          schema: {type: string}
+        - name: name
+          in: query
+          description: Only jobs of this name (the whole name).
+          schema: {type: string}
+        - name: study
+          in: query
+          description: Only the jobs of this study.
+          schema: {$ref: "#/components/schemas/Id"}
+        - name: view
+          in: query
+          description: |
+            `summary`: each job at a glance (JobBrief: no configuration, no runs), for long
+            lists; `full` (the default): each job as `GET /api/v1/jobs/{id}` shows it.
+          schema: {type: string, enum: [full, summary], default: full}
       responses:
         "200":
           description: A page of jobs.
@@ -1651,6 +1669,15 @@ components:
       additionalProperties: false
       properties:
         name: {type: string, maxLength: 200}
+        tags:
+          description: Labels to find the job by (`GET /api/v1/jobs?tag=`); none by default.
+          type: array
+          maxItems: 32
+          uniqueItems: true
+          items: {type: string, pattern: "^[A-Za-z0-9._:/+-]{1,64}$"}
+        metadata:
+          description: A JSON object of your own, at most 4096 bytes as compact JSON; kept and shown, never read.
+          type: object
         seed: {type: integer, minimum: 0, maximum: 9007199254740991}
         runs: {type: integer, minimum: 1, maximum: 100}
         stop_when_solved:
@@ -1685,6 +1712,15 @@ components:
         - required: [worlds]
       properties:
         name: {type: string, maxLength: 200}
+        tags:
+          description: Labels to find the job by (`GET /api/v1/jobs?tag=`); none by default.
+          type: array
+          maxItems: 32
+          uniqueItems: true
+          items: {type: string, pattern: "^[A-Za-z0-9._:/+-]{1,64}$"}
+        metadata:
+          description: A JSON object of your own, at most 4096 bytes as compact JSON; kept and shown, never read.
+          type: object
         seed: {type: integer, minimum: 0, maximum: 9007199254740991}
         runs: {type: integer, minimum: 1, maximum: 100}
         stop_when_solved:
@@ -1915,10 +1951,32 @@ components:
       properties:
         jobs:
           type: array
-          items: {$ref: "#/components/schemas/Job"}
+          items:
+            oneOf: [{$ref: "#/components/schemas/Job"}, {$ref: "#/components/schemas/JobBrief"}]
         next_before:
           description: The `before` of the next page; null on the last page.
           oneOf: [{$ref: "#/components/schemas/Id"}, {type: "null"}]
+
+    JobBrief:
+      description: A job at a glance (`GET /api/v1/jobs?view=summary`).
+      type: object
+      additionalProperties: false
+      required: [id, name, status, tags, created_at, started_at, finished_at, runs, solved,
+                 generation, max_generations, best]
+      properties:
+        id: {$ref: "#/components/schemas/Id"}
+        name: {type: string}
+        status: {$ref: "#/components/schemas/Status"}
+        tags: {type: array, items: {type: string}}
+        created_at: {type: string}
+        started_at: {oneOf: [{type: string}, {type: "null"}]}
+        finished_at: {oneOf: [{type: string}, {type: "null"}]}
+        runs: {type: integer, minimum: 1, description: How many runs.}
+        solved: {type: integer, minimum: 0, description: How many runs solved.}
+        generation: {type: integer, minimum: 0, description: The furthest run's generation.}
+        max_generations: {type: integer, minimum: 1}
+        best: {oneOf: [{type: number}, {type: "null"}], description: The best age so far.}
+        study: {$ref: "#/components/schemas/StudyTag"}
 
     GenerationStats:
       description: One generation of one run (SPEC.md section 7).

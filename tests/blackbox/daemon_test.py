@@ -755,7 +755,9 @@ class HostileRequestTest(DaemonTestCase):
             ("GET", "/api/v1/jobs?before=-5", None, {}, 400, "invalid_parameter", "before"),
             # Issue 26: a query parameter the list does not take is named, not ignored.
             ("GET", "/api/v1/jobs?stauts=failed", None, {}, 400, "invalid_parameter", "stauts"),
-            ("GET", "/api/v1/jobs?limit=5&tag=x", None, {}, 400, "invalid_parameter", "tag"),
+            ("GET", "/api/v1/jobs?limit=5&tga=x", None, {}, 400, "invalid_parameter", "tga"),
+            ("GET", "/api/v1/jobs?view=brief", None, {}, 400, "invalid_parameter", "view"),
+            ("GET", "/api/v1/jobs?study=0", None, {}, 400, "invalid_parameter", "study"),
             ("GET", j + "/stats?run=x", None, {}, 400, "invalid_parameter", "run"),
             ("GET", j + "/stats?after=1.5", None, {}, 400, "invalid_parameter", "after"),
             ("GET", j + "/runs/99/best", None, {}, 404, "not_found", "run"),

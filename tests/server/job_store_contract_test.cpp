@@ -179,6 +179,8 @@ std::string generation_line(int run, int generation) {
          to_json(stats(run, generation)).dump();
 }
 
+StudyPtr small_study(int seeds = 3);
+
 // --- Jobs ---
 
 TYPED_TEST(JobStoreContract, SubmitCreatesAQueuedJobWithSeededRunsAndItsEvent) {
@@ -554,6 +556,36 @@ TYPED_TEST(JobStoreContract, ExtendRefusesFailedAndSolvedJobs) {
   EXPECT_EQ(this->store().job(2)->status, Status::completed);
 }
 
+TYPED_TEST(JobStoreContract, JobsFilterByTagNameAndStudy) {
+  this->store().submit(config_of({{"name", "a"}, {"tags", {"senses", "v2"}}, {"runs", 1}}), std::nullopt);
+  this->store().submit(config_of({{"name", "b"}, {"tags", {"v2"}}, {"runs", 1}}), std::nullopt);
+  this->store().submit(config_of({{"name", "a"}, {"runs", 1}}), std::nullopt);
+  this->store().submit_study(small_study(1), std::nullopt);  // jobs 4 and 5, study 1
+  auto ids = [&](const JobFilter& f) {
+    std::vector<std::int64_t> out;
+    for (const JobSummary& j : this->store().jobs(f, 100, std::nullopt)) out.push_back(j.id);
+    return out;
+  };
+  JobFilter tag;
+  tag.tag = "v2";
+  EXPECT_EQ(ids(tag), (std::vector<std::int64_t>{2, 1}));
+  tag.tag = "senses";
+  EXPECT_EQ(ids(tag), (std::vector<std::int64_t>{1}));
+  tag.tag = "sens";  // a whole tag, not a part of one
+  EXPECT_TRUE(ids(tag).empty());
+  JobFilter name;
+  name.name = "a";
+  EXPECT_EQ(ids(name), (std::vector<std::int64_t>{3, 1}));
+  name.tag = "v2";
+  EXPECT_EQ(ids(name), (std::vector<std::int64_t>{1}));
+  JobFilter study;
+  study.study = 1;
+  EXPECT_EQ(ids(study), (std::vector<std::int64_t>{5, 4}));
+  study.study = 2;
+  EXPECT_TRUE(ids(study).empty());
+  EXPECT_EQ(this->store().job(1)->config->tags, (std::vector<std::string>{"senses", "v2"}));
+}
+
 TYPED_TEST(JobStoreContract, JobsListNewestFirstByPagesAndCounts) {
   for (int i = 0; i < 5; ++i) this->store().submit(small_config(1), std::nullopt);
   const auto page1 = this->store().jobs(std::nullopt, 2, std::nullopt);
@@ -582,7 +614,7 @@ TYPED_TEST(JobStoreContract, JobsListNewestFirstByPagesAndCounts) {
 
 // --- Studies ---
 
-StudyPtr small_study(int seeds = 3) {
+StudyPtr small_study(int seeds) {
   const auto j = nlohmann::ordered_json::parse(R"({
     "name": "s", "seed": 5, "seeds": )" + std::to_string(seeds) + R"(, "runs_per_job": 2,
     "base": {"ga": {"population": 10, "max_generations": 4}},

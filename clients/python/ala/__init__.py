@@ -12,9 +12,9 @@ The API: docs/api.md and docs/openapi.yaml in the ALA repository.
 
 from .client import Client
 from .errors import ApiError
-from .models import Event, Generation, Job, JobList, Run, Study, StudyJob, StudySummary
+from .models import Event, Generation, Job, JobBrief, JobList, Run, Study, StudyJob, StudySummary
 
 __version__ = "0.1.0"
 
-__all__ = ["Client", "ApiError", "Event", "Generation", "Job", "JobList", "Run", "Study",
+__all__ = ["Client", "ApiError", "Event", "Generation", "Job", "JobBrief", "JobList", "Run", "Study",
            "StudyJob", "StudySummary", "__version__"]

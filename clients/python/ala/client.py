@@ -151,10 +151,15 @@ class Client:
         """The Job with its runs."""
         return Job.from_json(self._json("getJob", path_params={"id": job_id}))
 
-    def jobs(self, status=None, limit=None, before=None):
-        """One page of jobs, newest first: a JobList (its `next_before` for the next page)."""
+    def jobs(self, status=None, limit=None, before=None, tag=None, name=None, study=None,
+             summary=False):
+        """One page of jobs, newest first: a JobList (its `next_before` for the next page).
+        Only those with `status`, `tag` among their tags, the whole `name`, of `study`; with
+        `summary`, each a JobBrief (no configuration, no runs) rather than a Job."""
         return JobList.from_json(self._json(
-            "listJobs", query={"status": status, "limit": limit, "before": before}))
+            "listJobs", query={"status": status, "limit": limit, "before": before, "tag": tag,
+                               "name": name, "study": study,
+                               "view": "summary" if summary else None}))
 
     def iter_jobs(self, status=None):
         """Every job, newest first, page after page."""

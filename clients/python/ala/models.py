@@ -78,6 +78,31 @@ class Job:
 
 
 @dataclass
+class JobBrief:
+    """A job at a glance, as lists show it with view=summary (schema JobBrief)."""
+
+    SCHEMA = "JobBrief"
+    id: int
+    name: str
+    status: str
+    tags: list
+    created_at: str
+    started_at: Optional[str]
+    finished_at: Optional[str]
+    runs: int
+    solved: int
+    generation: int
+    max_generations: int
+    best: Optional[float]
+    study: Optional[dict] = None
+    raw: dict = field(default_factory=dict, repr=False, compare=False)
+
+    @classmethod
+    def from_json(cls, data):
+        return _build(cls, data)
+
+
+@dataclass
 class JobList:
     """A page of jobs, newest first (schema JobList)."""
 
@@ -88,7 +113,9 @@ class JobList:
 
     @classmethod
     def from_json(cls, data):
-        return _build(cls, data, jobs=[Job.from_json(j) for j in data.get("jobs", [])])
+        # A full job has its configuration; a brief one (view=summary) does not.
+        return _build(cls, data, jobs=[Job.from_json(j) if "config" in j else JobBrief.from_json(j)
+                                       for j in data.get("jobs", [])])
 
 
 @dataclass
@@ -188,4 +215,4 @@ class Event:
     data: Any
 
 
-MODELS = (Run, Job, JobList, Generation, StudyJob, StudySummary, Study)
+MODELS = (Run, Job, JobBrief, JobList, Generation, StudyJob, StudySummary, Study)

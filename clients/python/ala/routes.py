@@ -15,7 +15,8 @@ ROUTES = {
     "getReadiness": ("GET", "/readyz", ()),
     "getMetrics": ("GET", "/metrics", ()),
     # jobs
-    "listJobs": ("GET", "/api/v1/jobs", ("status", "limit", "before")),
+    "listJobs": ("GET", "/api/v1/jobs", ("status", "limit", "before", "tag", "name", "study",
+                                         "view")),
     "submitJob": ("POST", "/api/v1/jobs", ("Idempotency-Key",)),
     "getJob": ("GET", "/api/v1/jobs/{id}", ()),
     "deleteJob": ("DELETE", "/api/v1/jobs/{id}", ()),

@@ -231,6 +231,17 @@ class JobTest(ClientTestCase):
         self.assertProblem(lambda: self.client.extend(job.id, 12), 400, "invalid_parameter",
                            "max_generations")
 
+    def test_tags_filter_the_list_and_the_summary_is_light(self):
+        tagged = self.client.submit({"name": "client-tagged", "runs": 1, "tags": ["x-1", "shared"],
+                                     "metadata": {"by": "client_test"},
+                                     "ga": {"population": 10, "max_generations": 2}})
+        self.assertEqual(tagged.config["metadata"], {"by": "client_test"})
+        page = self.client.jobs(tag="x-1")
+        self.assertEqual([j.id for j in page.jobs], [tagged.id])
+        brief = self.client.jobs(name="client-tagged", summary=True).jobs
+        self.assertEqual([(j.id, j.tags, j.runs) for j in brief], [(tagged.id, ["x-1", "shared"], 1)])
+        self.assertEqual(self.client.jobs(tag="no-such-tag").jobs, [])
+
     def test_service_routes(self):
         self.assertTrue(self.client.live())
         self.assertTrue(self.client.ready())

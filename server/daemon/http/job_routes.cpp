@@ -85,8 +85,9 @@ HttpResponse post_job(ApiContext& api, const HttpRequest& request) {
 }
 
 HttpResponse list_jobs(ApiContext& api, const HttpRequest& request) {
-  require_known_params(request, {"status", "limit", "before"});
-  std::optional<Status> status;
+  require_known_params(request, {"status", "limit", "before", "tag", "name", "study", "view"});
+  JobFilter filter;
+  std::optional<Status>& status = filter.status;
   if (auto s = request.param("status")) {
     status = status_from_string(*s);
     if (!status)
@@ -95,10 +96,21 @@ HttpResponse list_jobs(ApiContext& api, const HttpRequest& request) {
                 shown(*s) + ")",
             "status");
   }
+  if (auto t = request.param("tag")) filter.tag = std::string(*t);
+  if (auto n = request.param("name")) filter.name = std::string(*n);
+  filter.study = int_param(request, "study", 1, kMaxId);
+  bool summary = false;
+  if (auto v = request.param("view")) {
+    if (*v != "summary" && *v != "full")
+      raise(ErrorCode::invalid_parameter,
+            "view: must be summary or full (got " + shown(*v) + ")", "view");
+    summary = *v == "summary";
+  }
   const int limit = int(int_param(request, "limit", 1, kMaxJobsLimit).value_or(kDefaultJobsLimit));
   const auto before = int_param(request, "before", 1, kMaxId);
   // One more than the page: next_before is set only when there is a next page.
-  return json_response(200, job_list_view(api.store.jobs(status, limit + 1, before), limit));
+  return json_response(200,
+                       job_list_view(api.store.jobs(filter, limit + 1, before), limit, summary));
 }
 
 HttpResponse get_job(ApiContext& api, const RouteParams& params) {

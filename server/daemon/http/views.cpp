@@ -64,10 +64,35 @@ json to_json(const JobSummary& job) {
   return j;
 }
 
-json job_list_view(const std::vector<JobSummary>& jobs, int limit) {
+json job_summary_view(const JobSummary& job) {
+  auto opt = [](const auto& v) { return v ? json(*v) : json(nullptr); };
+  int solved = 0, generation = 0;
+  for (const RunSummary& r : job.runs) {
+    solved += r.solved ? 1 : 0;
+    generation = std::max(generation, r.generation);
+  }
+  json j = {{"id", job.id},
+            {"name", job.name},
+            {"status", to_string(job.status)},
+            {"tags", job.config->tags},
+            {"created_at", job.created_at},
+            {"started_at", opt(job.started_at)},
+            {"finished_at", opt(job.finished_at)},
+            {"runs", job.runs.size()},
+            {"solved", solved},
+            {"generation", generation},
+            {"max_generations", job.config->ga.max_generations},
+            {"best", job.best ? age_to_json(double(*job.best) / fitness_scale(*job.config))
+                              : json(nullptr)}};
+  if (job.study) j["study"] = study_tag_view(*job.study);
+  return j;
+}
+
+json job_list_view(const std::vector<JobSummary>& jobs, int limit, bool summary) {
   json list = json::array();
   const std::size_t shown = std::min(jobs.size(), std::size_t(limit));
-  for (std::size_t i = 0; i < shown; ++i) list.push_back(to_json(jobs[i]));
+  for (std::size_t i = 0; i < shown; ++i)
+    list.push_back(summary ? job_summary_view(jobs[i]) : to_json(jobs[i]));
   json next = nullptr;
   if (jobs.size() > shown) next = jobs[shown - 1].id;
   return {{"jobs", std::move(list)}, {"next_before", next}};

@@ -22,7 +22,11 @@ HttpResponse json_response(int status, const nlohmann::json& body);
 nlohmann::json to_json(const JobSummary& job);
 // {"jobs": [...], "next_before": id or null}; `limit` is the page size asked for, `jobs` may hold
 // one more (then there is a next page and next_before is set).
-nlohmann::json job_list_view(const std::vector<JobSummary>& jobs, int limit);
+// `summary`: each job in its light form (job_summary_view), without configuration and runs.
+nlohmann::json job_list_view(const std::vector<JobSummary>& jobs, int limit, bool summary = false);
+// A job at a glance, for lists: its name, status, tags and times, how many runs and how many
+// solved, the furthest generation and the best age.
+nlohmann::json job_summary_view(const JobSummary& job);
 // {"stats": [...]}
 nlohmann::json stats_view(const std::vector<GenerationStats>& stats);
 // The genome file of a stored best genome (SPEC section 10), naming its job, run and generation.

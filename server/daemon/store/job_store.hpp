@@ -97,6 +97,18 @@ class StorageUnavailable : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Which jobs a list holds: every condition given must hold.
+struct JobFilter {
+  std::optional<Status> status;
+  std::optional<std::string> tag;   // among the configuration's tags
+  std::optional<std::string> name;  // the whole name
+  std::optional<std::int64_t> study;
+  JobFilter() = default;
+  JobFilter(std::nullopt_t) {}
+  JobFilter(Status s) : status(s) {}
+  JobFilter(std::optional<Status> s) : status(s) {}
+};
+
 enum class CancelResult { not_found, cancelled, already_cancelled, finished };
 enum class DeleteResult { not_found, running, deleted };
 // not_finished: queued or running; failed: a failed job is not extended; solved: no run stopped
@@ -164,8 +176,8 @@ class JobStore {
   // The body a new job's creation was answered with, replayed for its idempotency key.
   virtual void keep_response(const std::string& idempotency_key, const std::string& body) = 0;
   virtual std::optional<JobSummary> job(std::int64_t id) = 0;
-  // Newest first; ids below `before` when given.
-  virtual std::vector<JobSummary> jobs(std::optional<Status> status, int limit,
+  // Newest first, those `filter` admits; ids below `before` when given.
+  virtual std::vector<JobSummary> jobs(const JobFilter& filter, int limit,
                                        std::optional<std::int64_t> before) = 0;
   // std::nullopt when the job does not exist. (run, generation) order.
   virtual std::optional<std::vector<GenerationStats>> stats(std::int64_t job,

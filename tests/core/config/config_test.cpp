@@ -138,6 +138,12 @@ const Refusal kRefusals[] = {
     {"elitism_negative", R"({"ga": {"elitism": -1}})", "ga.elitism"},
     {"elitism_whole_population", R"({"ga": {"population": 10, "elitism": 10}})", "ga.elitism"},
     {"memory_bound", R"({"runs": 100, "ga": {"population": 100000}})", "ga.population"},
+    {"tags_not_a_list", R"({"tags": "a"})", "tags"},
+    {"tag_not_a_string", R"({"tags": ["a", 3]})", "tags[1]"},
+    {"tag_with_a_space", R"({"tags": ["two words"]})", "tags[0]"},
+    {"tag_empty", R"({"tags": [""]})", "tags[0]"},
+    {"tag_repeated", R"({"tags": ["a", "b", "a"]})", "tags[2]"},
+    {"metadata_not_an_object", R"({"metadata": [1]})", "metadata"},
 };
 
 INSTANTIATE_TEST_SUITE_P(every_rule, config_refusal, ::testing::ValuesIn(kRefusals),
@@ -159,6 +165,23 @@ TEST(config_messages, memory_bound_gives_the_reason) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("MiB"), std::string::npos) << e.what();
   }
+}
+
+// Tags and metadata come back as given, and are absent when not given: the canonical form of
+// every earlier configuration is what it was.
+TEST(config_tags, round_trip_and_absent_by_default) {
+  const JobConfig plain = parse_job_config(json::object());
+  EXPECT_FALSE(job_config_to_json(plain).contains("tags"));
+  EXPECT_FALSE(job_config_to_json(plain).contains("metadata"));
+  const JobConfig c = parse_job_config(json::parse(
+      R"({"tags": ["senses", "6x6/v2"], "metadata": {"by": "ana", "notes": [1, 2]}})"));
+  EXPECT_EQ(c.tags, (std::vector<std::string>{"senses", "6x6/v2"}));
+  const json j = job_config_to_json(c);
+  EXPECT_EQ(j["tags"], json::parse(R"(["senses", "6x6/v2"])"));
+  EXPECT_EQ(j["metadata"], json::parse(R"({"by": "ana", "notes": [1, 2]})"));
+  EXPECT_EQ(job_config_to_json(parse_job_config(j)), j);
+  std::string big(5000, 'x');
+  EXPECT_THROW(parse_job_config(json{{"metadata", {{"k", big}}}}), InputError);
 }
 
 }  // namespace

@@ -134,14 +134,18 @@ std::optional<JobSummary> PostgresStore::Session::job(std::int64_t id) {
   return load_job(tx, id);
 }
 
-std::vector<JobSummary> PostgresStore::Session::jobs(std::optional<Status> status, int limit,
+std::vector<JobSummary> PostgresStore::Session::jobs(const JobFilter& filter, int limit,
                                                      std::optional<std::int64_t> before) {
   ReadTx tx(conn_);
+  // A tag is a member of the configuration's "tags" list (absent when it has none).
   const pqxx::result ids = tx.exec_params(
       "SELECT id FROM jobs WHERE ($1::text IS NULL OR status = $1) "
-      "AND ($2::bigint IS NULL OR id < $2) ORDER BY id DESC LIMIT $3",
-      status ? to_string(*status) : static_cast<const char*>(nullptr),
-      Nullable(before).get(), limit);
+      "AND ($2::bigint IS NULL OR id < $2) AND ($4::text IS NULL OR name = $4) "
+      "AND ($5::bigint IS NULL OR study_id = $5) "
+      "AND ($6::text IS NULL OR (config::jsonb -> 'tags') ? $6) ORDER BY id DESC LIMIT $3",
+      filter.status ? to_string(*filter.status) : static_cast<const char*>(nullptr),
+      Nullable(before).get(), limit, Nullable(filter.name).get(), Nullable(filter.study).get(),
+      Nullable(filter.tag).get());
   std::vector<JobSummary> result;
   for (const pqxx::row& row : ids) result.push_back(load_job(tx, row[0].as<std::int64_t>()));
   return result;

@@ -34,7 +34,7 @@ class PostgresStore::Session {
   // Jobs (postgres_jobs.cpp)
   SubmitResult submit(const JobConfigPtr& config, const std::optional<std::string>& key);
   std::optional<JobSummary> job(std::int64_t id);
-  std::vector<JobSummary> jobs(std::optional<Status> status, int limit,
+  std::vector<JobSummary> jobs(const JobFilter& filter, int limit,
                                std::optional<std::int64_t> before);
   CancelResult cancel(std::int64_t job);
   DeleteResult remove(std::int64_t job);

@@ -174,9 +174,9 @@ SubmitResult PostgresStore::submit(JobConfigPtr config,
 std::optional<JobSummary> PostgresStore::job(std::int64_t id) {
   return with_session([&](Session& s) { return s.job(id); });
 }
-std::vector<JobSummary> PostgresStore::jobs(std::optional<Status> status, int limit,
+std::vector<JobSummary> PostgresStore::jobs(const JobFilter& filter, int limit,
                                             std::optional<std::int64_t> before) {
-  return with_session([&](Session& s) { return s.jobs(status, limit, before); });
+  return with_session([&](Session& s) { return s.jobs(filter, limit, before); });
 }
 std::optional<std::vector<GenerationStats>> PostgresStore::stats(std::int64_t job,
                                                                  std::optional<int> run,

@@ -109,13 +109,20 @@ std::optional<Status> SqliteStore::Session::job_status(std::int64_t id) {
   return status_column(s, 0);
 }
 
-std::vector<JobSummary> SqliteStore::Session::jobs(std::optional<Status> status, int limit,
+std::vector<JobSummary> SqliteStore::Session::jobs(const JobFilter& filter, int limit,
                                                    std::optional<std::int64_t> before) {
-  Statement s = db_.prepare("SELECT " ALA_JOB_COLUMNS " FROM jobs "
-                            "WHERE (?1 IS NULL OR status = ?1) AND (?2 IS NULL OR id < ?2) "
-                            "ORDER BY id DESC LIMIT ?3");
-  if (status) s.bind(1, std::string_view(to_string(*status)));
+  // A tag is a member of the configuration's "tags" list (absent when it has none).
+  Statement s = db_.prepare(
+      "SELECT " ALA_JOB_COLUMNS " FROM jobs "
+      "WHERE (?1 IS NULL OR status = ?1) AND (?2 IS NULL OR id < ?2) "
+      "AND (?4 IS NULL OR name = ?4) AND (?5 IS NULL OR study_id = ?5) "
+      "AND (?6 IS NULL OR EXISTS (SELECT 1 FROM json_each(jobs.config, '$.tags') WHERE value = ?6)) "
+      "ORDER BY id DESC LIMIT ?3");
+  if (filter.status) s.bind(1, std::string_view(to_string(*filter.status)));
   s.bind(2, before).bind(3, limit);
+  if (filter.name) s.bind(4, *filter.name);
+  s.bind(5, filter.study);
+  if (filter.tag) s.bind(6, *filter.tag);
   std::vector<JobSummary> result;
   while (s.step()) result.push_back(load_job(s));
   return result;

@@ -91,9 +91,9 @@ SubmitResult SqliteStore::submit(JobConfigPtr config,
 std::optional<JobSummary> SqliteStore::job(std::int64_t id) {
   return guarded([&](Lease c) { return c->job(id); });
 }
-std::vector<JobSummary> SqliteStore::jobs(std::optional<Status> status, int limit,
+std::vector<JobSummary> SqliteStore::jobs(const JobFilter& filter, int limit,
                                           std::optional<std::int64_t> before) {
-  return guarded([&](Lease c) { return c->jobs(status, limit, before); });
+  return guarded([&](Lease c) { return c->jobs(filter, limit, before); });
 }
 std::optional<std::vector<GenerationStats>> SqliteStore::stats(std::int64_t job,
                                                                std::optional<int> run,

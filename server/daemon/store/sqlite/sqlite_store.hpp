@@ -34,7 +34,7 @@ class SqliteStore final : public JobStore {
                       const std::optional<std::string>& idempotency_key) override;
   void keep_response(const std::string& idempotency_key, const std::string& body) override;
   std::optional<JobSummary> job(std::int64_t id) override;
-  std::vector<JobSummary> jobs(std::optional<Status> status, int limit,
+  std::vector<JobSummary> jobs(const JobFilter& filter, int limit,
                                std::optional<std::int64_t> before) override;
   std::optional<std::vector<GenerationStats>> stats(std::int64_t job, std::optional<int> run,
                                                     std::optional<int> after, int limit) override;
