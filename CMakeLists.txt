@@ -50,6 +50,7 @@ if(NOT DEFINED ALA_GIT_COMMIT)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(AlaSanitize)
 include(AlaPython)
 include(GNUInstallDirs)
 add_subdirectory(core)
@@ -62,6 +63,10 @@ if(ALA_BUILD_TESTS)
 endif()
 if(ALA_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(ALA_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()
 
 # The dashboard's built assets (scripts/bootstrap runs `npm ci && npm run build` in web/), where

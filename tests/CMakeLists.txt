@@ -1,13 +1,14 @@
 find_package(GTest REQUIRED)
 
 # ala_test(NAME SOURCES... [LIBS ...]): one GoogleTest executable named after its concern,
-# registered with CTest test by test.
+# registered with CTest test by test, each test labelled NAME (so that `ctest -L NAME` runs one
+# executable's tests, as scripts/test-sanitizers does).
 function(ala_test name)
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main ala_warnings)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "ALA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    PROPERTIES ENVIRONMENT "ALA_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS ${name})
 endfunction()
 include(GoogleTest)
 

@@ -214,7 +214,9 @@ void parse_generated_variables(ObjectReader& gr, const std::string& field, const
   for (const auto& [name, count] : v->items()) {
     const std::string at = field + "." + name;
     const auto it = std::find_if(vars.begin(), vars.end(),
-                                 [&](const VariableConfig& x) { return x.name == name; });
+                                 // A structured binding can't be captured before C++20
+                                 // (clang 14): an init-capture names it.
+                                 [&key = name](const VariableConfig& x) { return x.name == key; });
     if (it == vars.end()) gr.fail(at, "is not a variable of agent.variables");
     const int most = kMaxGridSide * kMaxGridSide;
     if (!count.is_number_integer() || count.get<long long>() < 0 || count.get<long long>() > most)
