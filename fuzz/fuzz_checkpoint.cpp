@@ -30,7 +30,7 @@ std::shared_ptr<const ala::JobConfig> job(int kind) {
   nlohmann::json j = {{"runs", 1},
                       {"seed", 7},
                       {"network", {{"hidden", 2}, {"context", 2}}},
-                      {"ga", {{"population", 4}, {"max_generations", 3}}}};
+                      {"ga", {{"population", 6}, {"max_generations", 3}}}};
   if (kind != 0) j["optimiser"] = {{"kind", kinds[kind]}};
   return std::make_shared<const ala::JobConfig>(ala::parse_job_config(j));
 }
