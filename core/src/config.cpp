@@ -158,7 +158,8 @@ void parse_layout(ObjectReader& r, std::vector<std::string>& layout, const Varia
     for (char c : s) {
       if (c != '0' && c != '.' && c != 'H' && c != 'E' && variable_with_cell(vars, c) < 0) {
         std::string cells = "cells are 0 or . (empty), H (home), E (energy)";
-        for (const VariableConfig& v : vars) cells += std::string(", ") + v.cell + " (" + v.name + ")";
+        for (const VariableConfig& var : vars)
+          cells += std::string(", ") + var.cell + " (" + var.name + ")";
         if (vars.empty()) cells += " (other letters once declared in agent.variables)";
         r.fail(row_field, std::string("has the character '") + c + "': " + cells);
       }

@@ -48,7 +48,7 @@ ALA_TARGET inline void load_lane(const KernelArgs& a, Lane* lanes, int l, std::s
     double* level = a.levels + l * kMaxVariables;
     for (int v = 0; v < a.variables; ++v) level[v] = a.vars[v].initial;
     int* vfull = a.var_full_from + l * a.variable_cells;
-    for (int c = 0; c < a.variable_cells; ++c) vfull[c] = 0;
+    for (int cell = 0; cell < a.variable_cells; ++cell) vfull[cell] = 0;
   }
   lanes[l] = Lane{life, genome, a.worlds + trial.world, trial.slip_key, true, trial.start_row,
                   trial.start_col, 0, a.initial_energy, a.initial_maintenance};

@@ -138,7 +138,7 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
     std::vector<double>& h1 = h[0];
     for (int i = 0; i < n.hidden; ++i) {
       double s = g[n.b_hidden() + i];
-      for (int j = 0; j < n.inputs; ++j) s += g[n.w_in() + i * n.inputs + j] * x[j];
+      for (int in = 0; in < n.inputs; ++in) s += g[n.w_in() + i * n.inputs + in] * x[in];
       for (int k = 0; k < n.context; ++k) s += g[n.w_ctx() + i * n.context + k] * context[k];
       h1[i] = activate(n.activation_of(0), s);
       finite = finite && std::isfinite(h1[i]);
@@ -150,7 +150,7 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
       const int from = int(in.size());
       for (int i = 0; i < int(out.size()); ++i) {
         double s = g[n.b_layer(layer) + i];
-        for (int j = 0; j < from; ++j) s += g[n.w_layer(layer) + i * from + j] * in[j];
+        for (int k = 0; k < from; ++k) s += g[n.w_layer(layer) + i * from + k] * in[k];
         out[i] = activate(n.activation_of(layer), s);
         finite = finite && std::isfinite(out[i]);
       }

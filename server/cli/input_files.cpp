@@ -29,7 +29,7 @@ std::string read_file(const std::string& path) {
 nlohmann::json read_json(const std::string& path) {
   try {
     return nlohmann::json::parse(read_file(path));
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number past a double's
     throw UsageError(shown_name(path) + ": not valid JSON (" + e.what() + ")");
   }
 }

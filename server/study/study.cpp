@@ -345,7 +345,7 @@ Study parse_study_text(const std::string& text, const StudyLimits& limits) {
   ordered_json j;
   try {
     j = ordered_json::parse(text);
-  } catch (const ordered_json::parse_error& e) {
+  } catch (const ordered_json::exception& e) {  // a syntax error, or a number past a double's
     fail("", std::string("not valid JSON: ") + e.what());
   }
   return parse_study(j, limits);

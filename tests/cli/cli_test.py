@@ -454,6 +454,8 @@ class EvaluateTest(unittest.TestCase):
         cases = {
             "short genes": (self.genome(genes=[0.0] * 539), "genes"),
             "not json": ("{", "not valid JSON"),
+            # Found by fuzz_study: a number past a double's range was exit 1, not 2.
+            "number past a double": ('{"genes": [1e400]}', "not valid JSON"),
             "wrong format": (self.genome(format="x"), "format"),
         }
         for name, (text, needle) in cases.items():

@@ -48,10 +48,10 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Combine(::testing::Values(1u, 4u, 9u),
                        ::testing::Values(StopWhenSolved::run, StopWhenSolved::job),
                        ::testing::Values(1, 7, 25)),
-    [](const auto& info) {
-      return "seed" + std::to_string(std::get<0>(info.param)) + "_" +
-             to_string(std::get<1>(info.param)) + "_after" +
-             std::to_string(std::get<2>(info.param));
+    [](const auto& test) {
+      return "seed" + std::to_string(std::get<0>(test.param)) + "_" +
+             to_string(std::get<1>(test.param)) + "_after" +
+             std::to_string(std::get<2>(test.param));
     });
 
 TEST(checkpoint_resume_single_run, restored_run_has_the_same_state) {

@@ -226,10 +226,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{{12, 8, 6, 4}, 6, Activation::linear, Topology::torus, true},
                       Case{{40, 11}, 20, Activation::tanh, Topology::bounded, false},
                       Case{{1, 1}, 1, Activation::linear, Topology::torus, true}),
-    [](const auto& info) {
+    [](const auto& test) {
       std::string name;
-      for (int s : info.param.layers) name += std::to_string(s) + "_";
-      return name + to_string(info.param.activation) + "_" + to_string(info.param.topology);
+      for (int s : test.param.layers) name += std::to_string(s) + "_";
+      return name + to_string(test.param.activation) + "_" + to_string(test.param.topology);
     });
 
 std::string field_of(const json& j) {

@@ -128,9 +128,9 @@ INSTANTIATE_TEST_SUITE_P(
                                          Activation::sigmoid, Activation::relu),
                        ::testing::Values(Topology::torus, Topology::bounded),
                        ::testing::Bool()),
-    [](const auto& info) {
-      return std::string(to_string(std::get<0>(info.param))) + "_" +
-             to_string(std::get<1>(info.param)) + (std::get<2>(info.param) ? "_crowded" : "");
+    [](const auto& test) {
+      return std::string(to_string(std::get<0>(test.param))) + "_" +
+             to_string(std::get<1>(test.param)) + (std::get<2>(test.param) ? "_crowded" : "");
     });
 
 TEST(evaluator_agreement_sizes, non_default_network_sizes_agree_too) {

@@ -26,9 +26,9 @@ INSTANTIATE_TEST_SUITE_P(seeds_and_modes, job_determinism,
                          ::testing::Combine(::testing::Values(1u, 5u, 9u),
                                             ::testing::Values(StopWhenSolved::run,
                                                               StopWhenSolved::job)),
-                         [](const auto& info) {
-                           return "seed" + std::to_string(std::get<0>(info.param)) + "_" +
-                                  to_string(std::get<1>(info.param));
+                         [](const auto& test) {
+                           return "seed" + std::to_string(std::get<0>(test.param)) + "_" +
+                                  to_string(std::get<1>(test.param));
                          });
 
 // Runs the job to its end on two threads, returning what it reported.

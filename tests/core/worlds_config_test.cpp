@@ -218,7 +218,7 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"agent_start_outside_a_list_world",
                 R"({"agent": {"start": [3, 0]}, "worlds": [{"generate": {"rows": 3, "cols": 3}}]})",
                 "agent.start"}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& test) { return std::string(test.param.name); });
 
 }  // namespace
 }  // namespace ala

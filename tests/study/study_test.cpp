@@ -215,6 +215,9 @@ TEST(StudyValidation, EveryRefusalNamesTheField) {
       {R"({"name": ""})", "name", "1 to 100 characters"},
       {R"([1])", "", "JSON object"},
       {R"({"seeds": )", "", "not valid JSON"},
+      // Found by fuzz_study: a number past a double's range escaped as nlohmann's out_of_range.
+      {R"(11e308)", "", "not valid JSON"},
+      {R"({"seed": 1e400})", "", "not valid JSON"},
   };
   for (const BadStudy& c : cases) {
     const auto [field, message] = refusal(c.text);

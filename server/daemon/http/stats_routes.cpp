@@ -84,16 +84,16 @@ HttpResponse get_stats_csv(ApiContext& c, std::int64_t id, const HttpRequest& re
   JobStore* store = &c.store;
   r.stream = [store, id, first, last, from, tests](const ChunkWriter& write) {
     if (!write(generation_csv_header(tests))) return;
-    for (int run = first; run <= last; ++run) {
-      std::optional<int> after = from;
+    for (int each = first; each <= last; ++each) {
+      std::optional<int> since = from;
       while (true) {
-        const auto page = store->stats(id, run, after, kMaxStatsLimit);
+        const auto page = store->stats(id, each, since, kMaxStatsLimit);
         if (!page || page->empty()) break;  // done, or the job deleted meanwhile
         std::string chunk;
         for (const GenerationStats& s : *page) chunk += generation_csv_row(s, tests);
         if (!write(chunk)) return;
         if (int(page->size()) < kMaxStatsLimit) break;
-        after = page->back().generation;
+        since = page->back().generation;
       }
     }
   };
