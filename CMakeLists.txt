@@ -18,7 +18,7 @@ option(ALA_WERROR "Treat compiler warnings as errors" OFF)
 # ala_warnings: the warnings every target of ours is built with (zero of them, kept so by
 # ALA_WERROR). Linked privately: it says how our code is checked, not how it computes.
 add_library(ala_warnings INTERFACE)
-target_compile_options(ala_warnings INTERFACE -Wall -Wextra -Wpedantic)
+target_compile_options(ala_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
 if(ALA_WERROR)
   target_compile_options(ala_warnings INTERFACE -Werror)
 endif()

@@ -117,7 +117,7 @@ INSTANTIATE_TEST_SUITE_P(
              kCrowdedW},
         Case{"mixed_two_layers_two", {7, 3}, 3, {"linear", "relu", "sigmoid"}, "torus",
              {kWater, kSalt}, kCrowdedWS}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& test) { return std::string(test.param.name); });
 
 }  // namespace
 }  // namespace ala

@@ -110,7 +110,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"sep_cma_es_rosenbrock_3", Kind::sep_cma_es, true, 3, 1e-10, 20000},
                       Case{"snes_sphere_5", Kind::snes, false, 5, 1e-10, 2000},
                       Case{"snes_rosenbrock_3", Kind::snes, true, 3, 1e-10, 150000}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& test) { return std::string(test.param.name); });
 
 TEST(cma_es_step_size, grows_on_a_linear_slope_and_shrinks_near_the_optimum) {
   // On f(x) = x_0 every step is an improvement: cumulative step-size adaptation must grow sigma.
@@ -181,9 +181,9 @@ TEST_P(strategy_determinism, refuses_the_state_of_another_shape) {
 
 INSTANTIATE_TEST_SUITE_P(kinds, strategy_determinism,
                          ::testing::Values(Kind::cma_es, Kind::sep_cma_es, Kind::snes),
-                         [](const auto& info) {
-                           return info.param == Kind::cma_es       ? std::string("cma_es")
-                                  : info.param == Kind::sep_cma_es ? std::string("sep_cma_es")
+                         [](const auto& test) {
+                           return test.param == Kind::cma_es       ? std::string("cma_es")
+                                  : test.param == Kind::sep_cma_es ? std::string("sep_cma_es")
                                                                    : std::string("snes");
                          });
 

@@ -96,7 +96,7 @@ TEST_P(optimiser_config_refusal, names_the_field) {
 }
 
 INSTANTIATE_TEST_SUITE_P(every_rule, optimiser_config_refusal, ::testing::ValuesIn(kRefusals),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& test) { return std::string(test.param.name); });
 
 TEST(optimiser_config_messages, name_the_value_received) {
   try {

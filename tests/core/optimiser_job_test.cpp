@@ -107,7 +107,7 @@ TEST_P(optimiser_preset, learns_more_than_a_random_population) {
 }
 
 INSTANTIATE_TEST_SUITE_P(presets, optimiser_preset, ::testing::ValuesIn(kPresets),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& test) { return std::string(test.param.name); });
 
 TEST(optimiser_checkpoint, is_refused_by_a_job_of_another_optimiser) {
   const auto cma = preset_job(kPresets[2], 6);

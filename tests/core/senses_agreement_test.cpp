@@ -99,7 +99,7 @@ INSTANTIATE_TEST_SUITE_P(
              {{"hidden", 10}, {"context", 10}, {"activation", "sigmoid"}}, {kWater}, 250},
         Case{"neighbours_three_layers", {"cell", "neighbours"}, {kGen6, kGen5Bounded},
              {{"hidden", {6, 6, 6}}, {"context", 3}}, nullptr, 125}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& test) { return std::string(test.param.name); });
 
 }  // namespace
 }  // namespace ala

@@ -139,7 +139,7 @@ INSTANTIATE_TEST_SUITE_P(
                      {"generate": {"rows": 3, "cols": 7, "count": 3, "seed": 5}}],
           "agent": {"start": "random", "slip_probability": 0.02}, "episodes": 2,
           "network": {"activation": "relu"}, "ga": {"population": 100, "max_generations": 60}})"}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& test) { return std::string(test.param.name); });
 
 }  // namespace
 }  // namespace ala

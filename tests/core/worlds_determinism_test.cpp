@@ -72,9 +72,9 @@ TEST_P(worlds_determinism, resuming_from_a_checkpoint_changes_nothing) {
 INSTANTIATE_TEST_SUITE_P(seeds_and_modes, worlds_determinism,
                          ::testing::Combine(::testing::Values(1u, 7u),
                                             ::testing::Values("run", "job")),
-                         [](const auto& info) {
-                           return "seed" + std::to_string(std::get<0>(info.param)) + "_" +
-                                  std::get<1>(info.param);
+                         [](const auto& test) {
+                           return "seed" + std::to_string(std::get<0>(test.param)) + "_" +
+                                  std::get<1>(test.param);
                          });
 
 // A restored run also has the test result of its best genome, as the original had.
