@@ -2,6 +2,8 @@
 // never stopped: same later statistics, same best genome.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "ala/input_error.hpp"
 #include "job_outcome.hpp"
 
@@ -74,6 +76,9 @@ TEST(checkpoint_size, is_known_before_the_run_exists) {
   for (int hidden : {3, 20}) {
     auto c = std::make_shared<ala::JobConfig>(*small_job(6, StopWhenSolved::run));
     c->network.hidden = hidden;
+    // At most as many context nodes as hidden ones, as parse_job_config requires (found by
+    // ASan: 3 hidden with the job's 10 context nodes read past the kernel's hidden buffer).
+    c->network.context = std::min(c->network.context, hidden);
     ThreadPool pool(1);
     ala::Run run(c, 0);
     EXPECT_EQ(run.checkpoint().size(), ala::Run::checkpoint_size(*c));

@@ -77,7 +77,7 @@ const char* const kConfigurations[] = {
 const char* const kNames[] = {"paper_ga", "lockstep", "ga_plus", "cma_es", "stochastic", "resampled"};
 
 INSTANTIATE_TEST_SUITE_P(configurations, job_extension, ::testing::ValuesIn(kConfigurations),
-                         [](const auto& info) { return std::string(kNames[info.index]); });
+                         [](const auto& test) { return std::string(kNames[test.index]); });
 
 TEST(job_extension_limits, a_solved_or_stopped_run_is_not_at_its_limit) {
   auto j = nlohmann::json::parse(R"({"runs": 2, "seed": 9, "agent": {"max_age": 40},
