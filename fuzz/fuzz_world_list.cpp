@@ -22,7 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // and generators may then place.
   if (data[0] & 2) job["agent"]["senses"] = {"cell", "neighbours", "smell"};
   if (data[0] & 4)
-    job["agent"]["variables"] = {{{"name", "water"}, {"cell", "W"}, {"initial", 1}, {"max", 1}}};
+    job["agent"]["variables"] = nlohmann::json::array(
+        {nlohmann::json{{"name", "water"}, {"cell", "W"}, {"initial", 1}, {"max", 1}}});
   try {
     const ala::JobConfig c = ala::parse_job_config(job);
     const nlohmann::json printed = ala::job_config_to_json(c);

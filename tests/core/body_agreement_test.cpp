@@ -27,7 +27,9 @@ struct Case {
   int context;
   json activation;  // one name, or one per hidden layer and the output layer
   const char* topology;
-  json variables;
+  // A vector, not a json: clang 14 reads the braces of {kWater} as a copy of the one object,
+  // GCC as an array of it (nlohmann/json's single-element initializer list).
+  std::vector<json> variables;
   std::vector<std::string> layout;
 };
 
