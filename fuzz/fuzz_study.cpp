@@ -20,7 +20,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)ala::study::study_plan_to_json(s);
     for (int i = 0; i < int(s.jobs.size()); ++i) (void)ala::study::job_tag(s, i);
     const nlohmann::ordered_json printed = ala::study::study_to_json(s);
-    if (ala::study::study_to_json(ala::study::parse_study(printed, limits)) != printed) std::abort();
+    if (ala::study::study_to_json(ala::study::parse_study(printed, limits)) != printed)
+      std::abort();
   } catch (const ala::InputError&) {
   }
   return 0;

@@ -1,7 +1,8 @@
 // Fuzzes the world lists of a job configuration: `worlds` and `test_worlds`, whose entries are
 // world objects (layout, start, variables) or generator entries ({"generate": {...}, ...},
-// expanded in order, resample_every). The input is the JSON of one list; the harness puts it
-// under one of those members of an otherwise default job, so the fuzzer spends its time on the lists.
+// expanded in order, resample_every). The input is the JSON of one list; the harness puts
+// it under one of those members of an otherwise default job, so that the fuzzer spends its
+// time on the lists.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>

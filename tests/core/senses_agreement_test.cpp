@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <vector>
+
 #include "ala/life.hpp"
 #include "ala/population_evaluator.hpp"
 #include "ala/trial.hpp"
@@ -20,7 +22,9 @@ using nlohmann::json;
 struct Case {
   const char* name;
   json senses;
-  json worlds;
+  // A vector, not a json: clang 14 reads the braces of {kGen6} as a copy of the one object, GCC
+  // as an array of it (nlohmann/json's single-element initializer list); so json::array below.
+  std::vector<json> worlds;
   json network;
   json variables;
   int genomes;  // each lives in every world of the list
@@ -93,10 +97,11 @@ INSTANTIATE_TEST_SUITE_P(
              {{"hidden", {10, 6}}, {"context", 4}, {"activation", {"tanh", "relu", "linear"}}},
              nullptr, 250},
         Case{"smell_drive_water", {"cell", "smell", "drive"}, {kGenWater}, {{"hidden", 16}, {"context", 8}},
-             {kWater}, 250},
+             json::array({kWater}), 250},
         Case{"all_water_mixed_worlds", {"cell", "neighbours", "drive", "smell", "last_action"},
              {kGenWater4, {{"layout", {"HEW", "0E0"}}, {"topology", "bounded"}}},
-             {{"hidden", 10}, {"context", 10}, {"activation", "sigmoid"}}, {kWater}, 250},
+             {{"hidden", 10}, {"context", 10}, {"activation", "sigmoid"}}, json::array({kWater}),
+             250},
         Case{"neighbours_three_layers", {"cell", "neighbours"}, {kGen6, kGen5Bounded},
              {{"hidden", {6, 6, 6}}, {"context", 3}}, nullptr, 125}),
     [](const auto& test) { return std::string(test.param.name); });
