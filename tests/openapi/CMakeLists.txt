@@ -1,6 +1,6 @@
 # docs/openapi.yaml: Redocly's lint, and a client generated from it (openapi-typescript types,
 # openapi-fetch) that submits a job to the real alad and reads its best genome. Both run npm
-# scripts of tools/openapi, whose packages scripts/bootstrap installs (npm ci).
+# scripts of tools/openapi, whose packages scripts/bootstrap --tests installs (npm ci).
 find_program(ALA_NPM npm)
 if(NOT ALA_NPM)
   message(WARNING "npm not found: the openapi_lint and openapi_client tests are left out")
@@ -8,7 +8,7 @@ if(NOT ALA_NPM)
 endif()
 set(ala_openapi_tools ${PROJECT_SOURCE_DIR}/tools/openapi)
 if(NOT EXISTS ${ala_openapi_tools}/node_modules)
-  message(WARNING "tools/openapi/node_modules is missing: run scripts/bootstrap (npm ci there)")
+  message(WARNING "tools/openapi/node_modules is missing: run scripts/bootstrap --tests (npm ci there)")
 endif()
 add_test(NAME openapi_lint COMMAND ${ALA_NPM} run --silent lint
          WORKING_DIRECTORY ${ala_openapi_tools})
