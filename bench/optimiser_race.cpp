@@ -208,7 +208,8 @@ std::vector<Contender> contenders(const Setting& setting, int cap, int cma_cap) 
                  };
                  return run_pagmo(setting, make, 500, cap, seed);
                }});
-  c.push_back({"pagmo_cmaes", cma_cap, [setting, cma_cap, lambda](std::uint64_t seed) {
+  // `lambda` is a constant, read by value: not captured (clang 14 refuses the capture).
+  c.push_back({"pagmo_cmaes", cma_cap, [setting, cma_cap](std::uint64_t seed) {
                  // Hansen's defaults (-1 lets pagmo compute them), sigma0 0.5 as ours; memory
                  // keeps the adaptation across the one-generation evolve() calls; the ftol and
                  // xtol stops are off (an age plateau would end the run early).
@@ -294,8 +295,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "optimiser_race: --preset %s: %s\n", name.c_str(), e.what());
       return 2;
     }
-    all.push_back({name, cap, [setting, optimiser, cap](std::uint64_t seed) {
-                     return run_ours(setting, optimiser, cap, seed);
+    // An init-capture: clang 14 does not capture a structured binding.
+    all.push_back({name, cap, [setting, preset = optimiser, cap](std::uint64_t seed) {
+                     return run_ours(setting, preset, cap, seed);
                    }});
   }
   if (list) {
