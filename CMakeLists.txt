@@ -18,7 +18,7 @@ option(ALA_WERROR "Treat compiler warnings as errors" OFF)
 # ala_warnings: the warnings every target of ours is built with (zero of them, kept so by
 # ALA_WERROR). Linked privately: it says how our code is checked, not how it computes.
 add_library(ala_warnings INTERFACE)
-target_compile_options(ala_warnings INTERFACE -Wall -Wextra -Wpedantic)
+target_compile_options(ala_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
 if(ALA_WERROR)
   target_compile_options(ala_warnings INTERFACE -Werror)
 endif()
@@ -50,6 +50,7 @@ if(NOT DEFINED ALA_GIT_COMMIT)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(AlaSanitize)
 include(AlaPython)
 include(GNUInstallDirs)
 add_subdirectory(core)
@@ -62,6 +63,10 @@ if(ALA_BUILD_TESTS)
 endif()
 if(ALA_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(ALA_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()
 
 # The dashboard's built assets (scripts/bootstrap runs `npm ci && npm run build` in web/), where

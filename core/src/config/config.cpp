@@ -127,7 +127,8 @@ void parse_layout(ObjectReader& r, std::vector<std::string>& layout, const Varia
     for (char c : s) {
       if (c != '0' && c != '.' && c != 'H' && c != 'E' && variable_with_cell(vars, c) < 0) {
         std::string cells = "cells are 0 or . (empty), H (home), E (energy)";
-        for (const VariableConfig& v : vars) cells += std::string(", ") + v.cell + " (" + v.name + ")";
+        for (const VariableConfig& var : vars)
+          cells += std::string(", ") + var.cell + " (" + var.name + ")";
         if (vars.empty()) cells += " (other letters once declared in agent.variables)";
         r.fail(row_field, std::string("has the character '") + c + "': " + cells);
       }
@@ -183,7 +184,9 @@ void parse_generated_variables(ObjectReader& gr, const std::string& field, const
   for (const auto& [name, count] : v->items()) {
     const std::string at = field + "." + name;
     const auto it = std::find_if(vars.begin(), vars.end(),
-                                 [&](const VariableConfig& x) { return x.name == name; });
+                                 // A structured binding can't be captured before C++20
+                                 // (clang 14): an init-capture names it.
+                                 [&key = name](const VariableConfig& x) { return x.name == key; });
     if (it == vars.end()) gr.fail(at, "is not a variable of agent.variables");
     const int most = kMaxGridSide * kMaxGridSide;
     if (!count.is_number_integer() || count.get<long long>() < 0 || count.get<long long>() > most)

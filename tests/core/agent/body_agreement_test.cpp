@@ -27,7 +27,9 @@ struct Case {
   int context;
   json activation;  // one name, or one per hidden layer and the output layer
   const char* topology;
-  json variables;
+  // A vector, not a json: clang 14 reads the braces of {kWater} as a copy of the one object,
+  // GCC as an array of it (nlohmann/json's single-element initializer list).
+  std::vector<json> variables;
   std::vector<std::string> layout;
 };
 
@@ -117,7 +119,7 @@ INSTANTIATE_TEST_SUITE_P(
              kCrowdedW},
         Case{"mixed_two_layers_two", {7, 3}, 3, {"linear", "relu", "sigmoid"}, "torus",
              {kWater, kSalt}, kCrowdedWS}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& test) { return std::string(test.param.name); });
 
 }  // namespace
 }  // namespace ala

@@ -2,6 +2,8 @@
 // never stopped: same later statistics, same best genome.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "ala/input/input_error.hpp"
 #include "job_outcome.hpp"
 
@@ -48,10 +50,10 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Combine(::testing::Values(1u, 4u, 9u),
                        ::testing::Values(StopWhenSolved::run, StopWhenSolved::job),
                        ::testing::Values(1, 7, 25)),
-    [](const auto& info) {
-      return "seed" + std::to_string(std::get<0>(info.param)) + "_" +
-             to_string(std::get<1>(info.param)) + "_after" +
-             std::to_string(std::get<2>(info.param));
+    [](const auto& test) {
+      return "seed" + std::to_string(std::get<0>(test.param)) + "_" +
+             to_string(std::get<1>(test.param)) + "_after" +
+             std::to_string(std::get<2>(test.param));
     });
 
 TEST(checkpoint_resume_single_run, restored_run_has_the_same_state) {
@@ -74,6 +76,9 @@ TEST(checkpoint_size, is_known_before_the_run_exists) {
   for (int hidden : {3, 20}) {
     auto c = std::make_shared<ala::JobConfig>(*small_job(6, StopWhenSolved::run));
     c->network.hidden = hidden;
+    // At most as many context nodes as hidden ones, as parse_job_config requires (found by
+    // ASan: 3 hidden with the job's 10 context nodes read past the kernel's hidden buffer).
+    c->network.context = std::min(c->network.context, hidden);
     ThreadPool pool(1);
     ala::Run run(c, 0);
     EXPECT_EQ(run.checkpoint().size(), ala::Run::checkpoint_size(*c));
