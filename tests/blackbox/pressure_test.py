@@ -289,8 +289,12 @@ class TransportTest(DaemonTestCase):
             closed = [c.sock in readable and c.sock.recv(1) == b"" for c in idle]
             sys.stderr.write("\n  idle connections closed for room: %d of 100\n" % sum(closed))
             self.assertGreaterEqual(sum(closed), 45)
-            # The oldest first: no open connection is older than a closed one.
-            self.assertEqual(closed, sorted(closed, reverse=True), closed)
+            # The oldest first. A connection is idle from when its answer's thread hands it back
+            # to the gate, and two threads may hand back neighbours in the other order: so every
+            # closed connection is among the oldest, give or take that one swap.
+            n = sum(closed)
+            self.assertTrue(all(closed[:n - 1]), closed)
+            self.assertFalse(any(closed[n + 1:]), closed)
             for c in fresh:
                 c.close()
             for c in idle:
