@@ -163,7 +163,8 @@ void Scheduler::wake() {
 bool Scheduler::cancel(std::int64_t job, std::chrono::milliseconds timeout) {
   std::unique_lock lock(mutex_);
   cancelled_.insert(job);
-  return unit_done_.wait_for(lock, timeout, [&] { return active_jobs_.count(job) == 0; });
+  return unit_done_.wait_for(
+      lock, timeout, [&] { return claims_in_flight_ == 0 && active_jobs_.count(job) == 0; });
 }
 
 void Scheduler::stop() {
@@ -191,6 +192,7 @@ void Scheduler::worker_loop(int worker) {
     {
       std::lock_guard lock(mutex_);
       wakes_seen = wakes_;
+      ++claims_in_flight_;
     }
     try {
       if (!options_.health || !options_.health->problem()) unit = store_.claim();
@@ -199,6 +201,14 @@ void Scheduler::worker_loop(int worker) {
     } catch (const std::exception& e) {
       spdlog::error("worker {}: cannot claim work: {}", worker, e.what());
     }
+    {
+      // The claimed unit counts as active before the claim stops counting: a cancel waiting
+      // meanwhile always sees one of the two.
+      std::lock_guard lock(mutex_);
+      if (unit) active_jobs_.insert(unit->job_id);
+      --claims_in_flight_;
+    }
+    unit_done_.notify_all();
     if (!unit) {
       std::unique_lock lock(mutex_);
       work_available_.wait_for(lock, options_.idle_poll,
@@ -206,10 +216,6 @@ void Scheduler::worker_loop(int worker) {
       continue;
     }
     hub_.publish();
-    {
-      std::lock_guard lock(mutex_);
-      active_jobs_.insert(unit->job_id);
-    }
     runs_active_ += int(unit->runs.size());
     if (unit->runs.size() == 1)
       spdlog::info("job {}: worker {} took run {}", unit->job_id, worker, unit->runs.front());

@@ -96,6 +96,9 @@ class Scheduler {
   std::condition_variable unit_done_;       // a unit let go of its runs
   std::uint64_t wakes_ = 0;                 // guarded by mutex_
   std::multiset<std::int64_t> active_jobs_;  // guarded by mutex_: one entry per running unit
+  // Guarded by mutex_: workers inside store_.claim(). A run claimed there is `running` in the
+  // store before its unit is in active_jobs_, so cancel() waits for claims in flight too.
+  int claims_in_flight_ = 0;
   std::set<std::int64_t> cancelled_;         // guarded by mutex_
 };
 
