@@ -12,6 +12,7 @@
 
 #include "daemon/store/postgres/postgres_schema.hpp"
 #include "temp_dir.hpp"
+#include "store_values.hpp"
 #include "temp_postgres.hpp"
 
 namespace ala::daemon {
@@ -28,32 +29,8 @@ JobConfigPtr small_config(int runs = 2, StopWhenSolved mode = StopWhenSolved::ru
   return std::make_shared<const JobConfig>(parse_job_config(j));
 }
 
-// Values that only survive a round trip bit for bit if nothing rounds them.
-GenerationStats stats(int run, int generation) {
-  GenerationStats s;
-  s.run = run;
-  s.generation = generation;
-  s.best = 10 + generation + (generation % 2 ? 0.5 : 0.0);  // a mean over lives need not be whole
-  s.mean = 10.0 / 3.0 + generation;
-  s.min = 10.25;
-  s.median = 0.1 + 0.2;
-  s.std = 1e-300 * generation;
-  s.solved = generation % 2;
-  s.agent_steps = 5'000'000'000ull + std::uint64_t(generation);
-  s.elapsed_ms = 1.0 / 7.0;
-  if (generation % 2) {  // test-world figures, and generations without them
-    s.test_mean = 1.0 / 3.0 + generation;
-    s.test_survived = 0.1 * generation;
-  }
-  return s;
-}
-
-RunProgress generations(int run, int from, int to) {
-  RunProgress p;
-  p.run = run;
-  for (int g = from; g <= to; ++g) p.stats.push_back(stats(run, g));
-  return p;
-}
+using testing::generations;
+using testing::stats;
 
 std::vector<std::uint8_t> checkpoint_bytes(int seed) {
   std::vector<std::uint8_t> data(300000);
