@@ -5,6 +5,7 @@ add_library(ala_core
   src/agent/variable_config.cpp
   src/config/config.cpp
   src/config/job_optimiser.cpp
+  src/config/labels.cpp
   src/config/training_worlds.cpp
   src/evolve/breeding.cpp
   src/evolve/cma_es.cpp

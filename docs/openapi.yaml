@@ -685,7 +685,9 @@ paths:
       tags: [studies]
       operationId: listStudies
       summary: List studies, newest first
-      description: Pages by id, as `GET /api/v1/jobs` does.
+      description: |
+        Pages by id, as `GET /api/v1/jobs` does. A query parameter this route does not take
+        (`?tga=x`) is `400 invalid_parameter` naming it in `field`.
       parameters:
         - name: limit
           in: query
@@ -693,6 +695,16 @@ paths:
         - name: before
           in: query
           schema: {$ref: "#/components/schemas/Id"}
+        - name: tag
+          in: query
+          description: |
+            Only studies whose own `tags` hold this tag (the tags of their jobs' base or
+            variants do not count; `GET /api/v1/jobs?tag=` finds the jobs).
+          schema: {type: string}
+        - name: name
+          in: query
+          description: Only studies of this name (the whole name).
+          schema: {type: string}
       responses:
         "200":
           description: A page of studies.
@@ -709,7 +721,7 @@ paths:
                   next_before:
                     oneOf: [{$ref: "#/components/schemas/Id"}, {type: "null"}]
         "400":
-          description: "`invalid_parameter` (`limit`, `before`), or `bad_request`."
+          description: "`invalid_parameter` (`limit`, `before`, or a parameter the route does not take), or `bad_request`."
           content:
             application/problem+json:
               schema:
@@ -2198,6 +2210,17 @@ components:
         cancelled: {type: boolean}
         created_at: {$ref: "#/components/schemas/Timestamp"}
         runs_planned: {type: integer, minimum: 1}
+        tags:
+          description: |
+            The study's labels (`GET /api/v1/studies?tag=`); present only when given. Every job
+            of the study carries them, then its own from the base or variant not among them.
+          type: array
+          maxItems: 32
+          uniqueItems: true
+          items: {type: string, pattern: "^[A-Za-z0-9._:/+-]{1,64}$"}
+        metadata:
+          description: The study's JSON object of your own (at most 4096 bytes as compact JSON); present only when given and not empty. Kept and shown, never read; its jobs do not inherit it.
+          type: object
         jobs:
           type: array
           items:
@@ -2245,6 +2268,17 @@ components:
           type: object
           additionalProperties: {type: array}
         compare: {type: array, minItems: 2, maxItems: 2, items: {type: string}}
+        tags:
+          description: |
+            The study's labels (`GET /api/v1/studies?tag=`); present only when given. Every job
+            of the study carries them, then its own from the base or variant not among them.
+          type: array
+          maxItems: 32
+          uniqueItems: true
+          items: {type: string, pattern: "^[A-Za-z0-9._:/+-]{1,64}$"}
+        metadata:
+          description: The study's JSON object of your own (at most 4096 bytes as compact JSON); present only when given and not empty. Kept and shown, never read; its jobs do not inherit it.
+          type: object
 
     StudyTag:
       description: Which study, variant, arm and replicates a job of a study holds.
@@ -2404,9 +2438,24 @@ components:
     StudyInput:
       description: |
         A study (docs/studies.md): `base` job, `variants` laid over it, an optional `grid`,
-        `seeds` per variant, `runs_per_job`, `compare`. Checked whole first; a bad one is
-        `invalid_study` naming the field.
+        `seeds` per variant, `runs_per_job`, `compare`, and the study's own `tags` and
+        `metadata` (the job configuration's rules: at most 32 tags of 1 to 64 letters, digits or
+        `. _ : / + -`, no repeats; metadata an object of at most 4096 bytes). Checked whole
+        first; a bad one is `invalid_study` naming the field (`tags[2]`, `metadata`; `tags` when
+        a job would hold more than 32 with its own).
       type: object
+      properties:
+        tags:
+          description: |
+            The study's labels (`GET /api/v1/studies?tag=`); present only when given. Every job
+            of the study carries them, then its own from the base or variant not among them.
+          type: array
+          maxItems: 32
+          uniqueItems: true
+          items: {type: string, pattern: "^[A-Za-z0-9._:/+-]{1,64}$"}
+        metadata:
+          description: The study's JSON object of your own (at most 4096 bytes as compact JSON); present only when given and not empty. Kept and shown, never read; its jobs do not inherit it.
+          type: object
 
     EvaluateRequest:
       type: object

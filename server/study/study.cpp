@@ -264,6 +264,7 @@ void expand(Study& s) {
         if (e.field() == blamed) message = message.substr(blamed.size() + 2);
         fail(field, message + " (" + note + ")");
       }
+      config.tags = merge_tags(s.tags, config.tags, "arm " + arm.label + "'s");
       for (int r = 0; r < arm.seeds; r += s.runs_per_job) {
         StudyJob job{int(s.arms.size()), r, config};
         job.config.seed = next_seed + std::uint64_t(r);
@@ -310,12 +311,14 @@ int Study::find_arm(const std::string& label) const {
 
 Study parse_study(const ordered_json& j, const StudyLimits& limits) {
   if (!j.is_object()) fail("", "a study must be a JSON object (got " + shown(j) + ")");
-  static const std::set<std::string> kKnown{"name", "seed",     "seeds", "runs_per_job",
-                                            "base", "variants", "grid",  "compare"};
+  static const std::set<std::string> kKnown{"name",     "seed", "seeds",   "runs_per_job", "base",
+                                            "variants", "grid", "compare", "tags",         "metadata"};
   for (const auto& [key, value] : j.items())
     if (!kKnown.count(key)) fail(key, "unknown field");
   Study s;
   s.name = text_field(j, "name", s.name, kMaxStudyName);
+  if (auto it = j.find("tags"); it != j.end()) s.tags = parse_tags(json(*it));
+  if (auto it = j.find("metadata"); it != j.end()) s.metadata = parse_metadata(json(*it));
   if (auto it = j.find("seed"); it != j.end())
     s.seed = std::uint64_t(integer_field(*it, "seed", 0, (long long)kMaxSeed));
   if (auto it = j.find("runs_per_job"); it != j.end())
@@ -367,6 +370,9 @@ ordered_json study_to_json(const Study& s) {
   if (s.compare.first >= 0)
     j["compare"] = {s.arms[std::size_t(s.compare.first)].label,
                     s.arms[std::size_t(s.compare.second)].label};
+  // Absent when not given, so that an earlier study's stored definition is unchanged.
+  if (!s.tags.empty()) j["tags"] = s.tags;
+  if (!s.metadata.empty()) j["metadata"] = ordered_json::parse(s.metadata);
   return j;
 }
 

@@ -7,6 +7,8 @@
 // parse_study() checks everything before anything runs: unknown fields, every arm's merged job
 // through ala::parse_job_config, the limits on jobs and runs. Every refusal is an InputError
 // naming the study field, e.g. "variants.bounded.world.topology: must be one of ...".
+// `tags` and `metadata` are checked by the job configuration's rules (labels.hpp), and are absent
+// from study_to_json() when not given, so an earlier study's definition reads as it always did.
 //
 // Seeding rule: no two runs of a study share a random stream. The arms take consecutive blocks
 // of run seeds in their order (variants as written, then grid points with the first grid field
@@ -65,6 +67,12 @@ struct StudyJob {
 
 struct Study {
   std::string name = "study";
+  // The study's own labels (ala/config/labels.hpp): tags to find it by, and a small JSON object
+  // (compact; empty: none). Every job of the study carries the study's tags first, then its own
+  // (from the base and the variant) not among them; at most kMaxTags in all. The metadata stays
+  // with the study.
+  std::vector<std::string> tags;
+  std::string metadata;
   std::uint64_t seed = 1;
   int runs_per_job = 100;
   nlohmann::json base = nlohmann::json::object();

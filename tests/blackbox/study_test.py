@@ -389,6 +389,52 @@ class StudyTest(dt.DaemonTestCase):
                                                      first["id"])[2].decode())))
         self.assertEqual(rows[0]["wilson_low"], "0")
 
+    def test_tags_and_metadata_find_the_study_and_its_jobs(self):
+        # Issue 26: a study's tags and metadata; its jobs carry its tags, then their own.
+        d = self.daemon().start()
+        small = {"seeds": 1, "base": {"tags": ["own"], "ga": {"population": 10,
+                                                               "max_generations": 3}}}
+        tagged = self.submit_study(d, dict(small, name="tagged", tags=["senses", "v2"],
+                                           metadata={"by": "ana", "round": 2}))
+        self.assertEqual(tagged["tags"], ["senses", "v2"])
+        self.assertEqual(tagged["metadata"], {"by": "ana", "round": 2})
+        self.assertEqual(tagged["definition"]["tags"], ["senses", "v2"])
+        plain = self.submit_study(d, dict(small, name="plain"))
+        self.assertNotIn("tags", plain)
+        self.assertNotIn("metadata", plain)
+        self.assertNotIn("tags", plain["definition"])
+        listed = lambda q: [s["id"] for s in d.get("/api/v1/studies" + q)[2]["studies"]]
+        self.assertEqual(listed(""), [plain["id"], tagged["id"]])
+        self.assertEqual(listed("?tag=senses"), [tagged["id"]])
+        self.assertEqual(listed("?tag=own"), [])  # a tag of its jobs, not of the study
+        self.assertEqual(listed("?name=plain"), [plain["id"]])
+        self.assertEqual(listed("?name=plain&tag=v2"), [])
+        self.assertEqual(d.get("/api/v1/studies?tag=v2")[2]["studies"][0]["tags"],
+                         ["senses", "v2"])
+        job_ids = [j["id"] for j in tagged["jobs"]]
+        for job_id in job_ids:
+            self.assertEqual(d.job(job_id)["config"]["tags"], ["senses", "v2", "own"])
+        self.assertEqual(d.job(plain["jobs"][0]["id"])["config"]["tags"], ["own"])
+        found = d.get("/api/v1/jobs?tag=senses&view=summary")[2]["jobs"]
+        self.assertEqual([j["id"] for j in found], sorted(job_ids, reverse=True))
+        self.assertEqual(len(d.get("/api/v1/jobs?tag=own")[2]["jobs"]), 2)
+        # Refusals name the field, and nothing is stored.
+        many = ["t%d" % i for i in range(20)]
+        bad = [
+            ({"tags": "senses"}, "tags"),
+            ({"tags": ["two words"]}, "tags[0]"),
+            ({"tags": ["a", "a"]}, "tags[1]"),
+            ({"tags": ["x" * 65]}, "tags[0]"),
+            ({"metadata": [1]}, "metadata"),
+            ({"metadata": {"k": "v" * 4100}}, "metadata"),
+            ({"tags": many, "base": {"tags": ["u%d" % i for i in range(13)]}}, "tags"),
+        ]
+        for study, field in bad:
+            response = d.post("/api/v1/studies", dict(small, **study))
+            self.assertError(response, 400, "invalid_study", field)
+        self.assertEqual(len(d.get("/api/v1/studies")[2]["studies"]), 2)
+        self.assertError(d.get("/api/v1/studies?tga=senses"), 400, "invalid_parameter", "tga")
+
 
 def main():
     parser = argparse.ArgumentParser()

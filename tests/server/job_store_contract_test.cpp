@@ -625,11 +625,56 @@ TYPED_TEST(JobStoreContract, StudySubmitWritesItsJobsInPlanOrder) {
   EXPECT_EQ(again->study->variants[0].name, "zeta");
   EXPECT_EQ(study::study_to_json(*again->study), study::study_to_json(*small_study()));
   this->store().submit_study(small_study(1), std::nullopt);
-  const auto list = this->store().studies(10, std::nullopt);
+  const auto list = this->store().studies({}, 10, std::nullopt);
   ASSERT_EQ(list.size(), 2u);
   EXPECT_EQ(list[0].id, 2);
-  EXPECT_EQ(this->store().studies(10, 2).size(), 1u);
+  EXPECT_EQ(this->store().studies({}, 10, 2).size(), 1u);
   EXPECT_FALSE(this->store().study(3).has_value());
+}
+
+StudyPtr labelled_study(const std::string& name, const json& tags) {
+  auto j = nlohmann::ordered_json::parse(R"({"seeds": 1, "base": {"tags": ["base"]}})");
+  j["name"] = name;
+  if (!tags.is_null()) j["tags"] = nlohmann::ordered_json(tags);
+  return std::make_shared<const study::Study>(study::parse_study(j));
+}
+
+TYPED_TEST(JobStoreContract, StudiesFilterByTagAndNameAndLendTheirJobsTheirTags) {
+  this->store().submit_study(labelled_study("a", {"senses", "v2"}), std::nullopt);
+  this->store().submit_study(labelled_study("b", {"v2"}), std::nullopt);
+  this->store().submit_study(labelled_study("a", nullptr), std::nullopt);
+  auto ids = [&](const StudyFilter& f) {
+    std::vector<std::int64_t> out;
+    for (const StudySummary& s : this->store().studies(f, 100, std::nullopt)) out.push_back(s.id);
+    return out;
+  };
+  EXPECT_EQ(ids({}), (std::vector<std::int64_t>{3, 2, 1}));
+  StudyFilter f;
+  f.tag = "v2";
+  EXPECT_EQ(ids(f), (std::vector<std::int64_t>{2, 1}));
+  f.tag = "senses";
+  EXPECT_EQ(ids(f), (std::vector<std::int64_t>{1}));
+  f.tag = "sens";  // a whole tag, not a part of one
+  EXPECT_TRUE(ids(f).empty());
+  f.tag = "base";  // a tag of the study's jobs only, not of the study
+  EXPECT_TRUE(ids(f).empty());
+  StudyFilter name;
+  name.name = "a";
+  EXPECT_EQ(ids(name), (std::vector<std::int64_t>{3, 1}));
+  name.tag = "v2";
+  EXPECT_EQ(ids(name), (std::vector<std::int64_t>{1}));
+  // The study's tags come back from storage, and its jobs carry them before their own.
+  const auto s1 = this->another_store()->study(1);
+  ASSERT_TRUE(s1);
+  EXPECT_EQ(s1->study->tags, (std::vector<std::string>{"senses", "v2"}));
+  EXPECT_TRUE(this->another_store()->study(3)->study->tags.empty());
+  const auto job = this->another_store()->job(s1->jobs[0].job_id);
+  EXPECT_EQ(job->config->tags, (std::vector<std::string>{"senses", "v2", "base"}));
+  JobFilter tagged;
+  tagged.tag = "senses";
+  const auto jobs = this->store().jobs(tagged, 100, std::nullopt);
+  ASSERT_EQ(jobs.size(), 1u);
+  EXPECT_EQ(jobs[0].id, s1->jobs[0].job_id);
 }
 
 TYPED_TEST(JobStoreContract, StudyIdempotencyKeyReplaysOrConflicts) {

@@ -153,11 +153,11 @@ TEST_F(server_postgres_study_store, AnswersAsTheSqliteStoreDoes) {
 
   // Listing, newest first, and before=.
   pg.submit_study(small_study(1), std::nullopt);
-  const auto listed = pg.studies(10, std::nullopt);
+  const auto listed = pg.studies({}, 10, std::nullopt);
   ASSERT_EQ(listed.size(), 2u);
   EXPECT_GT(listed[0].id, listed[1].id);
-  EXPECT_EQ(pg.studies(10, listed[0].id).size(), 1u);
-  EXPECT_EQ(pg.studies(1, std::nullopt).size(), 1u);
+  EXPECT_EQ(pg.studies({}, 10, listed[0].id).size(), 1u);
+  EXPECT_EQ(pg.studies({}, 1, std::nullopt).size(), 1u);
 
   // Cancel and delete, as the SQLite store answers them.
   EXPECT_EQ(pg.cancel_study(b.study.id), lite.cancel_study(a.study.id));

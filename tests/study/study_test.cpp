@@ -158,6 +158,57 @@ TEST(StudyTags, EachJobCarriesItsStudyVariantAndArm) {
   EXPECT_EQ(job_config_to_json(s.jobs[3].config).size(), job_config_to_json(JobConfig{}).size());
 }
 
+// The study's tags first, then the job's own (base, or a variant's in their place) not among
+// them; the metadata stays with the study.
+TEST(StudyLabels, EveryJobCarriesTheStudysTagsThenItsOwn) {
+  const Study s = parse(R"({"tags": ["senses", "v2"], "metadata": {"by": "ana"},
+      "base": {"tags": ["v2", "small"], "metadata": {"job": 1}},
+      "variants": {"a": {}, "b": {"tags": ["b-only"]}}})");
+  ASSERT_EQ(s.jobs.size(), 2u);
+  EXPECT_EQ(s.jobs[0].config.tags, (std::vector<std::string>{"senses", "v2", "small"}));
+  EXPECT_EQ(s.jobs[1].config.tags, (std::vector<std::string>{"senses", "v2", "b-only"}));
+  EXPECT_EQ(s.jobs[0].config.metadata, R"({"job":1})");
+  EXPECT_EQ(s.tags, (std::vector<std::string>{"senses", "v2"}));
+  EXPECT_EQ(s.metadata, R"({"by":"ana"})");
+  const ordered_json j = study_to_json(s);
+  EXPECT_EQ(j["tags"], ordered_json({"senses", "v2"}));
+  EXPECT_EQ(j["metadata"], ordered_json::parse(R"({"by": "ana"})"));
+  const Study again = parse_study(j);
+  EXPECT_EQ(study_to_json(again).dump(), j.dump());
+  EXPECT_EQ(again.jobs[1].config.tags, s.jobs[1].config.tags);
+}
+
+// Absent when not given: an earlier study's definition and its jobs' configurations read as they
+// always did.
+TEST(StudyLabels, AbsentWhenNotGiven) {
+  const Study s = parse(R"({"seeds": 2, "metadata": {}})");
+  EXPECT_FALSE(study_to_json(s).contains("tags"));
+  EXPECT_FALSE(study_to_json(s).contains("metadata"));
+  EXPECT_FALSE(job_config_to_json(s.jobs[0].config).contains("tags"));
+  EXPECT_EQ(study_to_json(s).dump(),
+            R"({"name":"study","seed":1,"seeds":{"base":2},"runs_per_job":100,"base":{},)"
+            R"("variants":{"base":{}}})");
+}
+
+// Twenty tags of the study's and twenty of the base's, `shared` of them the same.
+std::string labelled_study(int shared) {
+  json study_tags = json::array(), base_tags = json::array();
+  for (int i = 0; i < 20; ++i) {
+    const std::string n = std::to_string(i);
+    study_tags.push_back("s" + n);
+    base_tags.push_back(i < shared ? "s" + n : "b" + n);
+  }
+  return json{{"tags", study_tags}, {"base", {{"tags", base_tags}}}}.dump();
+}
+
+TEST(StudyLabels, AUnionPastTheLimitIsRefusedNamingTags) {
+  EXPECT_EQ(parse(labelled_study(8)).jobs[0].config.tags.size(), 32u);
+  const auto [field, message] = refusal(labelled_study(7));
+  EXPECT_EQ(field, "tags");
+  EXPECT_NE(message.find("33 tags"), std::string::npos) << message;
+  EXPECT_NE(message.find("limit of 32"), std::string::npos) << message;
+}
+
 TEST(StudyJson, TheNormalisedDefinitionParsesToTheSameStudy) {
   const Study s = parse(R"({"name": "n", "seed": 5, "seeds": {"b": 3, "a": 4},
       "base": {"ga": {"population": 50}},
@@ -218,6 +269,13 @@ TEST(StudyValidation, EveryRefusalNamesTheField) {
       // Found by fuzz_study: a number past a double's range escaped as nlohmann's out_of_range.
       {R"(11e308)", "", "not valid JSON"},
       {R"({"seed": 1e400})", "", "not valid JSON"},
+      // The study's own labels, by the job configuration's rules.
+      {R"({"tags": "a"})", "tags", "list of strings"},
+      {R"({"tags": ["a", 3]})", "tags[1]", "must be a string"},
+      {R"({"tags": ["two words"]})", "tags[0]", "letters, digits"},
+      {R"({"tags": ["a", "a"]})", "tags[1]", "repeats"},
+      {R"({"metadata": [1]})", "metadata", "JSON object"},
+      {R"({"base": {"tags": [""]}})", "base.tags[0]", "letters, digits"},
   };
   for (const BadStudy& c : cases) {
     const auto [field, message] = refusal(c.text);

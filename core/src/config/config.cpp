@@ -3,9 +3,7 @@
 
 #include <algorithm>
 #include <climits>
-#include <cctype>
 #include <cmath>
-#include <cstring>
 #include <cstdint>
 #include <set>
 #include <sstream>
@@ -413,36 +411,8 @@ JobConfig parse_job_config(const json& j) {
     if (c.name.size() > 200)
       r.fail("name", "must be at most 200 characters (got " + std::to_string(c.name.size()) + ")");
   }
-  if (const json* v = r.member("tags")) {
-    if (!v->is_array()) r.fail("tags", "must be a list of strings (got " + shown(*v) + ")");
-    if (int(v->size()) > kMaxTags)
-      r.fail("tags", "must hold at most " + std::to_string(kMaxTags) + " tags (got " +
-                         std::to_string(v->size()) + ")");
-    for (std::size_t i = 0; i < v->size(); ++i) {
-      const std::string field = "tags[" + std::to_string(i) + "]";
-      const json& t = (*v)[i];
-      if (!t.is_string()) r.fail(field, "must be a string (got " + shown(t) + ")");
-      const std::string tag = t.get<std::string>();
-      const bool word = !tag.empty() && int(tag.size()) <= kMaxTagLength &&
-                        std::all_of(tag.begin(), tag.end(), [](unsigned char ch) {
-                          return std::isalnum(ch) || std::strchr("._:/+-", ch) != nullptr;
-                        });
-      if (!word)
-        r.fail(field, "must be 1 to " + std::to_string(kMaxTagLength) +
-                          " letters, digits or . _ : / + - (got " + shown(t) + ")");
-      if (std::find(c.tags.begin(), c.tags.end(), tag) != c.tags.end())
-        r.fail(field, "repeats the tag " + shown(t));
-      c.tags.push_back(tag);
-    }
-  }
-  if (const json* v = r.member("metadata")) {
-    if (!v->is_object()) r.fail("metadata", "must be a JSON object (got " + shown(*v) + ")");
-    if (!v->empty()) c.metadata = v->dump();
-    if (int(c.metadata.size()) > kMaxMetadataBytes)
-      r.fail("metadata", "must take at most " + std::to_string(kMaxMetadataBytes) +
-                             " bytes as compact JSON (got " + std::to_string(c.metadata.size()) +
-                             ")");
-  }
+  if (const json* v = r.member("tags")) c.tags = parse_tags(*v);
+  if (const json* v = r.member("metadata")) c.metadata = parse_metadata(*v);
   std::int64_t seed = std::int64_t(c.seed);
   r.integer64("seed", seed, 0, std::int64_t(kMaxSeed));
   c.seed = std::uint64_t(seed);

@@ -111,10 +111,14 @@ HttpResponse post_study(ApiContext& api, const HttpRequest& request) {
 }
 
 HttpResponse list_studies(ApiContext& api, const HttpRequest& request) {
+  require_known_params(request, {"limit", "before", "tag", "name"});
+  StudyFilter filter;
+  if (auto t = request.param("tag")) filter.tag = std::string(*t);
+  if (auto n = request.param("name")) filter.name = std::string(*n);
   const int limit =
       int(int_param(request, "limit", 1, kMaxStudiesLimit).value_or(kDefaultStudiesLimit));
   const auto before = int_param(request, "before", 1, kMaxId);
-  return ordered_response(200, study_list_view(api.store.studies(limit, before), limit));
+  return ordered_response(200, study_list_view(api.store.studies(filter, limit, before), limit));
 }
 
 HttpResponse get_study(ApiContext& api, const HttpRequest& request, const RouteParams& params) {

@@ -21,13 +21,17 @@ ordered_json study_summary_view(const StudySummary& s) {
                     {"variant", s.study->variants[std::size_t(arm.variant)].name},
                     {"status", to_string(j.status)}});
   }
-  return {{"id", s.id},
-          {"name", s.name},
-          {"status", to_string(study_status(s))},
-          {"cancelled", s.cancelled},
-          {"created_at", s.created_at},
-          {"runs_planned", s.study->total_runs()},
-          {"jobs", std::move(jobs)}};
+  ordered_json view = {{"id", s.id},
+                       {"name", s.name},
+                       {"status", to_string(study_status(s))},
+                       {"cancelled", s.cancelled},
+                       {"created_at", s.created_at},
+                       {"runs_planned", s.study->total_runs()},
+                       {"jobs", std::move(jobs)}};
+  // Absent when the study has none, as in its definition.
+  if (!s.study->tags.empty()) view["tags"] = s.study->tags;
+  if (!s.study->metadata.empty()) view["metadata"] = ordered_json::parse(s.study->metadata);
+  return view;
 }
 
 ordered_json study_view(const StudySummary& s, const study::StudyResult& result) {

@@ -18,7 +18,8 @@ namespace ala::daemon {
 // "job", "replicates", "seeds"}.
 nlohmann::json study_tag_view(const JobStudyRef& ref);
 // {"id", "name", "status", "cancelled", "created_at", "runs_planned", "jobs": [{"id", "job",
-// "arm", "variant", "status"}]}: what a list shows.
+// "arm", "variant", "status"}]}, and "tags" and "metadata" when the study has them: what a list
+// shows.
 nlohmann::ordered_json study_summary_view(const StudySummary& s);
 // The summary with "definition" (study_to_json), "plan" (study_plan_to_json) and "result".
 nlohmann::ordered_json study_view(const StudySummary& s, const study::StudyResult& result);

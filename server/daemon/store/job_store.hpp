@@ -208,7 +208,8 @@ class JobStore {
                                          const std::optional<std::string>& idempotency_key) = 0;
   virtual std::optional<StudySummary> study(std::int64_t id) = 0;
   // Newest first; ids below `before` when given.
-  virtual std::vector<StudySummary> studies(int limit, std::optional<std::int64_t> before) = 0;
+  virtual std::vector<StudySummary> studies(const StudyFilter& filter, int limit,
+                                            std::optional<std::int64_t> before) = 0;
   // One outcome per completed run of the study's jobs (job and run order), from the runs' stored
   // figures; std::nullopt when the study does not exist.
   virtual std::optional<std::vector<study::RunOutcome>> study_outcomes(std::int64_t id) = 0;

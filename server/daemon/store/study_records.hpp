@@ -1,7 +1,8 @@
 // The values the store speaks about studies (docs/studies.md): a study as stored (its parsed
 // definition, shared and immutable like a job's configuration, and its jobs in study order), the
-// tag a study's job carries, and what submitting one returns. A study's status is derived from
-// its jobs' (study_status()), so it can never disagree with them; only a cancel is stored.
+// tag a study's job carries, which studies a list holds, and what submitting one returns. A
+// study's status is derived from its jobs' (study_status()), so it can never disagree with them;
+// only a cancel is stored.
 // Plain values; the shared Study is immutable, so they are safe to share between threads.
 #pragma once
 
@@ -39,6 +40,12 @@ struct StudySummary {
   bool cancelled = false;  // cancel_study() was called
   std::string created_at;
   std::vector<StudyJobState> jobs;  // in study order
+};
+
+// Which studies a list holds: every condition given must hold.
+struct StudyFilter {
+  std::optional<std::string> tag;   // among the study's own tags (its definition's "tags")
+  std::optional<std::string> name;  // the whole name
 };
 
 struct StudySubmitResult {

@@ -20,6 +20,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "ala/agent/agent_config.hpp"
+#include "ala/config/labels.hpp"
 #include "ala/evolve/ga_config.hpp"
 #include "ala/evolve/optimiser_config.hpp"
 #include "ala/input/names.hpp"
@@ -40,17 +41,11 @@ inline const char* scheduling_unit(StopWhenSolved s) {
   return s == StopWhenSolved::job ? "job" : "run";
 }
 
-// What a job's tags may be: at most kMaxTags, each 1 to kMaxTagLength characters of letters,
-// digits and . _ : / + - (no spaces: a tag is a word to filter by).
-inline constexpr int kMaxTags = 32;
-inline constexpr int kMaxTagLength = 64;
-// The most a job's metadata may take, as compact JSON.
-inline constexpr int kMaxMetadataBytes = 4096;
-
 struct JobConfig {
   std::string name = "table-1";
   // Labels for finding the job again (the list filters by tag), and a small JSON object of the
-  // researcher's own (compact JSON; empty: none). Neither changes what the job computes.
+  // researcher's own (compact JSON; empty: none), by the rules of labels.hpp. Neither changes
+  // what the job computes.
   std::vector<std::string> tags;
   std::string metadata;
   std::uint64_t seed = 1;

@@ -53,7 +53,8 @@ class PostgresStore::Session {
   // Studies (postgres_study_store.cpp)
   StudySubmitResult submit_study(const StudyPtr& study, const std::optional<std::string>& key);
   std::optional<StudySummary> study(std::int64_t id);
-  std::vector<StudySummary> studies(int limit, std::optional<std::int64_t> before);
+  std::vector<StudySummary> studies(const StudyFilter& filter, int limit,
+                                    std::optional<std::int64_t> before);
   std::optional<std::vector<study::RunOutcome>> study_outcomes(std::int64_t id);
   CancelResult cancel_study(std::int64_t id);
   DeleteResult delete_study(std::int64_t id);

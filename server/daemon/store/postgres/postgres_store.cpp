@@ -256,8 +256,9 @@ StudySubmitResult PostgresStore::submit_study(StudyPtr study,
 std::optional<StudySummary> PostgresStore::study(std::int64_t id) {
   return with_session([&](Session& s) { return s.study(id); });
 }
-std::vector<StudySummary> PostgresStore::studies(int limit, std::optional<std::int64_t> before) {
-  return with_session([&](Session& s) { return s.studies(limit, before); });
+std::vector<StudySummary> PostgresStore::studies(const StudyFilter& filter, int limit,
+                                                 std::optional<std::int64_t> before) {
+  return with_session([&](Session& s) { return s.studies(filter, limit, before); });
 }
 std::optional<std::vector<study::RunOutcome>> PostgresStore::study_outcomes(std::int64_t id) {
   return with_session([&](Session& s) { return s.study_outcomes(id); });

@@ -90,7 +90,8 @@ class PostgresStore final : public JobStore {
   StudySubmitResult submit_study(StudyPtr study,
                                  const std::optional<std::string>& idempotency_key) override;
   std::optional<StudySummary> study(std::int64_t id) override;
-  std::vector<StudySummary> studies(int limit, std::optional<std::int64_t> before) override;
+  std::vector<StudySummary> studies(const StudyFilter& filter, int limit,
+                                    std::optional<std::int64_t> before) override;
   std::optional<std::vector<study::RunOutcome>> study_outcomes(std::int64_t id) override;
   CancelResult cancel_study(std::int64_t id) override;
   DeleteResult delete_study(std::int64_t id) override;

@@ -108,13 +108,16 @@ std::optional<StudySummary> PostgresStore::Session::study(std::int64_t id) {
   return load_study_row(tx, r[0]);
 }
 
-std::vector<StudySummary> PostgresStore::Session::studies(int limit,
+std::vector<StudySummary> PostgresStore::Session::studies(const StudyFilter& filter, int limit,
                                                           std::optional<std::int64_t> before) {
   ReadTx tx(conn_);
+  // A tag is a member of the definition's "tags" list (absent when it has none).
   const pqxx::result r = tx.exec_params(
       "SELECT " ALA_PG_STUDY_COLUMNS " FROM studies WHERE ($1::bigint IS NULL OR id < $1) "
+      "AND ($3::text IS NULL OR name = $3) "
+      "AND ($4::text IS NULL OR (definition::jsonb -> 'tags') ? $4) "
       "ORDER BY id DESC LIMIT $2",
-      Nullable(before).get(), limit);
+      Nullable(before).get(), limit, Nullable(filter.name).get(), Nullable(filter.tag).get());
   std::vector<StudySummary> result;
   for (const pqxx::row& row : r) result.push_back(load_study_row(tx, row));
   return result;

@@ -141,8 +141,9 @@ StudySubmitResult SqliteStore::submit_study(StudyPtr study,
 std::optional<StudySummary> SqliteStore::study(std::int64_t id) {
   return guarded([&](Lease c) { return c->study(id); });
 }
-std::vector<StudySummary> SqliteStore::studies(int limit, std::optional<std::int64_t> before) {
-  return guarded([&](Lease c) { return c->studies(limit, before); });
+std::vector<StudySummary> SqliteStore::studies(const StudyFilter& filter, int limit,
+                                               std::optional<std::int64_t> before) {
+  return guarded([&](Lease c) { return c->studies(filter, limit, before); });
 }
 std::optional<std::vector<study::RunOutcome>> SqliteStore::study_outcomes(std::int64_t id) {
   return guarded([&](Lease c) { return c->study_outcomes(id); });

@@ -35,9 +35,9 @@ std::optional<StudySummary> SqliteStore::Session::study(std::int64_t id) {
   return sqlite_studies::load_study(db_, studies_, id);
 }
 
-std::vector<StudySummary> SqliteStore::Session::studies(int limit,
+std::vector<StudySummary> SqliteStore::Session::studies(const StudyFilter& filter, int limit,
                                                         std::optional<std::int64_t> before) {
-  return sqlite_studies::load_studies(db_, studies_, limit, before);
+  return sqlite_studies::load_studies(db_, studies_, filter, limit, before);
 }
 
 std::optional<std::vector<study::RunOutcome>> SqliteStore::Session::study_outcomes(

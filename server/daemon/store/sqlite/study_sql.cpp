@@ -77,11 +77,17 @@ std::optional<StudySummary> load_study(Database& db, StudyCache& cache, std::int
   return load_row(db, cache, s);
 }
 
-std::vector<StudySummary> load_studies(Database& db, StudyCache& cache, int limit,
-                                       std::optional<std::int64_t> before) {
-  Statement s = db.prepare("SELECT " ALA_STUDY_COLUMNS " FROM studies "
-                           "WHERE (?1 IS NULL OR id < ?1) ORDER BY id DESC LIMIT ?2");
+std::vector<StudySummary> load_studies(Database& db, StudyCache& cache, const StudyFilter& filter,
+                                       int limit, std::optional<std::int64_t> before) {
+  // A tag is a member of the definition's "tags" list (absent when it has none).
+  Statement s = db.prepare(
+      "SELECT " ALA_STUDY_COLUMNS " FROM studies "
+      "WHERE (?1 IS NULL OR id < ?1) AND (?3 IS NULL OR name = ?3) "
+      "AND (?4 IS NULL OR EXISTS (SELECT 1 FROM json_each(studies.definition, '$.tags') "
+      "WHERE value = ?4)) ORDER BY id DESC LIMIT ?2");
   s.bind(1, before).bind(2, limit);
+  if (filter.name) s.bind(3, *filter.name);
+  if (filter.tag) s.bind(4, *filter.tag);
   std::vector<StudySummary> result;
   while (s.step()) result.push_back(load_row(db, cache, s));
   return result;

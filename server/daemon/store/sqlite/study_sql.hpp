@@ -26,8 +26,8 @@ void tag_job(Database& db, std::int64_t job_id, std::int64_t study_id, int index
 // The tag of a job whose study_id column holds `study_id`.
 JobStudyRef job_ref(Database& db, StudyCache& cache, std::int64_t study_id, int index);
 std::optional<StudySummary> load_study(Database& db, StudyCache& cache, std::int64_t id);
-std::vector<StudySummary> load_studies(Database& db, StudyCache& cache, int limit,
-                                       std::optional<std::int64_t> before);
+std::vector<StudySummary> load_studies(Database& db, StudyCache& cache, const StudyFilter& filter,
+                                       int limit, std::optional<std::int64_t> before);
 // Completed runs of the study's jobs, in (job, run) order.
 std::vector<study::RunOutcome> load_outcomes(Database& db, std::int64_t id);
 // Marks the study cancelled; false if it does not exist.
