@@ -373,9 +373,11 @@ class Client:
         return self._text(operations[table], path_params={"id": study_id},
                           query={"compare": _pair(compare)})
 
-    def studies(self, limit=None, before=None):
-        """One page of studies, newest first: (list of StudySummary, next_before)."""
-        page = self._json("listStudies", query={"limit": limit, "before": before})
+    def studies(self, limit=None, before=None, tag=None, name=None):
+        """One page of studies, newest first: (list of StudySummary, next_before). Only those
+        with `tag` among their own tags, and of the whole `name`."""
+        page = self._json("listStudies", query={"limit": limit, "before": before, "tag": tag,
+                                                "name": name})
         return [StudySummary.from_json(s) for s in page["studies"]], page["next_before"]
 
     def wait_study(self, study_id, timeout=None, interval=0.2):

@@ -165,7 +165,8 @@ class StudyJob:
 
 @dataclass
 class StudySummary:
-    """A study as listed (schema StudySummary)."""
+    """A study as listed (schema StudySummary). `tags` and `metadata` are the study's own: an
+    empty list and None when it has none (the daemon leaves them out then)."""
 
     SCHEMA = "StudySummary"
     id: int
@@ -175,6 +176,8 @@ class StudySummary:
     created_at: str
     runs_planned: int
     jobs: list
+    tags: list = field(default_factory=list)
+    metadata: Optional[dict] = None
     raw: dict = field(default_factory=dict, repr=False, compare=False)
 
     TERMINAL = Job.TERMINAL

@@ -32,7 +32,7 @@ ROUTES = {
     "getCeiling": ("GET", "/api/v1/jobs/{id}/ceiling", ("worlds",)),
     "evaluateGenome": ("POST", "/api/v1/evaluate", ()),
     # studies
-    "listStudies": ("GET", "/api/v1/studies", ("limit", "before")),
+    "listStudies": ("GET", "/api/v1/studies", ("limit", "before", "tag", "name")),
     "submitStudy": ("POST", "/api/v1/studies", ("Idempotency-Key",)),
     "getStudy": ("GET", "/api/v1/studies/{id}", ("compare", "format")),
     "deleteStudy": ("DELETE", "/api/v1/studies/{id}", ()),

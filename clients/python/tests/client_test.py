@@ -441,6 +441,28 @@ class StudyTest(ClientTestCase):
         self.assertProblem(lambda: self.client.submit_study({"seeds": 0}), 400, "invalid_study",
                            "seeds")
 
+    def test_study_tags_filter_the_list_and_pass_to_its_jobs(self):
+        labelled = dict(STUDY, name="client-labelled", tags=["client-s1", "shared"],
+                        metadata={"by": "client_test"})
+        study = self.client.submit_study(labelled)
+        self.assertEqual(study.tags, ["client-s1", "shared"])
+        self.assertEqual(study.metadata, {"by": "client_test"})
+        listed, _ = self.client.studies(tag="client-s1")
+        self.assertEqual([(s.id, s.tags) for s in listed], [(study.id, ["client-s1", "shared"])])
+        self.assertEqual([s.id for s in self.client.studies(name="client-labelled")[0]],
+                         [study.id])
+        self.assertEqual(self.client.studies(tag="client-s1", name="client-study")[0], [])
+        jobs = self.client.jobs(tag="client-s1", summary=True).jobs
+        self.assertEqual(sorted(j.id for j in jobs), sorted(j.id for j in study.jobs))
+        self.assertEqual({tuple(j.tags) for j in jobs}, {("client-s1", "shared")})
+        self.assertProblem(lambda: self.client.submit_study(dict(STUDY, tags=["a b"])), 400,
+                           "invalid_study", "tags[0]")
+        plain = self.client.submit_study(dict(STUDY, name="client-plain"))
+        self.assertEqual((plain.tags, plain.metadata), ([], None))
+        for s in (study, plain):
+            self.client.wait_study(s.id, timeout=60)
+            self.client.delete_study(s.id)
+
 
 class TokenTest(unittest.TestCase):
     def test_the_token_is_sent_and_a_missing_one_is_unauthorized(self):
