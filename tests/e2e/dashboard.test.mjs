@@ -899,6 +899,62 @@ async function main() {
     assert((await api('GET', `/api/v1/jobs/${body.id}`)).status === 404, 'the job still exists');
   }, page);
 
+  // --- extend (issue 26): a finished job taken on to more generations while its page is open --
+  // No energy cell: no run ever solves, so each stops at its limit and may be extended; 20
+  // generations end in about a second, and an extension to hundreds of thousands runs until it
+  // is cancelled.
+  const EXT = { name: 'e2e-extend', runs: 1, seed: 4, world: { layout: ['H000', '0000', '0000', '0000'] }, ga: { population: 300, max_generations: 20 } };
+  const points = async () => Number(await page.getAttribute('#chart-best', 'data-points'));
+
+  await step('a job extended through the API while its page is open runs again, then shows the new generations', async () => {
+    const { status, body } = await api('POST', '/api/v1/jobs', EXT);
+    assert(status === 201, `submit answered ${status}`);
+    state.extendId = body.id;
+    await page.goto(`${BASE}/#/jobs/${body.id}`);
+    await page.locator('#job-status .badge', { hasText: 'completed' }).waitFor({ timeout: 60000 });
+    await until('every generation drawn', async () => (await points()) === 20, 20000);
+    assert(await page.locator('#job-extend').isVisible(), 'no Extend… on a job that stopped at its limit');
+    await sleep(2500); // past the stream's reconnection (retry: 2000): the page waits past the end
+    const extended = await api('POST', `/api/v1/jobs/${body.id}/extend`, { max_generations: 500000 });
+    assert(extended.status === 200, `extend answered ${extended.status}`);
+    await page.locator('#job-status .badge', { hasText: 'running' }).waitFor({ timeout: 20000 });
+    await until('generations past the first 20 drawn without a reload', async () => (await points()) > 25, 20000, 200);
+    await until('the live note', async () => (await page.innerText('#live-note')) === '● live', 10000);
+    assert(/up to 500000 generations/.test(await page.innerText('#job-meta')), `meta "${await page.innerText('#job-meta')}"`);
+    assert(await page.locator('#job-extend').isHidden(), 'Extend… offered on a running job');
+    await shot(page, '09c-extended-running');
+    // The list shows it running again too.
+    await page.goto(`${BASE}/#/`);
+    const row = page.locator(`#jobs-table tr[data-job-id="${body.id}"]`);
+    await until('the extended job running in the list', async () => (await row.getAttribute('data-status')) === 'running', 10000);
+    assert((await api('POST', `/api/v1/jobs/${body.id}/cancel`)).status === 200, 'cancel failed');
+  }, page);
+
+  await step('the Extend… button: a bad max_generations is named beside it, a good one runs the job again', async () => {
+    const id = state.extendId;
+    await page.goto(`${BASE}/#/jobs/${id}`);
+    await page.locator('#job-status .badge', { hasText: 'cancelled' }).waitFor({ timeout: 30000 });
+    const before = await until('the history drawn', async () => { const n = await points(); return n > 20 ? n : null; }, 20000);
+    await page.click('#job-extend');
+    allowed = [{ status: 400, url: `/api/v1/jobs/${id}/extend` }];
+    await page.fill('#extend-max', '5');
+    await page.click('#extend-submit');
+    await until('the refusal named', async () => (await page.getAttribute('#extend-error', 'data-field')) === 'max_generations', 10000);
+    const said = await page.innerText('#extend-error');
+    assert(/^max_generations: /.test(said), `extend error "${said}"`);
+    assert(await page.locator('#job-status .badge', { hasText: 'cancelled' }).count() === 1, 'a refused extend changed the job');
+    await page.fill('#extend-max', '1000000');
+    await page.click('#extend-submit');
+    await page.locator('#job-status .badge', { hasText: 'running' }).waitFor({ timeout: 20000 });
+    assert(await page.locator('#job-extend-form').isHidden(), 'the form stays open after an extend');
+    await until('new generations drawn', async () => (await points()) > before + 5, 20000, 200);
+    await shot(page, '09d-extended-by-button');
+    assert((await api('POST', `/api/v1/jobs/${id}/cancel`)).status === 200, 'cancel failed');
+    await page.locator('#job-status .badge', { hasText: 'cancelled' }).waitFor({ timeout: 30000 });
+    await page.goto(`${BASE}/#/`);
+    assert((await api('DELETE', `/api/v1/jobs/${id}`)).status === 204, 'delete failed');
+  }, page);
+
   // --- the 4-run job where runs solve early beside a 20,000-generation run ----------------
   // Seed 16, population 500: runs 0, 2 and 3 solve at generations 75, 156 and 43; run 1 never
   // reaches age 500 and runs all 20,000 generations (about 15 s on two cores). A second job

@@ -211,6 +211,8 @@ export const api = {
   cancel: (id) => call('post', '/api/v1/jobs/{id}/cancel', { params: { id: n(id) } }),
   /** @param {Id} id */
   remove: (id) => call('delete', '/api/v1/jobs/{id}', { params: { id: n(id) } }),
+  /** @param {Id} id @param {number} maxGenerations above the job's own */
+  extend: (id, maxGenerations) => call('post', '/api/v1/jobs/{id}/extend', { params: { id: n(id) }, body: { max_generations: maxGenerations } }),
   /** @param {Id} id @param {StatsQuery} [query] */
   stats: (id, query = {}) => call('get', '/api/v1/jobs/{id}/stats', { params: { id: n(id) }, query }),
   /** @param {Id} id */
@@ -264,9 +266,15 @@ export async function jobHistory(id) {
 
 /**
  * The events URL for EventSource, the token in the query (EventSource sends no headers).
+ * `after`: the id of the last event already read (?last_event_id=; EventSource's own
+ * Last-Event-ID on a reconnection takes its place).
  * @param {Id} id
+ * @param {string | number | null} [after]
  */
-export function eventsUrl(id) {
+export function eventsUrl(id, after = null) {
   const t = currentToken();
-  return `${BASE}/jobs/${id}/events` + (t ? `?token=${encodeURIComponent(t)}` : '');
+  const query = [];
+  if (t) query.push(`token=${encodeURIComponent(t)}`);
+  if (after !== null && after !== undefined) query.push(`last_event_id=${encodeURIComponent(after)}`);
+  return `${BASE}/jobs/${id}/events` + (query.length ? `?${query.join('&')}` : '');
 }

@@ -6,6 +6,11 @@
 // States it shows as they are: queued (position, no "live" over an empty chart), running with
 // no generation yet, done, deleted (no actions, no downloads), and "daemon unreachable" (the
 // status is then unknown: the last known one is kept in the badge's title).
+//
+// A finished job may be extended (POST .../extend, here or elsewhere): its event log then goes
+// on past its `end`. The page keeps its stream open past the end (job-stream.js `pastEnd`) of a
+// job it followed live, or of a finished one that could be extended, so an extension shows as
+// it happens: running again, then the new generations.
 import { api, ApiError, jobHistory } from './api.js';
 import { followJob } from './job-stream.js';
 import { bestTestSurvived, ceilingParts } from './senses.js';
@@ -13,7 +18,7 @@ import { h, toDate, ago, duration, num, download, statusBadge } from './dom.js';
 import { ChartGroup, runColor } from './charts.js';
 import { Replay } from './replay-view.js';
 import { evaluateChoice, worldChoices } from './replay-worlds.js';
-import { progressBars, maxGenerations, displayStatus, isRunDone, isSolved } from './progress.js';
+import { progressBars, maxGenerations, displayStatus, isRunDone, isSolved, extendable } from './progress.js';
 import { SortableTable, solvedSummary } from './table.js';
 import { isDown, onConnection, check as checkConnection } from './connection.js';
 import { StatsStore } from './stats-store.js';
@@ -43,6 +48,8 @@ export function mountJob(root, id) {
   let renderQueued = false;
   let statusTimer = null;
   let streamOpen = false;
+  let watching = false; // a stream is open (or EventSource reconnects it), past the end or not
+  let lastEventId = null; // of a finished job's history read whole
   const stats = new StatsStore();
 
   const title = h('h1', { id: 'job-title' }, `Job #${id}`);
@@ -58,6 +65,15 @@ export function mountJob(root, id) {
   const deleteBtn = h('button', { type: 'button', id: 'job-delete', class: 'danger', onclick: remove, hidden: true }, 'Delete');
   const againLink = h('a', { class: 'button', href: `#/new?from=${id}`, id: 'job-again' }, 'Run again…');
   const compareLink = h('a', { class: 'button', href: `#/compare?runs=${id}`, id: 'job-compare', title: 'overlay this job’s runs with runs of other jobs' }, 'Compare…');
+  // Extend a finished job to more generations: a small form under the head, errors by field.
+  const extendBtn = h('button', { type: 'button', id: 'job-extend', hidden: true, title: 'go on from the checkpoints to a higher max_generations', onclick: () => showExtend(true) }, 'Extend…');
+  const extendInput = h('input', { type: 'number', id: 'extend-max', min: 1, step: 1, 'aria-label': 'New max_generations' });
+  const extendErr = h('p', { class: 'field-error', id: 'extend-error', role: 'alert' });
+  const extendForm = h('form', { id: 'job-extend-form', class: 'extend-form', hidden: true, onsubmit: (ev) => { ev.preventDefault(); extend(); } },
+    h('label', { for: 'extend-max' }, 'Extend to max_generations '), extendInput,
+    h('button', { type: 'submit', class: 'primary', id: 'extend-submit' }, 'Extend'),
+    h('button', { type: 'button', id: 'extend-close', onclick: () => showExtend(false) }, 'Close'),
+    extendErr);
   const dlGenome = h('button', { type: 'button', id: 'dl-genome', onclick: downloadGenome }, 'Best genome');
   const dlCsv = h('button', { type: 'button', id: 'dl-csv', onclick: () => downloadStats('csv') }, 'Stats CSV');
   const dlJson = h('button', { type: 'button', id: 'dl-json', onclick: () => downloadStats('json') }, 'Stats JSON');
@@ -95,8 +111,8 @@ export function mountJob(root, id) {
   const head = h('section', { class: 'card', id: 'job-head' },
     h('div', { class: 'card-head' },
       h('div', { class: 'title-line' }, title, badge),
-      h('div', { class: 'actions' }, cancelBtn, deleteBtn, compareLink, againLink)),
-    meta, progress, ceilingLine, message, downloads);
+      h('div', { class: 'actions' }, cancelBtn, extendBtn, deleteBtn, compareLink, againLink)),
+    meta, progress, ceilingLine, message, extendForm, downloads);
   const body = [
     h('section', { class: 'card', id: 'charts-card' },
       h('div', { class: 'card-head' }, h('h2', {}, 'Age per generation'), liveNote),
@@ -280,6 +296,8 @@ export function mountJob(root, id) {
     const active = ACTIVE.includes(job.status);
     cancelBtn.hidden = !active;
     deleteBtn.hidden = active;
+    extendBtn.hidden = !extendable(job);
+    if (extendBtn.hidden) extendForm.hidden = true;
     // Nothing to download or replay before the first generation.
     const anything = Number.isFinite(job.best) || stats.count > 0;
     downloads.hidden = !anything;
@@ -365,13 +383,21 @@ export function mountJob(root, id) {
     } catch { /* the next poll tries again */ }
   }
 
-  function openStream() {
-    if (!alive || ended || deleted) return;
+  /**
+   * The job's stream, from its start or (`after`: the id of the last event read, a finished
+   * job's history already in) past its end, waiting for an extension.
+   */
+  function openStream(after = null) {
+    if (!alive || deleted || (ended && after === null)) return;
+    if (source) source.close();
     // A finished job's stream is only its history: draw once, at its end, not at every 250 ms
     // of the replay (each intermediate draw of a long job costs as much as the last one).
-    const historyOnly = Boolean(job && !ACTIVE.includes(job.status));
-    const load = (window.__alaJobLoad = { job: performance.now(), first: null, end: null, records: 0, via: 'EventSource' });
+    let historyOnly = after === null && Boolean(job && !ACTIVE.includes(job.status));
+    const load = after === null ? (window.__alaJobLoad = { job: performance.now(), first: null, end: null, records: 0, via: 'EventSource' }) : { records: 0 };
+    watching = true;
     source = followJob(id, {
+      after,
+      pastEnd: true,
       onOpen() {
         streamOpen = true;
         refreshJob();
@@ -397,8 +423,19 @@ export function mountJob(root, id) {
         renderStats();
         renderLive();
       },
+      // The job was extended: events after its end. Running again, drawn live.
+      onResume() {
+        ended = false;
+        historyOnly = false;
+        streamOpen = true;
+        clearTimeout(statusTimer);
+        statusTimer = setTimeout(() => { if (alive) refreshJob(); }, 300);
+        renderLive();
+        poll();
+      },
       onError(closed) {
         streamOpen = false;
+        if (closed) watching = false;
         renderLive();
         // The daemon may have gone away: ask /livez, so the banner and the badge say so.
         checkConnection();
@@ -407,6 +444,8 @@ export function mountJob(root, id) {
           setTimeout(async () => { if (alive && !ended && !deleted) { await refreshJob(); openStream(); } }, 3000);
         } else if (!ended) {
           poll();
+        } else if (closed && alive && !deleted) {
+          refreshJob(); // the stream past the end was refused: the job may have been deleted
         }
       },
     });
@@ -440,6 +479,40 @@ export function mountJob(root, id) {
       location.hash = '#/';
     } catch (e) {
       message.textContent = `Delete failed: ${e.message}`;
+    }
+  }
+
+  function showExtend(open) {
+    extendForm.hidden = !open;
+    extendErr.textContent = '';
+    if (!open || !job) return;
+    const max = maxGenerations(job);
+    extendInput.min = String(max + 1);
+    if (!extendInput.value || Number(extendInput.value) <= max) extendInput.value = String(max * 2);
+    extendInput.focus();
+  }
+
+  async function extend() {
+    extendErr.textContent = '';
+    const value = Number(extendInput.value);
+    const submit = /** @type {HTMLButtonElement} */ (document.getElementById('extend-submit'));
+    submit.disabled = true;
+    try {
+      const next = await api.extend(id, Number.isInteger(value) && extendInput.value !== '' ? value : /** @type {any} */ (extendInput.value));
+      if (!alive || deleted) return;
+      job = next;
+      lastKnown.set(id, next);
+      extendForm.hidden = true;
+      renderJob();
+      // The stream past the end shows the rest; without one (it gave up), a new one from the start.
+      if (!watching) { ended = false; openStream(); poll(); }
+    } catch (e) {
+      // The daemon names the field (max_generations); the message says what was wrong with it.
+      const field = e instanceof ApiError ? e.field : null;
+      extendErr.dataset.field = field || '';
+      extendErr.textContent = field ? `${field}: ${e.message.replace(`${field}: `, '')}` : `Extend failed: ${e.message}`;
+    } finally {
+      submit.disabled = false;
     }
   }
 
@@ -570,7 +643,10 @@ export function mountJob(root, id) {
     // .../stats answers the same records gzip-compressed when the browser asks for it, which
     // takes the daemon about a second per thousand records (docs/dashboard.md); the stats
     // route is the fallback.
-    if (!ACTIVE.includes(job.status) && (await loadHistory())) return;
+    if (!ACTIVE.includes(job.status) && (await loadHistory())) {
+      if (extendable(job) && lastEventId !== null) openStream(lastEventId);
+      return;
+    }
     openStream();
     if (ACTIVE.includes(job.status)) poll();
   }
@@ -588,6 +664,7 @@ export function mountJob(root, id) {
       }
       load.end = performance.now();
       if (!events.some((e) => e.event === 'end')) return false; // cut short: the stream takes over
+      lastEventId = events[events.length - 1].id;
       ended = true;
       renderStats();
       renderLive();

@@ -27,6 +27,22 @@ export function progressOf(job) {
 }
 
 /**
+ * Whether POST .../extend would take the job on (docs/api.md, the daemon's job_lifecycle): a
+ * completed or cancelled job with a run that was cancelled or stopped at its limit unsolved (or
+ * solved, when solved runs go on: stop_when_solved "never"); a lockstep job ("job") only when
+ * every run did.
+ */
+export function extendable(job) {
+  if (!job || !['completed', 'cancelled'].includes(job.status)) return false;
+  const runs = Array.isArray(job.runs) ? job.runs : [];
+  const mode = job.config && job.config.stop_when_solved;
+  const goesOn = (r) => r.status === 'cancelled'
+    || (r.status === 'completed' && (r.generation || 0) >= maxGenerations(job) && !(isSolved(r) && mode !== 'never'));
+  const going = runs.filter(goesOn).length;
+  return going > 0 && (mode !== 'job' || going === runs.length);
+}
+
+/**
  * The display status of a job: the daemon's, except a running job none of whose runs is
  * running (they went back to the queue: the daemon is restarting, or waits for a worker),
  * which shows "waiting".
