@@ -10,6 +10,7 @@ Python 3 standard library only (and the OpenAPI checker of daemon_test.py).
 import argparse
 import os
 import sys
+import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -21,9 +22,9 @@ JOB = {"name": "extend", "runs": 2, "seed": 3, "ga": {"population": 60, "max_gen
 
 
 class ExtendTest(dt.DaemonTestCase):
-    def reference(self, d, job):
+    def reference(self, d, job, generations=300):
         ref_id = d.submit(dict(job, name="from-the-start",
-                               ga=dict(job["ga"], max_generations=300)))
+                               ga=dict(job["ga"], max_generations=generations)))
         self.assertEqual(d.wait_job(ref_id, timeout=300)["status"], "completed")
         runs = [d.get("/api/v1/jobs/%d/runs/%d/best" % (ref_id, r))[2] for r in range(job["runs"])]
         return d.all_stats(ref_id), d.get("/api/v1/jobs/%d/best" % ref_id)[2], runs
@@ -84,6 +85,24 @@ class ExtendTest(dt.DaemonTestCase):
         self.assertLess(job["runs"][0]["generation"], 200, job)
         self.assertError(d.post("/api/v1/jobs/%d/extend" % job_id, {"max_generations": 400}),
                          409, "job_finished")
+
+    def test_a_job_cancelled_while_it_ran_goes_on_when_extended(self):
+        # Issue 26: the daemon kept the cancel and stopped the extension's runs as soon as they
+        # were claimed; the job was "cancelled" again at once, where it had stopped.
+        d = self.daemon().start()
+        job = dict(JOB, name="cancelled", ga=dict(JOB["ga"], max_generations=2000))
+        job_id = d.submit(job)
+        while min(r["generation"] for r in d.job(job_id)["runs"]) < 5:
+            time.sleep(0.02)
+        status, _, cancelled = d.post("/api/v1/jobs/%d/cancel" % job_id)
+        self.assertEqual(status, 200, cancelled)
+        self.assertEqual(d.wait_job(job_id, timeout=60)["status"], "cancelled")
+        status, _, extended = d.post("/api/v1/jobs/%d/extend" % job_id,
+                                     {"max_generations": 2001})
+        self.assertEqual(status, 200, extended)
+        done = d.wait_job(job_id, timeout=300)
+        self.assertEqual(done["status"], "completed", done)
+        self.assertSameResult(d, job_id, self.reference(d, job, generations=2001))
 
 
 def main():

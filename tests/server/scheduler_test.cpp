@@ -205,6 +205,35 @@ TEST_F(server_scheduler, CancelStopsRunningRunsWithinAGeneration) {
   EXPECT_EQ(s.runs_active(), 0);
 }
 
+// Issue 26: a job cancelled while it ran, then extended, runs again; the scheduler kept the
+// cancel and stopped the extension's runs as soon as they were claimed.
+TEST_F(server_scheduler, AJobCancelledWhileRunningRunsAgainWhenExtended) {
+  const JobConfigPtr c = config("never", 2, 100000);
+  const auto id = shared_store().submit(c, std::nullopt).job.id;
+  Scheduler s(shared_store(), hub_, metrics_, options());
+  s.start();
+  ASSERT_TRUE(wait_until(id, [](const JobSummary& j) {
+    return j.runs[0].generation >= 2 && j.runs[1].generation >= 2;
+  }));
+  SqliteStore& store = shared_store();
+  ASSERT_EQ(store.cancel(id), CancelResult::cancelled);
+  ASSERT_TRUE(s.cancel(id, std::chrono::seconds(10)));
+  const int stopped_at = std::max(store.job(id)->runs[0].generation, store.job(id)->runs[1].generation);
+  json more = job_config_to_json(*c);
+  more["ga"]["max_generations"] = 100001;
+  ASSERT_EQ(store.extend(id, std::make_shared<const JobConfig>(parse_job_config(more))),
+            ExtendResult::extended);
+  s.wake();
+  // Past where it stopped (a run resumes from its last checkpoint, at most 4 back), and running.
+  const auto going = wait_until(id, [&](const JobSummary& j) {
+    return j.status == Status::running && j.runs[0].generation > stopped_at + 8;
+  });
+  ASSERT_TRUE(going) << "the extended job was " << to_string(store.job(id)->status);
+  ASSERT_EQ(store.cancel(id), CancelResult::cancelled);
+  EXPECT_TRUE(s.cancel(id, std::chrono::seconds(10)));
+  EXPECT_EQ(store.job(id)->status, Status::cancelled);
+}
+
 TEST_F(server_scheduler, AnUnreadableCheckpointFailsTheJob) {
   const JobConfigPtr c = config("run", 1, 10);
   const auto id = shared_store().submit(c, std::nullopt).job.id;

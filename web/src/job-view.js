@@ -69,7 +69,8 @@ export function mountJob(root, id) {
   const extendBtn = h('button', { type: 'button', id: 'job-extend', hidden: true, title: 'go on from the checkpoints to a higher max_generations', onclick: () => showExtend(true) }, 'Extend…');
   const extendInput = h('input', { type: 'number', id: 'extend-max', min: 1, step: 1, 'aria-label': 'New max_generations' });
   const extendErr = h('p', { class: 'field-error', id: 'extend-error', role: 'alert' });
-  const extendForm = h('form', { id: 'job-extend-form', class: 'extend-form', hidden: true, onsubmit: (ev) => { ev.preventDefault(); extend(); } },
+  // novalidate: the daemon checks the value and names the field, the same words as everywhere.
+  const extendForm = h('form', { id: 'job-extend-form', class: 'extend-form', hidden: true, novalidate: true, onsubmit: (ev) => { ev.preventDefault(); extend(); } },
     h('label', { for: 'extend-max' }, 'Extend to max_generations '), extendInput,
     h('button', { type: 'submit', class: 'primary', id: 'extend-submit' }, 'Extend'),
     h('button', { type: 'button', id: 'extend-close', onclick: () => showExtend(false) }, 'Close'),

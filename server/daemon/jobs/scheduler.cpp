@@ -163,8 +163,12 @@ void Scheduler::wake() {
 bool Scheduler::cancel(std::int64_t job, std::chrono::milliseconds timeout) {
   std::unique_lock lock(mutex_);
   cancelled_.insert(job);
-  return unit_done_.wait_for(
+  const bool stopped = unit_done_.wait_for(
       lock, timeout, [&] { return claims_in_flight_ == 0 && active_jobs_.count(job) == 0; });
+  // Nothing of the job runs here and the store has cancelled the rest: the request has done its
+  // work. Kept, it would stop the runs of a later extension as soon as they were claimed.
+  if (stopped) cancelled_.erase(job);
+  return stopped;
 }
 
 void Scheduler::stop() {
@@ -227,6 +231,8 @@ void Scheduler::worker_loop(int worker) {
     {
       std::lock_guard lock(mutex_);
       active_jobs_.erase(active_jobs_.find(unit->job_id));
+      // The last unit of a job asked to stop has stopped (its cancel may have stopped waiting).
+      if (active_jobs_.count(unit->job_id) == 0) cancelled_.erase(unit->job_id);
     }
     unit_done_.notify_all();
     // Logged once the runs are no longer counted as active (a client that sees the job finished

@@ -60,7 +60,9 @@ class Scheduler {
   // There may be new work.
   void wake();
   // Asks the units of `job` to stop after their current generation and waits until they have
-  // let go of their runs, or `timeout` passed. Returns true if none is left.
+  // let go of their runs, or `timeout` passed. Returns true if none is left. The request is
+  // forgotten once none is left (here, or when the last unit ends after a timeout), so that runs
+  // an extension of the job queues again later (POST .../extend) are not stopped by it.
   bool cancel(std::int64_t job, std::chrono::milliseconds timeout);
   // Stops claiming; running units checkpoint and give their runs back to the queue. Joins the
   // workers. Idempotent.
@@ -99,7 +101,8 @@ class Scheduler {
   // Guarded by mutex_: workers inside store_.claim(). A run claimed there is `running` in the
   // store before its unit is in active_jobs_, so cancel() waits for claims in flight too.
   int claims_in_flight_ = 0;
-  std::set<std::int64_t> cancelled_;         // guarded by mutex_
+  // Guarded by mutex_: jobs asked to stop, while a unit of theirs may still run.
+  std::set<std::int64_t> cancelled_;
 };
 
 }  // namespace ala::daemon
