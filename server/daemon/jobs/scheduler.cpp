@@ -232,7 +232,10 @@ void Scheduler::worker_loop(int worker) {
       std::lock_guard lock(mutex_);
       active_jobs_.erase(active_jobs_.find(unit->job_id));
       // The last unit of a job asked to stop has stopped (its cancel may have stopped waiting).
-      if (active_jobs_.count(unit->job_id) == 0) cancelled_.erase(unit->job_id);
+      // Not while a claim is in flight: it may have taken a run of this job before the store
+      // cancelled it, and that unit must still see the request.
+      if (active_jobs_.count(unit->job_id) == 0 && claims_in_flight_ == 0)
+        cancelled_.erase(unit->job_id);
     }
     unit_done_.notify_all();
     // Logged once the runs are no longer counted as active (a client that sees the job finished
