@@ -1057,7 +1057,7 @@ async function main() {
     await until('run 1 hidden in both', async () => (await page.locator('#chart-best .u-legend .u-series.u-off', { hasText: 'run 1' }).count()) === 1
       && (await page.locator('#chart-mean .u-legend .u-series.u-off', { hasText: 'run 1' }).count()) === 1, 5000);
     await page.locator('#chart-mean .u-legend .u-series', { hasText: 'run 1' }).click();
-    await until('run 1 back in both', async () => (await page.locator('.u-legend .u-series.u-off').count()) === 0, 5000);
+    await until('run 1 back in both', async () => (await page.locator('.u-legend .u-series.u-off', { hasText: 'run 1' }).count()) === 0, 5000);
   }, page);
 
   await step('the charts: log axes, smoothing, the band of the runs, PNG and CSV per chart', async () => {
@@ -1071,15 +1071,22 @@ async function main() {
     const yt = (await page.getAttribute('#chart-mean', 'data-yticks')).split(',');
     assert(yt.length >= 2 && yt.every((t) => /^[125]0*$/.test(t)), `log y ticks ${yt}`);
     await page.locator('#charts-card').screenshot({ path: path.join(ART, '24-log-axes.png') });
-    // The band: median, lowest and highest of the runs, an ended run counting with its last value.
+    // The band: off by default; median, lowest and highest of the runs that reached each
+    // generation, a run that ended early not carried forward (issue 29, point 2).
+    assert(!(await page.isChecked('#chart-band')), 'the band is on by default');
+    assert(await page.locator('#chart-best .u-legend .u-series.u-off', { hasText: 'median' }).count() === 1, 'the median drawn by default');
+    await page.check('#chart-band');
+    await until('the band shown', async () => (await page.locator('#chart-best .u-legend .u-series:not(.u-off)', { hasText: 'median' }).count()) === 1, 5000);
     const data = await page.evaluate(() => document.getElementById('chart-best').__uplot.data.map((c) => Array.from(c)));
     const i = 999; // generation 1000: runs 0, 2, 3 ended long before, run 1 still going
-    const vals = state.long.runs.map((r) => (r.solved ? 500 : data[1 + r.run][i])).sort((x, y) => x - y);
-    assert(data[series + 1][i] === (vals[1] + vals[2]) / 2 && data[series + 2][i] === vals[0] && data[series + 3][i] === vals[3],
-      `band at generation 1000: ${data[series + 1][i]}, ${data[series + 2][i]}, ${data[series + 3][i]}; runs ${vals}`);
+    assert(data[series + 1][i] === data[2][i] && data[series + 2][i] === data[2][i] && data[series + 3][i] === data[2][i],
+      `band at generation 1000: ${data[series + 1][i]}, ${data[series + 2][i]}, ${data[series + 3][i]}; run 1 alone there at ${data[2][i]}`);
+    const firstEnd = Math.min(...state.long.runs.map((r) => r.generation));
+    const at0 = state.long.runs.map((r) => data[1 + r.run][firstEnd - 1]).sort((x, y) => x - y);
+    assert(data[series + 1][firstEnd - 1] === (at0[1] + at0[2]) / 2, `median at generation ${firstEnd} (every run there): ${data[series + 1][firstEnd - 1]}, runs ${at0}`);
+    await page.locator('#charts-card').screenshot({ path: path.join(ART, '24b-band.png') });
     await page.uncheck('#chart-band');
     await until('the band hidden', async () => (await page.locator('#chart-best .u-legend .u-series.u-off', { hasText: 'median' }).count()) === 1, 5000);
-    await page.check('#chart-band');
     // Smoothing: the drawn mean line is the EMA of the raw one.
     await page.uncheck('#chart-logx');
     await page.uncheck('#chart-logy');
@@ -1092,9 +1099,16 @@ async function main() {
     let worst = 0;
     for (let k = 0; k < 200; k++) { acc = acc * 0.9 + 0.1 * raw[k]; worst = Math.max(worst, Math.abs(sm[k] - acc / (1 - 0.9 ** (k + 1)))); }
     assert(worst < 1e-9 && sm[0] === raw[0] && sm.some((v, k) => Math.abs(v - raw[k]) > 0.1), `smoothing is not the EMA (worst ${worst})`);
+    // The raw values stay, faint, under the smoothed lines (point 5): one per run shown.
+    await until('raw lines under the smoothed ones', async () => Number(await page.getAttribute('#chart-best', 'data-raw-lines')) === series
+      && Number(await page.getAttribute('#chart-mean', 'data-raw-lines')) === series, 5000);
+    await page.locator('#chart-best .u-legend .u-series', { hasText: 'run 1' }).click();
+    await until('run 1 raw line hidden with it', async () => Number(await page.getAttribute('#chart-best', 'data-raw-lines')) === series - 1, 5000);
+    await page.locator('#chart-best .u-legend .u-series', { hasText: 'run 1' }).click();
     await page.locator('#charts-card').screenshot({ path: path.join(ART, '25-smoothed.png') });
     await page.fill('#chart-smooth', '0');
     await page.dispatchEvent('#chart-smooth', 'input');
+    await until('no raw lines without smoothing', async () => (await page.getAttribute('#chart-best', 'data-raw-lines')) === '0', 5000);
     // Per-chart downloads.
     const [png] = await Promise.all([page.waitForEvent('download'), page.click('#chart-best-png')]);
     const pngFile = path.join(ART, 'chart-best.png');
@@ -1140,6 +1154,60 @@ async function main() {
     assert(gens.map(Number).every((v, i, a) => i === 0 || a[i - 1] >= v), `comparison not sorted: ${gens}`);
     await page.check('#chart-logx');
     await shot(page, '26-compare');
+  }, page);
+
+  await step('a 10-run job, live and done: the median at each generation is that of the runs that reached it (issue 29, point 2)', async () => {
+    const ten = await api('POST', '/api/v1/jobs', { name: 'e2e-ten', seed: 7, runs: 10, ga: { population: 300, max_generations: 1500 } });
+    assert(ten.status === 201, `submit answered ${ten.status}`);
+    state.tenId = ten.body.id;
+    await page.goto(`${BASE}/#/jobs/${state.tenId}`);
+    await page.locator('#chart-band').waitFor();
+    assert(!(await page.isChecked('#chart-band')), 'the band is on by default');
+    await page.check('#chart-band');
+    const snapshot = () => page.evaluate(() => {
+      const el = document.getElementById('chart-best');
+      const u = el.__uplot;
+      return u ? { series: Number(el.dataset.series), data: u.data.map((c) => Array.from(c)) } : null;
+    });
+    const median = (v) => { const x = v.slice().sort((a, b) => a - b); const m = x.length >> 1; return x.length % 2 ? x[m] : (x[m - 1] + x[m]) / 2; };
+    // Every generation: the band is the median, lowest and highest of exactly the runs with a value there.
+    const verify = (snap, when) => {
+      const S = snap.series;
+      const cols = snap.data.slice(1, 1 + S);
+      const [med, lo, hi] = [snap.data[S + 1], snap.data[S + 2], snap.data[S + 3]];
+      for (let i = 0; i < snap.data[0].length; i++) {
+        const present = cols.map((c) => c[i]).filter((v) => v !== null && v !== undefined);
+        const want = present.length ? [median(present), Math.min(...present), Math.max(...present)] : [null, null, null];
+        assert(med[i] === want[0] && lo[i] === want[1] && hi[i] === want[2],
+          `${when}, generation ${i + 1}: band ${med[i]} (${lo[i]}-${hi[i]}), the ${present.length} runs there give ${want[0]} (${want[1]}-${want[2]})`);
+      }
+    };
+    // Live: runs 2 at a time (2 threads), so some runs are ahead, some behind, some not started.
+    const live = await until('runs at different generations while the job runs', async () => {
+      const snap = await snapshot();
+      if (!snap || snap.series !== 10) return null;
+      const lens = snap.data.slice(1, 11).map((c) => { let k = c.length; while (k > 0 && (c[k - 1] === null || c[k - 1] === undefined)) k--; return k; });
+      const job = (await api('GET', `/api/v1/jobs/${state.tenId}`)).body;
+      const started = lens.filter((l) => l > 0);
+      return job.status === 'running' && started.length >= 2 && Math.min(...started) < Math.max(...lens) ? { snap, lens } : null;
+    }, 90000, 150);
+    verify(live.snap, `live (runs at ${live.lens.join(', ')})`);
+    console.log(`  live check with runs at generations ${live.lens.join(', ')}`);
+    await shot(page, '27-ten-runs-live');
+    await page.locator('#job-status .badge', { hasText: 'completed' }).waitFor({ timeout: 180000 });
+    const job = (await api('GET', `/api/v1/jobs/${state.tenId}`)).body;
+    const total = job.runs.reduce((x, r) => x + r.generation, 0);
+    await until('every point drawn', async () => Number(await page.getAttribute('#chart-best', 'data-points')) === total, 30000);
+    const done = await snapshot();
+    verify(done, 'done');
+    // The readout says how many runs the median is of, at the hovered generation.
+    const ob = await page.locator('#chart-best .u-over').boundingBox();
+    await page.mouse.move(ob.x + ob.width * 0.9, ob.y + ob.height * 0.5);
+    await until('the readout', async () => (await page.locator('#chart-readout .band-row td').count()) >= 1, 5000);
+    const gen = Number(await page.getAttribute('#readout-generation', 'data-generation'));
+    const n = Number(await page.getAttribute('#chart-readout .band-row td', 'data-n'));
+    const want = job.runs.filter((r) => r.generation >= gen).length;
+    assert(n === want, `the readout's median at generation ${gen} is of ${n} runs, ${want} reached it (runs at ${job.runs.map((r) => r.generation)})`);
   }, page);
 
   // --- a daemon of this test's own: queued and deleted states, stopped and restarted ------

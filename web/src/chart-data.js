@@ -30,31 +30,33 @@ function medianSorted(s) {
 
 /**
  * The band of the runs at each generation: the median, the smallest and the largest value of
- * the series that have a value there. A series that ended (finished, cancelled) before the
- * generation counts with its last value, so three runs solved early and one running on keep a
- * band at the solved age; a series still running and behind the others does not count.
- * columns: arrays of equal length; ended: booleans, one per column; lastIdx: each column's last
- * index with a value (-1 if none).
+ * the series that have reached that generation, and how many they are (n). Nothing is carried
+ * forward: a run that ended (solved early, say) counts only up to its last generation, and a run
+ * still running and behind the others counts up to where it is, so the median at a generation
+ * is the median of exactly the runs that lived it (a lagging run neither drags the line down
+ * nor is dropped where it has a value).
+ * columns: arrays of equal length (null where a series has no value); length: of the result.
  */
-export function band(columns, ended, lastIdx, length) {
+export function band(columns, length) {
   const med = new Array(length);
   const lo = new Array(length);
   const hi = new Array(length);
+  const n = new Array(length);
   const vals = [];
   for (let i = 0; i < length; i++) {
     vals.length = 0;
     for (let c = 0; c < columns.length; c++) {
-      let v = columns[c][i];
-      if ((v === null || v === undefined) && ended[c] && lastIdx[c] >= 0 && i > lastIdx[c]) v = columns[c][lastIdx[c]];
+      const v = columns[c][i];
       if (v !== null && v !== undefined && Number.isFinite(v)) vals.push(v);
     }
+    n[i] = vals.length;
     if (!vals.length) { med[i] = lo[i] = hi[i] = null; continue; }
     vals.sort((a, b) => a - b);
     med[i] = medianSorted(vals);
     lo[i] = vals[0];
     hi[i] = vals[vals.length - 1];
   }
-  return { med, lo, hi };
+  return { med, lo, hi, n };
 }
 
 /** The last index of a column that holds a value, -1 if none. */
@@ -118,11 +120,12 @@ const csvCell = (v) => {
 
 /**
  * One chart as CSV: generation, one column per series (raw values, the chart's field), then the
- * band of the runs (median, min, max) computed from the raw values.
+ * band of the runs (median, min, max) computed from the raw values of the runs present at each
+ * generation.
  */
 export function chartCsv(series, key) {
   const { xs, cols } = columnsOf(series, key);
-  const b = band(cols, series.map((s) => Boolean(s.ended)), cols.map(lastIndex), xs.length);
+  const b = band(cols, xs.length);
   const lines = [['generation', ...series.map((s) => s.label), 'median', 'min', 'max'].map(csvCell).join(',')];
   for (let i = 0; i < xs.length; i++) {
     lines.push([xs[i], ...cols.map((c) => c[i]), b.med[i], b.lo[i], b.hi[i]].map(csvCell).join(','));

@@ -45,7 +45,8 @@ export class ChartGroup {
     this.logX = false;
     this.logY = false;
     this.smooth = 0;
-    this.showBand = true;
+    // Off by default: a median of runs that differ is a claim the user asks for (issue 29).
+    this.showBand = false;
     this.plots = [];
     this.seriesIds = '';
     this.lastCursor = null;
@@ -62,7 +63,7 @@ export class ChartGroup {
     this.toolbar = h('div', { class: 'chart-tools' },
       toggle('chart-logx', 'log generations', 'logarithmic generation axis', (e) => { this.logX = e.target.checked; this.rebuild(); }),
       toggle('chart-logy', 'log age', 'logarithmic age axis', (e) => { this.logY = e.target.checked; this.rebuild(); }),
-      toggle('chart-band', 'median and range of the runs', 'a dashed median line and the band between the lowest and highest run', (e) => { this.showBand = e.target.checked; this.applyBand(); }, true),
+      toggle('chart-band', 'median and range of the runs', 'a dashed median line and the band between the lowest and highest run, at each generation of the runs that reached it', (e) => { this.showBand = e.target.checked; this.applyBand(); }, false),
       h('label', { class: 'inline smooth', title: 'exponential moving average, as TensorBoard smooths' }, 'smoothing ', this.smoothIn, this.smoothOut));
     this.readout = h('div', { class: 'readout', id: 'chart-readout', 'aria-live': 'off' },
       h('span', { class: 'muted small' }, 'Hover a chart: the generation and every run’s value.'));
@@ -127,6 +128,53 @@ export class ChartGroup {
     ctx.restore();
   }
 
+  /**
+   * With smoothing on, each run's raw values as a faint line under its smoothed one (as
+   * TensorBoard draws them), so smoothing never hides where a run really is (a solved run still
+   * touches max_age). Drawn on the canvas after the axes and before the series, clipped to the
+   * plot, following the run's legend entry; the element's data-raw-lines counts the lines drawn.
+   */
+  drawRaw(u, def) {
+    const i = this.boxes.findIndex((b) => b.def === def);
+    const el = i >= 0 ? this.boxes[i].el : null;
+    const c = this.cache.get(def.key);
+    if (!el) return;
+    if (!(this.smooth > 0) || !c) { el.dataset.rawLines = '0'; return; }
+    const ctx = u.ctx;
+    const ratio = uPlot.pxRatio || 1;
+    const { left, top, width, height } = u.bbox;
+    const xs = u.data[0];
+    const x0 = u.scales.x.min;
+    const x1 = u.scales.x.max;
+    let lines = 0;
+    ctx.save();
+    ctx.beginPath();
+    ctx.rect(left, top, width, height);
+    ctx.clip();
+    ctx.globalAlpha = 0.28;
+    ctx.lineWidth = 1 * ratio;
+    c.cols.forEach((col, k) => {
+      const s = u.series[1 + k];
+      if (!s || !s.show) return;
+      ctx.strokeStyle = this.series[k].color;
+      ctx.beginPath();
+      let pen = false;
+      for (let j = 0; j < col.length; j++) {
+        const v = col[j];
+        if (xs[j] < x0 - 1 || xs[j] > x1 + 1) { pen = false; continue; }
+        if (v === null || v === undefined || (this.logY && !(v > 0))) { pen = false; continue; }
+        const x = u.valToPos(xs[j], 'x', true);
+        const y = u.valToPos(v, 'y', true);
+        if (pen) ctx.lineTo(x, y); else ctx.moveTo(x, y);
+        pen = true;
+      }
+      ctx.stroke();
+      lines++;
+    });
+    ctx.restore();
+    el.dataset.rawLines = String(lines);
+  }
+
   /** An empty-state line above the charts (null hides it). */
   setEmpty(text) {
     this.empty.hidden = !text;
@@ -150,7 +198,7 @@ export class ChartGroup {
   columns(def) {
     const { xs, cols } = columnsOf(this.series, def.key);
     let drawn = cols.map((c) => ema(c, this.smooth));
-    const b = band(drawn, this.series.map((s) => Boolean(s.ended)), cols.map(lastIndex), xs.length);
+    const b = band(drawn, xs.length);
     this.cache.set(def.key, { cols, smoothed: drawn, band: b });
     let extra = [b.med, b.lo, b.hi];
     if (this.logY) { drawn = drawn.map(positiveOnly); extra = extra.map(positiveOnly); }
@@ -201,6 +249,7 @@ export class ChartGroup {
       bands: [{ series: [n + 3, n + 2], fill: bandFill }],
       hooks: {
         setCursor: [(u) => self.onCursor(u)],
+        drawAxes: [(u) => self.drawRaw(u, def)],
         draw: [(u) => self.drawLines(u, def)],
         setSeries: [(u, i, opts) => { if (i === n + 1 && opts && opts.show !== undefined) self.syncBandEdges(u, opts.show); }],
         setScale: [(u, key) => { if (key === 'x') { el.dataset.xmin = String(u.scales.x.min); el.dataset.xmax = String(u.scales.x.max); } }],
@@ -336,7 +385,8 @@ export class ChartGroup {
     if (this.series.length > 1) {
       const bands = cached.map((c) => c.band);
       rows.push(h('tr', { class: 'band-row' }, h('th', {}, this.smooth > 0 ? 'median (range), smoothed' : 'median (range)'),
-        bands.map((b) => h('td', { class: 'num' }, b.med[idx] === null ? '–' : `${fmt(b.med[idx])} (${fmt(b.lo[idx])}–${fmt(b.hi[idx])})`))));
+        bands.map((b) => h('td', { class: 'num', dataset: { n: b.n[idx] }, title: `the median, lowest and highest of the ${b.n[idx]} runs that reached generation ${gen}` },
+          b.med[idx] === null ? '–' : `${fmt(b.med[idx])} (${fmt(b.lo[idx])}–${fmt(b.hi[idx])}) · ${b.n[idx]} of ${this.series.length} runs`))));
     }
     this.readout.replaceChildren(h('table', { class: 'readout-table' },
       h('thead', {}, h('tr', {}, h('th', { id: 'readout-generation', dataset: { generation: gen } }, `generation ${gen}`),

@@ -23,12 +23,32 @@ test('columns: generations 1..G, holes where a run has no record', () => {
   assert.deepEqual(cols.map(lastIndex), [2, 0]);
 });
 
-test('band: an ended run counts with its last value, a running one behind does not', () => {
+test('band: only the runs present at a generation; nothing carried forward', () => {
+  // Run 1 solved at generation 1 (ended), run 2 lags at generation 2: neither is carried on.
   const cols = [[10, 20, 30, 40], [500, null, null, null], [7, 8, null, null]];
-  const b = band(cols, [false, true, false], cols.map(lastIndex), 4);
-  assert.deepEqual(b.med, [10, 20, 265, 270]);
+  const b = band(cols, 4);
+  assert.deepEqual(b.med, [10, 14, 30, 40]);
   assert.deepEqual(b.lo, [7, 8, 30, 40]);
-  assert.deepEqual(b.hi, [500, 500, 500, 500]);
+  assert.deepEqual(b.hi, [500, 20, 30, 40]);
+  assert.deepEqual(b.n, [3, 2, 1, 1]);
+});
+
+test('band: the median of 10 runs, one lagging, is the median of the runs present', () => {
+  // Nine runs at generation 100, one lagging at 40 (live: it has not got further yet).
+  const G = 100;
+  const cols = Array.from({ length: 10 }, (_, r) => Array.from({ length: G }, (_, i) => (r === 9 && i >= 40 ? null : (r * 37 + i * 11) % 500)));
+  const b = band(cols, G);
+  const median = (v) => { const s = v.slice().sort((x, y) => x - y); const m = s.length >> 1; return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2; };
+  for (let i = 0; i < G; i++) {
+    const present = cols.map((c) => c[i]).filter((v) => v !== null);
+    assert.equal(present.length, i < 40 ? 10 : 9);
+    assert.equal(b.med[i], median(present), `generation ${i + 1}`);
+    assert.equal(b.lo[i], Math.min(...present));
+    assert.equal(b.hi[i], Math.max(...present));
+    assert.equal(b.n[i], present.length);
+  }
+  // Where the lagging run has values, they count (it is not dropped).
+  assert.equal(b.med[10], median(cols.map((c) => c[10])));
 });
 
 test('chartCsv: a column per run, then median, min and max', () => {
