@@ -132,3 +132,24 @@ export function chartCsv(series, key) {
   }
   return lines.join('\n') + '\n';
 }
+
+/**
+ * One series of the median of several at each generation, for every key: the records
+ * ({generation, [key]: median, runs: how many series had a value}) of the series present at
+ * each generation (band()), so an arm's learning curve is never pulled by runs that ended or
+ * have not got there. series: [{recs: array indexed by generation-1}].
+ */
+export function medianSeries(series, keys) {
+  let gens = 0;
+  for (const s of series) gens = Math.max(gens, s.recs.length);
+  const out = Array.from({ length: gens }, (_, i) => ({ generation: i + 1, runs: 0 }));
+  for (const key of keys) {
+    const { cols } = columnsOf(series, key);
+    const b = band(cols, gens);
+    for (let i = 0; i < gens; i++) {
+      out[i][key] = b.med[i];
+      out[i].runs = Math.max(out[i].runs, b.n[i]);
+    }
+  }
+  return out;
+}

@@ -59,7 +59,7 @@ export function mountJobs(root) {
     { key: 'best', label: 'Best age', num: true, value: (j) => bestOf(j), cell: (j) => num(bestOf(j), 0) },
     { key: 'solved', label: 'Solved', num: true, value: (j) => solvedRuns(j), cell: (j) => { const s = solvedRuns(j); return s === null ? '–' : `${s}/${runsCount(j)}`; } },
     { key: 'created', label: 'Created', value: (j) => { const d = created(j); return d ? d.getTime() : null; }, cell: (j) => ago(created(j)) },
-  ], { id: 'jobs-table', className: 'jobs', rowAttrs: (job) => ({ class: 'clickable', dataset: { jobId: job.id, status: job.status }, onclick: (ev) => { if (!ev.target.closest('a')) location.hash = `#/jobs/${job.id}`; } }) });
+  ], { id: 'jobs-table', className: 'jobs', rowKey: (j) => j.id, rowAttrs: (job) => ({ class: 'clickable', dataset: { jobId: job.id, status: job.status }, onclick: (ev) => { if (!ev.target.closest('a')) location.hash = `#/jobs/${job.id}`; } }) });
   const status = h('p', { class: 'muted small', id: 'jobs-status' }, 'Loading…');
   const filter = h('select', { id: 'jobs-filter', 'aria-label': 'Filter by status', onchange: () => { pagesWanted = 1; refresh(); } },
     ['', 'queued', 'running', 'completed', 'cancelled', 'failed'].map((s) => h('option', { value: s }, s || 'all statuses')));

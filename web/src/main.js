@@ -1,6 +1,6 @@
-// The dashboard's entry: a hash router over five views (jobs, new job, a job's page, comparison,
-// a study's page). Hash routes (#/, #/new, #/jobs/7, #/compare, #/studies/3) need nothing from
-// the daemon beyond serving index.html at /.
+// The dashboard's entry: a hash router over six views (jobs, new job, a job's page, comparison,
+// the studies, a study's page). Hash routes (#/, #/new, #/jobs/7, #/compare, #/studies,
+// #/studies/3) need nothing from the daemon beyond serving index.html at /.
 import 'uplot/dist/uPlot.min.css';
 import './style.css';
 import { mountJobs } from './jobs-view.js';
@@ -8,6 +8,8 @@ import { mountNewJob } from './new-job-view.js';
 import { mountJob } from './job-view.js';
 import { mountCompare } from './compare-view.js';
 import { mountStudy } from './study-view.js';
+import { mountStudies } from './studies-view.js';
+import { studyCurves } from './study-curves.js';
 
 const app = document.getElementById('app');
 let cleanup = null;
@@ -25,8 +27,12 @@ function route() {
   } else if (hash === '/compare' || hash.startsWith('/compare?')) {
     nav = 'compare';
     cleanup = mountCompare(app, new URLSearchParams(hash.split('?')[1] || ''));
+  } else if (hash === '/studies' || hash.startsWith('/studies?')) {
+    nav = 'studies';
+    cleanup = mountStudies(app, new URLSearchParams(hash.split('?')[1] || ''));
   } else if ((m = hash.match(/^\/studies\/(\d+)$/))) {
-    cleanup = mountStudy(app, Number(m[1]));
+    nav = 'studies';
+    cleanup = mountStudy(app, Number(m[1]), studyCurves);
   } else if ((m = hash.match(/^\/jobs\/(\d+)$/))) {
     cleanup = mountJob(app, Number(m[1]));
   } else {
@@ -34,6 +40,7 @@ function route() {
   }
   for (const a of document.querySelectorAll('[data-nav]')) {
     a.classList.toggle('active', a.dataset.nav === nav);
+    if (a.dataset.nav === nav) a.setAttribute('aria-current', 'page'); else a.removeAttribute('aria-current');
   }
   window.scrollTo(0, 0);
 }

@@ -1,15 +1,19 @@
-// A study's page: its variants (arms) side by side — the solve rate with its Wilson 95% interval
-// as bars, the distribution of generations to solution, the verdict, and for arms with held-out
-// test worlds their best genomes' figures there — and a table of every run linking to its job.
-// Refreshed every few seconds while the study runs (the result is live).
+// A study's page: its variants (arms) side by side — the learning curves per arm (given by the
+// caller: study-curves.js, kept out of this file so that it stays type-checked and testable
+// without a browser), the solve rate with its Wilson 95% interval as bars, the distribution of
+// generations to solution, the verdict, and for arms with held-out test worlds their best
+// genomes' figures there — a link comparing the arms' jobs, and a sortable table of every run
+// linking to its job. Refreshed every few seconds while the study runs (the result is live).
 import { api } from './api.js';
 import { h, num, statusBadge, download } from './dom.js';
+import { SortableTable } from './table.js';
 
 /**
  * The answers' types, from docs/openapi.yaml (npm run typecheck checks this file against them).
  * @typedef {import('./api-types').Schemas['Study']} Study
  * @typedef {import('./api-types').Schemas['StudyResult']} StudyResult
  * @typedef {Record<string, any>} RunRow a row of runs.csv
+ * @typedef {{el: HTMLElement, update: (s: Study) => Promise<void>, destroy: () => void}} Curves
  */
 
 const ACTIVE = ['queued', 'running'];
@@ -107,10 +111,48 @@ function generationDots(result, runs, maxGenerations) {
     h('p', { class: 'muted small' }, `generations to solution, 0 to ${max}`));
 }
 
-export function mountStudy(root, id) {
+/**
+ * The run table's columns; the test ones only when some arm has test worlds.
+ * @param {boolean} tests
+ * @param {(run: RunRow) => number | undefined} jobId the job's id of a run (runs.csv names its index)
+ */
+export function runColumns(tests, jobId) {
+  /** @type {Array<{key: string, label: string, num?: boolean, className?: string, value: (r: RunRow) => any, cell: (r: RunRow) => any}>} */
+  const cols = [
+    { key: 'arm', label: 'Arm', className: 'mono', value: (r) => r.arm, cell: (r) => r.arm },
+    { key: 'job', label: 'Job', num: true, value: (r) => jobId(r), cell: (r) => h('a', { href: `#/jobs/${jobId(r)}` }, `#${jobId(r)}`) },
+    { key: 'run', label: 'Run', num: true, value: (r) => r.run, cell: (r) => String(r.run) },
+    { key: 'seed', label: 'Seed', num: true, value: (r) => r.seed, cell: (r) => String(r.seed) },
+    { key: 'solved', label: 'Solved', value: (r) => (r.solved ? 1 : 0), cell: (r) => (r.solved ? 'yes' : 'no') },
+    { key: 'generations', label: 'Generations', num: true, value: (r) => r.generations, cell: (r) => String(r.generations) },
+    { key: 'best', label: 'Best age', num: true, value: (r) => r.best, cell: (r) => String(r.best) },
+    { key: 'mean', label: 'Mean age', num: true, value: (r) => r.mean, cell: (r) => num(r.mean) },
+  ];
+  if (tests) {
+    cols.push(
+      { key: 'test_mean', label: 'Test mean age', num: true, className: 'test-mean', value: (r) => r.test_mean, cell: (r) => (r.test_mean == null ? '–' : num(r.test_mean, 2)) },
+      { key: 'test_survived', label: 'Test survived', num: true, className: 'test-survived', value: (r) => r.test_survived, cell: (r) => (r.test_survived == null ? '–' : pct(r.test_survived)) });
+  }
+  return cols;
+}
+
+/**
+ * @param {HTMLElement} root
+ * @param {number} id
+ * @param {(id: number) => Curves} [makeCurves] the learning curves per arm
+ */
+export function mountStudy(root, id, makeCurves) {
   let alive = true;
+  /** @type {ReturnType<typeof setTimeout> | null} */
   let timer = null;
+  /** @type {Study | null} */
   let study = null;
+  const curves = makeCurves ? makeCurves(id) : null;
+  const compareLink = h('a', { class: 'button', id: 'study-compare', href: '#/compare', title: 'every run of the study’s jobs on one chart' }, 'Compare the arms…');
+  /** @type {SortableTable | null} */
+  let runsTable = null;
+  let runsTests = null;
+  const runsBox = h('div', { class: 'table-wrap' });
   const title = h('h1', { id: 'study-title' }, `Study #${id}`);
   const badge = h('span', { id: 'study-status' });
   const meta = h('p', { class: 'muted small', id: 'study-meta' });
@@ -123,22 +165,18 @@ export function mountStudy(root, id) {
   const verdict = h('p', { id: 'study-verdict' });
   const testWorlds = h('div');
   const testCard = h('section', { class: 'card', id: 'study-test-card', hidden: true }, h('h2', {}, 'Held-out test worlds'), testWorlds);
-  const runsHead = h('tr', {});
-  const runsBody = h('tbody', { id: 'study-runs' });
 
   root.append(
     h('section', { class: 'card' },
       h('div', { class: 'card-head' },
         h('div', { class: 'title-line' }, title, badge),
-        h('div', { class: 'actions' }, cancelBtn, deleteBtn, csvLink)),
+        h('div', { class: 'actions' }, cancelBtn, deleteBtn, compareLink, csvLink)),
       meta, message),
+    curves ? h('section', { class: 'card', id: 'study-curves-card' }, h('h2', {}, 'Learning curves per arm'), curves.el) : null,
     h('section', { class: 'card' }, h('h2', {}, 'Solve rate with its 95% interval'), rates, verdict),
     h('section', { class: 'card' }, h('h2', {}, 'Generations to solution'), generations),
     testCard,
-    h('section', { class: 'card' }, h('h2', {}, 'Every run'),
-      h('div', { class: 'table-wrap' }, h('table', {},
-        h('thead', {}, runsHead),
-        runsBody))));
+    h('section', { class: 'card' }, h('h2', {}, 'Every run'), runsBox));
 
   async function refresh() {
     try {
@@ -173,25 +211,28 @@ export function mountStudy(root, id) {
     testWorlds.replaceChildren(...(table ? [table] : []));
     // Test columns only when some arm has test worlds; a run without them shows a dash there.
     const tests = r.arms.some((a) => a.test);
-    const columns = ['Arm', 'Job', 'Run', 'Seed', 'Solved', 'Generations', 'Best age', 'Mean age'];
-    if (tests) columns.push('Test mean age', 'Test survived');
-    runsHead.replaceChildren(...columns.map((c) => h('th', {}, c)));
     const jobIds = new Map(s.jobs.map((j) => [j.job, j.id]));
-    runsBody.replaceChildren(...runs.map((run) => {
-      const jobId = jobIds.get(run.job);
-      return h('tr', { class: run.solved ? 'solved' : '' },
-        h('td', { class: 'mono' }, run.arm),
-        h('td', {}, h('a', { href: `#/jobs/${jobId}` }, `#${jobId}`)),
-        h('td', {}, run.run), h('td', {}, run.seed), h('td', {}, run.solved ? 'yes' : 'no'),
-        h('td', {}, run.generations), h('td', {}, run.best), h('td', {}, num(run.mean)),
-        ...(tests ? [h('td', { class: 'test-mean' }, run.test_mean == null ? '–' : num(run.test_mean, 2)),
-          h('td', { class: 'test-survived' }, run.test_survived == null ? '–' : pct(run.test_survived))] : []));
-    }));
+    if (!runsTable || runsTests !== tests) {
+      runsTests = tests;
+      runsTable = new SortableTable(runColumns(tests, (run) => jobIds.get(run.job)), {
+        id: 'study-runs-table', className: 'summary',
+        rowKey: (/** @type {RunRow} */ run) => `${run.job}.${run.run}`,
+        rowAttrs: (/** @type {RunRow} */ run) => ({ class: run.solved ? 'solved' : '', dataset: { arm: run.arm, job: run.job, run: run.run } }),
+      });
+      runsTable.body.id = 'study-runs';
+      runsBox.replaceChildren(runsTable.el);
+    }
+    runsTable.set(runs);
+    compareLink.href = `#/compare?runs=${s.jobs.map((j) => j.id).join(',')}`;
+    if (curves) curves.update(s);
+    const tags = /** @type {string[] | undefined} */ (/** @type {any} */ (s).tags);
+    meta.dataset.tags = tags ? tags.join(',') : '';
+    if (tags && tags.length) meta.append(` · tags: ${tags.join(', ')}`);
   }
 
   async function cancel() {
     try { await api.cancelStudy(id); } catch (e) { message.textContent = e.message; }
-    clearTimeout(timer);
+    if (timer) clearTimeout(timer);
     refresh();
   }
 
@@ -209,5 +250,5 @@ export function mountStudy(root, id) {
   }
 
   refresh();
-  return () => { alive = false; clearTimeout(timer); };
+  return () => { alive = false; if (timer) clearTimeout(timer); if (curves) curves.destroy(); };
 }

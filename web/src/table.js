@@ -3,10 +3,18 @@
 // a header sorts by it (again: the other way); aria-sort says which column sorts and how.
 import { h } from './dom.js';
 
+const FOCUSABLE = 'a[href], button, input, select, textarea, [tabindex]';
+
 /**
  * columns: [{key, label, num (right-aligned, numeric sort), title, value(row) -> sort key,
  *            cell(row) -> Node | string}]
- * opts: {id, className, rowAttrs(row) -> attributes of the <tr>, initial: {key, dir}}
+ * opts: {id, className, rowAttrs(row) -> attributes of the <tr>, initial: {key, dir},
+ *        rowKey(row) -> a string naming the row across redraws}
+ * A column may have a className for its cells.
+ *
+ * A redraw keeps the keyboard focus: a focused control in a row (a link, a button) is focused
+ * again in the redrawn row of the same key (rowKey, else the row's place), so a list refreshed
+ * every two seconds never takes the focus away from someone tabbing through it.
  */
 export class SortableTable {
   constructor(columns, opts = {}) {
@@ -66,9 +74,32 @@ export class SortableTable {
       });
       rows = keyed.map((k) => k.r);
     }
-    this.body.replaceChildren(...rows.map((r) => h('tr', this.opts.rowAttrs ? this.opts.rowAttrs(r) : {},
-      this.columns.map((c) => h('td', { 'data-label': c.label, class: c.num ? 'num' : '' }, c.cell(r))))));
+    const keep = this.focused();
+    const keyOf = (r, i) => (this.opts.rowKey ? String(this.opts.rowKey(r)) : String(i));
+    this.body.replaceChildren(...rows.map((r, i) => {
+      const tr = h('tr', this.opts.rowAttrs ? this.opts.rowAttrs(r) : {},
+        this.columns.map((c) => h('td', { 'data-label': c.label, class: [c.num ? 'num' : '', c.className || ''].filter(Boolean).join(' ') || undefined }, c.cell(r))));
+      tr.dataset.rowKey = keyOf(r, i);
+      return tr;
+    }));
     this.foot.replaceChildren(...(this.footer ? [this.footer] : []));
+    if (keep) this.refocus(keep);
+  }
+
+  /** Where the focus is inside the body: {key, index} of the focused control, or null. */
+  focused() {
+    const el = document.activeElement;
+    if (!el || !this.body.contains(el)) return null;
+    const tr = el.closest('tr');
+    if (!tr) return null;
+    const index = [...tr.querySelectorAll(FOCUSABLE)].indexOf(el);
+    return { key: tr.dataset.rowKey, index };
+  }
+
+  refocus({ key, index }) {
+    const tr = [...this.body.children].find((row) => /** @type {HTMLElement} */ (row).dataset.rowKey === key);
+    const target = tr ? tr.querySelectorAll(FOCUSABLE)[Math.max(0, index)] : null;
+    if (target) /** @type {HTMLElement} */ (target).focus({ preventScroll: true });
   }
 }
 

@@ -2,7 +2,7 @@
 // summary line and the progress of a job, on hand-made data.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { ema, band, columnsOf, lastIndex, chartCsv, logLabels, WHOLE_INCRS } from '../src/chart-data.js';
+import { ema, band, columnsOf, lastIndex, chartCsv, logLabels, WHOLE_INCRS, medianSeries } from '../src/chart-data.js';
 import { solvedSummary, median } from '../src/table.js';
 import { progressOf, displayStatus } from '../src/progress.js';
 
@@ -88,4 +88,17 @@ test('progress: runs finished of runs, and the slowest run still going', () => {
   assert.equal(displayStatus(job), 'running');
   job.runs[1].status = 'queued';
   assert.equal(displayStatus(job), 'waiting');
+});
+
+test('medianSeries: an arm\'s curve is the median of its runs present at each generation', () => {
+  const series = [
+    { recs: [{ best: 1, mean: 1 }, { best: 3, mean: 2 }, { best: 9, mean: 4 }] },
+    { recs: [{ best: 5, mean: 3 }] },
+    { recs: [{ best: 2, mean: 2 }, { best: 7, mean: 6 }] },
+  ];
+  const m = medianSeries(series, ['best', 'mean']);
+  assert.deepEqual(m.map((r) => r.best), [2, 5, 9]);
+  assert.deepEqual(m.map((r) => r.mean), [2, 4, 4]);
+  assert.deepEqual(m.map((r) => r.runs), [3, 2, 1]);
+  assert.deepEqual(m.map((r) => r.generation), [1, 2, 3]);
 });
