@@ -510,6 +510,102 @@ async function main() {
     await shot(page, '08c-study-test-worlds');
   }, page);
 
+  await step('the studies list: reached from the navigation, filtered by tag and name, sortable (issue 29, point 3)', async () => {
+    const posted = await api('POST', '/api/v1/studies', {
+      name: 'e2e-tagged', seed: 4, seeds: 2, tags: ['e2e', 'paper'], metadata: { by: 'e2e' },
+      base: { agent: { max_age: 15 }, ga: { population: 40, max_generations: 20 } },
+      variants: { a: {}, b: { world: { topology: 'bounded' } } },
+    });
+    assert(posted.status === 201, `study answered ${posted.status}`);
+    state.taggedStudy = posted.body.id;
+    const all = (await api('GET', '/api/v1/studies')).body.studies;
+    await page.goto(`${BASE}/#/`);
+    await page.click('a[data-nav="studies"]');
+    await page.waitForURL(/#\/studies$/);
+    assert(await page.getAttribute('a[data-nav="studies"]', 'aria-current') === 'page', 'the navigation does not mark Studies');
+    await until('every study listed', async () => (await page.locator('#studies-table tbody tr').count()) === all.length, 10000);
+    const row = page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"]`);
+    const cells = await row.locator('td').allInnerTexts();
+    assert(cells.some((c) => c.includes('e2e') && c.includes('paper')), `no tags in the row: ${cells}`);
+    assert(cells[3] === '2', `arms cell "${cells[3]}"`);
+    // Sorted by name, then the other way.
+    await page.click('#studies-table th[data-key="name"] button');
+    const names = await page.locator('#studies-table tbody td[data-label="Name"]').allInnerTexts();
+    assert(names.join() === names.slice().sort((x, y) => x.localeCompare(y, undefined, { numeric: true })).join(), `names not sorted: ${names}`);
+    assert(await page.getAttribute('#studies-table th[data-key="name"]', 'aria-sort') === 'ascending', 'aria-sort');
+    // The tag filter (the daemon's tag=), kept in the URL.
+    await page.fill('#studies-tag', 'paper');
+    await page.click('#studies-apply');
+    await until('only the tagged study', async () => (await page.locator('#studies-table tbody tr').count()) === 1
+      && (await page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"]`).count()) === 1, 10000);
+    assert(page.url().endsWith('#/studies?tag=paper'), `the filter is not in the URL: ${page.url()}`);
+    await shot(page, '08d-studies-tagged');
+    await page.fill('#studies-tag', '');
+    await page.fill('#studies-name', 'tested');
+    await page.click('#studies-apply');
+    await until('only the study named "tested"', async () => {
+      const rows = await page.locator('#studies-table tbody td[data-label="Name"]').allInnerTexts();
+      return rows.length === 1 && rows[0] === 'tested';
+    }, 10000);
+    await page.fill('#studies-name', 'no such study');
+    await page.click('#studies-apply');
+    await until('none', async () => (await page.innerText('#studies-status')).startsWith('No studies named'), 10000);
+    // A tag in a row filters by it; a name opens the study.
+    await page.goto(`${BASE}/#/studies`);
+    await page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"] a.tag`, { hasText: 'e2e' }).click();
+    await until('filtered by the clicked tag', async () => page.url().endsWith('#/studies?tag=e2e') && (await page.locator('#studies-table tbody tr').count()) === 1, 10000);
+    await page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"] td[data-label="Name"] a`).click();
+    await page.waitForURL(new RegExp(`#/studies/${state.taggedStudy}$`));
+    await page.locator('#study-title', { hasText: 'e2e-tagged' }).waitFor();
+    assert(await page.getAttribute('#study-meta', 'data-tags') === 'e2e,paper', 'the study page does not show its tags');
+  }, page);
+
+  await step('a study page: learning curves per arm (the median of its runs present), a link comparing the arms, a sortable run table', async () => {
+    const s = (await api('GET', `/api/v1/studies/${state.studyId}`)).body;
+    await page.goto(`${BASE}/#/studies/${state.studyId}`);
+    await page.locator('#study-status .badge', { hasText: 'completed' }).waitFor({ timeout: 60000 });
+    const arms = [...new Set(s.jobs.map((j) => j.arm))];
+    // Every run's records of each arm, from the API.
+    const byArm = {};
+    for (const j of s.jobs) {
+      const recs = (await api('GET', `/api/v1/jobs/${j.id}/stats?limit=10000`)).body.stats;
+      (byArm[j.arm] = byArm[j.arm] || []).push(...recs);
+    }
+    const total = Object.values(byArm).reduce((n, r) => n + r.length, 0);
+    const gens = Object.values(byArm).map((recs) => Math.max(...recs.map((r) => r.generation)));
+    await until('one curve per arm', async () => Number(await page.getAttribute('#study-curves #chart-best', 'data-series')) === arms.length
+      && Number(await page.getAttribute('#study-curves #chart-best', 'data-points')) === gens.reduce((a, b) => a + b, 0), 20000);
+    assert(total >= Number(await page.getAttribute('#study-curves #chart-best', 'data-points')), 'more points than records');
+    const data = await page.evaluate(() => document.querySelector('#study-curves #chart-best').__uplot.data.map((c) => Array.from(c)));
+    const median = (v) => { const x = v.slice().sort((a, b) => a - b); const m = x.length >> 1; return x.length % 2 ? x[m] : (x[m - 1] + x[m]) / 2; };
+    arms.forEach((arm, k) => {
+      for (let i = 0; i < data[0].length; i++) {
+        const present = byArm[arm].filter((r) => r.generation === i + 1).map((r) => r.best);
+        const want = present.length ? median(present) : null;
+        assert(data[1 + k][i] === want, `arm ${arm}, generation ${i + 1}: curve ${data[1 + k][i]}, the median of its ${present.length} runs there ${want}`);
+      }
+    });
+    const armRows = await page.locator('#study-arm-links li').count();
+    assert(armRows === arms.length, `${armRows} arm rows`);
+    await shot(page, '08e-study-curves');
+    // The run table sorts by any column.
+    await page.click('#study-runs-table th[data-key="generations"] button');
+    const g = (await page.locator('#study-runs td[data-label="Generations"]').allInnerTexts()).map(Number);
+    assert(g.every((v, i) => i === 0 || g[i - 1] >= v), `runs not sorted by generations: ${g}`);
+    assert(await page.getAttribute('#study-runs-table th[data-key="generations"]', 'aria-sort') === 'descending', 'aria-sort');
+    await page.click('#study-runs-table th[data-key="arm"] button');
+    const a = await page.locator('#study-runs td[data-label="Arm"]').allInnerTexts();
+    assert(a.join() === a.slice().sort().join(), `runs not sorted by arm: ${a}`);
+    // Compare the arms: every run of the study's jobs on one chart.
+    const href = await page.getAttribute('#study-compare', 'href');
+    assert(href === `#/compare?runs=${s.jobs.map((j) => j.id).join(',')}`, `compare link ${href}`);
+    await page.click('#study-compare');
+    await page.waitForURL(/#\/compare\?runs=/);
+    const runs = s.jobs.length * s.definition.runs_per_job;
+    await until('every run of the study compared', async () => Number(await page.getAttribute('#chart-best', 'data-series')) === runs
+      && Number(await page.getAttribute('#chart-best', 'data-points')) === total, 20000);
+  }, page);
+
   await step('the form: every error at once beside its field, in plain words; nothing silently defaulted', async () => {
     await page.goto(BASE + '/#/new');
     await page.locator('[data-field="ga.population"] input').waitFor();
