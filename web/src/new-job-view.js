@@ -358,14 +358,25 @@ function buildFields(defaults, values, onChange) {
   parts.push(optimiserSection(values ? values.optimiser : undefined));
   if (layout) layout.redraw();
 
-  /** {config (only what the user set), effective (over the defaults), errors: [{field, message}]} */
-  function read() {
+  // What each field read when built: with a whole configuration under the fields (the JSON
+  // editor), only a field that differs from it is laid over that configuration.
+  const initial = new Map(readers.map(([path, get]) => [path, JSON.stringify(get())]));
+
+  /**
+   * {config (only what the user set; with changedOnly, only what differs from what the fields
+   * were built with), effective (over the defaults), changed: the paths of the fields changed,
+   * errors: [{field, message}]}
+   */
+  function read(changedOnly = false) {
     const config = {};
     const effective = structuredClone(defaults);
     const errors = [];
+    const changed = [];
     for (const [path, get] of readers) {
       const r = get();
       if (r.error) { errors.push({ field: path, message: r.error }); continue; }
+      if (JSON.stringify(r) !== initial.get(path)) changed.push(path);
+      else if (changedOnly) continue;
       if (r.value === undefined) continue;
       const keys = path.split('.');
       let o = config;
@@ -380,7 +391,7 @@ function buildFields(defaults, values, onChange) {
       const parts = c.field === 'ga.rates' ? FIELDS['ga.rates'].parts : [c.field];
       if (!parts.some((p) => bad.has(p))) errors.push(c);
     }
-    return { config, effective, errors };
+    return { config, effective, changed, errors };
   }
 
   /** The live parts: the rates' sum and the world warnings. */
@@ -406,15 +417,65 @@ export function errorSlot(form, field) {
   return null;
 }
 
+/**
+ * A configuration laid over another: objects merged member by member, anything else (numbers,
+ * strings, lists such as worlds or a layout) replaced whole.
+ */
+export function overlay(base, over) {
+  if (!isObject(base) || !isObject(over)) return structuredClone(over);
+  const out = structuredClone(base);
+  for (const [k, v] of Object.entries(over)) out[k] = k in out ? overlay(out[k], v) : structuredClone(v);
+  return out;
+}
+const isObject = (v) => v !== null && typeof v === 'object' && !Array.isArray(v);
+
+/**
+ * The JSON editor's text as a configuration: {value} (null when empty: the fields alone), or
+ * {error} in plain words.
+ */
+export function parseConfigJson(text) {
+  const t = String(text || '').trim();
+  if (!t) return { value: null };
+  let v;
+  try { v = JSON.parse(t); } catch (e) { return { error: `not valid JSON: ${e.message}` }; }
+  if (!isObject(v)) return { error: `must be a JSON object (a job configuration), not ${Array.isArray(v) ? 'a list' : typeof v}` };
+  return { value: v };
+}
+
+/**
+ * Whether the daemon's error about `field` is about what the JSON editor holds rather than a
+ * field of the form: no changed field is that field or holds it (a field's error may name one
+ * of its parts: agent.variables[1].cell).
+ */
+export function jsonOwns(field, changed) {
+  const f = String(field || '').replace(/^config\./, '');
+  return !changed.some((p) => f === p || f.startsWith(p + '.') || f.startsWith(p + '['));
+}
+
 export function mountNewJob(root, params) {
   const formError = h('p', { class: 'form-error', id: 'form-error', role: 'alert' });
+  // The whole configuration as JSON: every member of the job schema, the ones the fields above do
+  // not have (worlds, test_worlds, episodes, fitness...) among them. "Run again" puts the job's
+  // exact stored configuration here; a field changed above is laid over it.
+  const jsonText = h('textarea', { id: 'config-json', class: 'mono', rows: 12, spellcheck: false, autocomplete: 'off',
+    placeholder: '{"worlds": [{"layout": ["H000", "000E"]}], "episodes": 2}', 'aria-describedby': 'config-json-hint' });
+  const jsonNote = h('p', { class: 'small', id: 'config-json-note', hidden: true });
+  const jsonBox = h('details', { class: 'json-editor', id: 'config-json-box' },
+    h('summary', {}, 'Whole configuration as JSON'),
+    h('div', { class: 'field wide', dataset: { field: 'config-json' } },
+      h('label', { for: 'config-json' }, 'Job configuration (JSON)'),
+      jsonText,
+      h('small', { class: 'hint', id: 'config-json-hint' }, 'Any member of the job configuration (docs/api.md), checked by the daemon when the job starts. Empty: the fields above alone. Otherwise this is the job, and a field you change above is laid over it.'),
+      h('p', { class: 'field-error', id: 'error-config-json', role: 'alert' })));
   const errorsHead = h('p', { class: 'form-errors-head', id: 'form-errors-head', role: 'alert' });
   const submit = h('button', { type: 'submit', class: 'primary', id: 'submit-job' }, 'Start job');
   const form = h('form', { class: 'card job-form', id: 'new-job-form', novalidate: true },
     h('div', { class: 'card-head' }, h('h1', {}, 'New job'),
       h('div', { class: 'actions' }, h('button', { type: 'button', id: 'reset-defaults', onclick: () => load(null) }, 'Reset to defaults'))),
     h('p', { class: 'muted' }, 'An empty field takes the daemon’s default, shown in grey. Change what you like; every field is checked before the job starts.'),
+    jsonNote,
     h('div', { class: 'form-body' }, h('p', { class: 'muted' }, 'Loading defaults…')),
+    jsonBox,
     formError,
     h('div', { class: 'row-end sticky-submit' }, errorsHead, submit));
   root.append(form);
@@ -439,6 +500,12 @@ export function mountNewJob(root, params) {
         if (job && job.config) values = job.config;
       }
       if (!alive) return;
+      // Run again: the job's exact configuration in the JSON editor, so that what the fields
+      // cannot express (several worlds, test worlds, episodes, fitness...) is kept too.
+      jsonText.value = values ? JSON.stringify(values, null, 2) : '';
+      jsonBox.open = Boolean(values);
+      jsonNote.hidden = !values;
+      jsonNote.textContent = values ? `Run again of job #${fromId}: the whole configuration below (“Whole configuration as JSON”) is that job’s, exactly as stored; a field you change is laid over it.` : '';
       fields = buildFields(defaults, values, () => { idemKey = newKey(); refreshLive(); });
       form.querySelector('.form-body').replaceChildren(...fields.parts);
       clearErrors();
@@ -450,7 +517,7 @@ export function mountNewJob(root, params) {
   function clearErrors() {
     formError.textContent = '';
     errorsHead.textContent = '';
-    for (const el of form.querySelectorAll('.field-error')) el.textContent = '';
+    for (const el of form.querySelectorAll('.field-error')) { el.textContent = ''; delete el.dataset.field; }
     for (const el of form.querySelectorAll('.field.invalid')) el.classList.remove('invalid');
   }
   /** Shows every error beside its field; returns the first field's element. */
@@ -468,7 +535,7 @@ export function mountNewJob(root, params) {
     errorsHead.textContent = n ? `${n} field${n > 1 ? 's need' : ' needs'} a change` : '';
     if (first) {
       first.scrollIntoView({ block: 'center', behavior: 'smooth' });
-      const input = first.querySelector('input, select');
+      const input = first.querySelector('input, select, textarea');
       if (input) input.focus({ preventScroll: true });
     }
   }
@@ -478,15 +545,24 @@ export function mountNewJob(root, params) {
     ev.preventDefault();
     if (!fields) return;
     clearErrors();
-    const { config, errors } = fields.read();
-    if (errors.length) { showErrors(errors); return; }
+    const base = parseConfigJson(jsonText.value);
+    const { config: fromFields, changed, errors } = fields.read(Boolean(base.value));
+    if (base.error) errors.push({ field: 'config-json', message: base.error });
+    if (errors.length) { if (base.error) jsonBox.open = true; showErrors(errors); return; }
+    const config = base.value ? overlay(base.value, fromFields) : fromFields;
     submit.disabled = true;
     submit.textContent = 'Starting…';
     try {
       const job = await api.createJob(config, idemKey);
       location.hash = `#/jobs/${job.id}`;
     } catch (e) {
-      if (e instanceof ApiError && e.status !== 0) {
+      if (e instanceof ApiError && e.status !== 0 && base.value && e.field && jsonOwns(e.field, changed)) {
+        // About what the JSON holds: said there, the field named as the daemon names it.
+        jsonBox.open = true;
+        const slot = form.querySelector('#error-config-json');
+        slot.dataset.field = e.field;
+        showErrors([{ field: 'config-json', message: `${e.field}: ${plainMessage(e.message, e.field)}` }]);
+      } else if (e instanceof ApiError && e.status !== 0) {
         const field = slotFor(e.field, e.message);
         showErrors([{ field, message: plainMessage(e.message, e.field) }]);
       } else {
