@@ -138,7 +138,8 @@ async function main() {
   const { ctx, userDataDir } = await launch();
   const page = ctx.pages()[0] || (await ctx.newPage());
   watch(page, 'main');
-  page.on('dialog', (d) => d.accept());
+  const dialogs = []; // the messages of confirm() and alert(), accepted
+  page.on('dialog', (d) => { dialogs.push(d.message()); d.accept(); });
   page.setDefaultTimeout(15000);
   const state = {};
 
@@ -553,8 +554,10 @@ async function main() {
     // The tag filter (the daemon's tag=), kept in the URL.
     await page.fill('#studies-tag', 'paper');
     await page.click('#studies-apply');
-    await until('only the tagged study', async () => (await page.locator('#studies-table tbody tr').count()) === 1
-      && (await page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"]`).count()) === 1, 10000);
+    // (A daemon without study tags: no study has tags of its own, so none is listed.)
+    await until(ownTags ? 'only the tagged study' : 'no study', async () => (await page.locator('#studies-table tbody tr').count()) === (ownTags ? 1 : 0)
+      && (await page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"]`).count()) === (ownTags ? 1 : 0)
+      && (await page.innerText('#studies-status')) === (ownTags ? '1 study tagged paper' : 'No studies tagged paper.'), 10000);
     assert(page.url().endsWith('#/studies?tag=paper'), `the filter is not in the URL: ${page.url()}`);
     await shot(page, '08d-studies-tagged');
     await page.fill('#studies-tag', '');
@@ -1389,6 +1392,68 @@ async function main() {
     const n = Number(await page.getAttribute('#chart-readout .band-row td', 'data-n'));
     const want = job.runs.filter((r) => r.generation >= gen).length;
     assert(n === want, `the readout's median at generation ${gen} is of ${n} runs, ${want} reached it (runs at ${job.runs.map((r) => r.generation)})`);
+  }, page);
+
+  await step('keyboard and screen readers: the list refresh keeps the focus, legend entries are buttons, canvases labelled (issue 29, point 8)', async () => {
+    assert(await page.locator('#app').getAttribute('aria-live') === null, 'the whole <main> is aria-live');
+    // The jobs list redraws every 2 s: a link focused in it stays focused across redraws.
+    await page.goto(`${BASE}/#/`);
+    await page.locator(`#jobs-table tr[data-job-id="${state.longId}"]`).waitFor();
+    const link = `#jobs-table tr[data-job-id="${state.longId}"] td[data-label="Name"] a`;
+    await page.focus(link);
+    const updated = await page.innerText('#jobs-status');
+    await until('two refreshes of the list', async () => (await page.innerText('#jobs-status')) !== updated, 10000);
+    await sleep(2200);
+    const focused = await page.evaluate(() => {
+      const el = document.activeElement;
+      const row = el && el.closest('tr');
+      return { tag: el ? el.tagName : null, job: row ? row.dataset.jobId : null, connected: Boolean(el && el.isConnected) };
+    });
+    assert(focused.tag === 'A' && focused.job === String(state.longId) && focused.connected, `the focus moved to ${JSON.stringify(focused)}`);
+    await page.keyboard.press('Tab');
+    const next = await page.evaluate(() => document.activeElement && document.activeElement !== document.body);
+    assert(next, 'Tab after a refresh went nowhere');
+    // A job page: the canvases say what they draw; the legend is reached and pressed by keyboard.
+    await page.goto(`${BASE}/#/jobs/${state.longId}`);
+    const total = state.long.runs.reduce((x, r) => x + r.generation, 0);
+    await until('every point drawn', async () => Number(await page.getAttribute('#chart-best', 'data-points')) === total, 30000);
+    const label = await page.getAttribute('#chart-best canvas', 'aria-label');
+    assert(await page.getAttribute('#chart-best canvas', 'role') === 'img' && /^Best age per generation: 4 lines \(run 0, run 1, run 2, run 3\), generations 1 to 20000/.test(label), `canvas label "${label}"`);
+    const entry = page.locator('#chart-best .u-legend th[role="button"]', { hasText: 'run 1' });
+    await entry.focus();
+    assert(await entry.getAttribute('aria-pressed') === 'true', 'run 1 not pressed while shown');
+    await page.keyboard.press('Enter');
+    await until('run 1 hidden in both by Enter', async () => (await page.locator('#chart-mean .u-legend .u-series.u-off', { hasText: 'run 1' }).count()) === 1
+      && (await entry.getAttribute('aria-pressed')) === 'false', 5000);
+    await page.keyboard.press(' ');
+    await until('run 1 back by Space', async () => (await page.locator('.u-legend .u-series.u-off', { hasText: 'run 1' }).count()) === 0, 5000);
+    const buttons = await page.locator('#chart-best .u-legend th[role="button"]').count();
+    assert(buttons === 5, `${buttons} legend buttons (4 runs and the median)`);
+  }, page);
+
+  await step('run states told apart in the bars; Cancel asks first (issue 29, point 10)', async () => {
+    // Solved (full, green) and completed at the limit (full, grey) on the 4-run job.
+    await page.goto(`${BASE}/#/jobs/${state.longId}`);
+    await page.locator('#job-progress .runbar').first().waitFor();
+    const bars = await page.locator('#job-progress .runbar').evaluateAll((els) => els.map((e) => ({ state: e.dataset.state, bg: getComputedStyle(e.firstElementChild).backgroundColor })));
+    const solved = bars.filter((b) => b.state === 'solved');
+    const limit = bars.filter((b) => b.state === 'completed');
+    assert(solved.length === 3 && limit.length === 1 && solved[0].bg !== limit[0].bg, `bars ${JSON.stringify(bars)}`);
+    assert((await page.getAttribute('#job-progress .runbars', 'aria-label')).includes('run 1: completed'), 'the bars say nothing to a screen reader');
+    // A cancelled run: amber and hatched, as far as it got; Cancel asked first.
+    const made = await api('POST', '/api/v1/jobs', { name: 'e2e-cancel-ask', runs: 1, world: { layout: ['H000', '0000', '0000', '0000'] }, ga: { population: 300, max_generations: 1000000 } });
+    await page.goto(`${BASE}/#/jobs/${made.body.id}`);
+    await page.locator('#job-status .badge', { hasText: 'running' }).waitFor({ timeout: 20000 });
+    dialogs.length = 0;
+    await page.click('#job-cancel');
+    await page.locator('#job-status .badge', { hasText: 'cancelled' }).waitFor({ timeout: 20000 });
+    assert(dialogs.length === 1 && dialogs[0].startsWith(`Cancel job ${made.body.id}?`), `dialogs ${JSON.stringify(dialogs)}`);
+    const bar = page.locator('#job-progress .runbar').first();
+    await until('the cancelled bar', async () => (await bar.getAttribute('data-state')) === 'cancelled', 10000);
+    const look = await bar.evaluate((e) => ({ img: getComputedStyle(e.firstElementChild).backgroundImage, width: e.firstElementChild.style.width }));
+    assert(look.img.includes('repeating-linear-gradient') && look.width !== '100%', `cancelled bar ${JSON.stringify(look)}`);
+    await shot(page, '28-cancelled-bar');
+    assert((await api('DELETE', `/api/v1/jobs/${made.body.id}`)).status === 204, 'delete failed');
   }, page);
 
   // --- a daemon of this test's own: queued and deleted states, stopped and restarted ------

@@ -251,7 +251,7 @@ export class ChartGroup {
         setCursor: [(u) => self.onCursor(u)],
         drawAxes: [(u) => self.drawRaw(u, def)],
         draw: [(u) => self.drawLines(u, def)],
-        setSeries: [(u, i, opts) => { if (i === n + 1 && opts && opts.show !== undefined) self.syncBandEdges(u, opts.show); }],
+        setSeries: [(u, i, opts) => { if (i === n + 1 && opts && opts.show !== undefined) self.syncBandEdges(u, opts.show); self.pressed(u); }],
         setScale: [(u, key) => { if (key === 'x') { el.dataset.xmin = String(u.scales.x.min); el.dataset.xmax = String(u.scales.x.max); } }],
       },
     };
@@ -275,6 +275,7 @@ export class ChartGroup {
       const n = this.series.length;
       rows.forEach((row, k) => { if (k >= rows.length - (n > 1 ? 2 : 3)) row.classList.add('band-edge'); });
       if (rows.length >= n + 3) rows[rows.length - 3].title = 'the median of the runs; the band spans the lowest to the highest run';
+      this.accessible(plot, b.def);
       this.mark(b, c);
     });
     this.timed(t0);
@@ -290,6 +291,7 @@ export class ChartGroup {
       // Keep a zoom the user made while new generations arrive.
       const zoomed = this.isZoomed(plot);
       plot.setData([c.xs, ...c.drawn, ...c.extra], !zoomed);
+      this.label(plot, b.def);
       this.mark(b, c);
     });
     this.timed(t0);
@@ -331,6 +333,49 @@ export class ChartGroup {
       renders.push({ group: this.syncKey, points, ms, at: performance.now() });
       if (renders.length > 500) renders.splice(0, renders.length - 500);
     });
+  }
+
+  /**
+   * Keyboard and screen readers: the canvas is an image with a label saying what it draws; the
+   * legend (a layout table of uPlot's) is a row of toggle buttons, reached by Tab and pressed by
+   * Enter or Space as by a click (uPlot's own handler, on the entry's cell).
+   */
+  accessible(plot, def) {
+    plot.ctx.canvas.setAttribute('role', 'img');
+    this.label(plot, def);
+    const legend = plot.root.querySelector('.u-legend');
+    if (!legend) return;
+    legend.setAttribute('role', 'presentation');
+    for (const el of legend.querySelectorAll('tbody, tr, th, td')) el.setAttribute('role', 'presentation');
+    legend.querySelectorAll('.u-series').forEach((row, k) => {
+      const cell = row.querySelector('th');
+      if (!cell || k === 0 || row.classList.contains('band-edge')) return;
+      cell.tabIndex = 0;
+      cell.setAttribute('role', 'button');
+      cell.setAttribute('aria-label', `${row.textContent.trim()}: show or hide in every chart`);
+      cell.addEventListener('keydown', (e) => {
+        if (e.key !== 'Enter' && e.key !== ' ') return;
+        e.preventDefault();
+        cell.click();
+      });
+    });
+    this.pressed(plot);
+  }
+
+  /** aria-pressed of each legend button: whether its series is drawn. */
+  pressed(u) {
+    u.root.querySelectorAll('.u-legend .u-series').forEach((row, k) => {
+      const cell = row.querySelector('th[role="button"]');
+      if (cell && u.series[k]) cell.setAttribute('aria-pressed', String(Boolean(u.series[k].show)));
+    });
+  }
+
+  /** The canvas's label: the chart, how many series, up to which generation. */
+  label(plot, def) {
+    const xs = plot.data && plot.data[0];
+    const last = xs && xs.length ? xs[xs.length - 1] : 0;
+    const n = this.series.length;
+    plot.ctx.canvas.setAttribute('aria-label', `${def.title} per generation: ${n} ${n === 1 ? 'line' : 'lines'} (${this.series.map((s) => s.label).join(', ')})${last ? `, generations 1 to ${last}` : ', no generation yet'}. The readout below and the CSV download give the values.`);
   }
 
   /** The median's legend entry shows or hides the band's edges with it. */

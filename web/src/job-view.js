@@ -461,6 +461,8 @@ export function mountJob(root, id) {
   }
 
   async function cancel() {
+    const left = ((job && job.runs) || []).filter((r) => !isRunDone(r)).length;
+    if (!confirm(`Cancel job ${id}? ${left} run${left === 1 ? '' : 's'} not finished stop where they are (their generations so far are kept; a cancelled job can be extended later).`)) return;
     cancelBtn.disabled = true;
     try {
       await api.cancel(id);

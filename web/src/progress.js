@@ -53,18 +53,28 @@ export function displayStatus(job) {
   return job.status;
 }
 
+/** A run's state in words: solved, or its status. */
+export function runState(r) {
+  if (isSolved(r) && r.status !== 'running') return 'solved';
+  return r.status || 'unknown';
+}
+
 /** One mini bar per run (its generation against max_generations, full when solved) and the text. */
 export function progressBars(job) {
   const runs = Array.isArray(job.runs) ? job.runs : [];
   if (!runs.length) return h('span', { class: 'muted' }, job.status === 'queued' && job.queue_position != null ? `queued, position ${job.queue_position}` : '–');
   const p = progressOf(job);
+  const says = runs.map((r) => `run ${r.run}: ${runState(r)}, generation ${r.generation || 0} of ${p.max}`).join('\n');
   return h('div', { class: 'progress', dataset: { finished: p.finished, total: p.total, slowest: p.slowest ?? '' } },
-    h('div', { class: 'runbars', title: runs.map((r) => `run ${r.run}: ${r.status || '?'}, generation ${r.generation || 0} of ${p.max}`).join('\n') },
+    h('div', { class: 'runbars', title: says, role: 'img', 'aria-label': says.replace(/\n/g, '; ') },
       runs.map((r) => {
         const frac = Math.min(1, (r.generation || 0) / p.max);
         const solved = isSolved(r);
-        return h('span', { class: `runbar${solved ? ' solved' : ''}${isRunDone(r) ? ' done' : ''}` },
-          h('span', { style: `width:${(solved || isRunDone(r) ? 1 : frac) * 100}%` }));
+        // Told apart by colour and pattern: solved (green, full), completed at its limit (grey,
+        // full), cancelled (amber, hatched, as far as it got), failed (red, as far as it got).
+        const cut = r.status === 'cancelled' || r.status === 'failed';
+        return h('span', { class: `runbar${solved ? ' solved' : ''}${isRunDone(r) ? ' done' : ''} r-${r.status || 'unknown'}`, dataset: { state: runState(r) } },
+          h('span', { style: `width:${(solved || (isRunDone(r) && !cut) ? 1 : frac) * 100}%` }));
       })),
     h('small', { class: 'progress-text' }, p.text));
 }

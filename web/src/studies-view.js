@@ -36,6 +36,17 @@ export function studiesQuery(params) {
 }
 
 /**
+ * The studies of a list answer that the filters hold: the daemon filters already, but one from
+ * before studies had tags of their own ignores `tag=` and `name=`; the list is then filtered here
+ * (the same rules: the study's own tags hold the tag, the name is the whole name).
+ * @param {StudySummary[]} list
+ * @param {{tag?: string, name?: string}} q
+ */
+export function filterStudies(list, q) {
+  return list.filter((s) => (!q.tag || (Array.isArray(s.tags) && s.tags.includes(q.tag))) && (!q.name || s.name === q.name));
+}
+
+/**
  * @param {HTMLElement} root
  * @param {URLSearchParams} params
  */
@@ -93,23 +104,25 @@ export function mountStudies(root, params) {
     h('div', { class: 'table-wrap' }, table.el),
     status));
 
+  let asked = 0; // the latest refresh: an older answer (the filter changed meanwhile) is dropped
   async function refresh() {
     clearTimeout(timer);
+    const mine = ++asked;
     try {
-      const answer = await api.studies(studiesQuery(params));
-      if (!alive) return;
-      const list = (answer && answer.studies) || [];
+      const q = studiesQuery(params);
+      const answer = await api.studies(q);
+      if (!alive || mine !== asked) return;
+      const list = filterStudies((answer && answer.studies) || [], q);
       table.set(list);
       error.textContent = '';
-      const q = studiesQuery(params);
       const what = [q.tag ? `tagged ${q.tag}` : '', q.name ? `named ${q.name}` : ''].filter(Boolean).join(' and ');
       status.textContent = list.length ? `${list.length} stud${list.length > 1 ? 'ies' : 'y'}${what ? ` ${what}` : ''}`
         : (what ? `No studies ${what}.` : 'No studies yet: start one from a job’s page (“Vary this job”).');
     } catch (e) {
-      if (!alive) return;
+      if (!alive || mine !== asked) return;
       error.textContent = `Could not load the studies: ${e instanceof Error ? e.message : e}`;
     }
-    if (alive) timer = setTimeout(refresh, REFRESH_MS);
+    if (alive && mine === asked) timer = setTimeout(refresh, REFRESH_MS);
   }
   refresh();
   return () => { alive = false; clearTimeout(timer); };

@@ -231,6 +231,7 @@ export function mountStudy(root, id, makeCurves) {
   }
 
   async function cancel() {
+    if (!confirm(`Cancel study #${id}? Every job of it not finished stops where it is.`)) return;
     try { await api.cancelStudy(id); } catch (e) { message.textContent = e.message; }
     if (timer) clearTimeout(timer);
     refresh();
