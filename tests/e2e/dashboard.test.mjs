@@ -106,6 +106,20 @@ async function step(name, fn, page) {
 
 const shot = (page, name) => page.screenshot({ path: path.join(ART, `${name}.png`), fullPage: true });
 
+// axe-core (from npm) on the page as it is: every violation fails the step, listed with where.
+const AXE = path.join(here, 'node_modules', 'axe-core', 'axe.min.js');
+const axed = [];
+async function axe(page, what) {
+  if (!(await page.evaluate(() => Boolean(window.axe)))) await page.addScriptTag({ path: AXE });
+  const found = await page.evaluate(async () => (await window.axe.run(document, { resultTypes: ['violations'] })).violations
+    .map((v) => `${v.id} (${v.impact}): ${v.help}; ${v.nodes.length} element${v.nodes.length > 1 ? 's' : ''}: `
+      + v.nodes.slice(0, 4).map((n) => `${n.target.join(' ')} [${(n.failureSummary || '').replace(/\s+/g, ' ').slice(0, 160)}]`).join(' | ')));
+  axed.push({ what, violations: found.length });
+  assert(found.length === 0, `axe on ${what}: ${found.length} violation${found.length > 1 ? 's' : ''}\n  ${found.join('\n  ')}`);
+}
+/** A screenshot, then axe on the page. */
+const shotAxe = async (page, name) => { await shot(page, name); await axe(page, name); };
+
 async function api(method, route, body, base = BASE, token = '') {
   const headers = { Accept: 'application/json' };
   if (body !== undefined) headers['Content-Type'] = 'application/json';
@@ -147,7 +161,7 @@ async function main() {
     await page.goto(BASE + '/');
     await page.locator('h1', { hasText: 'Jobs' }).waitFor();
     await page.locator('#jobs-status').filter({ hasNotText: 'Loading' }).waitFor();
-    await shot(page, '01-jobs-empty');
+    await shotAxe(page, '01-jobs-empty');
   }, page);
 
   await step('the new-job form shows every default as a placeholder, no field prefilled', async () => {
@@ -178,7 +192,7 @@ async function main() {
     const walk = (o, p) => { for (const [k, v] of Object.entries(o)) { const q = p ? `${p}.${k}` : k; if (v && typeof v === 'object' && !Array.isArray(v)) walk(v, q); else leaves.push(q); } };
     walk(defaults, '');
     for (const f of leaves) assert(await page.locator(`[data-field="${f}"]`).count() === 1, `no field for ${f}`);
-    await shot(page, '02-new-job-form');
+    await shotAxe(page, '02-new-job-form');
   }, page);
 
   await step('the layout grid cycles a cell and resizes', async () => {
@@ -250,7 +264,7 @@ async function main() {
       const text = await row.innerText();
       assert(text.includes(String(r.generation)) && text.includes(String(r.best)), `summary row ${r.run} "${text}" lacks ${r.generation} / ${r.best}`);
     }
-    await shot(page, '04-job-completed');
+    await shotAxe(page, '04-job-completed');
   }, page);
 
   await step('the stats download (CSV) holds every generation', async () => {
@@ -276,7 +290,7 @@ async function main() {
     await page.selectOption('#replay-speed', '10');
     const first = Number(await page.textContent('#replay-step'));
     await until('the step counter to advance', async () => Number(await page.textContent('#replay-step')) > first, 5000, 50);
-    await shot(page, '05-replay-playing');
+    await shotAxe(page, '05-replay-playing');
     await page.click('#replay-play'); // pause
     await page.click('#replay-first');
     assert(Number(await page.textContent('#replay-step')) === 0, 'first step is not 0');
@@ -420,7 +434,7 @@ async function main() {
     assert((await row.getAttribute('data-status')) === 'completed', 'job not completed in the list');
     const text = await row.innerText();
     assert(text.includes('e2e-watch'), 'job name missing in the list');
-    await shot(page, '08-jobs-list');
+    await shotAxe(page, '08-jobs-list');
   }, page);
 
   await step('"vary this job" refuses a bad variant with the study field named', async () => {
@@ -482,7 +496,7 @@ async function main() {
     // No arm has test worlds: no test-world card and no test columns, not zeros.
     assert(await page.locator('#study-test-card').isHidden(), 'a test-world card without test worlds');
     assert(!(await page.locator('table').last().innerText()).includes('Test mean age'), 'test columns without test worlds');
-    await shot(page, '08b-study');
+    await shotAxe(page, '08b-study');
     await link.click();
     await page.locator('#job-study a', { hasText: `study #${state.studyId}` }).waitFor();
   }, page);
@@ -516,7 +530,7 @@ async function main() {
     assert(survived.length === 6, `${survived.length} test-survived cells`);
     assert(survived.slice(3).every((c) => c === '–'), `the plain arm's runs show "${survived.slice(3)}"`);
     assert(survived.slice(0, 3).every((c) => /%$/.test(c)), `the held-out arm's runs show "${survived.slice(0, 3)}"`);
-    await shot(page, '08c-study-test-worlds');
+    await shotAxe(page, '08c-study-test-worlds');
   }, page);
 
   await step('the studies list: reached from the navigation, filtered by tag and name, sortable (issue 29, point 3)', async () => {
@@ -559,7 +573,7 @@ async function main() {
       && (await page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"]`).count()) === (ownTags ? 1 : 0)
       && (await page.innerText('#studies-status')) === (ownTags ? '1 study tagged paper' : 'No studies tagged paper.'), 10000);
     assert(page.url().endsWith('#/studies?tag=paper'), `the filter is not in the URL: ${page.url()}`);
-    await shot(page, '08d-studies-tagged');
+    await shotAxe(page, '08d-studies-tagged');
     await page.fill('#studies-tag', '');
     await page.fill('#studies-name', 'tested');
     await page.click('#studies-apply');
@@ -609,7 +623,7 @@ async function main() {
     });
     const armRows = await page.locator('#study-arm-links li').count();
     assert(armRows === arms.length, `${armRows} arm rows`);
-    await shot(page, '08e-study-curves');
+    await shotAxe(page, '08e-study-curves');
     // The run table sorts by any column.
     await page.click('#study-runs-table th[data-key="generations"] button');
     const g = (await page.locator('#study-runs td[data-label="Generations"]').allInnerTexts()).map(Number);
@@ -657,6 +671,7 @@ async function main() {
     assert(/#\/new/.test(page.url()), 'left the form with errors');
     await page.locator('[data-field="ga.population"]').scrollIntoViewIfNeeded();
     await page.screenshot({ path: path.join(ART, '10-form-errors.png') });
+    await axe(page, '10-form-errors');
 
     // A world without a home cell (and then without energy) gets a warning, in words.
     await page.locator('#layout-grid .cell[data-row="0"][data-col="0"]').click(); // H -> E
@@ -750,7 +765,7 @@ async function main() {
     const start = tests[1].start || job.config.agent.start;
     const at = await page.locator('#replay-grid .agent').evaluate((el) => el.parentElement && [Number(el.parentElement.dataset.row), Number(el.parentElement.dataset.col)]);
     assert(at && at[0] === start[0] && at[1] === start[1], `agent drawn at ${at}, start ${start}`);
-    await shot(page, '10c-test-worlds');
+    await shotAxe(page, '10c-test-worlds');
 
     // The summary's per-run replay lives that run's best genome in the picked world too: the
     // one run's best is the job's best, so it is /best/life's life there, drawn in that layout.
@@ -923,7 +938,7 @@ async function main() {
       await page.click('#replay-forward');
       await check(1);
     }
-    await shot(page, '10f-senses');
+    await shotAxe(page, '10f-senses');
     // The page's forward pass senses what the daemon's agent sensed: it takes the same actions.
     await page.locator('#mind[data-agree]').waitFor();
     assert(await page.locator('#mind').getAttribute('data-agree') === 'true', `the mind disagrees: ${await page.innerText('#mind-status')}`);
@@ -962,7 +977,7 @@ async function main() {
     deepEqual(JSON.parse(await page.inputValue('#config-json')), orig, 'the JSON editor does not hold the job\'s configuration');
     assert(await page.locator('#config-json-box').evaluate((d) => d.open), 'the JSON editor is closed on Run again');
     assert((await page.innerText('#config-json-note')).includes(`job #${made.body.id}`), 'no Run again note');
-    await shot(page, '12b-run-again-json');
+    await shotAxe(page, '12b-run-again-json');
     const posted = async () => {
       const [req] = await Promise.all([
         page.waitForRequest((r) => r.method() === 'POST' && /\/api\/v1\/jobs$/.test(new URL(r.url()).pathname)),
@@ -1006,7 +1021,7 @@ async function main() {
     await sleep(300);
     page.off('request', onReq);
     assert(!sent, 'a configuration that is not JSON was sent');
-    await shot(page, '12c-json-error');
+    await shotAxe(page, '12c-json-error');
   }, page);
 
   await step('a job with test worlds shows held-out survival against the ceiling, dashed on the test chart', async () => {
@@ -1044,7 +1059,7 @@ async function main() {
       return n;
     });
     assert(green > 50, `the ceiling line is not drawn (${green} pixels of its colour)`);
-    await shot(page, '10g-ceiling');
+    await shotAxe(page, '10g-ceiling');
     console.log(`  ceiling job: "${text}"`);
   }, page);
 
@@ -1178,7 +1193,7 @@ async function main() {
     const solvedGens = job.runs.filter((r) => r.solved).map((r) => r.generation).sort((x, y) => x - y);
     const foot = await page.innerText('#summary-footer');
     assert(foot === `solved 3 of 4 · median generations to solution ${solvedGens[1]}`, `summary row "${foot}"`);
-    await shot(page, '21-long-job-done');
+    await shotAxe(page, '21-long-job-done');
   }, page);
 
   await step('the summary and jobs tables sort by any column', async () => {
@@ -1337,7 +1352,7 @@ async function main() {
     const gens = await page.locator('#compare-table tbody td[data-label="Generations"]').allInnerTexts();
     assert(gens.map(Number).every((v, i, a) => i === 0 || a[i - 1] >= v), `comparison not sorted: ${gens}`);
     await page.check('#chart-logx');
-    await shot(page, '26-compare');
+    await shotAxe(page, '26-compare');
   }, page);
 
   await step('a 10-run job, live and done: the median at each generation is that of the runs that reached it (issue 29, point 2)', async () => {
@@ -1377,7 +1392,7 @@ async function main() {
     }, 90000, 150);
     verify(live.snap, `live (runs at ${live.lens.join(', ')})`);
     console.log(`  live check with runs at generations ${live.lens.join(', ')}`);
-    await shot(page, '27-ten-runs-live');
+    await shotAxe(page, '27-ten-runs-live');
     await page.locator('#job-status .badge', { hasText: 'completed' }).waitFor({ timeout: 180000 });
     const job = (await api('GET', `/api/v1/jobs/${state.tenId}`)).body;
     const total = job.runs.reduce((x, r) => x + r.generation, 0);
@@ -1452,7 +1467,7 @@ async function main() {
     await until('the cancelled bar', async () => (await bar.getAttribute('data-state')) === 'cancelled', 10000);
     const look = await bar.evaluate((e) => ({ img: getComputedStyle(e.firstElementChild).backgroundImage, width: e.firstElementChild.style.width }));
     assert(look.img.includes('repeating-linear-gradient') && look.width !== '100%', `cancelled bar ${JSON.stringify(look)}`);
-    await shot(page, '28-cancelled-bar');
+    await shotAxe(page, '28-cancelled-bar');
     assert((await api('DELETE', `/api/v1/jobs/${made.body.id}`)).status === 204, 'delete failed');
   }, page);
 
@@ -1488,7 +1503,7 @@ async function main() {
       assert(!/live/.test(note), `a queued job shows "${note}"`);
       assert(await page.locator('#job-downloads').isHidden(), 'downloads offered before the first generation');
       assert(await page.locator('#job-cancel').isVisible(), 'no Cancel for a queued job');
-      await shot(page, '30-queued');
+      await shotAxe(page, '30-queued');
       // Deleted while the page is open: cancel then delete it through the API.
       allowed = [{ status: 404, url: `/api/v1/jobs/${b.id}` }];
       await api('POST', `/api/v1/jobs/${b.id}/cancel`, undefined, OWN);
@@ -1498,7 +1513,7 @@ async function main() {
       for (const sel of ['#job-cancel', '#job-delete', '#dl-genome', '#dl-csv', '#dl-json', '#replay-best', '#chart-best']) {
         assert(await page.locator(sel).count() === 0, `a deleted job still offers ${sel}`);
       }
-      await shot(page, '31-deleted');
+      await shotAxe(page, '31-deleted');
     }, page);
 
     await step('the daemon stopped and restarted while the page is open: a neutral banner, then live again', async () => {
@@ -1526,7 +1541,7 @@ async function main() {
       });
       assert(colors.banner !== colors.ok && colors.note !== colors.ok, `the banner or note is green: ${JSON.stringify(colors)}`);
       assert(colors.noteText === 'daemon unreachable, retrying…', `live note "${colors.noteText}"`);
-      await shot(page, '32-daemon-down');
+      await shotAxe(page, '32-daemon-down');
       // The jobs list (the page is already loaded: the router needs no daemon) says the same.
       await page.evaluate(() => { location.hash = '#/'; });
       await until('the list', async () => (await page.locator(`#jobs-table tr[data-job-id="${a}"]`).count()) === 1
@@ -1559,7 +1574,7 @@ async function main() {
     await until('charts drawn', async () => Number(await page.getAttribute('#chart-best', 'data-points')) > 0);
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
     assert(overflow <= 1, `the page is ${overflow}px wider than a phone`);
-    await shot(page, '11-phone-job');
+    await shotAxe(page, '11-phone-job');
     const wide = () => page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
     if (state.longId) {
       await page.goto(`${BASE}/#/jobs/${state.longId}`);
@@ -1572,7 +1587,7 @@ async function main() {
       await page.goto(`${BASE}/#/compare?runs=${state.longId},${state.flatId}`);
       await until('the comparison drawn', async () => Number(await page.getAttribute('#chart-best', 'data-series')) === 5, 30000);
       assert(await wide() <= 1, `the comparison is ${await wide()}px wider than a phone`);
-      await shot(page, '11c-phone-compare');
+      await shotAxe(page, '11c-phone-compare');
     }
     await page.goto(`${BASE}/#/new`);
     await page.locator('#layout-grid').waitFor();
@@ -1600,7 +1615,7 @@ async function main() {
     await page.click('#replay-play');
     await page.focus('.replay');
     for (let i = 0; i < 12; i++) await page.keyboard.press('ArrowRight');
-    await shot(page, '13-dark-job');
+    await shotAxe(page, '13-dark-job');
     await page.emulateMedia({ colorScheme: 'light' });
   }, page);
 
@@ -1641,5 +1656,6 @@ fs.writeFileSync(path.join(ART, 'timings.txt'), timings.join('\n') + (timings.le
 const passed = results.filter((r) => r.ok).length;
 const failed = results.length - passed;
 console.log(`screenshots in ${ART}`);
+console.log(`axe-core: ${axed.length} page states checked, ${axed.reduce((n, x) => n + x.violations, 0)} violations (${axed.filter((x) => x.violations).map((x) => x.what).join(', ') || 'none'})`);
 console.log(`e2e: ${passed} passed, ${failed} failed`);
 process.exit(failed ? 1 : 0);

@@ -347,9 +347,9 @@ export class ChartGroup {
     if (!legend) return;
     legend.setAttribute('role', 'presentation');
     for (const el of legend.querySelectorAll('tbody, tr, th, td')) el.setAttribute('role', 'presentation');
-    legend.querySelectorAll('.u-series').forEach((row, k) => {
+    legend.querySelectorAll('.u-series').forEach((row) => {
       const cell = row.querySelector('th');
-      if (!cell || k === 0 || row.classList.contains('band-edge')) return;
+      if (!cell || row.classList.contains('band-edge')) return;
       cell.tabIndex = 0;
       cell.setAttribute('role', 'button');
       cell.setAttribute('aria-label', `${row.textContent.trim()}: show or hide in every chart`);
@@ -364,9 +364,13 @@ export class ChartGroup {
 
   /** aria-pressed of each legend button: whether its series is drawn. */
   pressed(u) {
-    u.root.querySelectorAll('.u-legend .u-series').forEach((row, k) => {
+    // The legend has no row for the x series (legend.live is off): row k is series k + 1.
+    const rows = u.root.querySelectorAll('.u-legend .u-series');
+    const off = u.series.length - rows.length;
+    rows.forEach((row, k) => {
       const cell = row.querySelector('th[role="button"]');
-      if (cell && u.series[k]) cell.setAttribute('aria-pressed', String(Boolean(u.series[k].show)));
+      const s = u.series[k + off];
+      if (cell && s) cell.setAttribute('aria-pressed', String(Boolean(s.show)));
     });
   }
 

@@ -22,7 +22,7 @@ function scaleOf(steps, pick) {
 export class MindStrip {
   constructor(onPick) {
     this.onPick = onPick;
-    this.canvas = h('canvas', { id: 'mind-strip', class: 'mind-canvas', 'aria-label': 'hidden and context activations per step' });
+    this.canvas = h('canvas', { id: 'mind-strip', class: 'mind-canvas', role: 'img', 'aria-label': 'hidden and context activations per step' });
     this.marker = h('div', { class: 'mind-marker', id: 'mind-marker' });
     this.caption = h('p', { class: 'muted small', id: 'mind-caption' }, 'Point at the strip: a neuron’s value at a step.');
     this.status = h('p', { class: 'small', id: 'mind-status' }, '');

@@ -38,7 +38,7 @@ function layoutEditor(initial, getStart, setStart, onChange, getLetters = () => 
   let rows = (initial && initial.length ? initial : ['H000', '0000', '000E', '0E00']).map((r) =>
     [...r].map((ch) => cellKind(ch, initialLetters)).join(''));
   let mode = 'cell';
-  const grid = h('div', { class: 'grid editor', id: 'layout-grid', role: 'grid', 'aria-label': 'World layout' });
+  const grid = h('div', { class: 'grid editor', id: 'layout-grid', role: 'group', 'aria-label': 'World layout' });
   const rowsIn = h('input', { type: 'number', id: 'layout-rows', min: 1, max: 64, value: rows.length, 'aria-label': 'Rows', onchange: resize });
   const colsIn = h('input', { type: 'number', id: 'layout-cols', min: 1, max: 64, value: rows[0].length, 'aria-label': 'Columns', onchange: resize });
   const counts = h('span', { class: 'muted small', id: 'layout-counts' });
@@ -210,7 +210,7 @@ function buildFields(defaults, values, onChange) {
         items.push(h('div', { class: 'field wide', dataset: { field: path } },
           h('label', {}, labelOf(path), h('small', { class: 'hint' }, ' — ' + FIELDS[path].hint)),
           layout.el,
-          h('ul', { class: 'form-warnings', id: 'world-warnings', role: 'status' }),
+          h('ul', { class: 'form-warnings', id: 'world-warnings', 'aria-live': 'polite' }),
           h('p', { class: 'field-error', id: 'error-' + path, role: 'alert' })));
       } else if (path === 'agent.start' && Array.isArray(def) && def.length === 2) {
         startInputs = def.map((v, i) => h('input', {
@@ -312,8 +312,8 @@ function buildFields(defaults, values, onChange) {
     const el = h('div', { class: 'field wide variables-editor', dataset: { field: 'agent.variables' } },
       h('label', {}, labelOf('agent.variables'), h('small', { class: 'hint' }, ' — ' + FIELDS['agent.variables'].hint)),
       // Seven columns do not fit a phone: the table scrolls inside its own box.
-      h('div', { class: 'table-scroll' },
-        h('table', { id: 'variables-table' }, h('thead', {}, h('tr', {}, VARIABLE_COLUMNS.map((c) => h('th', {}, c.label)), h('th', {}))), body)),
+      h('div', { class: 'table-scroll', tabindex: 0, role: 'region', 'aria-label': 'Further variables (scrolls sideways)' },
+        h('table', { id: 'variables-table' }, h('thead', {}, h('tr', {}, VARIABLE_COLUMNS.map((c) => h('th', {}, c.label)), h('th', {}, h('span', { class: 'sr-only' }, 'Remove')))), body)),
       add,
       h('p', { class: 'field-error', id: 'error-agent.variables', role: 'alert' }));
     return {

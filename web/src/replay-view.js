@@ -39,7 +39,7 @@ export class Replay {
     this.k = 0;
     this.timer = null;
     this.speed = 10;
-    this.grid = h('div', { class: 'grid replay-grid', id: 'replay-grid', 'aria-label': 'Replay world' });
+    this.grid = h('div', { class: 'grid replay-grid', id: 'replay-grid', role: 'img', 'aria-label': 'Replay world' });
     this.stepEl = h('span', { id: 'replay-step', class: 'big mono' }, '0');
     this.ageEl = h('span', { id: 'replay-age', class: 'mono' }, '0');
     this.actionEl = h('span', { id: 'replay-action', class: 'action' }, '–');
@@ -122,7 +122,7 @@ export class Replay {
       }
     }
     this.cells = cells;
-    this.agent = h('div', { class: 'agent', id: 'replay-agent', 'aria-label': 'agent' });
+    this.agent = h('div', { class: 'agent', id: 'replay-agent', role: 'img', 'aria-label': 'agent' });
     this.grid.replaceChildren(...cells);
     this.slider.max = String(this.last());
     this.ageEl.textContent = String(this.model.age);
