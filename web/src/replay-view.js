@@ -248,7 +248,7 @@ function compass(g) {
     const s = sensedCell(n);
     const [r, c] = at[n.way];
     put(r, c, h('div', {
-      class: `sense-cell ${s.kind}`, title: `${n.way}: ${s.words}`, 'aria-label': `${n.way}: ${s.words}`,
+      class: `sense-cell ${s.kind}`, title: `${n.way}: ${s.words}`,
       dataset: { way: n.way, home: n.home, energy: n.energy_cell, full: n.full_energy_cell },
     }, s.text));
   }
@@ -264,7 +264,7 @@ function scentTable(scents) {
   const short = { here: 'here', north: 'N', east: 'E', south: 'S', west: 'W' };
   return h('div', { class: 'senses-block' }, h('div', { class: 'senses-label' }, 'Scents'),
     h('table', { class: 'scent-table', id: 'senses-scents' },
-      h('thead', {}, h('tr', {}, h('th', {}, ''), ways.map((w) => h('th', { scope: 'col', title: w }, short[w])))),
+      h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, h('span', { class: 'sr-only' }, 'Scent')), ways.map((w) => h('th', { scope: 'col', title: w }, short[w])))),
       h('tbody', {}, scents.map((s) => {
         const best = Math.max(...WAYS.map((w) => s[w]));
         return h('tr', { dataset: { scent: s.kind } }, h('th', { scope: 'row' }, s.label),
