@@ -1455,7 +1455,7 @@ async function main() {
     const limit = bars.filter((b) => b.state === 'completed');
     assert(solved.length === 3 && limit.length === 1 && solved[0].bg !== limit[0].bg, `bars ${JSON.stringify(bars)}`);
     assert((await page.getAttribute('#job-progress .runbars', 'aria-label')).includes('run 1: completed'), 'the bars say nothing to a screen reader');
-    // A cancelled run: amber and hatched, as far as it got; Cancel asked first.
+    // A cancelled run: an amber hatched track, the part done grey; Cancel asked first.
     const made = await api('POST', '/api/v1/jobs', { name: 'e2e-cancel-ask', runs: 1, world: { layout: ['H000', '0000', '0000', '0000'] }, ga: { population: 300, max_generations: 1000000 } });
     await page.goto(`${BASE}/#/jobs/${made.body.id}`);
     await page.locator('#job-status .badge', { hasText: 'running' }).waitFor({ timeout: 20000 });
@@ -1465,7 +1465,7 @@ async function main() {
     assert(dialogs.length === 1 && dialogs[0].startsWith(`Cancel job ${made.body.id}?`), `dialogs ${JSON.stringify(dialogs)}`);
     const bar = page.locator('#job-progress .runbar').first();
     await until('the cancelled bar', async () => (await bar.getAttribute('data-state')) === 'cancelled', 10000);
-    const look = await bar.evaluate((e) => ({ img: getComputedStyle(e.firstElementChild).backgroundImage, width: e.firstElementChild.style.width }));
+    const look = await bar.evaluate((e) => ({ img: getComputedStyle(e).backgroundImage, width: e.firstElementChild.style.width }));
     assert(look.img.includes('repeating-linear-gradient') && look.width !== '100%', `cancelled bar ${JSON.stringify(look)}`);
     await shotAxe(page, '28-cancelled-bar');
     assert((await api('DELETE', `/api/v1/jobs/${made.body.id}`)).status === 204, 'delete failed');
