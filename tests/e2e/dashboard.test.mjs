@@ -593,7 +593,10 @@ async function main() {
     await page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"] td[data-label="Name"] a`).click();
     await page.waitForURL(new RegExp(`#/studies/${state.taggedStudy}$`));
     await page.locator('#study-title', { hasText: 'e2e-tagged' }).waitFor();
-    if (ownTags) assert(await page.getAttribute('#study-meta', 'data-tags') === 'e2e,paper', 'the study page does not show its tags');
+    if (ownTags) {
+      assert(await page.getAttribute('#study-meta', 'data-tags') === 'e2e,paper', 'the study page does not show its tags');
+      await until('its metadata', async () => JSON.stringify(JSON.parse(await page.locator('#study-metadata-json').textContent())) === '{"by":"e2e"}', 5000);
+    }
   }, page);
 
   await step('a study page: learning curves per arm (the median of its runs present), a link comparing the arms, a sortable run table', async () => {

@@ -153,6 +153,8 @@ export function mountStudy(root, id, makeCurves) {
   let runsTable = null;
   let runsTests = null;
   const runsBox = h('div', { class: 'table-wrap' });
+  const metadataText = h('pre', { class: 'mono config', id: 'study-metadata-json' });
+  const metadataBox = h('details', { id: 'study-metadata', hidden: true }, h('summary', {}, 'Metadata'), metadataText);
   const title = h('h1', { id: 'study-title' }, `Study #${id}`);
   const badge = h('span', { id: 'study-status' });
   const meta = h('p', { class: 'muted small', id: 'study-meta' });
@@ -171,7 +173,7 @@ export function mountStudy(root, id, makeCurves) {
       h('div', { class: 'card-head' },
         h('div', { class: 'title-line' }, title, badge),
         h('div', { class: 'actions' }, cancelBtn, deleteBtn, compareLink, csvLink)),
-      meta, message),
+      meta, metadataBox, message),
     curves ? h('section', { class: 'card', id: 'study-curves-card' }, h('h2', {}, 'Learning curves per arm'), curves.el) : null,
     h('section', { class: 'card' }, h('h2', {}, 'Solve rate with its 95% interval'), rates, verdict),
     h('section', { class: 'card' }, h('h2', {}, 'Generations to solution'), generations),
@@ -225,9 +227,12 @@ export function mountStudy(root, id, makeCurves) {
     runsTable.set(runs);
     compareLink.href = `#/compare?runs=${s.jobs.map((j) => j.id).join(',')}`;
     if (curves) curves.update(s);
-    const tags = /** @type {string[] | undefined} */ (/** @type {any} */ (s).tags);
+    const tags = s.tags;
     meta.dataset.tags = tags ? tags.join(',') : '';
     if (tags && tags.length) meta.append(` · tags: ${tags.join(', ')}`);
+    // The study's own metadata (kept and shown, never read: docs/api.md).
+    metadataBox.hidden = !s.metadata || !Object.keys(s.metadata).length;
+    metadataText.textContent = s.metadata ? JSON.stringify(s.metadata, null, 2) : '';
   }
 
   async function cancel() {
