@@ -551,7 +551,11 @@ async function main() {
     state.taggedStudy = posted.body.id;
     const all = (await api('GET', '/api/v1/studies')).body.studies;
     const ownTags = Array.isArray(all.find((x) => x.id === state.taggedStudy).tags);
+    // The jobs list marks a study's jobs, linking to the study.
     await page.goto(`${BASE}/#/`);
+    const studyJob = posted.body.jobs[0].id;
+    await page.locator(`#jobs-table tr[data-job-id="${studyJob}"] a.study-link`).waitFor();
+    assert(await page.getAttribute(`#jobs-table tr[data-job-id="${studyJob}"] a.study-link`, 'href') === `#/studies/${state.taggedStudy}`, 'the study job does not link its study');
     await page.click('a[data-nav="studies"]');
     await page.waitForURL(/#\/studies$/);
     assert(await page.getAttribute('a[data-nav="studies"]', 'aria-current') === 'page', 'the navigation does not mark Studies');
@@ -1213,7 +1217,7 @@ async function main() {
     const bests = await page.locator('#jobs-table tbody tr td[data-label="Best age"]').evaluateAll((tds) => tds.map((td) => Number(td.textContent)));
     assert(bests.every((v, i) => i === 0 || bests[i - 1] >= v || Number.isNaN(v)), `best ages not descending: ${bests}`);
     await page.click('#jobs-table th[data-key="name"] button');
-    const names = await page.locator('#jobs-table tbody tr td[data-label="Name"] a').allInnerTexts();
+    const names = await page.locator('#jobs-table tbody tr td[data-label="Name"] a.job-name').allInnerTexts();
     assert(names.join() === names.slice().sort((x, y) => x.localeCompare(y, undefined, { numeric: true })).join(), `names not sorted: ${names}`);
     await shot(page, '22-jobs-sorted');
   }, page);
@@ -1417,7 +1421,7 @@ async function main() {
     // The jobs list redraws every 2 s: a link focused in it stays focused across redraws.
     await page.goto(`${BASE}/#/`);
     await page.locator(`#jobs-table tr[data-job-id="${state.longId}"]`).waitFor();
-    const link = `#jobs-table tr[data-job-id="${state.longId}"] td[data-label="Name"] a`;
+    const link = `#jobs-table tr[data-job-id="${state.longId}"] td[data-label="Name"] a.job-name`;
     await page.focus(link);
     const updated = await page.innerText('#jobs-status');
     await until('two refreshes of the list', async () => (await page.innerText('#jobs-status')) !== updated, 10000);

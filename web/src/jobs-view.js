@@ -46,7 +46,9 @@ export function mountJobs(root) {
   const table = new SortableTable([
     { key: 'id', label: '#', num: true, value: (j) => j.id, cell: (j) => String(j.id) },
     { key: 'name', label: 'Name', value: (j) => j.name || (j.config && j.config.name) || '',
-      cell: (j) => [h('a', { href: `#/jobs/${j.id}` }, j.name || (j.config && j.config.name) || `job ${j.id}`), h('span', { class: 'muted id-suffix' }, ` #${j.id}`)] },
+      cell: (j) => [h('a', { class: 'job-name', href: `#/jobs/${j.id}` }, j.name || (j.config && j.config.name) || `job ${j.id}`), h('span', { class: 'muted id-suffix' }, ` #${j.id}`),
+        // A study's job says so, linking to the study (issue 29, point 3).
+        j.study ? h('a', { class: 'tag study-link', href: `#/studies/${j.study.id}`, title: `part of study #${j.study.id} (${j.study.study}), arm ${j.study.arm}` }, `study #${j.study.id} · ${j.study.arm}`) : null] },
     { key: 'status', label: 'Status', value: (j) => displayStatus(j), cell: (j) => {
       // While the daemon does not answer, a row's status is only the last one known.
       if (!isDown()) return statusBadge(displayStatus(j));
