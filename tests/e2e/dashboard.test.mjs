@@ -984,6 +984,9 @@ async function main() {
     deepEqual(JSON.parse(await page.inputValue('#config-json')), orig, 'the JSON editor does not hold the job\'s configuration');
     assert(await page.locator('#config-json-box').evaluate((d) => d.open), 'the JSON editor is closed on Run again');
     assert((await page.innerText('#config-json-note')).includes(`job #${made.body.id}`), 'no Run again note');
+    // The World fields are not this job's worlds: said so, and no warning about their world.
+    assert((await page.innerText('#world-note')).startsWith('This job trains in the 2 worlds of its “worlds” (and is tested in the 2 of its “test_worlds”)'), 'no note on the World fields');
+    assert(await page.locator('#world-warnings li').count() === 0, 'warnings about a world the job does not have');
     await shotAxe(page, '12b-run-again-json');
     const posted = async () => {
       const [req] = await Promise.all([

@@ -484,9 +484,13 @@ export function mountNewJob(root, params) {
   const newKey = () => (crypto.randomUUID ? crypto.randomUUID() : String(Math.random()).slice(2));
   let idemKey = newKey();
 
+  // A configuration with several worlds (`worlds`): the World fields are not its worlds.
+  let severalWorlds = false;
   function refreshLive() {
     if (!fields) return;
-    const { warnings } = fields.live();
+    // (The warnings are about the World fields' world: none for a job of several worlds.)
+    const warnings = severalWorlds ? [] : fields.live().warnings;
+    if (severalWorlds) fields.live();
     const list = form.querySelector('#world-warnings');
     if (list) list.replaceChildren(...warnings.map((w) => h('li', { dataset: { warning: w.kind } }, w.message)));
   }
@@ -508,6 +512,13 @@ export function mountNewJob(root, params) {
       jsonNote.textContent = values ? `Run again of job #${fromId}: the whole configuration below (“Whole configuration as JSON”) is that job’s, exactly as stored; a field you change is laid over it.` : '';
       fields = buildFields(defaults, values, () => { idemKey = newKey(); refreshLive(); });
       form.querySelector('.form-body').replaceChildren(...fields.parts);
+      severalWorlds = Boolean(values && Array.isArray(values.worlds) && values.worlds.length);
+      const worldSection = form.querySelector('fieldset[data-section="world"]');
+      if (severalWorlds && worldSection) {
+        const tests = Array.isArray(values.test_worlds) ? values.test_worlds.length : 0;
+        worldSection.querySelector('legend').after(h('p', { class: 'small note', id: 'world-note' },
+          `This job trains in the ${values.worlds.length} worlds of its “worlds”${tests ? ` (and is tested in the ${tests} of its “test_worlds”)` : ''}, in the JSON below; these fields describe a single world and are not part of it. Edit the worlds in the JSON.`));
+      }
       clearErrors();
       refreshLive();
     } catch (e) {
