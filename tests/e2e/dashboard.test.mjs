@@ -1551,6 +1551,10 @@ async function main() {
       });
       assert(colors.banner !== colors.ok && colors.note !== colors.ok, `the banner or note is green: ${JSON.stringify(colors)}`);
       assert(colors.noteText === 'daemon unreachable, retrying…', `live note "${colors.noteText}"`);
+      // Nothing that needs the daemon can be pressed while it is down.
+      for (const sel of ['#job-cancel', '#replay-best', '#dl-genome', '#dl-csv', '#dl-json']) {
+        assert(await page.isDisabled(sel), `${sel} enabled while the daemon is down`);
+      }
       await shotAxe(page, '32-daemon-down');
       // The jobs list (the page is already loaded: the router needs no daemon) says the same.
       await page.evaluate(() => { location.hash = '#/'; });
@@ -1566,6 +1570,7 @@ async function main() {
       await page.locator('#daemon-banner').waitFor({ state: 'hidden', timeout: 20000 });
       await page.locator('#job-status .badge', { hasText: 'running' }).waitFor({ timeout: 20000 });
       await page.locator('#live-note', { hasText: 'live' }).waitFor({ timeout: 20000 });
+      assert(!(await page.isDisabled('#job-cancel')) && !(await page.isDisabled('#dl-csv')), 'Cancel or a download still disabled with the daemon back');
       await until('the chart growing again', async () => Number(await page.getAttribute('#chart-best', 'data-points')) > before + 5, 30000, 200);
       await shot(page, '33-daemon-back');
       await api('POST', `/api/v1/jobs/${a}/cancel`, undefined, OWN);

@@ -303,6 +303,14 @@ export function mountJob(root, id) {
     const anything = Number.isFinite(job.best) || stats.count > 0;
     downloads.hidden = !anything;
     replayBestBtn.disabled = !anything;
+    // While the daemon does not answer, nothing that needs it can be done (issue 29, point 10).
+    const down = isDown();
+    for (const btn of [cancelBtn, deleteBtn, extendBtn, dlGenome, dlCsv, dlJson, replayBestBtn]) {
+      if (down && btn.dataset.upTitle === undefined) { btn.dataset.upTitle = btn.title; btn.title = 'the daemon does not answer'; }
+      else if (!down && btn.dataset.upTitle !== undefined) { btn.title = btn.dataset.upTitle; delete btn.dataset.upTitle; }
+      if (down) btn.disabled = true;
+    }
+    if (!down) { for (const btn of [cancelBtn, deleteBtn, extendBtn, dlGenome, dlCsv, dlJson]) btn.disabled = false; }
     compareLink.href = `#/compare?runs=${((job.runs || []).map((r) => `${job.id}.${r.run}`).join(',')) || job.id}`;
     document.getElementById('job-config').textContent = JSON.stringify(job.config, null, 2);
     const choices = worldChoices(job.config);
