@@ -13,6 +13,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { spawn } from 'node:child_process';
 import net from 'node:net';
+import { deepStrictEqual } from 'node:assert/strict';
 import { buildFrames } from '../../web/src/replay-model.js';
 import { simulate, compareLives, shapeOf } from '../../web/src/agent-mind.js';
 
@@ -42,6 +43,13 @@ let stepErrors = [];
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 function assert(cond, message) {
   if (!cond) throw new Error(message);
+}
+function deepEqual(actual, expected, message) {
+  try {
+    deepStrictEqual(actual, expected);
+  } catch (e) {
+    throw new Error(`${message}: ${e.message.split('\n').slice(0, 30).join('\n')}`);
+  }
 }
 async function until(what, fn, timeoutMs = 20000, everyMs = 100) {
   const end = Date.now() + timeoutMs;
@@ -98,6 +106,20 @@ async function step(name, fn, page) {
 
 const shot = (page, name) => page.screenshot({ path: path.join(ART, `${name}.png`), fullPage: true });
 
+// axe-core (from npm) on the page as it is: every violation fails the step, listed with where.
+const AXE = path.join(here, 'node_modules', 'axe-core', 'axe.min.js');
+const axed = [];
+async function axe(page, what) {
+  if (!(await page.evaluate(() => Boolean(window.axe)))) await page.addScriptTag({ path: AXE });
+  const found = await page.evaluate(async () => (await window.axe.run(document, { resultTypes: ['violations'] })).violations
+    .map((v) => `${v.id} (${v.impact}): ${v.help}; ${v.nodes.length} element${v.nodes.length > 1 ? 's' : ''}: `
+      + v.nodes.slice(0, 4).map((n) => `${n.target.join(' ')} [${(n.failureSummary || '').replace(/\s+/g, ' ').slice(0, 160)}]`).join(' | ')));
+  axed.push({ what, violations: found.length });
+  assert(found.length === 0, `axe on ${what}: ${found.length} violation${found.length > 1 ? 's' : ''}\n  ${found.join('\n  ')}`);
+}
+/** A screenshot, then axe on the page. */
+const shotAxe = async (page, name) => { await shot(page, name); await axe(page, name); };
+
 async function api(method, route, body, base = BASE, token = '') {
   const headers = { Accept: 'application/json' };
   if (body !== undefined) headers['Content-Type'] = 'application/json';
@@ -130,7 +152,8 @@ async function main() {
   const { ctx, userDataDir } = await launch();
   const page = ctx.pages()[0] || (await ctx.newPage());
   watch(page, 'main');
-  page.on('dialog', (d) => d.accept());
+  const dialogs = []; // the messages of confirm() and alert(), accepted
+  page.on('dialog', (d) => { dialogs.push(d.message()); d.accept(); });
   page.setDefaultTimeout(15000);
   const state = {};
 
@@ -138,7 +161,7 @@ async function main() {
     await page.goto(BASE + '/');
     await page.locator('h1', { hasText: 'Jobs' }).waitFor();
     await page.locator('#jobs-status').filter({ hasNotText: 'Loading' }).waitFor();
-    await shot(page, '01-jobs-empty');
+    await shotAxe(page, '01-jobs-empty');
   }, page);
 
   await step('the new-job form shows every default as a placeholder, no field prefilled', async () => {
@@ -169,7 +192,7 @@ async function main() {
     const walk = (o, p) => { for (const [k, v] of Object.entries(o)) { const q = p ? `${p}.${k}` : k; if (v && typeof v === 'object' && !Array.isArray(v)) walk(v, q); else leaves.push(q); } };
     walk(defaults, '');
     for (const f of leaves) assert(await page.locator(`[data-field="${f}"]`).count() === 1, `no field for ${f}`);
-    await shot(page, '02-new-job-form');
+    await shotAxe(page, '02-new-job-form');
   }, page);
 
   await step('the layout grid cycles a cell and resizes', async () => {
@@ -241,7 +264,7 @@ async function main() {
       const text = await row.innerText();
       assert(text.includes(String(r.generation)) && text.includes(String(r.best)), `summary row ${r.run} "${text}" lacks ${r.generation} / ${r.best}`);
     }
-    await shot(page, '04-job-completed');
+    await shotAxe(page, '04-job-completed');
   }, page);
 
   await step('the stats download (CSV) holds every generation', async () => {
@@ -267,7 +290,7 @@ async function main() {
     await page.selectOption('#replay-speed', '10');
     const first = Number(await page.textContent('#replay-step'));
     await until('the step counter to advance', async () => Number(await page.textContent('#replay-step')) > first, 5000, 50);
-    await shot(page, '05-replay-playing');
+    await shotAxe(page, '05-replay-playing');
     await page.click('#replay-play'); // pause
     await page.click('#replay-first');
     assert(Number(await page.textContent('#replay-step')) === 0, 'first step is not 0');
@@ -411,7 +434,7 @@ async function main() {
     assert((await row.getAttribute('data-status')) === 'completed', 'job not completed in the list');
     const text = await row.innerText();
     assert(text.includes('e2e-watch'), 'job name missing in the list');
-    await shot(page, '08-jobs-list');
+    await shotAxe(page, '08-jobs-list');
   }, page);
 
   await step('"vary this job" refuses a bad variant with the study field named', async () => {
@@ -473,7 +496,7 @@ async function main() {
     // No arm has test worlds: no test-world card and no test columns, not zeros.
     assert(await page.locator('#study-test-card').isHidden(), 'a test-world card without test worlds');
     assert(!(await page.locator('table').last().innerText()).includes('Test mean age'), 'test columns without test worlds');
-    await shot(page, '08b-study');
+    await shotAxe(page, '08b-study');
     await link.click();
     await page.locator('#job-study a', { hasText: `study #${state.studyId}` }).waitFor();
   }, page);
@@ -507,7 +530,123 @@ async function main() {
     assert(survived.length === 6, `${survived.length} test-survived cells`);
     assert(survived.slice(3).every((c) => c === '–'), `the plain arm's runs show "${survived.slice(3)}"`);
     assert(survived.slice(0, 3).every((c) => /%$/.test(c)), `the held-out arm's runs show "${survived.slice(0, 3)}"`);
-    await shot(page, '08c-study-test-worlds');
+    await shotAxe(page, '08c-study-test-worlds');
+  }, page);
+
+  await step('the studies list: reached from the navigation, filtered by tag and name, sortable (issue 29, point 3)', async () => {
+    const tagged = {
+      name: 'e2e-tagged', seed: 4, seeds: 2, tags: ['e2e', 'paper'], metadata: { by: 'e2e' },
+      base: { agent: { max_age: 15 }, ga: { population: 40, max_generations: 20 } },
+      variants: { a: {}, b: { world: { topology: 'bounded' } } },
+    };
+    let posted = await api('POST', '/api/v1/studies', tagged);
+    if (posted.status === 400 && posted.body && posted.body.field === 'tags') {
+      // A daemon from before studies had tags of their own (issue 26): its tag= filter reads
+      // the jobs' tags, so the tags go on the base; its summaries carry none.
+      console.log('  this daemon has no study tags: the tags go on the base');
+      const { tags, metadata, ...rest } = tagged;
+      posted = await api('POST', '/api/v1/studies', { ...rest, base: { ...rest.base, tags } });
+    }
+    assert(posted.status === 201, `study answered ${posted.status} ${JSON.stringify(posted.body)}`);
+    state.taggedStudy = posted.body.id;
+    const all = (await api('GET', '/api/v1/studies')).body.studies;
+    const ownTags = Array.isArray(all.find((x) => x.id === state.taggedStudy).tags);
+    // The jobs list marks a study's jobs, linking to the study.
+    await page.goto(`${BASE}/#/`);
+    const studyJob = posted.body.jobs[0].id;
+    await page.locator(`#jobs-table tr[data-job-id="${studyJob}"] a.study-link`).waitFor();
+    assert(await page.getAttribute(`#jobs-table tr[data-job-id="${studyJob}"] a.study-link`, 'href') === `#/studies/${state.taggedStudy}`, 'the study job does not link its study');
+    await page.click('a[data-nav="studies"]');
+    await page.waitForURL(/#\/studies$/);
+    assert(await page.getAttribute('a[data-nav="studies"]', 'aria-current') === 'page', 'the navigation does not mark Studies');
+    await until('every study listed', async () => (await page.locator('#studies-table tbody tr').count()) === all.length, 10000);
+    const row = page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"]`);
+    const cells = await row.locator('td').allInnerTexts();
+    if (ownTags) assert(cells.some((c) => c.includes('e2e') && c.includes('paper')), `no tags in the row: ${cells}`);
+    assert(cells[3] === '2', `arms cell "${cells[3]}"`);
+    // Sorted by name, then the other way.
+    await page.click('#studies-table th[data-key="name"] button');
+    const names = await page.locator('#studies-table tbody td[data-label="Name"]').allInnerTexts();
+    assert(names.join() === names.slice().sort((x, y) => x.localeCompare(y, undefined, { numeric: true })).join(), `names not sorted: ${names}`);
+    assert(await page.getAttribute('#studies-table th[data-key="name"]', 'aria-sort') === 'ascending', 'aria-sort');
+    // The tag filter (the daemon's tag=), kept in the URL.
+    await page.fill('#studies-tag', 'paper');
+    await page.click('#studies-apply');
+    // (A daemon without study tags: no study has tags of its own, so none is listed.)
+    await until(ownTags ? 'only the tagged study' : 'no study', async () => (await page.locator('#studies-table tbody tr').count()) === (ownTags ? 1 : 0)
+      && (await page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"]`).count()) === (ownTags ? 1 : 0)
+      && (await page.innerText('#studies-status')) === (ownTags ? '1 study tagged paper' : 'No studies tagged paper.'), 10000);
+    assert(page.url().endsWith('#/studies?tag=paper'), `the filter is not in the URL: ${page.url()}`);
+    await shotAxe(page, '08d-studies-tagged');
+    await page.fill('#studies-tag', '');
+    await page.fill('#studies-name', 'tested');
+    await page.click('#studies-apply');
+    await until('only the study named "tested"', async () => {
+      const rows = await page.locator('#studies-table tbody td[data-label="Name"]').allInnerTexts();
+      return rows.length === 1 && rows[0] === 'tested';
+    }, 10000);
+    await page.fill('#studies-name', 'no such study');
+    await page.click('#studies-apply');
+    await until('none', async () => (await page.innerText('#studies-status')).startsWith('No studies named'), 10000);
+    // A tag in a row filters by it; a name opens the study.
+    await page.goto(`${BASE}/#/studies`);
+    if (ownTags) {
+      await page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"] a.tag`, { hasText: 'e2e' }).click();
+      await until('filtered by the clicked tag', async () => page.url().endsWith('#/studies?tag=e2e') && (await page.locator('#studies-table tbody tr').count()) === 1, 10000);
+    }
+    await page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"] td[data-label="Name"] a`).click();
+    await page.waitForURL(new RegExp(`#/studies/${state.taggedStudy}$`));
+    await page.locator('#study-title', { hasText: 'e2e-tagged' }).waitFor();
+    if (ownTags) {
+      assert(await page.getAttribute('#study-meta', 'data-tags') === 'e2e,paper', 'the study page does not show its tags');
+      await until('its metadata', async () => JSON.stringify(JSON.parse(await page.locator('#study-metadata-json').textContent())) === '{"by":"e2e"}', 5000);
+    }
+  }, page);
+
+  await step('a study page: learning curves per arm (the median of its runs present), a link comparing the arms, a sortable run table', async () => {
+    const s = (await api('GET', `/api/v1/studies/${state.studyId}`)).body;
+    await page.goto(`${BASE}/#/studies/${state.studyId}`);
+    await page.locator('#study-status .badge', { hasText: 'completed' }).waitFor({ timeout: 60000 });
+    const arms = [...new Set(s.jobs.map((j) => j.arm))];
+    // Every run's records of each arm, from the API.
+    const byArm = {};
+    for (const j of s.jobs) {
+      const recs = (await api('GET', `/api/v1/jobs/${j.id}/stats?limit=10000`)).body.stats;
+      (byArm[j.arm] = byArm[j.arm] || []).push(...recs);
+    }
+    const total = Object.values(byArm).reduce((n, r) => n + r.length, 0);
+    const gens = Object.values(byArm).map((recs) => Math.max(...recs.map((r) => r.generation)));
+    await until('one curve per arm', async () => Number(await page.getAttribute('#study-curves #chart-best', 'data-series')) === arms.length
+      && Number(await page.getAttribute('#study-curves #chart-best', 'data-points')) === gens.reduce((a, b) => a + b, 0), 20000);
+    assert(total >= Number(await page.getAttribute('#study-curves #chart-best', 'data-points')), 'more points than records');
+    const data = await page.evaluate(() => document.querySelector('#study-curves #chart-best').__uplot.data.map((c) => Array.from(c)));
+    const median = (v) => { const x = v.slice().sort((a, b) => a - b); const m = x.length >> 1; return x.length % 2 ? x[m] : (x[m - 1] + x[m]) / 2; };
+    arms.forEach((arm, k) => {
+      for (let i = 0; i < data[0].length; i++) {
+        const present = byArm[arm].filter((r) => r.generation === i + 1).map((r) => r.best);
+        const want = present.length ? median(present) : null;
+        assert(data[1 + k][i] === want, `arm ${arm}, generation ${i + 1}: curve ${data[1 + k][i]}, the median of its ${present.length} runs there ${want}`);
+      }
+    });
+    const armRows = await page.locator('#study-arm-links li').count();
+    assert(armRows === arms.length, `${armRows} arm rows`);
+    await shotAxe(page, '08e-study-curves');
+    // The run table sorts by any column.
+    await page.click('#study-runs-table th[data-key="generations"] button');
+    const g = (await page.locator('#study-runs td[data-label="Generations"]').allInnerTexts()).map(Number);
+    assert(g.every((v, i) => i === 0 || g[i - 1] >= v), `runs not sorted by generations: ${g}`);
+    assert(await page.getAttribute('#study-runs-table th[data-key="generations"]', 'aria-sort') === 'descending', 'aria-sort');
+    await page.click('#study-runs-table th[data-key="arm"] button');
+    const a = await page.locator('#study-runs td[data-label="Arm"]').allInnerTexts();
+    assert(a.join() === a.slice().sort().join(), `runs not sorted by arm: ${a}`);
+    // Compare the arms: every run of the study's jobs on one chart.
+    const href = await page.getAttribute('#study-compare', 'href');
+    assert(href === `#/compare?runs=${s.jobs.map((j) => j.id).join(',')}`, `compare link ${href}`);
+    await page.click('#study-compare');
+    await page.waitForURL(/#\/compare\?runs=/);
+    const runs = s.jobs.length * s.definition.runs_per_job;
+    await until('every run of the study compared', async () => Number(await page.getAttribute('#chart-best', 'data-series')) === runs
+      && Number(await page.getAttribute('#chart-best', 'data-points')) === total, 20000);
   }, page);
 
   await step('the form: every error at once beside its field, in plain words; nothing silently defaulted', async () => {
@@ -539,6 +678,7 @@ async function main() {
     assert(/#\/new/.test(page.url()), 'left the form with errors');
     await page.locator('[data-field="ga.population"]').scrollIntoViewIfNeeded();
     await page.screenshot({ path: path.join(ART, '10-form-errors.png') });
+    await axe(page, '10-form-errors');
 
     // A world without a home cell (and then without energy) gets a warning, in words.
     await page.locator('#layout-grid .cell[data-row="0"][data-col="0"]').click(); // H -> E
@@ -632,7 +772,7 @@ async function main() {
     const start = tests[1].start || job.config.agent.start;
     const at = await page.locator('#replay-grid .agent').evaluate((el) => el.parentElement && [Number(el.parentElement.dataset.row), Number(el.parentElement.dataset.col)]);
     assert(at && at[0] === start[0] && at[1] === start[1], `agent drawn at ${at}, start ${start}`);
-    await shot(page, '10c-test-worlds');
+    await shotAxe(page, '10c-test-worlds');
 
     // The summary's per-run replay lives that run's best genome in the picked world too: the
     // one run's best is the job's best, so it is /best/life's life there, drawn in that layout.
@@ -805,7 +945,7 @@ async function main() {
       await page.click('#replay-forward');
       await check(1);
     }
-    await shot(page, '10f-senses');
+    await shotAxe(page, '10f-senses');
     // The page's forward pass senses what the daemon's agent sensed: it takes the same actions.
     await page.locator('#mind[data-agree]').waitFor();
     assert(await page.locator('#mind').getAttribute('data-agree') === 'true', `the mind disagrees: ${await page.innerText('#mind-status')}`);
@@ -823,6 +963,75 @@ async function main() {
     await page.evaluate((jid) => { location.hash = `#/new?from=${jid}`; }, state.smallId);
     await until('the small job\'s form', async () => (await page.locator('#senses').count()) === 1 && (await page.inputValue('[data-field="runs"] input')) !== '', 10000);
     for (const s of ['neighbours', 'smell', 'drive', 'last_action']) assert(!(await page.isChecked(`#sense-${s}`)), `the paper's agent has ${s}`);
+  }, page);
+
+  await step('"Run again…" of a job with several worlds submits its exact configuration; the JSON editor names a bad field (issue 29, point 1)', async () => {
+    const cfg = {
+      name: 'e2e-multi', runs: 2, seed: 11, tags: ['e2e', 'multi'], metadata: { purpose: 'run again', n: 1 },
+      episodes: 2, fitness: { aggregate: 'min' },
+      agent: { senses: ['cell', 'smell'], variables: [{ name: 'water', cell: 'W', initial: 1, max: 1, cost: 0.1, refill: 1, regrowth_delay: 0 }] },
+      ga: { population: 30, max_generations: 5 },
+      worlds: [{ layout: ['H0W0', '000E'] }, { layout: ['HW00', '0E00'], topology: 'bounded' }],
+      test_worlds: [{ layout: ['H00E', 'W000'] }, { generate: { rows: 4, cols: 4, count: 1, seed: 3, variables: { water: 1 } } }],
+    };
+    const made = await api('POST', '/api/v1/jobs', cfg);
+    assert(made.status === 201, `create: ${made.status} ${JSON.stringify(made.body)}`);
+    const orig = made.body.config;
+    await page.goto(`${BASE}/#/jobs/${made.body.id}`);
+    await page.locator('#job-title', { hasText: 'e2e-multi' }).waitFor();
+    await page.click('#job-again');
+    await until('the JSON editor prefilled', async () => (await page.inputValue('#config-json')).trim().length > 0, 10000);
+    deepEqual(JSON.parse(await page.inputValue('#config-json')), orig, 'the JSON editor does not hold the job\'s configuration');
+    assert(await page.locator('#config-json-box').evaluate((d) => d.open), 'the JSON editor is closed on Run again');
+    assert((await page.innerText('#config-json-note')).includes(`job #${made.body.id}`), 'no Run again note');
+    // The World fields are not this job's worlds: said so, and no warning about their world.
+    assert((await page.innerText('#world-note')).startsWith('This job trains in the 2 worlds of its “worlds” (and is tested in the 2 of its “test_worlds”)'), 'no note on the World fields');
+    assert(await page.locator('#world-warnings li').count() === 0, 'warnings about a world the job does not have');
+    await shotAxe(page, '12b-run-again-json');
+    const posted = async () => {
+      const [req] = await Promise.all([
+        page.waitForRequest((r) => r.method() === 'POST' && /\/api\/v1\/jobs$/.test(new URL(r.url()).pathname)),
+        page.click('#submit-job'),
+      ]);
+      return req.postDataJSON();
+    };
+    deepEqual(await posted(), orig, 'Run again did not submit the configuration unchanged');
+    await page.waitForURL(/#\/jobs\/\d+$/);
+    const againId = Number(page.url().match(/#\/jobs\/(\d+)$/)[1]);
+    assert(againId !== made.body.id, 'no new job');
+    deepEqual((await api('GET', `/api/v1/jobs/${againId}`)).body.config, orig, 'the new job\'s stored configuration differs');
+    // A field changed in the form is laid over the configuration; everything else stays.
+    await page.evaluate((jid) => { location.hash = `#/new?from=${jid}`; }, made.body.id);
+    await until('the JSON editor prefilled again', async () => (await page.inputValue('#config-json')).includes('e2e-multi') && (await page.inputValue('[data-field="ga.population"] input')) === '30', 10000);
+    await page.fill('[data-field="ga.population"] input', '31');
+    const changed = structuredClone(orig);
+    changed.ga.population = 31;
+    deepEqual(await posted(), changed, 'a changed field is not laid over the configuration alone');
+    await page.waitForURL(/#\/jobs\/\d+$/);
+    // A bad member of the JSON: the daemon's problem details name the field, shown at the editor.
+    await page.evaluate((jid) => { location.hash = `#/new?from=${jid}`; }, made.body.id);
+    await until('the JSON editor prefilled once more', async () => (await page.inputValue('#config-json')).includes('e2e-multi'), 10000);
+    const bad = structuredClone(orig);
+    bad.worlds[1].layout[1] = '0X00';
+    await page.fill('#config-json', JSON.stringify(bad, null, 2));
+    allowed = [{ status: 400, url: '/api/v1/jobs' }];
+    await page.click('#submit-job');
+    await until('the JSON error', async () => (await page.innerText('#error-config-json')).length > 0, 10000);
+    const said = await page.innerText('#error-config-json');
+    assert(said.startsWith('worlds[1].layout[1]: ') && /X/.test(said), `JSON error "${said}"`);
+    assert(await page.getAttribute('#error-config-json', 'data-field') === 'worlds[1].layout[1]', 'the field is not named');
+    assert(/#\/new/.test(page.url()), 'left the form on a refused job');
+    // Not JSON: said at once, nothing sent.
+    await page.fill('#config-json', '{"runs": 2,');
+    let sent = false;
+    const onReq = (r) => { if (r.method() === 'POST' && /\/api\/v1\/jobs$/.test(new URL(r.url()).pathname)) sent = true; };
+    page.on('request', onReq);
+    await page.click('#submit-job');
+    await until('the parse error', async () => (await page.innerText('#error-config-json')).startsWith('not valid JSON'), 5000);
+    await sleep(300);
+    page.off('request', onReq);
+    assert(!sent, 'a configuration that is not JSON was sent');
+    await shotAxe(page, '12c-json-error');
   }, page);
 
   await step('a job with test worlds shows held-out survival against the ceiling, dashed on the test chart', async () => {
@@ -860,7 +1069,7 @@ async function main() {
       return n;
     });
     assert(green > 50, `the ceiling line is not drawn (${green} pixels of its colour)`);
-    await shot(page, '10g-ceiling');
+    await shotAxe(page, '10g-ceiling');
     console.log(`  ceiling job: "${text}"`);
   }, page);
 
@@ -994,7 +1203,7 @@ async function main() {
     const solvedGens = job.runs.filter((r) => r.solved).map((r) => r.generation).sort((x, y) => x - y);
     const foot = await page.innerText('#summary-footer');
     assert(foot === `solved 3 of 4 · median generations to solution ${solvedGens[1]}`, `summary row "${foot}"`);
-    await shot(page, '21-long-job-done');
+    await shotAxe(page, '21-long-job-done');
   }, page);
 
   await step('the summary and jobs tables sort by any column', async () => {
@@ -1011,7 +1220,7 @@ async function main() {
     const bests = await page.locator('#jobs-table tbody tr td[data-label="Best age"]').evaluateAll((tds) => tds.map((td) => Number(td.textContent)));
     assert(bests.every((v, i) => i === 0 || bests[i - 1] >= v || Number.isNaN(v)), `best ages not descending: ${bests}`);
     await page.click('#jobs-table th[data-key="name"] button');
-    const names = await page.locator('#jobs-table tbody tr td[data-label="Name"] a').allInnerTexts();
+    const names = await page.locator('#jobs-table tbody tr td[data-label="Name"] a.job-name').allInnerTexts();
     assert(names.join() === names.slice().sort((x, y) => x.localeCompare(y, undefined, { numeric: true })).join(), `names not sorted: ${names}`);
     await shot(page, '22-jobs-sorted');
   }, page);
@@ -1057,7 +1266,7 @@ async function main() {
     await until('run 1 hidden in both', async () => (await page.locator('#chart-best .u-legend .u-series.u-off', { hasText: 'run 1' }).count()) === 1
       && (await page.locator('#chart-mean .u-legend .u-series.u-off', { hasText: 'run 1' }).count()) === 1, 5000);
     await page.locator('#chart-mean .u-legend .u-series', { hasText: 'run 1' }).click();
-    await until('run 1 back in both', async () => (await page.locator('.u-legend .u-series.u-off').count()) === 0, 5000);
+    await until('run 1 back in both', async () => (await page.locator('.u-legend .u-series.u-off', { hasText: 'run 1' }).count()) === 0, 5000);
   }, page);
 
   await step('the charts: log axes, smoothing, the band of the runs, PNG and CSV per chart', async () => {
@@ -1071,15 +1280,22 @@ async function main() {
     const yt = (await page.getAttribute('#chart-mean', 'data-yticks')).split(',');
     assert(yt.length >= 2 && yt.every((t) => /^[125]0*$/.test(t)), `log y ticks ${yt}`);
     await page.locator('#charts-card').screenshot({ path: path.join(ART, '24-log-axes.png') });
-    // The band: median, lowest and highest of the runs, an ended run counting with its last value.
+    // The band: off by default; median, lowest and highest of the runs that reached each
+    // generation, a run that ended early not carried forward (issue 29, point 2).
+    assert(!(await page.isChecked('#chart-band')), 'the band is on by default');
+    assert(await page.locator('#chart-best .u-legend .u-series.u-off', { hasText: 'median' }).count() === 1, 'the median drawn by default');
+    await page.check('#chart-band');
+    await until('the band shown', async () => (await page.locator('#chart-best .u-legend .u-series:not(.u-off)', { hasText: 'median' }).count()) === 1, 5000);
     const data = await page.evaluate(() => document.getElementById('chart-best').__uplot.data.map((c) => Array.from(c)));
     const i = 999; // generation 1000: runs 0, 2, 3 ended long before, run 1 still going
-    const vals = state.long.runs.map((r) => (r.solved ? 500 : data[1 + r.run][i])).sort((x, y) => x - y);
-    assert(data[series + 1][i] === (vals[1] + vals[2]) / 2 && data[series + 2][i] === vals[0] && data[series + 3][i] === vals[3],
-      `band at generation 1000: ${data[series + 1][i]}, ${data[series + 2][i]}, ${data[series + 3][i]}; runs ${vals}`);
+    assert(data[series + 1][i] === data[2][i] && data[series + 2][i] === data[2][i] && data[series + 3][i] === data[2][i],
+      `band at generation 1000: ${data[series + 1][i]}, ${data[series + 2][i]}, ${data[series + 3][i]}; run 1 alone there at ${data[2][i]}`);
+    const firstEnd = Math.min(...state.long.runs.map((r) => r.generation));
+    const at0 = state.long.runs.map((r) => data[1 + r.run][firstEnd - 1]).sort((x, y) => x - y);
+    assert(data[series + 1][firstEnd - 1] === (at0[1] + at0[2]) / 2, `median at generation ${firstEnd} (every run there): ${data[series + 1][firstEnd - 1]}, runs ${at0}`);
+    await page.locator('#charts-card').screenshot({ path: path.join(ART, '24b-band.png') });
     await page.uncheck('#chart-band');
     await until('the band hidden', async () => (await page.locator('#chart-best .u-legend .u-series.u-off', { hasText: 'median' }).count()) === 1, 5000);
-    await page.check('#chart-band');
     // Smoothing: the drawn mean line is the EMA of the raw one.
     await page.uncheck('#chart-logx');
     await page.uncheck('#chart-logy');
@@ -1092,9 +1308,16 @@ async function main() {
     let worst = 0;
     for (let k = 0; k < 200; k++) { acc = acc * 0.9 + 0.1 * raw[k]; worst = Math.max(worst, Math.abs(sm[k] - acc / (1 - 0.9 ** (k + 1)))); }
     assert(worst < 1e-9 && sm[0] === raw[0] && sm.some((v, k) => Math.abs(v - raw[k]) > 0.1), `smoothing is not the EMA (worst ${worst})`);
+    // The raw values stay, faint, under the smoothed lines (point 5): one per run shown.
+    await until('raw lines under the smoothed ones', async () => Number(await page.getAttribute('#chart-best', 'data-raw-lines')) === series
+      && Number(await page.getAttribute('#chart-mean', 'data-raw-lines')) === series, 5000);
+    await page.locator('#chart-best .u-legend .u-series', { hasText: 'run 1' }).click();
+    await until('run 1 raw line hidden with it', async () => Number(await page.getAttribute('#chart-best', 'data-raw-lines')) === series - 1, 5000);
+    await page.locator('#chart-best .u-legend .u-series', { hasText: 'run 1' }).click();
     await page.locator('#charts-card').screenshot({ path: path.join(ART, '25-smoothed.png') });
     await page.fill('#chart-smooth', '0');
     await page.dispatchEvent('#chart-smooth', 'input');
+    await until('no raw lines without smoothing', async () => (await page.getAttribute('#chart-best', 'data-raw-lines')) === '0', 5000);
     // Per-chart downloads.
     const [png] = await Promise.all([page.waitForEvent('download'), page.click('#chart-best-png')]);
     const pngFile = path.join(ART, 'chart-best.png');
@@ -1139,7 +1362,123 @@ async function main() {
     const gens = await page.locator('#compare-table tbody td[data-label="Generations"]').allInnerTexts();
     assert(gens.map(Number).every((v, i, a) => i === 0 || a[i - 1] >= v), `comparison not sorted: ${gens}`);
     await page.check('#chart-logx');
-    await shot(page, '26-compare');
+    await shotAxe(page, '26-compare');
+  }, page);
+
+  await step('a 10-run job, live and done: the median at each generation is that of the runs that reached it (issue 29, point 2)', async () => {
+    const ten = await api('POST', '/api/v1/jobs', { name: 'e2e-ten', seed: 7, runs: 10, ga: { population: 300, max_generations: 1500 } });
+    assert(ten.status === 201, `submit answered ${ten.status}`);
+    state.tenId = ten.body.id;
+    await page.goto(`${BASE}/#/jobs/${state.tenId}`);
+    await page.locator('#chart-band').waitFor();
+    assert(!(await page.isChecked('#chart-band')), 'the band is on by default');
+    await page.check('#chart-band');
+    const snapshot = () => page.evaluate(() => {
+      const el = document.getElementById('chart-best');
+      const u = el.__uplot;
+      return u ? { series: Number(el.dataset.series), data: u.data.map((c) => Array.from(c)) } : null;
+    });
+    const median = (v) => { const x = v.slice().sort((a, b) => a - b); const m = x.length >> 1; return x.length % 2 ? x[m] : (x[m - 1] + x[m]) / 2; };
+    // Every generation: the band is the median, lowest and highest of exactly the runs with a value there.
+    const verify = (snap, when) => {
+      const S = snap.series;
+      const cols = snap.data.slice(1, 1 + S);
+      const [med, lo, hi] = [snap.data[S + 1], snap.data[S + 2], snap.data[S + 3]];
+      for (let i = 0; i < snap.data[0].length; i++) {
+        const present = cols.map((c) => c[i]).filter((v) => v !== null && v !== undefined);
+        const want = present.length ? [median(present), Math.min(...present), Math.max(...present)] : [null, null, null];
+        assert(med[i] === want[0] && lo[i] === want[1] && hi[i] === want[2],
+          `${when}, generation ${i + 1}: band ${med[i]} (${lo[i]}-${hi[i]}), the ${present.length} runs there give ${want[0]} (${want[1]}-${want[2]})`);
+      }
+    };
+    // Live: runs 2 at a time (2 threads), so some runs are ahead, some behind, some not started.
+    const live = await until('runs at different generations while the job runs', async () => {
+      const snap = await snapshot();
+      if (!snap || snap.series !== 10) return null;
+      const lens = snap.data.slice(1, 11).map((c) => { let k = c.length; while (k > 0 && (c[k - 1] === null || c[k - 1] === undefined)) k--; return k; });
+      const job = (await api('GET', `/api/v1/jobs/${state.tenId}`)).body;
+      const started = lens.filter((l) => l > 0);
+      return job.status === 'running' && started.length >= 2 && Math.min(...started) < Math.max(...lens) ? { snap, lens } : null;
+    }, 90000, 150);
+    verify(live.snap, `live (runs at ${live.lens.join(', ')})`);
+    console.log(`  live check with runs at generations ${live.lens.join(', ')}`);
+    await shotAxe(page, '27-ten-runs-live');
+    await page.locator('#job-status .badge', { hasText: 'completed' }).waitFor({ timeout: 180000 });
+    const job = (await api('GET', `/api/v1/jobs/${state.tenId}`)).body;
+    const total = job.runs.reduce((x, r) => x + r.generation, 0);
+    await until('every point drawn', async () => Number(await page.getAttribute('#chart-best', 'data-points')) === total, 30000);
+    const done = await snapshot();
+    verify(done, 'done');
+    // The readout says how many runs the median is of, at the hovered generation.
+    const ob = await page.locator('#chart-best .u-over').boundingBox();
+    await page.mouse.move(ob.x + ob.width * 0.9, ob.y + ob.height * 0.5);
+    await until('the readout', async () => (await page.locator('#chart-readout .band-row td').count()) >= 1, 5000);
+    const gen = Number(await page.getAttribute('#readout-generation', 'data-generation'));
+    const n = Number(await page.getAttribute('#chart-readout .band-row td', 'data-n'));
+    const want = job.runs.filter((r) => r.generation >= gen).length;
+    assert(n === want, `the readout's median at generation ${gen} is of ${n} runs, ${want} reached it (runs at ${job.runs.map((r) => r.generation)})`);
+  }, page);
+
+  await step('keyboard and screen readers: the list refresh keeps the focus, legend entries are buttons, canvases labelled (issue 29, point 8)', async () => {
+    assert(await page.locator('#app').getAttribute('aria-live') === null, 'the whole <main> is aria-live');
+    // The jobs list redraws every 2 s: a link focused in it stays focused across redraws.
+    await page.goto(`${BASE}/#/`);
+    await page.locator(`#jobs-table tr[data-job-id="${state.longId}"]`).waitFor();
+    const link = `#jobs-table tr[data-job-id="${state.longId}"] td[data-label="Name"] a.job-name`;
+    await page.focus(link);
+    const updated = await page.innerText('#jobs-status');
+    await until('two refreshes of the list', async () => (await page.innerText('#jobs-status')) !== updated, 10000);
+    await sleep(2200);
+    const focused = await page.evaluate(() => {
+      const el = document.activeElement;
+      const row = el && el.closest('tr');
+      return { tag: el ? el.tagName : null, job: row ? row.dataset.jobId : null, connected: Boolean(el && el.isConnected) };
+    });
+    assert(focused.tag === 'A' && focused.job === String(state.longId) && focused.connected, `the focus moved to ${JSON.stringify(focused)}`);
+    await page.keyboard.press('Tab');
+    const next = await page.evaluate(() => document.activeElement && document.activeElement !== document.body);
+    assert(next, 'Tab after a refresh went nowhere');
+    // A job page: the canvases say what they draw; the legend is reached and pressed by keyboard.
+    await page.goto(`${BASE}/#/jobs/${state.longId}`);
+    const total = state.long.runs.reduce((x, r) => x + r.generation, 0);
+    await until('every point drawn', async () => Number(await page.getAttribute('#chart-best', 'data-points')) === total, 30000);
+    const label = await page.getAttribute('#chart-best canvas', 'aria-label');
+    assert(await page.getAttribute('#chart-best canvas', 'role') === 'img' && /^Best age per generation: 4 lines \(run 0, run 1, run 2, run 3\), generations 1 to 20000/.test(label), `canvas label "${label}"`);
+    const entry = page.locator('#chart-best .u-legend th[role="button"]', { hasText: 'run 1' });
+    await entry.focus();
+    assert(await entry.getAttribute('aria-pressed') === 'true', 'run 1 not pressed while shown');
+    await page.keyboard.press('Enter');
+    await until('run 1 hidden in both by Enter', async () => (await page.locator('#chart-mean .u-legend .u-series.u-off', { hasText: 'run 1' }).count()) === 1
+      && (await entry.getAttribute('aria-pressed')) === 'false', 5000);
+    await page.keyboard.press(' ');
+    await until('run 1 back by Space', async () => (await page.locator('.u-legend .u-series.u-off', { hasText: 'run 1' }).count()) === 0, 5000);
+    const buttons = await page.locator('#chart-best .u-legend th[role="button"]').count();
+    assert(buttons === 5, `${buttons} legend buttons (4 runs and the median)`);
+  }, page);
+
+  await step('run states told apart in the bars; Cancel asks first (issue 29, point 10)', async () => {
+    // Solved (full, green) and completed at the limit (full, grey) on the 4-run job.
+    await page.goto(`${BASE}/#/jobs/${state.longId}`);
+    await page.locator('#job-progress .runbar').first().waitFor();
+    const bars = await page.locator('#job-progress .runbar').evaluateAll((els) => els.map((e) => ({ state: e.dataset.state, bg: getComputedStyle(e.firstElementChild).backgroundColor })));
+    const solved = bars.filter((b) => b.state === 'solved');
+    const limit = bars.filter((b) => b.state === 'completed');
+    assert(solved.length === 3 && limit.length === 1 && solved[0].bg !== limit[0].bg, `bars ${JSON.stringify(bars)}`);
+    assert((await page.getAttribute('#job-progress .runbars', 'aria-label')).includes('run 1: completed'), 'the bars say nothing to a screen reader');
+    // A cancelled run: an amber hatched track, the part done grey; Cancel asked first.
+    const made = await api('POST', '/api/v1/jobs', { name: 'e2e-cancel-ask', runs: 1, world: { layout: ['H000', '0000', '0000', '0000'] }, ga: { population: 300, max_generations: 1000000 } });
+    await page.goto(`${BASE}/#/jobs/${made.body.id}`);
+    await page.locator('#job-status .badge', { hasText: 'running' }).waitFor({ timeout: 20000 });
+    dialogs.length = 0;
+    await page.click('#job-cancel');
+    await page.locator('#job-status .badge', { hasText: 'cancelled' }).waitFor({ timeout: 20000 });
+    assert(dialogs.length === 1 && dialogs[0].startsWith(`Cancel job ${made.body.id}?`), `dialogs ${JSON.stringify(dialogs)}`);
+    const bar = page.locator('#job-progress .runbar').first();
+    await until('the cancelled bar', async () => (await bar.getAttribute('data-state')) === 'cancelled', 10000);
+    const look = await bar.evaluate((e) => ({ img: getComputedStyle(e).backgroundImage, width: e.firstElementChild.style.width }));
+    assert(look.img.includes('repeating-linear-gradient') && look.width !== '100%', `cancelled bar ${JSON.stringify(look)}`);
+    await shotAxe(page, '28-cancelled-bar');
+    assert((await api('DELETE', `/api/v1/jobs/${made.body.id}`)).status === 204, 'delete failed');
   }, page);
 
   // --- a daemon of this test's own: queued and deleted states, stopped and restarted ------
@@ -1174,7 +1513,7 @@ async function main() {
       assert(!/live/.test(note), `a queued job shows "${note}"`);
       assert(await page.locator('#job-downloads').isHidden(), 'downloads offered before the first generation');
       assert(await page.locator('#job-cancel').isVisible(), 'no Cancel for a queued job');
-      await shot(page, '30-queued');
+      await shotAxe(page, '30-queued');
       // Deleted while the page is open: cancel then delete it through the API.
       allowed = [{ status: 404, url: `/api/v1/jobs/${b.id}` }];
       await api('POST', `/api/v1/jobs/${b.id}/cancel`, undefined, OWN);
@@ -1184,7 +1523,7 @@ async function main() {
       for (const sel of ['#job-cancel', '#job-delete', '#dl-genome', '#dl-csv', '#dl-json', '#replay-best', '#chart-best']) {
         assert(await page.locator(sel).count() === 0, `a deleted job still offers ${sel}`);
       }
-      await shot(page, '31-deleted');
+      await shotAxe(page, '31-deleted');
     }, page);
 
     await step('the daemon stopped and restarted while the page is open: a neutral banner, then live again', async () => {
@@ -1212,7 +1551,11 @@ async function main() {
       });
       assert(colors.banner !== colors.ok && colors.note !== colors.ok, `the banner or note is green: ${JSON.stringify(colors)}`);
       assert(colors.noteText === 'daemon unreachable, retrying…', `live note "${colors.noteText}"`);
-      await shot(page, '32-daemon-down');
+      // Nothing that needs the daemon can be pressed while it is down.
+      for (const sel of ['#job-cancel', '#replay-best', '#dl-genome', '#dl-csv', '#dl-json']) {
+        assert(await page.isDisabled(sel), `${sel} enabled while the daemon is down`);
+      }
+      await shotAxe(page, '32-daemon-down');
       // The jobs list (the page is already loaded: the router needs no daemon) says the same.
       await page.evaluate(() => { location.hash = '#/'; });
       await until('the list', async () => (await page.locator(`#jobs-table tr[data-job-id="${a}"]`).count()) === 1
@@ -1227,6 +1570,7 @@ async function main() {
       await page.locator('#daemon-banner').waitFor({ state: 'hidden', timeout: 20000 });
       await page.locator('#job-status .badge', { hasText: 'running' }).waitFor({ timeout: 20000 });
       await page.locator('#live-note', { hasText: 'live' }).waitFor({ timeout: 20000 });
+      assert(!(await page.isDisabled('#job-cancel')) && !(await page.isDisabled('#dl-csv')), 'Cancel or a download still disabled with the daemon back');
       await until('the chart growing again', async () => Number(await page.getAttribute('#chart-best', 'data-points')) > before + 5, 30000, 200);
       await shot(page, '33-daemon-back');
       await api('POST', `/api/v1/jobs/${a}/cancel`, undefined, OWN);
@@ -1245,7 +1589,7 @@ async function main() {
     await until('charts drawn', async () => Number(await page.getAttribute('#chart-best', 'data-points')) > 0);
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
     assert(overflow <= 1, `the page is ${overflow}px wider than a phone`);
-    await shot(page, '11-phone-job');
+    await shotAxe(page, '11-phone-job');
     const wide = () => page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
     if (state.longId) {
       await page.goto(`${BASE}/#/jobs/${state.longId}`);
@@ -1258,7 +1602,7 @@ async function main() {
       await page.goto(`${BASE}/#/compare?runs=${state.longId},${state.flatId}`);
       await until('the comparison drawn', async () => Number(await page.getAttribute('#chart-best', 'data-series')) === 5, 30000);
       assert(await wide() <= 1, `the comparison is ${await wide()}px wider than a phone`);
-      await shot(page, '11c-phone-compare');
+      await shotAxe(page, '11c-phone-compare');
     }
     await page.goto(`${BASE}/#/new`);
     await page.locator('#layout-grid').waitFor();
@@ -1286,7 +1630,7 @@ async function main() {
     await page.click('#replay-play');
     await page.focus('.replay');
     for (let i = 0; i < 12; i++) await page.keyboard.press('ArrowRight');
-    await shot(page, '13-dark-job');
+    await shotAxe(page, '13-dark-job');
     await page.emulateMedia({ colorScheme: 'light' });
   }, page);
 
@@ -1327,5 +1671,6 @@ fs.writeFileSync(path.join(ART, 'timings.txt'), timings.join('\n') + (timings.le
 const passed = results.filter((r) => r.ok).length;
 const failed = results.length - passed;
 console.log(`screenshots in ${ART}`);
+console.log(`axe-core: ${axed.length} page states checked, ${axed.reduce((n, x) => n + x.violations, 0)} violations (${axed.filter((x) => x.violations).map((x) => x.what).join(', ') || 'none'})`);
 console.log(`e2e: ${passed} passed, ${failed} failed`);
 process.exit(failed ? 1 : 0);

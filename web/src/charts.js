@@ -45,7 +45,8 @@ export class ChartGroup {
     this.logX = false;
     this.logY = false;
     this.smooth = 0;
-    this.showBand = true;
+    // Off by default: a median of runs that differ is a claim the user asks for (issue 29).
+    this.showBand = false;
     this.plots = [];
     this.seriesIds = '';
     this.lastCursor = null;
@@ -62,7 +63,7 @@ export class ChartGroup {
     this.toolbar = h('div', { class: 'chart-tools' },
       toggle('chart-logx', 'log generations', 'logarithmic generation axis', (e) => { this.logX = e.target.checked; this.rebuild(); }),
       toggle('chart-logy', 'log age', 'logarithmic age axis', (e) => { this.logY = e.target.checked; this.rebuild(); }),
-      toggle('chart-band', 'median and range of the runs', 'a dashed median line and the band between the lowest and highest run', (e) => { this.showBand = e.target.checked; this.applyBand(); }, true),
+      toggle('chart-band', 'median and range of the runs', 'a dashed median line and the band between the lowest and highest run, at each generation of the runs that reached it', (e) => { this.showBand = e.target.checked; this.applyBand(); }, false),
       h('label', { class: 'inline smooth', title: 'exponential moving average, as TensorBoard smooths' }, 'smoothing ', this.smoothIn, this.smoothOut));
     this.readout = h('div', { class: 'readout', id: 'chart-readout', 'aria-live': 'off' },
       h('span', { class: 'muted small' }, 'Hover a chart: the generation and every run’s value.'));
@@ -127,6 +128,53 @@ export class ChartGroup {
     ctx.restore();
   }
 
+  /**
+   * With smoothing on, each run's raw values as a faint line under its smoothed one (as
+   * TensorBoard draws them), so smoothing never hides where a run really is (a solved run still
+   * touches max_age). Drawn on the canvas after the axes and before the series, clipped to the
+   * plot, following the run's legend entry; the element's data-raw-lines counts the lines drawn.
+   */
+  drawRaw(u, def) {
+    const i = this.boxes.findIndex((b) => b.def === def);
+    const el = i >= 0 ? this.boxes[i].el : null;
+    const c = this.cache.get(def.key);
+    if (!el) return;
+    if (!(this.smooth > 0) || !c) { el.dataset.rawLines = '0'; return; }
+    const ctx = u.ctx;
+    const ratio = uPlot.pxRatio || 1;
+    const { left, top, width, height } = u.bbox;
+    const xs = u.data[0];
+    const x0 = u.scales.x.min;
+    const x1 = u.scales.x.max;
+    let lines = 0;
+    ctx.save();
+    ctx.beginPath();
+    ctx.rect(left, top, width, height);
+    ctx.clip();
+    ctx.globalAlpha = 0.28;
+    ctx.lineWidth = 1 * ratio;
+    c.cols.forEach((col, k) => {
+      const s = u.series[1 + k];
+      if (!s || !s.show) return;
+      ctx.strokeStyle = this.series[k].color;
+      ctx.beginPath();
+      let pen = false;
+      for (let j = 0; j < col.length; j++) {
+        const v = col[j];
+        if (xs[j] < x0 - 1 || xs[j] > x1 + 1) { pen = false; continue; }
+        if (v === null || v === undefined || (this.logY && !(v > 0))) { pen = false; continue; }
+        const x = u.valToPos(xs[j], 'x', true);
+        const y = u.valToPos(v, 'y', true);
+        if (pen) ctx.lineTo(x, y); else ctx.moveTo(x, y);
+        pen = true;
+      }
+      ctx.stroke();
+      lines++;
+    });
+    ctx.restore();
+    el.dataset.rawLines = String(lines);
+  }
+
   /** An empty-state line above the charts (null hides it). */
   setEmpty(text) {
     this.empty.hidden = !text;
@@ -150,7 +198,7 @@ export class ChartGroup {
   columns(def) {
     const { xs, cols } = columnsOf(this.series, def.key);
     let drawn = cols.map((c) => ema(c, this.smooth));
-    const b = band(drawn, this.series.map((s) => Boolean(s.ended)), cols.map(lastIndex), xs.length);
+    const b = band(drawn, xs.length);
     this.cache.set(def.key, { cols, smoothed: drawn, band: b });
     let extra = [b.med, b.lo, b.hi];
     if (this.logY) { drawn = drawn.map(positiveOnly); extra = extra.map(positiveOnly); }
@@ -201,8 +249,9 @@ export class ChartGroup {
       bands: [{ series: [n + 3, n + 2], fill: bandFill }],
       hooks: {
         setCursor: [(u) => self.onCursor(u)],
+        drawAxes: [(u) => self.drawRaw(u, def)],
         draw: [(u) => self.drawLines(u, def)],
-        setSeries: [(u, i, opts) => { if (i === n + 1 && opts && opts.show !== undefined) self.syncBandEdges(u, opts.show); }],
+        setSeries: [(u, i, opts) => { if (i === n + 1 && opts && opts.show !== undefined) self.syncBandEdges(u, opts.show); self.pressed(u); }],
         setScale: [(u, key) => { if (key === 'x') { el.dataset.xmin = String(u.scales.x.min); el.dataset.xmax = String(u.scales.x.max); } }],
       },
     };
@@ -226,6 +275,7 @@ export class ChartGroup {
       const n = this.series.length;
       rows.forEach((row, k) => { if (k >= rows.length - (n > 1 ? 2 : 3)) row.classList.add('band-edge'); });
       if (rows.length >= n + 3) rows[rows.length - 3].title = 'the median of the runs; the band spans the lowest to the highest run';
+      this.accessible(plot, b.def);
       this.mark(b, c);
     });
     this.timed(t0);
@@ -241,6 +291,7 @@ export class ChartGroup {
       // Keep a zoom the user made while new generations arrive.
       const zoomed = this.isZoomed(plot);
       plot.setData([c.xs, ...c.drawn, ...c.extra], !zoomed);
+      this.label(plot, b.def);
       this.mark(b, c);
     });
     this.timed(t0);
@@ -282,6 +333,53 @@ export class ChartGroup {
       renders.push({ group: this.syncKey, points, ms, at: performance.now() });
       if (renders.length > 500) renders.splice(0, renders.length - 500);
     });
+  }
+
+  /**
+   * Keyboard and screen readers: the canvas is an image with a label saying what it draws; the
+   * legend (a layout table of uPlot's) is a row of toggle buttons, reached by Tab and pressed by
+   * Enter or Space as by a click (uPlot's own handler, on the entry's cell).
+   */
+  accessible(plot, def) {
+    plot.ctx.canvas.setAttribute('role', 'img');
+    this.label(plot, def);
+    const legend = plot.root.querySelector('.u-legend');
+    if (!legend) return;
+    legend.setAttribute('role', 'presentation');
+    for (const el of legend.querySelectorAll('tbody, tr, th, td')) el.setAttribute('role', 'presentation');
+    legend.querySelectorAll('.u-series').forEach((row) => {
+      const cell = row.querySelector('th');
+      if (!cell || row.classList.contains('band-edge')) return;
+      cell.tabIndex = 0;
+      cell.setAttribute('role', 'button');
+      cell.setAttribute('aria-label', `${row.textContent.trim()}: show or hide in every chart`);
+      cell.addEventListener('keydown', (e) => {
+        if (e.key !== 'Enter' && e.key !== ' ') return;
+        e.preventDefault();
+        cell.click();
+      });
+    });
+    this.pressed(plot);
+  }
+
+  /** aria-pressed of each legend button: whether its series is drawn. */
+  pressed(u) {
+    // The legend has no row for the x series (legend.live is off): row k is series k + 1.
+    const rows = u.root.querySelectorAll('.u-legend .u-series');
+    const off = u.series.length - rows.length;
+    rows.forEach((row, k) => {
+      const cell = row.querySelector('th[role="button"]');
+      const s = u.series[k + off];
+      if (cell && s) cell.setAttribute('aria-pressed', String(Boolean(s.show)));
+    });
+  }
+
+  /** The canvas's label: the chart, how many series, up to which generation. */
+  label(plot, def) {
+    const xs = plot.data && plot.data[0];
+    const last = xs && xs.length ? xs[xs.length - 1] : 0;
+    const n = this.series.length;
+    plot.ctx.canvas.setAttribute('aria-label', `${def.title} per generation: ${n} ${n === 1 ? 'line' : 'lines'} (${this.series.map((s) => s.label).join(', ')})${last ? `, generations 1 to ${last}` : ', no generation yet'}. The readout below and the CSV download give the values.`);
   }
 
   /** The median's legend entry shows or hides the band's edges with it. */
@@ -336,7 +434,8 @@ export class ChartGroup {
     if (this.series.length > 1) {
       const bands = cached.map((c) => c.band);
       rows.push(h('tr', { class: 'band-row' }, h('th', {}, this.smooth > 0 ? 'median (range), smoothed' : 'median (range)'),
-        bands.map((b) => h('td', { class: 'num' }, b.med[idx] === null ? '–' : `${fmt(b.med[idx])} (${fmt(b.lo[idx])}–${fmt(b.hi[idx])})`))));
+        bands.map((b) => h('td', { class: 'num', dataset: { n: b.n[idx] }, title: `the median, lowest and highest of the ${b.n[idx]} runs that reached generation ${gen}` },
+          b.med[idx] === null ? '–' : `${fmt(b.med[idx])} (${fmt(b.lo[idx])}–${fmt(b.hi[idx])}) · ${b.n[idx]} of ${this.series.length} runs`))));
     }
     this.readout.replaceChildren(h('table', { class: 'readout-table' },
       h('thead', {}, h('tr', {}, h('th', { id: 'readout-generation', dataset: { generation: gen } }, `generation ${gen}`),

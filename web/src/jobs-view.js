@@ -46,7 +46,9 @@ export function mountJobs(root) {
   const table = new SortableTable([
     { key: 'id', label: '#', num: true, value: (j) => j.id, cell: (j) => String(j.id) },
     { key: 'name', label: 'Name', value: (j) => j.name || (j.config && j.config.name) || '',
-      cell: (j) => [h('a', { href: `#/jobs/${j.id}` }, j.name || (j.config && j.config.name) || `job ${j.id}`), h('span', { class: 'muted id-suffix' }, ` #${j.id}`)] },
+      cell: (j) => [h('a', { class: 'job-name', href: `#/jobs/${j.id}` }, j.name || (j.config && j.config.name) || `job ${j.id}`), h('span', { class: 'muted id-suffix' }, ` #${j.id}`),
+        // A study's job says so, linking to the study (issue 29, point 3).
+        j.study ? h('a', { class: 'tag study-link', href: `#/studies/${j.study.id}`, title: `part of study #${j.study.id} (${j.study.study}), arm ${j.study.arm}` }, `study #${j.study.id} · ${j.study.arm}`) : null] },
     { key: 'status', label: 'Status', value: (j) => displayStatus(j), cell: (j) => {
       // While the daemon does not answer, a row's status is only the last one known.
       if (!isDown()) return statusBadge(displayStatus(j));
@@ -59,7 +61,7 @@ export function mountJobs(root) {
     { key: 'best', label: 'Best age', num: true, value: (j) => bestOf(j), cell: (j) => num(bestOf(j), 0) },
     { key: 'solved', label: 'Solved', num: true, value: (j) => solvedRuns(j), cell: (j) => { const s = solvedRuns(j); return s === null ? '–' : `${s}/${runsCount(j)}`; } },
     { key: 'created', label: 'Created', value: (j) => { const d = created(j); return d ? d.getTime() : null; }, cell: (j) => ago(created(j)) },
-  ], { id: 'jobs-table', className: 'jobs', rowAttrs: (job) => ({ class: 'clickable', dataset: { jobId: job.id, status: job.status }, onclick: (ev) => { if (!ev.target.closest('a')) location.hash = `#/jobs/${job.id}`; } }) });
+  ], { id: 'jobs-table', className: 'jobs', rowKey: (j) => j.id, rowAttrs: (job) => ({ class: 'clickable', dataset: { jobId: job.id, status: job.status }, onclick: (ev) => { if (!ev.target.closest('a')) location.hash = `#/jobs/${job.id}`; } }) });
   const status = h('p', { class: 'muted small', id: 'jobs-status' }, 'Loading…');
   const filter = h('select', { id: 'jobs-filter', 'aria-label': 'Filter by status', onchange: () => { pagesWanted = 1; refresh(); } },
     ['', 'queued', 'running', 'completed', 'cancelled', 'failed'].map((s) => h('option', { value: s }, s || 'all statuses')));

@@ -39,7 +39,7 @@ export class Replay {
     this.k = 0;
     this.timer = null;
     this.speed = 10;
-    this.grid = h('div', { class: 'grid replay-grid', id: 'replay-grid', 'aria-label': 'Replay world' });
+    this.grid = h('div', { class: 'grid replay-grid', id: 'replay-grid', role: 'img', 'aria-label': 'Replay world' });
     this.stepEl = h('span', { id: 'replay-step', class: 'big mono' }, '0');
     this.ageEl = h('span', { id: 'replay-age', class: 'mono' }, '0');
     this.actionEl = h('span', { id: 'replay-action', class: 'action' }, '–');
@@ -122,7 +122,7 @@ export class Replay {
       }
     }
     this.cells = cells;
-    this.agent = h('div', { class: 'agent', id: 'replay-agent', 'aria-label': 'agent' });
+    this.agent = h('div', { class: 'agent', id: 'replay-agent', role: 'img', 'aria-label': 'agent' });
     this.grid.replaceChildren(...cells);
     this.slider.max = String(this.last());
     this.ageEl.textContent = String(this.model.age);
@@ -248,7 +248,7 @@ function compass(g) {
     const s = sensedCell(n);
     const [r, c] = at[n.way];
     put(r, c, h('div', {
-      class: `sense-cell ${s.kind}`, title: `${n.way}: ${s.words}`, 'aria-label': `${n.way}: ${s.words}`,
+      class: `sense-cell ${s.kind}`, title: `${n.way}: ${s.words}`,
       dataset: { way: n.way, home: n.home, energy: n.energy_cell, full: n.full_energy_cell },
     }, s.text));
   }
@@ -264,7 +264,7 @@ function scentTable(scents) {
   const short = { here: 'here', north: 'N', east: 'E', south: 'S', west: 'W' };
   return h('div', { class: 'senses-block' }, h('div', { class: 'senses-label' }, 'Scents'),
     h('table', { class: 'scent-table', id: 'senses-scents' },
-      h('thead', {}, h('tr', {}, h('th', {}, ''), ways.map((w) => h('th', { scope: 'col', title: w }, short[w])))),
+      h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, h('span', { class: 'sr-only' }, 'Scent')), ways.map((w) => h('th', { scope: 'col', title: w }, short[w])))),
       h('tbody', {}, scents.map((s) => {
         const best = Math.max(...WAYS.map((w) => s[w]));
         return h('tr', { dataset: { scent: s.kind } }, h('th', { scope: 'row' }, s.label),
