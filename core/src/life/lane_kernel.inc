@@ -28,20 +28,94 @@ struct Lane {
   int last = -1;  // the previous step's action (the last_action sense), -1 before the first
 };
 
-// Lane loads and clears write through plain double pointers: a store into one element of a
-// vector in memory would read and rewrite the whole vector.
+// Which lanes a batched write touches: all ones in a lane's element for the lanes written.
+using Mask = long long __attribute__((vector_size(kLanes * sizeof(double))));
+
+// One stage of the transposition of kLanes rows of kLanes doubles: rows i and i + B (i / B even)
+// become lo (the first B of each 2B elements from a, the next B from c's first) and hi.
+template <int B, std::size_t... P>
+ALA_TARGET inline void transpose_stage(Vec* r, std::index_sequence<P...>) {
+  for (int i = 0; i < kLanes; ++i) {
+    if ((i / B) % 2 != 0) continue;
+    const Vec a = r[i], c = r[i + B];
+    r[i] = __builtin_shufflevector(a, c, (P % (2 * B) < B ? P : P - B + kLanes)...);
+    r[i + B] = __builtin_shufflevector(a, c, (P % (2 * B) < B ? P + B : P + kLanes)...);
+  }
+}
+
+// r[i][j] becomes r[j][i].
+ALA_TARGET inline void transpose(Vec* r) {
+  using Seq = std::make_index_sequence<kLanes>;
+  transpose_stage<1>(r, Seq{});
+  if constexpr (kLanes > 2) transpose_stage<2>(r, Seq{});
+  if constexpr (kLanes > 4) transpose_stage<4>(r, Seq{});
+}
+
+// Interleaves n genes from `from` of the lanes in `lanes` (src[l]: lane l's genome) into dst:
+// dst[k][l] = src[l][from + k]. The other lanes keep their values. kLanes genes at a time, by a
+// transposition in registers: a lane at a time, the genes would be n scalar stores a lane (a
+// store into one element of a vector in memory would read and rewrite the whole vector).
+ALA_TARGET inline void interleave(const double* const* src, unsigned lanes, std::size_t from,
+                                  std::size_t n, Vec* dst) {
+  if (lanes == 0) return;
+  constexpr unsigned kAll = (1u << kLanes) - 1;
+  const double* any = src[__builtin_ctz(lanes)];
+  const double* row[kLanes];
+  Mask m;
+  for (int l = 0; l < kLanes; ++l) {
+    const bool on = (lanes >> l) & 1u;
+    row[l] = (on ? src[l] : any) + from;
+    m[l] = on ? -1 : 0;
+  }
+  std::size_t k = 0;
+  for (; k + kLanes <= n; k += kLanes) {
+    Vec r[kLanes];
+    for (int l = 0; l < kLanes; ++l) std::memcpy(&r[l], row[l] + k, sizeof(Vec));
+    transpose(r);
+    if (lanes == kAll) {
+      for (int j = 0; j < kLanes; ++j) dst[k + std::size_t(j)] = r[j];
+    } else {
+      for (int j = 0; j < kLanes; ++j) {
+        Vec& d = dst[k + std::size_t(j)];
+        d = m ? r[j] : d;
+      }
+    }
+  }
+  double* out = reinterpret_cast<double*>(dst);
+  for (int l = 0; l < kLanes; ++l) {
+    if (!((lanes >> l) & 1u)) continue;
+    for (std::size_t g = k; g < n; ++g) out[g * kLanes + std::size_t(l)] = row[l][g];
+  }
+}
+
+// Zeroes n vectors of dst in the given lanes.
+ALA_TARGET inline void clear_lanes(unsigned lanes, std::size_t n, Vec* dst) {
+  if (lanes == 0) return;
+  Mask m;
+  for (int l = 0; l < kLanes; ++l) m[l] = (lanes >> l) & 1u ? -1 : 0;
+  const Vec zero{};
+  for (std::size_t k = 0; k < n; ++k) dst[k] = m ? zero : dst[k];
+}
+
+// The lanes that took a new life (or went idle) during a step, and whose weights and context
+// are written, all lanes together, before the next step (interleave above).
+struct Pending {
+  unsigned genome = 0;   // lanes that need their genome's weights
+  unsigned context = 0;  // lanes that start a life: the context takes the genome's c0
+  unsigned idle = 0;     // lanes that went idle: weights and context zeroed
+  const double* genes[kLanes] = {};
+};
+
 // Life j is genome j / trial_count in trial j % trial_count; a lane that already holds the
-// genome's weights (its previous life was the same genome's) keeps them.
-ALA_TARGET inline void load_lane(const KernelArgs& a, Lane* lanes, int l, std::size_t life) {
+// genome's weights (its previous life was the same genome's) keeps them. The weights and the
+// context are written later, for every pending lane at once (flush).
+ALA_TARGET inline void load_lane(const KernelArgs& a, Lane* lanes, int l, std::size_t life,
+                                 Pending& p) {
   const std::size_t genome = life / a.trial_count;
   const Trial& trial = a.trials[life % a.trial_count];
-  const double* genes = a.genomes[genome];
-  if (lanes[l].genome != genome) {
-    double* w = a.weights + l;
-    for (std::size_t g = 0; g < a.length; ++g) w[g * kLanes] = genes[g];
-  }
-  double* c = a.context_buffer + l;
-  for (int k = 0; k < a.context; ++k) c[k * kLanes] = genes[a.context_init + k];
+  p.genes[l] = a.genomes[genome];
+  if (lanes[l].genome != genome) p.genome |= 1u << l;
+  p.context |= 1u << l;
   int* full = a.full_from + l * a.energy_cells;
   for (int e = 0; e < a.energy_cells; ++e) full[e] = 0;
   if (a.variables > 0) {
@@ -55,26 +129,34 @@ ALA_TARGET inline void load_lane(const KernelArgs& a, Lane* lanes, int l, std::s
 }
 
 // An idle lane senses a valid cell of the first world with zero weights; its values are unused.
-ALA_TARGET inline void clear_lane(const KernelArgs& a, Lane* lanes, int l) {
-  double* w = a.weights + l;
-  for (std::size_t g = 0; g < a.length; ++g) w[g * kLanes] = 0.0;
-  double* c = a.context_buffer + l;
-  for (int k = 0; k < a.context; ++k) c[k * kLanes] = 0.0;
+ALA_TARGET inline void clear_lane(const KernelArgs& a, Lane* lanes, int l, Pending& p) {
+  p.idle |= 1u << l;
   lanes[l] = Lane{};
   lanes[l].w = a.worlds;
+}
+
+// Writes the pending lanes' weights and contexts.
+ALA_TARGET inline void flush(const KernelArgs& a, Pending& p) {
+  Vec* weights = reinterpret_cast<Vec*>(a.weights);
+  Vec* ctx = reinterpret_cast<Vec*>(a.context_buffer);
+  interleave(p.genes, p.genome, 0, a.length, weights);
+  interleave(p.genes, p.context, a.context_init, std::size_t(a.context), ctx);
+  clear_lanes(p.idle, a.length, weights);
+  clear_lanes(p.idle, std::size_t(a.context), ctx);
+  p.genome = p.context = p.idle = 0;
 }
 
 // Gives lane l its next life, or returns false when none is left. With many genomes of several
 // lives each, a lane lives all of one genome's lives in turn, loading its weights once; with few
 // genomes (a test of one genome), lives are dealt in order so that every lane stays busy.
 ALA_TARGET inline bool take_next(const KernelArgs& a, Lane* lanes, int l, std::size_t& next,
-                                 bool by_genome) {
+                                 bool by_genome, Pending& p) {
   if (by_genome && lanes[l].busy && (lanes[l].life + 1) % a.trial_count != 0) {
-    load_lane(a, lanes, l, lanes[l].life + 1);
+    load_lane(a, lanes, l, lanes[l].life + 1, p);
     return true;
   }
   if (next >= a.count) return false;
-  load_lane(a, lanes, l, next);
+  load_lane(a, lanes, l, next, p);
   next += by_genome ? a.trial_count : 1;
   return true;
 }
@@ -249,13 +331,15 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
       a.trial_count > 1 && a.count / a.trial_count >= std::size_t(kLanes);
   std::size_t next = 0;
   int busy = 0;
+  Pending pending;
   for (int l = 0; l < kLanes; ++l) {
-    if (take_next(a, lanes, l, next, by_genome)) {
+    if (take_next(a, lanes, l, next, by_genome, pending)) {
       ++busy;
     } else {
-      clear_lane(a, lanes, l);
+      clear_lane(a, lanes, l, pending);
     }
   }
+  flush(a, pending);
 
   std::uint64_t steps = 0;
   while (busy > 0) {
@@ -416,11 +500,13 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
       if (!dead) continue;
       a.lives[s.life] = Life{s.age, cause, variable};
       steps += std::uint64_t(s.age);
-      if (!take_next(a, lanes, l, next, by_genome)) {
-        clear_lane(a, lanes, l);
+      if (!take_next(a, lanes, l, next, by_genome, pending)) {
+        clear_lane(a, lanes, l, pending);
         --busy;
       }
     }
+    // Once every lane is idle nothing reads them again.
+    if (busy > 0) flush(a, pending);
   }
   return steps;
 }

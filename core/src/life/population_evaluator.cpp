@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <new>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "network/activation.hpp"
