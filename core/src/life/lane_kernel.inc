@@ -43,12 +43,32 @@ ALA_TARGET inline void transpose_stage(Vec* r, std::index_sequence<P...>) {
   }
 }
 
-// r[i][j] becomes r[j][i].
-ALA_TARGET inline void transpose(Vec* r) {
+// r[i][j] = row[j][k + i], for i, j < kLanes. The transposition swaps, bit by bit, the bits of
+// an element's row with those of its place in the row; the swaps commute, so the last one is done
+// by the loads (halves of two rows, side by side) and the others by shuffles (two for four lanes,
+// two of three for eight).
+using Half = double __attribute__((vector_size(kLanes * sizeof(double) / 2)));
+template <std::size_t... P>
+ALA_TARGET inline Vec halves(const double* a, const double* b, std::index_sequence<P...>) {
+  Half x, y;
+  std::memcpy(&x, a, sizeof x);
+  std::memcpy(&y, b, sizeof y);
+  return __builtin_shufflevector(x, y, P...);
+}
+ALA_TARGET inline void load_transposed(const double* const* row, std::size_t k, Vec* r) {
   using Seq = std::make_index_sequence<kLanes>;
-  transpose_stage<1>(r, Seq{});
-  if constexpr (kLanes > 2) transpose_stage<2>(r, Seq{});
-  if constexpr (kLanes > 4) transpose_stage<4>(r, Seq{});
+  if constexpr (kLanes == 2) {
+    for (int l = 0; l < kLanes; ++l) std::memcpy(&r[l], row[l] + k, sizeof(Vec));
+    transpose_stage<1>(r, Seq{});
+  } else {
+    constexpr int h = kLanes / 2;
+    for (int i = 0; i < h; ++i) {
+      r[i] = halves(row[i] + k, row[i + h] + k, Seq{});
+      r[i + h] = halves(row[i] + k + h, row[i + h] + k + h, Seq{});
+    }
+    transpose_stage<1>(r, Seq{});
+    if constexpr (kLanes > 4) transpose_stage<2>(r, Seq{});
+  }
 }
 
 // Interleaves n genes from `from` of the lanes in `lanes` (src[l]: lane l's genome) into dst:
@@ -70,8 +90,7 @@ ALA_TARGET inline void interleave(const double* const* src, unsigned lanes, std:
   std::size_t k = 0;
   for (; k + kLanes <= n; k += kLanes) {
     Vec r[kLanes];
-    for (int l = 0; l < kLanes; ++l) std::memcpy(&r[l], row[l] + k, sizeof(Vec));
-    transpose(r);
+    load_transposed(row, k, r);
     if (lanes == kAll) {
       for (int j = 0; j < kLanes; ++j) dst[k + std::size_t(j)] = r[j];
     } else {

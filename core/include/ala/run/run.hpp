@@ -140,8 +140,10 @@ class Run {
   friend struct CheckpointCodec;
 };
 
-// Genome ranges of this size are the unit of parallel evaluation.
-inline constexpr std::size_t kEvaluationChunk = 25;
+// Genome ranges of this size are the unit of parallel evaluation: a multiple of every kernel's
+// lanes (2, 4, 8), so that a chunk of short lives (ten steps each) keeps every lane busy to its
+// end (with 25, the last ten steps of a chunk lived one genome in eight lanes).
+inline constexpr std::size_t kEvaluationChunk = 32;
 
 // Phase 1 of several runs at once: every genome of every run in `runs`, in chunks of
 // kEvaluationChunk spread over `pool` (Run::step and Job::step both evaluate this way).
