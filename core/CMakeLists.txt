@@ -18,6 +18,7 @@ add_library(ala_core
   src/life/life_record.cpp
   src/life/population_evaluator.cpp
   src/life/reference_life.cpp
+  src/life/sense_tables.cpp
   src/life/survival_bound.cpp
   src/life/trial.cpp
   src/network/network_shape.cpp

@@ -258,31 +258,13 @@ ALA_TARGET inline void feed_block(const Vec* w, const Vec* b, const Vec* in, int
   }
 }
 
-// The distance from cell c to the nearest full energy cell of lane l's world, or -1: over the
-// world's energy cells, the topology's distance computed as World::distance computes it.
-ALA_TARGET inline int nearest_full(const KernelWorld& w, const int* full_from, int age, int c) {
-  const int row = c / w.cols, col = c % w.cols;
-  int best = -1;
-  for (int e = 0; e < w.energy_count; ++e) {
-    if (age + 1 < full_from[e]) continue;
-    const int to = w.energy_cell[e];
-    int dr = row - to / w.cols, dc = col - to % w.cols;
-    dr = dr < 0 ? -dr : dr;
-    dc = dc < 0 ? -dc : dc;
-    if (w.torus) {
-      dr = dr < w.rows - dr ? dr : w.rows - dr;
-      dc = dc < w.cols - dc ? dc : w.cols - dc;
-    }
-    const int d = dr + dc;
-    if (best < 0 || d < best) best = d;
-  }
-  return best;
-}
-
 // The further senses of lane l (senses.hpp), from input a.sense_input on, as the reference
 // senses them.
-ALA_TARGET inline void sense_further(const KernelArgs& a, const Lane& s, const KernelWorld& w,
-                                     const int* full_from, int cell, Vec* x, int l) {
+// `drive`: the lane's driving level (driving_levels). Inlined into the step: as a call a lane,
+// its arguments cost more than the neighbours' flags.
+ALA_TARGET inline __attribute__((always_inline)) void sense_further(
+    const KernelArgs& a, const Lane& s, const KernelWorld& w, const int* full_from, int cell,
+    Vec* x, int l, int drive) {
   static_assert(kMaxVariables <= 8);
   int j = a.sense_input;
   const int* p = w.probe + cell * 4;
@@ -296,16 +278,26 @@ ALA_TARGET inline void sense_further(const KernelArgs& a, const Lane& s, const K
       x[j++][l] = e >= 0 && s.age + 1 >= full_from[e] ? 1.0 : 0.0;
     }
   if (a.senses.smell) {
-    for (int d = 0; d < 5; ++d)
-      x[j++][l] = scent(nearest_full(w, full_from, s.age, probes[d]), w.rows, w.cols);
+    // The scent of the nearest full energy cell, from the distances to every energy cell (a
+    // table: no division in the step) and the scent of each distance (a table too).
+    const int E = w.energy_count;
+    bool full[64];
+    const bool few = E <= 64;
+    if (few)
+      for (int e = 0; e < E; ++e) full[e] = s.age + 1 >= full_from[e];
+    for (int d = 0; d < 5; ++d) {
+      const int* to = w.energy_cell_distance + probes[d] * E;
+      int best = -1;
+      for (int e = 0; e < E; ++e) {
+        if (!(few ? full[e] : s.age + 1 >= full_from[e])) continue;
+        if (best < 0 || to[e] < best) best = to[e];
+      }
+      x[j++][l] = best < 0 ? 0.0 : w.scent_of[best];
+    }
     for (int d = 0; d < 5; ++d) x[j++][l] = w.energy_scent[probes[d]];
     for (int d = 0; d < 5; ++d) x[j++][l] = w.home_scent[probes[d]];
   }
   if (a.senses.drive) {
-    double maxima[kMaxVariables];
-    for (int v = 0; v < a.variables; ++v) maxima[v] = a.vars[v].max;
-    const int drive = driving_level(s.energy, a.max_energy, s.maintenance, a.max_maintenance,
-                                    a.levels + l * kMaxVariables, maxima, a.variables);
     const int* table = drive == 0   ? w.energy_distance
                        : drive == 1 ? w.home_distance
                                     : w.variable_distance + (drive - 2) * w.rows * w.cols;
@@ -318,6 +310,32 @@ ALA_TARGET inline void sense_further(const KernelArgs& a, const Lane& s, const K
   }
   if (a.senses.last_action)
     for (int k = 0; k < 5; ++k) x[j++][l] = s.last == k ? 1.0 : 0.0;
+}
+
+// driving_level (senses.hpp) of every lane at once: in each lane the same divisions and
+// comparisons in the same order, so the same level; a division a lane in scalar code costs
+// more than the rest of the drive sense.
+ALA_TARGET inline void driving_levels(const KernelArgs& a, const Lane* lanes, int* drive) {
+  Vec energy, maintenance;
+  for (int l = 0; l < kLanes; ++l) {
+    energy[l] = lanes[l].energy;
+    maintenance[l] = lanes[l].maintenance;
+  }
+  Vec low = energy / (Vec{} + a.max_energy);
+  Mask which{};
+  const Vec m = maintenance / (Vec{} + a.max_maintenance);
+  Mask lower = m < low;
+  which = lower ? Mask{} + 1 : which;
+  low = lower ? m : low;
+  for (int v = 0; v < a.variables; ++v) {
+    Vec level;
+    for (int l = 0; l < kLanes; ++l) level[l] = a.levels[l * kMaxVariables + v];
+    const Vec share = level / (Vec{} + a.vars[v].max);
+    lower = share < low;
+    which = lower ? Mask{} + (2 + v) : which;
+    low = lower ? share : low;
+  }
+  for (int l = 0; l < kLanes; ++l) drive[l] = int(which[l]);
 }
 
 // The first further variable that ran out, or -1.
@@ -372,6 +390,8 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
     Cell here[kLanes];
     int here_slot[kLanes];  // with further variables: the cell's slot, or -1; and full or not
     bool on_full_var[kLanes];
+    int drive[kLanes];
+    if (Dims::body && a.senses.drive) driving_levels(a, lanes, drive);
     for (int l = 0; l < kLanes; ++l) {
       const Lane& s = lanes[l];
       const KernelWorld& w = *s.w;
@@ -397,7 +417,7 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
           if (kv.regrowth_delay > 0) x[++j][l] = v == k && on_full_var[l] ? 1.0 : 0.0;
           x[j + 1][l] = level[k];
         }
-        if (a.sensing) sense_further(a, s, w, full_from + l * cells, cell, x, l);
+        if (a.sensing) sense_further(a, s, w, full_from + l * cells, cell, x, l, drive[l]);
       }
     }
 

@@ -80,6 +80,10 @@ struct KernelWorld {
   const double* home_scent = nullptr;
   const int* energy_cell = nullptr;
   int energy_count = 0;
+  // energy_cell_distance[cell * energy_count + e]: the distance to energy cell e; scent_of[d]:
+  // the scent at distance d (SenseTables).
+  const int* energy_cell_distance = nullptr;
+  const double* scent_of = nullptr;
   // For the drive sense: per cell the distance to the nearest energy cell, home, cell of
   // variable v ([v * cells + cell]); -1 for none.
   const int* energy_distance = nullptr;
@@ -135,63 +139,6 @@ struct KernelArgs {
   bool sensing;
   Senses senses;
   int sense_input;
-};
-
-// What the senses of one world read that never changes during a life: where each move leads,
-// and the scents of all energy cells and of home on every cell, found by a breadth-first search
-// over the topology's moves from every such cell at once (so that the distances are the
-// topology's, as World::distance gives them).
-struct SenseTables {
-  std::vector<int> probe;
-  std::vector<double> energy_scent, home_scent;
-  // Per cell the distance (-1: none) to the nearest energy cell, home, and cell of variable v
-  // ([v * cells + cell]), for the drive sense.
-  std::vector<int> energy_distance, home_distance, variable_distance;
-  std::vector<int> energy_cell;
-
-  SenseTables() = default;
-  SenseTables(const World& w, int variables) {
-    const int n = w.rows() * w.cols();
-    probe.resize(std::size_t(n) * 4);
-    for (int c = 0; c < n; ++c)
-      for (int d = 0; d < 4; ++d) {
-        int r = c / w.cols(), col = c % w.cols();
-        w.move(Action(d + 1), r, col);
-        probe[std::size_t(c) * 4 + std::size_t(d)] = r * w.cols() + col;
-      }
-    energy_cell.resize(std::size_t(w.energy_cells()));
-    for (int c = 0; c < n; ++c)
-      if (w.cells()[c] == Cell::energy) energy_cell[std::size_t(w.energy_indices()[c])] = c;
-    energy_distance = distances(w, [&](int c) { return w.cells()[c] == Cell::energy; });
-    home_distance = distances(w, [&](int c) { return w.cells()[c] == Cell::home; });
-    for (int v = 0; v < variables; ++v) {
-      const std::vector<int> one = distances(w, [&](int c) { return w.variables()[c] == v; });
-      variable_distance.insert(variable_distance.end(), one.begin(), one.end());
-    }
-    for (int d : energy_distance) energy_scent.push_back(scent(d, w.rows(), w.cols()));
-    for (int d : home_distance) home_scent.push_back(scent(d, w.rows(), w.cols()));
-  }
-
- private:
-  template <class Is>
-  std::vector<int> distances(const World& w, Is is) const {
-    const int n = w.rows() * w.cols();
-    std::vector<int> d(std::size_t(n), -1), queue;
-    for (int c = 0; c < n; ++c)
-      if (is(c)) {
-        d[std::size_t(c)] = 0;
-        queue.push_back(c);
-      }
-    for (std::size_t q = 0; q < queue.size(); ++q)
-      for (int k = 0; k < 4; ++k) {
-        const int to = probe[std::size_t(queue[q]) * 4 + std::size_t(k)];
-        if (d[std::size_t(to)] < 0) {
-          d[std::size_t(to)] = d[std::size_t(queue[q])] + 1;
-          queue.push_back(to);
-        }
-      }
-    return d;
-  }
 };
 
 namespace baseline {
@@ -257,7 +204,14 @@ struct PopulationEvaluator::Impl {
     }
     int cells = 1;
     const bool sensing = !e.agent.senses.paper();
-    if (sensing) sense_tables.resize(e.worlds.size());
+    // The Environment's tables, or (for an Environment whose worlds or senses were changed
+    // after it was built) tables of the evaluator's own.
+    const bool own = sensing && e.sense_tables.size() != e.worlds.size();
+    if (own) {
+      for (const World& w : e.worlds)
+        own_tables.emplace_back(w, int(e.agent.variables.size()));
+    }
+    const std::vector<SenseTables>& tables = own ? own_tables : e.sense_tables;
     for (std::size_t i = 0; i < e.worlds.size(); ++i) {
       const World& w = e.worlds[i];
       const WorldConfig& wc = e.world_configs[i];
@@ -266,8 +220,7 @@ struct PopulationEvaluator::Impl {
                     wc.maintenance_per_home, wc.energy_regrowth_delay,
                     w.variables(), w.variable_slots()};
       if (sensing) {
-        SenseTables& t = sense_tables[i];
-        t = SenseTables(w, int(e.agent.variables.size()));
+        const SenseTables& t = tables[i];
         k.probe = t.probe.data();
         k.energy_scent = t.energy_scent.data();
         k.home_scent = t.home_scent.data();
@@ -276,6 +229,8 @@ struct PopulationEvaluator::Impl {
         k.home_distance = t.home_distance.data();
         k.variable_distance = t.variable_distance.data();
         k.energy_count = int(t.energy_cell.size());
+        k.energy_cell_distance = t.energy_cell_distance.data();
+        k.scent_of = t.scent_of.data();
       }
       worlds.push_back(k);
       cells = std::max(cells, w.energy_cells());
@@ -336,7 +291,7 @@ struct PopulationEvaluator::Impl {
   std::vector<std::size_t> layer_w, layer_b;
   std::vector<Activation> layer_activation;
   std::vector<KernelWorld> worlds;
-  std::vector<SenseTables> sense_tables;  // per world, with further senses only
+  std::vector<SenseTables> own_tables;  // see the constructor; mostly empty
   int energy_cells = 1;
   std::vector<int> full_from;
   std::vector<KernelVariable> vars;

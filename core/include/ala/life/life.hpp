@@ -16,6 +16,7 @@
 
 #include "ala/agent/agent_config.hpp"
 #include "ala/input/names.hpp"
+#include "ala/life/sense_tables.hpp"
 #include "ala/life/trial.hpp"
 #include "ala/network/network_shape.hpp"
 #include "ala/world/world.hpp"
@@ -84,6 +85,9 @@ struct Environment {
 
   std::vector<World> worlds;
   std::vector<WorldConfig> world_configs;
+  // Per world, with further senses (agent.senses) only, else empty: what the fast evaluator's
+  // senses read, built here once rather than for every chunk of genomes it lives.
+  std::vector<SenseTables> sense_tables;
   AgentConfig agent;
   NetworkConfig network;
   Aggregate aggregate = Aggregate::mean;

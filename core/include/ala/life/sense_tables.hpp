@@ -1,0 +1,34 @@
+// SenseTables hold what the further senses (senses.hpp) of one world read that never changes
+// during a life: where each move leads, each cell's distance to every energy cell, the nearest
+// energy cell, home and variable cell, and the scents those distances give. The fast evaluator
+// reads them every step; an Environment builds them once per world (not once per chunk of
+// genomes), and only with further senses. Plain values; thread-safe to share.
+#pragma once
+
+#include <vector>
+
+#include "ala/world/world.hpp"
+
+namespace ala {
+
+struct SenseTables {
+  SenseTables() = default;
+  // `variables`: the agent's further variables (agent.variables), for the drive sense.
+  SenseTables(const World& w, int variables);
+
+  // probe[cell * 4 + d]: the cell a move north, east, south, west (d = 0..3) reaches.
+  std::vector<int> probe;
+  // The cell of each energy cell, in World::energy_indices() order.
+  std::vector<int> energy_cell;
+  // energy_cell_distance[cell * energy_cells + e]: World::distance from cell to energy cell e.
+  std::vector<int> energy_cell_distance;
+  // scent_of[d] = scent(d, rows, cols) for every distance d a world of this size can have.
+  std::vector<double> scent_of;
+  // Per cell the distance (-1: none) to the nearest energy cell, home, and cell of variable v
+  // ([v * cells + cell]), found by a breadth-first search over the topology's moves from every
+  // such cell at once; and the scents of all energy cells and of home on each cell.
+  std::vector<int> energy_distance, home_distance, variable_distance;
+  std::vector<double> energy_scent, home_scent;
+};
+
+}  // namespace ala

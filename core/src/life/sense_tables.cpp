@@ -1,0 +1,61 @@
+// SenseTables (sense_tables.hpp): built once per world.
+#include "ala/life/sense_tables.hpp"
+
+#include "ala/agent/senses.hpp"
+
+namespace ala {
+namespace {
+
+// Breadth-first distances over the moves in `probe` from every cell where `is` holds.
+template <class Is>
+std::vector<int> distances(const World& w, const std::vector<int>& probe, Is is) {
+  const int n = w.rows() * w.cols();
+  std::vector<int> d(std::size_t(n), -1), queue;
+  for (int c = 0; c < n; ++c)
+    if (is(c)) {
+      d[std::size_t(c)] = 0;
+      queue.push_back(c);
+    }
+  for (std::size_t q = 0; q < queue.size(); ++q)
+    for (int k = 0; k < 4; ++k) {
+      const int to = probe[std::size_t(queue[q]) * 4 + std::size_t(k)];
+      if (d[std::size_t(to)] < 0) {
+        d[std::size_t(to)] = d[std::size_t(queue[q])] + 1;
+        queue.push_back(to);
+      }
+    }
+  return d;
+}
+
+}  // namespace
+
+SenseTables::SenseTables(const World& w, int variables) {
+  const int n = w.rows() * w.cols();
+  probe.resize(std::size_t(n) * 4);
+  for (int c = 0; c < n; ++c)
+    for (int d = 0; d < 4; ++d) {
+      int r = c / w.cols(), col = c % w.cols();
+      w.move(Action(d + 1), r, col);
+      probe[std::size_t(c) * 4 + std::size_t(d)] = r * w.cols() + col;
+    }
+  energy_cell.resize(std::size_t(w.energy_cells()));
+  for (int c = 0; c < n; ++c)
+    if (w.cells()[c] == Cell::energy) energy_cell[std::size_t(w.energy_indices()[c])] = c;
+  energy_cell_distance.reserve(std::size_t(n) * energy_cell.size());
+  for (int c = 0; c < n; ++c)
+    for (const int to : energy_cell)
+      energy_cell_distance.push_back(
+          w.distance(c / w.cols(), c % w.cols(), to / w.cols(), to % w.cols()));
+  for (int d = 0; d <= w.rows() + w.cols(); ++d) scent_of.push_back(scent(d, w.rows(), w.cols()));
+  energy_distance = distances(w, probe, [&](int c) { return w.cells()[c] == Cell::energy; });
+  home_distance = distances(w, probe, [&](int c) { return w.cells()[c] == Cell::home; });
+  for (int v = 0; v < variables; ++v) {
+    const std::vector<int> one =
+        distances(w, probe, [&](int c) { return w.variables()[c] == v; });
+    variable_distance.insert(variable_distance.end(), one.begin(), one.end());
+  }
+  for (int d : energy_distance) energy_scent.push_back(scent(d, w.rows(), w.cols()));
+  for (int d : home_distance) home_scent.push_back(scent(d, w.rows(), w.cols()));
+}
+
+}  // namespace ala
