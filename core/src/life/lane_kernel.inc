@@ -269,44 +269,44 @@ ALA_TARGET inline __attribute__((always_inline)) void sense_further(
   int j = a.sense_input;
   const int* p = w.probe + cell * 4;
   const int probes[5] = {cell, p[0], p[1], p[2], p[3]};
+  // Which energy cells are full now, as bits (with few energy cells: the tables are indexed
+  // by them, so that neither sense loops over the energy cells).
+  const int E = w.energy_count;
+  const bool masked = w.full_scent != nullptr;
+  unsigned full = 0;
+  if (masked)
+    for (int e = 0; e < E; ++e) full |= unsigned(s.age + 1 >= full_from[e]) << e;
   if (a.senses.neighbours)
     for (int d = 1; d < 5; ++d) {
       const int c = probes[d];
       const int e = w.energy_index[c];
       x[j++][l] = w.cells[c] == Cell::home ? 1.0 : 0.0;
       x[j++][l] = e >= 0 ? 1.0 : 0.0;
-      x[j++][l] = e >= 0 && s.age + 1 >= full_from[e] ? 1.0 : 0.0;
+      const bool is_full = e >= 0 && (masked ? (full >> e) & 1u : s.age + 1 >= full_from[e]);
+      x[j++][l] = is_full ? 1.0 : 0.0;
     }
   if (a.senses.smell) {
-    // The scent of the nearest full energy cell, from the distances to every energy cell (a
-    // table: no division in the step) and the scent of each distance (a table too).
-    const int E = w.energy_count;
-    bool full[64];
-    const bool few = E <= 64;
-    if (few)
-      for (int e = 0; e < E; ++e) full[e] = s.age + 1 >= full_from[e];
-    for (int d = 0; d < 5; ++d) {
-      const int* to = w.energy_cell_distance + probes[d] * E;
-      int best = -1;
-      for (int e = 0; e < E; ++e) {
-        if (!(few ? full[e] : s.age + 1 >= full_from[e])) continue;
-        if (best < 0 || to[e] < best) best = to[e];
+    if (masked) {
+      const double* f = w.full_scent + ((std::size_t(cell) << E) + full) * 5;
+      for (int d = 0; d < 5; ++d) x[j++][l] = f[d];
+    } else {
+      // The scent of the nearest full energy cell, from the distances to every energy cell.
+      for (int d = 0; d < 5; ++d) {
+        const int* to = w.energy_cell_distance + probes[d] * E;
+        int best = -1;
+        for (int e = 0; e < E; ++e) {
+          if (s.age + 1 < full_from[e]) continue;
+          if (best < 0 || to[e] < best) best = to[e];
+        }
+        x[j++][l] = best < 0 ? 0.0 : w.scent_of[best];
       }
-      x[j++][l] = best < 0 ? 0.0 : w.scent_of[best];
     }
     for (int d = 0; d < 5; ++d) x[j++][l] = w.energy_scent[probes[d]];
     for (int d = 0; d < 5; ++d) x[j++][l] = w.home_scent[probes[d]];
   }
   if (a.senses.drive) {
-    const int* table = drive == 0   ? w.energy_distance
-                       : drive == 1 ? w.home_distance
-                                    : w.variable_distance + (drive - 2) * w.rows * w.cols;
-    int least = -1;
-    for (int d = 0; d < 5; ++d) {
-      const int at = table[probes[d]];
-      if (at >= 0 && (least < 0 || at < least)) least = at;
-    }
-    for (int d = 0; d < 5; ++d) x[j++][l] = least >= 0 && table[probes[d]] == least ? 1.0 : 0.0;
+    const unsigned bits = w.drive_flags[cell * (2 + a.variables) + drive];
+    for (int d = 0; d < 5; ++d) x[j++][l] = (bits >> d) & 1u ? 1.0 : 0.0;
   }
   if (a.senses.last_action)
     for (int k = 0; k < 5; ++k) x[j++][l] = s.last == k ? 1.0 : 0.0;

@@ -84,6 +84,8 @@ struct KernelWorld {
   // the scent at distance d (SenseTables).
   const int* energy_cell_distance = nullptr;
   const double* scent_of = nullptr;
+  const unsigned char* drive_flags = nullptr;
+  const double* full_scent = nullptr;  // null with more than kMaskedEnergyCells energy cells
   // For the drive sense: per cell the distance to the nearest energy cell, home, cell of
   // variable v ([v * cells + cell]); -1 for none.
   const int* energy_distance = nullptr;
@@ -231,6 +233,8 @@ struct PopulationEvaluator::Impl {
         k.energy_count = int(t.energy_cell.size());
         k.energy_cell_distance = t.energy_cell_distance.data();
         k.scent_of = t.scent_of.data();
+        k.drive_flags = t.drive_flags.data();
+        k.full_scent = t.full_scent.empty() ? nullptr : t.full_scent.data();
       }
       worlds.push_back(k);
       cells = std::max(cells, w.energy_cells());

@@ -56,6 +56,45 @@ SenseTables::SenseTables(const World& w, int variables) {
   }
   for (int d : energy_distance) energy_scent.push_back(scent(d, w.rows(), w.cols()));
   for (int d : home_distance) home_scent.push_back(scent(d, w.rows(), w.cols()));
+
+  // The five cells a sense reads on cell c: c itself, then its neighbours.
+  auto probes = [&](int c, int d) { return d == 0 ? c : probe[std::size_t(c) * 4 + std::size_t(d - 1)]; };
+  const int levels = 2 + variables;
+  drive_flags.resize(std::size_t(n) * std::size_t(levels));
+  for (int c = 0; c < n; ++c)
+    for (int level = 0; level < levels; ++level) {
+      const int* table = level == 0   ? energy_distance.data()
+                         : level == 1 ? home_distance.data()
+                                      : variable_distance.data() + (level - 2) * n;
+      int least = -1;
+      for (int d = 0; d < 5; ++d) {
+        const int at = table[probes(c, d)];
+        if (at >= 0 && (least < 0 || at < least)) least = at;
+      }
+      unsigned char bits = 0;
+      for (int d = 0; d < 5; ++d)
+        if (least >= 0 && table[probes(c, d)] == least) bits = static_cast<unsigned char>(bits | 1u << d);
+      drive_flags[std::size_t(c * levels + level)] = bits;
+    }
+
+  const int E = int(energy_cell.size());
+  if (E <= kMaskedEnergyCells) {
+    const int masks = 1 << E;
+    full_scent.resize(std::size_t(n) * std::size_t(masks) * 5);
+    for (int c = 0; c < n; ++c)
+      for (int full = 0; full < masks; ++full)
+        for (int d = 0; d < 5; ++d) {
+          const int at = probes(c, d);
+          int best = -1;
+          for (int e = 0; e < E; ++e) {
+            if (!((full >> e) & 1)) continue;
+            const int to = energy_cell_distance[std::size_t(at * E + e)];
+            if (best < 0 || to < best) best = to;
+          }
+          full_scent[(std::size_t(c * masks + full)) * 5 + std::size_t(d)] =
+              scent(best, w.rows(), w.cols());
+        }
+  }
 }
 
 }  // namespace ala

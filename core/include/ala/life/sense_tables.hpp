@@ -29,6 +29,16 @@ struct SenseTables {
   // such cell at once; and the scents of all energy cells and of home on each cell.
   std::vector<int> energy_distance, home_distance, variable_distance;
   std::vector<double> energy_scent, home_scent;
+  // The drive sense for each cell and driving level (0 energy, 1 maintenance, 2 + v variable
+  // v): bit d set for each of the cell and its neighbours (d = 0 the cell, 1..4 north, east,
+  // south, west) that is nearest among the five to a cell of that level's kind;
+  // drive_flags[cell * (2 + variables) + level].
+  std::vector<unsigned char> drive_flags;
+  // With at most kMaskedEnergyCells energy cells: the scent of the nearest full energy cell on
+  // the cell and each neighbour (as above), for each set of full energy cells (bit e set: energy
+  // cell e is full); full_scent[(cell << energy_cells) + full) * 5 + d]. Empty with more.
+  static constexpr int kMaskedEnergyCells = 4;
+  std::vector<double> full_scent;
 };
 
 }  // namespace ala
