@@ -264,7 +264,7 @@ ALA_TARGET inline void feed_block(const Vec* w, const Vec* b, const Vec* in, int
 // its arguments cost more than the neighbours' flags.
 ALA_TARGET inline __attribute__((always_inline)) void sense_further(
     const KernelArgs& a, const Lane& s, const KernelWorld& w, const int* full_from, int cell,
-    Vec* x, int l, int drive) {
+    Vec* x, int l, int drive, long long* drive_bits) {
   static_assert(kMaxVariables <= 8);
   int j = a.sense_input;
   const int* p = w.probe + cell * 4;
@@ -304,12 +304,28 @@ ALA_TARGET inline __attribute__((always_inline)) void sense_further(
     for (int d = 0; d < 5; ++d) x[j++][l] = w.energy_scent[probes[d]];
     for (int d = 0; d < 5; ++d) x[j++][l] = w.home_scent[probes[d]];
   }
+  // The drive and last_action inputs are written for all lanes at once (expand_lanes).
+  if (a.senses.drive) drive_bits[l] = w.drive_flags[cell * (2 + a.variables) + drive];
+}
+
+// The drive and last_action senses of every lane, from each lane's drive bits and last action:
+// whole vectors, so that the network's loads of them come straight from these stores (a vector
+// load of eight scalar stores waits for them to reach the cache).
+ALA_TARGET inline void expand_lanes(const KernelArgs& a, const Lane* lanes,
+                                    const long long* drive_bits, Vec* x) {
+  int j = a.sense_input + (a.senses.neighbours ? kNeighbourInputs : 0) +
+          (a.senses.smell ? kSmellInputs : 0);
+  const Vec one = Vec{} + 1.0, zero{};
   if (a.senses.drive) {
-    const unsigned bits = w.drive_flags[cell * (2 + a.variables) + drive];
-    for (int d = 0; d < 5; ++d) x[j++][l] = (bits >> d) & 1u ? 1.0 : 0.0;
+    Mask bits;
+    std::memcpy(&bits, drive_bits, sizeof bits);
+    for (int d = 0; d < 5; ++d) x[j++] = ((bits >> d) & 1) != 0 ? one : zero;
   }
-  if (a.senses.last_action)
-    for (int k = 0; k < 5; ++k) x[j++][l] = s.last == k ? 1.0 : 0.0;
+  if (a.senses.last_action) {
+    Mask last;
+    for (int l = 0; l < kLanes; ++l) last[l] = lanes[l].last;
+    for (int k = 0; k < 5; ++k) x[j++] = last == k ? one : zero;
+  }
 }
 
 // driving_level (senses.hpp) of every lane at once: in each lane the same divisions and
@@ -391,6 +407,7 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
     int here_slot[kLanes];  // with further variables: the cell's slot, or -1; and full or not
     bool on_full_var[kLanes];
     int drive[kLanes];
+    long long drive_bits[kLanes];
     if (Dims::body && a.senses.drive) driving_levels(a, lanes, drive);
     for (int l = 0; l < kLanes; ++l) {
       const Lane& s = lanes[l];
@@ -417,9 +434,11 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
           if (kv.regrowth_delay > 0) x[++j][l] = v == k && on_full_var[l] ? 1.0 : 0.0;
           x[j + 1][l] = level[k];
         }
-        if (a.sensing) sense_further(a, s, w, full_from + l * cells, cell, x, l, drive[l]);
+        if (a.sensing)
+          sense_further(a, s, w, full_from + l * cells, cell, x, l, drive[l], drive_bits);
       }
     }
+    if (Dims::body && a.sensing) expand_lanes(a, lanes, drive_bits, x);
 
     // 2. Think.
     Vec bad{};
