@@ -258,13 +258,22 @@ ALA_TARGET inline void feed_block(const Vec* w, const Vec* b, const Vec* in, int
   }
 }
 
+// What sense_further leaves for expand_lanes, per lane.
+struct SensedLanes {
+  long long drive[kLanes];
+  long long neighbours[kLanes];
+  const double* full_scent[kLanes];
+  const double* static_scent[kLanes];
+  bool masked[kLanes];
+};
+
 // The further senses of lane l (senses.hpp), from input a.sense_input on, as the reference
 // senses them.
 // `drive`: the lane's driving level (driving_levels). Inlined into the step: as a call a lane,
 // its arguments cost more than the neighbours' flags.
 ALA_TARGET inline __attribute__((always_inline)) void sense_further(
     const KernelArgs& a, const Lane& s, const KernelWorld& w, const int* full_from, int cell,
-    Vec* x, int l, int drive, long long* drive_bits) {
+    Vec* x, int l, int drive, SensedLanes& out) {
   static_assert(kMaxVariables <= 8);
   int j = a.sense_input;
   const int* p = w.probe + cell * 4;
@@ -276,6 +285,16 @@ ALA_TARGET inline __attribute__((always_inline)) void sense_further(
   unsigned full = 0;
   if (masked)
     for (int e = 0; e < E; ++e) full |= unsigned(s.age + 1 >= full_from[e]) << e;
+  if (masked) {
+    // Written for all lanes at once (expand_lanes), from these.
+    const std::size_t row = (std::size_t(cell) << E) + full;
+    if (a.senses.neighbours) out.neighbours[l] = w.neighbour_bits[row];
+    if (a.senses.smell) {
+      out.full_scent[l] = w.full_scent + row * 8;
+      out.static_scent[l] = w.static_scent + std::size_t(cell) * 16;
+    }
+    j += (a.senses.neighbours ? kNeighbourInputs : 0) + (a.senses.smell ? kSmellInputs : 0);
+  } else {
   if (a.senses.neighbours)
     for (int d = 1; d < 5; ++d) {
       const int c = probes[d];
@@ -304,21 +323,52 @@ ALA_TARGET inline __attribute__((always_inline)) void sense_further(
     for (int d = 0; d < 5; ++d) x[j++][l] = w.energy_scent[probes[d]];
     for (int d = 0; d < 5; ++d) x[j++][l] = w.home_scent[probes[d]];
   }
+  }
+  out.masked[l] = masked;
   // The drive and last_action inputs are written for all lanes at once (expand_lanes).
-  if (a.senses.drive) drive_bits[l] = w.drive_flags[cell * (2 + a.variables) + drive];
+  if (a.senses.drive) out.drive[l] = w.drive_flags[cell * (2 + a.variables) + drive];
 }
 
 // The drive and last_action senses of every lane, from each lane's drive bits and last action:
 // whole vectors, so that the network's loads of them come straight from these stores (a vector
 // load of eight scalar stores waits for them to reach the cache).
 ALA_TARGET inline void expand_lanes(const KernelArgs& a, const Lane* lanes,
-                                    const long long* drive_bits, Vec* x) {
-  int j = a.sense_input + (a.senses.neighbours ? kNeighbourInputs : 0) +
-          (a.senses.smell ? kSmellInputs : 0);
+                                    const SensedLanes& in, Vec* x) {
+  int j = a.sense_input;
   const Vec one = Vec{} + 1.0, zero{};
+  bool all_masked = true;
+  for (int l = 0; l < kLanes; ++l) all_masked = all_masked && in.masked[l];
+  if (all_masked) {
+    if (a.senses.neighbours) {
+      Mask bits;
+      std::memcpy(&bits, in.neighbours, sizeof bits);
+      for (int k = 0; k < kNeighbourInputs; ++k) x[j++] = ((bits >> k) & 1) != 0 ? one : zero;
+    }
+    if (a.senses.smell) {
+      Vec t[8], u[16];
+      for (int k = 0; k < 8; k += kLanes) load_transposed(in.full_scent, std::size_t(k), t + k);
+      for (int k = 0; k < 16; k += kLanes) load_transposed(in.static_scent, std::size_t(k), u + k);
+      for (int k = 0; k < 5; ++k) x[j++] = t[k];
+      for (int k = 0; k < 10; ++k) x[j++] = u[k];
+    }
+  } else {
+    // Some lane's world has more energy cells than the tables cover: those lanes wrote their
+    // inputs themselves; the others are written here, lane by lane.
+    for (int l = 0; l < kLanes; ++l) {
+      if (!in.masked[l]) continue;
+      int i = j;
+      if (a.senses.neighbours)
+        for (int k = 0; k < kNeighbourInputs; ++k) x[i++][l] = (in.neighbours[l] >> k) & 1 ? 1.0 : 0.0;
+      if (a.senses.smell) {
+        for (int k = 0; k < 5; ++k) x[i++][l] = in.full_scent[l][k];
+        for (int k = 0; k < 10; ++k) x[i++][l] = in.static_scent[l][k];
+      }
+    }
+    j += (a.senses.neighbours ? kNeighbourInputs : 0) + (a.senses.smell ? kSmellInputs : 0);
+  }
   if (a.senses.drive) {
     Mask bits;
-    std::memcpy(&bits, drive_bits, sizeof bits);
+    std::memcpy(&bits, in.drive, sizeof bits);
     for (int d = 0; d < 5; ++d) x[j++] = ((bits >> d) & 1) != 0 ? one : zero;
   }
   if (a.senses.last_action) {
@@ -407,7 +457,7 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
     int here_slot[kLanes];  // with further variables: the cell's slot, or -1; and full or not
     bool on_full_var[kLanes];
     int drive[kLanes];
-    long long drive_bits[kLanes];
+    SensedLanes sensed;
     if (Dims::body && a.senses.drive) driving_levels(a, lanes, drive);
     for (int l = 0; l < kLanes; ++l) {
       const Lane& s = lanes[l];
@@ -435,10 +485,10 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
           x[j + 1][l] = level[k];
         }
         if (a.sensing)
-          sense_further(a, s, w, full_from + l * cells, cell, x, l, drive[l], drive_bits);
+          sense_further(a, s, w, full_from + l * cells, cell, x, l, drive[l], sensed);
       }
     }
-    if (Dims::body && a.sensing) expand_lanes(a, lanes, drive_bits, x);
+    if (Dims::body && a.sensing) expand_lanes(a, lanes, sensed, x);
 
     // 2. Think.
     Vec bad{};

@@ -86,6 +86,8 @@ struct KernelWorld {
   const double* scent_of = nullptr;
   const unsigned char* drive_flags = nullptr;
   const double* full_scent = nullptr;  // null with more than kMaskedEnergyCells energy cells
+  const unsigned short* neighbour_bits = nullptr;
+  const double* static_scent = nullptr;
   // For the drive sense: per cell the distance to the nearest energy cell, home, cell of
   // variable v ([v * cells + cell]); -1 for none.
   const int* energy_distance = nullptr;
@@ -235,6 +237,8 @@ struct PopulationEvaluator::Impl {
         k.scent_of = t.scent_of.data();
         k.drive_flags = t.drive_flags.data();
         k.full_scent = t.full_scent.empty() ? nullptr : t.full_scent.data();
+        k.neighbour_bits = t.neighbour_bits.data();
+        k.static_scent = t.static_scent.data();
       }
       worlds.push_back(k);
       cells = std::max(cells, w.energy_cells());

@@ -80,7 +80,7 @@ SenseTables::SenseTables(const World& w, int variables) {
   const int E = int(energy_cell.size());
   if (E <= kMaskedEnergyCells) {
     const int masks = 1 << E;
-    full_scent.resize(std::size_t(n) * std::size_t(masks) * 5);
+    full_scent.assign(std::size_t(n) * std::size_t(masks) * 8, 0.0);
     for (int c = 0; c < n; ++c)
       for (int full = 0; full < masks; ++full)
         for (int d = 0; d < 5; ++d) {
@@ -91,10 +91,29 @@ SenseTables::SenseTables(const World& w, int variables) {
             const int to = energy_cell_distance[std::size_t(at * E + e)];
             if (best < 0 || to < best) best = to;
           }
-          full_scent[(std::size_t(c * masks + full)) * 5 + std::size_t(d)] =
+          full_scent[(std::size_t(c * masks + full)) * 8 + std::size_t(d)] =
               scent(best, w.rows(), w.cols());
         }
+    neighbour_bits.resize(std::size_t(n) * std::size_t(masks));
+    for (int c = 0; c < n; ++c)
+      for (int full = 0; full < masks; ++full) {
+        unsigned bits = 0;
+        for (int d = 0; d < 4; ++d) {
+          const int at = probes(c, d + 1);
+          const int e = w.energy_indices()[at];
+          if (w.cells()[at] == Cell::home) bits |= 1u << (3 * d);
+          if (e >= 0) bits |= 1u << (3 * d + 1);
+          if (e >= 0 && ((full >> e) & 1)) bits |= 1u << (3 * d + 2);
+        }
+        neighbour_bits[std::size_t(c * masks + full)] = static_cast<unsigned short>(bits);
+      }
   }
+  static_scent.assign(std::size_t(n) * 16, 0.0);
+  for (int c = 0; c < n; ++c)
+    for (int d = 0; d < 5; ++d) {
+      static_scent[std::size_t(c) * 16 + std::size_t(d)] = energy_scent[std::size_t(probes(c, d))];
+      static_scent[std::size_t(c) * 16 + 5 + std::size_t(d)] = home_scent[std::size_t(probes(c, d))];
+    }
 }
 
 }  // namespace ala

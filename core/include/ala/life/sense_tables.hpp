@@ -37,8 +37,16 @@ struct SenseTables {
   // With at most kMaskedEnergyCells energy cells: the scent of the nearest full energy cell on
   // the cell and each neighbour (as above), for each set of full energy cells (bit e set: energy
   // cell e is full); full_scent[(cell << energy_cells) + full) * 5 + d]. Empty with more.
+  // Rows of 8 doubles (5 used), so that the fast evaluator loads them a block at a time.
   static constexpr int kMaskedEnergyCells = 4;
   std::vector<double> full_scent;
+  // With full_scent only: the neighbours sense's 12 inputs as bits, in input order (bit 3d,
+  // 3d + 1, 3d + 2 for neighbour d = 0..3: home, energy, full energy), for each cell and set of
+  // full energy cells: neighbour_bits[(cell << energy_cells) + full].
+  std::vector<unsigned short> neighbour_bits;
+  // static_scent[cell * 16 + k]: the scent of all energy cells (k = 0..4) and of home (5..9)
+  // on the cell and each neighbour (rows of 16, the rest 0).
+  std::vector<double> static_scent;
 };
 
 }  // namespace ala
