@@ -22,14 +22,22 @@
 //               context), K = 0 the paper's senses (["cell"]), 1 ["cell", "drive"], 2 ["cell",
 //               "smell"], 3 ["cell", "neighbours"], 4 all four; random genomes, and
 //               senses_trained/K: the population after 60 generations of the paper's GA there
+//   peak_mul_add this core's own peak rate of independent 8-lane double multiplies and adds
+//               issued together (AVX-512; 4 lanes on AVX2), with the bound it implies for the
+//               paper network: agent_steps_per_s is then that bound (500 multiplies and 500 adds
+//               an agent-step, as the kernel computes them without FMA), to print beside
+//               evolved_fast. macs/K: the multiply-adds an agent-step of the sense set K does,
+//               and the bound they set on senses/K against senses/0 (the arithmetic alone)
 // Single-thread figures are per CPU second, so that other load on a shared machine disturbs
 // them less; the thread figures are per wall-clock second, which is what threads buy.
 #include <algorithm>
+#include <cstring>
 
 #include <benchmark/benchmark.h>
 
 #include <nlohmann/json.hpp>
 
+#include "ala/agent/senses.hpp"
 #include "ala/life/population_evaluator.hpp"
 #include "ala/run/run.hpp"
 #include "ala/run/thread_pool.hpp"
@@ -236,6 +244,86 @@ void BM_water_reference(benchmark::State& s) { live_water(s, Path::reference); }
 void BM_ga_300_fast(benchmark::State& s) { ga_300(s, Path::fast); }
 void BM_ga_300_reference(benchmark::State& s) { ga_300(s, Path::reference); }
 
+// Multiplies and adds per agent-step of the kernel's one-layer network: H(I + C) + OH of each
+// (every sum starts from its bias, so there are as many adds as multiplies; c0 is read once a
+// life).
+double network_macs(const NetworkConfig& n, int inputs) {
+  return double(n.hidden) * double(inputs + n.context) + double(kOutputs) * double(n.hidden);
+}
+
+// kChains independent chains of multiplies and of adds, so that neither waits on its latency:
+// the issue rate of the two together is what the network's inner loop can reach at best.
+using PeakVec8 = double __attribute__((vector_size(8 * sizeof(double))));
+using PeakVec4 = double __attribute__((vector_size(4 * sizeof(double))));
+constexpr int kChains = 12;
+template <class V, int kLanesPeak>
+[[gnu::always_inline]] inline double peak_loop(long rounds, double one_in, double zero_in) {
+  V m[kChains], s[kChains];
+  const V one = V{} + one_in, zero = V{} + zero_in;
+  for (int i = 0; i < kChains; ++i) {
+    // Different in every lane, so that the compiler keeps the vectors (with equal lanes GCC
+    // computes one lane in scalar code).
+    double a[kLanesPeak], b[kLanesPeak];
+    for (int l = 0; l < kLanesPeak; ++l) {
+      a[l] = 1.0 + i + 0.125 * l;
+      b[l] = 2.0 + i + 0.25 * l;
+    }
+    std::memcpy(&m[i], a, sizeof a);
+    std::memcpy(&s[i], b, sizeof b);
+  }
+  for (long r = 0; r < rounds; ++r) {
+#pragma GCC unroll 12
+    for (int i = 0; i < kChains; ++i) {
+      m[i] = m[i] * one;  // times 1.0 and plus 0.0, read at run time: values stay put (no
+      s[i] = s[i] + zero;  // denormals), and the compiler cannot fold them away
+    }
+  }
+  double sum = 0;
+  for (int i = 0; i < kChains; ++i) {
+    double a[kLanesPeak], b[kLanesPeak];
+    std::memcpy(a, &m[i], sizeof a);
+    std::memcpy(b, &s[i], sizeof b);
+    for (int l = 0; l < kLanesPeak; ++l) sum += a[l] + b[l];
+  }
+  return sum;
+}
+__attribute__((target("avx512f"))) double peak_avx512(long rounds, double one, double zero) {
+  return peak_loop<PeakVec8, 8>(rounds, one, zero);
+}
+__attribute__((target("avx2"))) double peak_avx2(long rounds, double one, double zero) {
+  return peak_loop<PeakVec4, 4>(rounds, one, zero);
+}
+
+void BM_peak_mul_add(benchmark::State& state) {
+  const bool wide = __builtin_cpu_supports("avx512f");
+  const int lanes = wide ? 8 : 4;
+  volatile double one = 1.0, zero = 0.0;
+  constexpr long kRounds = 1 << 20;
+  double sink = 0;
+  for (auto _ : state) sink += wide ? peak_avx512(kRounds, one, zero) : peak_avx2(kRounds, one, zero);
+  benchmark::DoNotOptimize(sink);
+  const double ops = double(state.iterations()) * double(kRounds) * kChains;  // of each kind
+  state.counters["vector_mul_per_s"] = benchmark::Counter(ops, benchmark::Counter::kIsRate);
+  state.counters["vector_add_per_s"] = benchmark::Counter(ops, benchmark::Counter::kIsRate);
+  // The paper network's bound: an agent-step is 500 multiplies and 500 adds, `lanes` a vector.
+  state.counters["agent_steps_per_s"] = benchmark::Counter(
+      ops * lanes / network_macs(NetworkConfig{}, kInputs), benchmark::Counter::kIsRate);
+  state.SetLabel(wide ? "AVX-512 (8 lanes)" : "AVX2 (4 lanes)");
+}
+
+// The arithmetic bound of a sense set against the paper's senses: the rate can at best fall as
+// the multiply-adds of an agent-step grow (reported as `bound`; no time is measured).
+void BM_macs(benchmark::State& state) {
+  const JobConfig c = sensing_job(int(state.range(0)));
+  const int inputs = kInputs + sense_inputs(c.agent.senses);
+  for (auto _ : state) benchmark::DoNotOptimize(inputs);
+  state.counters["inputs"] = inputs;
+  state.counters["macs"] = network_macs(c.network, inputs);
+  state.counters["bound"] = network_macs(c.network, kInputs) / network_macs(c.network, inputs);
+}
+
+BENCHMARK(BM_peak_mul_add)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_macs)->DenseRange(0, 4)->Iterations(1);
 BENCHMARK(BM_random_fast)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_random_reference)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_evolved_fast)->Unit(benchmark::kMillisecond);
