@@ -535,7 +535,23 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
     }
     for (int k = 0; k < C; ++k) ctx[k] = h[k];
 
-    // 3-9, lane by lane.
+    // 3. The action, every lane at once: the index of the largest output, ties to the lowest
+    // (a NaN output never wins a comparison, as in the reference; such a lane dies anyway). As
+    // branches a lane, random genomes' actions are mispredicted most steps.
+    long long chosen[kLanes];
+    {
+      Vec top = o[0];
+      Mask choice{};
+#pragma GCC unroll 8
+      for (int k = 1; k < O; ++k) {
+        const Mask gt = o[k] > top;
+        top = gt ? o[k] : top;
+        choice = gt ? Mask{} + k : choice;
+      }
+      std::memcpy(chosen, &choice, sizeof chosen);
+    }
+
+    // 4-9, lane by lane.
     for (int l = 0; l < kLanes; ++l) {
       Lane& s = lanes[l];
       if (!s.busy) continue;
@@ -544,9 +560,7 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
       int variable = -1;
       bool dead = bad[l] != 0.0;  // NaN compares unequal too
       if (!dead) {
-        int best = 0;
-        for (int k = 1; k < O; ++k)
-          if (o[k][l] > o[best][l]) best = k;
+        int best = int(chosen[l]);
         if (a.slip_probability > 0.0) {
           const int forced = slip_action(s.slip_key, s.age + 1, a.slip_probability);
           if (forced >= 0) best = forced;
