@@ -1,8 +1,9 @@
 // The fast PopulationEvaluator against the reference for agents with further senses
-// (agent.senses): same age, same cause and the same actions, over 10,000 lives (8 cases of 1,250
+// (agent.senses): same age, same cause and the same actions, over 11,250 lives (9 cases of 1,250
 // lives: random genomes, every tenth with huge weights, and the fittest of a short evolving run),
-// across sense combinations, several worlds of a list (generated, torus and bounded), further
-// variables, hidden layers and activations.
+// across sense combinations, several worlds of a list (generated, torus and bounded; up to six
+// energy cells), further variables, hidden layers and activations, on every instruction set's
+// kernel this processor has.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -51,29 +52,42 @@ TEST_P(senses_agreement, fast_path_lives_every_life_as_the_reference) {
   std::vector<const double*> pointers;
   for (const auto& g : genomes) pointers.push_back(g.data());
   const std::size_t n = pointers.size() * trials.size();
-  std::vector<Life> lives(n);
-  std::vector<std::vector<Action>> actions(n);
-  PopulationEvaluator fast(env);
-  fast.evaluate_traced(pointers, trials, lives, actions);
-  int long_lives = 0, refills = 0;
+  std::vector<LifeRecord> refs;
   for (std::size_t g = 0; g < pointers.size(); ++g)
-    for (std::size_t t = 0; t < trials.size(); ++t) {
-      const std::size_t i = g * trials.size() + t;
-      const LifeRecord ref = live_recorded(env, genomes[g], trials[t]);
-      ASSERT_EQ(lives[i], ref.life) << "genome " << g << " world " << t << ": " << ref.cause;
-      ASSERT_EQ(actions[i].size(), ref.steps.size());
+    for (std::size_t t = 0; t < trials.size(); ++t)
+      refs.push_back(live_recorded(env, genomes[g], trials[t]));
+  // Every instruction set's kernel (lanes of 2, 4 and 8), where this processor has it.
+  using Set = PopulationEvaluator::InstructionSet;
+  for (Set set : {Set::baseline, Set::avx2, Set::avx512}) {
+    if (set > PopulationEvaluator::best_instruction_set()) continue;
+    std::vector<Life> lives(n);
+    std::vector<std::vector<Action>> actions(n);
+    PopulationEvaluator fast(env, PopulationEvaluator::Path::fast, set);
+    fast.evaluate_traced(pointers, trials, lives, actions);
+    for (std::size_t i = 0; i < n; ++i) {
+      const LifeRecord& ref = refs[i];
+      ASSERT_EQ(lives[i], ref.life) << to_string(set) << ", genome " << i / trials.size()
+                                    << " world " << i % trials.size() << ": " << ref.cause;
+      ASSERT_EQ(actions[i].size(), ref.steps.size()) << to_string(set);
       for (std::size_t s = 0; s < ref.steps.size(); ++s)
-        ASSERT_EQ(actions[i][s], ref.steps[s].action) << "genome " << g << " step " << s + 1;
-      long_lives += ref.life.age > 20;  // the starting levels last 20 steps
-      for (std::size_t s = 1; s < ref.steps.size(); ++s)
-        refills += ref.steps[s].energy > ref.steps[s - 1].energy;
+        ASSERT_EQ(actions[i][s], ref.steps[s].action)
+            << to_string(set) << ", life " << i << " step " << s + 1;
     }
+  }
+  int long_lives = 0, refills = 0;
+  for (const LifeRecord& ref : refs) {
+    long_lives += ref.life.age > 20;  // the starting levels last 20 steps
+    for (std::size_t s = 1; s < ref.steps.size(); ++s)
+      refills += ref.steps[s].energy > ref.steps[s - 1].energy;
+  }
   // Lives that found food, and lives beyond what the starting levels allow.
   EXPECT_GT(refills, 50);
   EXPECT_GT(long_lives, 5);
 }
 
 const json kGen6 = {{"generate", {{"rows", 6}, {"cols", 6}, {"count", 5}, {"seed", 4}}}};
+const json kGen6Many = {
+    {"generate", {{"rows", 6}, {"cols", 6}, {"count", 5}, {"energy", 6}, {"seed", 9}}}};
 const json kGen5Bounded = {{"generate", {{"rows", 5}, {"cols", 7}, {"count", 5}, {"energy", 3}}},
                            {"topology", "bounded"}};
 const json kWater = {{"name", "water"}, {"cell", "W"}, {"cost", 0.04}, {"regrowth_delay", 3}};
@@ -103,7 +117,11 @@ INSTANTIATE_TEST_SUITE_P(
              {{"hidden", 10}, {"context", 10}, {"activation", "sigmoid"}}, json::array({kWater}),
              250},
         Case{"neighbours_three_layers", {"cell", "neighbours"}, {kGen6, kGen5Bounded},
-             {{"hidden", {6, 6, 6}}, {"context", 3}}, nullptr, 125}),
+             {{"hidden", {6, 6, 6}}, {"context", 3}}, nullptr, 125},
+        // Worlds with more energy cells than the fast path's per-set tables cover (six), beside
+        // worlds with two: lanes of both kinds in one step.
+        Case{"many_energy_cells_mixed", {"cell", "neighbours", "smell", "drive"},
+             {kGen6Many, kGen6}, {{"hidden", 20}, {"context", 15}}, nullptr, 125}),
     [](const auto& test) { return std::string(test.param.name); });
 
 }  // namespace
