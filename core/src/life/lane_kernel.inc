@@ -268,70 +268,61 @@ struct SensedLanes {
 };
 
 // The further senses of lane l (senses.hpp), from input a.sense_input on, as the reference
-// senses them.
-// `drive`: the lane's driving level (driving_levels). Inlined into the step: as a call a lane,
-// its arguments cost more than the neighbours' flags.
+// senses them. Most are only noted in `out`, for expand_lanes to write for all lanes at once;
+// in a world with more energy cells than the per-set tables cover, the lane writes its
+// neighbours and smell inputs itself. `drive`: the lane's driving level (driving_levels).
+// Inlined into the step: as a call a lane, its arguments cost more than the neighbours' flags.
 ALA_TARGET inline __attribute__((always_inline)) void sense_further(
     const KernelArgs& a, const Lane& s, const KernelWorld& w, const int* full_from, int cell,
     Vec* x, int l, int drive, SensedLanes& out) {
   static_assert(kMaxVariables <= 8);
-  int j = a.sense_input;
-  const int* p = w.probe + cell * 4;
-  const int probes[5] = {cell, p[0], p[1], p[2], p[3]};
-  // Which energy cells are full now, as bits (with few energy cells: the tables are indexed
-  // by them, so that neither sense loops over the energy cells).
   const int E = w.energy_count;
-  const bool masked = w.full_scent != nullptr;
-  unsigned full = 0;
-  if (masked)
+  out.masked[l] = w.full_scent != nullptr;
+  if (a.senses.drive) out.drive[l] = w.drive_flags[cell * (2 + a.variables) + drive];
+  if (out.masked[l]) {
+    // The tables' row: the cell and which of its world's energy cells are full now (a bit each).
+    unsigned full = 0;
     for (int e = 0; e < E; ++e) full |= unsigned(s.age + 1 >= full_from[e]) << e;
-  if (masked) {
-    // Written for all lanes at once (expand_lanes), from these.
     const std::size_t row = (std::size_t(cell) << E) + full;
     if (a.senses.neighbours) out.neighbours[l] = w.neighbour_bits[row];
     if (a.senses.smell) {
       out.full_scent[l] = w.full_scent + row * 8;
       out.static_scent[l] = w.static_scent + std::size_t(cell) * 16;
     }
-    j += (a.senses.neighbours ? kNeighbourInputs : 0) + (a.senses.smell ? kSmellInputs : 0);
-  } else {
+    return;
+  }
+  int j = a.sense_input;
+  const int* p = w.probe + cell * 4;
+  const int probes[5] = {cell, p[0], p[1], p[2], p[3]};
   if (a.senses.neighbours)
     for (int d = 1; d < 5; ++d) {
       const int c = probes[d];
       const int e = w.energy_index[c];
       x[j++][l] = w.cells[c] == Cell::home ? 1.0 : 0.0;
       x[j++][l] = e >= 0 ? 1.0 : 0.0;
-      const bool is_full = e >= 0 && (masked ? (full >> e) & 1u : s.age + 1 >= full_from[e]);
-      x[j++][l] = is_full ? 1.0 : 0.0;
+      x[j++][l] = e >= 0 && s.age + 1 >= full_from[e] ? 1.0 : 0.0;
     }
   if (a.senses.smell) {
-    if (masked) {
-      const double* f = w.full_scent + ((std::size_t(cell) << E) + full) * 5;
-      for (int d = 0; d < 5; ++d) x[j++][l] = f[d];
-    } else {
-      // The scent of the nearest full energy cell, from the distances to every energy cell.
-      for (int d = 0; d < 5; ++d) {
-        const int* to = w.energy_cell_distance + probes[d] * E;
-        int best = -1;
-        for (int e = 0; e < E; ++e) {
-          if (s.age + 1 < full_from[e]) continue;
-          if (best < 0 || to[e] < best) best = to[e];
-        }
-        x[j++][l] = best < 0 ? 0.0 : w.scent_of[best];
+    // The scent of the nearest full energy cell, from the distances to every energy cell and
+    // the scent of each distance (tables: no division in the step).
+    for (int d = 0; d < 5; ++d) {
+      const int* to = w.energy_cell_distance + probes[d] * E;
+      int best = -1;
+      for (int e = 0; e < E; ++e) {
+        if (s.age + 1 < full_from[e]) continue;
+        if (best < 0 || to[e] < best) best = to[e];
       }
+      x[j++][l] = best < 0 ? 0.0 : w.scent_of[best];
     }
     for (int d = 0; d < 5; ++d) x[j++][l] = w.energy_scent[probes[d]];
     for (int d = 0; d < 5; ++d) x[j++][l] = w.home_scent[probes[d]];
   }
-  }
-  out.masked[l] = masked;
-  // The drive and last_action inputs are written for all lanes at once (expand_lanes).
-  if (a.senses.drive) out.drive[l] = w.drive_flags[cell * (2 + a.variables) + drive];
 }
 
-// The drive and last_action senses of every lane, from each lane's drive bits and last action:
-// whole vectors, so that the network's loads of them come straight from these stores (a vector
-// load of eight scalar stores waits for them to reach the cache).
+// The further senses of every lane from what sense_further noted: whole vectors, so that the
+// network's loads of them come straight from these stores (a vector load of eight scalar stores
+// waits for them to reach the cache). The neighbours' flags and the drive sense are bits, the
+// smell inputs rows of the world's tables, transposed in registers.
 ALA_TARGET inline void expand_lanes(const KernelArgs& a, const Lane* lanes,
                                     const SensedLanes& in, Vec* x) {
   int j = a.sense_input;
@@ -347,7 +338,8 @@ ALA_TARGET inline void expand_lanes(const KernelArgs& a, const Lane* lanes,
     if (a.senses.smell) {
       Vec t[8], u[16];
       for (int k = 0; k < 8; k += kLanes) load_transposed(in.full_scent, std::size_t(k), t + k);
-      for (int k = 0; k < 16; k += kLanes) load_transposed(in.static_scent, std::size_t(k), u + k);
+      for (int k = 0; k < 16; k += kLanes)
+        load_transposed(in.static_scent, std::size_t(k), u + k);
       for (int k = 0; k < 5; ++k) x[j++] = t[k];
       for (int k = 0; k < 10; ++k) x[j++] = u[k];
     }
@@ -358,7 +350,8 @@ ALA_TARGET inline void expand_lanes(const KernelArgs& a, const Lane* lanes,
       if (!in.masked[l]) continue;
       int i = j;
       if (a.senses.neighbours)
-        for (int k = 0; k < kNeighbourInputs; ++k) x[i++][l] = (in.neighbours[l] >> k) & 1 ? 1.0 : 0.0;
+        for (int k = 0; k < kNeighbourInputs; ++k)
+          x[i++][l] = (in.neighbours[l] >> k) & 1 ? 1.0 : 0.0;
       if (a.senses.smell) {
         for (int k = 0; k < 5; ++k) x[i++][l] = in.full_scent[l][k];
         for (int k = 0; k < 10; ++k) x[i++][l] = in.static_scent[l][k];
