@@ -28,20 +28,113 @@ struct Lane {
   int last = -1;  // the previous step's action (the last_action sense), -1 before the first
 };
 
-// Lane loads and clears write through plain double pointers: a store into one element of a
-// vector in memory would read and rewrite the whole vector.
+// Which lanes a batched write touches: all ones in a lane's element for the lanes written.
+using Mask = long long __attribute__((vector_size(kLanes * sizeof(double))));
+
+// One stage of the transposition of kLanes rows of kLanes doubles: rows i and i + B (i / B even)
+// become lo (the first B of each 2B elements from a, the next B from c's first) and hi.
+template <int B, std::size_t... P>
+ALA_TARGET inline void transpose_stage(Vec* r, std::index_sequence<P...>) {
+  for (int i = 0; i < kLanes; ++i) {
+    if ((i / B) % 2 != 0) continue;
+    const Vec a = r[i], c = r[i + B];
+    r[i] = __builtin_shufflevector(a, c, (P % (2 * B) < B ? P : P - B + kLanes)...);
+    r[i + B] = __builtin_shufflevector(a, c, (P % (2 * B) < B ? P + B : P + kLanes)...);
+  }
+}
+
+// r[i][j] = row[j][k + i], for i, j < kLanes. The transposition swaps, bit by bit, the bits of
+// an element's row with those of its place in the row; the swaps commute, so the last one is done
+// by the loads (halves of two rows, side by side) and the others by shuffles (two for four lanes,
+// two of three for eight).
+using Half = double __attribute__((vector_size(kLanes * sizeof(double) / 2)));
+template <std::size_t... P>
+ALA_TARGET inline Vec halves(const double* a, const double* b, std::index_sequence<P...>) {
+  Half x, y;
+  std::memcpy(&x, a, sizeof x);
+  std::memcpy(&y, b, sizeof y);
+  return __builtin_shufflevector(x, y, P...);
+}
+ALA_TARGET inline void load_transposed(const double* const* row, std::size_t k, Vec* r) {
+  using Seq = std::make_index_sequence<kLanes>;
+  if constexpr (kLanes == 2) {
+    for (int l = 0; l < kLanes; ++l) std::memcpy(&r[l], row[l] + k, sizeof(Vec));
+    transpose_stage<1>(r, Seq{});
+  } else {
+    constexpr int h = kLanes / 2;
+    for (int i = 0; i < h; ++i) {
+      r[i] = halves(row[i] + k, row[i + h] + k, Seq{});
+      r[i + h] = halves(row[i] + k + h, row[i + h] + k + h, Seq{});
+    }
+    transpose_stage<1>(r, Seq{});
+    if constexpr (kLanes > 4) transpose_stage<2>(r, Seq{});
+  }
+}
+
+// Interleaves n genes from `from` of the lanes in `lanes` (src[l]: lane l's genome) into dst:
+// dst[k][l] = src[l][from + k]. The other lanes keep their values. kLanes genes at a time, by a
+// transposition in registers: a lane at a time, the genes would be n scalar stores a lane (a
+// store into one element of a vector in memory would read and rewrite the whole vector).
+ALA_TARGET inline void interleave(const double* const* src, unsigned lanes, std::size_t from,
+                                  std::size_t n, Vec* dst) {
+  if (lanes == 0) return;
+  constexpr unsigned kAll = (1u << kLanes) - 1;
+  const double* any = src[__builtin_ctz(lanes)];
+  const double* row[kLanes];
+  Mask m;
+  for (int l = 0; l < kLanes; ++l) {
+    const bool on = (lanes >> l) & 1u;
+    row[l] = (on ? src[l] : any) + from;
+    m[l] = on ? -1 : 0;
+  }
+  std::size_t k = 0;
+  for (; k + kLanes <= n; k += kLanes) {
+    Vec r[kLanes];
+    load_transposed(row, k, r);
+    if (lanes == kAll) {
+      for (int j = 0; j < kLanes; ++j) dst[k + std::size_t(j)] = r[j];
+    } else {
+      for (int j = 0; j < kLanes; ++j) {
+        Vec& d = dst[k + std::size_t(j)];
+        d = m ? r[j] : d;
+      }
+    }
+  }
+  double* out = reinterpret_cast<double*>(dst);
+  for (int l = 0; l < kLanes; ++l) {
+    if (!((lanes >> l) & 1u)) continue;
+    for (std::size_t g = k; g < n; ++g) out[g * kLanes + std::size_t(l)] = row[l][g];
+  }
+}
+
+// Zeroes n vectors of dst in the given lanes.
+ALA_TARGET inline void clear_lanes(unsigned lanes, std::size_t n, Vec* dst) {
+  if (lanes == 0) return;
+  Mask m;
+  for (int l = 0; l < kLanes; ++l) m[l] = (lanes >> l) & 1u ? -1 : 0;
+  const Vec zero{};
+  for (std::size_t k = 0; k < n; ++k) dst[k] = m ? zero : dst[k];
+}
+
+// The lanes that took a new life (or went idle) during a step, and whose weights and context
+// are written, all lanes together, before the next step (interleave above).
+struct Pending {
+  unsigned genome = 0;   // lanes that need their genome's weights
+  unsigned context = 0;  // lanes that start a life: the context takes the genome's c0
+  unsigned idle = 0;     // lanes that went idle: weights and context zeroed
+  const double* genes[kLanes] = {};
+};
+
 // Life j is genome j / trial_count in trial j % trial_count; a lane that already holds the
-// genome's weights (its previous life was the same genome's) keeps them.
-ALA_TARGET inline void load_lane(const KernelArgs& a, Lane* lanes, int l, std::size_t life) {
+// genome's weights (its previous life was the same genome's) keeps them. The weights and the
+// context are written later, for every pending lane at once (flush).
+ALA_TARGET inline void load_lane(const KernelArgs& a, Lane* lanes, int l, std::size_t life,
+                                 Pending& p) {
   const std::size_t genome = life / a.trial_count;
   const Trial& trial = a.trials[life % a.trial_count];
-  const double* genes = a.genomes[genome];
-  if (lanes[l].genome != genome) {
-    double* w = a.weights + l;
-    for (std::size_t g = 0; g < a.length; ++g) w[g * kLanes] = genes[g];
-  }
-  double* c = a.context_buffer + l;
-  for (int k = 0; k < a.context; ++k) c[k * kLanes] = genes[a.context_init + k];
+  p.genes[l] = a.genomes[genome];
+  if (lanes[l].genome != genome) p.genome |= 1u << l;
+  p.context |= 1u << l;
   int* full = a.full_from + l * a.energy_cells;
   for (int e = 0; e < a.energy_cells; ++e) full[e] = 0;
   if (a.variables > 0) {
@@ -55,26 +148,34 @@ ALA_TARGET inline void load_lane(const KernelArgs& a, Lane* lanes, int l, std::s
 }
 
 // An idle lane senses a valid cell of the first world with zero weights; its values are unused.
-ALA_TARGET inline void clear_lane(const KernelArgs& a, Lane* lanes, int l) {
-  double* w = a.weights + l;
-  for (std::size_t g = 0; g < a.length; ++g) w[g * kLanes] = 0.0;
-  double* c = a.context_buffer + l;
-  for (int k = 0; k < a.context; ++k) c[k * kLanes] = 0.0;
+ALA_TARGET inline void clear_lane(const KernelArgs& a, Lane* lanes, int l, Pending& p) {
+  p.idle |= 1u << l;
   lanes[l] = Lane{};
   lanes[l].w = a.worlds;
+}
+
+// Writes the pending lanes' weights and contexts.
+ALA_TARGET inline void flush(const KernelArgs& a, Pending& p) {
+  Vec* weights = reinterpret_cast<Vec*>(a.weights);
+  Vec* ctx = reinterpret_cast<Vec*>(a.context_buffer);
+  interleave(p.genes, p.genome, 0, a.length, weights);
+  interleave(p.genes, p.context, a.context_init, std::size_t(a.context), ctx);
+  clear_lanes(p.idle, a.length, weights);
+  clear_lanes(p.idle, std::size_t(a.context), ctx);
+  p.genome = p.context = p.idle = 0;
 }
 
 // Gives lane l its next life, or returns false when none is left. With many genomes of several
 // lives each, a lane lives all of one genome's lives in turn, loading its weights once; with few
 // genomes (a test of one genome), lives are dealt in order so that every lane stays busy.
 ALA_TARGET inline bool take_next(const KernelArgs& a, Lane* lanes, int l, std::size_t& next,
-                                 bool by_genome) {
+                                 bool by_genome, Pending& p) {
   if (by_genome && lanes[l].busy && (lanes[l].life + 1) % a.trial_count != 0) {
-    load_lane(a, lanes, l, lanes[l].life + 1);
+    load_lane(a, lanes, l, lanes[l].life + 1, p);
     return true;
   }
   if (next >= a.count) return false;
-  load_lane(a, lanes, l, next);
+  load_lane(a, lanes, l, next, p);
   next += by_genome ? a.trial_count : 1;
   return true;
 }
@@ -157,32 +258,39 @@ ALA_TARGET inline void feed_block(const Vec* w, const Vec* b, const Vec* in, int
   }
 }
 
-// The distance from cell c to the nearest full energy cell of lane l's world, or -1: over the
-// world's energy cells, the topology's distance computed as World::distance computes it.
-ALA_TARGET inline int nearest_full(const KernelWorld& w, const int* full_from, int age, int c) {
-  const int row = c / w.cols, col = c % w.cols;
-  int best = -1;
-  for (int e = 0; e < w.energy_count; ++e) {
-    if (age + 1 < full_from[e]) continue;
-    const int to = w.energy_cell[e];
-    int dr = row - to / w.cols, dc = col - to % w.cols;
-    dr = dr < 0 ? -dr : dr;
-    dc = dc < 0 ? -dc : dc;
-    if (w.torus) {
-      dr = dr < w.rows - dr ? dr : w.rows - dr;
-      dc = dc < w.cols - dc ? dc : w.cols - dc;
-    }
-    const int d = dr + dc;
-    if (best < 0 || d < best) best = d;
-  }
-  return best;
-}
+// What sense_further leaves for expand_lanes, per lane.
+struct SensedLanes {
+  long long drive[kLanes];
+  long long neighbours[kLanes];
+  const double* full_scent[kLanes];
+  const double* static_scent[kLanes];
+  bool masked[kLanes];
+};
 
 // The further senses of lane l (senses.hpp), from input a.sense_input on, as the reference
-// senses them.
-ALA_TARGET inline void sense_further(const KernelArgs& a, const Lane& s, const KernelWorld& w,
-                                     const int* full_from, int cell, Vec* x, int l) {
+// senses them. Most are only noted in `out`, for expand_lanes to write for all lanes at once;
+// in a world with more energy cells than the per-set tables cover, the lane writes its
+// neighbours and smell inputs itself. `drive`: the lane's driving level (driving_levels).
+// Inlined into the step: as a call a lane, its arguments cost more than the neighbours' flags.
+ALA_TARGET inline __attribute__((always_inline)) void sense_further(
+    const KernelArgs& a, const Lane& s, const KernelWorld& w, const int* full_from, int cell,
+    Vec* x, int l, int drive, SensedLanes& out) {
   static_assert(kMaxVariables <= 8);
+  const int E = w.energy_count;
+  out.masked[l] = w.full_scent != nullptr;
+  if (a.senses.drive) out.drive[l] = w.drive_flags[cell * (2 + a.variables) + drive];
+  if (out.masked[l]) {
+    // The tables' row: the cell and which of its world's energy cells are full now (a bit each).
+    unsigned full = 0;
+    for (int e = 0; e < E; ++e) full |= unsigned(s.age + 1 >= full_from[e]) << e;
+    const std::size_t row = (std::size_t(cell) << E) + full;
+    if (a.senses.neighbours) out.neighbours[l] = w.neighbour_bits[row];
+    if (a.senses.smell) {
+      out.full_scent[l] = w.full_scent + row * 8;
+      out.static_scent[l] = w.static_scent + std::size_t(cell) * 16;
+    }
+    return;
+  }
   int j = a.sense_input;
   const int* p = w.probe + cell * 4;
   const int probes[5] = {cell, p[0], p[1], p[2], p[3]};
@@ -195,28 +303,98 @@ ALA_TARGET inline void sense_further(const KernelArgs& a, const Lane& s, const K
       x[j++][l] = e >= 0 && s.age + 1 >= full_from[e] ? 1.0 : 0.0;
     }
   if (a.senses.smell) {
-    for (int d = 0; d < 5; ++d)
-      x[j++][l] = scent(nearest_full(w, full_from, s.age, probes[d]), w.rows, w.cols);
+    // The scent of the nearest full energy cell, from the distances to every energy cell and
+    // the scent of each distance (tables: no division in the step).
+    for (int d = 0; d < 5; ++d) {
+      const int* to = w.energy_cell_distance + probes[d] * E;
+      int best = -1;
+      for (int e = 0; e < E; ++e) {
+        if (s.age + 1 < full_from[e]) continue;
+        if (best < 0 || to[e] < best) best = to[e];
+      }
+      x[j++][l] = best < 0 ? 0.0 : w.scent_of[best];
+    }
     for (int d = 0; d < 5; ++d) x[j++][l] = w.energy_scent[probes[d]];
     for (int d = 0; d < 5; ++d) x[j++][l] = w.home_scent[probes[d]];
   }
-  if (a.senses.drive) {
-    double maxima[kMaxVariables];
-    for (int v = 0; v < a.variables; ++v) maxima[v] = a.vars[v].max;
-    const int drive = driving_level(s.energy, a.max_energy, s.maintenance, a.max_maintenance,
-                                    a.levels + l * kMaxVariables, maxima, a.variables);
-    const int* table = drive == 0   ? w.energy_distance
-                       : drive == 1 ? w.home_distance
-                                    : w.variable_distance + (drive - 2) * w.rows * w.cols;
-    int least = -1;
-    for (int d = 0; d < 5; ++d) {
-      const int at = table[probes[d]];
-      if (at >= 0 && (least < 0 || at < least)) least = at;
+}
+
+// The further senses of every lane from what sense_further noted: whole vectors, so that the
+// network's loads of them come straight from these stores (a vector load of eight scalar stores
+// waits for them to reach the cache). The neighbours' flags and the drive sense are bits, the
+// smell inputs rows of the world's tables, transposed in registers.
+ALA_TARGET inline void expand_lanes(const KernelArgs& a, const Lane* lanes,
+                                    const SensedLanes& in, Vec* x) {
+  int j = a.sense_input;
+  const Vec one = Vec{} + 1.0, zero{};
+  bool all_masked = true;
+  for (int l = 0; l < kLanes; ++l) all_masked = all_masked && in.masked[l];
+  if (all_masked) {
+    if (a.senses.neighbours) {
+      Mask bits;
+      std::memcpy(&bits, in.neighbours, sizeof bits);
+      for (int k = 0; k < kNeighbourInputs; ++k) x[j++] = ((bits >> k) & 1) != 0 ? one : zero;
     }
-    for (int d = 0; d < 5; ++d) x[j++][l] = least >= 0 && table[probes[d]] == least ? 1.0 : 0.0;
+    if (a.senses.smell) {
+      Vec t[8], u[16];
+      for (int k = 0; k < 8; k += kLanes) load_transposed(in.full_scent, std::size_t(k), t + k);
+      for (int k = 0; k < 16; k += kLanes)
+        load_transposed(in.static_scent, std::size_t(k), u + k);
+      for (int k = 0; k < 5; ++k) x[j++] = t[k];
+      for (int k = 0; k < 10; ++k) x[j++] = u[k];
+    }
+  } else {
+    // Some lane's world has more energy cells than the tables cover: those lanes wrote their
+    // inputs themselves; the others are written here, lane by lane.
+    for (int l = 0; l < kLanes; ++l) {
+      if (!in.masked[l]) continue;
+      int i = j;
+      if (a.senses.neighbours)
+        for (int k = 0; k < kNeighbourInputs; ++k)
+          x[i++][l] = (in.neighbours[l] >> k) & 1 ? 1.0 : 0.0;
+      if (a.senses.smell) {
+        for (int k = 0; k < 5; ++k) x[i++][l] = in.full_scent[l][k];
+        for (int k = 0; k < 10; ++k) x[i++][l] = in.static_scent[l][k];
+      }
+    }
+    j += (a.senses.neighbours ? kNeighbourInputs : 0) + (a.senses.smell ? kSmellInputs : 0);
   }
-  if (a.senses.last_action)
-    for (int k = 0; k < 5; ++k) x[j++][l] = s.last == k ? 1.0 : 0.0;
+  if (a.senses.drive) {
+    Mask bits;
+    std::memcpy(&bits, in.drive, sizeof bits);
+    for (int d = 0; d < 5; ++d) x[j++] = ((bits >> d) & 1) != 0 ? one : zero;
+  }
+  if (a.senses.last_action) {
+    Mask last;
+    for (int l = 0; l < kLanes; ++l) last[l] = lanes[l].last;
+    for (int k = 0; k < 5; ++k) x[j++] = last == k ? one : zero;
+  }
+}
+
+// driving_level (senses.hpp) of every lane at once: in each lane the same divisions and
+// comparisons in the same order, so the same level; a division a lane in scalar code costs
+// more than the rest of the drive sense.
+ALA_TARGET inline void driving_levels(const KernelArgs& a, const Lane* lanes, int* drive) {
+  Vec energy, maintenance;
+  for (int l = 0; l < kLanes; ++l) {
+    energy[l] = lanes[l].energy;
+    maintenance[l] = lanes[l].maintenance;
+  }
+  Vec low = energy / (Vec{} + a.max_energy);
+  Mask which{};
+  const Vec m = maintenance / (Vec{} + a.max_maintenance);
+  Mask lower = m < low;
+  which = lower ? Mask{} + 1 : which;
+  low = lower ? m : low;
+  for (int v = 0; v < a.variables; ++v) {
+    Vec level;
+    for (int l = 0; l < kLanes; ++l) level[l] = a.levels[l * kMaxVariables + v];
+    const Vec share = level / (Vec{} + a.vars[v].max);
+    lower = share < low;
+    which = lower ? Mask{} + (2 + v) : which;
+    low = lower ? share : low;
+  }
+  for (int l = 0; l < kLanes; ++l) drive[l] = int(which[l]);
 }
 
 // The first further variable that ran out, or -1.
@@ -249,13 +427,15 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
       a.trial_count > 1 && a.count / a.trial_count >= std::size_t(kLanes);
   std::size_t next = 0;
   int busy = 0;
+  Pending pending;
   for (int l = 0; l < kLanes; ++l) {
-    if (take_next(a, lanes, l, next, by_genome)) {
+    if (take_next(a, lanes, l, next, by_genome, pending)) {
       ++busy;
     } else {
-      clear_lane(a, lanes, l);
+      clear_lane(a, lanes, l, pending);
     }
   }
+  flush(a, pending);
 
   std::uint64_t steps = 0;
   while (busy > 0) {
@@ -269,6 +449,9 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
     Cell here[kLanes];
     int here_slot[kLanes];  // with further variables: the cell's slot, or -1; and full or not
     bool on_full_var[kLanes];
+    int drive[kLanes];
+    SensedLanes sensed;
+    if (Dims::body && a.senses.drive) driving_levels(a, lanes, drive);
     for (int l = 0; l < kLanes; ++l) {
       const Lane& s = lanes[l];
       const KernelWorld& w = *s.w;
@@ -294,9 +477,11 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
           if (kv.regrowth_delay > 0) x[++j][l] = v == k && on_full_var[l] ? 1.0 : 0.0;
           x[j + 1][l] = level[k];
         }
-        if (a.sensing) sense_further(a, s, w, full_from + l * cells, cell, x, l);
+        if (a.sensing)
+          sense_further(a, s, w, full_from + l * cells, cell, x, l, drive[l], sensed);
       }
     }
+    if (Dims::body && a.sensing) expand_lanes(a, lanes, sensed, x);
 
     // 2. Think.
     Vec bad{};
@@ -343,7 +528,23 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
     }
     for (int k = 0; k < C; ++k) ctx[k] = h[k];
 
-    // 3-9, lane by lane.
+    // 3. The action, every lane at once: the index of the largest output, ties to the lowest
+    // (a NaN output never wins a comparison, as in the reference; such a lane dies anyway). As
+    // branches a lane, random genomes' actions are mispredicted most steps.
+    long long chosen[kLanes];
+    {
+      Vec top = o[0];
+      Mask choice{};
+#pragma GCC unroll 8
+      for (int k = 1; k < O; ++k) {
+        const Mask gt = o[k] > top;
+        top = gt ? o[k] : top;
+        choice = gt ? Mask{} + k : choice;
+      }
+      std::memcpy(chosen, &choice, sizeof chosen);
+    }
+
+    // 4-9, lane by lane.
     for (int l = 0; l < kLanes; ++l) {
       Lane& s = lanes[l];
       if (!s.busy) continue;
@@ -352,9 +553,7 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
       int variable = -1;
       bool dead = bad[l] != 0.0;  // NaN compares unequal too
       if (!dead) {
-        int best = 0;
-        for (int k = 1; k < O; ++k)
-          if (o[k][l] > o[best][l]) best = k;
+        int best = int(chosen[l]);
         if (a.slip_probability > 0.0) {
           const int forced = slip_action(s.slip_key, s.age + 1, a.slip_probability);
           if (forced >= 0) best = forced;
@@ -416,11 +615,13 @@ ALA_TARGET std::uint64_t live_lanes(const KernelArgs& a, Dims dims) {
       if (!dead) continue;
       a.lives[s.life] = Life{s.age, cause, variable};
       steps += std::uint64_t(s.age);
-      if (!take_next(a, lanes, l, next, by_genome)) {
-        clear_lane(a, lanes, l);
+      if (!take_next(a, lanes, l, next, by_genome, pending)) {
+        clear_lane(a, lanes, l, pending);
         --busy;
       }
     }
+    // Once every lane is idle nothing reads them again.
+    if (busy > 0) flush(a, pending);
   }
   return steps;
 }
