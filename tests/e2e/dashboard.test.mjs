@@ -539,18 +539,11 @@ async function main() {
       base: { agent: { max_age: 15 }, ga: { population: 40, max_generations: 20 } },
       variants: { a: {}, b: { world: { topology: 'bounded' } } },
     };
-    let posted = await api('POST', '/api/v1/studies', tagged);
-    if (posted.status === 400 && posted.body && posted.body.field === 'tags') {
-      // A daemon from before studies had tags of their own (issue 26): its tag= filter reads
-      // the jobs' tags, so the tags go on the base; its summaries carry none.
-      console.log('  this daemon has no study tags: the tags go on the base');
-      const { tags, metadata, ...rest } = tagged;
-      posted = await api('POST', '/api/v1/studies', { ...rest, base: { ...rest.base, tags } });
-    }
+    const posted = await api('POST', '/api/v1/studies', tagged);
     assert(posted.status === 201, `study answered ${posted.status} ${JSON.stringify(posted.body)}`);
     state.taggedStudy = posted.body.id;
     const all = (await api('GET', '/api/v1/studies')).body.studies;
-    const ownTags = Array.isArray(all.find((x) => x.id === state.taggedStudy).tags);
+    assert(JSON.stringify(all.find((x) => x.id === state.taggedStudy).tags) === '["e2e","paper"]', 'the list does not carry the study\'s tags');
     // The jobs list marks a study's jobs, linking to the study.
     await page.goto(`${BASE}/#/`);
     const studyJob = posted.body.jobs[0].id;
@@ -562,7 +555,7 @@ async function main() {
     await until('every study listed', async () => (await page.locator('#studies-table tbody tr').count()) === all.length, 10000);
     const row = page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"]`);
     const cells = await row.locator('td').allInnerTexts();
-    if (ownTags) assert(cells.some((c) => c.includes('e2e') && c.includes('paper')), `no tags in the row: ${cells}`);
+    assert(cells.some((c) => c.includes('e2e') && c.includes('paper')), `no tags in the row: ${cells}`);
     assert(cells[3] === '2', `arms cell "${cells[3]}"`);
     // Sorted by name, then the other way.
     await page.click('#studies-table th[data-key="name"] button');
@@ -572,10 +565,9 @@ async function main() {
     // The tag filter (the daemon's tag=), kept in the URL.
     await page.fill('#studies-tag', 'paper');
     await page.click('#studies-apply');
-    // (A daemon without study tags: no study has tags of its own, so none is listed.)
-    await until(ownTags ? 'only the tagged study' : 'no study', async () => (await page.locator('#studies-table tbody tr').count()) === (ownTags ? 1 : 0)
-      && (await page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"]`).count()) === (ownTags ? 1 : 0)
-      && (await page.innerText('#studies-status')) === (ownTags ? '1 study tagged paper' : 'No studies tagged paper.'), 10000);
+    await until('only the tagged study', async () => (await page.locator('#studies-table tbody tr').count()) === 1
+      && (await page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"]`).count()) === 1
+      && (await page.innerText('#studies-status')) === '1 study tagged paper', 10000);
     assert(page.url().endsWith('#/studies?tag=paper'), `the filter is not in the URL: ${page.url()}`);
     await shotAxe(page, '08d-studies-tagged');
     await page.fill('#studies-tag', '');
@@ -590,17 +582,13 @@ async function main() {
     await until('none', async () => (await page.innerText('#studies-status')).startsWith('No studies named'), 10000);
     // A tag in a row filters by it; a name opens the study.
     await page.goto(`${BASE}/#/studies`);
-    if (ownTags) {
-      await page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"] a.tag`, { hasText: 'e2e' }).click();
-      await until('filtered by the clicked tag', async () => page.url().endsWith('#/studies?tag=e2e') && (await page.locator('#studies-table tbody tr').count()) === 1, 10000);
-    }
+    await page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"] a.tag`, { hasText: 'e2e' }).click();
+    await until('filtered by the clicked tag', async () => page.url().endsWith('#/studies?tag=e2e') && (await page.locator('#studies-table tbody tr').count()) === 1, 10000);
     await page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"] td[data-label="Name"] a`).click();
     await page.waitForURL(new RegExp(`#/studies/${state.taggedStudy}$`));
     await page.locator('#study-title', { hasText: 'e2e-tagged' }).waitFor();
-    if (ownTags) {
-      assert(await page.getAttribute('#study-meta', 'data-tags') === 'e2e,paper', 'the study page does not show its tags');
-      await until('its metadata', async () => JSON.stringify(JSON.parse(await page.locator('#study-metadata-json').textContent())) === '{"by":"e2e"}', 5000);
-    }
+    assert(await page.getAttribute('#study-meta', 'data-tags') === 'e2e,paper', 'the study page does not show its tags');
+    await until('its metadata', async () => JSON.stringify(JSON.parse(await page.locator('#study-metadata-json').textContent())) === '{"by":"e2e"}', 5000);
   }, page);
 
   await step('a study page: learning curves per arm (the median of its runs present), a link comparing the arms, a sortable run table', async () => {

@@ -36,17 +36,6 @@ export function studiesQuery(params) {
 }
 
 /**
- * The studies of a list answer that the filters hold: the daemon filters already, but one from
- * before studies had tags of their own ignores `tag=` and `name=`; the list is then filtered here
- * (the same rules: the study's own tags hold the tag, the name is the whole name).
- * @param {StudySummary[]} list
- * @param {{tag?: string, name?: string}} q
- */
-export function filterStudies(list, q) {
-  return list.filter((s) => (!q.tag || (Array.isArray(s.tags) && s.tags.includes(q.tag))) && (!q.name || s.name === q.name));
-}
-
-/**
  * @param {HTMLElement} root
  * @param {URLSearchParams} params
  */
@@ -112,7 +101,7 @@ export function mountStudies(root, params) {
       const q = studiesQuery(params);
       const answer = await api.studies(q);
       if (!alive || mine !== asked) return;
-      const list = filterStudies((answer && answer.studies) || [], q);
+      const list = (answer && answer.studies) || [];
       table.set(list);
       error.textContent = '';
       const what = [q.tag ? `tagged ${q.tag}` : '', q.name ? `named ${q.name}` : ''].filter(Boolean).join(' and ');

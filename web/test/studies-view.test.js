@@ -1,7 +1,7 @@
 // node --test: the studies list's pure parts (web/src/studies-view.js, issue 29 point 3).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { armsOf, studiesQuery, filterStudies } from '../src/studies-view.js';
+import { armsOf, studiesQuery } from '../src/studies-view.js';
 
 const studies = [
   { id: 3, name: 'topology', tags: ['paper', 'v2'], jobs: [{ arm: 'torus' }, { arm: 'torus' }, { arm: 'bounded' }] },
@@ -18,13 +18,4 @@ test('the query: only the filters set, trimmed', () => {
   assert.deepEqual(studiesQuery(new URLSearchParams('')), { limit: 100 });
   assert.deepEqual(studiesQuery(new URLSearchParams('tag=%20paper%20&name=')), { limit: 100, tag: 'paper' });
   assert.deepEqual(studiesQuery(new URLSearchParams('name=topology')), { limit: 100, name: 'topology' });
-});
-
-test('the filters, as the daemon applies them: own tags, whole name', () => {
-  assert.deepEqual(filterStudies(studies, {}).map((s) => s.id), [3, 2, 1]);
-  assert.deepEqual(filterStudies(studies, { tag: 'v2' }).map((s) => s.id), [3, 2]);
-  assert.deepEqual(filterStudies(studies, { tag: 'pap' }).map((s) => s.id), []);
-  assert.deepEqual(filterStudies(studies, { name: 'senses' }).map((s) => s.id), [2]);
-  assert.deepEqual(filterStudies(studies, { name: 'sense' }).map((s) => s.id), []);
-  assert.deepEqual(filterStudies(studies, { tag: 'v2', name: 'topology' }).map((s) => s.id), [3]);
 });
