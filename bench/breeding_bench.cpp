@@ -40,8 +40,8 @@ void BM_breed_paper_ga(benchmark::State& state) {
 }
 
 void ga_plus(benchmark::State& state, const char* optimiser) {
-  const JobConfig c = parse_job_config(
-      nlohmann::json{{"optimiser", nlohmann::json::parse(optimiser)}});
+  const JobConfig c =
+      parse_job_config(nlohmann::json{{"optimiser", nlohmann::json::parse(optimiser)}});
   GaPlus ga(c);
   Random rng(1);
   Population children = evaluated(c), next(children.size(), children.length);

@@ -2,7 +2,8 @@
 // populations in the same run (scripts/bench turns the pairs into ratios):
 //   random      500 fresh random genomes (lives of about ten steps)
 //   evolved     the stored evolved population (tests/data), which lives long
-//   ga_300      the whole GA (agent-steps of all lives, lived or known): 300 generations of the Table 1 job, run 2 of seed 1 (which does not
+//   ga_300      the whole GA (agent-steps of all lives, lived or known): 300 generations of the
+//   Table 1 job, run 2 of seed 1 (which does not
 //               reach age 500 in them, so all 300 are run)
 //   threads     the evolved population on a pool of 1 and of 2 threads (fast path, wall time)
 //   isa         the evolved population on each instruction set's kernel
@@ -10,7 +11,8 @@
 //               cells), 16 lives a genome; worlds16_stochastic adds slips (0.05) and random
 //               starts: against evolved_fast (the Table 1 world), the cost of several worlds.
 //               The Table 1 population lives about 10 steps there; worlds16_trained is a
-//               population evolved 100 generations on those 16 worlds (longer lives, as in training)
+//               population evolved 100 generations on those 16 worlds (longer lives, as in
+//               training)
 //   hidden_1/H  500 random genomes with one hidden layer of H neurons (3H/4 context nodes, the
 //               paper's ratio), H = 5 to 200, on the Table 1 world: how cost grows with size
 //   hidden_2/H  the same with a second hidden layer of H/2 neurons ([H, H/2])
@@ -57,10 +59,10 @@ Population random_population(std::size_t size) {
 
 // Lives every genome of `p` once per iteration (in every trial of generation 1) on `threads`
 // threads.
-void live_population(benchmark::State& state, const Population& source, Path path, int threads,
-                     PopulationEvaluator::InstructionSet set =
-                         PopulationEvaluator::best_instruction_set(),
-                     const JobConfig& config = JobConfig{}) {
+void live_population(
+    benchmark::State& state, const Population& source, Path path, int threads,
+    PopulationEvaluator::InstructionSet set = PopulationEvaluator::best_instruction_set(),
+    const JobConfig& config = JobConfig{}) {
   const Environment env(config);
   const std::vector<Trial> trials = draw_trials(env, config.seed, 1, TrialStream::training);
   ThreadPool pool(threads);
@@ -85,8 +87,14 @@ void live_population(benchmark::State& state, const Population& source, Path pat
 }
 
 JobConfig sixteen_worlds(bool stochastic) {
-  nlohmann::json j = {{"worlds", {{{"generate", {{"rows", 10}, {"cols", 10}, {"homes", 1},
-                                                  {"energy", 2}, {"count", 16}, {"seed", 7}}}}}}};
+  nlohmann::json j = {{"worlds",
+                       {{{"generate",
+                          {{"rows", 10},
+                           {"cols", 10},
+                           {"homes", 1},
+                           {"energy", 2},
+                           {"count", 16},
+                           {"seed", 7}}}}}}};
   if (stochastic) j["agent"] = {{"slip_probability", 0.05}, {"start", "random"}};
   return parse_job_config(j);
 }
@@ -130,7 +138,9 @@ void BM_worlds16_stochastic_reference(benchmark::State& s) {
                   PopulationEvaluator::best_instruction_set(), sixteen_worlds(true));
 }
 
-void BM_random_fast(benchmark::State& s) { live_population(s, random_population(500), Path::fast, 1); }
+void BM_random_fast(benchmark::State& s) {
+  live_population(s, random_population(500), Path::fast, 1);
+}
 void BM_random_reference(benchmark::State& s) {
   live_population(s, random_population(500), Path::reference, 1);
 }
@@ -274,7 +284,7 @@ template <class V, int kLanesPeak>
   for (long r = 0; r < rounds; ++r) {
 #pragma GCC unroll 12
     for (int i = 0; i < kChains; ++i) {
-      m[i] = m[i] * one;  // times 1.0 and plus 0.0, read at run time: values stay put (no
+      m[i] = m[i] * one;   // times 1.0 and plus 0.0, read at run time: values stay put (no
       s[i] = s[i] + zero;  // denormals), and the compiler cannot fold them away
     }
   }
@@ -300,7 +310,8 @@ void BM_peak_mul_add(benchmark::State& state) {
   volatile double one = 1.0, zero = 0.0;
   constexpr long kRounds = 1 << 20;
   double sink = 0;
-  for (auto _ : state) sink += wide ? peak_avx512(kRounds, one, zero) : peak_avx2(kRounds, one, zero);
+  for (auto _ : state)
+    sink += wide ? peak_avx512(kRounds, one, zero) : peak_avx2(kRounds, one, zero);
   benchmark::DoNotOptimize(sink);
   const double ops = double(state.iterations()) * double(kRounds) * kChains;  // of each kind
   state.counters["vector_mul_per_s"] = benchmark::Counter(ops, benchmark::Counter::kIsRate);
@@ -341,13 +352,25 @@ BENCHMARK(BM_threads_1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_threads_2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ga_300_fast)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_ga_300_reference)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_hidden_1)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)
+BENCHMARK(BM_hidden_1)
+    ->Arg(5)
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(50)
+    ->Arg(100)
+    ->Arg(200)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_water_fast)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_senses)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_senses_trained)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_water_reference)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_hidden_2)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)
+BENCHMARK(BM_hidden_2)
+    ->Arg(5)
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(50)
+    ->Arg(100)
+    ->Arg(200)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

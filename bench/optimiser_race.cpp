@@ -82,9 +82,13 @@ struct Setting {
   json job(std::uint64_t seed) const {
     json j = {{"seed", seed}, {"runs", 1}};
     if (worlds > 0)
-      j["worlds"] = {{{"generate", {{"rows", world_size}, {"cols", world_size}, {"homes", 1},
-                                    {"energy", 2}, {"count", worlds},
-                                    {"seed", 1000 * std::uint64_t(world_size) + seed}}},
+      j["worlds"] = {{{"generate",
+                       {{"rows", world_size},
+                        {"cols", world_size},
+                        {"homes", 1},
+                        {"energy", 2},
+                        {"count", worlds},
+                        {"seed", 1000 * std::uint64_t(world_size) + seed}}},
                       {"topology", "torus"}}};
     return j;
   }
@@ -151,9 +155,9 @@ Outcome run_pagmo(const Setting& setting, const std::function<pagmo::algorithm(u
                      ala::draw_trials(*env, config.seed, 1, ala::TrialStream::training)),
                  std::make_shared<std::uint64_t>(0)};
   const auto steps = udp.steps;
-  const double target = -double(setting.target_age > 0 ? setting.target_age
-                                                      : config.agent.max_age) *
-                        double(udp.trials->size());
+  const double target =
+      -double(setting.target_age > 0 ? setting.target_age : config.agent.max_age) *
+      double(udp.trials->size());
   const double wall0 = wall_ms(), cpu0 = cpu_ms();
   pagmo::algorithm algo = make(unsigned(seed));
   pagmo::population pop(pagmo::problem(udp), population, unsigned(seed));
@@ -253,38 +257,48 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--seeds") seeds = std::atoi(value().c_str());
-    else if (a == "--first-seed") first = std::strtoull(value().c_str(), nullptr, 10);
-    else if (a == "--only") only = value();
-    else if (a == "--cma-cap") cma_cap = std::atoi(value().c_str());
-    else if (a == "--cap") cap = std::atoi(value().c_str());
-    else if (a == "--worlds") setting.worlds = std::atoi(value().c_str());
-    else if (a == "--world-size") setting.world_size = std::atoi(value().c_str());
-    else if (a == "--target-age") setting.target_age = std::atoi(value().c_str());
+    if (a == "--seeds")
+      seeds = std::atoi(value().c_str());
+    else if (a == "--first-seed")
+      first = std::strtoull(value().c_str(), nullptr, 10);
+    else if (a == "--only")
+      only = value();
+    else if (a == "--cma-cap")
+      cma_cap = std::atoi(value().c_str());
+    else if (a == "--cap")
+      cap = std::atoi(value().c_str());
+    else if (a == "--worlds")
+      setting.worlds = std::atoi(value().c_str());
+    else if (a == "--world-size")
+      setting.world_size = std::atoi(value().c_str());
+    else if (a == "--target-age")
+      setting.target_age = std::atoi(value().c_str());
     else if (a == "--preset") {
       const std::string v = value();
       const std::size_t eq = v.find('=');
-      json optimiser = eq == std::string::npos ? json() : json::parse(v.substr(eq + 1), nullptr,
-                                                                       false);
+      json optimiser =
+          eq == std::string::npos ? json() : json::parse(v.substr(eq + 1), nullptr, false);
       if (eq == 0 || optimiser.is_discarded() || !optimiser.is_object()) {
         std::fprintf(stderr, "optimiser_race: --preset wants NAME={\"kind\": ...}, got %s\n",
                      v.c_str());
         return 2;
       }
       presets.emplace_back(v.substr(0, eq), std::move(optimiser));
-    }
-    else if (a == "--list") list = true;
+    } else if (a == "--list")
+      list = true;
     else {
-      std::fprintf(stderr, "usage: optimiser_race [--seeds N] [--first-seed S] [--only A,B] "
-                           "[--cap G] [--cma-cap G] [--worlds K] [--world-size SIZE] "
-                           "[--target-age A] [--preset NAME=JSON] [--list]\n");
+      std::fprintf(stderr,
+                   "usage: optimiser_race [--seeds N] [--first-seed S] [--only A,B] "
+                   "[--cap G] [--cma-cap G] [--worlds K] [--world-size SIZE] "
+                   "[--target-age A] [--preset NAME=JSON] [--list]\n");
       return 2;
     }
   }
   if (setting.worlds < 0 || setting.world_size < 2 || cap < 1 || cma_cap < 1 ||
       setting.target_age < 0) {
-    std::fprintf(stderr, "optimiser_race: --worlds must be >= 0, --world-size >= 2, the caps "
-                         ">= 1\n");
+    std::fprintf(stderr,
+                 "optimiser_race: --worlds must be >= 0, --world-size >= 2, the caps "
+                 ">= 1\n");
     return 2;
   }
   auto all = contenders(setting, cap, cma_cap);

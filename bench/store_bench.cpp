@@ -16,14 +16,14 @@
 #include <memory>
 #include <string>
 
-#include <pqxx/pqxx>
 #include <unistd.h>
+#include <pqxx/pqxx>
 
 #include "ala/run/run.hpp"
-#include "daemon/store/sqlite/schema.hpp"
-#include "daemon/store/sqlite/sqlite_store.hpp"
 #include "daemon/store/postgres/postgres_schema.hpp"
 #include "daemon/store/postgres/postgres_store.hpp"
+#include "daemon/store/sqlite/schema.hpp"
+#include "daemon/store/sqlite/sqlite_store.hpp"
 
 namespace ala::daemon {
 namespace {
@@ -65,8 +65,8 @@ void record_loop(benchmark::State& state, int run, bool checkpoint,
 }
 
 void sqlite_record(benchmark::State& state, bool checkpoint) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("ala-store-bench-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("ala-store-bench-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "bench.db").string();
   std::filesystem::remove(path);
@@ -103,8 +103,9 @@ int main(int argc, char** argv) {
   using namespace ala::daemon;
   for (bool checkpoint : {false, true}) {
     const std::string suffix = checkpoint ? "stats+checkpoint" : "stats";
-    benchmark::RegisterBenchmark(("sqlite/record/" + suffix).c_str(),
-                                 [checkpoint](benchmark::State& s) { sqlite_record(s, checkpoint); })
+    benchmark::RegisterBenchmark(
+        ("sqlite/record/" + suffix).c_str(),
+        [checkpoint](benchmark::State& s) { sqlite_record(s, checkpoint); })
         ->Unit(benchmark::kMicrosecond)
         ->UseRealTime();
     if (const char* url = std::getenv("ALA_BENCH_PG"); url && *url)

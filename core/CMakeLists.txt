@@ -40,6 +40,10 @@ target_include_directories(ala_core PUBLIC include)
 target_include_directories(ala_core PRIVATE src)
 # Public: the configuration, genome and statistics headers speak nlohmann::json.
 target_link_libraries(ala_core PUBLIC nlohmann_json::nlohmann_json PRIVATE ala_warnings)
+# The core converts between number types only where it says so: -Wconversion holds at zero
+# warnings in it with GCC 12 and clang 14, portable and native (its sign half is left out: every
+# int(v.size()) would trip it). The daemon's code is not held to it yet.
+target_compile_options(ala_core PRIVATE -Wconversion -Wno-sign-conversion)
 # Public: the core's headers hold inline arithmetic, and every target that lives agents (tests,
 # benchmarks, alad) must round exactly as the core does.
 target_link_libraries(ala_core PUBLIC ala_determinism)

@@ -10,8 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ala/run/genome_file.hpp"
 #include "ala/input/input_error.hpp"
+#include "ala/run/genome_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const nlohmann::json j = nlohmann::json::parse(data, data + size, nullptr, false);

@@ -1,7 +1,8 @@
-// alad: the ALA command line and daemon. Subcommands: train, evaluate, worlds, study, serve. One CLI11 parser:
-// the subcommands declare their own options (add_train_options, add_evaluate_options,
-// add_serve_flags); serve's and study's arguments are handed on to their own parsers (parse_serve_options,
-// which reads them with the same declarations and adds the environment; study_main).
+// alad: the ALA command line and daemon. Subcommands: train, evaluate, worlds, study, serve. One
+// CLI11 parser: the subcommands declare their own options (add_train_options, add_evaluate_options,
+// add_serve_flags); serve's and study's arguments are handed on to their own parsers
+// (parse_serve_options, which reads them with the same declarations and adds the environment;
+// study_main).
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -71,8 +72,9 @@ int main(int argc, char** argv) {
   study_cmd->prefix_command();
 
   // Set after the subcommands, which would inherit it.
-  app.footer("`alad COMMAND --help` describes each. Exit codes: 0 success, 2 bad input (one\n"
-             "line on stderr names it), 1 other failure.");
+  app.footer(
+      "`alad COMMAND --help` describes each. Exit codes: 0 success, 2 bad input (one\n"
+      "line on stderr names it), 1 other failure.");
 
   if (argc < 2) {
     std::cerr << app.help();

@@ -18,6 +18,10 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME include_graph
   COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-includes ${PROJECT_SOURCE_DIR})
 
+# The C++ sources as .clang-format lays them out (scripts/check-format, Debian's clang-format 14,
+# which scripts/bootstrap --tests installs; another version may lay some lines out otherwise).
+add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format)
+
 add_subdirectory(core)
 if(ALA_BUILD_SERVER)
   add_subdirectory(cli)

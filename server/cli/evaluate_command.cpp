@@ -34,9 +34,10 @@ void add_evaluate_options(CLI::App& evaluate, EvaluateOptions& o) {
   evaluate.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   evaluate.add_option("--genome", o.genome, "the genome file (SPEC.md section 10); - reads stdin")
       ->type_name("G.json");
-  evaluate.add_option("--config", o.config,
-                      "the job configuration whose world and agent to use (default: those the\n"
-                      "genome file names, else Table 1)")
+  evaluate
+      .add_option("--config", o.config,
+                  "the job configuration whose world and agent to use (default: those the\n"
+                  "genome file names, else Table 1)")
       ->type_name("JOB.json");
   evaluate
       .add_option("--world", o.world,
@@ -61,7 +62,7 @@ int evaluate_main(const EvaluateOptions& o) {
   const std::optional<std::string> config_path =
       o.config.empty() ? std::nullopt : std::optional<std::string>(o.config);
   if (config_path) {
-    raw = read_json(*config_path);  // once: "-" is standard input
+    raw = read_json(*config_path);            // once: "-" is standard input
     job_config_from_json(raw, *config_path);  // checks it, naming the file
   }
   // Without a configuration, the genome lives where it was found (its agent and worlds), when
@@ -82,8 +83,7 @@ int evaluate_main(const EvaluateOptions& o) {
     source = *world_path;
   }
   if (o.test) {
-    if (!raw.contains("test_worlds"))
-      throw UsageError("--test needs --config with test_worlds");
+    if (!raw.contains("test_worlds")) throw UsageError("--test needs --config with test_worlds");
     raw.erase("world");
     raw["worlds"] = raw["test_worlds"];
     raw.erase("test_worlds");
@@ -128,14 +128,18 @@ int evaluate_main(const EvaluateOptions& o) {
                      activations(genome.network.activation, genome.network.activations) + ")");
 
   if (genome.origin && !(config.agent.senses == genome.origin->agent.senses))
-    throw UsageError(config_path.value_or(source) + ": agent.senses: the configuration's agent "
-                     "senses " + senses_to_json(config.agent.senses).dump() +
+    throw UsageError(config_path.value_or(source) +
+                     ": agent.senses: the configuration's agent "
+                     "senses " +
+                     senses_to_json(config.agent.senses).dump() +
                      ", but the genome was found by an agent that senses " +
                      senses_to_json(genome.origin->agent.senses).dump());
   if (n.inputs != genome.network.inputs)
     throw UsageError(config_path.value_or(source) + ": agent.variables: the agent senses " +
-                     std::to_string(n.inputs) + " inputs (5 and those of agent.variables), but "
-                     "the genome has " + std::to_string(genome.network.inputs) +
+                     std::to_string(n.inputs) +
+                     " inputs (5 and those of agent.variables), but "
+                     "the genome has " +
+                     std::to_string(genome.network.inputs) +
                      (config_path ? "" : "; give --config with the job's agent.variables"));
 
   const Environment env(config);

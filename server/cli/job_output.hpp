@@ -32,8 +32,12 @@ class JobOutputObserver : public JobObserver {
   // `interrupted` is read between generations: true stops every run where it is.
   JobOutputObserver(std::ofstream& stats, Progress& progress, int runs, double start_ms,
                     const std::atomic<bool>& interrupted)
-      : stats_(stats), progress_(progress), figures_(std::size_t(runs)), start_ms_(start_ms),
-        wall_before_(std::size_t(runs), 0.0), interrupted_(interrupted) {}
+      : stats_(stats),
+        progress_(progress),
+        figures_(std::size_t(runs)),
+        start_ms_(start_ms),
+        wall_before_(std::size_t(runs), 0.0),
+        interrupted_(interrupted) {}
 
   // Writes every generation to `csv` too (generation_csv.hpp; the header line at once), with
   // the test columns when `tests`.

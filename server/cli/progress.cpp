@@ -7,7 +7,10 @@
 namespace ala::cli {
 
 Progress::Progress(std::ostream& out, bool terminal, int runs, int max_generations, int every)
-    : out_(out), terminal_(terminal), max_generations_(max_generations), every_(every),
+    : out_(out),
+      terminal_(terminal),
+      max_generations_(max_generations),
+      every_(every),
       lines_(std::size_t(runs)) {}
 
 void Progress::update(const GenerationStats& s) {
@@ -30,8 +33,10 @@ void Progress::run_finished(int run, bool solved) {
   Line& line = lines_[std::size_t(run)];
   line.done = true;
   line.solved = solved;
-  if (terminal_) redraw();
-  else print_plain(line, solved ? "  solved" : "  finished");
+  if (terminal_)
+    redraw();
+  else
+    print_plain(line, solved ? "  solved" : "  finished");
 }
 
 void Progress::finish() {
@@ -57,9 +62,11 @@ void Progress::redraw() {
     bar.resize(kBar, '.');
     char text[200];
     std::snprintf(text, sizeof text, "run %2zu [%s] gen %5d/%d  best %4g  mean %7.2f  %s", r,
-                  bar.c_str(), line.last.generation, max_generations_, line.best,
-                  line.last.mean,
-                  line.solved ? "solved" : line.done ? "done" : line.started ? "" : "waiting");
+                  bar.c_str(), line.last.generation, max_generations_, line.best, line.last.mean,
+                  line.solved    ? "solved"
+                  : line.done    ? "done"
+                  : line.started ? ""
+                                 : "waiting");
     out_ << "\x1b[2K" << text << '\n';
   }
   out_.flush();

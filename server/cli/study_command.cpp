@@ -93,8 +93,8 @@ struct StudyArguments {
 };
 
 StudyArguments parse_study_arguments(const std::vector<std::string>& args) {
-  static const char* const kNames[] = {"config", "out", "threads", "compare", "max-runs",
-                                       "max-jobs"};
+  static const char* const kNames[] = {"config",  "out",      "threads",
+                                       "compare", "max-runs", "max-jobs"};
   StudyArguments out;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
@@ -187,13 +187,12 @@ void run_job(const Study& s, int index, const fs::path& folder, ThreadPool& pool
   std::ostringstream discarded;  // --quiet: progress goes nowhere
   std::ostream& log = quiet ? static_cast<std::ostream&>(discarded) : std::cerr;
   if (!quiet)
-    std::fprintf(stderr,
-               "job %d/%zu: %s, seeds %llu-%llu (%s, population %d, up to %s, %s)\n",
-               index + 1, s.jobs.size(), arm.label.c_str(), (unsigned long long)config->seed,
-               (unsigned long long)(config->seed + std::uint64_t(config->runs) - 1),
-               counted(config->runs, "run").c_str(), config->ga.population,
-               counted(config->ga.max_generations, "generation").c_str(),
-               counted(threads, "thread").c_str());
+    std::fprintf(stderr, "job %d/%zu: %s, seeds %llu-%llu (%s, population %d, up to %s, %s)\n",
+                 index + 1, s.jobs.size(), arm.label.c_str(), (unsigned long long)config->seed,
+                 (unsigned long long)(config->seed + std::uint64_t(config->runs) - 1),
+                 counted(config->runs, "run").c_str(), config->ga.population,
+                 counted(config->ga.max_generations, "generation").c_str(),
+                 counted(threads, "thread").c_str());
   Progress progress(log, !quiet && isatty(STDERR_FILENO) != 0, config->runs,
                     config->ga.max_generations, 250);
   const double start = now_ms();
@@ -229,9 +228,9 @@ void run_job(const Study& s, int index, const fs::path& folder, ThreadPool& pool
   if (const int best = job.best_run(); best >= 0)
     write_text(folder / "best.json", to_json(genome_file(*config, job.runs()[std::size_t(best)])));
   if (!quiet)
-    std::fprintf(stderr, "job %d/%zu: %s: %d of %d solved in %.1f s%s\n", index + 1,
-                 s.jobs.size(), arm.label.c_str(), solved, config->runs,
-                 (now_ms() - start) / 1000.0, g_interrupted ? " (interrupted)" : "");
+    std::fprintf(stderr, "job %d/%zu: %s: %d of %d solved in %.1f s%s\n", index + 1, s.jobs.size(),
+                 arm.label.c_str(), solved, config->runs, (now_ms() - start) / 1000.0,
+                 g_interrupted ? " (interrupted)" : "");
 }
 
 std::string spread_text(const std::optional<study::Spread>& s, const char* format = "%g / %g / %g",
@@ -333,8 +332,7 @@ int study_main(const std::vector<std::string>& args) {
     for (const auto& entry : fs::directory_iterator(out, ec))
       if (is_result_entry(entry.path().filename())) fs::remove_all(entry.path(), ec);
     if (ec)
-      throw UsageError(out.string() + ": cannot remove the earlier results (" + ec.message() +
-                       ")");
+      throw UsageError(out.string() + ": cannot remove the earlier results (" + ec.message() + ")");
   }
   fs::create_directories(out / "jobs", ec);
   if (ec) throw UsageError(out.string() + ": cannot create the folder (" + ec.message() + ")");
@@ -346,11 +344,10 @@ int study_main(const std::vector<std::string>& args) {
   std::signal(SIGTERM, on_study_interrupt);
   ThreadPool pool(threads);
   if (!opts.quiet)
-    std::fprintf(stderr, "study \"%s\": %s, %s in %s, %s\n", s.name.c_str(),
-                 counted((long long)s.arms.size(), "arm").c_str(),
-                 counted(s.total_runs(), "run").c_str(),
-                 counted((long long)s.jobs.size(), "job").c_str(),
-                 counted(threads, "thread").c_str());
+    std::fprintf(
+        stderr, "study \"%s\": %s, %s in %s, %s\n", s.name.c_str(),
+        counted((long long)s.arms.size(), "arm").c_str(), counted(s.total_runs(), "run").c_str(),
+        counted((long long)s.jobs.size(), "job").c_str(), counted(threads, "thread").c_str());
   const double start = now_ms();
   std::vector<RunOutcome> outcomes;
   for (int j = 0; j < int(s.jobs.size()) && !g_interrupted; ++j)

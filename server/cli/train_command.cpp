@@ -23,10 +23,10 @@
 #include "ala/run/job.hpp"
 #include "ala/run/thread_pool.hpp"
 #include "cli/counted.hpp"
-#include "cli/usage_error.hpp"
 #include "cli/input_files.hpp"
 #include "cli/job_output.hpp"
 #include "cli/progress.hpp"
+#include "cli/usage_error.hpp"
 
 namespace ala::cli {
 namespace {
@@ -58,8 +58,8 @@ void write_json(const fs::path& path, const json& j) {
 void print_table(const Job& job, const std::vector<JobOutputObserver::RunFigures>& figures,
                  double wall_ms) {
   const bool tests = !job.config().test_worlds.empty();
-  std::printf("\n%-5s %-16s %11s %12s %9s%s\n", "Run", "Running time", "Generations",
-              "Average age", "Best age", tests ? "  Test age  Test survived" : "");
+  std::printf("\n%-5s %-16s %11s %12s %9s%s\n", "Run", "Running time", "Generations", "Average age",
+              "Best age", tests ? "  Test age  Test survived" : "");
   std::uint64_t steps = 0;
   int solved = 0;
   for (const Run& r : job.runs()) {
@@ -100,8 +100,7 @@ void print_table(const Job& job, const std::vector<JobOutputObserver::RunFigures
   // And senses beyond the paper's (docs/generalisation.md), and worlds redrawn in training.
   const Senses& senses = job.config().agent.senses;
   if (!senses.paper())
-    std::printf("senses: %s; %d network inputs\n", senses_to_json(senses).dump().c_str(),
-                n.inputs);
+    std::printf("senses: %s; %d network inputs\n", senses_to_json(senses).dump().c_str(), n.inputs);
   for (const WorldConfig& w : job.config().worlds)
     if (w.resample && w.resample->index == 0)
       std::printf("worlds: %d of %dx%d drawn anew every %s\n", w.resample->generator.count,
@@ -128,8 +127,8 @@ void prepare_out(const fs::path& out, bool force) {
                        "replace them, or another folder");
     for (const auto& entry : fs::directory_iterator(out, ec))
       if (is_result_entry(entry.path().filename())) fs::remove_all(entry.path(), ec);
-    if (ec) throw UsageError(out.string() + ": cannot remove the earlier results (" +
-                             ec.message() + ")");
+    if (ec)
+      throw UsageError(out.string() + ": cannot remove the earlier results (" + ec.message() + ")");
   }
   fs::create_directories(out / "runs", ec);
   if (ec) throw UsageError(out.string() + ": cannot create the folder (" + ec.message() + ")");
@@ -215,12 +214,14 @@ void add_train_options(CLI::App& train, TrainOptions& o) {
   train.add_flag("--force", o.force,
                  "replace the results of an earlier job in --out (other files stay)");
   train.add_flag("--csv", o.csv, "also write the statistics as CSV, DIR/stats.csv");
-  train.add_option("--resume", o.resume,
-                   "take the finished job in DIR on to --max-generations, from its checkpoints "
-                   "(the result equals a job that had that many from the start)")
+  train
+      .add_option("--resume", o.resume,
+                  "take the finished job in DIR on to --max-generations, from its checkpoints "
+                  "(the result equals a job that had that many from the start)")
       ->type_name("DIR");
-  train.add_option("--max-generations", o.max_generations,
-                   "with --resume: the new ga.max_generations, above the job's own")
+  train
+      .add_option("--max-generations", o.max_generations,
+                  "with --resume: the new ga.max_generations, above the job's own")
       ->type_name("N");
   train.footer(about +
                "\nCtrl-C stops between generations and still writes the results so far (exit "
@@ -234,7 +235,8 @@ int train_main(const TrainOptions& o) {
   // the job: without a name, the job is called after its file rather than Table 1's default.
   std::optional<Resumed> resumed;
   if (!o.resume.empty()) {
-    if (!o.config.empty()) throw UsageError("--resume takes the job's own configuration: no --config");
+    if (!o.config.empty())
+      throw UsageError("--resume takes the job's own configuration: no --config");
     resumed = resume_from(o.resume, o.max_generations);
   } else if (!o.max_generations.empty()) {
     throw UsageError("--max-generations goes with --resume (a new job sets ga.max_generations)");
@@ -275,7 +277,8 @@ int train_main(const TrainOptions& o) {
   if (resumed)
     for (const json& r : resumed->previous_runs)
       observer.continue_from(r.at("run").get<int>(), r.at("mean").get<double>(),
-                             r.at("agent_steps").get<std::uint64_t>(), r.at("wall_ms").get<double>());
+                             r.at("agent_steps").get<std::uint64_t>(),
+                             r.at("wall_ms").get<double>());
   Job job = resumed ? Job(config, std::move(resumed->runs)) : Job(config);
   if (!o.quiet)
     std::fprintf(stderr,

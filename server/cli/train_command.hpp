@@ -11,14 +11,14 @@ class App;
 namespace ala::cli {
 
 struct TrainOptions {
-  std::string config;          // a job configuration file; empty: Table 1
+  std::string config;           // a job configuration file; empty: Table 1
   std::string out = "ala-out";  // the results folder: new or empty, unless `force`
-  std::string threads;         // empty: one per core
-  bool json = false;           // stdout: one JSON document instead of the table
-  bool quiet = false;          // no progress, no table
-  bool force = false;          // replace the results of an earlier job in `out`
-  bool csv = false;            // also write stats.csv
-  std::string resume;          // a finished job's folder, taken on to `max_generations`
+  std::string threads;          // empty: one per core
+  bool json = false;            // stdout: one JSON document instead of the table
+  bool quiet = false;           // no progress, no table
+  bool force = false;           // replace the results of an earlier job in `out`
+  bool csv = false;             // also write stats.csv
+  std::string resume;           // a finished job's folder, taken on to `max_generations`
   std::string max_generations;  // with `resume`: the new ga.max_generations
 };
 

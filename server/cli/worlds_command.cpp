@@ -62,7 +62,8 @@ int worlds_main(const WorldsOptions& o) {
   if (!o.bound) {
     json list = json::array();
     for (const WorldConfig& w : worlds)
-      list.push_back({{"layout", w.layout}, {"start", {w.start->first, w.start->second}},
+      list.push_back({{"layout", w.layout},
+                      {"start", {w.start->first, w.start->second}},
                       {"topology", to_string(w.topology)}});
     out["list"] = std::move(list);
     if (o.json) {
@@ -115,7 +116,8 @@ int worlds_main(const WorldsOptions& o) {
               undecided ? (", " + std::to_string(undecided) + " undecided").c_str() : "");
   {
     std::printf("paper's senses (blind bound): at most %d (%.1f%%)%s\n",
-                out["blind"]["survivable"].get<int>(), 100.0 * out["blind"]["fraction"].get<double>(),
+                out["blind"]["survivable"].get<int>(),
+                100.0 * out["blind"]["fraction"].get<double>(),
                 out["blind"]["decided"].get<bool>() ? "" : " (search cut short: an upper bound)");
     std::string path;
     const auto& actions = out["blind"]["path"];

@@ -17,9 +17,9 @@ std::string generation_csv_header(bool tests) {
 }
 
 std::string generation_csv_row(const GenerationStats& s, bool tests) {
-  std::string row = std::to_string(s.run) + ',' + std::to_string(s.generation) + ',' +
-                    age(s.best) + ',' + real(s.mean) + ',' + age(s.min) + ',' + age(s.median) +
-                    ',' + real(s.std) + ',' + std::to_string(s.solved) + ',' +
+  std::string row = std::to_string(s.run) + ',' + std::to_string(s.generation) + ',' + age(s.best) +
+                    ',' + real(s.mean) + ',' + age(s.min) + ',' + age(s.median) + ',' +
+                    real(s.std) + ',' + std::to_string(s.solved) + ',' +
                     std::to_string(s.agent_steps) + ',' + real(s.elapsed_ms);
   if (tests) {
     row += ',' + (s.test_mean ? real(*s.test_mean) : std::string());

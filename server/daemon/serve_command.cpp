@@ -10,12 +10,12 @@
 
 #include <fcntl.h>
 #include <pthread.h>
-#include <sys/file.h>
-#include <sys/resource.h>
-#include <unistd.h>
 #include <spdlog/pattern_formatter.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <sys/file.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "daemon/http/api.hpp"
 #include "daemon/http/http_server.hpp"
@@ -78,7 +78,6 @@ std::size_t connection_limit() {
   const rlim_t usable = files.rlim_cur > 256 ? files.rlim_cur - 128 : files.rlim_cur / 2;
   return std::size_t(std::min<rlim_t>(usable, 16384));
 }
-
 
 // The message as the body of a JSON string: quotes, backslashes and control characters escaped.
 class JsonMessageFlag : public spdlog::custom_flag_formatter {
@@ -150,10 +149,10 @@ int serve(const ServeOptions& options) {
   const bool shared = is_postgres_url(options.db);
   const std::string db_name = shared ? redacted_url(options.db) : options.db;
   try {
-    const PreparedDatabase db = shared ? prepare_postgres(options.db) : prepare_database(options.db);
+    const PreparedDatabase db =
+        shared ? prepare_postgres(options.db) : prepare_database(options.db);
     if (db.version_before != db.version)
-      spdlog::info("database {}: schema version {} -> {}", db_name, db.version_before,
-                   db.version);
+      spdlog::info("database {}: schema version {} -> {}", db_name, db.version_before, db.version);
   } catch (const SchemaRefused& e) {
     std::cerr << "alad serve: " << e.what() << "\n";
     return 2;
@@ -186,8 +185,8 @@ int serve(const ServeOptions& options) {
   SqliteStore* sqlite = nullptr;
   try {
     if (shared) {
-      auto p = std::make_unique<PostgresStore>(PostgresNode{
-          options.db, make_node_id(), std::chrono::milliseconds(options.lease_ms)});
+      auto p = std::make_unique<PostgresStore>(
+          PostgresNode{options.db, make_node_id(), std::chrono::milliseconds(options.lease_ms)});
       postgres = p.get();
       store_owner = std::move(p);
     } else {
@@ -249,12 +248,12 @@ int serve(const ServeOptions& options) {
                  options.lease_ms, options.renew_ms);
     leases.emplace(*postgres, std::chrono::milliseconds(options.renew_ms));
     leases->start();
-    notifications.emplace(
-        options.db,
-        NotificationHandlers{[&hub](std::int64_t) { hub.publish(); }, [&scheduler] { scheduler.wake(); },
-                             [&scheduler](std::int64_t job) {
-                               scheduler.cancel(job, std::chrono::milliseconds(0));
-                             }});
+    notifications.emplace(options.db, NotificationHandlers{[&hub](std::int64_t) { hub.publish(); },
+                                                           [&scheduler] { scheduler.wake(); },
+                                                           [&scheduler](std::int64_t job) {
+                                                             scheduler.cancel(
+                                                                 job, std::chrono::milliseconds(0));
+                                                           }});
     try {
       notifications->start();
     } catch (const std::exception& e) {
@@ -273,7 +272,7 @@ int serve(const ServeOptions& options) {
   scheduler.stop();  // running runs checkpoint and go back to the queue
   if (notifications) notifications->stop();
   if (leases) leases->stop();  // after the scheduler: its runs keep their leases until released
-  hub.close();       // event streams end
+  hub.close();                 // event streams end
   http.stop();
   spdlog::info("stopped");
   return 0;

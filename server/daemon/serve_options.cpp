@@ -33,7 +33,7 @@ std::string checked_token(const std::string& what, std::string token) {
   return token;
 }
 
-const std::vector<std::string> kLogLevels = {"trace", "debug", "info", "warn",
+const std::vector<std::string> kLogLevels = {"trace", "debug",    "info", "warn",
                                              "error", "critical", "off"};
 
 }  // namespace
@@ -65,8 +65,9 @@ void add_serve_flags(CLI::App& serve, ServeFlags& f) {
   serve.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   auto text = [&](const char* name, std::optional<std::string>& into, const char* type,
                   const char* help) {
-    serve.add_option_function<std::string>(name, [&into](const std::string& v) { into = v; },
-                                           help)
+    serve
+        .add_option_function<std::string>(
+            name, [&into](const std::string& v) { into = v; }, help)
         ->type_name(type);
   };
   text("--db", f.db, "PATH|URL",
@@ -77,8 +78,9 @@ void add_serve_flags(CLI::App& serve, ServeFlags& f) {
   text("--threads", f.threads, "N",
        "runs computed at once [ALA_THREADS or ALA_WORKERS] (default: one per core)");
   // The old name, kept working; hidden from the help (an empty group).
-  serve.add_option_function<std::string>(
-           "--workers", [&f](const std::string& v) { f.workers = v; }, "the same as --threads")
+  serve
+      .add_option_function<std::string>(
+          "--workers", [&f](const std::string& v) { f.workers = v; }, "the same as --threads")
       ->group("");
   text("--web", f.web, "DIR", "dashboard files served at / [ALA_WEB]");
   text("--token-file", f.token_file, "F",
@@ -93,7 +95,8 @@ void add_serve_flags(CLI::App& serve, ServeFlags& f) {
   text("--request-timeout", f.request_timeout, "S",
        "seconds a request may take to arrive whole, head and body, from its\n"
        "first byte (default 10; a slower one gets 408 and is closed)");
-  text("--max-study-jobs", f.max_study_jobs, "N", "the most jobs one study may make (default 1000)");
+  text("--max-study-jobs", f.max_study_jobs, "N",
+       "the most jobs one study may make (default 1000)");
   text("--max-study-runs", f.max_study_runs, "N",
        "the most runs one study may make (default 10000)");
   text("--lease-ms", f.lease_ms, "N",
@@ -108,9 +111,10 @@ void add_serve_flags(CLI::App& serve, ServeFlags& f) {
   text("--log-format", f.log_format, "FORMAT",
        "text or json (one JSON object per line) (default text) [ALA_LOG_FORMAT]");
   serve.add_flag("-q,--quiet", f.quiet, "log warnings and errors only (--log-level warn)");
-  serve.footer(about +
-               "\n\nexit codes: 0 after a clean stop (SIGTERM or SIGINT), 2 bad input (a flag, or a\n"
-               "database that is not a usable ALA database), 1 any other failure.");
+  serve.footer(
+      about +
+      "\n\nexit codes: 0 after a clean stop (SIGTERM or SIGINT), 2 bad input (a flag, or a\n"
+      "database that is not a usable ALA database), 1 any other failure.");
 }
 
 namespace {
@@ -151,8 +155,10 @@ ServeOptions resolve_serve_options(const ServeFlags& f, const Getenv& getenv) {
   if (auto v = env("ALA_RENEW_MS")) o.renew_ms = parse_int("ALA_RENEW_MS", *v, 10, 86400000);
   auto check_level = [](const std::string& from, const std::string& level) {
     if (std::find(kLogLevels.begin(), kLogLevels.end(), level) == kLogLevels.end())
-      throw UsageError(from + ": must be one of trace, debug, info, warn, error, "
-                       "critical, off (got \"" + level + "\")");
+      throw UsageError(from +
+                       ": must be one of trace, debug, info, warn, error, "
+                       "critical, off (got \"" +
+                       level + "\")");
   };
   auto check_format = [](const std::string& from, const std::string& format) {
     if (format != "text" && format != "json")

@@ -25,8 +25,8 @@ struct ServeOptions {
   bool help = false;
   std::string db = "./ala.db";
   std::string bind = "127.0.0.1";
-  int port = 8080;  // 0: any free port
-  int workers = 1;  // default: one per core
+  int port = 8080;                 // 0: any free port
+  int workers = 1;                 // default: one per core
   std::optional<std::string> web;  // default: default_web_dir()
   std::optional<std::string> token;
   bool insecure = false;
@@ -35,7 +35,7 @@ struct ServeOptions {
   int checkpoint_every = 5;
   int checkpoint_seconds = 2;
   int max_streams = 32;
-  int request_timeout = 10;  // seconds for a whole request, from its first byte
+  int request_timeout = 10;    // seconds for a whole request, from its first byte
   int max_study_jobs = 1000;   // the most jobs one study may make
   int max_study_runs = 10000;  // the most runs one study may make
   // With a PostgreSQL store (--db postgresql://...): how long this node keeps its runs without

@@ -311,8 +311,9 @@ int Study::find_arm(const std::string& label) const {
 
 Study parse_study(const ordered_json& j, const StudyLimits& limits) {
   if (!j.is_object()) fail("", "a study must be a JSON object (got " + shown(j) + ")");
-  static const std::set<std::string> kKnown{"name", "seed", "seeds", "runs_per_job", "base",
-                                            "variants", "grid", "compare", "tags", "metadata"};
+  static const std::set<std::string> kKnown{"name", "seed",     "seeds", "runs_per_job",
+                                            "base", "variants", "grid",  "compare",
+                                            "tags", "metadata"};
   for (const auto& [key, value] : j.items())
     if (!kKnown.count(key)) fail(key, "unknown field");
   Study s;

@@ -54,8 +54,10 @@ std::string verdict_text(const StudyResult& r, int ia, int ib) {
     text += a.label + " solves " + (a.rate > b.rate ? "more" : "less") + " often than " + b.label +
             ": Fisher's exact test gives p = " + p_text(p) + " (two-sided), below 0.05.";
   else
-    text += "The difference is not significant at the 5% level (Fisher's exact test, two-sided "
-            "p = " + p_text(p) + "): these runs do not show that either solves more often.";
+    text +=
+        "The difference is not significant at the 5% level (Fisher's exact test, two-sided "
+        "p = " +
+        p_text(p) + "): these runs do not show that either solves more often.";
   return text;
 }
 
@@ -294,8 +296,8 @@ std::string runs_csv(const Study& study, std::span<const RunOutcome> outcomes) {
   for (const RunOutcome& x : sorted) {
     const int arm = study.jobs.at(std::size_t(x.job)).arm;
     o << cell(study.arms[std::size_t(arm)].label) << ',' << x.job << ',' << x.run << ',' << x.seed
-      << ',' << (x.solved ? 1 : 0) << ',' << x.generations << ',' << number(best_age(study, x)) << ',' << number(x.mean)
-      << ',' << x.agent_steps << ',' << number(x.wall_ms);
+      << ',' << (x.solved ? 1 : 0) << ',' << x.generations << ',' << number(best_age(study, x))
+      << ',' << number(x.mean) << ',' << x.agent_steps << ',' << number(x.wall_ms);
     if (tests) {
       optional_cell(o, x.test_mean);
       optional_cell(o, x.test_survived);

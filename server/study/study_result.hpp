@@ -33,7 +33,7 @@ struct RunOutcome {
   // The run's best fitness score (Population::fitness): the sum of its lives' ages, or the
   // lowest ("min"); the result reports it as an age, score / fitness_scale of the job.
   int best_score = 0;
-  double mean = 0;      // mean age of the last generation
+  double mean = 0;  // mean age of the last generation
   std::uint64_t agent_steps = 0;
   double wall_ms = 0;  // the run's wall time as its runner measured it
   // The run's best genome in the job's held-out test worlds at its last generation (issue 13;
@@ -50,8 +50,8 @@ struct Spread {
 
 // An arm's best genomes in its held-out test worlds, one per finished run that reports them.
 struct TestFigures {
-  int lives = 0;  // test lives of each run's best genome: test worlds x episodes
-  int runs = 0;   // finished runs with test figures
+  int lives = 0;                   // test lives of each run's best genome: test worlds x episodes
+  int runs = 0;                    // finished runs with test figures
   std::optional<Spread> mean_age;  // test_mean over those runs
   std::optional<Spread> survived;  // test_survived (a fraction) over those runs
   int all_survived = 0;            // runs whose best genome reached max_age in every test life
@@ -62,13 +62,13 @@ struct ArmResult {
   int planned = 0;   // runs the study gives this arm
   int finished = 0;  // runs with an outcome
   int solved = 0;
-  double rate = 0;  // solved / finished (0 with none finished)
-  Interval wilson;  // 95%, of solved out of finished
+  double rate = 0;                                // solved / finished (0 with none finished)
+  Interval wilson;                                // 95%, of solved out of finished
   std::optional<Spread> generations_to_solution;  // over solved runs
   std::optional<Spread> wall_ms_to_solution;      // over solved runs
   std::optional<Spread> failed_best_age;          // over finished runs that did not solve
   std::uint64_t agent_steps = 0;                  // over finished runs
-  std::optional<TestFigures> test;  // only for an arm whose jobs have test worlds
+  std::optional<TestFigures> test;                // only for an arm whose jobs have test worlds
 };
 
 struct Comparison {

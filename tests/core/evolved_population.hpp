@@ -17,7 +17,8 @@ inline Population evolved_population() {
   std::ifstream in(path, std::ios::binary);
   const std::size_t L = genome_length(NetworkConfig{});
   Population p(500, L);
-  in.read(reinterpret_cast<char*>(p.genes.data()), std::streamsize(p.genes.size() * sizeof(double)));
+  in.read(reinterpret_cast<char*>(p.genes.data()),
+          std::streamsize(p.genes.size() * sizeof(double)));
   if (!in) throw std::runtime_error(path + ": cannot be read");
   return p;
 }

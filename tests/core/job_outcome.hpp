@@ -24,8 +24,7 @@ inline void expect_same(const JobOutcome& a, const JobOutcome& b) {
   ASSERT_EQ(a.stats.size(), b.stats.size());
   for (std::size_t i = 0; i < a.stats.size(); ++i)
     ASSERT_TRUE(a.stats[i].same_outcome(b.stats[i]))
-        << "record " << i << ": run " << a.stats[i].run << " generation "
-        << a.stats[i].generation;
+        << "record " << i << ": run " << a.stats[i].run << " generation " << a.stats[i].generation;
   ASSERT_EQ(a.best.size(), b.best.size());
   for (std::size_t r = 0; r < a.best.size(); ++r) {
     EXPECT_EQ(a.best[r].fitness, b.best[r].fitness) << "run " << r;

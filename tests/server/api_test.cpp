@@ -27,7 +27,8 @@ namespace {
 using nlohmann::json;
 using testing::TempDir;
 
-const json kSmallJob = {{"runs", 2}, {"seed", 5}, {"ga", {{"population", 10}, {"max_generations", 3}}}};
+const json kSmallJob = {
+    {"runs", 2}, {"seed", 5}, {"ga", {{"population", 10}, {"max_generations", 3}}}};
 
 class ApiTest : public ::testing::Test {
  protected:
@@ -49,7 +50,8 @@ class ApiTest : public ::testing::Test {
     return o;
   }
 
-  HttpResponse call(const std::string& method, const std::string& path, const std::string& body = "",
+  HttpResponse call(const std::string& method, const std::string& path,
+                    const std::string& body = "",
                     std::vector<std::pair<std::string, std::string>> headers = {},
                     std::vector<std::pair<std::string, std::string>> query = {}) {
     HttpRequest r;
@@ -171,9 +173,10 @@ TEST_F(server_api, BodiesMustBeJsonObjects) {
   no_type.path = "/api/v1/jobs";
   no_type.body = "{}";
   expect_error(api_.handle(no_type), 415, "unsupported_media_type");
-  EXPECT_EQ(call("POST", "/api/v1/jobs", "{}", {{"Content-Type", "application/json; charset=utf-8"}})
-                .status,
-            201);
+  EXPECT_EQ(
+      call("POST", "/api/v1/jobs", "{}", {{"Content-Type", "application/json; charset=utf-8"}})
+          .status,
+      201);
   expect_error(call("POST", "/api/v1/jobs", "[1]"), 400, "invalid_json");
   expect_error(call("POST", "/api/v1/jobs", "{\"a\":"), 400, "invalid_json");
   expect_error(call("POST", "/api/v1/jobs", std::string(100, '[') + std::string(100, ']')), 400,
@@ -193,8 +196,7 @@ TEST_F(server_api, BodiesRefuseDuplicateKeysOutOfRangeNumbersAndNul) {
                "invalid_json", "agent.slip_probability");
   expect_error(call("POST", "/api/v1/jobs", R"({"worlds": [{}, {"layout": ["H0", -2e-999]}]})"),
                400, "invalid_json", "worlds[1].layout[1]");
-  expect_error(call("POST", "/api/v1/jobs", R"({"name": "a\u0000"})"), 400, "invalid_json",
-               "name");
+  expect_error(call("POST", "/api/v1/jobs", R"({"name": "a\u0000"})"), 400, "invalid_json", "name");
   expect_error(call("POST", "/api/v1/jobs", R"({"a\u0000": 1})"), 400, "invalid_json");
   // Keys may repeat in different objects, and zero is a number however it is written.
   EXPECT_EQ(call("POST", "/api/v1/jobs",
@@ -239,8 +241,8 @@ TEST_F(server_api, ListPaginatesNewestFirstAndFiltersByStatus) {
   ASSERT_EQ(page["jobs"].size(), 2u);
   EXPECT_EQ(page["jobs"][0]["id"], ids[4]);
   EXPECT_EQ(page["next_before"], ids[3]);
-  page = body(call("GET", "/api/v1/jobs", "", {},
-                   {{"limit", "2"}, {"before", std::to_string(ids[1])}}));
+  page = body(
+      call("GET", "/api/v1/jobs", "", {}, {{"limit", "2"}, {"before", std::to_string(ids[1])}}));
   ASSERT_EQ(page["jobs"].size(), 1u);
   EXPECT_EQ(page["jobs"][0]["id"], ids[0]);
   EXPECT_TRUE(page["next_before"].is_null());
@@ -248,10 +250,10 @@ TEST_F(server_api, ListPaginatesNewestFirstAndFiltersByStatus) {
   page = body(call("GET", "/api/v1/jobs", "", {}, {{"status", "cancelled"}}));
   ASSERT_EQ(page["jobs"].size(), 1u);
   EXPECT_EQ(page["jobs"][0]["id"], ids[2]);
-  expect_error(call("GET", "/api/v1/jobs", "", {}, {{"status", "done"}}), 400,
-               "invalid_parameter", "status");
-  expect_error(call("GET", "/api/v1/jobs", "", {}, {{"limit", "1000"}}), 400,
-               "invalid_parameter", "limit");
+  expect_error(call("GET", "/api/v1/jobs", "", {}, {{"status", "done"}}), 400, "invalid_parameter",
+               "status");
+  expect_error(call("GET", "/api/v1/jobs", "", {}, {{"limit", "1000"}}), 400, "invalid_parameter",
+               "limit");
 }
 
 TEST_F(server_api, IdempotencyKey) {
@@ -385,14 +387,15 @@ TEST_F(server_api, EvaluateChecksGenomeAndConfig) {
 
 TEST_F(server_api, EvaluateLivesAnAgentWithWaterAndRefusesOtherInputs) {
   // Water costs 0.25 a step: an agent that always stays at home dies of water at step 4.
-  const json config = {{"world", {{"layout", {"H0W0", "000E"}}}},
-                       {"agent", {{"variables", {{{"name", "water"}, {"cell", "W"}, {"cost", 0.25}}}}}}};
+  const json config = {
+      {"world", {{"layout", {"H0W0", "000E"}}}},
+      {"agent", {{"variables", {{{"name", "water"}, {"cell", "W"}, {"cost", 0.25}}}}}}};
   GenomeFile g;
   g.network.inputs = 7;
   g.genes.assign(g.network.genome_length(), 0.0);
   g.genes[g.network.b_out()] = 1.0;  // stay
-  const json life = body(call("POST", "/api/v1/evaluate",
-                              json{{"genome", to_json(g)}, {"config", config}}.dump()));
+  const json life = body(
+      call("POST", "/api/v1/evaluate", json{{"genome", to_json(g)}, {"config", config}}.dump()));
   EXPECT_EQ(life["age"], 4);
   EXPECT_EQ(life["cause"], "water");
   EXPECT_EQ(life["steps"][3]["variables"]["water"], 0.0);
@@ -400,16 +403,17 @@ TEST_F(server_api, EvaluateLivesAnAgentWithWaterAndRefusesOtherInputs) {
   // The paper's five-input genome cannot live with water, nor this one without it.
   GenomeFile paper;
   paper.genes.assign(paper.network.genome_length(), 0.0);
-  expect_error(call("POST", "/api/v1/evaluate",
-                    json{{"genome", to_json(paper)}, {"config", config}}.dump()),
-               400, "invalid_genome", "genome.network.inputs");
+  expect_error(
+      call("POST", "/api/v1/evaluate", json{{"genome", to_json(paper)}, {"config", config}}.dump()),
+      400, "invalid_genome", "genome.network.inputs");
   expect_error(call("POST", "/api/v1/evaluate", json{{"genome", to_json(g)}}.dump()), 400,
                "invalid_genome", "genome.network.inputs");
-  expect_error(call("POST", "/api/v1/evaluate",
-                    json{{"genome", to_json(g)},
-                         {"config", {{"agent", {{"variables", {{{"name", "water"}, {"cell", "E"}}}}}}}}}
-                        .dump()),
-               400, "invalid_config", "config.agent.variables[0].cell");
+  expect_error(
+      call("POST", "/api/v1/evaluate",
+           json{{"genome", to_json(g)},
+                {"config", {{"agent", {{"variables", {{{"name", "water"}, {"cell", "E"}}}}}}}}}
+               .dump()),
+      400, "invalid_config", "config.agent.variables[0].cell");
 }
 
 TEST_F(server_api, CancelThenDelete) {
@@ -512,9 +516,9 @@ TEST_F(server_api, MetricsAndProbes) {
   EXPECT_EQ(m.status, 200);
   EXPECT_NE(m.body.find("ala_jobs{status=\"queued\"} 1"), std::string::npos);
   EXPECT_NE(m.body.find("ala_queue_depth 2"), std::string::npos);
-  EXPECT_NE(m.body.find(
-                "ala_http_requests_total{method=\"POST\",route=\"/api/v1/jobs\",code=\"201\"} 1"),
-            std::string::npos)
+  EXPECT_NE(
+      m.body.find("ala_http_requests_total{method=\"POST\",route=\"/api/v1/jobs\",code=\"201\"} 1"),
+      std::string::npos)
       << m.body;
   expect_error(call("POST", "/livez"), 405, "method_not_allowed");
 }
@@ -543,11 +547,11 @@ TEST_F(server_api_token, EveryApiRouteNeedsTheToken) {
 }
 
 TEST_F(server_api_token, EventStreamTakesTheQueryTokenAndIsCapped) {
-  const HttpResponse created = call("POST", "/api/v1/jobs", kSmallJob.dump(),
-                                    {{"Authorization", "Bearer sekrit"}});
+  const HttpResponse created =
+      call("POST", "/api/v1/jobs", kSmallJob.dump(), {{"Authorization", "Bearer sekrit"}});
   ASSERT_EQ(created.status, 201);
-  const std::string events = "/api/v1/jobs/" + std::to_string(body(created)["id"].get<int>()) +
-                             "/events";
+  const std::string events =
+      "/api/v1/jobs/" + std::to_string(body(created)["id"].get<int>()) + "/events";
   expect_error(call("GET", events, "", {}, {{"token", "nope"}}), 401, "unauthorized");
   HttpResponse open = call("GET", events, "", {}, {{"token", "sekrit"}});
   EXPECT_EQ(open.status, 200);

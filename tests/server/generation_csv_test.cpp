@@ -33,9 +33,9 @@ TEST(GenerationCsv, HeaderHasTheJsonRecordsColumns) {
 TEST(GenerationCsv, WholeAgesAreIntegersTheRestAsTheJson) {
   EXPECT_EQ(generation_csv_row(record(), false), "1,12,31,14.2,10,12,4.1,0,7100,12.5\r\n");
   GenerationStats s = record();
-  s.best = 30.5;     // a mean age over several lives
-  s.median = 35.0;   // whole: written 35, not 35.0
-  s.mean = 20.0;     // not an age: as the JSON writes it
+  s.best = 30.5;    // a mean age over several lives
+  s.median = 35.0;  // whole: written 35, not 35.0
+  s.mean = 20.0;    // not an age: as the JSON writes it
   EXPECT_EQ(generation_csv_row(s, false), "1,12,30.5,20.0,10,35,4.1,0,7100,12.5\r\n");
 }
 

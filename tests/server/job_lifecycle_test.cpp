@@ -49,7 +49,8 @@ TEST(server_job_lifecycle, TheEventsOfEachTransitionInOrder) {
   EXPECT_EQ(claim[2].data, R"({"job":5,"status":"running"})");
   EXPECT_EQ(claimed(5, false, runs).size(), 2u);
   EXPECT_EQ(submitted(5).at(0).data, R"({"job":5,"status":"queued"})");
-  EXPECT_EQ(cancelled(5, runs).at(0).data, R"({"generation":0,"job":5,"run":0,"status":"cancelled"})");
+  EXPECT_EQ(cancelled(5, runs).at(0).data,
+            R"({"generation":0,"job":5,"run":0,"status":"cancelled"})");
 }
 
 TEST(server_job_lifecycle, TheBestIsShownAsAMeanAgeOverTheLives) {

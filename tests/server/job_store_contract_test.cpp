@@ -21,8 +21,8 @@
 #include "daemon/store/postgres/postgres_store.hpp"
 #include "daemon/store/sqlite/schema.hpp"
 #include "daemon/store/sqlite/sqlite_store.hpp"
-#include "temp_dir.hpp"
 #include "store_values.hpp"
+#include "temp_dir.hpp"
 #include "temp_postgres.hpp"
 
 namespace ala::daemon {
@@ -68,7 +68,8 @@ class JobStoreContract : public ::testing::Test {
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::string name = info->name();
-    for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? char(std::tolower(c)) : '_';
+    for (char& c : name)
+      c = std::isalnum(static_cast<unsigned char>(c)) ? char(std::tolower(c)) : '_';
     if (auto skip = backend_.open(name)) GTEST_SKIP() << *skip;
     store_ = backend_.make_store();
   }
@@ -186,7 +187,8 @@ TYPED_TEST(JobStoreContract, SubmitCreatesAQueuedJobWithSeededRunsAndItsEvent) {
 }
 
 TYPED_TEST(JobStoreContract, AnotherStoreParsesTheStoredConfigurationOnce) {
-  const JobConfigPtr c = config_of({{"name", "twin"}, {"runs", 1}, {"world", {{"topology", "bounded"}}}});
+  const JobConfigPtr c =
+      config_of({{"name", "twin"}, {"runs", 1}, {"world", {{"topology", "bounded"}}}});
   this->store().submit(c, std::nullopt);
   auto other = this->another_store();
   const JobConfigPtr read = other->job(1)->config;
@@ -331,10 +333,11 @@ TYPED_TEST(JobStoreContract, RecordWritesStatsBestAndFinishesTheJob) {
 // The stored best is a score, the sum of a genome's ages over its lives; the `end` event shows it
 // as a mean age, as every other figure is shown.
 TYPED_TEST(JobStoreContract, TheEndEventShowsTheBestAsAMeanAgeOverSeveralWorlds) {
-  const JobConfigPtr c = config_of({{"runs", 1},
-                                    {"episodes", 2},
-                                    {"worlds", json::array({{{"layout", {"H000E000000"}}}, {{"layout", {"H000000E000"}}}})},
-                                    {"ga", {{"population", 10}, {"max_generations", 5}}}});
+  const JobConfigPtr c = config_of(
+      {{"runs", 1},
+       {"episodes", 2},
+       {"worlds", json::array({{{"layout", {"H000E000000"}}}, {{"layout", {"H000000E000"}}}})},
+       {"ga", {{"population", 10}, {"max_generations", 5}}}});
   ASSERT_EQ(fitness_scale(*c), 4);
   this->store().submit(c, std::nullopt);
   const WorkUnit u = this->claim(1, {0});
@@ -344,7 +347,8 @@ TYPED_TEST(JobStoreContract, TheEndEventShowsTheBestAsAMeanAgeOverSeveralWorlds)
   EXPECT_TRUE(record(this->store(), u, {p}));
   EXPECT_EQ(this->store().job(1)->best, 90);
   EXPECT_EQ(this->store().best(1, std::nullopt)->fitness, 90);
-  EXPECT_EQ(log_of(this->store(), 1).back(), R"(end - - {"best":22.5,"job":1,"status":"completed"})");
+  EXPECT_EQ(log_of(this->store(), 1).back(),
+            R"(end - - {"best":22.5,"job":1,"status":"completed"})");
 }
 
 TYPED_TEST(JobStoreContract, BestGenomeTiesGoToTheLowerRun) {
@@ -468,8 +472,11 @@ TYPED_TEST(JobStoreContract, FailedRunsFailTheJobWithTheFirstReason) {
   EXPECT_EQ(j.runs[1].status, Status::failed);
   auto log = log_of(this->store(), 1);
   ASSERT_EQ(log.size(), 8u);
-  EXPECT_EQ(log[4], "status 0 - " + json({{"job", 1}, {"run", 0}, {"status", "failed"},
-                                           {"error", "checkpoint unreadable"}}).dump());
+  EXPECT_EQ(
+      log[4],
+      "status 0 - " +
+          json({{"job", 1}, {"run", 0}, {"status", "failed"}, {"error", "checkpoint unreadable"}})
+              .dump());
   EXPECT_EQ(log[6], status_line(1, "failed"));
   EXPECT_EQ(log[7], R"(end - - {"best":null,"job":1,"status":"failed"})");
   EXPECT_EQ(this->store().cancel(1), CancelResult::finished);
@@ -534,7 +541,8 @@ TYPED_TEST(JobStoreContract, ExtendRefusesFailedAndSolvedJobs) {
 }
 
 TYPED_TEST(JobStoreContract, JobsFilterByTagNameAndStudy) {
-  this->store().submit(config_of({{"name", "a"}, {"tags", {"senses", "v2"}}, {"runs", 1}}), std::nullopt);
+  this->store().submit(config_of({{"name", "a"}, {"tags", {"senses", "v2"}}, {"runs", 1}}),
+                       std::nullopt);
   this->store().submit(config_of({{"name", "b"}, {"tags", {"v2"}}, {"runs", 1}}), std::nullopt);
   this->store().submit(config_of({{"name", "a"}, {"runs", 1}}), std::nullopt);
   this->store().submit_study(small_study(1), std::nullopt);  // jobs 4 and 5, study 1
@@ -593,7 +601,8 @@ TYPED_TEST(JobStoreContract, JobsListNewestFirstByPagesAndCounts) {
 
 StudyPtr small_study(int seeds) {
   const auto j = nlohmann::ordered_json::parse(R"({
-    "name": "s", "seed": 5, "seeds": )" + std::to_string(seeds) + R"(, "runs_per_job": 2,
+    "name": "s", "seed": 5, "seeds": )" + std::to_string(seeds) +
+                                               R"(, "runs_per_job": 2,
     "base": {"ga": {"population": 10, "max_generations": 4}},
     "variants": {"zeta": {}, "alpha": {"world": {"topology": "bounded"}}}})");
   return std::make_shared<const study::Study>(study::parse_study(j));

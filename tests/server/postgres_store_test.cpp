@@ -11,8 +11,8 @@
 #include <pqxx/pqxx>
 
 #include "daemon/store/postgres/postgres_schema.hpp"
-#include "temp_dir.hpp"
 #include "store_values.hpp"
+#include "temp_dir.hpp"
 #include "temp_postgres.hpp"
 
 namespace ala::daemon {
@@ -104,7 +104,8 @@ TEST_F(server_postgres_store, NodesStartingTogetherMigrateOnce) {
 }
 
 TEST_F(server_postgres_store, RedactsPasswords) {
-  EXPECT_EQ(redacted_url("postgresql://ala:secret@db:5432/ala"), "postgresql://ala:***@db:5432/ala");
+  EXPECT_EQ(redacted_url("postgresql://ala:secret@db:5432/ala"),
+            "postgresql://ala:***@db:5432/ala");
   EXPECT_EQ(redacted_url("postgresql://ala@db/ala"), "postgresql://ala@db/ala");
   EXPECT_TRUE(is_postgres_url("postgres://x"));
   EXPECT_FALSE(is_postgres_url("./ala.db"));

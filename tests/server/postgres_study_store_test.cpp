@@ -30,7 +30,8 @@ using testing::TempDir;
 
 StudyPtr small_study(int seeds = 3) {
   const auto j = nlohmann::ordered_json::parse(R"({
-    "name": "s", "seed": 5, "seeds": )" + std::to_string(seeds) + R"(, "runs_per_job": 2,
+    "name": "s", "seed": 5, "seeds": )" + std::to_string(seeds) +
+                                               R"(, "runs_per_job": 2,
     "base": {"ga": {"population": 10, "max_generations": 4}},
     "variants": {"zeta": {}, "alpha": {"world": {"topology": "bounded"}}}})");
   return std::make_shared<const study::Study>(study::parse_study(j));
@@ -234,8 +235,9 @@ TEST_F(server_postgres_study_store, DeleteWaitsForAClaimInFlight) {
   pqxx::connection c(url());
   pqxx::work claim(c);  // a claim on another node, not yet committed
   claim.exec("SELECT * FROM runs WHERE job_id = 1 AND run = 0 FOR UPDATE");
-  claim.exec("UPDATE runs SET status = 'running', attempt = 1, lease_owner = 'other', "
-             "lease_expires_at = now() + interval '1 minute' WHERE job_id = 1 AND run = 0");
+  claim.exec(
+      "UPDATE runs SET status = 'running', attempt = 1, lease_owner = 'other', "
+      "lease_expires_at = now() + interval '1 minute' WHERE job_id = 1 AND run = 0");
   std::atomic<bool> done{false};
   DeleteResult result = DeleteResult::deleted;
   std::thread deleter([&] {

@@ -71,8 +71,8 @@ TEST(server_request_head, Refusals) {
             400);
   EXPECT_EQ(status("GET /" + std::string(9000, 'a')), 414);
   EXPECT_EQ(status("GET / HTTP/1.1\r\nX: " + std::string(17000, 'a')), 431);
-  EXPECT_EQ(status("GET / HTTP/1.1\r\nX: " + std::string(9000, 'a') + "\r\nY: " +
-                   std::string(9000, 'b') + "\r\n\r\n"),
+  EXPECT_EQ(status("GET / HTTP/1.1\r\nX: " + std::string(9000, 'a') +
+                   "\r\nY: " + std::string(9000, 'b') + "\r\n\r\n"),
             431);
 }
 

@@ -59,7 +59,8 @@ class SchedulerTest : public ::testing::Test {
     return o;
   }
 
-  std::optional<JobSummary> wait_until(std::int64_t id, const std::function<bool(const JobSummary&)>& done) {
+  std::optional<JobSummary> wait_until(std::int64_t id,
+                                       const std::function<bool(const JobSummary&)>& done) {
     SqliteStore& store = shared_store();
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (std::chrono::steady_clock::now() < deadline) {
@@ -171,8 +172,9 @@ TEST_F(server_scheduler, ResumeAfterACrashForgetsWhatFollowedTheCheckpoint) {
     Database db(path_, Database::Mode::read_write_create);
     db.configure_for_use();
     db.exec("UPDATE runs SET status = 'running'");
-    db.exec("INSERT INTO stats SELECT job_id, run, generation + 1000, 999, 0, 0, 0, 0, 0, 0, 0, "
-            "NULL, NULL FROM stats WHERE run = 0");
+    db.exec(
+        "INSERT INTO stats SELECT job_id, run, generation + 1000, 999, 0, 0, 0, 0, 0, 0, 0, "
+        "NULL, NULL FROM stats WHERE run = 0");
     db.exec("UPDATE runs SET best_fitness = 999, generation = generation + 1000");
   }
   SqliteStore& store = shared_store();
@@ -218,7 +220,8 @@ TEST_F(server_scheduler, AJobCancelledWhileRunningRunsAgainWhenExtended) {
   SqliteStore& store = shared_store();
   ASSERT_EQ(store.cancel(id), CancelResult::cancelled);
   ASSERT_TRUE(s.cancel(id, std::chrono::seconds(10)));
-  const int stopped_at = std::max(store.job(id)->runs[0].generation, store.job(id)->runs[1].generation);
+  const int stopped_at =
+      std::max(store.job(id)->runs[0].generation, store.job(id)->runs[1].generation);
   json more = job_config_to_json(*c);
   more["ga"]["max_generations"] = 100001;
   ASSERT_EQ(store.extend(id, std::make_shared<const JobConfig>(parse_job_config(more))),

@@ -70,8 +70,9 @@ TEST(server_schema_prepare, MigrationsApplyInOrderFromTheStoredVersion) {
   TempDir dir;
   const std::string path = dir.file("steps.db");
   const Migration v1[] = {{1, "0001_a.sql", "CREATE TABLE a (x INTEGER);"}};
-  const Migration v2[] = {{1, "0001_a.sql", "CREATE TABLE a (x INTEGER);"},
-                          {2, "0002_b.sql", "ALTER TABLE a ADD COLUMN y TEXT; CREATE TABLE b (z);"}};
+  const Migration v2[] = {
+      {1, "0001_a.sql", "CREATE TABLE a (x INTEGER);"},
+      {2, "0002_b.sql", "ALTER TABLE a ADD COLUMN y TEXT; CREATE TABLE b (z);"}};
   EXPECT_EQ(prepare_database(path, v1).version, 1);
   const PreparedDatabase p = prepare_database(path, v2);
   EXPECT_EQ(p.version_before, 1);

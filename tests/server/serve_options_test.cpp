@@ -40,8 +40,8 @@ TEST(server_serve_options, Defaults) {
 }
 
 TEST(server_serve_options, EnvironmentThenFlags) {
-  const std::map<std::string, std::string> env = {{"ALA_DB", "/tmp/e.db"}, {"ALA_PORT", "9000"},
-                                                  {"ALA_WORKERS", "3"}, {"ALA_TOKEN", "t0k"}};
+  const std::map<std::string, std::string> env = {
+      {"ALA_DB", "/tmp/e.db"}, {"ALA_PORT", "9000"}, {"ALA_WORKERS", "3"}, {"ALA_TOKEN", "t0k"}};
   ServeOptions o = parse({}, env);
   EXPECT_EQ(o.db, "/tmp/e.db");
   EXPECT_EQ(o.port, 9000);
@@ -75,12 +75,11 @@ TEST(server_serve_options, PublicBindNeedsATokenOrInsecure) {
 }
 
 TEST(server_serve_options, LoopbackIsExactly127Slash8AndOneAndLocalhost) {
-  for (const char* yes : {"127.0.0.1", "127.0.0.2", "127.255.255.254", "127.1.2.3", "::1",
-                          "[::1]", "0:0:0:0:0:0:0:1", "localhost"})
+  for (const char* yes : {"127.0.0.1", "127.0.0.2", "127.255.255.254", "127.1.2.3", "::1", "[::1]",
+                          "0:0:0:0:0:0:0:1", "localhost"})
     EXPECT_TRUE(is_loopback(yes)) << yes;
-  for (const char* no : {"127.example.com", "127.0.0.1.nip.io", "127.", "1127.0.0.1",
-                         "128.0.0.1", "0.0.0.0", "::", "::2", "10.0.0.1", "localhost.evil",
-                         "127.0.0.256", ""})
+  for (const char* no : {"127.example.com", "127.0.0.1.nip.io", "127.", "1127.0.0.1", "128.0.0.1",
+                         "0.0.0.0", "::", "::2", "10.0.0.1", "localhost.evil", "127.0.0.256", ""})
     EXPECT_FALSE(is_loopback(no)) << no;
   expect_usage_error({"--bind", "127.example.com"}, "non-loopback");
 }
@@ -119,7 +118,8 @@ TEST(server_serve_options, LeasesFromFlagsOrEnvironmentRenewedWithinTheLease) {
   const ServeOptions o = parse({"--renew-ms", "250"}, {{"ALA_LEASE_MS", "2000"}});
   EXPECT_EQ(o.lease_ms, 2000);
   EXPECT_EQ(o.renew_ms, 250);
-  EXPECT_EQ(parse({"--lease-ms=900"}, {{"ALA_LEASE_MS", "2000"}, {"ALA_RENEW_MS", "300"}}).lease_ms, 900);
+  EXPECT_EQ(parse({"--lease-ms=900"}, {{"ALA_LEASE_MS", "2000"}, {"ALA_RENEW_MS", "300"}}).lease_ms,
+            900);
   expect_usage_error({"--lease-ms", "2000", "--renew-ms", "2000"}, "--renew-ms");
   expect_usage_error({"--lease-ms", "50"}, "--lease-ms");
   expect_usage_error({}, "ALA_RENEW_MS", {{"ALA_RENEW_MS", "x"}});

@@ -62,7 +62,8 @@ TEST(server_storage_health, ADeletedSqliteDatabaseIsToldFromAMovedOneAndStaysAPr
   EXPECT_FALSE(health.check().has_value());
 
   std::filesystem::remove(db);
-  const std::string deleted = "the database file " + db + " was deleted (only the daemon's open "
+  const std::string deleted = "the database file " + db +
+                              " was deleted (only the daemon's open "
                               "handle still holds its data, until it stops): restore the file "
                               "from a backup and restart the daemon";
   EXPECT_EQ(health.check(), deleted);

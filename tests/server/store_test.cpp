@@ -108,22 +108,30 @@ TEST(server_store_migration, GenerationEventsSurviveTheUpgradeUnchanged) {
   {
     Database db(path, Database::Mode::read_write_create);
     db.configure_for_use();
-    db.prepare("INSERT INTO jobs (name, status, config, stop_when_solved) "
-               "VALUES ('v1', 'running', ?, 'run')")
+    db.prepare(
+          "INSERT INTO jobs (name, status, config, stop_when_solved) "
+          "VALUES ('v1', 'running', ?, 'run')")
         .bind(1, job_config_to_json(*small_config(1)).dump())
         .run();
-    db.exec("INSERT INTO runs (job_id, run, seed, status, generation) "
-            "VALUES (1, 0, 11, 'running', 1)");
+    db.exec(
+        "INSERT INTO runs (job_id, run, seed, status, generation) "
+        "VALUES (1, 0, 11, 'running', 1)");
     const GenerationStats g = stats(0, 1);
     db.prepare("INSERT INTO stats VALUES (1, 0, 1, ?, ?, ?, ?, ?, 0, ?, ?)")
-        .bind(1, g.best).bind(2, g.mean).bind(3, g.min).bind(4, g.median).bind(5, g.std)
-        .bind(6, std::int64_t(g.agent_steps)).bind(7, g.elapsed_ms)
+        .bind(1, g.best)
+        .bind(2, g.mean)
+        .bind(3, g.min)
+        .bind(4, g.median)
+        .bind(5, g.std)
+        .bind(6, std::int64_t(g.agent_steps))
+        .bind(7, g.elapsed_ms)
         .run();
     db.prepare("INSERT INTO events (job_id, kind, data) VALUES (1, 'status', ?)")
         .bind(1, status_data)
         .run();
-    db.prepare("INSERT INTO events (job_id, kind, run, generation, data) "
-               "VALUES (1, 'generation', 0, 1, ?)")
+    db.prepare(
+          "INSERT INTO events (job_id, kind, run, generation, data) "
+          "VALUES (1, 'generation', 0, 1, ?)")
         .bind(1, generation_data)
         .run();
   }

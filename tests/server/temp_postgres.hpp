@@ -13,9 +13,9 @@
 #include <string>
 
 #include <gtest/gtest.h>
-#include <pqxx/pqxx>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <pqxx/pqxx>
 
 #include "temp_dir.hpp"
 
@@ -64,8 +64,8 @@ class TempPostgres {
   static std::unique_ptr<TempPostgres> start() {
     std::string dir = (std::filesystem::temp_directory_path() / "ala-pg-XXXXXX").string();
     if (!mkdtemp(dir.data())) throw std::runtime_error("mkdtemp failed");
-    const std::string command = "'" + script() + "' start '" + dir + "' " +
-                                std::to_string(::getpid()) + " 2>&1";
+    const std::string command =
+        "'" + script() + "' start '" + dir + "' " + std::to_string(::getpid()) + " 2>&1";
     FILE* out = ::popen(command.c_str(), "r");
     if (!out) throw std::runtime_error("cannot run " + script());
     std::string text;
@@ -95,7 +95,8 @@ class PostgresTest : public ::testing::Test {
     if (!server_) GTEST_SKIP() << TempPostgres::skip_reason();
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::string name = std::string("t_") + info->test_suite_name() + "_" + info->name();
-    for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? char(std::tolower(c)) : '_';
+    for (char& c : name)
+      c = std::isalnum(static_cast<unsigned char>(c)) ? char(std::tolower(c)) : '_';
     url_ = server_->create_database(name.substr(0, 63));
   }
   const std::string& url() const { return url_; }

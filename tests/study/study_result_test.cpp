@@ -12,8 +12,8 @@ namespace {
 Study two_arms() { return parse_study_text(R"({"seeds": 5, "variants": {"a": {}, "b": {}}})"); }
 
 RunOutcome solved(int job, int run, int generations, double wall_ms, std::uint64_t steps) {
-  return {job,   run,    std::uint64_t(1 + 5 * job + run), true, generations, 500, 300.0,
-          steps, wall_ms, {},  {}};
+  return {job, run, std::uint64_t(1 + 5 * job + run), true, generations, 500, 300.0, steps, wall_ms,
+          {},  {}};
 }
 RunOutcome failed(int job, int run, int best, std::uint64_t steps) {
   return {job, run, std::uint64_t(1 + 5 * job + run), false, 2000, best, 20.0, steps, 900.0,

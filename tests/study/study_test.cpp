@@ -289,8 +289,7 @@ TEST(StudyValidation, EveryRefusalNamesTheField) {
 
 TEST(StudyValidation, AJobNameLongerThanAJobMayHaveIsRefused) {
   const std::string name(100, 'x');
-  const auto [field, message] =
-      refusal(R"({"name": ")" + name + R"(", "grid": {"world.layout":
+  const auto [field, message] = refusal(R"({"name": ")" + name + R"(", "grid": {"world.layout":
           [["H0000000000000000000", "E0000000000000000000"]],
           "ga.gene_mutation_probability": [0.0123456789012345]}})");
   EXPECT_EQ(field, "grid.ga.gene_mutation_probability");

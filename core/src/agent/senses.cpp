@@ -31,8 +31,8 @@ Senses parse_senses(const json* j) {
   if (!j) return s;
   const std::string field = "agent.senses";
   if (!j->is_array() || j->empty())
-    throw InputError(field, "must be a non-empty list of senses, of " + names() + " (got " +
-                                shown(*j) + ")");
+    throw InputError(
+        field, "must be a non-empty list of senses, of " + names() + " (got " + shown(*j) + ")");
   bool seen[std::size(kSenses)] = {};
   for (std::size_t i = 0; i < j->size(); ++i) {
     const json& v = (*j)[i];
@@ -42,8 +42,8 @@ Senses parse_senses(const json* j) {
     seen[which] = true;
   }
   if (!seen[int(Sense::cell)])
-    throw InputError(field, "must hold \"cell\" (the paper's five inputs come first; got " +
-                                shown(*j) + ")");
+    throw InputError(
+        field, "must hold \"cell\" (the paper's five inputs come first; got " + shown(*j) + ")");
   s.neighbours = seen[int(Sense::neighbours)];
   s.smell = seen[int(Sense::smell)];
   s.drive = seen[int(Sense::drive)];

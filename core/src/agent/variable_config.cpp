@@ -20,7 +20,6 @@ constexpr double kMaxLevel = 1e6;
 constexpr int kMaxDelay = 1000000;
 constexpr std::size_t kMaxName = 32;
 
-
 double number(const json& v, const std::string& field, double lo, bool open_low) {
   const bool ok = v.is_number() && std::isfinite(v.get<double>()) && v.get<double>() <= kMaxLevel &&
                   (open_low ? v.get<double>() > lo : v.get<double>() >= lo);
@@ -40,11 +39,12 @@ std::string name(const json& v, const std::string& field) {
   bool ok = !s.empty() && s.size() <= kMaxName && s[0] >= 'a' && s[0] <= 'z';
   for (char c : s) ok = ok && ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_');
   if (!ok)
-    throw InputError(field, "must be 1 to 32 lower-case letters, digits or _, starting with a "
-                            "letter (got " + shown(v) + ")");
+    throw InputError(field,
+                     "must be 1 to 32 lower-case letters, digits or _, starting with a "
+                     "letter (got " +
+                         shown(v) + ")");
   for (const char* taken : {"energy", "maintenance", "brain", "max_age"})
-    if (s == taken)
-      throw InputError(field, "must not be \"" + s + "\" (a death cause of its own)");
+    if (s == taken) throw InputError(field, "must not be \"" + s + "\" (a death cause of its own)");
   return s;
 }
 
@@ -67,12 +67,18 @@ VariableConfig parse_one(const json& j, const std::string& at) {
   if (!j.contains("cell")) throw InputError(at + ".cell", "is missing");
   for (const auto& [key, value] : j.items()) {
     const std::string field = at + "." + key;
-    if (key == "name") v.name = name(value, field);
-    else if (key == "cell") v.cell = cell(value, field);
-    else if (key == "initial") v.initial = number(value, field, 0, false);
-    else if (key == "max") v.max = number(value, field, 0, true);
-    else if (key == "cost") v.cost = number(value, field, 0, false);
-    else if (key == "refill") v.refill = number(value, field, 0, false);
+    if (key == "name")
+      v.name = name(value, field);
+    else if (key == "cell")
+      v.cell = cell(value, field);
+    else if (key == "initial")
+      v.initial = number(value, field, 0, false);
+    else if (key == "max")
+      v.max = number(value, field, 0, true);
+    else if (key == "cost")
+      v.cost = number(value, field, 0, false);
+    else if (key == "refill")
+      v.refill = number(value, field, 0, false);
     else if (key == "regrowth_delay") {
       const bool ok = value.is_number_integer() && value.get<long long>() >= 0 &&
                       value.get<long long>() <= kMaxDelay &&
@@ -114,8 +120,8 @@ std::vector<VariableConfig> parse_variables(const json* j) {
     VariableConfig v = parse_one((*j)[i], at);
     for (std::size_t k = 0; k < out.size(); ++k) {
       if (out[k].name == v.name)
-        throw InputError(at + ".name", "\"" + v.name + "\" is already the name of " + field +
-                                           "[" + std::to_string(k) + "]");
+        throw InputError(at + ".name", "\"" + v.name + "\" is already the name of " + field + "[" +
+                                           std::to_string(k) + "]");
       if (out[k].cell == v.cell)
         throw InputError(at + ".cell", std::string("\"") + v.cell + "\" is already the cell of " +
                                            field + "[" + std::to_string(k) + "]");
@@ -139,8 +145,7 @@ json variables_to_json(const std::vector<VariableConfig>& vs) {
 }
 
 std::vector<std::string> input_names(const std::vector<VariableConfig>& vs, const Senses& s) {
-  std::vector<std::string> n = {"home", "energy_cell", "full_energy_cell", "energy",
-                                "maintenance"};
+  std::vector<std::string> n = {"home", "energy_cell", "full_energy_cell", "energy", "maintenance"};
   for (const VariableConfig& v : vs) {
     n.push_back(v.name + "_cell");
     if (v.regrowth_delay > 0) n.push_back("full_" + v.name + "_cell");

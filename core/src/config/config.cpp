@@ -51,7 +51,8 @@ class ObjectReader {
     const json* v = member(key);
     if (!v) return;
     if (!v->is_number_integer()) fail(field(key), "must be an integer (got " + shown(*v) + ")");
-    if (v->is_number_unsigned() && v->get<std::uint64_t>() > std::uint64_t(hi)) out_of(key, lo, hi, *v);
+    if (v->is_number_unsigned() && v->get<std::uint64_t>() > std::uint64_t(hi))
+      out_of(key, lo, hi, *v);
     const auto x = v->get<std::int64_t>();
     if (x < lo || x > hi) out_of(key, lo, hi, *v);
     out = x;
@@ -107,8 +108,8 @@ void parse_layout(ObjectReader& r, std::vector<std::string>& layout, const Varia
   if (!v) return;
   const std::string field = r.field("layout");
   if (!v->is_array() || v->empty() || v->size() > kMaxGridSide)
-    r.fail(field, "must be an array of 1 to " + std::to_string(kMaxGridSide) +
-                      " strings (got " + shown(*v) + ")");
+    r.fail(field, "must be an array of 1 to " + std::to_string(kMaxGridSide) + " strings (got " +
+                      shown(*v) + ")");
   std::vector<std::string> rows;
   for (std::size_t i = 0; i < v->size(); ++i) {
     const json& row = (*v)[i];
@@ -119,9 +120,8 @@ void parse_layout(ObjectReader& r, std::vector<std::string>& layout, const Varia
       r.fail(row_field, "must have 1 to " + std::to_string(kMaxGridSide) + " cells (got " +
                             std::to_string(s.size()) + ")");
     if (!rows.empty() && s.size() != rows.front().size())
-      r.fail(row_field, "must have as many cells as row 0 (" +
-                            std::to_string(rows.front().size()) + "), got " +
-                            std::to_string(s.size()));
+      r.fail(row_field, "must have as many cells as row 0 (" + std::to_string(rows.front().size()) +
+                            "), got " + std::to_string(s.size()));
     for (char c : s) {
       if (c != '0' && c != '.' && c != 'H' && c != 'E' && variable_with_cell(vars, c) < 0) {
         std::string cells = "cells are 0 or . (empty), H (home), E (energy)";
@@ -152,8 +152,8 @@ void parse_world(const json& j, WorldConfig& w, const Variables& vars) {
 }
 
 bool parse_cell(const json& v, int& row, int& col) {
-  const bool pair = v.is_array() && v.size() == 2 && v[0].is_number_integer() &&
-                    v[1].is_number_integer();
+  const bool pair =
+      v.is_array() && v.size() == 2 && v[0].is_number_integer() && v[1].is_number_integer();
   if (!pair) return false;
   const auto r = v[0].get<long long>(), c = v[1].get<long long>();
   if (r < 0 || r > kMaxGridSide || c < 0 || c > kMaxGridSide) return false;
@@ -177,8 +177,8 @@ void parse_generated_variables(ObjectReader& gr, const std::string& field, const
                                VariableCells& cells) {
   const json* v = gr.member("variables");
   if (!v) return;
-  if (!v->is_object()) gr.fail(field, "must be an object of variable names and counts (got " +
-                                          shown(*v) + ")");
+  if (!v->is_object())
+    gr.fail(field, "must be an object of variable names and counts (got " + shown(*v) + ")");
   for (const auto& [name, count] : v->items()) {
     const std::string at = field + "." + name;
     const auto it = std::find_if(vars.begin(), vars.end(),
@@ -226,8 +226,8 @@ void parse_world_list(const json& v, const std::string& field, std::vector<World
       for (const auto& [letter, n] : cells) placed += n;
       if (placed > gen.rows * gen.cols)
         gr.fail(entry + ".generate.energy",
-                "homes + energy" + std::string(cells.empty() ? "" : " + variables") +
-                    " (" + std::to_string(placed) + ") must be at most rows x cols (" +
+                "homes + energy" + std::string(cells.empty() ? "" : " + variables") + " (" +
+                    std::to_string(placed) + ") must be at most rows x cols (" +
                     std::to_string(gen.rows * gen.cols) + ")");
       int every = 0;
       if (r.member("resample_every")) {
@@ -345,8 +345,8 @@ void parse_network(const json& j, NetworkConfig& n) {
   if (const json* v = r.member("hidden"); v && v->is_array()) {
     if (v->empty() || v->size() > std::size_t(kMaxHiddenLayers))
       r.fail("network.hidden", "must be an integer or a list of 1 to " +
-                                   std::to_string(kMaxHiddenLayers) +
-                                   " layer sizes (got " + shown(*v) + ")");
+                                   std::to_string(kMaxHiddenLayers) + " layer sizes (got " +
+                                   shown(*v) + ")");
     n.further.clear();
     for (std::size_t i = 0; i < v->size(); ++i) {
       const json& e = (*v)[i];
@@ -356,8 +356,10 @@ void parse_network(const json& j, NetworkConfig& n) {
       if (!ok)
         r.fail("network.hidden[" + std::to_string(i) + "]",
                "must be an integer between 1 and 1000 (got " + shown(e) + ")");
-      if (i == 0) n.hidden = e.get<int>();
-      else n.further.push_back(e.get<int>());
+      if (i == 0)
+        n.hidden = e.get<int>();
+      else
+        n.further.push_back(e.get<int>());
     }
   } else {
     r.integer("hidden", n.hidden, 1, 1000);
@@ -392,9 +394,8 @@ void parse_ga(const json& j, GaConfig& g) {
     r.fail("ga.reproduction_rate", m.str());
   }
   if (g.tournament_size > g.population)
-    r.fail("ga.tournament_size", "must be at most ga.population (" +
-                                     std::to_string(g.population) + "), got " +
-                                     std::to_string(g.tournament_size));
+    r.fail("ga.tournament_size", "must be at most ga.population (" + std::to_string(g.population) +
+                                     "), got " + std::to_string(g.tournament_size));
   if (g.elitism >= g.population)
     r.fail("ga.elitism", "must be less than ga.population (" + std::to_string(g.population) +
                              "), got " + std::to_string(g.elitism));
@@ -420,7 +421,8 @@ JobConfig parse_job_config(const json& j) {
   r.choice("stop_when_solved", c.stop_when_solved, kStopWhenSolvedNames);
   // The further variables first: the layouts may use their letters.
   if (const auto agent = j.find("agent"); agent != j.end() && agent->is_object())
-    c.agent.variables = parse_variables(agent->contains("variables") ? &(*agent)["variables"] : nullptr);
+    c.agent.variables =
+        parse_variables(agent->contains("variables") ? &(*agent)["variables"] : nullptr);
   const Variables& vars = c.agent.variables;
   const json* world = r.member("world");
   if (world) parse_world(*world, c.world, vars);
@@ -460,8 +462,7 @@ JobConfig parse_job_config(const json& j) {
   }
   if (!c.worlds.empty()) c.world = c.worlds.front();
   if (const json* v = r.member("network")) parse_network(*v, c.network);
-  c.network.inputs =
-      kInputs + variable_inputs(c.agent.variables) + sense_inputs(c.agent.senses);
+  c.network.inputs = kInputs + variable_inputs(c.agent.variables) + sense_inputs(c.agent.senses);
   if (const json* v = r.member("ga")) parse_ga(*v, c.ga);
   c.optimiser = parse_optimiser_config(r.member("optimiser"), genome_length(c.network));
   r.finish();
@@ -477,7 +478,7 @@ JobConfig parse_job_config(const json& j) {
                               genome_length(c.network) * sizeof(double) * 2;
   if (bytes > kMaxJobPopulationBytes)
     r.fail(population_size(c) == std::size_t(c.ga.population) ? "ga.population"
-                                                               : "optimiser.population",
+                                                              : "optimiser.population",
            "runs x population x genome length needs " + std::to_string(bytes >> 20) +
                " MiB for the populations, more than the " +
                std::to_string(kMaxJobPopulationBytes >> 20) + " MiB one job may use");
@@ -527,8 +528,10 @@ json world_list_to_json(const std::vector<WorldConfig>& worlds, bool with_start,
                         const Variables& vars) {
   json list = json::array();
   for (const WorldConfig& w : worlds) {
-    if (!w.resample) list.push_back(world_to_json(w, with_start));
-    else if (w.resample->index == 0) list.push_back(resampled_entry(w, vars));
+    if (!w.resample)
+      list.push_back(world_to_json(w, with_start));
+    else if (w.resample->index == 0)
+      list.push_back(resampled_entry(w, vars));
   }
   return list;
 }
@@ -538,8 +541,7 @@ json world_list_to_json(const std::vector<WorldConfig>& worlds, bool with_start,
 json job_config_to_json(const JobConfig& c) {
   // A job that uses none of the settings beyond the paper's keeps exactly its old canonical form.
   const bool extended = !c.worlds.empty() || !c.test_worlds.empty() ||
-                        c.aggregate != Aggregate::mean || c.episodes != 1 ||
-                        is_stochastic(c.agent);
+                        c.aggregate != Aggregate::mean || c.episodes != 1 || is_stochastic(c.agent);
   // With a random start, per-world starts mean nothing and are left out.
   const bool starts = !c.agent.random_start;
   json j = json{
@@ -548,7 +550,8 @@ json job_config_to_json(const JobConfig& c) {
       {"runs", c.runs},
       {"stop_when_solved", to_string(c.stop_when_solved)},
       {"agent",
-       {{"start", c.agent.random_start ? json("random") : json{c.agent.start_row, c.agent.start_col}},
+       {{"start",
+         c.agent.random_start ? json("random") : json{c.agent.start_row, c.agent.start_col}},
         {"initial_energy", c.agent.initial_energy},
         {"initial_maintenance", c.agent.initial_maintenance},
         {"max_energy", c.agent.max_energy},
@@ -574,8 +577,10 @@ json job_config_to_json(const JobConfig& c) {
   // With a list of worlds, each world says where it starts; agent.start only when it was given,
   // so that the list's generated and redrawn worlds start where they did.
   if (!c.worlds.empty() && !c.agent.start_given) j["agent"].erase("start");
-  if (c.worlds.empty()) j["world"] = world_to_json(c.world, false);
-  else j["worlds"] = world_list_to_json(c.worlds, starts, c.agent.variables);
+  if (c.worlds.empty())
+    j["world"] = world_to_json(c.world, false);
+  else
+    j["worlds"] = world_list_to_json(c.worlds, starts, c.agent.variables);
   if (extended) {
     j["agent"]["slip_probability"] = c.agent.slip_probability;
     j["fitness"] = {{"aggregate", to_string(c.aggregate)}};
@@ -608,8 +613,8 @@ void parse_activation(const json& v, const std::string& field, int layers, Activ
   if (v.size() != want)
     throw InputError(field, "must be one name or a list of " + std::to_string(want) +
                                 " names, one per hidden layer (" + std::to_string(layers) +
-                                ") and one for the output layer (got " +
-                                std::to_string(v.size()) + ")");
+                                ") and one for the output layer (got " + std::to_string(v.size()) +
+                                ")");
   std::vector<Activation> list;
   for (std::size_t i = 0; i < v.size(); ++i)
     list.push_back(one(v[i], field + "[" + std::to_string(i) + "]"));
@@ -640,6 +645,5 @@ int fitness_scale(const JobConfig& c) {
 int solved_score(const JobConfig& c) { return c.agent.max_age * fitness_scale(c); }
 
 std::uint64_t run_seed(const JobConfig& c, int run) { return c.seed + std::uint64_t(run); }
-
 
 }  // namespace ala

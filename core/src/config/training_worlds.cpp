@@ -13,8 +13,8 @@ bool resamples(const JobConfig& c) {
 bool redraws_at(const JobConfig& c, int generation) {
   if (generation <= 1) return false;
   for (const WorldConfig& w : c.worlds)
-    if (w.resample && draw_of(w.resample->every, generation) !=
-                          draw_of(w.resample->every, generation - 1))
+    if (w.resample &&
+        draw_of(w.resample->every, generation) != draw_of(w.resample->every, generation - 1))
       return true;
   return false;
 }

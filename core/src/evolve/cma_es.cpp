@@ -9,8 +9,14 @@ namespace ala {
 
 CmaEs::CmaEs(std::span<const double> mean0, std::size_t lambda, double sigma0,
              Covariance covariance)
-    : n_(mean0.size()), lambda_(lambda), mu_(lambda / 2), covariance_(covariance),
-      mean_(mean0.begin(), mean0.end()), pc_(n_, 0.0), ps_(n_, 0.0), d_(n_, 1.0),
+    : n_(mean0.size()),
+      lambda_(lambda),
+      mu_(lambda / 2),
+      covariance_(covariance),
+      mean_(mean0.begin(), mean0.end()),
+      pc_(n_, 0.0),
+      ps_(n_, 0.0),
+      d_(n_, 1.0),
       sigma_(sigma0) {
   const double n = double(n_);
   // w_i proportional to ln((lambda + 1) / 2) - ln i, i = 1 .. mu, summing to one.
@@ -28,7 +34,8 @@ CmaEs::CmaEs(std::span<const double> mean0, std::size_t lambda, double sigma0,
   cc_ = (4.0 + mueff_ / n) / (n + 4.0 + 2.0 * mueff_ / n);
   cs_ = (mueff_ + 2.0) / (n + mueff_ + 5.0);
   c1_ = 2.0 / ((n + 1.3) * (n + 1.3) + mueff_);
-  cmu_ = std::min(1.0 - c1_, 2.0 * (mueff_ - 2.0 + 1.0 / mueff_) / ((n + 2.0) * (n + 2.0) + mueff_));
+  cmu_ =
+      std::min(1.0 - c1_, 2.0 * (mueff_ - 2.0 + 1.0 / mueff_) / ((n + 2.0) * (n + 2.0) + mueff_));
   if (covariance_ == Covariance::diagonal) {
     c1_ *= (n + 2.0) / 3.0;
     cmu_ = std::min(1.0 - c1_, cmu_ * (n + 2.0) / 3.0);
@@ -103,9 +110,9 @@ void CmaEs::update(std::span<const double> genomes, std::span<const std::size_t>
   evaluations_ += lambda_;
   const double ps_norm = std::sqrt(ps_sq);
   const double n = double(n_);
-  const bool hsig = ps_norm / std::sqrt(1.0 - std::pow(1.0 - cs_, 2.0 * double(generation_))) /
-                        chi_n_ <
-                    1.4 + 2.0 / (n + 1.0);
+  const bool hsig =
+      ps_norm / std::sqrt(1.0 - std::pow(1.0 - cs_, 2.0 * double(generation_))) / chi_n_ <
+      1.4 + 2.0 / (n + 1.0);
   const double pc_gain = hsig ? std::sqrt(cc_ * (2.0 - cc_) * mueff_) : 0.0;
   for (std::size_t i = 0; i < n_; ++i) pc_[i] = (1.0 - cc_) * pc_[i] + pc_gain * yw[i];
 
@@ -141,8 +148,8 @@ void CmaEs::update(std::span<const double> genomes, std::span<const std::size_t>
 
 void CmaEs::decompose() {
   decomposed_at_ = evaluations_;
-  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
-      c(c_.data(), Eigen::Index(n_), Eigen::Index(n_));
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> c(
+      c_.data(), Eigen::Index(n_), Eigen::Index(n_));
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(c);
   const Eigen::MatrixXd& b = solver.eigenvectors();
   for (std::size_t i = 0; i < n_; ++i)

@@ -11,7 +11,8 @@
 namespace ala {
 
 GaPlus::GaPlus(const JobConfig& c)
-    : ga_(c.ga), opt_(c.optimiser),
+    : ga_(c.ga),
+      opt_(c.optimiser),
       gaps_(c.ga.gene_mutation_probability, genome_length(c.network)) {}
 
 void GaPlus::first_generation(Random& rng, Population& p) {
@@ -94,9 +95,12 @@ void GaPlus::next_generation(const Population& evaluated, Random& rng, Populatio
     // A mutated child is new (almost always: p = 0.02 leaves all 540 genes alone once in
     // 55 000 children); one left alone keeps a parent's fitness if it is a copy of one.
     auto settle = [&](std::size_t s, std::size_t parent) {
-      if (mutate(rng, next, s)) next.fitness[s] = kUnknownFitness;
-      else if (crossed) next.fitness[s] = inherited_fitness(parents_, a, b, next.genome(s).data());
-      else next.fitness[s] = parents_.fitness[parent];
+      if (mutate(rng, next, s))
+        next.fitness[s] = kUnknownFitness;
+      else if (crossed)
+        next.fitness[s] = inherited_fitness(parents_, a, b, next.genome(s).data());
+      else
+        next.fitness[s] = parents_.fitness[parent];
     };
     settle(slot, a);
     if (both) settle(slot + 1, b);

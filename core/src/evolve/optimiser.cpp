@@ -44,8 +44,7 @@ class StrategyOptimiser final : public Optimiser {
         strategy_ = std::make_unique<CmaEs>(mean0, lambda, opt_.sigma, CmaEs::Covariance::full);
         break;
       case OptimiserKind::sep_cma_es:
-        strategy_ =
-            std::make_unique<CmaEs>(mean0, lambda, opt_.sigma, CmaEs::Covariance::diagonal);
+        strategy_ = std::make_unique<CmaEs>(mean0, lambda, opt_.sigma, CmaEs::Covariance::diagonal);
         break;
       default:
         strategy_ = std::make_unique<Snes>(mean0, lambda, opt_.sigma);

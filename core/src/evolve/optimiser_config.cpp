@@ -43,8 +43,7 @@ OptimiserConfig parse_optimiser_config(const json* j, std::size_t genes) {
     const bool known = key == "mutation" || key == "sigma" || key == "population";
     if (!known) fail(key, "unknown field");
     const bool applies = (plus && key != "population") || (es && key != "mutation");
-    if (!applies)
-      fail(key, std::string("is not a setting of kind \"") + to_string(o.kind) + "\"");
+    if (!applies) fail(key, std::string("is not a setting of kind \"") + to_string(o.kind) + "\"");
     if (key == "mutation") {
       o.mutation = input::choice(v, "optimiser." + key, kMutationKindNames);
     } else if (key == "sigma") {

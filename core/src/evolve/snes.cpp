@@ -8,7 +8,8 @@ namespace ala {
 Snes::Snes(std::span<const double> mean0, std::size_t lambda, double sigma0)
     : eta_mu_(1.0),
       eta_sigma_((3.0 + std::log(double(mean0.size()))) / (5.0 * std::sqrt(double(mean0.size())))),
-      mean_(mean0.begin(), mean0.end()), sigma_(mean0.size(), sigma0) {
+      mean_(mean0.begin(), mean0.end()),
+      sigma_(mean0.size(), sigma0) {
   const double top = std::log(double(lambda) / 2.0 + 1.0);
   double sum = 0;
   for (std::size_t k = 0; k < lambda; ++k) {
@@ -21,8 +22,7 @@ Snes::Snes(std::span<const double> mean0, std::size_t lambda, double sigma0)
 void Snes::sample(Random& rng, std::span<double> genomes) const {
   const std::size_t n = mean_.size();
   for (std::size_t k = 0; k < utilities_.size(); ++k)
-    for (std::size_t i = 0; i < n; ++i)
-      genomes[k * n + i] = mean_[i] + sigma_[i] * rng.normal();
+    for (std::size_t i = 0; i < n; ++i) genomes[k * n + i] = mean_[i] + sigma_[i] * rng.normal();
 }
 
 void Snes::update(std::span<const double> genomes, std::span<const std::size_t> ranking) {

@@ -16,8 +16,7 @@ Environment::Environment(const JobConfig& c, std::vector<WorldConfig> w)
   worlds.reserve(world_configs.size());
   for (const WorldConfig& wc : world_configs) worlds.emplace_back(wc, agent.variables);
   if (!agent.senses.paper())
-    for (const World& world : worlds)
-      sense_tables.emplace_back(world, int(agent.variables.size()));
+    for (const World& world : worlds) sense_tables.emplace_back(world, int(agent.variables.size()));
 }
 
 std::pair<int, int> Environment::start(int w) const {

@@ -10,9 +10,9 @@
 #include <utility>
 #include <vector>
 
-#include "network/activation.hpp"
 #include "ala/agent/senses.hpp"
 #include "ala/network/network_shape.hpp"
+#include "network/activation.hpp"
 
 namespace ala {
 namespace {
@@ -212,17 +212,22 @@ struct PopulationEvaluator::Impl {
     // after it was built) tables of the evaluator's own.
     const bool own = sensing && e.sense_tables.size() != e.worlds.size();
     if (own) {
-      for (const World& w : e.worlds)
-        own_tables.emplace_back(w, int(e.agent.variables.size()));
+      for (const World& w : e.worlds) own_tables.emplace_back(w, int(e.agent.variables.size()));
     }
     const std::vector<SenseTables>& tables = own ? own_tables : e.sense_tables;
     for (std::size_t i = 0; i < e.worlds.size(); ++i) {
       const World& w = e.worlds[i];
       const WorldConfig& wc = e.world_configs[i];
-      KernelWorld k{w.rows(), w.cols(), w.topology() == Topology::torus,
-                    w.cells(), w.energy_indices(), wc.energy_per_cell,
-                    wc.maintenance_per_home, wc.energy_regrowth_delay,
-                    w.variables(), w.variable_slots()};
+      KernelWorld k{w.rows(),
+                    w.cols(),
+                    w.topology() == Topology::torus,
+                    w.cells(),
+                    w.energy_indices(),
+                    wc.energy_per_cell,
+                    wc.maintenance_per_home,
+                    wc.energy_regrowth_delay,
+                    w.variables(),
+                    w.variable_slots()};
       if (sensing) {
         const SenseTables& t = tables[i];
         k.probe = t.probe.data();
@@ -260,17 +265,50 @@ struct PopulationEvaluator::Impl {
   KernelArgs args(const double* const* genomes, std::span<const Trial> trials, std::size_t count,
                   Life* lives, std::vector<Action>* trace) {
     const AgentConfig& a = env.agent;
-    return KernelArgs{worlds.data(), energy_cells, a.initial_energy, a.initial_maintenance,
-                      a.max_energy, a.max_maintenance, a.energy_cost, a.maintenance_cost,
-                      a.max_age, a.slip_probability, shape.hidden, shape.context,
-                      shape.activation, shape.genome_length(), shape.w_in(), shape.w_ctx(),
-                      shape.b_hidden(), shape.w_out(), shape.b_out(), shape.context_init(),
-                      shape.layers(), layer_size.data(), layer_w.data(), layer_b.data(),
-                      genomes, trials.data(), trials.size(), count, lives, trace,
-                      weights.get(), context.get(), hidden.get(), full_from.data(),
-                      shape.inputs, int(vars.size()), vars.data(), variable_cells,
-                      levels.data(), var_full_from.data(), !shape.activations.empty(),
-                      layer_activation.data(), !a.senses.paper(), a.senses,
+    return KernelArgs{worlds.data(),
+                      energy_cells,
+                      a.initial_energy,
+                      a.initial_maintenance,
+                      a.max_energy,
+                      a.max_maintenance,
+                      a.energy_cost,
+                      a.maintenance_cost,
+                      a.max_age,
+                      a.slip_probability,
+                      shape.hidden,
+                      shape.context,
+                      shape.activation,
+                      shape.genome_length(),
+                      shape.w_in(),
+                      shape.w_ctx(),
+                      shape.b_hidden(),
+                      shape.w_out(),
+                      shape.b_out(),
+                      shape.context_init(),
+                      shape.layers(),
+                      layer_size.data(),
+                      layer_w.data(),
+                      layer_b.data(),
+                      genomes,
+                      trials.data(),
+                      trials.size(),
+                      count,
+                      lives,
+                      trace,
+                      weights.get(),
+                      context.get(),
+                      hidden.get(),
+                      full_from.data(),
+                      shape.inputs,
+                      int(vars.size()),
+                      vars.data(),
+                      variable_cells,
+                      levels.data(),
+                      var_full_from.data(),
+                      !shape.activations.empty(),
+                      layer_activation.data(),
+                      !a.senses.paper(),
+                      a.senses,
                       kInputs + variable_inputs(a.variables)};
   }
 
@@ -279,12 +317,14 @@ struct PopulationEvaluator::Impl {
   std::uint64_t live(const double* const* genomes, std::size_t genome_count,
                      std::span<const Trial> trials, Life* lives, std::vector<Action>* trace) {
     if (genome_count == 0 || trials.empty()) return 0;
-    const KernelArgs a =
-        args(genomes, trials, genome_count * trials.size(), lives, trace);
+    const KernelArgs a = args(genomes, trials, genome_count * trials.size(), lives, trace);
     switch (isa) {
-      case InstructionSet::avx512: return avx512::live_all<kTrace>(a);
-      case InstructionSet::avx2: return avx2::live_all<kTrace>(a);
-      case InstructionSet::baseline: return baseline::live_all<kTrace>(a);
+      case InstructionSet::avx512:
+        return avx512::live_all<kTrace>(a);
+      case InstructionSet::avx2:
+        return avx2::live_all<kTrace>(a);
+      case InstructionSet::baseline:
+        return baseline::live_all<kTrace>(a);
     }
     return 0;
   }
@@ -316,9 +356,12 @@ PopulationEvaluator::InstructionSet PopulationEvaluator::best_instruction_set() 
 
 const char* to_string(PopulationEvaluator::InstructionSet s) {
   switch (s) {
-    case PopulationEvaluator::InstructionSet::baseline: return "baseline (SSE2, 2 lanes)";
-    case PopulationEvaluator::InstructionSet::avx2: return "AVX2 (4 lanes)";
-    case PopulationEvaluator::InstructionSet::avx512: return "AVX-512 (8 lanes)";
+    case PopulationEvaluator::InstructionSet::baseline:
+      return "baseline (SSE2, 2 lanes)";
+    case PopulationEvaluator::InstructionSet::avx2:
+      return "AVX2 (4 lanes)";
+    case PopulationEvaluator::InstructionSet::avx512:
+      return "AVX-512 (8 lanes)";
   }
   return "?";
 }

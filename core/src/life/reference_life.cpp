@@ -29,8 +29,8 @@ int nearest(const World& world, int row, int col, Is is) {
 // now; `last` is the previous step's action, or -1 on the first step; `drive` the level that
 // drives the agent (driving_level).
 template <class Full>
-void sense_further(const World& world, const Senses& senses, int row, int col, int last,
-                   int drive, Full full, std::vector<double>& x, int j) {
+void sense_further(const World& world, const Senses& senses, int row, int col, int last, int drive,
+                   Full full, std::vector<double>& x, int j) {
   // Here, then north, east, south, west: the cells a move would reach (a wall: here).
   int probe_row[5], probe_col[5];
   for (int d = 0; d < 5; ++d) {
@@ -55,8 +55,8 @@ void sense_further(const World& world, const Senses& senses, int row, int col, i
       x[j++] = scent(nearest(world, probe_row[d], probe_col[d], full_energy), world.rows(),
                      world.cols());
     for (int d = 0; d < 5; ++d)
-      x[j++] = scent(nearest(world, probe_row[d], probe_col[d], any_energy), world.rows(),
-                     world.cols());
+      x[j++] =
+          scent(nearest(world, probe_row[d], probe_col[d], any_energy), world.rows(), world.cols());
     for (int d = 0; d < 5; ++d)
       x[j++] = scent(nearest(world, probe_row[d], probe_col[d], home), world.rows(), world.cols());
   }
@@ -129,8 +129,9 @@ LifeRecord live_impl(const Environment& env, std::span<const double> g, const Tr
         drive = driving_level(energy, a.max_energy, maintenance, a.max_maintenance, level.data(),
                               maxima.data(), int(vars.size()));
       }
-      sense_further(world, a.senses, row, col, last_action, drive,
-                    [&](int cell) { return empty_for[std::size_t(cell)] == 0; }, x, j);
+      sense_further(
+          world, a.senses, row, col, last_action, drive,
+          [&](int cell) { return empty_for[std::size_t(cell)] == 0; }, x, j);
     }
 
     // 2. Think: bias, then inputs, then context, in index order.

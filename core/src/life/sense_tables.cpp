@@ -50,15 +50,16 @@ SenseTables::SenseTables(const World& w, int variables) {
   energy_distance = distances(w, probe, [&](int c) { return w.cells()[c] == Cell::energy; });
   home_distance = distances(w, probe, [&](int c) { return w.cells()[c] == Cell::home; });
   for (int v = 0; v < variables; ++v) {
-    const std::vector<int> one =
-        distances(w, probe, [&](int c) { return w.variables()[c] == v; });
+    const std::vector<int> one = distances(w, probe, [&](int c) { return w.variables()[c] == v; });
     variable_distance.insert(variable_distance.end(), one.begin(), one.end());
   }
   for (int d : energy_distance) energy_scent.push_back(scent(d, w.rows(), w.cols()));
   for (int d : home_distance) home_scent.push_back(scent(d, w.rows(), w.cols()));
 
   // The five cells a sense reads on cell c: c itself, then its neighbours.
-  auto probes = [&](int c, int d) { return d == 0 ? c : probe[std::size_t(c) * 4 + std::size_t(d - 1)]; };
+  auto probes = [&](int c, int d) {
+    return d == 0 ? c : probe[std::size_t(c) * 4 + std::size_t(d - 1)];
+  };
   const int levels = 2 + variables;
   drive_flags.resize(std::size_t(n) * std::size_t(levels));
   for (int c = 0; c < n; ++c)
@@ -73,7 +74,8 @@ SenseTables::SenseTables(const World& w, int variables) {
       }
       unsigned char bits = 0;
       for (int d = 0; d < 5; ++d)
-        if (least >= 0 && table[probes(c, d)] == least) bits = static_cast<unsigned char>(bits | 1u << d);
+        if (least >= 0 && table[probes(c, d)] == least)
+          bits = static_cast<unsigned char>(bits | 1u << d);
       drive_flags[std::size_t(c * levels + level)] = bits;
     }
 
@@ -112,7 +114,8 @@ SenseTables::SenseTables(const World& w, int variables) {
   for (int c = 0; c < n; ++c)
     for (int d = 0; d < 5; ++d) {
       static_scent[std::size_t(c) * 16 + std::size_t(d)] = energy_scent[std::size_t(probes(c, d))];
-      static_scent[std::size_t(c) * 16 + 5 + std::size_t(d)] = home_scent[std::size_t(probes(c, d))];
+      static_scent[std::size_t(c) * 16 + 5 + std::size_t(d)] =
+          home_scent[std::size_t(probes(c, d))];
     }
 }
 

@@ -83,7 +83,8 @@ struct Body {
     for (int c = 0; c < int(s.empty_for.size()); ++c)
       if (c != emptied && s.empty_for[std::size_t(c)] > 0) --s.empty_for[std::size_t(c)];
     for (int c = 0; c < int(s.var_empty_for.size()); ++c)
-      if (c != var_emptied && s.var_empty_for[std::size_t(c)] > 0) --s.var_empty_for[std::size_t(c)];
+      if (c != var_emptied && s.var_empty_for[std::size_t(c)] > 0)
+        --s.var_empty_for[std::size_t(c)];
     if (s.energy <= kEmptyLevel || s.maintenance <= kEmptyLevel) return false;
     for (double l : s.level)
       if (l <= kEmptyLevel) return false;
@@ -98,9 +99,8 @@ struct Body {
     int code = (here == Cell::home ? 1 : 0) | (here == Cell::energy ? 2 : 0) |
                (e >= 0 && s.empty_for[std::size_t(e)] == 0 ? 4 : 0);
     if (v >= 0)
-      code |= (v + 1) << 3 | (s.var_empty_for[std::size_t(world.variable_slot(s.row, s.col))] == 0
-                                  ? 1 << 8
-                                  : 0);
+      code |= (v + 1) << 3 |
+              (s.var_empty_for[std::size_t(world.variable_slot(s.row, s.col))] == 0 ? 1 << 8 : 0);
     return code;
   }
 

@@ -17,10 +17,14 @@ inline double activate(double v) {
 
 inline double activate(Activation f, double v) {
   switch (f) {
-    case Activation::linear: return activate<Activation::linear>(v);
-    case Activation::tanh: return activate<Activation::tanh>(v);
-    case Activation::sigmoid: return activate<Activation::sigmoid>(v);
-    case Activation::relu: return activate<Activation::relu>(v);
+    case Activation::linear:
+      return activate<Activation::linear>(v);
+    case Activation::tanh:
+      return activate<Activation::tanh>(v);
+    case Activation::sigmoid:
+      return activate<Activation::sigmoid>(v);
+    case Activation::relu:
+      return activate<Activation::relu>(v);
   }
   return v;
 }

@@ -17,7 +17,8 @@ double NormalZiggurat::density(double x) { return std::exp(-0.5 * x * x); }
 NormalZiggurat::NormalZiggurat() {
   const double r = kTailStart;
   // Each layer's area: the base rectangle plus the tail, integral of f from r to infinity.
-  const double v = r * density(r) + std::sqrt(std::numbers::pi / 2.0) * std::erfc(r / std::sqrt(2.0));
+  const double v =
+      r * density(r) + std::sqrt(std::numbers::pi / 2.0) * std::erfc(r / std::sqrt(2.0));
   x_[0] = v / density(r);
   f_[0] = density(r);
   x_[1] = r;

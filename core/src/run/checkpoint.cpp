@@ -39,7 +39,9 @@ std::uint64_t fnv1a(const std::uint8_t* p, std::size_t n) {
 class Writer {
  public:
   template <class T>
-  void put(const T& v) { put_bytes(&v, sizeof v); }
+  void put(const T& v) {
+    put_bytes(&v, sizeof v);
+  }
   void put_bytes(const void* p, std::size_t n) {
     const auto* b = static_cast<const std::uint8_t*>(p);
     out.insert(out.end(), b, b + n);
@@ -114,23 +116,21 @@ struct CheckpointCodec {
     const std::uint32_t version = version_for(*config);
     if (const auto v = in.get<std::uint32_t>(); v != version) {
       if (v == kGaVersion || v == kOptimiserVersion)
-        throw InputError("checkpoint", "was made by " +
-                                           std::string(v == kGaVersion ? "the paper's GA" :
-                                                                         "another optimiser") +
-                                           ", not by this job's optimiser (" +
-                                           to_string(config->optimiser.kind) + ")");
+        throw InputError(
+            "checkpoint",
+            "was made by " + std::string(v == kGaVersion ? "the paper's GA" : "another optimiser") +
+                ", not by this job's optimiser (" + to_string(config->optimiser.kind) + ")");
       throw InputError("checkpoint", "has format version " + std::to_string(v) +
                                          ", this build reads versions " +
                                          std::to_string(kGaVersion) + " and " +
                                          std::to_string(kOptimiserVersion));
     }
     if (bytes.size() < sizeof(std::uint64_t) ||
-        fnv1a(bytes.data(), bytes.size() - sizeof(std::uint64_t)) !=
-            [&] {
-              std::uint64_t h;
-              std::memcpy(&h, bytes.data() + bytes.size() - sizeof h, sizeof h);
-              return h;
-            }())
+        fnv1a(bytes.data(), bytes.size() - sizeof(std::uint64_t)) != [&] {
+          std::uint64_t h;
+          std::memcpy(&h, bytes.data() + bytes.size() - sizeof h, sizeof h);
+          return h;
+        }())
       throw InputError("checkpoint", "is corrupt (its checksum does not match)");
     if (in.get<std::uint64_t>() != r.seed_ || in.get<std::int32_t>() != index)
       throw InputError("checkpoint", "belongs to another run or seed");
@@ -181,9 +181,9 @@ std::vector<std::uint8_t> Run::continuation() const {
 
 std::uint64_t Run::checkpoint_size(const JobConfig& config) {
   // The layout at the top of this file, field by field.
-  constexpr std::uint64_t kHeader = sizeof kMagic + sizeof(std::uint32_t) +
-                                    sizeof(std::uint64_t) + 2 * sizeof(std::int32_t) + 2 +
-                                    sizeof(Random::State) + 2 * sizeof(std::uint64_t);
+  constexpr std::uint64_t kHeader = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t) +
+                                    2 * sizeof(std::int32_t) + 2 + sizeof(Random::State) +
+                                    2 * sizeof(std::uint64_t);
   const std::uint64_t p = std::uint64_t(config.ga.population);
   const std::uint64_t l = genome_length(config.network);
   return kHeader + p * l * sizeof(double) + p * sizeof(int) + 2 * sizeof(std::int32_t) +

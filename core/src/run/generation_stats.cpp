@@ -52,11 +52,15 @@ nlohmann::json age_to_json(double age) {
 }
 
 nlohmann::json to_json(const GenerationStats& s) {
-  nlohmann::json j = {{"run", s.run},       {"generation", s.generation},
+  nlohmann::json j = {{"run", s.run},
+                      {"generation", s.generation},
                       {"best", age_to_json(s.best)},
-                      {"mean", s.mean},     {"min", age_to_json(s.min)},
-                      {"median", age_to_json(s.median)}, {"std", s.std},
-                      {"solved", s.solved}, {"agent_steps", s.agent_steps},
+                      {"mean", s.mean},
+                      {"min", age_to_json(s.min)},
+                      {"median", age_to_json(s.median)},
+                      {"std", s.std},
+                      {"solved", s.solved},
+                      {"agent_steps", s.agent_steps},
                       {"elapsed_ms", s.elapsed_ms}};
   if (s.test_mean) j["test_mean"] = *s.test_mean;
   if (s.test_survived) j["test_survived"] = *s.test_survived;

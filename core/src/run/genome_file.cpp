@@ -99,10 +99,9 @@ json to_json(const GenomeFile& g) {
 GenomeFile genome_file_from_json(const json& j) {
   if (!j.is_object()) throw InputError("genome", "must be a JSON object");
   for (const auto& [key, value] : j.items()) {
-    static const char* const known[] = {"format", "version", "network", "layout", "genes",
-                                        "fitness", "job", "run", "generation",
-                                        "test_mean", "test_survived", "agent", "worlds",
-                                        "test_worlds"};
+    static const char* const known[] = {
+        "format", "version",    "network",   "layout",        "genes", "fitness", "job",
+        "run",    "generation", "test_mean", "test_survived", "agent", "worlds",  "test_worlds"};
     if (std::find(std::begin(known), std::end(known), key) == std::end(known))
       throw InputError(key, "unknown field of a genome file");
   }
@@ -132,8 +131,10 @@ GenomeFile genome_file_from_json(const json& j) {
     for (std::size_t i = 0; i < h.size(); ++i) {
       const std::string field = "network.hidden[" + std::to_string(i) + "]";
       const int size = integer(h[i], field.c_str(), 1, 1000);
-      if (i == 0) g.network.hidden = size;
-      else g.network.further.push_back(size);
+      if (i == 0)
+        g.network.hidden = size;
+      else
+        g.network.further.push_back(size);
     }
   } else {
     g.network.hidden = integer(h, "network.hidden", 1, 1000);
@@ -174,10 +175,11 @@ GenomeFile genome_file_from_json(const json& j) {
     g.generation = integer(*it, "generation", 0, 1000000000);
   if (j.contains("agent") || j.contains("worlds") || j.contains("test_worlds")) {
     // Checked as a job's configuration is, with the genome's network.
-    json job = {{"network", {{"hidden", hidden_of(g.network)},
-                             {"context", g.network.context},
-                             {"activation", activation_to_json(g.network.activation,
-                                                               g.network.activations)}}}};
+    json job = {
+        {"network",
+         {{"hidden", hidden_of(g.network)},
+          {"context", g.network.context},
+          {"activation", activation_to_json(g.network.activation, g.network.activations)}}}};
     for (const char* key : {"agent", "worlds", "test_worlds"})
       if (j.contains(key)) job[key] = j[key];
     g.origin = parse_job_config(job);

@@ -33,9 +33,8 @@ bool Job::step(ThreadPool& pool, JobObserver& observer, const Clock& clock) {
 
   // Phase 2: statistics and breeding, run by run (each run draws from its own generator).
   std::vector<GenerationStats> stats(active.size());
-  pool.parallel_for(active.size(), [&](std::size_t k) {
-    stats[k] = active[k]->complete_generation();
-  });
+  pool.parallel_for(active.size(),
+                    [&](std::size_t k) { stats[k] = active[k]->complete_generation(); });
   // The wall time of this lockstep generation, evaluation and breeding, shared by its runs.
   const double elapsed = clock ? clock() - start : 0.0;
   for (GenerationStats& s : stats) s.elapsed_ms = elapsed;

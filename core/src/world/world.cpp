@@ -26,11 +26,20 @@ World::World(const WorldConfig& w, std::span<const VariableConfig> variables)
 void World::move(Action a, int& row, int& col) const {
   int r = row, c = col;
   switch (a) {
-    case Action::stay: return;
-    case Action::north: --r; break;
-    case Action::east: ++c; break;
-    case Action::south: ++r; break;
-    case Action::west: --c; break;
+    case Action::stay:
+      return;
+    case Action::north:
+      --r;
+      break;
+    case Action::east:
+      ++c;
+      break;
+    case Action::south:
+      ++r;
+      break;
+    case Action::west:
+      --c;
+      break;
   }
   if (topology_ == Topology::torus) {
     row = (r + rows_) % rows_;

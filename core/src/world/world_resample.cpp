@@ -22,8 +22,9 @@ std::pair<int, int> first_home(const std::vector<std::string>& layout) {
 std::string task_key(const WorldConfig& w) {
   const int rows = int(w.layout.size()), cols = int(w.layout.front().size());
   const auto [sr, sc] = w.start.value_or(std::pair{0, 0});
-  std::string key = w.topology == Topology::torus ? "torus" : "bounded " + std::to_string(sr) +
-                                                                   "," + std::to_string(sc);
+  std::string key = w.topology == Topology::torus
+                        ? "torus"
+                        : "bounded " + std::to_string(sr) + "," + std::to_string(sc);
   const bool shift = w.topology == Topology::torus;
   for (int r = 0; r < rows; ++r) {
     key += '/';

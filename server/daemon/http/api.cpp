@@ -29,8 +29,15 @@ HttpResponse unauthorized(const HttpRequest& request, const Route* route) {
 
 Api::Api(JobStore& store, Scheduler& scheduler, EventHub& hub, Metrics& metrics,
          const StaticFiles& web, ApiOptions options)
-    : options_(std::move(options)), web_(web), metrics_(metrics),
-      context_{store, scheduler, hub, metrics, options_, readiness_,
+    : options_(std::move(options)),
+      web_(web),
+      metrics_(metrics),
+      context_{store,
+               scheduler,
+               hub,
+               metrics,
+               options_,
+               readiness_,
                std::make_shared<std::atomic<int>>(0)},
       id_base_(std::random_device{}()) {
   // Registration order is the order of the methods in a 405's Allow header.
@@ -79,14 +86,15 @@ std::string Api::request_id(const HttpRequest& request) {
 
 HttpResponse Api::refuse(const std::string& method, const std::string& target, int status) {
   // cpp-httplib answers 400 to a request line whose method it does not know; that is 501.
-  static const std::set<std::string> kKnown = {"GET",     "HEAD",  "POST",  "PUT", "DELETE",
+  static const std::set<std::string> kKnown = {"GET",     "HEAD",    "POST",  "PUT",   "DELETE",
                                                "CONNECT", "OPTIONS", "TRACE", "PATCH", "PRI"};
   // Only a request line that is otherwise well formed (method, target, version) is a 501.
   bool unknown_method =
       status == 400 && !method.empty() && target.starts_with('/') && !kKnown.contains(method);
   for (char ch : method)
     if (ch < 'A' || ch > 'Z') unknown_method = false;
-  const ErrorCode code = unknown_method ? ErrorCode::not_implemented : error_code_for_status(status);
+  const ErrorCode code =
+      unknown_method ? ErrorCode::not_implemented : error_code_for_status(status);
   std::string message, field;
   switch (code) {
     case ErrorCode::body_too_large:
@@ -97,13 +105,18 @@ HttpResponse Api::refuse(const std::string& method, const std::string& target, i
       message = "send the body with a Content-Length, not chunked";
       field = "Transfer-Encoding";
       break;
-    case ErrorCode::not_implemented: message = method + " is not a method this daemon knows"; break;
-    default: message = "the request could not be served (" + std::to_string(status) + ")";
+    case ErrorCode::not_implemented:
+      message = method + " is not a method this daemon knows";
+      break;
+    default:
+      message = "the request could not be served (" + std::to_string(status) + ")";
   }
   HttpResponse r = error_response({code, message, field});
   r.route = "(transport)";
   metrics_.count_refusal(to_string(code));
-  metrics_.count_request(unknown_method ? "(other)" : method.empty() ? "(none)" : method,
+  metrics_.count_request(unknown_method   ? "(other)"
+                         : method.empty() ? "(none)"
+                                          : method,
                          r.route, r.status, 0.0);
   // The path only: the query may hold the token (?token=...), which never reaches the log.
   const std::string path = target.substr(0, target.find('?')).substr(0, 200);

@@ -43,7 +43,7 @@ class Api {
   std::atomic<Readiness> readiness_{Readiness::starting};
   ApiContext context_;
   Router router_;
-  const std::uint64_t id_base_;                 // random per process, so ids differ across runs
+  const std::uint64_t id_base_;  // random per process, so ids differ across runs
   std::atomic<std::uint64_t> next_request_{0};
 };
 

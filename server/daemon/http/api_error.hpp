@@ -64,8 +64,8 @@ HttpResponse error_response(const ApiError& e);
 // Throw the ApiError; the router's wrapper turns it into the response.
 [[noreturn]] void raise(ErrorCode code, std::string message, std::string field = {});
 // The errors several routes share, each built in one place.
-[[noreturn]] void raise_no_such_job(std::int64_t id);        // 404 "job N does not exist"
-[[noreturn]] void raise_no_generation_yet();                  // 404 not_available
+[[noreturn]] void raise_no_such_job(std::int64_t id);  // 404 "job N does not exist"
+[[noreturn]] void raise_no_generation_yet();           // 404 not_available
 // The code a bare status stands for, for errors raised by the transport (e.g. 413).
 ErrorCode error_code_for_status(int status);
 

@@ -37,14 +37,18 @@ json ceiling_of(std::vector<WorldConfig> worlds, const AgentConfig& agent, const
     undecided += !v.decided;
   }
   const double n = double(worlds.size());
-  json out = {{"set", set},         {"worlds", worlds.size()}, {"max_age", agent.max_age},
-              {"survivable", survivable}, {"fraction", survivable / n},
-              {"for_ever", for_ever},     {"undecided", undecided}, {"blind", nullptr}};
+  json out = {{"set", set},
+              {"worlds", worlds.size()},
+              {"max_age", agent.max_age},
+              {"survivable", survivable},
+              {"fraction", survivable / n},
+              {"for_ever", for_ever},
+              {"undecided", undecided},
+              {"blind", nullptr}};
   // The blind bound compares the worlds cell by cell: it needs one size and topology.
   bool same = true;
   for (const WorldConfig& w : worlds)
-    same = same && w.topology == worlds[0].topology &&
-           w.layout.size() == worlds[0].layout.size() &&
+    same = same && w.topology == worlds[0].topology && w.layout.size() == worlds[0].layout.size() &&
            w.layout[0].size() == worlds[0].layout[0].size();
   if (same) {
     const BlindBound b = blind_bound(worlds, agent);

@@ -5,11 +5,11 @@
 
 #include <netinet/in.h>
 #include <netinet/tcp.h>
+#include <spdlog/spdlog.h>
 #include <sys/epoll.h>
 #include <sys/eventfd.h>
 #include <sys/socket.h>
 #include <unistd.h>
-#include <spdlog/spdlog.h>
 
 #include "daemon/http/api_error.hpp"
 
@@ -28,14 +28,22 @@ constexpr std::size_t kReadChunk = 16384;
 
 const char* reason(int status) {
   switch (status) {
-    case 400: return "Bad Request";
-    case 408: return "Request Timeout";
-    case 411: return "Length Required";
-    case 413: return "Payload Too Large";
-    case 414: return "URI Too Long";
-    case 431: return "Request Header Fields Too Large";
-    case 503: return "Service Unavailable";
-    default: return "Error";
+    case 400:
+      return "Bad Request";
+    case 408:
+      return "Request Timeout";
+    case 411:
+      return "Length Required";
+    case 413:
+      return "Payload Too Large";
+    case 414:
+      return "URI Too Long";
+    case 431:
+      return "Request Header Fields Too Large";
+    case 503:
+      return "Service Unavailable";
+    default:
+      return "Error";
   }
 }
 
@@ -43,8 +51,8 @@ const char* reason(int status) {
 std::string error_message(int status, const std::string& message, const std::string& field = {}) {
   const HttpResponse e = error_response({error_code_for_status(status), message, field});
   std::string out = "HTTP/1.1 " + std::to_string(status) + " " + reason(status) + "\r\n";
-  out += "Content-Type: " + e.content_type + "\r\nContent-Length: " +
-         std::to_string(e.body.size()) + "\r\n";
+  out += "Content-Type: " + e.content_type +
+         "\r\nContent-Length: " + std::to_string(e.body.size()) + "\r\n";
   if (status == 503) out += "Retry-After: 1\r\n";  // as every 503 of the API carries one
   out += "Connection: close\r\n\r\n";
   out += e.body;
@@ -139,7 +147,9 @@ ConnectionGate::~ConnectionGate() {
   ::close(epoll_fd_);
 }
 
-void ConnectionGate::start() { thread_ = std::thread([this] { loop(); }); }
+void ConnectionGate::start() {
+  thread_ = std::thread([this] { loop(); });
+}
 
 void ConnectionGate::stop() {
   stopping_ = true;
@@ -170,8 +180,8 @@ void ConnectionGate::loop() {
   std::vector<epoll_event> events(256);
   auto next_sweep = Clock::now() + kSweepEvery;
   while (!stopping_.load()) {
-    const int n = ::epoll_wait(epoll_fd_, events.data(), int(events.size()),
-                               int(kSweepEvery.count()));
+    const int n =
+        ::epoll_wait(epoll_fd_, events.data(), int(events.size()), int(kSweepEvery.count()));
     for (int i = 0; i < n; ++i) {
       const int fd = events[std::size_t(i)].data.fd;
       if (fd == listen_fd_) {
@@ -422,8 +432,9 @@ void ConnectionGate::sweep() {
   for (auto& h : by_fd_) {
     if (!h || now < h->deadline) continue;
     if (h->phase == Held::Phase::request)
-      refuse(*h, 408, "the request did not arrive whole within " +
-                          std::to_string(options_.request_timeout.count()) + " ms");
+      refuse(*h, 408,
+             "the request did not arrive whole within " +
+                 std::to_string(options_.request_timeout.count()) + " ms");
     else
       forget(h->conn->fd);
   }

@@ -58,8 +58,7 @@ struct GateOptions {
   HeadLimits limits;
   // Told of every request the gate answers itself (400, 408, 411, 413, 414, 431), with the
   // request line's method and target as far as they arrived; called on the gate's thread.
-  std::function<void(const std::string& method, const std::string& target, int status)>
-      on_refusal;
+  std::function<void(const std::string& method, const std::string& target, int status)> on_refusal;
 };
 
 class ConnectionGate {
@@ -123,7 +122,7 @@ class ConnectionGate {
 
   std::mutex returns_mutex_;
   std::vector<std::pair<std::shared_ptr<ClientConnection>, bool>> returns_;  // guarded
-  bool closed_ = false;                                                // guarded
+  bool closed_ = false;                                                      // guarded
 };
 
 }  // namespace ala::daemon

@@ -27,8 +27,8 @@ HttpResponse best_genome(ApiContext& api, std::int64_t id, std::optional<int> ru
   auto job = api.store.job(id);
   if (!job) raise_no_such_job(id);
   if (run && *run >= int(job->runs.size()))
-    raise(ErrorCode::not_found, "job " + std::to_string(id) + " has no run " +
-                                    std::to_string(*run), "run");
+    raise(ErrorCode::not_found, "job " + std::to_string(id) + " has no run " + std::to_string(*run),
+          "run");
   auto best = api.store.best(id, run);
   if (!best) raise_no_generation_yet();
   return json_response(200, genome_view(*best, id));
@@ -43,8 +43,7 @@ HttpResponse get_run_best(ApiContext& api, const RouteParams& params) {
   return best_genome(api, id, int(*run));
 }
 
-HttpResponse get_best_life(ApiContext& api, const HttpRequest& request,
-                           const RouteParams& params) {
+HttpResponse get_best_life(ApiContext& api, const HttpRequest& request, const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
   if (!api.store.job_exists(id)) raise_no_such_job(id);
   auto best = api.store.best(id, std::nullopt);
@@ -66,8 +65,8 @@ HttpResponse get_best_life(ApiContext& api, const HttpRequest& request,
     world = int(*v);
   }
   const std::vector<Trial> trials = draw_trials(env, config.seed, 0, TrialStream::evaluation);
-  return json_response(200, to_json(live_recorded(env, best->genes,
-                                                  trials[std::size_t(world * env.episodes)])));
+  return json_response(
+      200, to_json(live_recorded(env, best->genes, trials[std::size_t(world * env.episodes)])));
 }
 
 // An evaluation's answer records every step of every life: lives (worlds x episodes) x max_age
@@ -79,13 +78,14 @@ void refuse_costly_evaluation(const JobConfig& config, bool worlds_in_body) {
   const std::uint64_t steps = lives * std::uint64_t(config.agent.max_age);
   if (steps <= kMaxEvaluationSteps) return;
   std::string field = "config.agent.max_age";
-  if (worlds > 1) field = worlds_in_body ? "worlds" : "config.worlds";
-  else if (config.episodes > 1) field = "config.episodes";
+  if (worlds > 1)
+    field = worlds_in_body ? "worlds" : "config.worlds";
+  else if (config.episodes > 1)
+    field = "config.episodes";
   raise(ErrorCode::invalid_config,
-        field + ": the evaluation would record up to " + std::to_string(steps) +
-            " agent-steps (" + std::to_string(worlds) + " worlds x " +
-            std::to_string(config.episodes) + " episodes x max_age " +
-            std::to_string(config.agent.max_age) + "); the limit is " +
+        field + ": the evaluation would record up to " + std::to_string(steps) + " agent-steps (" +
+            std::to_string(worlds) + " worlds x " + std::to_string(config.episodes) +
+            " episodes x max_age " + std::to_string(config.agent.max_age) + "); the limit is " +
             std::to_string(kMaxEvaluationSteps) + ": fewer worlds or episodes, or a lower max_age",
         field);
 }
@@ -135,7 +135,8 @@ HttpResponse post_evaluate(ApiContext& api, const HttpRequest& request) {
     raise(ErrorCode::invalid_genome,
           "genome.network.inputs: the genome has " + std::to_string(genome.network.inputs) +
               " inputs, but the configuration's agent senses " +
-              std::to_string(config.network.inputs) + " (5 and those of agent.variables and agent.senses)",
+              std::to_string(config.network.inputs) +
+              " (5 and those of agent.variables and agent.senses)",
           "genome.network.inputs");
   if (own_network) {
     config.network = network_config(genome.network);
@@ -159,10 +160,9 @@ void add_genome_routes(Router& router, ApiContext& api) {
              [&api](const HttpRequest& r, const RouteParams& p) {
                return with_etag(r, best_genome(api, job_id_param(p), std::nullopt));
              });
-  router.add("GET", "/api/v1/jobs/{id}/best/life", Access::token,
-             [&api](const HttpRequest& r, const RouteParams& p) {
-               return get_best_life(api, r, p);
-             });
+  router.add(
+      "GET", "/api/v1/jobs/{id}/best/life", Access::token,
+      [&api](const HttpRequest& r, const RouteParams& p) { return get_best_life(api, r, p); });
   router.add("GET", "/api/v1/jobs/{id}/runs/{run}/best", Access::token,
              [&api](const HttpRequest& r, const RouteParams& p) {
                return with_etag(r, get_run_best(api, p));

@@ -7,13 +7,13 @@
 #include <stdexcept>
 
 #include <arpa/inet.h>
+#include <httplib.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <spdlog/spdlog.h>
 #include <sys/socket.h>
 #include <sys/uio.h>
 #include <unistd.h>
-#include <httplib.h>
-#include <spdlog/spdlog.h>
 
 #include "daemon/http/api.hpp"
 #include "daemon/http/api_error.hpp"
@@ -141,8 +141,8 @@ class ConnectionStream : public httplib::Stream {
       if (n < 0) {
         if (errno == EINTR) continue;
         if (errno != EAGAIN && errno != EWOULDBLOCK) return fail();
-        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-            deadline - Clock::now());
+        const auto left =
+            std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
         pollfd p{c_.fd, POLLOUT, 0};
         if (left.count() <= 0 || ::poll(&p, 1, int(left.count())) <= 0) return fail();
         continue;
@@ -195,8 +195,7 @@ class Processor : public httplib::Server {
                            [&head](httplib::Request& req) {
                              // The values as sent (request_head.hpp), not percent-decoded.
                              // (REMOTE_ADDR and the like, cpp-httplib's own, are kept.)
-                             for (const auto& [name, value] : head.headers)
-                               req.headers.erase(name);
+                             for (const auto& [name, value] : head.headers) req.headers.erase(name);
                              for (const auto& [name, value] : head.headers)
                                req.headers.emplace(name, value);
                            });
@@ -315,9 +314,15 @@ void HttpServer::bind(Listener l) {
   auto dispatch = [impl](std::shared_ptr<ClientConnection> c) {
     TaskPool* pool = nullptr;
     switch (lane_of(c->head)) {
-      case Lane::api: pool = impl->api.get(); break;
-      case Lane::heavy: pool = impl->heavy.get(); break;
-      case Lane::stream: pool = impl->streams.get(); break;
+      case Lane::api:
+        pool = impl->api.get();
+        break;
+      case Lane::heavy:
+        pool = impl->heavy.get();
+        break;
+      case Lane::stream:
+        pool = impl->streams.get();
+        break;
     }
     pool->post([impl, c = std::move(c)]() mutable { impl->answer(std::move(c)); });
   };
@@ -328,8 +333,8 @@ void HttpServer::start() {
   impl_->api = std::make_unique<TaskPool>("alad-http", options_.api_threads, 0);
   impl_->heavy =
       std::make_unique<TaskPool>("alad-heavy", options_.heavy_threads, options_.background_nice);
-  impl_->streams = std::make_unique<TaskPool>("alad-stream", options_.stream_threads,
-                                              options_.background_nice);
+  impl_->streams =
+      std::make_unique<TaskPool>("alad-stream", options_.stream_threads, options_.background_nice);
   impl_->gate->start();
 }
 

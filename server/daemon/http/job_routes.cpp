@@ -40,8 +40,8 @@ void require_storable_checkpoint(ApiContext& api, const JobConfig& config) {
   if (std::int64_t(std::min<std::uint64_t>(checkpoint, INT64_MAX)) <= limit) return;
   raise(ErrorCode::invalid_config,
         "ga.population: a run's checkpoint (" + std::to_string(config.ga.population) +
-            " genomes of " + std::to_string(genome_length(config.network)) +
-            " genes) would take " + std::to_string(checkpoint >> 20) + " MiB, more than the " +
+            " genomes of " + std::to_string(genome_length(config.network)) + " genes) would take " +
+            std::to_string(checkpoint >> 20) + " MiB, more than the " +
             std::to_string(limit >> 20) +
             " MiB the database stores in one value; lower ga.population, network.hidden or "
             "network.context",
@@ -64,8 +64,8 @@ HttpResponse post_job(ApiContext& api, const HttpRequest& request) {
   }
   if (result.created) {
     spdlog::info("job {}: queued ({} runs, population {}, {} generations, optimiser {})",
-                 result.job.id, config->runs, population_size(*config),
-                 config->ga.max_generations, describe_optimiser(*config));
+                 result.job.id, config->runs, population_size(*config), config->ga.max_generations,
+                 describe_optimiser(*config));
     api.hub.publish();
     api.scheduler.wake();
   }
@@ -102,8 +102,8 @@ HttpResponse list_jobs(ApiContext& api, const HttpRequest& request) {
   bool summary = false;
   if (auto v = request.param("view")) {
     if (*v != "summary" && *v != "full")
-      raise(ErrorCode::invalid_parameter,
-            "view: must be summary or full (got " + shown(*v) + ")", "view");
+      raise(ErrorCode::invalid_parameter, "view: must be summary or full (got " + shown(*v) + ")",
+            "view");
     summary = *v == "summary";
   }
   const int limit = int(int_param(request, "limit", 1, kMaxJobsLimit).value_or(kDefaultJobsLimit));
@@ -125,14 +125,16 @@ HttpResponse post_cancel(ApiContext& api, const HttpRequest& request, const Rout
   require_json_if_body(request);
   require_writable(api);
   switch (api.store.cancel(id)) {
-    case CancelResult::not_found: raise_no_such_job(id);
+    case CancelResult::not_found:
+      raise_no_such_job(id);
     case CancelResult::finished:
       raise(ErrorCode::job_finished, "job " + std::to_string(id) + " has already finished");
     case CancelResult::cancelled:
       spdlog::info("job {}: cancel requested", id);
       api.hub.publish();
       break;
-    case CancelResult::already_cancelled: break;
+    case CancelResult::already_cancelled:
+      break;
   }
   api.scheduler.cancel(id, api.options.cancel_wait);
   auto job = api.store.job(id);
@@ -154,9 +156,8 @@ JobConfigPtr extended_config(const JobConfig& before, const json& body) {
   const std::int64_t n = it->get<std::int64_t>();
   if (n <= before.ga.max_generations || n > 1000000)
     raise(ErrorCode::invalid_parameter,
-          "max_generations: must be above the job's " +
-              std::to_string(before.ga.max_generations) + " and at most 1000000 (got " +
-              std::to_string(n) + ")",
+          "max_generations: must be above the job's " + std::to_string(before.ga.max_generations) +
+              " and at most 1000000 (got " + std::to_string(n) + ")",
           "max_generations");
   json j = job_config_to_json(before);
   j["ga"]["max_generations"] = n;
@@ -172,16 +173,19 @@ HttpResponse post_extend(ApiContext& api, const HttpRequest& request, const Rout
   require_writable(api);
   const std::string name = "job " + std::to_string(id);
   switch (api.store.extend(id, config)) {
-    case ExtendResult::not_found: raise_no_such_job(id);
+    case ExtendResult::not_found:
+      raise_no_such_job(id);
     case ExtendResult::not_finished:
       raise(ErrorCode::job_running, name + " has not finished; extend it once it has");
     case ExtendResult::failed:
       raise(ErrorCode::job_finished, name + " failed; a failed job is not extended");
     case ExtendResult::solved:
       raise(ErrorCode::job_finished,
-            name + " has no run that stopped at its limit (each was solved, or its job "
-                   "stopped when one was): extending it would change nothing");
-    case ExtendResult::extended: break;
+            name +
+                " has no run that stopped at its limit (each was solved, or its job "
+                "stopped when one was): extending it would change nothing");
+    case ExtendResult::extended:
+      break;
   }
   spdlog::info("job {}: extended to {} generations", id, config->ga.max_generations);
   api.hub.publish();
@@ -195,10 +199,12 @@ HttpResponse delete_job(ApiContext& api, const RouteParams& params) {
   const std::int64_t id = job_id_param(params);
   require_writable(api);
   switch (api.store.remove(id)) {
-    case DeleteResult::not_found: raise_no_such_job(id);
+    case DeleteResult::not_found:
+      raise_no_such_job(id);
     case DeleteResult::running:
       raise(ErrorCode::job_running, "job " + std::to_string(id) + " is running; cancel it first");
-    case DeleteResult::deleted: break;
+    case DeleteResult::deleted:
+      break;
   }
   spdlog::info("job {}: deleted", id);
   api.hub.publish();  // streams of the job notice it is gone

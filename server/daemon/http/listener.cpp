@@ -25,8 +25,8 @@ Listener open_listener(const std::string& host, int port, int backlog) {
   int error = 0;
   Listener l;
   for (addrinfo* a = found; a && l.fd < 0; a = a->ai_next) {
-    const int fd = ::socket(a->ai_family, a->ai_socktype | SOCK_NONBLOCK | SOCK_CLOEXEC,
-                            a->ai_protocol);
+    const int fd =
+        ::socket(a->ai_family, a->ai_socktype | SOCK_NONBLOCK | SOCK_CLOEXEC, a->ai_protocol);
     if (fd < 0) {
       error = errno;
       continue;

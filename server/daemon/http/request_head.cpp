@@ -120,46 +120,49 @@ HeadScan scan_request_head(std::string_view buffer, const HeadLimits& limits) {
   for (;;) {
     if (!next_line(buffer, from, line)) {
       if (buffer.size() > limits.max_head)
-        return refused(431, "the request head is larger than " +
-                                std::to_string(limits.max_head) + " bytes");
+        return refused(
+            431, "the request head is larger than " + std::to_string(limits.max_head) + " bytes");
       return {};
     }
     if (line.next > limits.max_head)
-      return refused(431, "the request head is larger than " + std::to_string(limits.max_head) +
-                              " bytes");
+      return refused(
+          431, "the request head is larger than " + std::to_string(limits.max_head) + " bytes");
     if (line.begin == line.end) break;
     const std::string_view text = buffer.substr(line.begin, line.end - line.begin);
     if (text.find('\r') != std::string_view::npos)
       return refused(400, "a header line holds a bare CR (RFC 9112 section 2.2)");
     if (text.front() == ' ' || text.front() == '\t')
-      return refused(400, "a header line starts with whitespace (obsolete line folding, RFC "
-                          "9112 section 5.2)");
+      return refused(400,
+                     "a header line starts with whitespace (obsolete line folding, RFC "
+                     "9112 section 5.2)");
     const std::size_t colon = text.find(':');
     if (colon == std::string_view::npos)
       return refused(400, "a header line has no colon (RFC 9112 section 5)");
     const std::string_view name = text.substr(0, colon);
     if (name.empty()) return refused(400, "a header line has no name before its colon");
     if (name.back() == ' ' || name.back() == '\t')
-      return refused(400, "whitespace between a header's name and its colon (RFC 9112 section "
-                          "5.1)");
+      return refused(400,
+                     "whitespace between a header's name and its colon (RFC 9112 section "
+                     "5.1)");
     if (!std::all_of(name.begin(), name.end(), token_char))
-      return refused(400, "a header's name holds a character a name may not (RFC 9110 section "
-                          "5.1)");
+      return refused(400,
+                     "a header's name holds a character a name may not (RFC 9110 section "
+                     "5.1)");
     const std::string_view value = trim(text.substr(colon + 1));
     if (!std::all_of(value.begin(), value.end(), value_char))
-      return refused(400, "the " + std::string(name) +
-                              " header holds a control character (NUL, CR, ...)",
-                     std::string(name));
+      return refused(
+          400, "the " + std::string(name) + " header holds a control character (NUL, CR, ...)",
+          std::string(name));
     // Every value the API sees must be the one sent (request_head.hpp): none may be left to
     // cpp-httplib's percent-decoding, so past the count the request is refused, not cut.
     if (head.headers.size() == kMaxHeaders)
-      return refused(431, "the request has more than " + std::to_string(kMaxHeaders) +
-                              " header lines");
+      return refused(431,
+                     "the request has more than " + std::to_string(kMaxHeaders) + " header lines");
     head.headers.emplace_back(name, value);
     if (iequal(name, "Content-Length")) {
-      const bool digits = !value.empty() && value.size() <= 18 &&
-                          std::all_of(value.begin(), value.end(),
-                                      [](char c) { return c >= '0' && c <= '9'; });
+      const bool digits =
+          !value.empty() && value.size() <= 18 &&
+          std::all_of(value.begin(), value.end(), [](char c) { return c >= '0' && c <= '9'; });
       if (!digits)
         return refused(400,
                        "Content-Length: must be a non-negative integer (got \"" +
@@ -167,8 +170,7 @@ HeadScan scan_request_head(std::string_view buffer, const HeadLimits& limits) {
                        "Content-Length");
       const std::size_t length = std::stoull(std::string(value));
       if (has_length && length != head.body_bytes)
-        return refused(400, "Content-Length: given twice with different values",
-                       "Content-Length");
+        return refused(400, "Content-Length: given twice with different values", "Content-Length");
       if (length > limits.max_body)
         return refused(413,
                        "the request body is larger than the limit (" +

@@ -26,7 +26,7 @@ struct HeadLimits {
 
 struct RequestHead {
   std::string method;
-  std::string path;  // the target without its query string, percent-decoded
+  std::string path;            // the target without its query string, percent-decoded
   std::size_t head_bytes = 0;  // through the blank line
   std::size_t body_bytes = 0;  // Content-Length, 0 without one
   // "Expect: 100-continue": the byte range of that header line within the head, so that the
@@ -47,7 +47,7 @@ struct HeadScan {
   enum class State { incomplete, complete, refused };
   State state = State::incomplete;
   RequestHead head;  // when complete
-  int status = 0;     // when refused: 400, 411, 413, 414, 431
+  int status = 0;    // when refused: 400, 411, 413, 414, 431
   std::string message;
   std::string field;  // when refused: the header to blame, or empty
 };

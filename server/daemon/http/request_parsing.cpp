@@ -63,8 +63,9 @@ std::string shown(std::string_view s) {
 
 std::int64_t job_id_param(const std::vector<std::string>& params) {
   auto id = parse_integer(params.at(0), 1, kMaxId);
-  if (!id) raise(ErrorCode::invalid_id, "id: must be a positive integer (got " +
-                                            shown(params.at(0)) + ")", "id");
+  if (!id)
+    raise(ErrorCode::invalid_id, "id: must be a positive integer (got " + shown(params.at(0)) + ")",
+          "id");
   return *id;
 }
 
@@ -199,8 +200,7 @@ void require_known_params(const HttpRequest& r, std::initializer_list<std::strin
     std::string expected;
     for (std::string_view k : known) expected += (expected.empty() ? "" : ", ") + std::string(k);
     raise(ErrorCode::invalid_parameter,
-          shown(name) + ": not a query parameter of this route (expected " + expected + ")",
-          name);
+          shown(name) + ": not a query parameter of this route (expected " + expected + ")", name);
   }
 }
 
@@ -231,9 +231,8 @@ nlohmann::json parse_body(const HttpRequest& r, int max_depth) {
 std::optional<std::string> idempotency_key(const HttpRequest& request) {
   std::optional<std::string> key = request.header("Idempotency-Key");
   if (key) {
-    const bool printable = std::all_of(key->begin(), key->end(), [](char c) {
-      return c >= 0x21 && c <= 0x7e;
-    });
+    const bool printable =
+        std::all_of(key->begin(), key->end(), [](char c) { return c >= 0x21 && c <= 0x7e; });
     if (key->empty() || key->size() > kMaxIdempotencyKey || !printable)
       raise(ErrorCode::invalid_parameter,
             "Idempotency-Key: must be 1 to " + std::to_string(kMaxIdempotencyKey) +

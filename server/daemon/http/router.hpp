@@ -19,9 +19,9 @@ using RouteHandler = std::function<HttpResponse(const HttpRequest&, const RouteP
 
 // Who may call a route.
 enum class Access {
-  open,               // anyone (health checks)
-  token,              // the bearer token, in the Authorization header
-  token_or_query,     // the token in the header or in ?token= (EventSource sends no headers)
+  open,            // anyone (health checks)
+  token,           // the bearer token, in the Authorization header
+  token_or_query,  // the token in the header or in ?token= (EventSource sends no headers)
 };
 
 struct Route {
@@ -36,10 +36,10 @@ class Router {
   void add(std::string method, std::string pattern, Access access, RouteHandler handler);
 
   struct Match {
-    const Route* route = nullptr;  // null: no route has this method and path
+    const Route* route = nullptr;      // null: no route has this method and path
     const Route* same_path = nullptr;  // the first route whose pattern matched, any method
     RouteParams params;
-    std::string allowed;           // the methods of the routes whose pattern matched, "GET, POST"
+    std::string allowed;  // the methods of the routes whose pattern matched, "GET, POST"
     bool path_known() const { return route || !allowed.empty(); }
   };
   // HEAD is matched as GET.

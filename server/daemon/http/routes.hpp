@@ -1,8 +1,8 @@
-// The API's routes, registered by resource (and the API's own description): each add_*_routes() puts its resource's routes on the
-// router, with handlers that read and write through the store and tell the scheduler about new
-// or cancelled work. Handlers parse with request_parsing.hpp, answer with views.hpp and fail by
-// throwing ApiError. None touches SQL or cpp-httplib.
-// The context is shared by every handler, from many transport threads at once.
+// The API's routes, registered by resource (and the API's own description): each add_*_routes()
+// puts its resource's routes on the router, with handlers that read and write through the store and
+// tell the scheduler about new or cancelled work. Handlers parse with request_parsing.hpp, answer
+// with views.hpp and fail by throwing ApiError. None touches SQL or cpp-httplib. The context is
+// shared by every handler, from many transport threads at once.
 #pragma once
 
 #include <atomic>

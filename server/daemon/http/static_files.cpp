@@ -46,9 +46,8 @@ std::optional<HttpResponse> read_file(const fs::path& root, const fs::path& cand
   r.content_type = mime_type(real);
   r.body = bytes.str();
   // Vite names its assets by content hash; index.html must always be fetched afresh.
-  r.headers.emplace_back("Cache-Control", real.filename() == "index.html"
-                                              ? "no-cache"
-                                              : "public, max-age=3600");
+  r.headers.emplace_back("Cache-Control",
+                         real.filename() == "index.html" ? "no-cache" : "public, max-age=3600");
   r.route = "static";
   return r;
 }

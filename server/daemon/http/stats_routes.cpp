@@ -23,7 +23,8 @@ struct StatsCursor {
 
 StatsCursor parse_cursor(const std::string& text) {
   const auto dot = text.find('.');
-  const auto run = dot == std::string::npos ? std::nullopt : parse_integer(text.substr(0, dot), 0, 1'000'000);
+  const auto run =
+      dot == std::string::npos ? std::nullopt : parse_integer(text.substr(0, dot), 0, 1'000'000);
   const auto gen = dot == std::string::npos ? std::nullopt
                                             : parse_integer(text.substr(dot + 1), 0, 1'000'000'000);
   if (!run || !gen)
@@ -69,18 +70,18 @@ HttpResponse get_stats_csv(ApiContext& api, std::int64_t id, const HttpRequest& 
   auto job = api.store.job(id);
   if (!job) raise_no_such_job(id);
   if (run && *run >= std::int64_t(job->runs.size()))
-    raise(ErrorCode::not_found,
-          "job " + std::to_string(id) + " has no run " + std::to_string(*run), "run");
+    raise(ErrorCode::not_found, "job " + std::to_string(id) + " has no run " + std::to_string(*run),
+          "run");
   const bool tests = !job->config->test_worlds.empty();
   const int first = run ? int(*run) : 0;
   const int last = run ? int(*run) : int(job->runs.size()) - 1;
   const std::optional<int> from = after ? std::optional<int>(int(*after)) : std::nullopt;
   HttpResponse r;
   r.content_type = "text/csv; charset=utf-8";
-  r.headers.emplace_back(
-      "Content-Disposition",
-      "attachment; filename=\"job-" + std::to_string(id) +
-          (run ? "-run-" + std::to_string(*run) : std::string()) + "-stats.csv\"");
+  r.headers.emplace_back("Content-Disposition",
+                         "attachment; filename=\"job-" + std::to_string(id) +
+                             (run ? "-run-" + std::to_string(*run) : std::string()) +
+                             "-stats.csv\"");
   JobStore* store = &api.store;
   r.stream = [store, id, first, last, from, tests](const ChunkWriter& write) {
     if (!write(generation_csv_header(tests))) return;
@@ -106,8 +107,8 @@ HttpResponse get_stats(ApiContext& api, const HttpRequest& request, const RouteP
   const auto after = int_param(request, "after", 0, 1'000'000'000);
   if (const auto format = request.param("format"); format && *format != "json") {
     if (*format == "csv") return get_stats_csv(api, id, request, run, after);
-    raise(ErrorCode::invalid_parameter,
-          "format: must be json or csv (got " + shown(*format) + ")", "format");
+    raise(ErrorCode::invalid_parameter, "format: must be json or csv (got " + shown(*format) + ")",
+          "format");
   }
   const int limit =
       int(int_param(request, "limit", 1, kMaxStatsLimit).value_or(kDefaultStatsLimit));
@@ -123,7 +124,7 @@ HttpResponse get_stats(ApiContext& api, const HttpRequest& request, const RouteP
             "job " + std::to_string(id) + " has no run " + std::to_string(*run), "run");
   }
   auto stats = api.store.stats(id, run ? std::optional<int>(int(*run)) : std::nullopt,
-                             after ? std::optional<int>(int(*after)) : std::nullopt, limit);
+                               after ? std::optional<int>(int(*after)) : std::nullopt, limit);
   if (!stats) raise_no_such_job(id);
   return json_response(200, stats_view(*stats));
 }

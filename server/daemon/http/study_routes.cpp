@@ -24,8 +24,9 @@ constexpr int kMaxStudiesLimit = 100;
 
 std::int64_t study_id_param(const RouteParams& params) {
   const auto id = parse_integer(params.at(0), 1, kMaxId);
-  if (!id) raise(ErrorCode::invalid_id, "study id: must be a positive integer (got " +
-                                            shown(params.at(0)) + ")", "id");
+  if (!id)
+    raise(ErrorCode::invalid_id,
+          "study id: must be a positive integer (got " + shown(params.at(0)) + ")", "id");
   return *id;
 }
 
@@ -138,8 +139,7 @@ HttpResponse get_csv(ApiContext& api, const HttpRequest& request, const RoutePar
                      const std::string& which) {
   const std::int64_t id = study_id_param(params);
   const LiveStudy s = load(api, request, id);
-  if (which == "comparisons")
-    return csv_response(id, which, study::comparisons_csv(s.result));
+  if (which == "comparisons") return csv_response(id, which, study::comparisons_csv(s.result));
   if (which == "runs")
     return csv_response(id, which, study::runs_csv(*s.summary.study, s.outcomes));
   return csv_response(id, which, study::arms_csv(*s.summary.study, s.result));
@@ -150,14 +150,16 @@ HttpResponse post_cancel(ApiContext& api, const HttpRequest& request, const Rout
   const auto before = api.store.study(id);
   if (!before) raise_no_such_study(id);
   switch (api.store.cancel_study(id)) {
-    case CancelResult::not_found: raise_no_such_study(id);
+    case CancelResult::not_found:
+      raise_no_such_study(id);
     case CancelResult::finished:
       raise(ErrorCode::job_finished, "study " + std::to_string(id) + " has already finished");
     case CancelResult::cancelled:
       spdlog::info("study {}: cancel requested", id);
       api.hub.publish();
       break;
-    case CancelResult::already_cancelled: break;
+    case CancelResult::already_cancelled:
+      break;
   }
   // Running runs are the scheduler's to stop.
   for (const StudyJobState& j : before->jobs)
@@ -169,11 +171,13 @@ HttpResponse post_cancel(ApiContext& api, const HttpRequest& request, const Rout
 HttpResponse delete_study(ApiContext& api, const RouteParams& params) {
   const std::int64_t id = study_id_param(params);
   switch (api.store.delete_study(id)) {
-    case DeleteResult::not_found: raise_no_such_study(id);
+    case DeleteResult::not_found:
+      raise_no_such_study(id);
     case DeleteResult::running:
       raise(ErrorCode::job_running,
             "a job of study " + std::to_string(id) + " is running; cancel the study first");
-    case DeleteResult::deleted: break;
+    case DeleteResult::deleted:
+      break;
   }
   spdlog::info("study {}: deleted with its jobs", id);
   api.hub.publish();  // streams of its jobs notice they are gone

@@ -6,9 +6,8 @@
 
 namespace ala::daemon {
 
-void stream_job_events(JobStore& store, EventHub& hub, std::int64_t job,
-                       std::int64_t last_event_id, const StreamWriter& write,
-                       EventStreamOptions options) {
+void stream_job_events(JobStore& store, EventHub& hub, std::int64_t job, std::int64_t last_event_id,
+                       const StreamWriter& write, EventStreamOptions options) {
   constexpr int kBatch = 256;
   using Clock = std::chrono::steady_clock;
   if (!write("retry: 2000\n\n")) return;

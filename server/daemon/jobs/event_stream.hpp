@@ -18,14 +18,13 @@ namespace ala::daemon {
 using StreamWriter = std::function<bool(std::string_view)>;
 
 struct EventStreamOptions {
-  std::chrono::milliseconds poll{1000};       // longest wait between checks for shutdown
+  std::chrono::milliseconds poll{1000};        // longest wait between checks for shutdown
   std::chrono::milliseconds keepalive{15000};  // a comment line this often when idle
 };
 
 // Replays the events of `job` after `last_event_id`, then follows new ones. Returns when the job
 // ended (after its `end` event), was deleted, the writer failed, or the hub closed.
-void stream_job_events(JobStore& store, EventHub& hub, std::int64_t job,
-                       std::int64_t last_event_id, const StreamWriter& write,
-                       EventStreamOptions options = {});
+void stream_job_events(JobStore& store, EventHub& hub, std::int64_t job, std::int64_t last_event_id,
+                       const StreamWriter& write, EventStreamOptions options = {});
 
 }  // namespace ala::daemon

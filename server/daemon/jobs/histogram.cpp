@@ -26,8 +26,7 @@ std::string number(double v) {
 }
 }  // namespace
 
-void Histogram::render(std::string& out, const std::string& name,
-                       const std::string& labels) const {
+void Histogram::render(std::string& out, const std::string& name, const std::string& labels) const {
   std::lock_guard lock(mutex_);
   const std::string sep = labels.empty() ? "" : labels + ",";
   std::uint64_t cumulative = 0;

@@ -52,8 +52,8 @@ std::string Metrics::render(const StoreCounts& counts, int runs_active) const {
   std::lock_guard lock(mutex_);
   for (const auto& [key, n] : requests_) {
     const auto& [method, route, status] = key;
-    out << "ala_http_requests_total{method=\"" << method << "\",route=\"" << route
-        << "\",code=\"" << status << "\"} " << n << "\n";
+    out << "ala_http_requests_total{method=\"" << method << "\",route=\"" << route << "\",code=\""
+        << status << "\"} " << n << "\n";
   }
   out << "# HELP ala_http_request_duration_seconds Time to answer a request (a stream: until "
          "its headers), by route.\n"

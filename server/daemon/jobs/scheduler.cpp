@@ -41,7 +41,9 @@ struct BestTracker {
 class CheckpointPolicy {
  public:
   CheckpointPolicy(const SchedulerOptions& o, int generation)
-      : every_(o.checkpoint_every), interval_(o.checkpoint_interval), last_generation_(generation),
+      : every_(o.checkpoint_every),
+        interval_(o.checkpoint_interval),
+        last_generation_(generation),
         last_time_(std::chrono::steady_clock::now()) {}
   bool due(int generation) {
     const auto now = std::chrono::steady_clock::now();
@@ -277,8 +279,10 @@ bool Scheduler::execute(const WorkUnit& unit) {
       // again from its last checkpoint, as after a crash (which is how it was made safe to).
       if (options_.health && options_.health->wait_writable([this] { return stopping_.load(); }))
         continue;
-      spdlog::warn("job {}: stopped: {}; its runs resume from their last checkpoint at the "
-                   "next start", unit.job_id, e.what());
+      spdlog::warn(
+          "job {}: stopped: {}; its runs resume from their last checkpoint at the "
+          "next start",
+          unit.job_id, e.what());
       return false;
     } catch (const std::exception& e) {
       spdlog::error("job {}: failed: {}", unit.job_id, e.what());
@@ -299,8 +303,7 @@ bool Scheduler::flush(const WorkUnit& unit, std::vector<RunProgress>& progress) 
   for (;;) {
     // record() is atomic: after a failure nothing of it is stored, and the same progress can
     // be written again once the database is back. The unit computes nothing meanwhile.
-    if (options_.health &&
-        !options_.health->wait_writable([this] { return stopping_.load(); }))
+    if (options_.health && !options_.health->wait_writable([this] { return stopping_.load(); }))
       throw StorageLost("the database could not be written before the daemon stopped");
     try {
       finished = store_.record(unit, progress);

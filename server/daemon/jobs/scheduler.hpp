@@ -37,10 +37,10 @@ struct SchedulerOptions {
   // A run checkpoints when both hold: `checkpoint_every` generations and `checkpoint_interval`
   // of time have passed since its last checkpoint. (A checkpoint of a 500-genome population is
   // about 2 MB; written every few milliseconds it would cost more than the evolution.)
-  int checkpoint_every = 5;                     // generations
+  int checkpoint_every = 5;  // generations
   std::chrono::milliseconds checkpoint_interval{2000};
   std::chrono::milliseconds flush_interval{250};
-  std::chrono::milliseconds idle_poll{2000};    // how often an idle worker looks at the queue
+  std::chrono::milliseconds idle_poll{2000};  // how often an idle worker looks at the queue
   // When set, workers claim nothing while it reports a problem, and a unit holds its results
   // (computing no further) until the database can be written again; stopped meanwhile, its
   // runs stay `running` and the next start resumes them from their last checkpoint.
@@ -94,9 +94,9 @@ class Scheduler {
   std::atomic<int> runs_active_{0};
 
   std::mutex mutex_;
-  std::condition_variable work_available_;  // wake() and stop()
-  std::condition_variable unit_done_;       // a unit let go of its runs
-  std::uint64_t wakes_ = 0;                 // guarded by mutex_
+  std::condition_variable work_available_;   // wake() and stop()
+  std::condition_variable unit_done_;        // a unit let go of its runs
+  std::uint64_t wakes_ = 0;                  // guarded by mutex_
   std::multiset<std::int64_t> active_jobs_;  // guarded by mutex_: one entry per running unit
   // Guarded by mutex_: workers inside store_.claim(). A run claimed there is `running` in the
   // store before its unit is in active_jobs_, so cancel() waits for claims in flight too.

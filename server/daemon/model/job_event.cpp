@@ -33,11 +33,9 @@ JobEvent run_status_event(std::int64_t job, int run, Status s, int generation) {
 }
 
 JobEvent run_failed_event(std::int64_t job, int run, const std::string& error) {
-  return make(EventKind::status, run, std::nullopt,
-              {{"job", job},
-               {"run", run},
-               {"status", to_string(Status::failed)},
-               {"error", error}});
+  return make(
+      EventKind::status, run, std::nullopt,
+      {{"job", job}, {"run", run}, {"status", to_string(Status::failed)}, {"error", error}});
 }
 
 JobEvent generation_event(const GenerationStats& s) {

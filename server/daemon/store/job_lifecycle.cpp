@@ -2,7 +2,9 @@
 
 namespace ala::daemon::lifecycle {
 
-std::vector<JobEvent> submitted(std::int64_t job) { return {job_status_event(job, Status::queued)}; }
+std::vector<JobEvent> submitted(std::int64_t job) {
+  return {job_status_event(job, Status::queued)};
+}
 
 bool claims_whole_job(const JobConfig& config) {
   return config.stop_when_solved == StopWhenSolved::job;
@@ -12,7 +14,8 @@ bool claim_starts_job(Status job_status) { return job_status == Status::queued; 
 
 std::vector<JobEvent> claimed(std::int64_t job, bool starts_job, std::span<const RunAt> runs) {
   std::vector<JobEvent> events;
-  for (const RunAt& r : runs) events.push_back(run_status_event(job, r.run, Status::running, r.generation));
+  for (const RunAt& r : runs)
+    events.push_back(run_status_event(job, r.run, Status::running, r.generation));
   if (starts_job) events.push_back(job_status_event(job, Status::running));
   return events;
 }
@@ -53,7 +56,8 @@ std::optional<DeleteResult> delete_refused(std::optional<Status> job_status,
   return std::nullopt;
 }
 
-std::optional<ExtendResult> extend_refused(std::optional<Status> job_status, std::int64_t open_runs) {
+std::optional<ExtendResult> extend_refused(std::optional<Status> job_status,
+                                           std::int64_t open_runs) {
   if (!job_status) return ExtendResult::not_found;
   if (!is_terminal(*job_status) || open_runs > 0) return ExtendResult::not_finished;
   if (*job_status == Status::failed) return ExtendResult::failed;
@@ -73,7 +77,8 @@ bool extends_job(const JobConfig& before, std::size_t extending, std::size_t run
 
 std::vector<JobEvent> extended(std::int64_t job, std::span<const RunAt> runs) {
   std::vector<JobEvent> events;
-  for (const RunAt& r : runs) events.push_back(run_status_event(job, r.run, Status::queued, r.generation));
+  for (const RunAt& r : runs)
+    events.push_back(run_status_event(job, r.run, Status::queued, r.generation));
   events.push_back(job_status_event(job, Status::queued));
   return events;
 }

@@ -62,7 +62,8 @@ std::optional<DeleteResult> delete_refused(std::optional<Status> job_status,
 // --- Extension ---
 // What extend() answers without writing, or nothing when the job may go on. A cancelled job
 // whose running runs are still being let go (`open_runs`) has not finished.
-std::optional<ExtendResult> extend_refused(std::optional<Status> job_status, std::int64_t open_runs);
+std::optional<ExtendResult> extend_refused(std::optional<Status> job_status,
+                                           std::int64_t open_runs);
 // Whether a run of a job being extended from `before` goes on: a cancelled run, or a completed
 // one that stopped at its limit (neither solved where solving stops it, nor stopped with a
 // solved sibling of a lockstep job).

@@ -61,8 +61,8 @@ struct JobSummary {
   std::optional<std::string> error;
   std::optional<std::int64_t> queue_position;  // 1 = next to be worked on; only while queued
   std::vector<RunSummary> runs;
-  std::optional<int> best;      // the job's best fitness so far
-  std::optional<int> best_run;  // the run that holds it (ties to the lower run)
+  std::optional<int> best;           // the job's best fitness so far
+  std::optional<int> best_run;       // the run that holds it (ties to the lower run)
   std::optional<JobStudyRef> study;  // set for a job a study made (study_records.hpp)
 };
 

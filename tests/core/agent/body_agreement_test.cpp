@@ -35,8 +35,8 @@ struct Case {
 
 const json kWater = {{"name", "water"}, {"cell", "W"}, {"cost", 0.06}};
 const json kSlowWater = {{"name", "water"}, {"cell", "W"}, {"cost", 0.05}, {"regrowth_delay", 4}};
-const json kSalt = {{"name", "salt"}, {"cell", "S"}, {"cost", 0.04}, {"max", 2}, {"refill", 0.7},
-                    {"initial", 0.6}, {"regrowth_delay", 2}};
+const json kSalt = {{"name", "salt"}, {"cell", "S"},    {"cost", 0.04},       {"max", 2},
+                    {"refill", 0.7},  {"initial", 0.6}, {"regrowth_delay", 2}};
 const json kShade = {{"name", "shade"}, {"cell", "D"}, {"cost", 0.07}};
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
@@ -45,15 +45,14 @@ class body_agreement : public ::testing::TestWithParam<Case> {};
 
 TEST_P(body_agreement, fast_path_lives_every_life_as_the_reference) {
   const Case& k = GetParam();
-  const json j = {{"world", {{"layout", k.layout}, {"topology", k.topology}}},
-                  // Cheaper energy and maintenance than the paper's, so that evolution finds
-                  // long lives within a few generations.
-                  {"agent", {{"variables", k.variables}, {"energy_cost", 0.05},
-                             {"maintenance_cost", 0.05}}},
-                  {"network", {{"hidden", k.hidden}, {"context", k.context},
-                               {"activation", k.activation}}},
-                  {"ga", {{"population", 200}, {"max_generations", 120}}},
-                  {"seed", 211 + k.layout.size() * 7 + k.variables.size()}};
+  const json j = {
+      {"world", {{"layout", k.layout}, {"topology", k.topology}}},
+      // Cheaper energy and maintenance than the paper's, so that evolution finds
+      // long lives within a few generations.
+      {"agent", {{"variables", k.variables}, {"energy_cost", 0.05}, {"maintenance_cost", 0.05}}},
+      {"network", {{"hidden", k.hidden}, {"context", k.context}, {"activation", k.activation}}},
+      {"ga", {{"population", 200}, {"max_generations", 120}}},
+      {"seed", 211 + k.layout.size() * 7 + k.variables.size()}};
   auto config = std::make_shared<JobConfig>(parse_job_config(j));
   const auto genomes = testing::sample_genomes(config, 1250, 5, 15);
   ASSERT_EQ(genomes.size(), 1250u);
@@ -72,8 +71,8 @@ TEST_P(body_agreement, fast_path_lives_every_life_as_the_reference) {
     fast.evaluate_traced({pointers.data(), n}, lives, actions);
     for (std::size_t i = 0; i < n; ++i) {
       const LifeRecord ref = live_recorded(env, genomes[i]);
-      ASSERT_EQ(lives[i], ref.life) << "genome " << i << " on " << to_string(set) << ": "
-                                    << ref.cause;
+      ASSERT_EQ(lives[i], ref.life)
+          << "genome " << i << " on " << to_string(set) << ": " << ref.cause;
       ASSERT_EQ(actions[i].size(), ref.steps.size()) << "genome " << i;
       for (std::size_t s = 0; s < ref.steps.size(); ++s)
         ASSERT_EQ(actions[i][s], ref.steps[s].action) << "genome " << i << " step " << s + 1;
@@ -111,14 +110,23 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"two_layers_two", {7, 3}, 3, "tanh", "torus", {kWater, kSalt}, kCrowdedWS},
         Case{"three_layers_two", {5, 5, 5}, 5, "relu", "torus", {kSalt, kSlowWater}, kCrowdedWS},
         Case{"one_small_layer_water", 6, 2, "sigmoid", "bounded", {kSlowWater}, kCrowdedW},
-        Case{"four_layers_three", {12, 8, 6, 4}, 6, "linear", "torus", {kWater, kSalt, kShade},
+        Case{"four_layers_three",
+             {12, 8, 6, 4},
+             6,
+             "linear",
+             "torus",
+             {kWater, kSalt, kShade},
              kCrowdedWSD},
         Case{"wide_two", {40, 11}, 20, "tanh", "bounded", {kShade, kSlowWater}, kCrowdedDW},
         // Mixed activations per layer (hidden layers, then the output layer).
-        Case{"mixed_one_layer_water", 20, 15, {"tanh", "linear"}, "torus", {kSlowWater},
-             kCrowdedW},
-        Case{"mixed_two_layers_two", {7, 3}, 3, {"linear", "relu", "sigmoid"}, "torus",
-             {kWater, kSalt}, kCrowdedWS}),
+        Case{"mixed_one_layer_water", 20, 15, {"tanh", "linear"}, "torus", {kSlowWater}, kCrowdedW},
+        Case{"mixed_two_layers_two",
+             {7, 3},
+             3,
+             {"linear", "relu", "sigmoid"},
+             "torus",
+             {kWater, kSalt},
+             kCrowdedWS}),
     [](const auto& test) { return std::string(test.param.name); });
 
 }  // namespace

@@ -46,7 +46,8 @@ TEST(body_life, water_adds_two_inputs_and_one_more_when_its_cells_regrow) {
   const JobConfig never = job({"H000"}, {{"name", "water"}, {"cell", "W"}});
   EXPECT_EQ(never.network.inputs, 7);
   EXPECT_EQ(genome_length(never.network), 540u + 20 * 2);
-  const JobConfig regrows = job({"H000"}, {{"name", "water"}, {"cell", "W"}, {"regrowth_delay", 3}});
+  const JobConfig regrows =
+      job({"H000"}, {{"name", "water"}, {"cell", "W"}, {"regrowth_delay", 3}});
   EXPECT_EQ(regrows.network.inputs, 8);
   EXPECT_EQ(JobConfig{}.network.inputs, 5);
 }
@@ -98,9 +99,11 @@ TEST(body_life, a_water_cell_that_never_runs_out_refills_every_stay) {
   // Stays while on water (o_stay = 2 x5), else walks east (o_east = 1): t1 east onto the W
   // cell, then stays there; water is refilled to its cap every step; energy runs out at t10.
   const JobConfig c = job({"0W00"}, {{"name", "water"}, {"cell", "W"}, {"cost", 0.1}});
-  const LifeRecord r = both(
-      c, GenomeBuilder(c.network).w_in(0, kOnWater, 1.0).w_out(kStay, 0, 2.0).b_out(kEast, 1.0)
-             .genes());
+  const LifeRecord r = both(c, GenomeBuilder(c.network)
+                                   .w_in(0, kOnWater, 1.0)
+                                   .w_out(kStay, 0, 2.0)
+                                   .b_out(kEast, 1.0)
+                                   .genes());
   ASSERT_EQ(r.life.age, 10);
   EXPECT_EQ(r.cause, "energy");
   EXPECT_EQ(r.steps[0].action, Action::east);
@@ -118,15 +121,17 @@ TEST(body_life, a_regrowing_water_cell_empties_and_is_full_again_after_its_delay
   // the cell empties for t2..t4; t2..t5 east round the ring (0.8, 0.6, 0.4, 0.2); t6 back on
   // the full cell: 0.2 - 0.2 = 0, refilled to 1.0 before the death check. Every fifth step
   // repeats this, until energy (cost 0.05) runs out at t20.
-  const JobConfig c =
-      job({"W000"},
-          {{"name", "water"}, {"cell", "W"}, {"initial", 0.5}, {"cost", 0.2}, {"regrowth_delay", 3}},
-          {{"energy_cost", 0.05}, {"maintenance_cost", 0.01}});
+  const JobConfig c = job(
+      {"W000"},
+      {{"name", "water"}, {"cell", "W"}, {"initial", 0.5}, {"cost", 0.2}, {"regrowth_delay", 3}},
+      {{"energy_cost", 0.05}, {"maintenance_cost", 0.01}});
   ASSERT_EQ(c.network.inputs, 8);
   const int kFullWater = 6;
-  const LifeRecord r = both(
-      c, GenomeBuilder(c.network).w_in(0, kFullWater, 1.0).w_out(kStay, 0, 2.0).b_out(kEast, 1.0)
-             .genes());
+  const LifeRecord r = both(c, GenomeBuilder(c.network)
+                                   .w_in(0, kFullWater, 1.0)
+                                   .w_out(kStay, 0, 2.0)
+                                   .b_out(kEast, 1.0)
+                                   .genes());
   ASSERT_EQ(r.life.age, 20);
   EXPECT_EQ(r.cause, "energy");
   const double water[] = {1.0, 0.8, 0.6, 0.4, 0.2};

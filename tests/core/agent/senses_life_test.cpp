@@ -20,10 +20,9 @@ JobConfig job(std::vector<std::string> layout, const char* topology, json senses
               json agent_extra = json::object(), int hidden = 4) {
   json agent = {{"senses", std::move(senses)}};
   agent.update(agent_extra);
-  return parse_job_config(
-      {{"world", {{"layout", layout}, {"topology", topology}}},
-       {"agent", agent},
-       {"network", {{"hidden", hidden}, {"context", 0}}}});
+  return parse_job_config({{"world", {{"layout", layout}, {"topology", topology}}},
+                           {"agent", agent},
+                           {"network", {{"hidden", hidden}, {"context", 0}}}});
 }
 
 // The fast evaluator's life and actions of one genome.
@@ -138,11 +137,11 @@ TEST(senses, smell_falls_with_the_distance_of_the_nearest_cell) {
   const double d1 = 1 - 1.0 / 6, d2 = 1 - 2.0 / 6;
   // Step 1 at (0, 0): north and south are the cell itself (one row); east (0, 1) is 2 from the
   // energy, west (0, 4) is on it. Nothing was done before.
-  const std::vector<double> first = {1, 0, 0, 1, 1,          //
-                                     d1, d1, d2, d1, 1,      // full energy
-                                     d1, d1, d2, d1, 1,      // any energy
-                                     1, 1, d1, 1, d1,        // home
-                                     0, 0, 0, 0, 0};
+  const std::vector<double> first = {1,  0,  0,  1,  1,   //
+                                     d1, d1, d2, d1, 1,   // full energy
+                                     d1, d1, d2, d1, 1,   // any energy
+                                     1,  1,  d1, 1,  d1,  // home
+                                     0,  0,  0,  0,  0};
   EXPECT_EQ(r.steps[0].inputs, first);
   EXPECT_EQ(r.steps[0].action, Action::west);  // 1 > 0.9 > d2
   // Step 2 on the energy cell: both neighbours 1 away (0.83 < 0.9): it stays and eats; it went
@@ -166,9 +165,10 @@ TEST(senses, smell_falls_with_the_distance_of_the_nearest_cell) {
 
 // The drive sense points to what the agent needs most: energy (all energy cells) while energy
 // is the lower level or as low, else home. A network that goes where the drive points (the five
-// drive inputs straight to the five actions, ties to the first) lives for ever in this 1x5 torus: west to the
-// energy, eat; maintenance is now lower, so home is smelt: east, stay; energy again: west, and it
-// waits on the emptied cell (still an energy cell) until it is full at step 10, eats, goes home.
+// drive inputs straight to the five actions, ties to the first) lives for ever in this 1x5 torus:
+// west to the energy, eat; maintenance is now lower, so home is smelt: east, stay; energy again:
+// west, and it waits on the emptied cell (still an energy cell) until it is full at step 10, eats,
+// goes home.
 TEST(senses, drive_smells_what_the_agent_needs_most) {
   const JobConfig c = job({"H000E"}, "torus", {"cell", "drive"}, json::object(), 5);
   ASSERT_EQ(c.network.inputs, 10);
@@ -207,7 +207,8 @@ TEST(senses, smell_of_what_a_world_lacks_is_zero_and_bounded_distances_do_not_wr
   EXPECT_EQ(r.steps[0].inputs[6], 1.0);  // north is a wall: here
   for (int i = 15; i < 20; ++i) EXPECT_EQ(r.steps[0].inputs[std::size_t(i)], 0.0);
   const JobConfig far = job({"H0000", "0000E"}, "bounded", {"cell", "smell"});
-  const LifeRecord rf = live_recorded(Environment(far), testing::GenomeBuilder(far.network).genes());
+  const LifeRecord rf =
+      live_recorded(Environment(far), testing::GenomeBuilder(far.network).genes());
   EXPECT_EQ(rf.steps[0].inputs[5], 1 - 5.0 / 7);  // 1 row and 4 columns: 5, not 2
 }
 

@@ -81,11 +81,13 @@ TEST(variable_config, refuses_bad_variables_naming_the_field) {
       {json::array({{{"cell", "W"}}}), "agent.variables[0].name"},
       {json::array({{{"name", "energy"}, {"cell", "W"}}}), "agent.variables[0].name"},
       {json::array({{{"name", "Water"}, {"cell", "W"}}}), "agent.variables[0].name"},
-      {json::array({{{"name", "water"}, {"cell", "W"}, {"cost", -0.1}}}), "agent.variables[0].cost"},
+      {json::array({{{"name", "water"}, {"cell", "W"}, {"cost", -0.1}}}),
+       "agent.variables[0].cost"},
       {json::array({{{"name", "water"}, {"cell", "W"}, {"max", 0}}}), "agent.variables[0].max"},
       {json::array({{{"name", "water"}, {"cell", "W"}, {"initial", "1"}}}),
        "agent.variables[0].initial"},
-      {json::array({{{"name", "water"}, {"cell", "W"}, {"refill", -1}}}), "agent.variables[0].refill"},
+      {json::array({{{"name", "water"}, {"cell", "W"}, {"refill", -1}}}),
+       "agent.variables[0].refill"},
       {json::array({{{"name", "water"}, {"cell", "W"}, {"regrowth_delay", -1}}}),
        "agent.variables[0].regrowth_delay"},
       {json::array({{{"name", "water"}, {"cell", "W"}, {"regrowth_delay", 1.5}}}),
@@ -104,7 +106,8 @@ TEST(variable_config, refuses_bad_variables_naming_the_field) {
             std::string::npos);
   json nine = json::array();
   for (int i = 0; i < 9; ++i)
-    nine.push_back({{"name", std::string(1, char('a' + i))}, {"cell", std::string(1, char('A' + i))}});
+    nine.push_back(
+        {{"name", std::string(1, char('a' + i))}, {"cell", std::string(1, char('A' + i))}});
   EXPECT_EQ(refusal(with_variables(nine)).first, "agent.variables");
 }
 
@@ -124,8 +127,8 @@ TEST(variable_config, layouts_accept_a_letter_only_once_declared) {
 }
 
 TEST(variable_config, the_generator_places_each_variables_cells_after_the_others) {
-  const json gen = {{"rows", 5}, {"cols", 5}, {"homes", 1}, {"energy", 2}, {"count", 8},
-                    {"seed", 3}};
+  const json gen = {{"rows", 5},   {"cols", 5},  {"homes", 1},
+                    {"energy", 2}, {"count", 8}, {"seed", 3}};
   json with = gen;
   with["variables"] = {{"water", 2}};
   const JobConfig plain = parse_job_config({{"worlds", {{{"generate", gen}}}}});
@@ -139,8 +142,10 @@ TEST(variable_config, the_generator_places_each_variables_cells_after_the_others
         const char c = watered.worlds[i].layout[r][k];
         w += c == 'W';
         // Homes and energy cells sit where they do without water.
-        if (c != 'W') EXPECT_EQ(c, plain.worlds[i].layout[r][k]);
-        else EXPECT_EQ(plain.worlds[i].layout[r][k], '0');
+        if (c != 'W')
+          EXPECT_EQ(c, plain.worlds[i].layout[r][k]);
+        else
+          EXPECT_EQ(plain.worlds[i].layout[r][k], '0');
       }
     EXPECT_EQ(w, 2) << "world " << i;
   }

@@ -80,7 +80,9 @@ const Refusal kRefusals[] = {
     {"unknown_top_level_field", R"({"population": 500})", "population"},
     {"unknown_nested_field", R"({"ga": {"populaton": 500}})", "ga.populaton"},
     {"name_wrong_type", R"({"name": 7})", "name"},
-    {"name_too_long", R"({"name": "xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx"})", "name"},
+    {"name_too_long",
+     R"({"name": "xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx"})",
+     "name"},
     {"seed_negative", R"({"seed": -1})", "seed"},
     {"seed_too_large", R"({"seed": 9007199254740992})", "seed"},
     {"seed_fraction", R"({"seed": 1.5})", "seed"},
@@ -173,8 +175,8 @@ TEST(config_tags, round_trip_and_absent_by_default) {
   const JobConfig plain = parse_job_config(json::object());
   EXPECT_FALSE(job_config_to_json(plain).contains("tags"));
   EXPECT_FALSE(job_config_to_json(plain).contains("metadata"));
-  const JobConfig c = parse_job_config(json::parse(
-      R"({"tags": ["senses", "6x6/v2"], "metadata": {"by": "ana", "notes": [1, 2]}})"));
+  const JobConfig c = parse_job_config(
+      json::parse(R"({"tags": ["senses", "6x6/v2"], "metadata": {"by": "ana", "notes": [1, 2]}})"));
   EXPECT_EQ(c.tags, (std::vector<std::string>{"senses", "6x6/v2"}));
   const json j = job_config_to_json(c);
   EXPECT_EQ(j["tags"], json::parse(R"(["senses", "6x6/v2"])"));

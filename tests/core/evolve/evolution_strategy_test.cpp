@@ -37,10 +37,12 @@ std::unique_ptr<EvolutionStrategy> make(Kind k, std::size_t n, double start, dou
   const std::vector<double> mean0(n, start);
   const std::size_t lambda = 4 + std::size_t(std::floor(3.0 * std::log(double(n))));
   switch (k) {
-    case Kind::cma_es: return std::make_unique<CmaEs>(mean0, lambda, sigma, CmaEs::Covariance::full);
+    case Kind::cma_es:
+      return std::make_unique<CmaEs>(mean0, lambda, sigma, CmaEs::Covariance::full);
     case Kind::sep_cma_es:
       return std::make_unique<CmaEs>(mean0, lambda, sigma, CmaEs::Covariance::diagonal);
-    case Kind::snes: return std::make_unique<Snes>(mean0, lambda, sigma);
+    case Kind::snes:
+      return std::make_unique<Snes>(mean0, lambda, sigma);
   }
   return nullptr;
 }
@@ -117,7 +119,8 @@ TEST(cma_es_step_size, grows_on_a_linear_slope_and_shrinks_near_the_optimum) {
   CmaEs slope(std::vector<double>(4, 0.0), 8, 1.0, CmaEs::Covariance::full);
   Random rng(7);
   for (int g = 0; g < 30; ++g)
-    generation(slope, [](const double* x, std::size_t) { return x[0]; }, rng);
+    generation(
+        slope, [](const double* x, std::size_t) { return x[0]; }, rng);
   EXPECT_GT(slope.sigma(), 10.0);
   CmaEs bowl(std::vector<double>(4, 1.0), 8, 1.0, CmaEs::Covariance::full);
   for (int g = 0; g < 200; ++g) generation(bowl, sphere, rng);

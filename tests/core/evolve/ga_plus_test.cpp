@@ -16,11 +16,11 @@ using nlohmann::json;
 
 // Four genomes of 16 genes (hidden 1, context 0), every child mutated (no crossover).
 JobConfig tiny(const char* optimiser, double gene_probability) {
-  return parse_job_config(json::parse(
-      std::string(R"({"network": {"hidden": 1, "context": 0}, "ga": {"population": 4,
+  return parse_job_config(
+      json::parse(std::string(R"({"network": {"hidden": 1, "context": 0}, "ga": {"population": 4,
         "tournament_size": 2, "crossover_rate": 0, "mutation_rate": 1, "reproduction_rate": 0,
         "gene_mutation_probability": )") +
-      std::to_string(gene_probability) + "}, \"optimiser\": " + optimiser + "}"));
+                  std::to_string(gene_probability) + "}, \"optimiser\": " + optimiser + "}"));
 }
 
 Population evaluated(const Population& p, std::vector<int> fitness) {

@@ -38,16 +38,17 @@ TEST(optimiser_config, defaults_of_each_kind) {
 }
 
 TEST(optimiser_config, round_trips) {
-  for (const char* o : {R"({"kind": "ga_plus", "mutation": "replace"})",
-                        R"({"kind": "ga_plus", "sigma": 0.05})",
-                        R"({"kind": "cma_es", "population": 40, "sigma": 0.25})",
-                        R"({"kind": "sep_cma_es"})", R"({"kind": "snes", "sigma": 1})"}) {
+  for (const char* o :
+       {R"({"kind": "ga_plus", "mutation": "replace"})", R"({"kind": "ga_plus", "sigma": 0.05})",
+        R"({"kind": "cma_es", "population": 40, "sigma": 0.25})", R"({"kind": "sep_cma_es"})",
+        R"({"kind": "snes", "sigma": 1})"}) {
     const json full = job_config_to_json(
         parse_job_config(json::parse(std::string(R"({"optimiser": )") + o + "}")));
     ASSERT_TRUE(full.contains("optimiser")) << o;
     EXPECT_EQ(job_config_to_json(parse_job_config(full)), full) << o;
   }
-  const json es = job_config_to_json(parse_job_config(json::parse(R"({"optimiser": {"kind": "snes"}})")));
+  const json es =
+      job_config_to_json(parse_job_config(json::parse(R"({"optimiser": {"kind": "snes"}})")));
   EXPECT_EQ(es["optimiser"], json::parse(R"({"kind": "snes", "population": 22, "sigma": 0.5})"));
 }
 
@@ -69,15 +70,16 @@ constexpr Refusal kRefusals[] = {
      "optimiser.mutation"},
     {"unknown_mutation", R"({"optimiser": {"kind": "ga_plus", "mutation": "flip"}})",
      "optimiser.mutation"},
-    {"sigma_with_replace", R"({"optimiser": {"kind": "ga_plus", "mutation": "replace", "sigma": 1}})",
-     "optimiser.sigma"},
+    {"sigma_with_replace",
+     R"({"optimiser": {"kind": "ga_plus", "mutation": "replace", "sigma": 1}})", "optimiser.sigma"},
     {"sigma_zero", R"({"optimiser": {"kind": "snes", "sigma": 0}})", "optimiser.sigma"},
     {"sigma_not_a_number", R"({"optimiser": {"kind": "snes", "sigma": "big"}})", "optimiser.sigma"},
     {"population_too_small", R"({"optimiser": {"kind": "cma_es", "population": 3}})",
      "optimiser.population"},
     {"population_not_an_integer", R"({"optimiser": {"kind": "snes", "population": 30.5}})",
      "optimiser.population"},
-    {"cma_es_too_many_genes", R"({"network": {"hidden": 60, "context": 60}, "optimiser": {"kind": "cma_es"}})",
+    {"cma_es_too_many_genes",
+     R"({"network": {"hidden": 60, "context": 60}, "optimiser": {"kind": "cma_es"}})",
      "optimiser.kind"},
     {"memory_bound", R"({"runs": 100, "optimiser": {"kind": "snes", "population": 100000}})",
      "optimiser.population"},
@@ -110,8 +112,9 @@ TEST(optimiser_config_messages, name_the_value_received) {
     parse_job_config(json::parse(R"({"optimiser": {"kind": "pso"}})"));
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "optimiser.kind: must be one of \"ga\", \"ga_plus\", \"cma_es\", "
-                           "\"sep_cma_es\", \"snes\" (got \"pso\")");
+    EXPECT_STREQ(e.what(),
+                 "optimiser.kind: must be one of \"ga\", \"ga_plus\", \"cma_es\", "
+                 "\"sep_cma_es\", \"snes\" (got \"pso\")");
   }
 }
 

@@ -1,6 +1,6 @@
 // The fast PopulationEvaluator against the plain reference: same age, same cause and the same
-// actions, for 20,000 genomes (1,250 per case): random ones and ones from evolving populations (long lives,
-// refills, timers, wraps), for all four activations and both topologies.
+// actions, for 20,000 genomes (1,250 per case): random ones and ones from evolving populations
+// (long lives, refills, timers, wraps), for all four activations and both topologies.
 #include <algorithm>
 #include <cstdio>
 #include <numeric>
@@ -21,9 +21,9 @@ struct Sample {
   std::vector<std::vector<double>> genomes;
 };
 
-// 625 random genomes (some with huge weights), 250 of the stored evolved population, and 375 taken from a run of this
-// configuration as it evolves (the fittest 25 of every fifth generation, topped up from its
-// last population if it finishes early).
+// 625 random genomes (some with huge weights), 250 of the stored evolved population, and 375 taken
+// from a run of this configuration as it evolves (the fittest 25 of every fifth generation, topped
+// up from its last population if it finishes early).
 Sample sample(const std::shared_ptr<const JobConfig>& config) {
   Sample s;
   Random rng(config->seed * 7919);
@@ -78,7 +78,8 @@ TEST_P(evaluator_agreement, fast_path_lives_every_life_as_the_reference) {
   if (crowded) config->world.layout = kCrowdedWorld;
   config->ga.population = 200;
   config->ga.max_generations = 75;
-  config->seed = 11 + int(config->network.activation) * 4 + int(config->world.topology) * 2 + crowded;
+  config->seed =
+      11 + int(config->network.activation) * 4 + int(config->world.topology) * 2 + crowded;
   const Sample s = sample(config);
   ASSERT_EQ(s.genomes.size(), 1250u);
 
@@ -116,18 +117,16 @@ TEST_P(evaluator_agreement, fast_path_lives_every_life_as_the_reference) {
   }
   std::printf("%s %s %s: %d of 1250 lives refilled, %d lived over 100 steps, %d brain deaths\n",
               to_string(config->network.activation), to_string(config->world.topology),
-              crowded ? "crowded" : "table-1", refilled,
-              long_lives, brain);
+              crowded ? "crowded" : "table-1", refilled, long_lives, brain);
   RecordProperty("long_lives", long_lives);
   RecordProperty("brain_deaths", brain);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     all_activations_and_topologies, evaluator_agreement,
-    ::testing::Combine(::testing::Values(Activation::linear, Activation::tanh,
-                                         Activation::sigmoid, Activation::relu),
-                       ::testing::Values(Topology::torus, Topology::bounded),
-                       ::testing::Bool()),
+    ::testing::Combine(::testing::Values(Activation::linear, Activation::tanh, Activation::sigmoid,
+                                         Activation::relu),
+                       ::testing::Values(Topology::torus, Topology::bounded), ::testing::Bool()),
     [](const auto& test) {
       return std::string(to_string(std::get<0>(test.param))) + "_" +
              to_string(std::get<1>(test.param)) + (std::get<2>(test.param) ? "_crowded" : "");

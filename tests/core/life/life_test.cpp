@@ -60,7 +60,10 @@ TEST(life_hand_computed, maintenance_refill_is_capped) {
 
 // Stays on a full energy cell, walks east otherwise: o_stay = 2 x2, o_east = 1.
 std::vector<double> stay_on_full_energy_else_east() {
-  return GenomeBuilder().w_in(0, kFullEnergyInput, 1.0).w_out(kStay, 0, 2.0).b_out(kEast, 1.0)
+  return GenomeBuilder()
+      .w_in(0, kFullEnergyInput, 1.0)
+      .w_out(kStay, 0, 2.0)
+      .b_out(kEast, 1.0)
       .genes();
 }
 
@@ -133,8 +136,7 @@ TEST(life_hand_computed, torus_wraps_where_a_bounded_edge_stops) {
 
 TEST(life_hand_computed, non_finite_network_dies_of_brain_without_counting_the_step) {
   // h0 = 1e100 * c: 1e100, 1e200, 1e300, then inf at the fourth step.
-  const auto genes =
-      GenomeBuilder().w_ctx(0, 0, 1e100).c0(0, 1.0).w_out(kEast, 0, 1.0).genes();
+  const auto genes = GenomeBuilder().w_ctx(0, 0, 1e100).c0(0, 1.0).w_out(kEast, 0, 1.0).genes();
   JobConfig c;
   const LifeRecord r = both(c, genes);
   EXPECT_EQ(r.life.cause, DeathCause::brain);
@@ -158,8 +160,7 @@ TEST(life_hand_computed, argmax_ties_go_to_the_lowest_index) {
   JobConfig c;
   const LifeRecord zeros = both(c, GenomeBuilder().genes());  // all outputs 0: stay
   EXPECT_EQ(zeros.steps[0].action, Action::stay);
-  const LifeRecord tie =
-      both(c, GenomeBuilder().b_out(kNorth, 0.5).b_out(kEast, 0.5).genes());
+  const LifeRecord tie = both(c, GenomeBuilder().b_out(kNorth, 0.5).b_out(kEast, 0.5).genes());
   for (const LifeStep& s : tie.steps) EXPECT_EQ(s.action, Action::north);
 }
 

@@ -150,7 +150,7 @@ TEST(life_with_slips, a_slip_off_the_energy_cell_misses_the_meal) {
       ASSERT_NEAR(s.maintenance, maintenance, 1e-12);
     }
     const bool energy_out = energy <= kEmptyLevel;
-    EXPECT_EQ(r.life.cause, energy_out ? DeathCause::energy
+    EXPECT_EQ(r.life.cause, energy_out                   ? DeathCause::energy
                             : maintenance <= kEmptyLevel ? DeathCause::maintenance
                                                          : DeathCause::max_age);
   }

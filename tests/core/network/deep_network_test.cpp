@@ -74,15 +74,15 @@ TEST(deep_network, a_two_layer_life_computed_by_hand) {
   const NetworkShape s = NetworkShape::from(c.network);
   ASSERT_EQ(s.genome_length(), 10u + 2 + 2 + 4 + 2 + 10 + 5 + 1);
   std::vector<double> g(s.genome_length(), 0.0);
-  g[s.w_in() + 0 * 5 + 0] = 1.0;        // h1_0 <- home
-  g[s.w_ctx() + 1 * 1 + 0] = 5.0;       // h1_1 <- context 0
+  g[s.w_in() + 0 * 5 + 0] = 1.0;   // h1_0 <- home
+  g[s.w_ctx() + 1 * 1 + 0] = 5.0;  // h1_1 <- context 0
   g[s.b_hidden() + 1] = -2.0;
-  g[s.w_layer(1) + 0 * 2 + 0] = 3.0;    // h2_0 <- h1_0
-  g[s.w_layer(1) + 0 * 2 + 1] = 1.0;    // h2_0 <- h1_1
-  g[s.w_layer(1) + 1 * 2 + 1] = -1.0;   // h2_1 <- h1_1
+  g[s.w_layer(1) + 0 * 2 + 0] = 3.0;   // h2_0 <- h1_0
+  g[s.w_layer(1) + 0 * 2 + 1] = 1.0;   // h2_0 <- h1_1
+  g[s.w_layer(1) + 1 * 2 + 1] = -1.0;  // h2_1 <- h1_1
   g[s.b_layer(1) + 0] = 0.5;
-  g[s.w_out() + 2 * 2 + 0] = 1.0;       // east <- h2_0
-  g[s.w_out() + 3 * 2 + 1] = 1.0;       // south <- h2_1
+  g[s.w_out() + 2 * 2 + 0] = 1.0;  // east <- h2_0
+  g[s.w_out() + 3 * 2 + 1] = 1.0;  // south <- h2_1
 
   const Environment env(c);
   const LifeRecord r = live_recorded(env, g);
@@ -107,16 +107,26 @@ TEST(deep_network, a_two_layer_life_computed_by_hand) {
 int first_action_by_hand(const std::vector<double>& g) {
   const double x[5] = {1.0, 0.0, 0.0, 1.0, 1.0};  // on home, full energy and maintenance
   std::size_t at = 0;
-  const std::size_t w_in = at; at += 6 * 5;
-  const std::size_t w_ctx = at; at += 6 * 2;
-  const std::size_t b1 = at; at += 6;
-  const std::size_t w2 = at; at += 4 * 6;
-  const std::size_t b2 = at; at += 4;
-  const std::size_t w3 = at; at += 3 * 4;
-  const std::size_t b3 = at; at += 3;
-  const std::size_t w_out = at; at += 5 * 3;
-  const std::size_t b_out = at; at += 5;
-  const std::size_t c0 = at; at += 2;
+  const std::size_t w_in = at;
+  at += 6 * 5;
+  const std::size_t w_ctx = at;
+  at += 6 * 2;
+  const std::size_t b1 = at;
+  at += 6;
+  const std::size_t w2 = at;
+  at += 4 * 6;
+  const std::size_t b2 = at;
+  at += 4;
+  const std::size_t w3 = at;
+  at += 3 * 4;
+  const std::size_t b3 = at;
+  at += 3;
+  const std::size_t w_out = at;
+  at += 5 * 3;
+  const std::size_t b_out = at;
+  at += 5;
+  const std::size_t c0 = at;
+  at += 2;
   EXPECT_EQ(at, g.size());
   double h1[6], h2[4], h3[3], o[5];
   for (int i = 0; i < 6; ++i) {
@@ -257,8 +267,7 @@ TEST(deep_network, config_takes_an_integer_or_a_list_and_writes_it_back) {
 TEST(deep_network, config_refuses_bad_shapes_naming_the_field) {
   EXPECT_EQ(field_of(json::parse(R"({"network": {"hidden": []}})")), "network.hidden");
   EXPECT_EQ(field_of(json::parse(R"({"network": {"hidden": [20, 0]}})")), "network.hidden[1]");
-  EXPECT_EQ(field_of(json::parse(R"({"network": {"hidden": [20, "10"]}})")),
-            "network.hidden[1]");
+  EXPECT_EQ(field_of(json::parse(R"({"network": {"hidden": [20, "10"]}})")), "network.hidden[1]");
   EXPECT_EQ(field_of(json::parse(R"({"network": {"hidden": [1001]}})")), "network.hidden[0]");
   EXPECT_EQ(field_of(json::parse(R"({"network": {"hidden": [1,1,1,1,1,1,1,1,1]}})")),
             "network.hidden");
@@ -296,7 +305,8 @@ TEST(deep_network, genome_files_record_the_layer_sizes_and_refuse_a_mismatch) {
   one_layer.erase("layout");
   EXPECT_EQ(field(one_layer), "genes");
   json old_layout = j;
-  old_layout["layout"] = json::parse(R"(["w_in","w_ctx","b_hidden","w_out","b_out","context_init"])");
+  old_layout["layout"] =
+      json::parse(R"(["w_in","w_ctx","b_hidden","w_out","b_out","context_init"])");
   EXPECT_EQ(field(old_layout), "layout");
   json zero = j;
   zero["network"]["hidden"] = json::parse("[20, 0]");

@@ -33,14 +33,22 @@ JobConfig job(const char* network) {
 int first_action_by_hand(const std::vector<double>& g) {
   const double x[5] = {1.0, 0.0, 0.0, 1.0, 1.0};  // on home, full energy and maintenance
   std::size_t at = 0;
-  const std::size_t w_in = at; at += 6 * 5;
-  const std::size_t w_ctx = at; at += 6 * 2;
-  const std::size_t b1 = at; at += 6;
-  const std::size_t w2 = at; at += 4 * 6;
-  const std::size_t b2 = at; at += 4;
-  const std::size_t w_out = at; at += 5 * 4;
-  const std::size_t b_out = at; at += 5;
-  const std::size_t c0 = at; at += 2;
+  const std::size_t w_in = at;
+  at += 6 * 5;
+  const std::size_t w_ctx = at;
+  at += 6 * 2;
+  const std::size_t b1 = at;
+  at += 6;
+  const std::size_t w2 = at;
+  at += 4 * 6;
+  const std::size_t b2 = at;
+  at += 4;
+  const std::size_t w_out = at;
+  at += 5 * 4;
+  const std::size_t b_out = at;
+  at += 5;
+  const std::size_t c0 = at;
+  at += 2;
   EXPECT_EQ(at, g.size());
   double h1[6], h2[4], o[5];
   for (int i = 0; i < 6; ++i) {
@@ -92,7 +100,7 @@ TEST(layer_activation, both_evaluators_agree_with_a_hand_written_forward_pass) {
     // The layers' own functions are used: tanh everywhere often acts otherwise.
     differs += int(live_recorded(env_tanh, g).steps[0].action) != by_hand;
   }
-  EXPECT_GT(moved, 100);   // the sample covers more than one action
+  EXPECT_GT(moved, 100);  // the sample covers more than one action
   EXPECT_GT(differs, 30);
 }
 
@@ -139,10 +147,10 @@ TEST(layer_activation, a_non_finite_value_in_any_layer_is_a_dead_brain) {
                                "activation": ["linear", "linear", "tanh"]})");
   const NetworkShape s = NetworkShape::from(c.network);
   std::vector<double> g(s.genome_length(), 0.0);
-  g[s.w_in() + 0] = 1.0;             // h1 <- home
-  g[s.w_layer(1)] = 1e308;           // h2 <- h1
-  g[s.b_layer(1)] = 1e308;           // h2 = 1e308 + 1e308 h1: infinite at home
-  g[s.w_out() + 2] = 1.0;            // east <- h2
+  g[s.w_in() + 0] = 1.0;    // h1 <- home
+  g[s.w_layer(1)] = 1e308;  // h2 <- h1
+  g[s.b_layer(1)] = 1e308;  // h2 = 1e308 + 1e308 h1: infinite at home
+  g[s.w_out() + 2] = 1.0;   // east <- h2
   const Environment env(c);
   EXPECT_EQ(live(env, g), (Life{0, DeathCause::brain}));
   Life fast;

@@ -47,8 +47,8 @@ TEST(normal_ziggurat, follows_the_normal_distribution_function) {
   double worst = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     const double f = normal_cdf(x[i]);
-    worst = std::max({worst, f - double(i) / double(x.size()),
-                      double(i + 1) / double(x.size()) - f});
+    worst =
+        std::max({worst, f - double(i) / double(x.size()), double(i + 1) / double(x.size()) - f});
   }
   // Kolmogorov-Smirnov: sqrt(n) * D exceeds 1.95 with probability 0.001. A wrong layer table
   // or a lost sign moves D by far more.

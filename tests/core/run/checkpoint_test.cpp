@@ -45,16 +45,16 @@ TEST_P(checkpoint_resume, equals_the_uninterrupted_job) {
   expect_same(whole, interrupted_job(config, k, 2));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    seeds_modes_and_stops, checkpoint_resume,
-    ::testing::Combine(::testing::Values(1u, 4u, 9u),
-                       ::testing::Values(StopWhenSolved::run, StopWhenSolved::job),
-                       ::testing::Values(1, 7, 25)),
-    [](const auto& test) {
-      return "seed" + std::to_string(std::get<0>(test.param)) + "_" +
-             to_string(std::get<1>(test.param)) + "_after" +
-             std::to_string(std::get<2>(test.param));
-    });
+INSTANTIATE_TEST_SUITE_P(seeds_modes_and_stops, checkpoint_resume,
+                         ::testing::Combine(::testing::Values(1u, 4u, 9u),
+                                            ::testing::Values(StopWhenSolved::run,
+                                                              StopWhenSolved::job),
+                                            ::testing::Values(1, 7, 25)),
+                         [](const auto& test) {
+                           return "seed" + std::to_string(std::get<0>(test.param)) + "_" +
+                                  to_string(std::get<1>(test.param)) + "_after" +
+                                  std::to_string(std::get<2>(test.param));
+                         });
 
 TEST(checkpoint_resume_single_run, restored_run_has_the_same_state) {
   const auto config = small_job(6, StopWhenSolved::run);

@@ -43,7 +43,8 @@ JobOutcome extended_job(const nlohmann::json& j, int from, int to) {
   }
   const auto second = with_limit(j, to);
   std::vector<ala::Run> runs;
-  for (int i = 0; i < second->runs; ++i) runs.push_back(ala::Run::restore(second, i, saved[std::size_t(i)]));
+  for (int i = 0; i < second->runs; ++i)
+    runs.push_back(ala::Run::restore(second, i, saved[std::size_t(i)]));
   Job resumed(second, std::move(runs));
   resumed.run_to_end(pool, out);
   out.take_best(resumed);
@@ -74,7 +75,8 @@ const char* const kConfigurations[] = {
         "ga": {"population": 40}, "worlds": [{"resample_every": 4, "generate":
         {"rows": 6, "cols": 6, "homes": 1, "energy": 2, "count": 4, "seed": 66}}]})",
 };
-const char* const kNames[] = {"paper_ga", "lockstep", "ga_plus", "cma_es", "stochastic", "resampled"};
+const char* const kNames[] = {"paper_ga", "lockstep",   "ga_plus",
+                              "cma_es",   "stochastic", "resampled"};
 
 INSTANTIATE_TEST_SUITE_P(configurations, job_extension, ::testing::ValuesIn(kConfigurations),
                          [](const auto& test) { return std::string(kNames[test.index]); });

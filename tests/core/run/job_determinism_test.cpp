@@ -10,8 +10,8 @@ using testing::expect_same;
 using testing::run_job;
 using testing::small_job;
 
-class job_determinism
-    : public ::testing::TestWithParam<std::tuple<std::uint64_t, StopWhenSolved>> {};
+class job_determinism : public ::testing::TestWithParam<std::tuple<std::uint64_t, StopWhenSolved>> {
+};
 
 TEST_P(job_determinism, bit_identical_at_1_2_and_8_threads) {
   const auto [seed, stop] = GetParam();
@@ -48,7 +48,8 @@ TEST(job_stop_when_solved, job_mode_ends_every_run_at_the_first_solving_generati
     if (s.best == config->agent.max_age && (first_solved == 0 || s.generation < first_solved))
       first_solved = s.generation;
   ASSERT_GT(first_solved, 0) << "no run solved; make the test job easier";
-  for (const ala::Run& r : job.runs()) EXPECT_EQ(r.generation(), first_solved) << "run " << r.index();
+  for (const ala::Run& r : job.runs())
+    EXPECT_EQ(r.generation(), first_solved) << "run " << r.index();
 }
 
 TEST(job_stop_when_solved, run_mode_lets_each_run_go_on_alone) {

@@ -1,9 +1,9 @@
 // The paper's Table 1 job (its runs cut at 300 generations, to keep the test short: runs 0, 1, 7
-// and 8 solve before that, the others plateau) gives exactly the outcome it gave before several worlds,
-// test worlds and stochastic lives existed: every generation's statistics as JSON (elapsed_ms left
-// out) and every run's best genome, hashed, against the hash recorded from the implementation of
-// commit f3453c1 (before issue 13). Any change to a default life, to breeding's draws or to the
-// statistics' JSON changes the hash.
+// and 8 solve before that, the others plateau) gives exactly the outcome it gave before several
+// worlds, test worlds and stochastic lives existed: every generation's statistics as JSON
+// (elapsed_ms left out) and every run's best genome, hashed, against the hash recorded from the
+// implementation of commit f3453c1 (before issue 13). Any change to a default life, to breeding's
+// draws or to the statistics' JSON changes the hash.
 #include <cstdint>
 #include <cstring>
 #include <string>

@@ -22,9 +22,10 @@ using testing::run_job;
 
 json resampled_job(int every) {
   return {{"runs", 2},
-          {"worlds", {{{"generate", {{"rows", 4}, {"cols", 4}, {"count", 3}, {"seed", 5}}},
-                       {"resample_every", every}},
-                      {{"layout", {"H0E0"}}}}},
+          {"worlds",
+           {{{"generate", {{"rows", 4}, {"cols", 4}, {"count", 3}, {"seed", 5}}},
+             {"resample_every", every}},
+            {{"layout", {"H0E0"}}}}},
           {"test_worlds", {{{"generate", {{"rows", 4}, {"cols", 4}, {"count", 40}, {"seed", 6}}}}}},
           {"agent", {{"senses", {"cell", "smell"}}, {"max_age", 80}}},
           {"network", {{"hidden", 6}, {"context", 3}, {"activation", "tanh"}}},
@@ -147,7 +148,8 @@ TEST(resample, bit_identical_at_1_and_2_threads_and_after_a_resume) {
 // Solving a draw does not end a run that never stops: it lives every generation.
 TEST(resample, a_run_that_never_stops_lives_its_max_generations) {
   // Costs so low that every genome lives to max_age.
-  json j = {{"stop_when_solved", "never"}, {"runs", 1},
+  json j = {{"stop_when_solved", "never"},
+            {"runs", 1},
             {"agent", {{"energy_cost", 0.001}, {"maintenance_cost", 0.001}, {"max_age", 30}}},
             {"ga", {{"population", 20}, {"max_generations", 200}}}};
   const auto config = std::make_shared<const JobConfig>(parse_job_config(j));

@@ -25,8 +25,8 @@ struct Case {
 class worlds_agreement : public ::testing::TestWithParam<Case> {};
 
 TEST_P(worlds_agreement, fast_path_lives_every_life_as_the_reference) {
-  auto config = std::make_shared<const JobConfig>(
-      parse_job_config(nlohmann::json::parse(GetParam().config)));
+  auto config =
+      std::make_shared<const JobConfig>(parse_job_config(nlohmann::json::parse(GetParam().config)));
   const std::size_t L = genome_length(config->network);
   std::vector<std::vector<double>> genomes;
   Random rng(config->seed * 31);
@@ -112,26 +112,25 @@ TEST_P(worlds_agreement, fast_path_lives_every_life_as_the_reference) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    cases, worlds_agreement,
-    ::testing::Values(
-        Case{"small_torus_slips_random_start", R"({"seed": 3, "runs": 1,
+INSTANTIATE_TEST_SUITE_P(cases, worlds_agreement,
+                         ::testing::Values(Case{"small_torus_slips_random_start",
+                                                R"({"seed": 3, "runs": 1,
           "worlds": [{"generate": {"rows": 6, "cols": 6, "homes": 6, "energy": 12, "count": 8,
                                    "seed": 1}}],
           "agent": {"slip_probability": 0.1, "start": "random"}, "episodes": 2,
           "ga": {"population": 100, "max_generations": 60}})"},
-        Case{"large_bounded_slips", R"({"seed": 4, "runs": 1,
+                                           Case{"large_bounded_slips", R"({"seed": 4, "runs": 1,
           "worlds": [{"generate": {"rows": 10, "cols": 10, "homes": 15, "energy": 35, "count": 8,
                                    "seed": 2}, "topology": "bounded"}],
           "agent": {"slip_probability": 0.05}, "episodes": 2,
           "ga": {"population": 100, "max_generations": 60}})"},
-        Case{"16x16_tanh", R"({"seed": 5, "runs": 1,
+                                           Case{"16x16_tanh", R"({"seed": 5, "runs": 1,
           "worlds": [{"generate": {"rows": 16, "cols": 16, "homes": 40, "energy": 90, "count": 4,
                                    "seed": 3}}],
           "agent": {"slip_probability": 0.1, "start": "random"}, "episodes": 4,
           "network": {"activation": "tanh", "hidden": 12,
           "context": 7}, "ga": {"population": 100, "max_generations": 60}})"},
-        Case{"mixed_sizes_relu", R"({"seed": 6, "runs": 1,
+                                           Case{"mixed_sizes_relu", R"({"seed": 6, "runs": 1,
           "worlds": [{"layout": ["HEE0E", "E0HE0", "0EEHE", "E0E0H"]},
                      {"generate": {"rows": 16, "cols": 16, "homes": 40, "energy": 90, "count": 3,
                                    "seed": 4}, "topology": "bounded"},
@@ -139,7 +138,7 @@ INSTANTIATE_TEST_SUITE_P(
                      {"generate": {"rows": 3, "cols": 7, "count": 3, "seed": 5}}],
           "agent": {"start": "random", "slip_probability": 0.02}, "episodes": 2,
           "network": {"activation": "relu"}, "ga": {"population": 100, "max_generations": 60}})"}),
-    [](const auto& test) { return std::string(test.param.name); });
+                         [](const auto& test) { return std::string(test.param.name); });
 
 }  // namespace
 }  // namespace ala

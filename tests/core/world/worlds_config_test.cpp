@@ -35,8 +35,9 @@ TEST(world_generator, is_a_pure_function_of_its_numbers) {
 }
 
 TEST(world_generator, places_exactly_the_cells_asked_for) {
-  for (const WorldGenerator& g : {WorldGenerator{6, 6, 1, 2, 1, 1}, WorldGenerator{16, 16, 3, 9, 1, 2},
-                                  WorldGenerator{2, 3, 2, 4, 1, 3}, WorldGenerator{1, 9, 1, 1, 1, 4}}) {
+  for (const WorldGenerator& g :
+       {WorldGenerator{6, 6, 1, 2, 1, 1}, WorldGenerator{16, 16, 3, 9, 1, 2},
+        WorldGenerator{2, 3, 2, 4, 1, 3}, WorldGenerator{1, 9, 1, 1, 1, 4}}) {
     for (int i = 0; i < 20; ++i) {
       const auto layout = generate_layout(g, i);
       ASSERT_EQ(int(layout.size()), g.rows);
@@ -135,8 +136,8 @@ TEST(worlds_config, canonical_form_shows_the_layouts_and_repeats_the_job) {
 
   const JobConfig fixed = parse(R"({"worlds": [{"generate": {"count": 2, "seed": 5}}]})");
   const json jf = job_config_to_json(fixed);
-  EXPECT_EQ(jf["worlds"][0]["start"], json(std::vector<int>{fixed.worlds[0].start->first,
-                                                            fixed.worlds[0].start->second}));
+  EXPECT_EQ(jf["worlds"][0]["start"],
+            json(std::vector<int>{fixed.worlds[0].start->first, fixed.worlds[0].start->second}));
   const JobConfig again = parse_job_config(jf);
   EXPECT_EQ(again.worlds[1].start, fixed.worlds[1].start);
   EXPECT_EQ(job_config_to_json(again), jf);
@@ -145,7 +146,8 @@ TEST(worlds_config, canonical_form_shows_the_layouts_and_repeats_the_job) {
 TEST(worlds_config, a_job_without_the_new_settings_keeps_its_old_canonical_form) {
   const json j = job_config_to_json(parse_job_config(json::object()));
   EXPECT_EQ(j.size(), 8u);  // name, seed, runs, stop_when_solved, world, agent, network, ga
-  for (const char* key : {"worlds", "test_worlds", "fitness", "episodes"}) EXPECT_FALSE(j.contains(key));
+  for (const char* key : {"worlds", "test_worlds", "fitness", "episodes"})
+    EXPECT_FALSE(j.contains(key));
   EXPECT_FALSE(j["agent"].contains("slip_probability"));
   EXPECT_FALSE(j["world"].contains("start"));
 }
@@ -181,8 +183,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "worlds[0].colour"},
         Refusal{"start_outside", R"({"worlds": [{"layout": ["H0"], "start": [1, 0]}]})",
                 "worlds[0].start"},
-        Refusal{"layout_with_generate",
-                R"({"worlds": [{"generate": {}, "layout": ["H"]}]})", "worlds[0].layout"},
+        Refusal{"layout_with_generate", R"({"worlds": [{"generate": {}, "layout": ["H"]}]})",
+                "worlds[0].layout"},
         Refusal{"start_with_generate", R"({"worlds": [{"generate": {}, "start": [0, 0]}]})",
                 "worlds[0].start"},
         Refusal{"too_many_cells",
@@ -208,13 +210,15 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"episodes_zero", R"({"episodes": 0})", "episodes"},
         Refusal{"score_overflows",
                 R"({"episodes": 1000, "agent": {"max_age": 100000},
-                    "worlds": [{"generate": {"count": 30}}]})", "episodes"},
+                    "worlds": [{"generate": {"count": 30}}]})",
+                "episodes"},
         Refusal{"slip", R"({"agent": {"slip_probability": 1.5}})", "agent.slip_probability"},
         Refusal{"start_word", R"({"agent": {"start": "anywhere"}})", "agent.start"},
         Refusal{"random_without_empty_cell", R"({"agent": {"start": "random"},
-                "worlds": [{"layout": ["H0"]}, {"layout": ["HE"]}]})", "agent.start"},
-        Refusal{"random_in_full_world", R"({"agent": {"start": "random"}, "world": {"layout": ["HE"]}})",
+                "worlds": [{"layout": ["H0"]}, {"layout": ["HE"]}]})",
                 "agent.start"},
+        Refusal{"random_in_full_world",
+                R"({"agent": {"start": "random"}, "world": {"layout": ["HE"]}})", "agent.start"},
         Refusal{"agent_start_outside_a_list_world",
                 R"({"agent": {"start": [3, 0]}, "worlds": [{"generate": {"rows": 3, "cols": 3}}]})",
                 "agent.start"}),

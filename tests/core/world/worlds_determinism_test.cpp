@@ -29,8 +29,8 @@ std::shared_ptr<const JobConfig> stochastic_job(std::uint64_t seed, const char* 
   return std::make_shared<const JobConfig>(parse_job_config(j));
 }
 
-class worlds_determinism
-    : public ::testing::TestWithParam<std::tuple<std::uint64_t, const char*>> {};
+class worlds_determinism : public ::testing::TestWithParam<std::tuple<std::uint64_t, const char*>> {
+};
 
 TEST_P(worlds_determinism, bit_identical_at_1_2_and_8_threads) {
   const auto config = stochastic_job(std::get<0>(GetParam()), std::get<1>(GetParam()));
@@ -112,8 +112,8 @@ TEST(worlds_common_random_numbers, a_copy_within_a_generation_does_not_live_agai
   for (std::size_t i = 0; i < last.size(); ++i) {
     const auto g = last.genome(i);
     const std::vector<double> genes(g.begin(), g.end());
-    const Life l = live(run.environment(), g, draw_trials(run.environment(), run.seed(), 3,
-                                                          TrialStream::training)[0]);
+    const Life l = live(run.environment(), g,
+                        draw_trials(run.environment(), run.seed(), 3, TrialStream::training)[0]);
     EXPECT_EQ(last.fitness[i], l.age) << i;
     if (distinct.insert(genes).second) steps += std::uint64_t(l.age);
   }

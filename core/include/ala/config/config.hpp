@@ -51,9 +51,9 @@ struct JobConfig {
   std::uint64_t seed = 1;
   int runs = 10;
   StopWhenSolved stop_when_solved = StopWhenSolved::run;
-  WorldConfig world;  // the training world when `worlds` is empty; else worlds[0]
-  std::vector<WorldConfig> worlds;       // several training worlds (generators expanded)
-  std::vector<WorldConfig> test_worlds;  // held-out worlds, never used for fitness
+  WorldConfig world;                // the training world when `worlds` is empty; else worlds[0]
+  std::vector<WorldConfig> worlds;  // several training worlds (generators expanded)
+  std::vector<WorldConfig> test_worlds;   // held-out worlds, never used for fitness
   Aggregate aggregate = Aggregate::mean;  // fitness.aggregate
   int episodes = 1;                       // lives per world per genome
   AgentConfig agent;

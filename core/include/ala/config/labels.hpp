@@ -27,7 +27,6 @@ std::string parse_metadata(const nlohmann::json& v);
 // Throws InputError naming "tags" when the union holds more than kMaxTags; `whose` says where
 // the other tags came from, for the message (e.g. "the base's").
 std::vector<std::string> merge_tags(const std::vector<std::string>& first,
-                                    const std::vector<std::string>& then,
-                                    const std::string& whose);
+                                    const std::vector<std::string>& then, const std::string& whose);
 
 }  // namespace ala

@@ -47,7 +47,9 @@ int inherited_fitness(const Population& cur, std::size_t a, std::size_t b, const
 class MutationGaps {
  public:
   MutationGaps(double p, std::size_t length)
-      : length_(length), log_keep_(p < 1.0 ? std::log1p(-p) : 0.0), never_(p <= 0.0),
+      : length_(length),
+        log_keep_(p < 1.0 ? std::log1p(-p) : 0.0),
+        never_(p <= 0.0),
         always_(p >= 1.0) {}
 
   std::size_t skip(Random& rng) const {

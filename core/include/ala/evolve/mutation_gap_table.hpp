@@ -39,7 +39,7 @@ class MutationGapTable {
   std::size_t length_;
   bool never_;
   bool always_;
-  std::vector<double> cdf_;          // cdf_[k] = P(gap <= k), k < length
+  std::vector<double> cdf_;           // cdf_[k] = P(gap <= k), k < length
   std::vector<std::uint32_t> guide_;  // guide_[j]: the first k with cdf_[k] > j / M, or length
 };
 

@@ -62,8 +62,8 @@ struct LifeStep {
 
 struct LifeRecord {
   Life life;
-  std::vector<LifeStep> steps;  // steps[k] is the state after step k+1
-  std::string cause;            // cause_name(life, agent)
+  std::vector<LifeStep> steps;              // steps[k] is the state after step k+1
+  std::string cause;                        // cause_name(life, agent)
   std::vector<std::string> variable_names;  // of LifeStep::variables
   // With further senses (agent.senses), the names of LifeStep::inputs (input_names()); empty
   // for the paper's senses, whose record leaves the inputs out.
@@ -96,8 +96,7 @@ struct Environment {
 
 // The reference evaluator. REQUIRES: genes.size() == genome_length(env.network), a trial of env.
 Life live(const Environment& env, std::span<const double> genes, const Trial& trial);
-LifeRecord live_recorded(const Environment& env, std::span<const double> genes,
-                         const Trial& trial);
+LifeRecord live_recorded(const Environment& env, std::span<const double> genes, const Trial& trial);
 // The life in the first world from its fixed start (with slips, those of slip key 0).
 Life live(const Environment& env, std::span<const double> genes);
 LifeRecord live_recorded(const Environment& env, std::span<const double> genes);

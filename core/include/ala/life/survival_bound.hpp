@@ -28,9 +28,9 @@
 namespace ala {
 
 struct SurvivalVerdict {
-  bool decided = true;    // false: the search met its state limit before it could tell
-  bool survivable = false;  // some way of acting lives to max_age (alive after that step)
-  bool for_ever = false;  // some way of acting lives for ever
+  bool decided = true;       // false: the search met its state limit before it could tell
+  bool survivable = false;   // some way of acting lives to max_age (alive after that step)
+  bool for_ever = false;     // some way of acting lives for ever
   std::uint64_t states = 0;  // states of a life the search looked at
 };
 
@@ -40,10 +40,10 @@ SurvivalVerdict can_survive(const WorldConfig& w, const AgentConfig& a,
 
 struct BlindBound {
   bool decided = true;
-  int survivable = 0;         // worlds the best fixed path can survive (an upper bound)
+  int survivable = 0;  // worlds the best fixed path can survive (an upper bound)
   int worlds = 0;
-  std::vector<int> path;      // the best path's actions until its group is empty or dies
-  std::uint64_t nodes = 0;    // paths looked at
+  std::vector<int> path;    // the best path's actions until its group is empty or dies
+  std::uint64_t nodes = 0;  // paths looked at
 };
 
 // REQUIRES: `a` is valid for every world. Worlds of other sizes, topologies or starts are

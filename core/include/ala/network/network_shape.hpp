@@ -25,9 +25,9 @@ namespace ala {
 
 enum class Activation { linear, tanh, sigmoid, relu };
 inline constexpr NameTable<Activation, 4> kActivationNames = {{"linear", Activation::linear},
-                                                          {"tanh", Activation::tanh},
-                                                          {"sigmoid", Activation::sigmoid},
-                                                          {"relu", Activation::relu}};
+                                                              {"tanh", Activation::tanh},
+                                                              {"sigmoid", Activation::sigmoid},
+                                                              {"relu", Activation::relu}};
 inline const char* to_string(Activation a) { return name_of(a, kActivationNames); }
 
 // network.hidden is an integer (one hidden layer, the paper's) or a list of layer sizes: the
@@ -59,8 +59,8 @@ struct NetworkShape {
   std::vector<Activation> activations;  // per layer (hidden..., output); empty: `activation`
 
   static NetworkShape from(const NetworkConfig& n) {
-    return NetworkShape{n.inputs,     n.hidden,  n.context,
-                        kOutputs,     n.activation, n.further, n.activations};
+    return NetworkShape{n.inputs,     n.hidden,  n.context,    kOutputs,
+                        n.activation, n.further, n.activations};
   }
 
   // The activation of hidden layer k (0-based), or of the output layer for k == layers().

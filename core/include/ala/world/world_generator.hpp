@@ -1,7 +1,8 @@
 // WorldGenerator describes a family of random grid worlds: `count` layouts of rows x cols cells
-// with `homes` home cells and `energy` energy cells each (and cells of further variables), placed uniformly at random. Layout i is
-// a pure function of (rows, cols, homes, energy, seed, i), so a job that names a generator can be
-// repeated exactly, and layout i does not depend on count. Plain values; thread-safe.
+// with `homes` home cells and `energy` energy cells each (and cells of further variables), placed
+// uniformly at random. Layout i is a pure function of (rows, cols, homes, energy, seed, i), so a
+// job that names a generator can be repeated exactly, and layout i does not depend on count. Plain
+// values; thread-safe.
 #pragma once
 
 #include <cstdint>

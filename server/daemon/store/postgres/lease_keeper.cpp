@@ -9,7 +9,9 @@ LeaseKeeper::LeaseKeeper(PostgresStore& store, std::chrono::milliseconds interva
 
 LeaseKeeper::~LeaseKeeper() { stop(); }
 
-void LeaseKeeper::start() { thread_ = std::thread([this] { loop(); }); }
+void LeaseKeeper::start() {
+  thread_ = std::thread([this] { loop(); });
+}
 
 void LeaseKeeper::stop() {
   {

@@ -7,8 +7,7 @@ namespace ala::daemon {
 
 using namespace pg;
 
-std::optional<StoredGenome> PostgresStore::Session::best(std::int64_t job,
-                                                         std::optional<int> run) {
+std::optional<StoredGenome> PostgresStore::Session::best(std::int64_t job, std::optional<int> run) {
   pqxx::nontransaction tx(conn_);
   const pqxx::result r = tx.exec_params(
       "SELECT r.run, r.best_fitness, r.best_generation, r.best_genes, j.config "
@@ -34,8 +33,8 @@ std::optional<Checkpoint> PostgresStore::Session::checkpoint(std::int64_t job, i
   return Checkpoint{r[0][0].as<int>(), bytes_from(r[0][1])};
 }
 
-void PostgresStore::Session::write_checkpoint(pqxx::transaction_base& tx, std::int64_t job,
-                                              int run, std::span<const std::uint8_t> data) {
+void PostgresStore::Session::write_checkpoint(pqxx::transaction_base& tx, std::int64_t job, int run,
+                                              std::span<const std::uint8_t> data) {
   // Only the latest is kept; its generation is the run's, as just written.
   tx.exec_params(
       "INSERT INTO checkpoints (job_id, run, generation, data) "

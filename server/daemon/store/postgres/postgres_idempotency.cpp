@@ -7,15 +7,17 @@ namespace ala::daemon {
 std::optional<PostgresStore::Session::KeyedJob> PostgresStore::Session::job_for_key(
     pqxx::transaction_base& tx, const std::string& key, const std::string& canonical) {
   // Expired keys go first, as in the SQLite store.
-  tx.exec_params("DELETE FROM idempotency_keys WHERE created_at < now() - $1 * interval "
-                 "'1 second'",
-                 kIdempotencyKeyTtlSeconds);
-  const pqxx::result seen = tx.exec_params(
-      "SELECT config, job_id, response FROM idempotency_keys WHERE key = $1", key);
+  tx.exec_params(
+      "DELETE FROM idempotency_keys WHERE created_at < now() - $1 * interval "
+      "'1 second'",
+      kIdempotencyKeyTtlSeconds);
+  const pqxx::result seen =
+      tx.exec_params("SELECT config, job_id, response FROM idempotency_keys WHERE key = $1", key);
   if (seen.empty()) return std::nullopt;
   if (seen[0][0].as<std::string>() != canonical)
-    throw IdempotencyConflict("Idempotency-Key was already used for a different job "
-                              "configuration");
+    throw IdempotencyConflict(
+        "Idempotency-Key was already used for a different job "
+        "configuration");
   KeyedJob job;
   job.id = seen[0][1].as<std::int64_t>();
   if (!seen[0][2].is_null()) job.response = seen[0][2].as<std::string>();
@@ -31,8 +33,7 @@ void PostgresStore::Session::insert_key(pqxx::transaction_base& tx, const std::s
 void PostgresStore::Session::keep_response(const std::string& idempotency_key,
                                            const std::string& body) {
   pqxx::work tx(conn_);
-  tx.exec_params("UPDATE idempotency_keys SET response = $1 WHERE key = $2", body,
-                 idempotency_key);
+  tx.exec_params("UPDATE idempotency_keys SET response = $1 WHERE key = $2", body, idempotency_key);
   tx.commit();
 }
 

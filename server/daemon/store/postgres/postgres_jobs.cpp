@@ -11,14 +11,13 @@ using namespace pg;
 
 namespace {
 
-#define ALA_PG_JOB_COLUMNS                                                                     \
-  "id, name, status, config, " ALA_PG_TIME("created_at") ", " ALA_PG_TIME("started_at") ", " \
-  ALA_PG_TIME("finished_at") ", error, study_id, study_job"
+#define ALA_PG_JOB_COLUMNS                                                 \
+  "id, name, status, config, " ALA_PG_TIME("created_at") ", " ALA_PG_TIME( \
+      "started_at") ", " ALA_PG_TIME("finished_at") ", error, study_id, study_job"
 
 }  // namespace
 
-std::int64_t PostgresStore::Session::insert_job(pqxx::transaction_base& tx,
-                                                const JobConfig& config,
+std::int64_t PostgresStore::Session::insert_job(pqxx::transaction_base& tx, const JobConfig& config,
                                                 const std::string& canonical,
                                                 std::optional<std::int64_t> study_id,
                                                 std::optional<int> study_job) {
@@ -29,15 +28,17 @@ std::int64_t PostgresStore::Session::insert_job(pqxx::transaction_base& tx,
   }
   seed_array += '}';
   const std::int64_t id =
-      tx.exec_params1("INSERT INTO jobs (name, status, config, stop_when_solved, study_id, "
-                      "study_job) VALUES ($1, 'queued', $2, $3, $4, $5) RETURNING id",
-                      config.name, canonical, scheduling_unit(config.stop_when_solved),
-                      Nullable(study_id).get(), Nullable(study_job).get())[0]
+      tx.exec_params1(
+            "INSERT INTO jobs (name, status, config, stop_when_solved, study_id, "
+            "study_job) VALUES ($1, 'queued', $2, $3, $4, $5) RETURNING id",
+            config.name, canonical, scheduling_unit(config.stop_when_solved),
+            Nullable(study_id).get(), Nullable(study_job).get())[0]
           .as<std::int64_t>();
-  tx.exec_params("INSERT INTO runs (job_id, run, seed, status) "
-                 "SELECT $1, n - 1, s, 'queued' "
-                 "FROM unnest($2::bigint[]) WITH ORDINALITY AS t(s, n)",
-                 id, seed_array);
+  tx.exec_params(
+      "INSERT INTO runs (job_id, run, seed, status) "
+      "SELECT $1, n - 1, s, 'queued' "
+      "FROM unnest($2::bigint[]) WITH ORDINALITY AS t(s, n)",
+      id, seed_array);
   // A new job: no other transaction sees it yet, so no event lock is needed.
   for (const JobEvent& e : lifecycle::submitted(id)) add_event(tx, id, e);
   return id;
@@ -95,7 +96,8 @@ JobSummary PostgresStore::Session::load_job(pqxx::transaction_base& tx, std::int
   if (j.status == Status::queued)
     j.queue_position =
         tx.exec_params1(
-              "SELECT count(DISTINCT job_id) FROM runs WHERE status = 'queued' AND job_id < $1", id)[0]
+              "SELECT count(DISTINCT job_id) FROM runs WHERE status = 'queued' AND job_id < $1",
+              id)[0]
             .as<std::int64_t>() +
         1;
   lifecycle::summarise_best(j);
@@ -186,9 +188,9 @@ DeleteResult PostgresStore::Session::remove(std::int64_t job) {
       "SELECT j.status, (SELECT count(*) FROM runs r WHERE r.job_id = j.id AND r.status = "
       "'running') FROM jobs j WHERE j.id = $1 FOR UPDATE",
       job);
-  if (auto refused = lifecycle::delete_refused(
-          s.empty() ? std::nullopt : std::optional(status_field(s[0][0])),
-          s.empty() ? 0 : s[0][1].as<std::int64_t>()))
+  if (auto refused =
+          lifecycle::delete_refused(s.empty() ? std::nullopt : std::optional(status_field(s[0][0])),
+                                    s.empty() ? 0 : s[0][1].as<std::int64_t>()))
     return *refused;
   tx.exec_params("DELETE FROM jobs WHERE id = $1", job);
   tx.commit();
@@ -200,7 +202,8 @@ ExtendResult PostgresStore::Session::extend(std::int64_t job, const JobConfigPtr
   pqxx::work tx(conn_);
   lock_all_runs(tx, job);
   lock_job_events(tx, job);
-  const pqxx::result row = tx.exec_params("SELECT status, config FROM jobs WHERE id = $1 FOR UPDATE", job);
+  const pqxx::result row =
+      tx.exec_params("SELECT status, config FROM jobs WHERE id = $1 FOR UPDATE", job);
   if (row.empty()) return *lifecycle::extend_refused(std::nullopt, 0);
   const Status status = status_field(row[0][0]);
   const JobConfigPtr before = configs_.get(job, row[0][1].as<std::string>());

@@ -6,8 +6,8 @@
 #include <memory>
 #include <vector>
 
-#include <pqxx/pqxx>
 #include <spdlog/spdlog.h>
+#include <pqxx/pqxx>
 
 namespace ala::daemon {
 namespace {
@@ -62,8 +62,8 @@ void PostgresNotifications::listen_loop(std::promise<void>* started) {
       std::vector<std::unique_ptr<Receiver>> receivers;
       receivers.push_back(std::make_unique<Receiver>(
           c, "ala_events", [this](const std::string& p) { handlers_.events(job_of(p)); }));
-      receivers.push_back(
-          std::make_unique<Receiver>(c, "ala_work", [this](const std::string&) { handlers_.work(); }));
+      receivers.push_back(std::make_unique<Receiver>(
+          c, "ala_work", [this](const std::string&) { handlers_.work(); }));
       receivers.push_back(std::make_unique<Receiver>(
           c, "ala_cancel", [this](const std::string& p) { handlers_.cancel(job_of(p)); }));
       c.get_notifs();  // makes sure LISTEN was sent

@@ -22,15 +22,17 @@ void PostgresStore::Session::rewind(const WorkUnit& unit, int run, int generatio
   const std::string set_last_mean =
       "last_mean = (SELECT mean FROM stats WHERE job_id = $1 AND run = $2 AND generation = $3)";
   if (known)
-    tx.exec_params("UPDATE runs SET generation = $3, solved = false, best_fitness = $4, "
-                   "best_generation = $5, best_genes = $6, " +
-                       set_last_mean + " WHERE job_id = $1 AND run = $2",
-                   job, run, generation, best.fitness, best.generation, genes_bytes(best.genes));
+    tx.exec_params(
+        "UPDATE runs SET generation = $3, solved = false, best_fitness = $4, "
+        "best_generation = $5, best_genes = $6, " +
+            set_last_mean + " WHERE job_id = $1 AND run = $2",
+        job, run, generation, best.fitness, best.generation, genes_bytes(best.genes));
   else
-    tx.exec_params("UPDATE runs SET generation = $3, solved = false, best_fitness = NULL, "
-                   "best_generation = NULL, best_genes = NULL, " +
-                       set_last_mean + " WHERE job_id = $1 AND run = $2",
-                   job, run, generation);
+    tx.exec_params(
+        "UPDATE runs SET generation = $3, solved = false, best_fitness = NULL, "
+        "best_generation = NULL, best_genes = NULL, " +
+            set_last_mean + " WHERE job_id = $1 AND run = $2",
+        job, run, generation);
   tx.commit();
 }
 
@@ -50,19 +52,22 @@ bool PostgresStore::Session::record(const WorkUnit& unit, std::span<const RunPro
     const std::optional<double> last_mean =
         p.stats.empty() ? std::nullopt : std::optional<double>(p.stats.back().mean);
     if (p.best)
-      tx.exec_params("UPDATE runs SET generation = coalesce($3, generation), "
-                     "last_mean = coalesce($4, last_mean), solved = $5, best_fitness = $6, "
-                     "best_generation = $7, best_genes = $8 WHERE job_id = $1 AND run = $2",
-                     job, p.run, Nullable(last).get(), Nullable(last_mean).get(), p.solved,
-                     p.best->fitness, p.best->generation, genes_bytes(p.best->genes));
+      tx.exec_params(
+          "UPDATE runs SET generation = coalesce($3, generation), "
+          "last_mean = coalesce($4, last_mean), solved = $5, best_fitness = $6, "
+          "best_generation = $7, best_genes = $8 WHERE job_id = $1 AND run = $2",
+          job, p.run, Nullable(last).get(), Nullable(last_mean).get(), p.solved, p.best->fitness,
+          p.best->generation, genes_bytes(p.best->genes));
     else
-      tx.exec_params("UPDATE runs SET generation = coalesce($3, generation), "
-                     "last_mean = coalesce($4, last_mean), solved = $5 "
-                     "WHERE job_id = $1 AND run = $2",
-                     job, p.run, Nullable(last).get(), Nullable(last_mean).get(), p.solved);
+      tx.exec_params(
+          "UPDATE runs SET generation = coalesce($3, generation), "
+          "last_mean = coalesce($4, last_mean), solved = $5 "
+          "WHERE job_id = $1 AND run = $2",
+          job, p.run, Nullable(last).get(), Nullable(last_mean).get(), p.solved);
     if (p.release_as) {
       const Status release = lifecycle::released_as(
-          *p.release_as, status_field(tx.exec_params1("SELECT status FROM jobs WHERE id = $1", job)[0]));
+          *p.release_as,
+          status_field(tx.exec_params1("SELECT status FROM jobs WHERE id = $1", job)[0]));
       set_run_status(tx, job, p.run, release);
       const int generation =
           tx.exec_params1("SELECT generation FROM runs WHERE job_id = $1 AND run = $2", job,

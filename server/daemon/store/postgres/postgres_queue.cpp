@@ -39,9 +39,11 @@ std::optional<WorkUnit> PostgresStore::Session::claim() {
         "SELECT run, status = 'queued' OR lease_expires_at < now() FROM runs "
         "WHERE job_id = $1 AND status IN ('queued', 'running') ORDER BY run FOR UPDATE SKIP LOCKED",
         unit.job_id);
-    const auto all = tx.exec_params1(
-        "SELECT count(*) FROM runs WHERE job_id = $1 AND status IN ('queued', 'running')",
-        unit.job_id)[0].as<std::size_t>();
+    const auto all =
+        tx.exec_params1(
+              "SELECT count(*) FROM runs WHERE job_id = $1 AND status IN ('queued', 'running')",
+              unit.job_id)[0]
+            .as<std::size_t>();
     for (const pqxx::row& row : open) {
       if (!row[1].as<bool>()) return std::nullopt;
       unit.runs.push_back(row[0].as<int>());
@@ -52,12 +54,14 @@ std::optional<WorkUnit> PostgresStore::Session::claim() {
   }
   lock_job_events(tx, unit.job_id);
   const std::string runs = int_array(unit.runs);
-  unit.attempt = tx.exec_params1("SELECT max(attempt) + 1 FROM runs WHERE job_id = $1 AND "
-                                 "run = ANY($2::int[])",
-                                 unit.job_id, runs)[0]
+  unit.attempt = tx.exec_params1(
+                       "SELECT max(attempt) + 1 FROM runs WHERE job_id = $1 AND "
+                       "run = ANY($2::int[])",
+                       unit.job_id, runs)[0]
                      .as<int>();
   const pqxx::result claimed = tx.exec_params(
-      "UPDATE runs SET status = 'running', started_at = coalesce(started_at, " ALA_PG_NOW "), "
+      "UPDATE runs SET status = 'running', started_at = coalesce(started_at, " ALA_PG_NOW
+      "), "
       "attempt = $3, lease_owner = $4, lease_expires_at = now() + $5 * interval '1 millisecond' "
       "WHERE job_id = $1 AND run = ANY($2::int[]) RETURNING run, generation",
       unit.job_id, runs, unit.attempt, node_.id, std::int64_t(node_.lease.count()));

@@ -34,13 +34,13 @@ PreparedDatabase prepare_postgres(const std::string& url, std::span<const Migrat
   const bool ours = !tx.exec("SELECT to_regclass('ala_schema')")[0][0].is_null();
   if (ours) {
     const pqxx::result v = tx.exec("SELECT version FROM ala_schema");
-    if (v.size() != 1)
-      throw SchemaRefused(where + " is an ALA database without a schema version");
+    if (v.size() != 1) throw SchemaRefused(where + " is an ALA database without a schema version");
     result.version_before = v[0][0].as<int>();
   } else {
-    const auto tables = tx.exec(
-        "SELECT count(*) FROM pg_catalog.pg_tables WHERE schemaname = current_schema()")[0][0]
-                            .as<long>();
+    const auto tables =
+        tx.exec(
+              "SELECT count(*) FROM pg_catalog.pg_tables WHERE schemaname = current_schema()")[0][0]
+            .as<long>();
     if (tables > 0)
       throw SchemaRefused(where + " is not an ALA database (it has tables, but no ala_schema)");
   }

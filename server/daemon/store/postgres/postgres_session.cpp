@@ -19,8 +19,7 @@ void lock_all_runs(pqxx::transaction_base& tx, std::int64_t job) {
 
 }  // namespace pg
 
-PostgresStore::Session::Session(const PostgresNode& node, ConfigCache& configs,
-                                StudyCache& studies)
+PostgresStore::Session::Session(const PostgresNode& node, ConfigCache& configs, StudyCache& studies)
     : node_(node), configs_(configs), studies_(studies), conn_(node.url) {
   // The durability of the SQLite store (WAL, synchronous=NORMAL): a crash of the database
   // server may lose the last commits, never consistency. Losing them costs a few generations,
@@ -39,19 +38,22 @@ void PostgresStore::Session::add_event(pqxx::transaction_base& tx, std::int64_t 
   // A generation event's payload is the stats row written beside it: not stored twice.
   const std::optional<std::string> data =
       e.kind == EventKind::generation ? std::nullopt : std::optional<std::string>(e.data);
-  tx.exec_params("INSERT INTO events (job_id, kind, run, generation, data) "
-                 "VALUES ($1, $2, $3, $4, $5)",
-                 job, to_string(e.kind), Nullable(e.run).get(), Nullable(e.generation).get(),
-                 Nullable(data).get());
+  tx.exec_params(
+      "INSERT INTO events (job_id, kind, run, generation, data) "
+      "VALUES ($1, $2, $3, $4, $5)",
+      job, to_string(e.kind), Nullable(e.run).get(), Nullable(e.generation).get(),
+      Nullable(data).get());
 }
 
-void PostgresStore::Session::set_run_status(pqxx::transaction_base& tx, std::int64_t job,
-                                            int run, Status s) {
+void PostgresStore::Session::set_run_status(pqxx::transaction_base& tx, std::int64_t job, int run,
+                                            Status s) {
   // Only `running` holds a lease; a run let go has none.
-  tx.exec_params("UPDATE runs SET status = $3, lease_owner = NULL, lease_expires_at = NULL, "
-                 "finished_at = CASE WHEN $4 THEN " ALA_PG_NOW " ELSE NULL END "
-                 "WHERE job_id = $1 AND run = $2",
-                 job, run, to_string(s), is_terminal(s));
+  tx.exec_params(
+      "UPDATE runs SET status = $3, lease_owner = NULL, lease_expires_at = NULL, "
+      "finished_at = CASE WHEN $4 THEN " ALA_PG_NOW
+      " ELSE NULL END "
+      "WHERE job_id = $1 AND run = $2",
+      job, run, to_string(s), is_terminal(s));
   if (!lifecycle::keeps_checkpoint(s))
     tx.exec_params("DELETE FROM checkpoints WHERE job_id = $1 AND run = $2", job, run);
 }

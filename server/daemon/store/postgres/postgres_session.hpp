@@ -90,8 +90,8 @@ class PostgresStore::Session {
   };
   std::optional<KeyedJob> job_for_key(pqxx::transaction_base& tx, const std::string& key,
                                       const std::string& canonical);
-  void insert_key(pqxx::transaction_base& tx, const std::string& key,
-                  const std::string& canonical, std::int64_t job);
+  void insert_key(pqxx::transaction_base& tx, const std::string& key, const std::string& canonical,
+                  std::int64_t job);
   // postgres_study_store.cpp
   JobStudyRef job_study_ref(pqxx::transaction_base& tx, std::int64_t study_id, int index);
   StudySummary load_study_row(pqxx::transaction_base& tx, const pqxx::row& row);

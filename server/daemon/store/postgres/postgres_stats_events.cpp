@@ -25,11 +25,17 @@ void PostgresStore::Session::insert_stats(pqxx::transaction_base& tx, std::int64
   for (std::string& c : columns) c.push_back('{');
   for (std::size_t i = 0; i < stats.size(); ++i) {
     const GenerationStats& g = stats[i];
-    const std::string values[kStatsArrays] = {
-        text(g.generation), text(g.best),   text(g.mean),
-        text(g.min),        text(g.median), text(g.std),
-        text(g.solved),     text(std::int64_t(g.agent_steps)), text(g.elapsed_ms),
-        element(g.test_mean), element(g.test_survived)};
+    const std::string values[kStatsArrays] = {text(g.generation),
+                                              text(g.best),
+                                              text(g.mean),
+                                              text(g.min),
+                                              text(g.median),
+                                              text(g.std),
+                                              text(g.solved),
+                                              text(std::int64_t(g.agent_steps)),
+                                              text(g.elapsed_ms),
+                                              element(g.test_mean),
+                                              element(g.test_survived)};
     for (int c = 0; c < kStatsArrays; ++c) {
       if (i) columns[c] += ',';
       columns[c] += values[c];
@@ -45,28 +51,32 @@ void PostgresStore::Session::insert_stats(pqxx::transaction_base& tx, std::int64
       "RETURNING generation) "
       "INSERT INTO events (job_id, kind, run, generation) "
       "SELECT $1, 'generation', $2, generation FROM s ORDER BY generation",
-      job, run, columns[0], columns[1], columns[2], columns[3], columns[4], columns[5],
-      columns[6], columns[7], columns[8], columns[9], columns[10]);
+      job, run, columns[0], columns[1], columns[2], columns[3], columns[4], columns[5], columns[6],
+      columns[7], columns[8], columns[9], columns[10]);
 }
 
 void PostgresStore::Session::delete_stats_after(pqxx::transaction_base& tx, std::int64_t job,
                                                 int run, int generation) {
   tx.exec_params("DELETE FROM stats WHERE job_id = $1 AND run = $2 AND generation > $3", job, run,
                  generation);
-  tx.exec_params("DELETE FROM events WHERE job_id = $1 AND run = $2 AND generation > $3 "
-                 "AND kind = 'generation'",
-                 job, run, generation);
+  tx.exec_params(
+      "DELETE FROM events WHERE job_id = $1 AND run = $2 AND generation > $3 "
+      "AND kind = 'generation'",
+      job, run, generation);
 }
 
-std::optional<std::vector<GenerationStats>> PostgresStore::Session::stats(
-    std::int64_t job, std::optional<int> run, std::optional<int> after, int limit) {
+std::optional<std::vector<GenerationStats>> PostgresStore::Session::stats(std::int64_t job,
+                                                                          std::optional<int> run,
+                                                                          std::optional<int> after,
+                                                                          int limit) {
   ReadTx tx(conn_);
   if (tx.exec_params("SELECT 1 FROM jobs WHERE id = $1", job).empty()) return std::nullopt;
-  const pqxx::result r = tx.exec_params(
-      "SELECT " ALA_PG_STATS_COLUMNS " "
-      "FROM stats WHERE job_id = $1 AND ($2::int IS NULL OR run = $2) "
-      "AND ($3::int IS NULL OR generation > $3) ORDER BY run, generation LIMIT $4",
-      job, Nullable(run).get(), Nullable(after).get(), limit);
+  const pqxx::result r =
+      tx.exec_params("SELECT " ALA_PG_STATS_COLUMNS
+                     " "
+                     "FROM stats WHERE job_id = $1 AND ($2::int IS NULL OR run = $2) "
+                     "AND ($3::int IS NULL OR generation > $3) ORDER BY run, generation LIMIT $4",
+                     job, Nullable(run).get(), Nullable(after).get(), limit);
   std::vector<GenerationStats> result;
   result.reserve(r.size());
   for (const pqxx::row& row : r) result.push_back(stats_from(row, 0));

@@ -7,9 +7,9 @@
 #include <random>
 #include <type_traits>
 
-#include <pqxx/pqxx>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
+#include <pqxx/pqxx>
 
 #include "daemon/store/postgres/postgres_session.hpp"
 
@@ -123,8 +123,10 @@ void PostgresStore::note_down(const std::string& reason) {
     down_ = true;
   }
   if (first)
-    spdlog::warn("database unavailable: {}; /readyz answers 503 and the runs of this node wait "
-                 "until it is back", reason);
+    spdlog::warn(
+        "database unavailable: {}; /readyz answers 503 and the runs of this node wait "
+        "until it is back",
+        reason);
 }
 
 void PostgresStore::note_up() {

@@ -24,12 +24,11 @@ bool lock_study(pqxx::transaction_base& tx, std::int64_t id) {
 
 }  // namespace
 
-JobStudyRef PostgresStore::Session::job_study_ref(pqxx::transaction_base& tx,
-                                                  std::int64_t study_id, int index) {
+JobStudyRef PostgresStore::Session::job_study_ref(pqxx::transaction_base& tx, std::int64_t study_id,
+                                                  int index) {
   StudyPtr study = studies_.find(study_id);
   if (!study) {
-    const pqxx::result s =
-        tx.exec_params("SELECT definition FROM studies WHERE id = $1", study_id);
+    const pqxx::result s = tx.exec_params("SELECT definition FROM studies WHERE id = $1", study_id);
     if (s.empty())
       throw std::runtime_error("a job names study " + std::to_string(study_id) +
                                ", which does not exist");
@@ -75,14 +74,15 @@ StudySubmitResult PostgresStore::Session::submit_study(
           }
         }
         if (id == 0) {
-          id = tx.exec_params1("INSERT INTO studies (name, definition, idempotency_key) "
-                               "VALUES ($1, $2, $3) RETURNING id",
-                               s->name, definition, Nullable(idempotency_key).get())[0]
+          id = tx.exec_params1(
+                     "INSERT INTO studies (name, definition, idempotency_key) "
+                     "VALUES ($1, $2, $3) RETURNING id",
+                     s->name, definition, Nullable(idempotency_key).get())[0]
                    .as<std::int64_t>();
           for (std::size_t j = 0; j < s->jobs.size(); ++j) {
             auto config = std::make_shared<const JobConfig>(s->jobs[j].config);
-            const std::int64_t job_id = insert_job(tx, *config, job_config_to_json(*config).dump(),
-                                                   id, int(j));
+            const std::int64_t job_id =
+                insert_job(tx, *config, job_config_to_json(*config).dump(), id, int(j));
             made.emplace_back(job_id, std::move(config));
           }
           created = true;
@@ -113,7 +113,8 @@ std::vector<StudySummary> PostgresStore::Session::studies(const StudyFilter& fil
   ReadTx tx(conn_);
   // A tag is a member of the definition's "tags" list (absent when it has none).
   const pqxx::result r = tx.exec_params(
-      "SELECT " ALA_PG_STUDY_COLUMNS " FROM studies WHERE ($1::bigint IS NULL OR id < $1) "
+      "SELECT " ALA_PG_STUDY_COLUMNS
+      " FROM studies WHERE ($1::bigint IS NULL OR id < $1) "
       "AND ($3::text IS NULL OR name = $3) "
       "AND ($4::text IS NULL OR (definition::jsonb -> 'tags') ? $4) "
       "ORDER BY id DESC LIMIT $2",
@@ -185,17 +186,18 @@ DeleteResult PostgresStore::Session::delete_study(std::int64_t id) {
   // Every run of the study's jobs locked first, in (job, run) order: a node's claim that comes
   // later passes them by (SKIP LOCKED), and one that came first has committed when the lock is
   // granted, so a run it took is seen running below and nothing is deleted.
-  const pqxx::result jobs = tx.exec_params(
-      "SELECT id FROM jobs WHERE study_id = $1 ORDER BY id", id);
-  tx.exec_params("SELECT r.job_id, r.run FROM runs r JOIN jobs j ON j.id = r.job_id "
-                 "WHERE j.study_id = $1 ORDER BY r.job_id, r.run FOR UPDATE OF r",
-                 id);
-  const bool running =
-      tx.exec_params1("SELECT count(*) FROM jobs j WHERE j.study_id = $1 AND "
-                      "(j.status = 'running' OR EXISTS (SELECT 1 FROM runs r WHERE "
-                      "r.job_id = j.id AND r.status = 'running'))",
-                      id)[0]
-          .as<std::int64_t>() > 0;
+  const pqxx::result jobs =
+      tx.exec_params("SELECT id FROM jobs WHERE study_id = $1 ORDER BY id", id);
+  tx.exec_params(
+      "SELECT r.job_id, r.run FROM runs r JOIN jobs j ON j.id = r.job_id "
+      "WHERE j.study_id = $1 ORDER BY r.job_id, r.run FOR UPDATE OF r",
+      id);
+  const bool running = tx.exec_params1(
+                             "SELECT count(*) FROM jobs j WHERE j.study_id = $1 AND "
+                             "(j.status = 'running' OR EXISTS (SELECT 1 FROM runs r WHERE "
+                             "r.job_id = j.id AND r.status = 'running'))",
+                             id)[0]
+                           .as<std::int64_t>() > 0;
   if (running) return DeleteResult::running;
   tx.exec_params("DELETE FROM studies WHERE id = $1", id);  // its jobs go with it (cascade)
   tx.commit();

@@ -18,7 +18,8 @@ double real(const pqxx::field& f) {
   double v = 0;
   const char* s = f.c_str();
   const auto [end, ec] = std::from_chars(s, s + std::strlen(s), v);
-  if (ec != std::errc()) throw std::runtime_error(std::string("not a number in the database: ") + s);
+  if (ec != std::errc())
+    throw std::runtime_error(std::string("not a number in the database: ") + s);
   return v;
 }
 std::optional<double> opt_real(const pqxx::field& f) {
@@ -36,7 +37,8 @@ std::optional<std::int64_t> opt_int64(const pqxx::field& f) {
 
 Status status_field(const pqxx::field& f) {
   auto status = status_from_string(f.c_str());
-  if (!status) throw std::runtime_error(std::string("unknown status in the database: ") + f.c_str());
+  if (!status)
+    throw std::runtime_error(std::string("unknown status in the database: ") + f.c_str());
   return *status;
 }
 

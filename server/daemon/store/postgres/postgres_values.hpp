@@ -60,7 +60,7 @@ std::string int_array(std::span<const int> values);
 std::string int_array(std::span<const std::int64_t> values);
 
 // The stats table's columns after (job_id), in the order stats_from() reads them.
-#define ALA_PG_STATS_COLUMNS \
+#define ALA_PG_STATS_COLUMNS                                                                    \
   "run, generation, best, mean, min, median, std, solved, agent_steps, elapsed_ms, test_mean, " \
   "test_survived"
 inline constexpr int kStatsColumns = 12;
@@ -68,7 +68,7 @@ inline constexpr int kStatsColumns = 12;
 GenerationStats stats_from(const pqxx::row& row, int first);
 
 // What a read that needs one moment of several tables runs in.
-using ReadTx = pqxx::transaction<pqxx::isolation_level::repeatable_read,
-                                 pqxx::readwrite_policy::read_only>;
+using ReadTx =
+    pqxx::transaction<pqxx::isolation_level::repeatable_read, pqxx::readwrite_policy::read_only>;
 
 }  // namespace ala::daemon::pg

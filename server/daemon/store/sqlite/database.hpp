@@ -21,8 +21,7 @@ namespace ala::daemon {
 
 class DatabaseError : public std::runtime_error {
  public:
-  DatabaseError(int code, const std::string& message)
-      : std::runtime_error(message), code_(code) {}
+  DatabaseError(int code, const std::string& message) : std::runtime_error(message), code_(code) {}
   int code() const noexcept { return code_; }
 
  private:

@@ -93,8 +93,7 @@ int check_contents(const std::string& path, int latest) {
 
 }  // namespace
 
-PreparedDatabase prepare_database(const std::string& path,
-                                  std::span<const Migration> migrations) {
+PreparedDatabase prepare_database(const std::string& path, std::span<const Migration> migrations) {
   const int latest = migrations.empty() ? 0 : migrations.back().version;
   PreparedDatabase result;
   if (check_header(path, latest)) result.version_before = check_contents(path, latest);

@@ -8,8 +8,9 @@ using sqlite_values::genes_from_blob;
 using sqlite_values::genes_to_blob;
 
 void SqliteStore::Session::write_best(std::int64_t job, int run, const BestGenome& best) {
-  db_.prepare("UPDATE runs SET best_fitness = ?, best_generation = ?, best_genes = ? "
-              "WHERE job_id = ? AND run = ?")
+  db_.prepare(
+         "UPDATE runs SET best_fitness = ?, best_generation = ?, best_genes = ? "
+         "WHERE job_id = ? AND run = ?")
       .bind(1, best.fitness)
       .bind(2, best.generation)
       .bind_blob(3, genes_to_blob(best.genes))
@@ -21,8 +22,9 @@ void SqliteStore::Session::write_best(std::int64_t job, int run, const BestGenom
 void SqliteStore::Session::write_checkpoint(std::int64_t job, int run,
                                             std::span<const std::uint8_t> data) {
   // At the run's stored generation: the statistics written with it come first.
-  db_.prepare("INSERT OR REPLACE INTO checkpoints (job_id, run, generation, data) "
-              "SELECT job_id, run, generation, ? FROM runs WHERE job_id = ? AND run = ?")
+  db_.prepare(
+         "INSERT OR REPLACE INTO checkpoints (job_id, run, generation, data) "
+         "SELECT job_id, run, generation, ? FROM runs WHERE job_id = ? AND run = ?")
       .bind_blob(1, data)
       .bind(2, job)
       .bind(3, run)
@@ -47,7 +49,8 @@ std::optional<StoredGenome> SqliteStore::Session::best(std::int64_t job, std::op
 }
 
 std::optional<Checkpoint> SqliteStore::Session::checkpoint(std::int64_t job, int run) {
-  Statement s = db_.prepare("SELECT generation, data FROM checkpoints WHERE job_id = ? AND run = ?");
+  Statement s =
+      db_.prepare("SELECT generation, data FROM checkpoints WHERE job_id = ? AND run = ?");
   s.bind(1, job).bind(2, run);
   if (!s.step()) return std::nullopt;
   return Checkpoint{int(s.int64(0)), s.blob(1)};

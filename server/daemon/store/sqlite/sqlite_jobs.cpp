@@ -32,7 +32,8 @@ SubmitResult SqliteStore::Session::submit(const JobConfigPtr& config,
 
 std::int64_t SqliteStore::Session::insert_job(const JobConfig& config,
                                               const std::string& canonical) {
-  db_.prepare("INSERT INTO jobs (name, status, config, stop_when_solved) VALUES (?, 'queued', ?, ?)")
+  db_.prepare(
+         "INSERT INTO jobs (name, status, config, stop_when_solved) VALUES (?, 'queued', ?, ?)")
       .bind(1, config.name)
       .bind(2, canonical)
       .bind(3, scheduling_unit(config.stop_when_solved))
@@ -112,12 +113,13 @@ std::optional<Status> SqliteStore::Session::job_status(std::int64_t id) {
 std::vector<JobSummary> SqliteStore::Session::jobs(const JobFilter& filter, int limit,
                                                    std::optional<std::int64_t> before) {
   // A tag is a member of the configuration's "tags" list (absent when it has none).
-  Statement s = db_.prepare(
-      "SELECT " ALA_JOB_COLUMNS " FROM jobs "
-      "WHERE (?1 IS NULL OR status = ?1) AND (?2 IS NULL OR id < ?2) "
-      "AND (?4 IS NULL OR name = ?4) AND (?5 IS NULL OR study_id = ?5) "
-      "AND (?6 IS NULL OR EXISTS (SELECT 1 FROM json_each(jobs.config, '$.tags') WHERE value = ?6)) "
-      "ORDER BY id DESC LIMIT ?3");
+  Statement s = db_.prepare("SELECT " ALA_JOB_COLUMNS
+                            " FROM jobs "
+                            "WHERE (?1 IS NULL OR status = ?1) AND (?2 IS NULL OR id < ?2) "
+                            "AND (?4 IS NULL OR name = ?4) AND (?5 IS NULL OR study_id = ?5) "
+                            "AND (?6 IS NULL OR EXISTS (SELECT 1 FROM json_each(jobs.config, "
+                            "'$.tags') WHERE value = ?6)) "
+                            "ORDER BY id DESC LIMIT ?3");
   if (filter.status) s.bind(1, std::string_view(to_string(*filter.status)));
   s.bind(2, before).bind(3, limit);
   if (filter.name) s.bind(4, *filter.name);
@@ -156,8 +158,8 @@ DeleteResult SqliteStore::Session::remove(std::int64_t job) {
       "'running') FROM jobs j WHERE j.id = ?");
   s.bind(1, job);
   const bool found = s.step();
-  if (auto refused = lifecycle::delete_refused(found ? std::optional(status_column(s, 0)) : std::nullopt,
-                                               found ? s.int64(1) : 0))
+  if (auto refused = lifecycle::delete_refused(
+          found ? std::optional(status_column(s, 0)) : std::nullopt, found ? s.int64(1) : 0))
     return *refused;
   db_.prepare("DELETE FROM jobs WHERE id = ?").bind(1, job).run();
   tx.commit();
@@ -172,7 +174,8 @@ ExtendResult SqliteStore::Session::extend(std::int64_t job, const JobConfigPtr& 
   if (!row.step()) return *lifecycle::extend_refused(std::nullopt, 0);
   const Status status = status_column(row, 0);
   const JobConfigPtr before = configs_.get(job, row.text(1));
-  Statement runs = db_.prepare("SELECT run, status, generation, solved FROM runs WHERE job_id = ? ORDER BY run");
+  Statement runs =
+      db_.prepare("SELECT run, status, generation, solved FROM runs WHERE job_id = ? ORDER BY run");
   runs.bind(1, job);
   std::vector<lifecycle::RunAt> going_on;
   std::size_t all = 0;
@@ -180,7 +183,8 @@ ExtendResult SqliteStore::Session::extend(std::int64_t job, const JobConfigPtr& 
   while (runs.step()) {
     ++all;
     open += !is_terminal(status_column(runs, 1));
-    if (lifecycle::extends_run(status_column(runs, 1), int(runs.int64(2)), runs.int64(3) != 0, *before))
+    if (lifecycle::extends_run(status_column(runs, 1), int(runs.int64(2)), runs.int64(3) != 0,
+                               *before))
       going_on.push_back({int(runs.int64(0)), int(runs.int64(2))});
   }
   if (auto refused = lifecycle::extend_refused(status, open)) return *refused;

@@ -10,9 +10,10 @@ void SqliteStore::Session::rewind(std::int64_t job, int run, int generation,
                                   const BestGenome& best) {
   Transaction tx(db_);
   delete_stats_after(job, run, generation);
-  db_.prepare("UPDATE runs SET generation = ?1, solved = 0, best_fitness = NULL, "
-              "best_generation = NULL, best_genes = NULL, last_mean = (SELECT mean FROM stats "
-              "WHERE job_id = ?2 AND run = ?3 AND generation = ?1) WHERE job_id = ?2 AND run = ?3")
+  db_.prepare(
+         "UPDATE runs SET generation = ?1, solved = 0, best_fitness = NULL, "
+         "best_generation = NULL, best_genes = NULL, last_mean = (SELECT mean FROM stats "
+         "WHERE job_id = ?2 AND run = ?3 AND generation = ?1) WHERE job_id = ?2 AND run = ?3")
       .bind(1, generation)
       .bind(2, job)
       .bind(3, run)

@@ -18,10 +18,7 @@ void SqliteStore::Session::add_event(std::int64_t job, const JobEvent& e) {
   // A generation event's payload is the stats row written beside it: not stored twice.
   Statement s = db_.prepare(
       "INSERT INTO events (job_id, kind, run, generation, data) VALUES (?, ?, ?, ?, ?)");
-  s.bind(1, job)
-      .bind(2, std::string_view(to_string(e.kind)))
-      .bind(3, e.run)
-      .bind(4, e.generation);
+  s.bind(1, job).bind(2, std::string_view(to_string(e.kind))).bind(3, e.run).bind(4, e.generation);
   if (e.kind == EventKind::generation)
     s.bind_null(5);
   else
@@ -42,7 +39,10 @@ void SqliteStore::Session::set_run_status(std::int64_t job, int run, Status s) {
       .bind(4, run)
       .run();
   if (!lifecycle::keeps_checkpoint(s))
-    db_.prepare("DELETE FROM checkpoints WHERE job_id = ? AND run = ?").bind(1, job).bind(2, run).run();
+    db_.prepare("DELETE FROM checkpoints WHERE job_id = ? AND run = ?")
+        .bind(1, job)
+        .bind(2, run)
+        .run();
 }
 
 int SqliteStore::Session::run_generation(std::int64_t job, int run) {
@@ -62,7 +62,8 @@ bool SqliteStore::Session::finish_job_if_done(std::int64_t job) {
   s.bind(1, job);
   if (!s.step()) return false;
   const lifecycle::RunTally runs{s.int64(2), s.int64(3), s.int64(4)};
-  const std::optional<Status> final = lifecycle::job_end(status_column(s, 0), s.int64(1) != 0, runs);
+  const std::optional<Status> final =
+      lifecycle::job_end(status_column(s, 0), s.int64(1) != 0, runs);
   if (!final) return false;
   const std::optional<std::int64_t> best = s.opt_int64(5);
   const JobConfigPtr config = configs_.get(job, s.text(6));

@@ -32,8 +32,9 @@ void SqliteStore::Session::delete_stats_after(std::int64_t job, int run, int gen
       .bind(2, run)
       .bind(3, generation)
       .run();
-  db_.prepare("DELETE FROM events WHERE job_id = ? AND run = ? AND generation > ? "
-              "AND kind = 'generation'")
+  db_.prepare(
+         "DELETE FROM events WHERE job_id = ? AND run = ? AND generation > ? "
+         "AND kind = 'generation'")
       .bind(1, job)
       .bind(2, run)
       .bind(3, generation)
@@ -45,9 +46,10 @@ std::optional<std::vector<GenerationStats>> SqliteStore::Session::stats(std::int
                                                                         std::optional<int> after,
                                                                         int limit) {
   if (!job_exists(job)) return std::nullopt;
-  Statement s = db_.prepare(
-      "SELECT " ALA_STATS_COLUMNS " FROM stats WHERE job_id = ?1 AND (?2 IS NULL OR run = ?2) "
-      "AND (?3 IS NULL OR generation > ?3) ORDER BY run, generation LIMIT ?4");
+  Statement s =
+      db_.prepare("SELECT " ALA_STATS_COLUMNS
+                  " FROM stats WHERE job_id = ?1 AND (?2 IS NULL OR run = ?2) "
+                  "AND (?3 IS NULL OR generation > ?3) ORDER BY run, generation LIMIT ?4");
   s.bind(1, job).bind(2, run).bind(3, after).bind(4, limit);
   std::vector<GenerationStats> result;
   while (s.step()) result.push_back(stats_columns(s, 0));
@@ -57,11 +59,12 @@ std::optional<std::vector<GenerationStats>> SqliteStore::Session::stats(std::int
 std::vector<JobEvent> SqliteStore::Session::events(std::int64_t job, std::int64_t after_id,
                                                    int limit) {
   // A generation event's payload is its stats row (stored once); other events keep theirs.
-  Statement s = db_.prepare(
-      "SELECT e.id, e.kind, e.run, e.generation, e.data, s." ALA_STATS_COLUMNS_S " "
-      "FROM events e LEFT JOIN stats s ON e.data IS NULL AND s.job_id = e.job_id "
-      "AND s.run = e.run AND s.generation = e.generation "
-      "WHERE e.job_id = ? AND e.id > ? ORDER BY e.id LIMIT ?");
+  Statement s =
+      db_.prepare("SELECT e.id, e.kind, e.run, e.generation, e.data, s." ALA_STATS_COLUMNS_S
+                  " "
+                  "FROM events e LEFT JOIN stats s ON e.data IS NULL AND s.job_id = e.job_id "
+                  "AND s.run = e.run AND s.generation = e.generation "
+                  "WHERE e.job_id = ? AND e.id > ? ORDER BY e.id LIMIT ?");
   s.bind(1, job).bind(2, after_id).bind(3, limit);
   std::vector<JobEvent> result;
   while (s.step()) {
@@ -73,8 +76,8 @@ std::vector<JobEvent> SqliteStore::Session::events(std::int64_t job, std::int64_
       e.data = *data;
     } else {
       if (s.is_null(5))
-        throw DatabaseError(0, "event " + std::to_string(s.int64(0)) +
-                                   " has neither a payload nor statistics");
+        throw DatabaseError(
+            0, "event " + std::to_string(s.int64(0)) + " has neither a payload nor statistics");
       e = generation_event(stats_columns(s, 5));
     }
     e.id = s.int64(0);

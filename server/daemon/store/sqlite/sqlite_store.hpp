@@ -82,7 +82,7 @@ class SqliteStore final : public JobStore {
   StudyCache studies_;
   std::mutex mutex_;
   std::vector<std::unique_ptr<Session>> idle_;  // guarded by mutex_
-  std::uint64_t generation_ = 0;                   // guarded by mutex_: of renew()
+  std::uint64_t generation_ = 0;                // guarded by mutex_: of renew()
 };
 
 }  // namespace ala::daemon

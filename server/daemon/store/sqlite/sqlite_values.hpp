@@ -13,11 +13,11 @@
 #define ALA_NOW "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')"
 // The columns of a stats row, in stats_columns() order; _S with the table alias "s." (the first
 // column's alias comes from the query).
-#define ALA_STATS_COLUMNS \
+#define ALA_STATS_COLUMNS                                                                       \
   "run, generation, best, mean, min, median, std, solved, agent_steps, elapsed_ms, test_mean, " \
   "test_survived"
-#define ALA_STATS_COLUMNS_S                                                                     \
-  "run, s.generation, s.best, s.mean, s.min, s.median, s.std, s.solved, s.agent_steps, "     \
+#define ALA_STATS_COLUMNS_S                                                              \
+  "run, s.generation, s.best, s.mean, s.min, s.median, s.std, s.solved, s.agent_steps, " \
   "s.elapsed_ms, s.test_mean, s.test_survived"
 
 namespace ala::daemon::sqlite_values {

@@ -1,10 +1,10 @@
 #include "daemon/store/sqlite/storage_health.hpp"
 
 #include <fcntl.h>
+#include <spdlog/spdlog.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
-#include <spdlog/spdlog.h>
 
 namespace ala::daemon {
 namespace {
@@ -41,7 +41,8 @@ bool is_storage_failure(int code) {
     case 14:  // SQLITE_CANTOPEN
     case 26:  // SQLITE_NOTADB
       return true;
-    default: return false;
+    default:
+      return false;
   }
 }
 

@@ -3,19 +3,19 @@
 // replaced) and it and its write-ahead log are writable. SQLite notices neither a deleted file
 // (it keeps writing into the unlinked inode, and a restart finds nothing) nor, on connections
 // already open, a file made read-only. A descriptor of its own on the file tells a deleted file
-// (no link left, st_nlink 0: it cannot come back) from one moved away (it can). A monitor thread looks every `period`; a write that
-// fails for a storage reason reports it at once (note_failure). While there is a problem,
-// /readyz and every write answer 503 with the reason, workers hold their results, and the
-// change is logged once; when the file is back and writable, the problem clears by itself. A
-// full disk clears only once there is room to resume (space_to_resume: a mebibyte and the
+// (no link left, st_nlink 0: it cannot come back) from one moved away (it can). A monitor thread
+// looks every `period`; a write that fails for a storage reason reports it at once (note_failure).
+// While there is a problem, /readyz and every write answer 503 with the reason, workers hold their
+// results, and the change is logged once; when the file is back and writable, the problem clears by
+// itself. A full disk clears only once there is room to resume (space_to_resume: a mebibyte and the
 // write-ahead log's size), so that readiness changes when the state does, not at every retry.
 // Thread-safe.
 #pragma once
 
 #include <atomic>
 #include <chrono>
-#include <cstdint>
 #include <condition_variable>
+#include <cstdint>
 #include <functional>
 #include <mutex>
 #include <optional>

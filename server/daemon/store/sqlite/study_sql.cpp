@@ -20,11 +20,10 @@ StudySummary load_row(Database& db, StudyCache& cache, Statement& row) {
   s.study = cache.get(s.id, row.text(2));
   s.cancelled = row.text(3) == "cancelled";
   s.created_at = row.text(4);
-  Statement jobs = db.prepare(
-      "SELECT id, study_job, status FROM jobs WHERE study_id = ? ORDER BY study_job");
+  Statement jobs =
+      db.prepare("SELECT id, study_job, status FROM jobs WHERE study_id = ? ORDER BY study_job");
   jobs.bind(1, s.id);
-  while (jobs.step())
-    s.jobs.push_back({jobs.int64(0), int(jobs.int64(1)), status_column(jobs, 2)});
+  while (jobs.step()) s.jobs.push_back({jobs.int64(0), int(jobs.int64(1)), status_column(jobs, 2)});
   return s;
 }
 
@@ -63,8 +62,9 @@ JobStudyRef job_ref(Database& db, StudyCache& cache, std::int64_t study_id, int 
   if (!study) {
     Statement s = db.prepare("SELECT definition FROM studies WHERE id = ?");
     s.bind(1, study_id);
-    if (!s.step()) throw DatabaseError(0, "a job names study " + std::to_string(study_id) +
-                                              ", which does not exist");
+    if (!s.step())
+      throw DatabaseError(
+          0, "a job names study " + std::to_string(study_id) + ", which does not exist");
     study = cache.get(study_id, s.text(0));
   }
   return {study_id, index, study};
@@ -80,11 +80,12 @@ std::optional<StudySummary> load_study(Database& db, StudyCache& cache, std::int
 std::vector<StudySummary> load_studies(Database& db, StudyCache& cache, const StudyFilter& filter,
                                        int limit, std::optional<std::int64_t> before) {
   // A tag is a member of the definition's "tags" list (absent when it has none).
-  Statement s = db.prepare(
-      "SELECT " ALA_STUDY_COLUMNS " FROM studies "
-      "WHERE (?1 IS NULL OR id < ?1) AND (?3 IS NULL OR name = ?3) "
-      "AND (?4 IS NULL OR EXISTS (SELECT 1 FROM json_each(studies.definition, '$.tags') "
-      "WHERE value = ?4)) ORDER BY id DESC LIMIT ?2");
+  Statement s =
+      db.prepare("SELECT " ALA_STUDY_COLUMNS
+                 " FROM studies "
+                 "WHERE (?1 IS NULL OR id < ?1) AND (?3 IS NULL OR name = ?3) "
+                 "AND (?4 IS NULL OR EXISTS (SELECT 1 FROM json_each(studies.definition, '$.tags') "
+                 "WHERE value = ?4)) ORDER BY id DESC LIMIT ?2");
   s.bind(1, before).bind(2, limit);
   if (filter.name) s.bind(3, *filter.name);
   if (filter.tag) s.bind(4, *filter.tag);
