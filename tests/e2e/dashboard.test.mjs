@@ -551,7 +551,8 @@ async function main() {
     assert(await page.getAttribute(`#jobs-table tr[data-job-id="${studyJob}"] a.study-link`, 'href') === `#/studies/${state.taggedStudy}`, 'the study job does not link its study');
     await page.click('a[data-nav="studies"]');
     await page.waitForURL(/#\/studies$/);
-    assert(await page.getAttribute('a[data-nav="studies"]', 'aria-current') === 'page', 'the navigation does not mark Studies');
+    // The view marks its entry once it has drawn (the URL changes first).
+    await until('the navigation marks Studies', async () => (await page.getAttribute('a[data-nav="studies"]', 'aria-current')) === 'page', 10000);
     await until('every study listed', async () => (await page.locator('#studies-table tbody tr').count()) === all.length, 10000);
     const row = page.locator(`#studies-table tr[data-study-id="${state.taggedStudy}"]`);
     const cells = await row.locator('td').allInnerTexts();
@@ -1462,10 +1463,18 @@ async function main() {
     await page.locator('#job-status .badge', { hasText: 'cancelled' }).waitFor({ timeout: 20000 });
     assert(dialogs.length === 1 && dialogs[0].startsWith(`Cancel job ${made.body.id}?`), `dialogs ${JSON.stringify(dialogs)}`);
     const bar = page.locator('#job-progress .runbar').first();
-    await until('the cancelled bar', async () => (await bar.getAttribute('data-state')) === 'cancelled', 10000);
-    const look = await bar.evaluate((e) => ({ img: getComputedStyle(e).backgroundImage, width: e.firstElementChild.style.width }));
+    // Read once the bar is drawn as cancelled (a bar caught while the page redraws it has no
+    // computed style yet).
+    let look = null;
+    await until('the cancelled bar', async () => {
+      if ((await bar.getAttribute('data-state')) !== 'cancelled') return false;
+      look = await bar.evaluate((e) => ({ img: getComputedStyle(e).backgroundImage, width: e.firstElementChild.style.width }));
+      return look.img !== '';
+    }, 10000);
     assert(look.img.includes('repeating-linear-gradient') && look.width !== '100%', `cancelled bar ${JSON.stringify(look)}`);
     await shotAxe(page, '28-cancelled-bar');
+    // Leave the page first: its poll of a job deleted under it would log a 404.
+    await page.goto('about:blank');
     assert((await api('DELETE', `/api/v1/jobs/${made.body.id}`)).status === 204, 'delete failed');
   }, page);
 
