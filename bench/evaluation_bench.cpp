@@ -207,6 +207,10 @@ void live_network(benchmark::State& state, int layers) {
   for (double& g : p.genes) g = rng.gene();
   live_population(state, p, Path::fast, 1, PopulationEvaluator::best_instruction_set(), c);
 }
+// The hidden sizes both BM_hidden_* benchmarks live.
+void hidden_sizes(benchmark::internal::Benchmark* b) {
+  for (int hidden : {5, 10, 20, 50, 100, 200}) b->Arg(hidden);
+}
 void BM_hidden_1(benchmark::State& state) { live_network(state, 1); }
 void BM_hidden_2(benchmark::State& state) { live_network(state, 2); }
 void live_water(benchmark::State& state, Path path) {
@@ -352,26 +356,12 @@ BENCHMARK(BM_threads_1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_threads_2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ga_300_fast)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_ga_300_reference)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_hidden_1)
-    ->Arg(5)
-    ->Arg(10)
-    ->Arg(20)
-    ->Arg(50)
-    ->Arg(100)
-    ->Arg(200)
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_hidden_1)->Apply(hidden_sizes)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_water_fast)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_senses)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_senses_trained)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_water_reference)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_hidden_2)
-    ->Arg(5)
-    ->Arg(10)
-    ->Arg(20)
-    ->Arg(50)
-    ->Arg(100)
-    ->Arg(200)
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_hidden_2)->Apply(hidden_sizes)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace ala

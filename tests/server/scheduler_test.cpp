@@ -71,6 +71,13 @@ class SchedulerTest : public ::testing::Test {
     return std::nullopt;
   }
 
+  // Job `id` once both of its runs have written two generations: a job caught mid-run.
+  std::optional<JobSummary> both_runs_under_way(std::int64_t id) {
+    return wait_until(id, [](const JobSummary& j) {
+      return j.runs[0].generation >= 2 && j.runs[1].generation >= 2;
+    });
+  }
+
   void expect_reference(std::int64_t id, const Reference& ref) {
     SqliteStore& store = shared_store();
     const auto stats = *store.stats(id, std::nullopt, std::nullopt, 100000);
@@ -190,9 +197,7 @@ TEST_F(server_scheduler, CancelStopsRunningRunsWithinAGeneration) {
   const auto id = shared_store().submit(c, std::nullopt).job.id;
   Scheduler s(shared_store(), hub_, metrics_, options());
   s.start();
-  ASSERT_TRUE(wait_until(id, [](const JobSummary& j) {
-    return j.runs[0].generation >= 2 && j.runs[1].generation >= 2;
-  }));
+  ASSERT_TRUE(both_runs_under_way(id));
   SqliteStore& store = shared_store();
   ASSERT_EQ(store.cancel(id), CancelResult::cancelled);
   EXPECT_TRUE(s.cancel(id, std::chrono::seconds(10)));
@@ -214,9 +219,7 @@ TEST_F(server_scheduler, AJobCancelledWhileRunningRunsAgainWhenExtended) {
   const auto id = shared_store().submit(c, std::nullopt).job.id;
   Scheduler s(shared_store(), hub_, metrics_, options());
   s.start();
-  ASSERT_TRUE(wait_until(id, [](const JobSummary& j) {
-    return j.runs[0].generation >= 2 && j.runs[1].generation >= 2;
-  }));
+  ASSERT_TRUE(both_runs_under_way(id));
   SqliteStore& store = shared_store();
   ASSERT_EQ(store.cancel(id), CancelResult::cancelled);
   ASSERT_TRUE(s.cancel(id, std::chrono::seconds(10)));
